@@ -1,0 +1,4 @@
+add_library(vidx_core status.cc types.cc)
+target_link_libraries(vidx_core PUBLIC Threads::Threads)
+
+vidx_add_test(core_test SOURCES status_test.cc types_test.cc LIBS vidx_core)
