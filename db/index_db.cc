@@ -1,0 +1,457 @@
+#include "db/index_db.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "core/version.h"
+#include "db/schema.h"
+
+namespace vidx {
+namespace {
+
+constexpr int kBusyTimeoutMs = 10000;
+
+std::string HostName() {
+  char buffer[256] = {0};
+  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
+  return buffer;
+}
+
+// Summary figures of a track, stored with it so that listing and filtering
+// never has to read the points.
+struct TrackFigures {
+  double path_length_px = 0;
+  std::optional<double> path_length_m;
+  std::optional<double> mean_speed_mps;
+  double mean_width_px = 0;
+  double mean_height_px = 0;
+};
+
+TrackFigures ComputeFigures(const Track& track) {
+  TrackFigures f;
+  double world_length = 0;
+  bool all_world = !track.points.empty();
+  for (size_t i = 0; i < track.points.size(); ++i) {
+    const TrackPoint& p = track.points[i];
+    f.mean_width_px += p.box.w;
+    f.mean_height_px += p.box.h;
+    if (!p.world_x_m || !p.world_y_m) all_world = false;
+    if (i == 0) continue;
+    const TrackPoint& q = track.points[i - 1];
+    // The foot point (bottom centre) is where the object touches the ground.
+    f.path_length_px += std::hypot(p.box.CenterX() - q.box.CenterX(), p.box.Bottom() - q.box.Bottom());
+    if (all_world) world_length += std::hypot(*p.world_x_m - *q.world_x_m, *p.world_y_m - *q.world_y_m);
+  }
+  if (!track.points.empty()) {
+    f.mean_width_px /= track.points.size();
+    f.mean_height_px /= track.points.size();
+  }
+  if (all_world) {
+    f.path_length_m = world_length;
+    const double seconds = track.DurationMs() / 1000.0;
+    if (seconds > 0) f.mean_speed_mps = world_length / seconds;
+  }
+  return f;
+}
+
+VideoRecord ReadVideoRow(const Statement& s) {
+  VideoRecord v;
+  v.id = s.ColumnInt(0);
+  v.info.path = s.ColumnText(1);
+  v.info.size_bytes = s.ColumnInt(2);
+  v.info.mtime_ns = s.ColumnInt(3);
+  v.info.fingerprint = s.ColumnText(4);
+  v.info.fps = s.ColumnDouble(5);
+  v.info.frame_count = s.ColumnInt(6);
+  v.info.width = static_cast<int>(s.ColumnInt(7));
+  v.info.height = static_cast<int>(s.ColumnInt(8));
+  v.info.duration_ms = s.ColumnDouble(9);
+  v.status = s.ColumnText(10);
+  v.error = s.ColumnText(11);
+  v.indexed_at = s.ColumnText(12);
+  v.run_id = s.ColumnInt(13);
+  if (!s.ColumnIsNull(14)) v.camera_id = s.ColumnInt(14);
+  return v;
+}
+
+constexpr const char* kVideoColumns =
+    "v.id, v.path, v.size_bytes, v.mtime_ns, v.fingerprint, v.fps, v.frame_count, v.width, v.height, "
+    "v.duration_ms, v.status, v.error, v.indexed_at, v.run_id, v.camera_id";
+
+const std::set<std::string>& KnownTables() {
+  static const std::set<std::string> tables = {"runs",        "cameras",  "videos", "tracks",
+                                               "track_points", "blob_events", "models", "segments",
+                                               "samples"};
+  return tables;
+}
+
+}  // namespace
+
+std::string UtcNowIso8601() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&seconds, &tm);
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
+  return buffer;
+}
+
+StatusOr<std::unique_ptr<IndexDb>> IndexDb::Open(const std::string& path, Mode mode) {
+  namespace fs = std::filesystem;
+  const bool in_memory = path == ":memory:";
+  if (!in_memory) {
+    std::error_code ec;
+    if (mode == Mode::kReadOnly && !fs::exists(path, ec)) {
+      return Status::NotFound("no index at " + path + " (create one with `vidx index VIDEO...`, or pass --db PATH)");
+    }
+    if (fs::exists(path, ec) && fs::is_directory(path, ec)) {
+      return Status::InvalidArgument("index path " + path + " is a directory; give a file name such as " +
+                                     (fs::path(path) / "vidx.db").string());
+    }
+    if (mode == Mode::kReadWrite) {
+      const fs::path parent = fs::absolute(path, ec).parent_path();
+      if (!fs::exists(parent, ec)) {
+        return Status::NotFound("cannot create index " + path + ": folder " + parent.string() + " does not exist");
+      }
+      const bool exists = fs::exists(path, ec);
+      if ((exists && access(path.c_str(), W_OK) != 0) || (!exists && access(parent.c_str(), W_OK) != 0)) {
+        return Status::IoError("cannot write index " + path + ": permission denied (choose another --db PATH)");
+      }
+    }
+  }
+  VIDX_ASSIGN_OR_RETURN(auto db, Database::Open(path, mode == Mode::kReadWrite ? Database::Mode::kReadWrite
+                                                                              : Database::Mode::kReadOnly));
+  std::unique_ptr<IndexDb> index(new IndexDb(std::move(db), path));
+  Status s = index->Initialise(mode);
+  if (!s.ok()) {
+    if (s.code() == Status::Code::kCorrupt) {
+      return Status::Corrupt(path + " is not a vidx index (" + s.message() +
+                             "); pass another --db PATH or move the file away");
+    }
+    return s.WithContext("opening index " + path);
+  }
+  return index;
+}
+
+Status IndexDb::Initialise(Mode mode) {
+  sqlite3_busy_timeout(db_->handle(), kBusyTimeoutMs);
+  VIDX_RETURN_IF_ERROR(db_->Exec("PRAGMA foreign_keys = ON"));
+  // Reading the schema is the first access to the file: a file that is not
+  // SQLite fails here with SQLITE_NOTADB.
+  VIDX_ASSIGN_OR_RETURN(const int64_t app_id, db_->QueryInt("PRAGMA application_id"));
+  VIDX_ASSIGN_OR_RETURN(const int64_t user_version, db_->QueryInt("PRAGMA user_version"));
+  VIDX_ASSIGN_OR_RETURN(const int64_t num_objects, db_->QueryInt("SELECT count(*) FROM sqlite_master"));
+  if (app_id != kVidxApplicationId && (app_id != 0 || num_objects > 0)) {
+    return Status::Corrupt("an SQLite database of another application");
+  }
+  if (user_version > LatestSchemaVersion()) {
+    return Status::Unsupported("the index has schema version " + std::to_string(user_version) +
+                               ", newer than this vidx " + kVersion + " understands (up to " +
+                               std::to_string(LatestSchemaVersion()) + "); upgrade vidx");
+  }
+  schema_version_ = static_cast<int>(user_version);
+  if (mode == Mode::kReadOnly) {
+    if (user_version < LatestSchemaVersion()) {
+      return Status::Unsupported("the index has schema version " + std::to_string(user_version) +
+                                 " and needs migrating to " + std::to_string(LatestSchemaVersion()) +
+                                 "; run any writing command (e.g. `vidx index`) once");
+    }
+    return Status::Ok();
+  }
+  if (path_ != ":memory:") {
+    VIDX_ASSIGN_OR_RETURN(auto stmt, db_->Prepare("PRAGMA journal_mode = WAL"));
+    VIDX_RETURN_IF_ERROR(stmt->Step().status());
+  }
+  VIDX_RETURN_IF_ERROR(db_->Exec("PRAGMA synchronous = NORMAL"));
+  for (const Migration& m : IndexMigrations()) {
+    if (m.version <= schema_version_) continue;
+    VIDX_ASSIGN_OR_RETURN(auto txn, Transaction::Begin(db_.get()));
+    Status s = db_->Exec(m.sql);
+    if (!s.ok()) return s.WithContext("schema migration " + std::to_string(m.version));
+    VIDX_RETURN_IF_ERROR(db_->Exec("PRAGMA application_id = " + std::to_string(kVidxApplicationId)));
+    VIDX_RETURN_IF_ERROR(db_->Exec("PRAGMA user_version = " + std::to_string(m.version)));
+    VIDX_RETURN_IF_ERROR(txn->Commit());
+    schema_version_ = m.version;
+  }
+  return Status::Ok();
+}
+
+StatusOr<int64_t> IndexDb::BeginRun(const std::string& command, const std::string& options_json,
+                                    std::optional<int64_t> model_id) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached("INSERT INTO runs (command, software_version, options_json, model_id, "
+                                    "started_at, status, pid, host) VALUES (?1, ?2, ?3, ?4, ?5, 'running', ?6, ?7)"));
+  s->Bind(1, command).Bind(2, std::string(kVersion)).Bind(3, options_json);
+  if (model_id) s->Bind(4, *model_id); else s->BindNull(4);
+  s->Bind(5, UtcNowIso8601()).Bind(6, static_cast<int64_t>(getpid())).Bind(7, HostName());
+  VIDX_RETURN_IF_ERROR(s->Run());
+  return db_->LastInsertRowId();
+}
+
+Status IndexDb::FinishRun(int64_t run_id, const std::string& status, const std::string& summary_json) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached("UPDATE runs SET status = ?1, finished_at = ?2, "
+                                                   "summary_json = ?3 WHERE id = ?4"));
+  s->Bind(1, status).Bind(2, UtcNowIso8601()).Bind(3, summary_json).Bind(4, run_id);
+  return s->Run();
+}
+
+StatusOr<std::vector<RunRecord>> IndexDb::ListRuns(const std::string& status_filter) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached("SELECT id, command, software_version, options_json, started_at, "
+                                    "coalesce(finished_at, ''), status, coalesce(pid, 0), coalesce(host, ''), "
+                                    "coalesce(summary_json, '') FROM runs WHERE ?1 = '' OR status = ?1 ORDER BY id"));
+  s->Bind(1, status_filter);
+  std::vector<RunRecord> runs;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    RunRecord r;
+    r.id = s->ColumnInt(0);
+    r.command = s->ColumnText(1);
+    r.software_version = s->ColumnText(2);
+    r.options_json = s->ColumnText(3);
+    r.started_at = s->ColumnText(4);
+    r.finished_at = s->ColumnText(5);
+    r.status = s->ColumnText(6);
+    r.pid = s->ColumnInt(7);
+    r.host = s->ColumnText(8);
+    r.summary_json = s->ColumnText(9);
+    runs.push_back(std::move(r));
+  }
+  s->Reset();
+  return runs;
+}
+
+StatusOr<std::optional<VideoRecord>> IndexDb::FindVideo(const std::string& path) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached(std::string("SELECT ") + kVideoColumns + " FROM videos v WHERE v.path = ?1"));
+  s->Bind(1, path);
+  VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+  std::optional<VideoRecord> result;
+  if (row) result = ReadVideoRow(*s);
+  s->Reset();
+  return result;
+}
+
+StatusOr<std::vector<VideoRecord>> IndexDb::ListVideos() {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached(std::string("SELECT ") + kVideoColumns +
+                                    ", (SELECT count(*) FROM tracks t WHERE t.video_id = v.id) "
+                                    "FROM videos v ORDER BY v.path"));
+  std::vector<VideoRecord> videos;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    VideoRecord v = ReadVideoRow(*s);
+    v.num_tracks = s->ColumnInt(15);
+    videos.push_back(std::move(v));
+  }
+  s->Reset();
+  return videos;
+}
+
+StatusOr<std::vector<int64_t>> IndexDb::ResolveVideos(const std::string& query) {
+  // Suffix matching is done here rather than with LIKE so that '%' and '_'
+  // in a user's file name are plain characters.
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached("SELECT id, path FROM videos ORDER BY path"));
+  std::vector<int64_t> ids;
+  const std::string suffix = "/" + query;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    const int64_t id = s->ColumnInt(0);
+    const std::string path = s->ColumnText(1);
+    const bool id_match = std::to_string(id) == query;
+    const bool suffix_match =
+        path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+    if (id_match || path == query || suffix_match) ids.push_back(id);
+  }
+  s->Reset();
+  return ids;
+}
+
+StatusOr<int64_t> IndexDb::StoreVideo(const VideoIndexData& data) {
+  VIDX_ASSIGN_OR_RETURN(auto txn, Transaction::Begin(db_.get()));
+  const VideoInfo& info = data.info;
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * upsert,
+      db_->Cached("INSERT INTO videos (path, size_bytes, mtime_ns, fingerprint, fps, frame_count, width, height, "
+                  "duration_ms, status, error, indexed_at, run_id, camera_id) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14) "
+                  "ON CONFLICT (path) DO UPDATE SET size_bytes = excluded.size_bytes, mtime_ns = excluded.mtime_ns, "
+                  "fingerprint = excluded.fingerprint, fps = excluded.fps, frame_count = excluded.frame_count, "
+                  "width = excluded.width, height = excluded.height, duration_ms = excluded.duration_ms, "
+                  "status = excluded.status, error = excluded.error, indexed_at = excluded.indexed_at, "
+                  "run_id = excluded.run_id, camera_id = excluded.camera_id RETURNING id"));
+  upsert->Bind(1, info.path).Bind(2, info.size_bytes).Bind(3, info.mtime_ns).Bind(4, info.fingerprint);
+  upsert->Bind(5, info.fps).Bind(6, info.frame_count).Bind(7, info.width).Bind(8, info.height);
+  upsert->Bind(9, info.duration_ms).Bind(10, data.status);
+  if (data.error.empty()) upsert->BindNull(11); else upsert->Bind(11, data.error);
+  upsert->Bind(12, UtcNowIso8601());
+  if (data.run_id > 0) upsert->Bind(13, data.run_id); else upsert->BindNull(13);
+  if (data.camera_id) upsert->Bind(14, *data.camera_id); else upsert->BindNull(14);
+  VIDX_ASSIGN_OR_RETURN(bool row, upsert->Step());
+  if (!row) return Status::Internal("upsert of video returned no id");
+  const int64_t video_id = upsert->ColumnInt(0);
+  upsert->Reset();
+
+  // Derived rows are replaced whole (points cascade from tracks).
+  for (const char* table : {"segments", "blob_events", "tracks"}) {
+    VIDX_ASSIGN_OR_RETURN(Statement * del,
+                          db_->Cached(std::string("DELETE FROM ") + table + " WHERE video_id = ?1"));
+    del->Bind(1, video_id);
+    VIDX_RETURN_IF_ERROR(del->Run());
+  }
+
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * ins_track,
+      db_->Cached("INSERT INTO tracks (video_id, local_id, kind, first_frame, last_frame, start_ms, end_ms, "
+                  "num_points, path_length_px, path_length_m, mean_speed_mps, mean_width_px, mean_height_px, run_id) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)"));
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * ins_point,
+      db_->Cached("INSERT INTO track_points (track_id, frame_index, time_ms, x_px, y_px, w_px, h_px, world_x_m, "
+                  "world_y_m, vx, vy, covered) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)"));
+  std::map<int64_t, int64_t> track_ids;  // local id -> row id
+  for (const Track& track : data.tracks) {
+    if (track.points.empty()) return Status::InvalidArgument("track " + std::to_string(track.local_id) + " has no points");
+    const TrackFigures f = ComputeFigures(track);
+    ins_track->Bind(1, video_id).Bind(2, track.local_id).Bind(3, track.kind);
+    ins_track->Bind(4, track.FirstFrame()).Bind(5, track.LastFrame());
+    ins_track->Bind(6, track.points.front().timestamp_ms).Bind(7, track.points.back().timestamp_ms);
+    ins_track->Bind(8, static_cast<int64_t>(track.points.size())).Bind(9, f.path_length_px);
+    ins_track->Bind(10, f.path_length_m).Bind(11, f.mean_speed_mps);
+    ins_track->Bind(12, f.mean_width_px).Bind(13, f.mean_height_px);
+    if (data.run_id > 0) ins_track->Bind(14, data.run_id); else ins_track->BindNull(14);
+    VIDX_RETURN_IF_ERROR(ins_track->Run().WithContext("storing track " + std::to_string(track.local_id)));
+    const int64_t track_id = db_->LastInsertRowId();
+    track_ids[track.local_id] = track_id;
+    for (const TrackPoint& p : track.points) {
+      ins_point->Bind(1, track_id).Bind(2, p.frame_index).Bind(3, p.timestamp_ms);
+      ins_point->Bind(4, p.box.x).Bind(5, p.box.y).Bind(6, p.box.w).Bind(7, p.box.h);
+      ins_point->Bind(8, p.world_x_m).Bind(9, p.world_y_m);
+      ins_point->Bind(10, p.velocity_x).Bind(11, p.velocity_y).Bind(12, p.covered_fraction);
+      VIDX_RETURN_IF_ERROR(ins_point->Run().WithContext("storing a point of track " + std::to_string(track.local_id)));
+    }
+  }
+
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * ins_event,
+      db_->Cached("INSERT INTO blob_events (video_id, frame_index, time_ms, kind, x_px, y_px, w_px, h_px, parts, "
+                  "track_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)"));
+  for (const BlobEvent& e : data.events) {
+    ins_event->Bind(1, video_id).Bind(2, e.frame_index).Bind(3, e.timestamp_ms);
+    ins_event->Bind(4, std::string(BlobEventKindName(e.kind)));
+    ins_event->Bind(5, e.box.x).Bind(6, e.box.y).Bind(7, e.box.w).Bind(8, e.box.h).Bind(9, e.parts);
+    auto it = track_ids.find(e.track_local_id);
+    if (it != track_ids.end()) ins_event->Bind(10, it->second); else ins_event->BindNull(10);
+    VIDX_RETURN_IF_ERROR(ins_event->Run());
+  }
+
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * ins_segment,
+      db_->Cached("INSERT INTO segments (video_id, track_id, label, start_frame, end_frame, start_ms, end_ms, "
+                  "score, margin, model_id, run_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)"));
+  for (const ActionSegment& seg : data.segments) {
+    auto it = track_ids.find(seg.track_local_id);
+    if (it == track_ids.end()) {
+      return Status::InvalidArgument("segment '" + seg.label + "' refers to track " +
+                                     std::to_string(seg.track_local_id) + ", which is not in this video");
+    }
+    ins_segment->Bind(1, video_id).Bind(2, it->second).Bind(3, seg.label);
+    ins_segment->Bind(4, seg.start_frame).Bind(5, seg.end_frame).Bind(6, seg.start_ms).Bind(7, seg.end_ms);
+    ins_segment->Bind(8, seg.score).Bind(9, seg.margin);
+    if (data.model_id) ins_segment->Bind(10, *data.model_id); else ins_segment->BindNull(10);
+    if (data.run_id > 0) ins_segment->Bind(11, data.run_id); else ins_segment->BindNull(11);
+    VIDX_RETURN_IF_ERROR(ins_segment->Run());
+  }
+
+  VIDX_RETURN_IF_ERROR(txn->Commit());
+  return video_id;
+}
+
+StatusOr<std::vector<TrackRecord>> IndexDb::ListTracks(const TrackFilter& filter) {
+  // The video id list is bound as a JSON array and expanded by json_each, so
+  // the statement text never depends on user input.
+  std::string ids_json = "[";
+  for (size_t i = 0; i < filter.video_ids.size(); ++i) {
+    if (i) ids_json += ",";
+    ids_json += std::to_string(filter.video_ids[i]);
+  }
+  ids_json += "]";
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * s,
+      db_->Cached("SELECT t.id, t.video_id, v.path, t.local_id, t.kind, t.first_frame, t.last_frame, t.start_ms, "
+                  "t.end_ms, t.num_points, t.path_length_px, t.path_length_m, t.mean_speed_mps, t.mean_width_px, "
+                  "t.mean_height_px FROM tracks t JOIN videos v ON v.id = t.video_id "
+                  "WHERE (?1 = '[]' OR t.video_id IN (SELECT value FROM json_each(?1))) "
+                  "AND (t.end_ms - t.start_ms) >= ?2 AND (?3 IS NULL OR t.end_ms >= ?3) "
+                  "AND (?4 IS NULL OR t.start_ms <= ?4) AND (?5 = '' OR t.kind = ?5) "
+                  "ORDER BY v.path, t.start_ms, t.local_id LIMIT ?6"));
+  s->Bind(1, ids_json).Bind(2, filter.min_duration_ms).Bind(3, filter.from_ms).Bind(4, filter.to_ms);
+  s->Bind(5, filter.kind).Bind(6, filter.limit);
+  std::vector<TrackRecord> tracks;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    TrackRecord t;
+    t.id = s->ColumnInt(0);
+    t.video_id = s->ColumnInt(1);
+    t.video_path = s->ColumnText(2);
+    t.local_id = s->ColumnInt(3);
+    t.kind = s->ColumnText(4);
+    t.first_frame = s->ColumnInt(5);
+    t.last_frame = s->ColumnInt(6);
+    t.start_ms = s->ColumnDouble(7);
+    t.end_ms = s->ColumnDouble(8);
+    t.num_points = s->ColumnInt(9);
+    t.path_length_px = s->ColumnDouble(10);
+    t.path_length_m = s->ColumnOptionalDouble(11);
+    t.mean_speed_mps = s->ColumnOptionalDouble(12);
+    t.mean_width_px = s->ColumnDouble(13);
+    t.mean_height_px = s->ColumnDouble(14);
+    tracks.push_back(std::move(t));
+  }
+  s->Reset();
+  return tracks;
+}
+
+StatusOr<std::vector<TrackPoint>> IndexDb::LoadTrackPoints(int64_t track_id) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached("SELECT frame_index, time_ms, x_px, y_px, w_px, h_px, world_x_m, world_y_m, "
+                                    "vx, vy, covered FROM track_points WHERE track_id = ?1 ORDER BY frame_index"));
+  s->Bind(1, track_id);
+  std::vector<TrackPoint> points;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    TrackPoint p;
+    p.frame_index = s->ColumnInt(0);
+    p.timestamp_ms = s->ColumnDouble(1);
+    p.box = BoxPx{s->ColumnDouble(2), s->ColumnDouble(3), s->ColumnDouble(4), s->ColumnDouble(5)};
+    p.world_x_m = s->ColumnOptionalDouble(6);
+    p.world_y_m = s->ColumnOptionalDouble(7);
+    p.velocity_x = s->ColumnDouble(8);
+    p.velocity_y = s->ColumnDouble(9);
+    p.covered_fraction = s->ColumnDouble(10);
+    points.push_back(p);
+  }
+  s->Reset();
+  return points;
+}
+
+StatusOr<int64_t> IndexDb::CountRows(const std::string& table) {
+  VIDX_CHECK(KnownTables().count(table)) << "unknown table " << table;
+  return db_->QueryInt("SELECT count(*) FROM " + table);
+}
+
+}  // namespace vidx

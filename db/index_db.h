@@ -1,0 +1,148 @@
+// The vidx index: an SQLite file holding videos, runs (provenance), cameras,
+// tracks and their points, blob events, action segments, models and
+// training samples. See db/schema.cc for the tables.
+//
+// Open sequence (IndexDb::Open): foreign_keys=ON, journal_mode=WAL,
+// synchronous=NORMAL, busy timeout, then the numbered migrations; an index
+// whose schema is newer than this binary is refused.
+//
+// Writes: StoreVideo() replaces everything stored for one video in a single
+// transaction, so a crash leaves either the old rows or the new ones.
+// Thread-safety: one IndexDb per thread. Several processes may read while one
+// writes (WAL).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "core/types.h"
+#include "db/sqlite.h"
+
+namespace vidx {
+
+// Status of a video in the index.
+inline constexpr const char* kVideoIndexed = "indexed";  // Decoded to the end.
+inline constexpr const char* kVideoPartial = "partial";  // Decoding stopped early (e.g. truncated file); what decoded is stored.
+inline constexpr const char* kVideoFailed = "failed";    // Nothing usable; `error` says why.
+
+struct VideoRecord {
+  int64_t id = 0;
+  VideoInfo info;
+  std::string status;
+  std::string error;
+  std::string indexed_at;
+  int64_t run_id = 0;
+  std::optional<int64_t> camera_id;
+  int64_t num_tracks = 0;  // Filled by ListVideos.
+};
+
+// Everything produced for one video, written atomically by StoreVideo.
+struct VideoIndexData {
+  VideoInfo info;
+  std::string status = kVideoIndexed;
+  std::string error;
+  int64_t run_id = 0;
+  std::optional<int64_t> camera_id;
+  std::vector<Track> tracks;
+  std::vector<BlobEvent> events;
+  std::vector<ActionSegment> segments;
+  std::optional<int64_t> model_id;  // Model that produced the segments.
+};
+
+struct TrackRecord {
+  int64_t id = 0;
+  int64_t video_id = 0;
+  std::string video_path;
+  int64_t local_id = 0;
+  std::string kind;
+  int64_t first_frame = 0;
+  int64_t last_frame = 0;
+  double start_ms = 0;
+  double end_ms = 0;
+  int64_t num_points = 0;
+  double path_length_px = 0;
+  std::optional<double> path_length_m;
+  std::optional<double> mean_speed_mps;
+  double mean_width_px = 0;
+  double mean_height_px = 0;
+
+  double DurationMs() const { return end_ms - start_ms; }
+};
+
+struct TrackFilter {
+  std::vector<int64_t> video_ids;       // Empty: all videos.
+  double min_duration_ms = 0;           // Tracks shorter than this are left out.
+  std::optional<double> from_ms;        // Tracks ending before this are left out.
+  std::optional<double> to_ms;          // Tracks starting after this are left out.
+  std::string kind;                     // Empty: any kind.
+  int64_t limit = -1;                   // < 0: no limit.
+};
+
+struct RunRecord {
+  int64_t id = 0;
+  std::string command;
+  std::string software_version;
+  std::string options_json;
+  std::string started_at;
+  std::string finished_at;
+  std::string status;
+  int64_t pid = 0;
+  std::string host;
+  std::string summary_json;
+};
+
+class IndexDb {
+ public:
+  enum class Mode {
+    kReadWrite,  // Creates the file if missing and migrates it to the latest schema.
+    kReadOnly,   // The file must exist and be at the latest schema or older-but-compatible.
+  };
+
+  static StatusOr<std::unique_ptr<IndexDb>> Open(const std::string& path, Mode mode = Mode::kReadWrite);
+
+  int schema_version() const { return schema_version_; }
+  const std::string& path() const { return path_; }
+  Database* database() { return db_.get(); }
+
+  // Runs (provenance).
+  StatusOr<int64_t> BeginRun(const std::string& command, const std::string& options_json,
+                             std::optional<int64_t> model_id = std::nullopt);
+  Status FinishRun(int64_t run_id, const std::string& status, const std::string& summary_json);
+  StatusOr<std::vector<RunRecord>> ListRuns(const std::string& status_filter = "");
+
+  // Videos.
+  StatusOr<std::optional<VideoRecord>> FindVideo(const std::string& path);
+  StatusOr<std::vector<VideoRecord>> ListVideos();
+  // Ids of videos whose id equals `query`, whose path equals it, or whose path
+  // ends with "/" + query (a file name or a trailing part of the path).
+  StatusOr<std::vector<int64_t>> ResolveVideos(const std::string& query);
+  // Replaces the video's row and everything derived from it in one
+  // transaction; returns the video id (kept across re-indexing).
+  StatusOr<int64_t> StoreVideo(const VideoIndexData& data);
+
+  // Tracks.
+  StatusOr<std::vector<TrackRecord>> ListTracks(const TrackFilter& filter);
+  StatusOr<std::vector<TrackPoint>> LoadTrackPoints(int64_t track_id);
+
+  // Counts rows of a table (for summaries and tests). `table` must be one of
+  // the schema's tables.
+  StatusOr<int64_t> CountRows(const std::string& table);
+
+ private:
+  IndexDb(std::unique_ptr<Database> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
+  Status Initialise(Mode mode);
+
+  std::unique_ptr<Database> db_;
+  std::string path_;
+  int schema_version_ = 0;
+};
+
+// Current UTC time as ISO 8601 with milliseconds, e.g. "2026-12-13T22:47:11.123Z".
+std::string UtcNowIso8601();
+
+}  // namespace vidx

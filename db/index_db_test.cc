@@ -1,0 +1,286 @@
+#include "db/index_db.h"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "db/schema.h"
+
+namespace vidx {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() / ("vidx_db_test_" + std::to_string(getpid()) + "_" +
+                                         std::to_string(counter_++));
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  std::string File(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+Track MakeTrack(int64_t local_id, int64_t first_frame, int n, double fps = 10) {
+  Track t;
+  t.local_id = local_id;
+  t.kind = kTrackKindBlob;
+  for (int i = 0; i < n; ++i) {
+    TrackPoint p;
+    p.frame_index = first_frame + i;
+    p.timestamp_ms = (first_frame + i) * 1000.0 / fps;
+    p.box = BoxPx{10.0 + 3 * i, 20, 30, 80};  // moves 3 px a frame to the right
+    p.velocity_x = 30;
+    t.points.push_back(p);
+  }
+  return t;
+}
+
+VideoIndexData MakeVideo(const std::string& path, int num_tracks) {
+  VideoIndexData d;
+  d.info.path = path;
+  d.info.size_bytes = 1000;
+  d.info.mtime_ns = 42;
+  d.info.fingerprint = "abc";
+  d.info.fps = 10;
+  d.info.frame_count = 100;
+  d.info.width = 768;
+  d.info.height = 576;
+  d.info.duration_ms = 10000;
+  for (int i = 0; i < num_tracks; ++i) d.tracks.push_back(MakeTrack(i + 1, 10 * i, 20));
+  BlobEvent e;
+  e.kind = BlobEventKind::kSplit;
+  e.parts = 2;
+  e.track_local_id = 1;
+  d.events.push_back(e);
+  return d;
+}
+
+TEST(IndexDbTest, FreshIndexIsMigratedToLatest) {
+  TempDir dir;
+  auto db = IndexDb::Open(dir.File("a.db"));
+  ASSERT_TRUE(db.ok()) << db.status().ToString();
+  EXPECT_EQ((*db)->schema_version(), LatestSchemaVersion());
+  EXPECT_EQ(*(*db)->database()->QueryInt("PRAGMA user_version"), LatestSchemaVersion());
+  EXPECT_EQ(*(*db)->database()->QueryInt("PRAGMA foreign_keys"), 1);
+  EXPECT_EQ(*(*db)->database()->QueryInt("PRAGMA application_id"), kVidxApplicationId);
+  for (const char* table : {"videos", "runs", "cameras", "tracks", "track_points", "blob_events", "segments",
+                            "models", "samples"}) {
+    EXPECT_EQ(*(*db)->CountRows(table), 0) << table;
+  }
+  // Re-opening an up-to-date index runs no migration and keeps the version.
+  db.value().reset();
+  auto again = IndexDb::Open(dir.File("a.db"));
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ((*again)->schema_version(), LatestSchemaVersion());
+}
+
+TEST(IndexDbTest, NewerSchemaIsRefusedWithClearMessage) {
+  TempDir dir;
+  { ASSERT_TRUE(IndexDb::Open(dir.File("a.db")).ok()); }
+  {
+    auto raw = Database::Open(dir.File("a.db"), Database::Mode::kReadWrite);
+    ASSERT_TRUE(raw.ok());
+    ASSERT_TRUE((*raw)->Exec("PRAGMA user_version = 999").ok());
+  }
+  auto db = IndexDb::Open(dir.File("a.db"));
+  ASSERT_FALSE(db.ok());
+  EXPECT_EQ(db.status().code(), Status::Code::kUnsupported);
+  EXPECT_NE(db.status().message().find("newer than this vidx"), std::string::npos) << db.status().ToString();
+}
+
+TEST(IndexDbTest, FileThatIsNotSqliteIsRefusedAndKept) {
+  TempDir dir;
+  const std::string path = dir.File("notes.db");
+  { std::ofstream(path) << "these are my notes, not a database\n" << std::string(5000, 'x'); }
+  auto db = IndexDb::Open(path);
+  ASSERT_FALSE(db.ok());
+  EXPECT_EQ(db.status().code(), Status::Code::kCorrupt);
+  EXPECT_NE(db.status().message().find("is not a vidx index"), std::string::npos) << db.status().ToString();
+  std::ifstream in(path);
+  std::string first;
+  std::getline(in, first);
+  EXPECT_EQ(first, "these are my notes, not a database");  // nothing lost
+}
+
+TEST(IndexDbTest, OtherApplicationsSqliteIsRefused) {
+  TempDir dir;
+  const std::string path = dir.File("other.sqlite");
+  {
+    auto raw = Database::Open(path, Database::Mode::kReadWrite);
+    ASSERT_TRUE((*raw)->Exec("CREATE TABLE contacts (name TEXT)").ok());
+  }
+  auto db = IndexDb::Open(path);
+  ASSERT_FALSE(db.ok());
+  EXPECT_NE(db.status().message().find("another application"), std::string::npos) << db.status().ToString();
+}
+
+TEST(IndexDbTest, UnwritableOrMissingLocationsGiveClearMessages) {
+  TempDir dir;
+  auto missing_folder = IndexDb::Open(dir.File("no/such/folder/x.db"));
+  ASSERT_FALSE(missing_folder.ok());
+  EXPECT_NE(missing_folder.status().message().find("does not exist"), std::string::npos);
+
+  auto read_missing = IndexDb::Open(dir.File("absent.db"), IndexDb::Mode::kReadOnly);
+  ASSERT_FALSE(read_missing.ok());
+  EXPECT_EQ(read_missing.status().code(), Status::Code::kNotFound);
+  EXPECT_FALSE(fs::exists(dir.File("absent.db")));  // reading never creates an index
+
+  // A location nobody can create files in, even root (CI runs as root).
+  auto proc = IndexDb::Open("/proc/vidx_test_index.db");
+  ASSERT_FALSE(proc.ok());
+  EXPECT_NE(proc.status().message().find("/proc/vidx_test_index.db"), std::string::npos) << proc.status().ToString();
+  if (geteuid() != 0) {  // root ignores permission bits
+    const std::string ro = dir.File("ro");
+    fs::create_directories(ro);
+    chmod(ro.c_str(), 0555);
+    auto denied = IndexDb::Open(ro + "/x.db");
+    ASSERT_FALSE(denied.ok());
+    EXPECT_NE(denied.status().message().find("permission denied"), std::string::npos);
+    chmod(ro.c_str(), 0755);
+  }
+  auto dir_as_db = IndexDb::Open(dir.File(""));
+  ASSERT_FALSE(dir_as_db.ok());
+  EXPECT_NE(dir_as_db.status().message().find("is a directory"), std::string::npos);
+}
+
+TEST(IndexDbTest, StoreAndReadBackRoundTrip) {
+  auto db = IndexDb::Open(":memory:");
+  ASSERT_TRUE(db.ok());
+  auto run = (*db)->BeginRun("index", "{\"x\":1}");
+  ASSERT_TRUE(run.ok());
+  VideoIndexData data = MakeVideo("/videos/a.avi", 3);
+  data.run_id = *run;
+  data.tracks[0].points[0].world_x_m = 1.5;
+  data.tracks[0].points[0].world_y_m = -2.0;
+  auto id = (*db)->StoreVideo(data);
+  ASSERT_TRUE(id.ok()) << id.status().ToString();
+
+  auto videos = (*db)->ListVideos();
+  ASSERT_TRUE(videos.ok());
+  ASSERT_EQ(videos->size(), 1u);
+  EXPECT_EQ((*videos)[0].info.path, "/videos/a.avi");
+  EXPECT_EQ((*videos)[0].num_tracks, 3);
+  EXPECT_EQ((*videos)[0].status, kVideoIndexed);
+  EXPECT_EQ((*videos)[0].run_id, *run);
+
+  auto tracks = (*db)->ListTracks({});
+  ASSERT_TRUE(tracks.ok());
+  ASSERT_EQ(tracks->size(), 3u);
+  const TrackRecord& t = (*tracks)[0];
+  EXPECT_EQ(t.local_id, 1);
+  EXPECT_EQ(t.num_points, 20);
+  EXPECT_DOUBLE_EQ(t.DurationMs(), 1900.0);
+  EXPECT_DOUBLE_EQ(t.path_length_px, 19 * 3.0);  // 19 steps of 3 px
+  EXPECT_FALSE(t.path_length_m.has_value());     // only one point has world coordinates
+
+  auto points = (*db)->LoadTrackPoints(t.id);
+  ASSERT_TRUE(points.ok());
+  ASSERT_EQ(points->size(), 20u);
+  EXPECT_DOUBLE_EQ((*points)[0].world_x_m.value(), 1.5);
+  EXPECT_FALSE((*points)[1].world_x_m.has_value());
+  EXPECT_DOUBLE_EQ((*points)[5].box.x, 25.0);
+  EXPECT_EQ(*(*db)->CountRows("blob_events"), 1);
+
+  ASSERT_TRUE((*db)->FinishRun(*run, "finished", "{}").ok());
+  auto runs = (*db)->ListRuns();
+  ASSERT_EQ(runs->size(), 1u);
+  EXPECT_EQ((*runs)[0].status, "finished");
+  EXPECT_EQ((*runs)[0].options_json, "{\"x\":1}");
+}
+
+TEST(IndexDbTest, TrackFiltersSelectByVideoDurationAndTime) {
+  auto db = IndexDb::Open(":memory:");
+  ASSERT_TRUE(db.ok());
+  auto a = (*db)->StoreVideo(MakeVideo("/v/a.avi", 3));  // tracks start at 0, 1000, 2000 ms
+  auto b = (*db)->StoreVideo(MakeVideo("/v/100%_b.avi", 1));
+  ASSERT_TRUE(a.ok() && b.ok());
+
+  auto ids = (*db)->ResolveVideos("a.avi");
+  ASSERT_EQ(ids->size(), 1u);
+  EXPECT_EQ((*ids)[0], *a);
+  EXPECT_EQ((*db)->ResolveVideos("100%_b.avi")->size(), 1u);  // wildcard characters are literal
+  EXPECT_EQ((*db)->ResolveVideos("%")->size(), 0u);
+  EXPECT_EQ((*db)->ResolveVideos(std::to_string(*b))->at(0), *b);
+
+  TrackFilter by_video;
+  by_video.video_ids = {*b};
+  EXPECT_EQ((*db)->ListTracks(by_video)->size(), 1u);
+
+  // a's tracks span [0, 1900], [1000, 2900], [2000, 3900] ms; b's [0, 1900].
+  TrackFilter by_time;
+  by_time.from_ms = 2500;
+  EXPECT_EQ((*db)->ListTracks(by_time)->size(), 2u);
+  by_time.from_ms.reset();
+  by_time.to_ms = 500;
+  EXPECT_EQ((*db)->ListTracks(by_time)->size(), 2u);
+  by_time.video_ids = {*a};
+  EXPECT_EQ((*db)->ListTracks(by_time)->size(), 1u);
+
+  TrackFilter by_duration;
+  by_duration.min_duration_ms = 1901;
+  EXPECT_EQ((*db)->ListTracks(by_duration)->size(), 0u);
+  by_duration.min_duration_ms = 1900;
+  EXPECT_EQ((*db)->ListTracks(by_duration)->size(), 4u);
+
+  TrackFilter injection;
+  injection.kind = "blob' OR 1=1 --";
+  EXPECT_EQ((*db)->ListTracks(injection)->size(), 0u);
+}
+
+TEST(IndexDbTest, FailedStoreRollsBackAndKeepsOldRows) {
+  auto db = IndexDb::Open(":memory:");
+  ASSERT_TRUE(db.ok());
+  ASSERT_TRUE((*db)->StoreVideo(MakeVideo("/v/a.avi", 2)).ok());
+
+  VideoIndexData bad = MakeVideo("/v/a.avi", 5);
+  ActionSegment seg;
+  seg.label = "walk";
+  seg.track_local_id = 77;  // no such track: the store must fail after tracks were written
+  bad.segments.push_back(seg);
+  auto result = (*db)->StoreVideo(bad);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.status().message().find("track 77"), std::string::npos);
+
+  EXPECT_EQ(*(*db)->CountRows("tracks"), 2);
+  EXPECT_EQ(*(*db)->CountRows("track_points"), 40);
+  EXPECT_EQ(*(*db)->CountRows("blob_events"), 1);
+  EXPECT_EQ(*(*db)->CountRows("videos"), 1);
+}
+
+TEST(IndexDbTest, ReindexReplacesRowsAndKeepsVideoId) {
+  TempDir dir;
+  const std::string path = dir.File("a.db");
+  auto db = IndexDb::Open(path);
+  ASSERT_TRUE(db.ok());
+  auto first = (*db)->StoreVideo(MakeVideo("/v/a.avi", 4));
+  VideoIndexData second = MakeVideo("/v/a.avi", 2);
+  ActionSegment seg;
+  seg.label = "walk";
+  seg.track_local_id = 2;
+  second.segments.push_back(seg);
+  auto again = (*db)->StoreVideo(second);
+  ASSERT_TRUE(first.ok() && again.ok());
+  EXPECT_EQ(*first, *again);
+  EXPECT_EQ(*(*db)->CountRows("videos"), 1);
+  EXPECT_EQ(*(*db)->CountRows("tracks"), 2);
+  EXPECT_EQ(*(*db)->CountRows("track_points"), 40);
+  EXPECT_EQ(*(*db)->CountRows("segments"), 1);
+
+  // A reader in another connection sees the committed state.
+  auto reader = IndexDb::Open(path, IndexDb::Mode::kReadOnly);
+  ASSERT_TRUE(reader.ok()) << reader.status().ToString();
+  EXPECT_EQ(*(*reader)->CountRows("tracks"), 2);
+}
+
+}  // namespace
+}  // namespace vidx
