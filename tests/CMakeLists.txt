@@ -1,1 +1,1 @@
-# placeholder: tests
+add_subdirectory(support)

@@ -1,0 +1,33 @@
+# vidx — the two commands a new user needs (Debian 12, as root):
+#   make demo   install, build, fetch real footage, index it into vidx.db, show what was found
+#   make test   install, build, run the whole test suite
+BUILD ?= build
+JOBS ?= 2
+VIDX = $(BUILD)/cli/vidx
+DEMO_VIDEO = data/vtest.avi
+
+.PHONY: all deps build demo test bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+build: deps
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@cmake --build $(BUILD) -j$(JOBS)
+
+$(DEMO_VIDEO):
+	@scripts/fetch-vtest.sh $(DEMO_VIDEO)
+
+demo: build $(DEMO_VIDEO)
+	@scripts/demo.sh $(VIDX) $(DEMO_VIDEO)
+
+test: build
+	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+bench: build
+	@$(BUILD)/bench/bench_index $(if $(VIDEO),$(VIDEO),../shared/data/pets09-s2l1/vtest.avi)
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,52 @@
+// The `vidx` command line as a library: main() is a one-line call, and tests
+// run commands in-process with their own streams.
+//
+// Each subcommand lives in its own file (cmd_*.cc): it adds its CLI11
+// subcommand with a typed options struct and returns the function that runs
+// it. Adding a command is one file plus one row in kCommands (cli.cc).
+#pragma once
+
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/status.h"
+
+namespace vidx {
+
+// Exit codes of every command.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // The command ran and something failed (a video, the index, ...).
+inline constexpr int kExitUsage = 2;    // Bad arguments or options.
+inline constexpr int kExitInterrupted = 130;
+
+struct CliContext {
+  std::ostream& out;  // Results (tables, JSON, CSV).
+  std::ostream& err;  // Messages, progress.
+  bool err_is_terminal = false;
+};
+
+using CommandFn = std::function<int()>;
+using RegisterFn = CommandFn (*)(CLI::App& app, CliContext& ctx);
+
+// Runs `vidx ARGS...`; returns the exit code.
+int RunCli(const std::vector<std::string>& args, CliContext& ctx);
+int RunCliMain(int argc, char** argv);
+
+// Helpers shared by the commands.
+// Adds --db PATH (default "vidx.db") to a subcommand.
+void AddDbOption(CLI::App* sub, std::string* db_path);
+// Prints "vidx: <message>" (and a hint for some codes) and returns the exit
+// code for a Status: kExitUsage for invalid arguments, else kExitFailure.
+int ReportError(CliContext& ctx, const Status& status);
+
+// The commands (one per cmd_*.cc).
+CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterVideosCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterTracksCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx);
+
+}  // namespace vidx

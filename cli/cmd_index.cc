@@ -1,0 +1,141 @@
+// vidx index PATH... : track every video into the index.
+#include <signal.h>
+
+#include <atomic>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli.h"
+#include "cli/output.h"
+#include "cli/progress.h"
+#include "core/options.h"
+#include "indexer/indexer.h"
+
+namespace vidx {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void HandleInterrupt(int) {
+  // First Ctrl-C: finish cleanly (nothing half-written); a second one kills.
+  g_interrupted.store(true);
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+}
+
+struct IndexCommandOptions {
+  std::vector<std::string> paths;
+  std::vector<std::string> manifests;
+  std::string db_path = "vidx.db";
+  IndexOptions index;
+  bool json = false;
+  bool quiet = false;
+  bool no_progress = false;
+};
+
+int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
+  if (o.paths.empty() && o.manifests.empty()) {
+    ctx.err << "vidx: nothing to index: give video files, folders, globs or --manifest FILE\n";
+    return kExitUsage;
+  }
+  Status valid = o.index.Validate();
+  if (!valid.ok()) return ReportError(ctx, valid);
+  auto db = IndexDb::Open(o.db_path);
+  if (!db.ok()) return ReportError(ctx, db.status());
+
+  IndexProgress progress(ctx.out, ctx.err, ctx.err_is_terminal && !o.no_progress && !o.json, o.quiet || o.json);
+  g_interrupted.store(false);
+  signal(SIGINT, HandleInterrupt);
+  signal(SIGTERM, HandleInterrupt);
+  auto report = RunIndex(db->get(), o.paths, o.manifests, o.index, &progress, &g_interrupted);
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  progress.Clear();
+  if (!report.ok()) return ReportError(ctx, report.status());
+
+  const int64_t indexed = report->Count(VideoOutcomeKind::kIndexed);
+  const int64_t partial = report->Count(VideoOutcomeKind::kPartial);
+  const int64_t skipped = report->Count(VideoOutcomeKind::kSkipped);
+  const int64_t failed = report->Count(VideoOutcomeKind::kFailed);
+  int64_t tracks = 0;
+  for (const VideoOutcome& v : report->videos) tracks += v.tracks;
+  const double fps = report->wall_seconds > 0 ? report->TotalFrames() / report->wall_seconds : 0;
+
+  if (o.json) {
+    nlohmann::json j;
+    j["run_id"] = report->run_id;
+    j["db"] = o.db_path;
+    j["interrupted"] = report->interrupted;
+    j["indexed"] = indexed;
+    j["partial"] = partial;
+    j["skipped"] = skipped;
+    j["failed"] = failed;
+    j["frames"] = report->TotalFrames();
+    j["tracks"] = tracks;
+    j["wall_seconds"] = report->wall_seconds;
+    j["videos"] = nlohmann::json::array();
+    for (const VideoOutcome& v : report->videos) {
+      j["videos"].push_back({{"path", v.path}, {"status", VideoOutcomeName(v.kind)}, {"message", v.message},
+                             {"frames", v.frames}, {"tracks", v.tracks}, {"seconds", v.seconds}});
+    }
+    ctx.out << j.dump(2) << std::endl;
+  } else {
+    ctx.out << "\n" << (report->interrupted ? "Interrupted: " : "Done: ") << indexed << " indexed";
+    if (partial) ctx.out << ", " << partial << " partial";
+    ctx.out << ", " << skipped << " skipped, " << failed << " failed";
+    ctx.out << " — " << report->TotalFrames() << " frames, " << tracks << " tracks in "
+            << FormatFixed(report->wall_seconds, 1) << " s (" << FormatFixed(fps, 0) << " frames/s) into "
+            << o.db_path << "\n";
+    if (report->interrupted) {
+      ctx.out << "Videos in progress were not written; run the same command again to finish.\n";
+    }
+    if (failed) {
+      ctx.err << "Failed:\n";
+      for (const VideoOutcome& v : report->videos) {
+        if (v.kind == VideoOutcomeKind::kFailed) ctx.err << "  " << v.path << ": " << v.message << "\n";
+      }
+    }
+  }
+  if (report->interrupted) return kExitInterrupted;
+  return failed ? kExitFailure : kExitOk;
+}
+
+// Exposes every tracker option as --tracker.<dotted.name>.
+class CliOptionVisitor {
+ public:
+  CliOptionVisitor(CLI::App* app, const std::string& group) : app_(app), group_(group) {}
+  template <typename T>
+  void operator()(const std::string& name, T& value, const char* doc) {
+    app_->add_option("--" + name, value, doc)->capture_default_str()->group(group_);
+  }
+
+ private:
+  CLI::App* app_;
+  std::string group_;
+};
+
+}  // namespace
+
+CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
+  auto o = std::make_shared<IndexCommandOptions>();
+  CLI::App* sub = app.add_subcommand("index", "Track every video and store its trajectories in the index");
+  sub->footer(
+      "Videos already indexed and unchanged (size, mtime, content fingerprint) are skipped. A video that fails\n"
+      "gets status 'failed' and the batch goes on. Ctrl-C stops cleanly: nothing is half-written.\n"
+      "Examples:\n  vidx index footage/              # a folder, recursively\n"
+      "  vidx index 'cam*/2026-*.mp4' --jobs 2\n  vidx index --manifest archive.txt --db archive.db");
+  sub->add_option("paths", o->paths, "video files, folders (recursive) or glob patterns");
+  sub->add_option("--manifest", o->manifests, "a file listing one video path a line (repeatable)")
+      ->check(CLI::ExistingFile);
+  AddDbOption(sub, &o->db_path);
+  sub->add_option("-j,--jobs", o->index.jobs, "videos decoded and tracked at once")->capture_default_str();
+  sub->add_flag("--reindex", o->index.reindex, "index again videos that are already indexed and unchanged");
+  sub->add_flag("--json", o->json, "print the report as JSON");
+  sub->add_flag("-q,--quiet", o->quiet, "no line per video, only the summary");
+  sub->add_flag("--no-progress", o->no_progress, "no progress bar, even on a terminal");
+  ForEachOption(o->index.tracker, CliOptionVisitor(sub, "Tracker options"), "tracker.");
+  return [o, &ctx]() { return RunIndexCommand(*o, ctx); };
+}
+
+}  // namespace vidx

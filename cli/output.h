@@ -1,0 +1,51 @@
+// Output for people (aligned tables, human times and sizes) and for scripts
+// (CSV with proper quoting; JSON via nlohmann-json), and parsing of times the
+// user types.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+
+namespace vidx {
+
+// A table printed with columns padded to their widest cell. Numeric columns
+// (set with RightAlign) are right-aligned.
+class Table {
+ public:
+  explicit Table(std::vector<std::string> header) : header_(std::move(header)), right_(header_.size(), false) {}
+  void RightAlign(size_t column) { right_.at(column) = true; }
+  void AddRow(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  size_t size() const { return rows_.size(); }
+  void Print(std::ostream& out) const;
+
+ private:
+  std::vector<std::string> header_;
+  std::vector<bool> right_;
+  std::vector<std::vector<std::string>> rows_;
+};
+
+// Writes one CSV record (RFC 4180 quoting) and a line end.
+void WriteCsvRow(std::ostream& out, const std::vector<std::string>& cells);
+
+// "01:02:03.456" from milliseconds (hours grow beyond 99 if needed).
+std::string FormatHms(double ms);
+// "1.5 s", "2 min 05 s", "1 h 02 min".
+std::string FormatDuration(double ms);
+// "8.1 MB".
+std::string FormatBytes(int64_t bytes);
+// Fixed-point number with `decimals` digits.
+std::string FormatFixed(double value, int decimals);
+
+// Parses a time the user typed: seconds ("75", "75.5"), "MM:SS[.mmm]" or
+// "HH:MM:SS[.mmm]". Returns milliseconds.
+StatusOr<double> ParseTimeMs(const std::string& text);
+
+// The last path component, for compact tables.
+std::string BaseName(const std::string& path);
+
+}  // namespace vidx

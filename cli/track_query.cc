@@ -1,0 +1,42 @@
+#include "cli/track_query.h"
+
+#include "cli/output.h"
+
+namespace vidx {
+
+void AddTrackQueryOptions(CLI::App* sub, TrackQueryOptions* o) {
+  sub->add_option("--video", o->video, "only this video: its id, path or file name");
+  sub->add_option("--min-duration", o->min_duration_s, "only tracks lasting at least this long, seconds")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--from", o->from, "only tracks present at or after this time (s, MM:SS or HH:MM:SS.mmm)");
+  sub->add_option("--to", o->to, "only tracks present at or before this time");
+  sub->add_option("--kind", o->kind, "only tracks of this kind: blob, pedestrian, vehicle");
+  sub->add_option("--limit", o->limit, "at most this many tracks");
+}
+
+StatusOr<TrackFilter> BuildTrackFilter(IndexDb* db, const TrackQueryOptions& o) {
+  TrackFilter f;
+  f.min_duration_ms = o.min_duration_s * 1000.0;
+  f.kind = o.kind;
+  f.limit = o.limit;
+  if (!o.from.empty()) {
+    VIDX_ASSIGN_OR_RETURN(double ms, ParseTimeMs(o.from));
+    f.from_ms = ms;
+  }
+  if (!o.to.empty()) {
+    VIDX_ASSIGN_OR_RETURN(double ms, ParseTimeMs(o.to));
+    f.to_ms = ms;
+  }
+  if (f.from_ms && f.to_ms && *f.from_ms > *f.to_ms) {
+    return Status::InvalidArgument("--from " + o.from + " is after --to " + o.to);
+  }
+  if (!o.video.empty()) {
+    VIDX_ASSIGN_OR_RETURN(f.video_ids, db->ResolveVideos(o.video));
+    if (f.video_ids.empty()) {
+      return Status::NotFound("no indexed video matches '" + o.video + "' (see `vidx videos`)");
+    }
+  }
+  return f;
+}
+
+}  // namespace vidx

@@ -1,0 +1,295 @@
+#include "indexer/indexer.h"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "indexer/inputs.h"
+#include "indexer/options_json.h"
+#include "indexer/video_source.h"
+#include "tracker/tracker.h"
+
+namespace vidx {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A video to decode, with the file facts gathered before the work started.
+struct Job {
+  std::string path;
+  FileStat stat;
+  std::string fingerprint;
+};
+
+struct JobResult {
+  VideoIndexData data;
+  VideoOutcome outcome;
+  Summary summary;
+  bool cancelled = false;
+};
+
+// Decoding stopped this many frames short of what the container announced
+// before we call the video partial (announced counts of AVI/MP4 are exact;
+// a frame or two of slack covers rounding in the container's duration).
+constexpr int64_t kAnnouncedFrameSlack = 2;
+
+JobResult ProcessVideo(const Job& job, const IndexOptions& options, int64_t run_id, IndexListener* listener,
+                       const std::atomic<bool>* cancel) {
+  const auto start = Clock::now();
+  JobResult r;
+  r.data.run_id = run_id;
+  r.data.info.path = job.path;
+  r.data.info.size_bytes = job.stat.size_bytes;
+  r.data.info.mtime_ns = job.stat.mtime_ns;
+  r.data.info.fingerprint = job.fingerprint;
+  r.outcome.path = job.path;
+
+  auto fail = [&](const std::string& message) {
+    r.data.status = kVideoFailed;
+    r.data.error = message;
+    r.data.tracks.clear();
+    r.data.events.clear();
+    r.outcome.kind = VideoOutcomeKind::kFailed;
+    r.outcome.message = message;
+    r.outcome.seconds = SecondsSince(start);
+    return r;
+  };
+
+  auto source_or = VideoSource::Open(job.path);
+  if (!source_or.ok()) return fail(source_or.status().message());
+  std::unique_ptr<VideoSource> source = std::move(source_or).value();
+  const VideoInfo announced = source->info();
+  r.data.info.fps = announced.fps;
+  r.data.info.width = announced.width;
+  r.data.info.height = announced.height;
+  if (listener) listener->OnVideoStart(job.path, announced.frame_count);
+
+  try {
+    Tracker tracker(options.tracker);
+    DecodedFrame frame;
+    int64_t frames = 0;
+    double last_ms = 0;
+    std::string stop_reason;
+    while (source->Read(&frame)) {
+      if (cancel && cancel->load()) {
+        r.cancelled = true;
+        return r;
+      }
+      if (frame.bgr.cols != announced.width || frame.bgr.rows != announced.height) {
+        stop_reason = "frame " + std::to_string(frame.index) + " changes size to " +
+                      std::to_string(frame.bgr.cols) + "x" + std::to_string(frame.bgr.rows) +
+                      "; indexed the frames before it";
+        break;
+      }
+      tracker.ProcessFrame(frame.bgr, frame.index, frame.timestamp_ms);
+      ++frames;
+      last_ms = frame.timestamp_ms;
+      if (listener && frames % 8 == 0) listener->OnFrames(job.path, frames);
+    }
+    if (listener) listener->OnFrames(job.path, frames);
+    TrackingResult result = tracker.Finish();
+    r.data.tracks = std::move(result.tracks);
+    r.data.events = std::move(result.events);
+    r.summary = std::move(result.summary);
+    r.data.info.frame_count = frames;
+    r.data.info.duration_ms = frames > 0 ? last_ms + 1000.0 / announced.fps : 0;
+    if (stop_reason.empty() && announced.frame_count > 0 && frames + kAnnouncedFrameSlack < announced.frame_count) {
+      stop_reason = "decoding stopped after " + std::to_string(frames) + " of the " +
+                    std::to_string(announced.frame_count) +
+                    " frames the container announces (truncated or damaged file); indexed what decoded";
+    }
+    r.data.status = stop_reason.empty() ? kVideoIndexed : kVideoPartial;
+    r.data.error = stop_reason;
+    r.outcome.kind = stop_reason.empty() ? VideoOutcomeKind::kIndexed : VideoOutcomeKind::kPartial;
+    r.outcome.message = stop_reason;
+    r.outcome.frames = frames;
+    r.outcome.tracks = static_cast<int64_t>(r.data.tracks.size());
+    r.outcome.video_ms = r.data.info.duration_ms;
+  } catch (const std::exception& e) {
+    return fail(std::string("internal error while tracking (please report): ") + e.what());
+  }
+  r.outcome.seconds = SecondsSince(start);
+  return r;
+}
+
+bool ProcessAlive(int64_t pid) {
+  if (pid <= 0) return false;
+  return kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+std::string ThisHost() {
+  char buffer[256] = {0};
+  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
+  return buffer;
+}
+
+}  // namespace
+
+const char* VideoOutcomeName(VideoOutcomeKind kind) {
+  switch (kind) {
+    case VideoOutcomeKind::kIndexed: return "indexed";
+    case VideoOutcomeKind::kPartial: return "partial";
+    case VideoOutcomeKind::kSkipped: return "skipped";
+    case VideoOutcomeKind::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+Status IndexOptions::Validate() const {
+  if (jobs < 1 || jobs > 64) return Status::InvalidArgument("jobs must be in 1..64, got " + std::to_string(jobs));
+  return tracker.Validate();
+}
+
+int64_t IndexReport::Count(VideoOutcomeKind kind) const {
+  int64_t n = 0;
+  for (const VideoOutcome& v : videos) n += v.kind == kind;
+  return n;
+}
+
+int64_t IndexReport::TotalFrames() const {
+  int64_t n = 0;
+  for (const VideoOutcome& v : videos) n += v.frames;
+  return n;
+}
+
+StatusOr<int64_t> MarkAbandonedRuns(IndexDb* db) {
+  VIDX_ASSIGN_OR_RETURN(auto runs, db->ListRuns("running"));
+  const std::string host = ThisHost();
+  int64_t marked = 0;
+  for (const RunRecord& run : runs) {
+    if (run.host != host || ProcessAlive(run.pid)) continue;
+    VIDX_RETURN_IF_ERROR(db->FinishRun(run.id, "interrupted", run.summary_json.empty() ? "{}" : run.summary_json));
+    ++marked;
+  }
+  return marked;
+}
+
+StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inputs,
+                               const std::vector<std::string>& manifests, const IndexOptions& options,
+                               IndexListener* listener, const std::atomic<bool>* cancel) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  const auto start = Clock::now();
+  VIDX_ASSIGN_OR_RETURN(std::vector<InputFile> files, ExpandInputs(inputs, manifests));
+  VIDX_RETURN_IF_ERROR(MarkAbandonedRuns(db).status());
+  VIDX_ASSIGN_OR_RETURN(const int64_t run_id, db->BeginRun("index", OptionsToJson(options).dump()));
+
+  IndexReport report;
+  report.run_id = run_id;
+  if (listener) listener->OnBatchStart(static_cast<int64_t>(files.size()));
+
+  // Decide what needs work; everything else is reported at once.
+  std::deque<Job> jobs;
+  for (const InputFile& f : files) {
+    VideoOutcome skip;
+    skip.path = f.path.empty() ? f.given : f.path;
+    if (!f.error.empty()) {
+      skip.kind = VideoOutcomeKind::kFailed;
+      skip.message = f.error;
+    } else {
+      auto st = StatFile(f.path);
+      auto fp = st.ok() ? FingerprintFile(f.path) : StatusOr<std::string>(st.status());
+      if (!fp.ok()) {
+        skip.kind = VideoOutcomeKind::kFailed;
+        skip.message = fp.status().message();
+      } else {
+        VIDX_ASSIGN_OR_RETURN(auto existing, db->FindVideo(f.path));
+        const bool unchanged = existing && existing->info.size_bytes == st->size_bytes &&
+                               existing->info.mtime_ns == st->mtime_ns && existing->info.fingerprint == *fp;
+        const bool done_before = existing && existing->status != kVideoFailed;
+        if (unchanged && !options.reindex && (done_before || !options.retry_failed)) {
+          skip.kind = VideoOutcomeKind::kSkipped;
+          skip.message = "already indexed and unchanged (use --reindex to index again)";
+          skip.frames = 0;
+        } else {
+          jobs.push_back(Job{f.path, *st, *fp});
+          continue;
+        }
+      }
+    }
+    report.videos.push_back(skip);
+    if (listener) listener->OnVideoDone(skip);
+  }
+
+  // Workers decode and track; this thread is the single writer.
+  std::mutex mutex;
+  std::condition_variable results_ready;
+  std::deque<JobResult> results;
+  const size_t total_jobs = jobs.size();
+  auto worker = [&]() {
+    while (true) {
+      Job job;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (jobs.empty()) return;
+        job = jobs.front();
+        jobs.pop_front();
+      }
+      JobResult r = ProcessVideo(job, options, run_id, listener, cancel);
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        results.push_back(std::move(r));
+      }
+      results_ready.notify_one();
+    }
+  };
+  std::vector<std::thread> threads;
+  const int num_threads = static_cast<int>(std::min<size_t>(options.jobs, total_jobs));
+  for (int i = 0; i < num_threads; ++i) threads.emplace_back(worker);
+
+  Summary totals;
+  Status write_error;
+  for (size_t handled = 0; handled < total_jobs; ++handled) {
+    JobResult r;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      results_ready.wait(lock, [&] { return !results.empty(); });
+      r = std::move(results.front());
+      results.pop_front();
+    }
+    if (r.cancelled) {
+      report.interrupted = true;
+      continue;
+    }
+    if (cancel && cancel->load()) report.interrupted = true;
+    auto stored = db->StoreVideo(r.data);
+    if (!stored.ok()) {
+      r.outcome.kind = VideoOutcomeKind::kFailed;
+      r.outcome.message = "could not write to the index: " + stored.status().message();
+      if (write_error.ok()) write_error = stored.status();
+    }
+    for (const auto& [key, value] : r.summary) totals[key] += value;
+    report.videos.push_back(r.outcome);
+    if (listener) listener->OnVideoDone(r.outcome);
+  }
+  for (std::thread& t : threads) t.join();
+  if (cancel && cancel->load()) report.interrupted = true;
+
+  report.wall_seconds = SecondsSince(start);
+  nlohmann::json summary = {
+      {"videos", report.videos.size()},
+      {"indexed", report.Count(VideoOutcomeKind::kIndexed)},
+      {"partial", report.Count(VideoOutcomeKind::kPartial)},
+      {"skipped", report.Count(VideoOutcomeKind::kSkipped)},
+      {"failed", report.Count(VideoOutcomeKind::kFailed)},
+      {"frames", report.TotalFrames()},
+      {"wall_seconds", report.wall_seconds},
+      {"tracker", totals},
+  };
+  const char* run_status = report.interrupted ? "interrupted" : (write_error.ok() ? "finished" : "failed");
+  VIDX_RETURN_IF_ERROR(db->FinishRun(run_id, run_status, summary.dump()));
+  return report;
+}
+
+}  // namespace vidx

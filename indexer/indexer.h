@@ -1,0 +1,86 @@
+// The batch indexer: the one place where video decoding, the algorithms and
+// the index meet (STYLE.md). It expands the inputs, skips videos that are
+// indexed and unchanged, decodes and tracks up to `jobs` videos at once, and
+// writes each video's results in one transaction from a single writer
+// thread. A bad video never stops the batch.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+#include "db/index_db.h"
+#include "tracker/tracker_options.h"
+
+namespace vidx {
+
+struct IndexOptions {
+  TrackerOptions tracker;
+  int jobs = 1;            // Videos decoded and tracked at once (one writer regardless).
+  bool reindex = false;    // Re-index videos that are indexed and unchanged.
+  bool retry_failed = true;  // Try again videos whose last attempt failed, even if unchanged.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Group("tracker", tracker);
+    v.Field("jobs", jobs, "videos decoded and tracked at once, 1..64");
+    v.Field("reindex", reindex, "re-index videos that are indexed and unchanged");
+    v.Field("retry_failed", retry_failed, "retry unchanged videos whose last attempt failed");
+  }
+  Status Validate() const;
+};
+
+enum class VideoOutcomeKind { kIndexed, kPartial, kSkipped, kFailed };
+const char* VideoOutcomeName(VideoOutcomeKind kind);
+
+struct VideoOutcome {
+  std::string path;          // As indexed (absolute), or as given when it never resolved.
+  VideoOutcomeKind kind = VideoOutcomeKind::kFailed;
+  std::string message;       // Why it failed / was partial / was skipped.
+  int64_t frames = 0;        // Frames decoded.
+  int64_t tracks = 0;        // Tracks stored.
+  double seconds = 0;        // Wall time spent on this video.
+  double video_ms = 0;       // Duration of the decoded footage.
+};
+
+struct IndexReport {
+  int64_t run_id = 0;
+  std::vector<VideoOutcome> videos;
+  double wall_seconds = 0;
+  bool interrupted = false;
+
+  int64_t Count(VideoOutcomeKind kind) const;
+  int64_t TotalFrames() const;
+};
+
+// Receives progress from the indexer. Calls come from worker threads;
+// implementations must be thread-safe.
+class IndexListener {
+ public:
+  virtual ~IndexListener() = default;
+  // The batch is known: `total` videos will be looked at.
+  virtual void OnBatchStart(int64_t total) {}
+  // A worker starts decoding `path`; `frames_announced` may be 0 (unknown).
+  virtual void OnVideoStart(const std::string& path, int64_t frames_announced) {}
+  // A worker decoded `frames_done` frames of `path` so far.
+  virtual void OnFrames(const std::string& path, int64_t frames_done) {}
+  // A video is finished (stored, skipped or failed).
+  virtual void OnVideoDone(const VideoOutcome& outcome) {}
+};
+
+// Indexes `inputs` (files, folders, globs) and the paths listed in
+// `manifests` into `db`. Returns an error only when the batch cannot run at
+// all (bad options, unreadable manifest, index not writable); per-video
+// failures are in the report. If `cancel` becomes true the workers stop, the
+// videos in progress are not written, and the run is recorded as interrupted.
+StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inputs,
+                               const std::vector<std::string>& manifests, const IndexOptions& options,
+                               IndexListener* listener = nullptr, const std::atomic<bool>* cancel = nullptr);
+
+// Marks runs of this host whose process no longer exists as interrupted
+// (their videos were never half-written: see StoreVideo). Returns how many.
+StatusOr<int64_t> MarkAbandonedRuns(IndexDb* db);
+
+}  // namespace vidx

@@ -1,0 +1,141 @@
+#include "indexer/inputs.h"
+
+#include <glob.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "indexer/video_source.h"
+
+namespace vidx {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool HasGlobCharacters(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+
+std::string Normalise(const fs::path& p) {
+  std::error_code ec;
+  fs::path abs = fs::absolute(p, ec);
+  if (ec) abs = p;
+  return abs.lexically_normal().string();
+}
+
+void AddPath(const std::string& given, const fs::path& path, std::vector<InputFile>* out) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    out->push_back({"", given, "no such file or folder: " + given});
+    return;
+  }
+  if (fs::is_directory(path, ec)) {
+    std::vector<std::string> found;
+    for (auto it = fs::recursive_directory_iterator(path, fs::directory_options::skip_permission_denied, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_regular_file(ec) && HasVideoExtension(it->path().string())) found.push_back(Normalise(it->path()));
+    }
+    if (ec) {
+      out->push_back({"", given, "cannot list folder " + given + ": " + ec.message()});
+      return;
+    }
+    std::sort(found.begin(), found.end());
+    if (found.empty()) out->push_back({"", given, "no video files (by extension) in folder " + given});
+    for (const std::string& f : found) out->push_back({f, given, ""});
+    return;
+  }
+  out->push_back({Normalise(path), given, ""});
+}
+
+void AddArgument(const std::string& given, const fs::path& base, std::vector<InputFile>* out) {
+  fs::path p(given);
+  if (p.is_relative() && !base.empty()) p = base / p;
+  if (HasGlobCharacters(given) && !fs::exists(p)) {
+    glob_t g{};
+    const int rc = glob(p.string().c_str(), 0, nullptr, &g);
+    if (rc != 0 || g.gl_pathc == 0) {
+      out->push_back({"", given, "no file matches the pattern " + given});
+    } else {
+      for (size_t i = 0; i < g.gl_pathc; ++i) AddPath(g.gl_pathv[i], g.gl_pathv[i], out);
+    }
+    globfree(&g);
+    return;
+  }
+  AddPath(given, p, out);
+}
+
+}  // namespace
+
+StatusOr<std::vector<InputFile>> ExpandInputs(const std::vector<std::string>& args,
+                                              const std::vector<std::string>& manifests) {
+  std::vector<InputFile> expanded;
+  for (const std::string& a : args) AddArgument(a, {}, &expanded);
+  for (const std::string& m : manifests) {
+    std::ifstream in(m);
+    if (!in) return Status::NotFound("cannot read manifest " + m);
+    const fs::path base = fs::absolute(m).parent_path();
+    std::string line;
+    int line_number = 0;
+    while (std::getline(in, line)) {
+      ++line_number;
+      // Trim spaces and a Windows line end.
+      const size_t begin = line.find_first_not_of(" \t\r");
+      if (begin == std::string::npos) continue;
+      const size_t end = line.find_last_not_of(" \t\r");
+      line = line.substr(begin, end - begin + 1);
+      if (line[0] == '#') continue;
+      const size_t before = expanded.size();
+      AddArgument(line, base, &expanded);
+      for (size_t i = before; i < expanded.size(); ++i) {
+        if (!expanded[i].error.empty()) expanded[i].error += " (" + m + ":" + std::to_string(line_number) + ")";
+      }
+    }
+  }
+  std::vector<InputFile> unique;
+  std::set<std::string> seen;
+  for (InputFile& f : expanded) {
+    if (!f.error.empty() || seen.insert(f.path).second) unique.push_back(std::move(f));
+  }
+  return unique;
+}
+
+StatusOr<FileStat> StatFile(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return Status::NotFound("cannot stat " + path);
+  FileStat fstat;
+  fstat.size_bytes = st.st_size;
+  fstat.mtime_ns = static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+  return fstat;
+}
+
+StatusOr<std::string> FingerprintFile(const std::string& path) {
+  constexpr uint64_t kOffset = 1469598103934665603ULL;
+  constexpr uint64_t kPrime = 1099511628211ULL;
+  constexpr int64_t kSample = 256 * 1024;
+  VIDX_ASSIGN_OR_RETURN(FileStat st, StatFile(path));
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return Status::IoError("cannot read " + path);
+  uint64_t h = kOffset;
+  auto mix = [&h](const unsigned char* data, size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+      h ^= data[i];
+      h *= kPrime;
+    }
+  };
+  mix(reinterpret_cast<const unsigned char*>(&st.size_bytes), sizeof(st.size_bytes));
+  std::vector<unsigned char> buffer(kSample);
+  for (int64_t offset : {int64_t{0}, std::max<int64_t>(0, st.size_bytes / 2 - kSample / 2),
+                         std::max<int64_t>(0, st.size_bytes - kSample)}) {
+    if (std::fseek(f, static_cast<long>(offset), SEEK_SET) != 0) break;
+    const size_t n = std::fread(buffer.data(), 1, buffer.size(), f);
+    mix(buffer.data(), n);
+  }
+  std::fclose(f);
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  return std::string(hex);
+}
+
+}  // namespace vidx

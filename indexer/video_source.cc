@@ -1,0 +1,76 @@
+#include "indexer/video_source.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <filesystem>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vidx {
+
+bool HasVideoExtension(const std::string& path) {
+  static const std::array<const char*, 16> kExtensions = {".avi", ".mp4", ".mkv", ".mov", ".m4v", ".mpg",
+                                                          ".mpeg", ".ts", ".mts", ".m2ts", ".webm", ".wmv",
+                                                          ".flv", ".3gp", ".ogv", ".mjpeg"};
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return std::find(kExtensions.begin(), kExtensions.end(), ext) != kExtensions.end();
+}
+
+StatusOr<std::unique_ptr<VideoSource>> VideoSource::Open(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return Status::NotFound("no such file: " + path);
+  if (!fs::is_regular_file(path, ec)) return Status::InvalidArgument("not a regular file: " + path);
+  if (fs::file_size(path, ec) == 0) return Status::Corrupt("empty file (0 bytes): " + path);
+
+  std::unique_ptr<VideoSource> source(new VideoSource());
+  if (!source->capture_.open(path, cv::CAP_FFMPEG) || !source->capture_.isOpened()) {
+    return Status::Corrupt("not a video that FFmpeg can open (unknown container or damaged header): " + path);
+  }
+  VideoInfo& info = source->info_;
+  info.path = path;
+  info.fps = source->capture_.get(cv::CAP_PROP_FPS);
+  if (!(info.fps > 0 && info.fps < 1000)) info.fps = 25.0;  // Some streams announce none; 25 is the common default.
+  info.frame_count = static_cast<int64_t>(std::max(0.0, source->capture_.get(cv::CAP_PROP_FRAME_COUNT)));
+  info.width = static_cast<int>(source->capture_.get(cv::CAP_PROP_FRAME_WIDTH));
+  info.height = static_cast<int>(source->capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
+  info.duration_ms = info.frame_count > 0 ? info.frame_count * 1000.0 / info.fps : 0;
+
+  if (!source->Read(&source->first_)) {
+    return Status::Corrupt("no decodable frame in " + path + " (damaged or unsupported codec)");
+  }
+  info.width = source->first_.bgr.cols;
+  info.height = source->first_.bgr.rows;
+  source->has_first_ = true;
+  return source;
+}
+
+bool VideoSource::Read(DecodedFrame* frame) {
+  if (has_first_) {
+    *frame = first_;
+    has_first_ = false;
+    first_ = DecodedFrame();
+    return true;
+  }
+  cv::Mat image;
+  if (!capture_.read(image) || image.empty()) return false;
+  if (image.type() != CV_8UC3) {
+    if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
+    else if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
+    else return false;
+  }
+  frame->bgr = image;
+  frame->index = next_index_++;
+  // The stream's time of this frame. Containers without timestamps report 0
+  // or repeat a value; fall back to the nominal frame time then.
+  double ts = capture_.get(cv::CAP_PROP_POS_MSEC);
+  const double nominal = frame->index * 1000.0 / info_.fps;
+  if (!(ts >= 0) || ts <= last_timestamp_ms_ || (frame->index > 0 && ts == 0)) ts = nominal;
+  frame->timestamp_ms = ts;
+  last_timestamp_ms_ = ts;
+  return true;
+}
+
+}  // namespace vidx
