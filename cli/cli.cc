@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -94,6 +95,10 @@ int RunCli(const std::vector<std::string>& args, CliContext& ctx) {
 }
 
 int RunCliMain(int argc, char** argv) {
+  // FFmpeg's own messages about damaged streams ("ac-tex damaged at ...")
+  // mean nothing to users; vidx reports what matters per video. Setting
+  // OPENCV_FFMPEG_LOGLEVEL in the environment brings them back.
+  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);
   CliContext ctx{std::cout, std::cerr, isatty(STDERR_FILENO) == 1};
   std::vector<std::string> args(argv + 1, argv + argc);
   const int code = RunCli(args, ctx);

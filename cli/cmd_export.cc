@@ -83,6 +83,8 @@ Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out
 }
 
 int RunExportTracks(const ExportTracksOptions& o, CliContext& ctx) {
+  Status valid = ValidateTrackQuery(o.query);
+  if (!valid.ok()) return ReportError(ctx, valid);
   auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
   if (!db.ok()) return ReportError(ctx, db.status());
   if (o.output.empty() || o.output == "-") {

@@ -37,6 +37,8 @@ nlohmann::json TrackJson(const TrackRecord& t) {
 }
 
 int RunTracksCommand(const TracksCommandOptions& o, CliContext& ctx) {
+  Status valid = ValidateTrackQuery(o.query);
+  if (!valid.ok()) return ReportError(ctx, valid);
   auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto filter = BuildTrackFilter(db->get(), o.query);

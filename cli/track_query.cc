@@ -14,6 +14,15 @@ void AddTrackQueryOptions(CLI::App* sub, TrackQueryOptions* o) {
   sub->add_option("--limit", o->limit, "at most this many tracks");
 }
 
+Status ValidateTrackQuery(const TrackQueryOptions& o) {
+  if (!o.from.empty()) VIDX_RETURN_IF_ERROR(ParseTimeMs(o.from).status());
+  if (!o.to.empty()) VIDX_RETURN_IF_ERROR(ParseTimeMs(o.to).status());
+  if (!o.from.empty() && !o.to.empty() && *ParseTimeMs(o.from) > *ParseTimeMs(o.to)) {
+    return Status::InvalidArgument("--from " + o.from + " is after --to " + o.to);
+  }
+  return Status::Ok();
+}
+
 StatusOr<TrackFilter> BuildTrackFilter(IndexDb* db, const TrackQueryOptions& o) {
   TrackFilter f;
   f.min_duration_ms = o.min_duration_s * 1000.0;

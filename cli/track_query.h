@@ -21,6 +21,10 @@ struct TrackQueryOptions {
 
 void AddTrackQueryOptions(CLI::App* sub, TrackQueryOptions* o);
 
+// Checks the values the user typed (times, ranges) without the index, so
+// that usage errors are reported as such before any file is opened.
+Status ValidateTrackQuery(const TrackQueryOptions& o);
+
 // Validates the options and turns them into a filter for `db`. An unknown
 // video is an error (kNotFound) naming what the user typed.
 StatusOr<TrackFilter> BuildTrackFilter(IndexDb* db, const TrackQueryOptions& o);

@@ -21,13 +21,13 @@ bool HasVideoExtension(const std::string& path) {
 StatusOr<std::unique_ptr<VideoSource>> VideoSource::Open(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::exists(path, ec)) return Status::NotFound("no such file: " + path);
-  if (!fs::is_regular_file(path, ec)) return Status::InvalidArgument("not a regular file: " + path);
-  if (fs::file_size(path, ec) == 0) return Status::Corrupt("empty file (0 bytes): " + path);
+  if (!fs::exists(path, ec)) return Status::NotFound("no such file");
+  if (!fs::is_regular_file(path, ec)) return Status::InvalidArgument("not a regular file");
+  if (fs::file_size(path, ec) == 0) return Status::Corrupt("empty file (0 bytes)");
 
   std::unique_ptr<VideoSource> source(new VideoSource());
   if (!source->capture_.open(path, cv::CAP_FFMPEG) || !source->capture_.isOpened()) {
-    return Status::Corrupt("not a video that FFmpeg can open (unknown container or damaged header): " + path);
+    return Status::Corrupt("not a video FFmpeg can open (unknown container or damaged header)");
   }
   VideoInfo& info = source->info_;
   info.path = path;
@@ -39,7 +39,7 @@ StatusOr<std::unique_ptr<VideoSource>> VideoSource::Open(const std::string& path
   info.duration_ms = info.frame_count > 0 ? info.frame_count * 1000.0 / info.fps : 0;
 
   if (!source->Read(&source->first_)) {
-    return Status::Corrupt("no decodable frame in " + path + " (damaged or unsupported codec)");
+    return Status::Corrupt("no decodable frame (damaged file or unsupported codec)");
   }
   info.width = source->first_.bgr.cols;
   info.height = source->first_.bgr.rows;

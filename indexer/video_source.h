@@ -24,7 +24,8 @@ class VideoSource {
  public:
   // Opens `path` and decodes its first frame (kept for the first Read), so a
   // file that opens but holds no decodable picture fails here. Errors say
-  // what is wrong with the file (missing, empty, not a video, no frames).
+  // what is wrong with the file (missing, empty, not a video, no frames)
+  // without repeating the path, which the caller reports.
   static StatusOr<std::unique_ptr<VideoSource>> Open(const std::string& path);
 
   // Stream facts as the container announces them (frame_count may be 0 or

@@ -1,1 +1,12 @@
 add_subdirectory(support)
+
+add_library(vidx_cli_runner cli_runner.cc)
+target_link_libraries(vidx_cli_runner PUBLIC vidx_cli)
+target_compile_definitions(vidx_cli_runner PRIVATE
+  VIDX_SHARED_DATA_DIR="${VIDX_SHARED_DATA_DIR}" VIDX_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+vidx_add_test(index_integration_test SOURCES index_integration_test.cc
+  LIBS vidx_cli_runner vidx_test_support nlohmann_json::nlohmann_json)
+
+vidx_add_test(interrupt_test SOURCES interrupt_test.cc
+  LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json)

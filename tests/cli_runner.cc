@@ -1,0 +1,59 @@
+#include "tests/cli_runner.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli/cli.h"
+
+namespace vidx::testing {
+
+namespace fs = std::filesystem;
+
+CliResult RunVidx(const std::vector<std::string>& args) {
+  std::ostringstream out;
+  std::ostringstream err;
+  CliContext ctx{out, err, false};
+  CliResult r;
+  r.exit_code = RunCli(args, ctx);
+  r.out = out.str();
+  r.err = err.str();
+  return r;
+}
+
+std::string VidxBinary() { return std::string(VIDX_BINARY_DIR) + "/cli/vidx"; }
+
+TempDir::TempDir(const std::string& tag) {
+  static std::atomic<int> counter{0};
+  path_ = (fs::temp_directory_path() /
+           ("vidx_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++)))
+              .string();
+  fs::remove_all(path_);
+  fs::create_directories(path_);
+}
+
+TempDir::~TempDir() {
+  std::error_code ec;
+  fs::remove_all(path_, ec);
+}
+
+std::string SharedData(const std::string& relative) {
+  const std::string p = std::string(VIDX_SHARED_DATA_DIR) + "/" + relative;
+  return fs::exists(p) ? p : "";
+}
+
+void CopyPrefix(const std::string& from, const std::string& to, long long bytes) {
+  std::ifstream in(from, std::ios::binary);
+  std::ofstream out(to, std::ios::binary);
+  std::vector<char> buffer(1 << 16);
+  while (bytes > 0 && in) {
+    in.read(buffer.data(), std::min<long long>(bytes, buffer.size()));
+    out.write(buffer.data(), in.gcount());
+    bytes -= in.gcount();
+  }
+}
+
+}  // namespace vidx::testing

@@ -1,0 +1,42 @@
+// Helpers for the integration tests: run `vidx` in-process or as a child
+// process, temporary folders, and the real data's location.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace vidx::testing {
+
+struct CliResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs `vidx ARGS...` in this process with captured streams.
+CliResult RunVidx(const std::vector<std::string>& args);
+
+// The vidx executable of this build.
+std::string VidxBinary();
+
+// A fresh folder removed at destruction.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag);
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+// Path of a file under ../shared/data, or "" if it is not there.
+std::string SharedData(const std::string& relative);
+
+// Copies the first `bytes` of `from` to `to`.
+void CopyPrefix(const std::string& from, const std::string& to, long long bytes);
+
+}  // namespace vidx::testing

@@ -1,0 +1,254 @@
+// End-to-end: `vidx index` on synthetic and real footage, then `vidx videos`,
+// `vidx tracks` and `vidx export tracks`; bad inputs in one batch; bad index
+// paths. (Interruption is in interrupt_test.cc.)
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/cli_runner.h"
+#include "tests/support/synthetic_scene.h"
+
+namespace vidx {
+namespace {
+
+using testing::CliResult;
+using testing::RunVidx;
+using testing::SharedData;
+using testing::TempDir;
+
+namespace fs = std::filesystem;
+
+// Two people walking in opposite directions on separate rows of a 320x240
+// scene; both enter after the background training frames have started.
+SyntheticScene TwoWalkers(int frames = 80) {
+  SyntheticScene scene;
+  scene.frame_count = frames;
+  scene.seed = 7;
+  SyntheticFigure a;
+  a.id = 1;
+  a.color_bgr = cv::Scalar(40, 40, 200);
+  a.width_px = 18;
+  a.height_px = 44;
+  a.path = {{5, 20, 70}, {frames - 1, 300, 80}};
+  SyntheticFigure b;
+  b.id = 2;
+  b.color_bgr = cv::Scalar(220, 200, 40);
+  b.width_px = 20;
+  b.height_px = 50;
+  b.path = {{8, 300, 170}, {frames - 1, 40, 175}};
+  scene.figures = {a, b};
+  return scene;
+}
+
+struct MotRow {
+  int64_t frame, id;
+  BoxPx box;
+};
+
+std::vector<MotRow> ParseMot(const std::string& text) {
+  std::vector<MotRow> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    EXPECT_EQ(v.size(), 10u) << line;
+    if (v.size() < 6) continue;
+    rows.push_back({static_cast<int64_t>(v[0]), static_cast<int64_t>(v[1]), BoxPx{v[2], v[3], v[4], v[5]}});
+  }
+  return rows;
+}
+
+// Share of ground-truth boxes that some exported box in the same frame
+// overlaps with IoU >= 0.5 (a detection recall, identity ignored).
+double BoxRecall(const std::vector<MotRow>& truth, const std::vector<MotRow>& found) {
+  std::multimap<int64_t, BoxPx> by_frame;
+  for (const MotRow& r : found) by_frame.emplace(r.frame, r.box);
+  int hit = 0;
+  for (const MotRow& t : truth) {
+    auto range = by_frame.equal_range(t.frame);
+    for (auto it = range.first; it != range.second; ++it) {
+      if (IoU(t.box, it->second) >= 0.5) {
+        ++hit;
+        break;
+      }
+    }
+  }
+  return truth.empty() ? 0 : static_cast<double>(hit) / truth.size();
+}
+
+TEST(IndexIntegrationTest, SyntheticVideoIsIndexedAndExported) {
+  TempDir dir("index_synth");
+  const SyntheticVideo video = RenderSyntheticScene(TwoWalkers());
+  const std::string avi = dir.File("walkers.avi");
+  ASSERT_TRUE(WriteSyntheticAvi(video, avi).ok());
+  const std::string db = dir.File("vidx.db");
+
+  CliResult r = RunVidx({"index", avi, "--db", db, "--tracker.background.training_frames", "20"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("1 indexed"), std::string::npos) << r.out;
+
+  CliResult videos = RunVidx({"videos", "--db", db, "--json"});
+  ASSERT_EQ(videos.exit_code, 0) << videos.err;
+  auto vj = nlohmann::json::parse(videos.out);
+  ASSERT_EQ(vj.size(), 1u);
+  EXPECT_EQ(vj[0]["status"], "indexed");
+  EXPECT_EQ(vj[0]["frames"], 80);
+  EXPECT_EQ(vj[0]["width"], 320);
+
+  CliResult tracks = RunVidx({"tracks", "--db", db, "--json", "--min-duration", "4"});
+  ASSERT_EQ(tracks.exit_code, 0) << tracks.err;
+  auto tj = nlohmann::json::parse(tracks.out);
+  EXPECT_GE(tj.size(), 2u) << tracks.out;  // both walkers are on screen for over 7 s
+
+  CliResult mot = RunVidx({"export", "tracks", "--db", db, "--format", "mot"});
+  ASSERT_EQ(mot.exit_code, 0) << mot.err;
+  const double recall = BoxRecall(ParseMot(SyntheticTruthToMot(video.truth)), ParseMot(mot.out));
+  EXPECT_GE(recall, 0.8) << "exported boxes do not cover the walkers";
+
+  // Unchanged: skipped. --reindex: replaced, not duplicated.
+  CliResult again = RunVidx({"index", avi, "--db", db});
+  EXPECT_EQ(again.exit_code, 0);
+  EXPECT_NE(again.out.find("1 skipped"), std::string::npos) << again.out;
+  CliResult re = RunVidx({"index", avi, "--db", db, "--reindex", "--tracker.background.training_frames", "20"});
+  EXPECT_EQ(re.exit_code, 0);
+  CliResult tracks2 = RunVidx({"tracks", "--db", db, "--json", "--min-duration", "4"});
+  EXPECT_EQ(nlohmann::json::parse(tracks2.out).size(), tj.size());
+
+  CliResult csv = RunVidx({"export", "tracks", "--db", db, "--format", "csv", "-o", dir.File("t.csv")});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  std::ifstream in(dir.File("t.csv"));
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("video,track,kind,frame,time_ms,x_px", 0), 0u) << header;
+}
+
+TEST(IndexIntegrationTest, RealPetsFootageGivesTrajectoriesOfThePeople) {
+  const std::string vtest = SharedData("pets09-s2l1/vtest.avi");
+  const std::string gt = SharedData("pets09-s2l1/gt/gt.txt");
+  if (vtest.empty() || gt.empty()) GTEST_SKIP() << "../shared/data/pets09-s2l1 is not here";
+  TempDir dir("index_pets");
+  const std::string db = dir.File("vidx.db");
+  CliResult r = RunVidx({"index", vtest, "--db", db});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+
+  CliResult tracks = RunVidx({"tracks", "--db", db, "--video", "vtest.avi", "--min-duration", "3", "--json"});
+  ASSERT_EQ(tracks.exit_code, 0) << tracks.err;
+  EXPECT_GE(nlohmann::json::parse(tracks.out).size(), 10u) << "19 people walk through vtest.avi";
+
+  CliResult mot = RunVidx({"export", "tracks", "--db", db, "--video", "vtest.avi", "--format", "mot"});
+  ASSERT_EQ(mot.exit_code, 0) << mot.err;
+  std::ifstream in(gt);
+  std::stringstream truth;
+  truth << in.rdbuf();
+  const double recall = BoxRecall(ParseMot(truth.str()), ParseMot(mot.out));
+  // Ground truth includes people standing still and fully occluded ones.
+  EXPECT_GE(recall, 0.35) << "too few of the annotated people are found";
+
+  CliResult window = RunVidx({"tracks", "--db", db, "--from", "0:20", "--to", "0:30", "--json"});
+  ASSERT_EQ(window.exit_code, 0);
+  for (const auto& t : nlohmann::json::parse(window.out)) {
+    EXPECT_GE(t["end_ms"].get<double>(), 20000.0);
+    EXPECT_LE(t["start_ms"].get<double>(), 30000.0);
+  }
+}
+
+TEST(IndexIntegrationTest, BadFilesFailAloneAndTheRestIsIndexed) {
+  TempDir dir("index_bad");
+  const std::string good = dir.File("good.avi");
+  ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(TwoWalkers(40)), good).ok());
+  const std::string zero = dir.File("zero.avi");
+  std::ofstream(zero).close();
+  const std::string text = dir.File("notes.mp4");
+  std::ofstream(text) << "this is a text file, not a video\n";
+  const std::string missing = dir.File("missing.avi");
+  std::vector<std::string> args = {"index", zero, text, missing, good};
+  std::string truncated;
+  const std::string vtest = SharedData("pets09-s2l1/vtest.avi");
+  if (!vtest.empty()) {
+    truncated = dir.File("vtest_half.avi");
+    testing::CopyPrefix(vtest, truncated, static_cast<long long>(fs::file_size(vtest) / 2));
+    args.push_back(truncated);
+  }
+  const std::string db = dir.File("vidx.db");
+  args.insert(args.end(), {"--db", db});
+
+  CliResult r = RunVidx(args);
+  EXPECT_EQ(r.exit_code, 1) << "failures must show in the exit code";
+  EXPECT_NE(r.err.find("empty file (0 bytes)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not a video FFmpeg can open"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no such file or folder"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("3 failed"), std::string::npos) << r.out;
+
+  auto videos = nlohmann::json::parse(RunVidx({"videos", "--db", db, "--json"}).out);
+  std::map<std::string, nlohmann::json> by_path;
+  for (const auto& v : videos) by_path[v["path"]] = v;
+  EXPECT_EQ(by_path.at(good)["status"], "indexed");
+  EXPECT_GT(by_path.at(good)["tracks"].get<int>(), 0);
+  EXPECT_EQ(by_path.at(zero)["status"], "failed");
+  EXPECT_EQ(by_path.at(text)["status"], "failed");
+  EXPECT_EQ(by_path.count(missing), 0u);  // nothing to record for a path that does not exist
+  if (!truncated.empty()) {
+    // What decodes is kept, and the status says the file is damaged.
+    EXPECT_EQ(by_path.at(truncated)["status"], "partial");
+    EXPECT_NE(by_path.at(truncated)["error"].get<std::string>().find("truncated"), std::string::npos);
+    EXPECT_GT(by_path.at(truncated)["frames"].get<int>(), 300);
+    EXPECT_LT(by_path.at(truncated)["frames"].get<int>(), 795);
+  }
+  // The failed ones are retried on the next run; the good one is skipped.
+  CliResult again = RunVidx({"index", good, zero, "--db", db});
+  EXPECT_NE(again.out.find("1 skipped, 1 failed"), std::string::npos) << again.out;
+}
+
+TEST(IndexIntegrationTest, BadIndexPathsGiveClearMessagesAndLoseNothing) {
+  TempDir dir("index_paths");
+  const std::string good = dir.File("good.avi");
+  ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(TwoWalkers(30)), good).ok());
+
+  CliResult unwritable = RunVidx({"index", good, "--db", "/proc/vidx-cannot-write-here.db"});
+  EXPECT_EQ(unwritable.exit_code, 1);
+  EXPECT_NE(unwritable.err.find("/proc/vidx-cannot-write-here.db"), std::string::npos) << unwritable.err;
+
+  CliResult no_folder = RunVidx({"index", good, "--db", dir.File("nope/vidx.db")});
+  EXPECT_EQ(no_folder.exit_code, 1);
+  EXPECT_NE(no_folder.err.find("does not exist"), std::string::npos) << no_folder.err;
+
+  const std::string not_db = dir.File("thesis-notes.db");
+  const std::string content = "Chapter 3 notes: blobs split and merge.\n";
+  std::ofstream(not_db) << content;
+  CliResult r = RunVidx({"index", good, "--db", not_db});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("is not a vidx index"), std::string::npos) << r.err;
+  std::ifstream in(not_db);
+  std::stringstream kept;
+  kept << in.rdbuf();
+  EXPECT_EQ(kept.str(), content) << "the file must be left as it was";
+
+  CliResult read_missing = RunVidx({"tracks", "--db", dir.File("absent.db")});
+  EXPECT_EQ(read_missing.exit_code, 1);
+  EXPECT_NE(read_missing.err.find("no index at"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.File("absent.db")));
+}
+
+TEST(IndexIntegrationTest, UsageErrorsExitWithTwo) {
+  EXPECT_EQ(RunVidx({"index", "x.avi", "--jobs", "0"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"index", "x.avi", "--tracker.min_track_frames", "many"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"tracks", "--from", "1:99"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"export", "tracks", "--format", "xml"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"frobnicate"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({}).exit_code, 2);
+  CliResult help = RunVidx({"index", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--tracker.background.training_frames"), std::string::npos) << help.out;
+  EXPECT_EQ(RunVidx({"--version"}).exit_code, 0);
+}
+
+}  // namespace
+}  // namespace vidx
