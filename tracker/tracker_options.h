@@ -9,25 +9,220 @@
 
 namespace vidx {
 
-// Image level, thesis §3.1.
+// Image level, thesis §3.1: low-pass filter, subtraction from a learned
+// background, a fixed threshold slightly above the largest fluctuation seen in
+// the training period, one erosion then one dilation, slow recursive update.
 struct BackgroundOptions {
-  int training_frames = 50;  // Frames that make up the background training period.
+  // Frames that make up the background training period (§3.1).
+  int training_frames = 50;
+  // true: the first `training_frames` frames are buffered, the background is
+  // learned from all of them, then they are replayed through the tracker, so
+  // the training frames get output too (the output of those frames then depends
+  // on the whole training period). false: strictly causal; no output (empty
+  // foreground) until the training period is over.
+  bool replay_training_frames = true;
+  // Standard deviation of the Gaussian low-pass filter, px (§3.1); 0 = off.
+  double blur_sigma_px = 1.0;
+  // true: colour difference (largest of the B, G, R differences); false: grey.
+  bool use_color = true;
+  // Per pixel, the temporal quantile of |frame - background| over the training
+  // period that counts as that pixel's "fluctuation"; 1.0 = the thesis's maximum,
+  // exact for an empty training period; lower values ignore passing people.
+  double fluctuation_temporal_quantile = 0.5;
+  // Spatial quantile over pixels of the per-pixel fluctuation that gives the one
+  // fixed threshold; 1.0 = the maximum over the image as in the thesis.
+  double fluctuation_spatial_quantile = 0.99;
+  // Threshold = scale * fluctuation + margin (thesis: "slightly above" the
+  // maximum fluctuation, i.e. scale 1 and a small margin).
+  double threshold_scale = 3.5;
+  double threshold_margin_gray = 2.0;
+  // Bounds of the learned threshold, grey levels.
+  double min_threshold_gray = 10.0;
+  double max_threshold_gray = 80.0;
+  // Side of the square structuring element of the single erosion and dilation, px.
+  int morphology_kernel_px = 3;
+  // Weight of the new frame in the very slow recursive background update
+  // B <- (1 - a) B + a I at background pixels (§3.1), per frame.
+  double update_rate = 0.005;
+  // Weight of the same update at foreground pixels (0 in the thesis). A small
+  // value dissolves "ghosts" left by people who stood still during training,
+  // at the price of absorbing people who stand still much longer.
+  double foreground_update_rate = 0.0;
 
   template <typename V>
   void VisitFields(V& v) {
     v.Field("training_frames", training_frames, "frames in the background training period (§3.1)");
+    v.Field("replay_training_frames", replay_training_frames,
+            "buffer the training frames, learn, then replay them so they get output too (§3.1)");
+    v.Field("blur_sigma_px", blur_sigma_px, "Gaussian low-pass filter sigma, px; 0 = off (§3.1)");
+    v.Field("use_color", use_color, "colour difference (max over B,G,R) instead of grey (§3.1)");
+    v.Field("fluctuation_temporal_quantile", fluctuation_temporal_quantile,
+            "per-pixel temporal quantile of the training deviation; 1 = thesis maximum (§3.1)");
+    v.Field("fluctuation_spatial_quantile", fluctuation_spatial_quantile,
+            "quantile over pixels giving the fixed threshold; 1 = maximum (§3.1)");
+    v.Field("threshold_scale", threshold_scale,
+            "threshold = scale * fluctuation + margin (§3.1 'slightly above': 1)");
+    v.Field("threshold_margin_gray", threshold_margin_gray,
+            "threshold = scale * fluctuation + this margin, grey levels (§3.1)");
+    v.Field("min_threshold_gray", min_threshold_gray, "lower bound of the threshold, grey levels");
+    v.Field("max_threshold_gray", max_threshold_gray, "upper bound of the threshold, grey levels");
+    v.Field("morphology_kernel_px", morphology_kernel_px,
+            "square kernel side of the one erosion and one dilation, px (§3.1)");
+    v.Field("update_rate", update_rate,
+            "recursive background update weight per frame at background pixels (§3.1)");
+    v.Field("foreground_update_rate", foreground_update_rate,
+            "the same update at foreground pixels (dissolves training ghosts), 0 = thesis");
+  }
+  Status Validate() const;
+};
+
+// Blob extraction, thesis §3.2.1.
+struct BlobOptions {
+  int min_area_px = 60;  // Smaller connected components are removed (§3.1 "small clusters").
+  int connectivity = 8;  // Pixel connectivity of the components, 4 or 8.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("min_area_px", min_area_px, "smallest blob kept, px; smaller clusters removed (§3.1)");
+    v.Field("connectivity", connectivity, "pixel connectivity of blobs, 4 or 8 (§3.2.1)");
+  }
+  Status Validate() const;
+};
+
+// Blob graph between consecutive frames, thesis §3.2.2.
+struct BlobGraphOptions {
+  // Locality constraint: boxes are connected if their overlap is at least this
+  // fraction of the smaller box (thesis: one half), using the predicted box.
+  double min_overlap_fraction = 0.5;
+  // Velocity weight beta of (3.3) (thesis: 0.5, found empirically).
+  double velocity_beta = 0.5;
+  // Search nodes allowed per connected component when enumerating dense valid
+  // graphs; when hit, the component falls back to a greedy graph and the run
+  // summary counts it ("graph_bound_hits").
+  int max_search_nodes = 20000;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("min_overlap_fraction", min_overlap_fraction,
+            "locality: box overlap >= this fraction of the smaller box (§3.2.2, thesis 0.5)");
+    v.Field("velocity_beta", velocity_beta, "beta of the blob velocity update (3.3), thesis 0.5");
+    v.Field("max_search_nodes", max_search_nodes,
+            "enumeration bound per graph component; greedy fallback when hit (§3.2.2)");
+  }
+  Status Validate() const;
+};
+
+// Camera from the thesis's parameters (§1.5); used when height_m > 0 and no
+// calibration file is given to the Tracker.
+struct CameraOptions {
+  double height_m = 0;      // Optical centre above the ground, m; 0 = no camera.
+  double tilt_deg = 30;     // Pitch below the horizon, degrees.
+  double focal_px = 800;    // Focal length, px; principal point at the image centre.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("height_m", height_m, "camera height above the ground, m; 0 = no camera (§1.5)");
+    v.Field("tilt_deg", tilt_deg, "camera tilt below the horizon, degrees (§1.5)");
+    v.Field("focal_px", focal_px, "focal length, px (§1.5)");
+  }
+  Status Validate() const;
+};
+
+// Pedestrian level, thesis §3.3.
+struct PedestrianOptions {
+  // Pedestrian model (§3.3.1): "2d2d" = 2-D dynamics + 2-D shape, "2d3d" = 2-D
+  // dynamics + 3-D shape, "3d3d" = 3-D dynamics + 3-D shape (EKF). The 3-D
+  // ones need a camera; without one the tracker runs "2d2d".
+  std::string model = "3d3d";
+  // Object kind written on the tracks ("pedestrian", or "vehicle", §3.4.1).
+  std::string kind = "pedestrian";
+  double object_height_m = 1.75;  // Average pedestrian height, m (3-D shape).
+  double object_width_m = 0.7;    // Average pedestrian box width, m (3-D shape).
+  // 2-D shape without a camera: the fixed patch size, px.
+  double fixed_width_px = 32;
+  double fixed_height_px = 80;
+  // Acceleration variance q of Q (§3.3.1): (px/s^2)^2 for 2-D dynamics, (m/s^2)^2 for 3-D.
+  double acceleration_variance_px = 3000;
+  double acceleration_variance_m = 1.0;
+  // Measurement sigma at full cover, px; sigma = sigma_px / covered fraction (§3.3.2.3).
+  double measurement_sigma_px = 3.0;
+  double min_cover_for_sigma = 0.05;  // Covered fractions below this count as this.
+  // Relaxation (§3.3.2.3): start step, halved down to the end step, px.
+  int relaxation_start_step_px = 64;
+  int relaxation_end_step_px = 1;
+  // Refinement (§3.3.2.5).
+  double release_fraction = 0.10;   // (a) overlap below this share of both sizes: blob released.
+  double acquire_fraction = 0.10;   // (b) overlap above this share of either: blob acquired.
+  int min_blob_age_frames = 3;      // (c) blobs tracked at least this long may create pedestrians.
+  double create_cover_fraction = 0.30;  // (c, d) a new pedestrian must be this much covered.
+  bool group_split = true;          // (d) extra pedestrians in a group blob.
+  double max_absence_ms = 2000;     // (e) deleted after this long without blobs, ms.
+  double min_inside_fraction = 0.5; // (e) deleted when less of its box than this is in view.
+  // Initial uncertainty of a new pedestrian: position and velocity standard deviations
+  // in state units (px or m, per second for velocity).
+  double initial_position_sigma_px = 5;
+  double initial_velocity_sigma_px = 40;
+  double initial_position_sigma_m = 0.3;
+  double initial_velocity_sigma_m = 1.0;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("model", model, "pedestrian model: 2d2d, 2d3d or 3d3d (§3.3.1)");
+    v.Field("kind", kind, "object kind on the tracks: pedestrian or vehicle (§3.4.1)");
+    v.Field("object_height_m", object_height_m, "average object height, m (§3.3.1)");
+    v.Field("object_width_m", object_width_m, "average object width, m (§3.3.1)");
+    v.Field("fixed_width_px", fixed_width_px, "2-D shape patch width without a camera, px");
+    v.Field("fixed_height_px", fixed_height_px, "2-D shape patch height without a camera, px");
+    v.Field("acceleration_variance_px", acceleration_variance_px,
+            "q of Q for 2-D dynamics, (px/s^2)^2 (§3.3.1)");
+    v.Field("acceleration_variance_m", acceleration_variance_m,
+            "q of Q for 3-D dynamics, (m/s^2)^2 (§3.3.1)");
+    v.Field("measurement_sigma_px", measurement_sigma_px,
+            "measurement sigma at full cover, px; divided by the covered fraction (§3.3.2.3)");
+    v.Field("min_cover_for_sigma", min_cover_for_sigma, "floor of the covered fraction in sigma");
+    v.Field("relaxation_start_step_px", relaxation_start_step_px,
+            "first relaxation step, px (§3.3.2.3, thesis 64)");
+    v.Field("relaxation_end_step_px", relaxation_end_step_px,
+            "last relaxation step, px (§3.3.2.3, thesis 1)");
+    v.Field("release_fraction", release_fraction, "(a) release a blob below this overlap share (§3.3.2.5)");
+    v.Field("acquire_fraction", acquire_fraction, "(b) acquire a free blob above this overlap share");
+    v.Field("min_blob_age_frames", min_blob_age_frames, "(c) blob age needed to create a pedestrian");
+    v.Field("create_cover_fraction", create_cover_fraction,
+            "(c, d) cover a new pedestrian needs (§3.3.2.5, thesis 0.3)");
+    v.Field("group_split", group_split, "(d) create extra pedestrians in group blobs");
+    v.Field("max_absence_ms", max_absence_ms, "(e) delete after this long without blobs, ms");
+    v.Field("min_inside_fraction", min_inside_fraction, "(e) delete when less of the box is in view");
+    v.Field("initial_position_sigma_px", initial_position_sigma_px, "initial position sigma, px");
+    v.Field("initial_velocity_sigma_px", initial_velocity_sigma_px, "initial velocity sigma, px/s");
+    v.Field("initial_position_sigma_m", initial_position_sigma_m, "initial position sigma (3-D), m");
+    v.Field("initial_velocity_sigma_m", initial_velocity_sigma_m, "initial velocity sigma (3-D), m/s");
   }
   Status Validate() const;
 };
 
 struct TrackerOptions {
   BackgroundOptions background;
+  BlobOptions blob;
+  BlobGraphOptions blob_graph;
+  CameraOptions camera;
+  PedestrianOptions pedestrian;
+  // Output: "pedestrian" tracks (§3.3) or the "blob" tracks of §3.2.
+  std::string output = "pedestrian";
   int min_track_frames = 5;  // Tracks seen in fewer frames are dropped at Finish().
+  // Frame interval used when timestamps do not increase (broken stream times), ms.
+  double fallback_frame_interval_ms = 100.0;
 
   template <typename V>
   void VisitFields(V& v) {
     v.Group("background", background);
+    v.Group("blob", blob);
+    v.Group("blob_graph", blob_graph);
+    v.Group("camera", camera);
+    v.Group("pedestrian", pedestrian);
+    v.Field("output", output, "tracks to output: pedestrian (§3.3) or blob (§3.2)");
     v.Field("min_track_frames", min_track_frames, "tracks seen in fewer frames are dropped");
+    v.Field("fallback_frame_interval_ms", fallback_frame_interval_ms,
+            "frame interval assumed when timestamps do not increase, ms");
   }
   Status Validate() const;
 };

@@ -1,0 +1,82 @@
+#include "tracker/background_model.h"
+
+#include <gtest/gtest.h>
+
+namespace vidx {
+namespace {
+
+// Options that make the threshold the thesis's: max fluctuation + margin, no clamping.
+BackgroundOptions ThesisOptions() {
+  BackgroundOptions o;
+  o.blur_sigma_px = 0;
+  o.use_color = false;
+  o.fluctuation_temporal_quantile = 1.0;
+  o.fluctuation_spatial_quantile = 1.0;
+  o.threshold_scale = 1.0;
+  o.threshold_margin_gray = 2.0;
+  o.min_threshold_gray = 0;
+  o.max_threshold_gray = 255;
+  o.update_rate = 0;
+  return o;
+}
+
+std::vector<cv::Mat> EmptyTraining() {
+  // Nine frames of a flat grey 100 scene; one pixel fluctuates to 107 in one
+  // frame and another to 96 in another: the largest fluctuation is 7.
+  std::vector<cv::Mat> frames(9);
+  for (cv::Mat& f : frames) f = cv::Mat(40, 60, CV_8UC3, cv::Scalar::all(100));
+  frames[2].at<cv::Vec3b>(10, 10) = cv::Vec3b(107, 107, 107);
+  frames[5].at<cv::Vec3b>(20, 30) = cv::Vec3b(96, 96, 96);
+  return frames;
+}
+
+TEST(BackgroundModelTest, ThresholdFromEmptyTrainingPeriodIsMaxFluctuationPlusMargin) {
+  BackgroundModel model(ThesisOptions());
+  model.Learn(EmptyTraining());
+  // Median background is 100 everywhere; max |I - B| = 7; threshold = 7 + 2.
+  EXPECT_DOUBLE_EQ(model.threshold_gray(), 9.0);
+  EXPECT_FLOAT_EQ(model.background().at<float>(10, 10), 100.0f);
+}
+
+TEST(BackgroundModelTest, MedianIgnoresAPersonPassingDuringTraining) {
+  std::vector<cv::Mat> frames = EmptyTraining();
+  // A bright "person" sits on a 5x5 patch in 3 of 9 frames.
+  for (int t : {0, 1, 2}) frames[static_cast<size_t>(t)](cv::Rect(40, 5, 5, 5)).setTo(cv::Scalar::all(220));
+  BackgroundOptions o = ThesisOptions();
+  o.fluctuation_temporal_quantile = 0.6;  // Per pixel, the 6th of 9 deviations.
+  BackgroundModel model(o);
+  model.Learn(frames);
+  EXPECT_FLOAT_EQ(model.background().at<float>(7, 42), 100.0f);
+  // Patch pixels deviate by 120 in 3 frames, 0 in 6: the 0.6 quantile is 0.
+  // Other pixels' 0.6 quantile is 0, so the threshold is just the margin.
+  EXPECT_DOUBLE_EQ(model.threshold_gray(), 2.0);
+}
+
+TEST(BackgroundModelTest, ForegroundAboveThresholdOnlyAndSurvivesOpening) {
+  BackgroundModel model(ThesisOptions());
+  model.Learn(EmptyTraining());
+  cv::Mat frame(40, 60, CV_8UC3, cv::Scalar::all(100));
+  frame(cv::Rect(5, 5, 10, 12)).setTo(cv::Scalar::all(130));  // +30: foreground.
+  frame(cv::Rect(30, 5, 10, 12)).setTo(cv::Scalar::all(108));  // +8 < 9: background.
+  frame.at<cv::Vec3b>(30, 50) = cv::Vec3b(200, 200, 200);       // Lone pixel: removed by erosion.
+  const cv::Mat mask = model.Apply(frame);
+  ASSERT_EQ(mask.type(), CV_8UC1);
+  EXPECT_EQ(cv::countNonZero(mask), 10 * 12);
+  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(5, 5, 10, 12))), 120);
+}
+
+TEST(BackgroundModelTest, SlowUpdateOnlyAtBackgroundPixels) {
+  BackgroundOptions o = ThesisOptions();
+  o.update_rate = 0.1;
+  BackgroundModel model(o);
+  model.Learn(EmptyTraining());
+  cv::Mat frame(40, 60, CV_8UC3, cv::Scalar::all(105));      // +5 < 9: background, drifts.
+  frame(cv::Rect(5, 5, 10, 12)).setTo(cv::Scalar::all(150));  // Foreground: not learned.
+  model.Apply(frame);
+  // B <- 0.9 * 100 + 0.1 * 105 = 100.5 at background pixels.
+  EXPECT_NEAR(model.background().at<float>(30, 40), 100.5f, 1e-4);
+  EXPECT_FLOAT_EQ(model.background().at<float>(10, 10), 100.0f);
+}
+
+}  // namespace
+}  // namespace vidx

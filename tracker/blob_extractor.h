@@ -1,0 +1,36 @@
+// Blob extraction, thesis §3.2.1: connected components of the difference image
+// with their area, bounding box and density. Velocity and age are filled in by
+// the blob graph (§3.2.2), which knows the previous frame.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/types.h"
+#include "tracker/tracker_options.h"
+
+namespace vidx {
+
+struct Blob {
+  int index = 0;           // Position in the frame's blob vector.
+  double area_px = 0;      // A(b): number of foreground pixels.
+  BoxPx box;               // Smallest rectangle around the blob, px (x, y = top-left pixel).
+  double density = 0;      // D(b) = A(b) / box area, in (0, 1].
+  double centroid_x = 0;   // Mean pixel position, px.
+  double centroid_y = 0;
+  double velocity_x = 0;   // V(b), px/s (set by the blob graph).
+  double velocity_y = 0;
+  double age_ms = 0;       // Time the blob has been tracked, ms (set by the blob graph).
+  int age_frames = 0;      // Frames the blob has been tracked before this one.
+};
+
+// Extracts blobs from a CV_8UC1 mask (non-zero = foreground). Components with
+// fewer than options.min_area_px pixels are dropped. Blobs are ordered by their
+// first pixel in raster order (top row first, then left), velocity and age 0.
+// When `labels` is non-null it receives a CV_32SC1 image with blob index + 1
+// at each pixel of a kept blob and 0 elsewhere.
+std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobOptions& options,
+                               cv::Mat* labels = nullptr);
+
+}  // namespace vidx

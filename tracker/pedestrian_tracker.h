@@ -1,0 +1,99 @@
+// Pedestrian level of the tracker, thesis §3.3: rectangular patches with
+// constant-velocity dynamics, related many-to-many to the tracked blobs.
+//
+// One Update() is one tracking cycle (§3.3.2):
+//  1. pedestrian graph (3.5): a pedestrian keeps the blobs its blobs became;
+//  2. prediction (3.6) of each Kalman filter;
+//  3. positions by relaxation (§3.3.2.3): from the prediction, steps of
+//     `relaxation_start_step_px` halved down to `relaxation_end_step_px`, each
+//     pedestrian moves to the neighbour position that covers most of its blobs;
+//     overlap = box intersection x blob density, divided among the pedestrians
+//     whose boxes cover the same part of a shared blob;
+//  4. estimation (3.9) / EKF (3.10) with sigma = measurement_sigma_px / cover;
+//  5. refinement rules a-e of §3.3.2.5.
+// Positions: the patch's reference point is its bottom centre ("foot point").
+// 2-D dynamics: state [u, u', v, v'] in image px and px/s. 3-D dynamics: state
+// [x, x', y, y'] on the ground in m and m/s, measured through the camera.
+//
+// Not thread-safe. Blob indices refer to the vector passed to the last Update().
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "core/types.h"
+#include "tracker/blob_extractor.h"
+#include "tracker/blob_graph.h"
+#include "tracker/camera.h"
+#include "tracker/kalman.h"
+#include "tracker/scene.h"
+#include "tracker/tracker_options.h"
+
+namespace vidx {
+
+enum class PedestrianModel { k2D2D, k2D3D, k3D3D };
+
+struct Pedestrian {
+  int64_t id = 0;
+  KalmanFilter filter{KalmanState::Zero(), KalmanCovariance::Identity()};
+  Eigen::Vector2d foot_px = Eigen::Vector2d::Zero();  // Bottom centre of the box, px.
+  BoxPx box;                          // Current patch, px.
+  std::vector<int> blobs;             // Current blobs (indices), the pedestrian graph's edges.
+  double covered_fraction = 0;        // Shared overlap / box area, [0, 1].
+  double absent_ms = 0;               // Time since blobs last covered it.
+  int age_frames = 0;                 // Cycles since creation.
+  std::optional<Eigen::Vector2d> ground_m;     // Ground position (with a camera).
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // px/s, or m/s with a camera.
+};
+
+class PedestrianTracker {
+ public:
+  // `camera` may be null (then the 2d2d model runs); `scene` may be null.
+  PedestrianTracker(const PedestrianOptions& options, const Camera* camera,
+                    const SceneKnowledge* scene, cv::Size image_size);
+
+  void Update(const std::vector<Blob>& blobs, const BlobGraph& graph, double dt_s);
+
+  const std::vector<Pedestrian>& pedestrians() const { return pedestrians_; }
+  PedestrianModel model() const { return model_; }
+  // Counters: pedestrians_created, pedestrians_created_group, deleted_absent, deleted_outside.
+  const Summary& counters() const { return counters_; }
+
+  // Shared overlap (§3.3.2.3) of a box with one blob when `others` are the boxes
+  // of the other pedestrians that share the blob: integral over
+  // box ∩ BB(blob) of D(blob) / (number of pedestrian boxes covering the point).
+  static double SharedOverlap(const BoxPx& box, const Blob& blob, const std::vector<BoxPx>& others);
+
+ private:
+  BoxPx BoxAtFoot(const Eigen::Vector2d& foot_px) const;
+  Eigen::Vector2d FootFromState(const KalmanState& x) const;
+  // Overlap of pedestrian i placed at `foot` with its blobs, sharing with the others at `feet`.
+  double Score(size_t i, const Eigen::Vector2d& foot, const std::vector<Eigen::Vector2d>& feet,
+               const std::vector<Blob>& blobs) const;
+  void Relax(const std::vector<Blob>& blobs, const std::vector<size_t>& active,
+             const std::vector<Eigen::Vector2d>& predicted, std::vector<Eigen::Vector2d>& feet) const;
+  void Estimate(Pedestrian& p, const Eigen::Vector2d& measured_foot, double cover);
+  void SetOutputs(Pedestrian& p);
+  void Refine(const std::vector<Blob>& blobs, double dt_s);
+  bool CreateFromFreeBlobs(const std::vector<Blob>& blobs);
+  bool CreateInGroupBlob(const std::vector<Blob>& blobs);
+  Pedestrian NewPedestrian(const Eigen::Vector2d& foot, const Eigen::Vector2d& velocity_px) const;
+
+  PedestrianOptions options_;
+  const Camera* camera_;
+  const SceneKnowledge* scene_;
+  cv::Size image_size_;
+  PedestrianModel model_;
+  double fixed_width_px_;
+  double fixed_height_px_;
+  std::vector<Pedestrian> pedestrians_;
+  int64_t next_id_ = 1;
+  Summary counters_;
+};
+
+}  // namespace vidx

@@ -1,0 +1,38 @@
+#include "tracker/tracker_options.h"
+
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/options.h"
+
+namespace vidx {
+namespace {
+
+TEST(TrackerOptionsTest, DefaultsAreValid) { EXPECT_TRUE(TrackerOptions{}.Validate().ok()); }
+
+TEST(TrackerOptionsTest, BadFieldIsNamedWithItsDottedName) {
+  TrackerOptions options;
+  options.background.fluctuation_temporal_quantile = 1.5;
+  const Status status = options.Validate();
+  ASSERT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("tracker.background.fluctuation_temporal_quantile"), std::string::npos)
+      << status.message();
+  options = TrackerOptions{};
+  options.blob.connectivity = 6;
+  EXPECT_NE(options.Validate().message().find("tracker.blob.connectivity"), std::string::npos);
+}
+
+TEST(TrackerOptionsTest, VisitsEveryGroup) {
+  TrackerOptions options;
+  std::set<std::string> names;
+  ForEachOption(options, [&](const std::string& name, auto&, const char*) { names.insert(name); });
+  EXPECT_TRUE(names.count("background.training_frames"));
+  EXPECT_TRUE(names.count("blob.min_area_px"));
+  EXPECT_TRUE(names.count("blob_graph.velocity_beta"));
+  EXPECT_TRUE(names.count("min_track_frames"));
+}
+
+}  // namespace
+}  // namespace vidx

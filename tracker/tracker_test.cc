@@ -1,0 +1,68 @@
+#include "tracker/tracker.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/support/synthetic_scene.h"
+
+namespace vidx {
+namespace {
+
+TrackingResult RunTracker(const SyntheticVideo& video, const TrackerOptions& options) {
+  Tracker tracker(options);
+  for (size_t i = 0; i < video.frames.size(); ++i) {
+    tracker.ProcessFrame(video.frames[i], static_cast<int64_t>(i),
+                         video.TimestampMs(static_cast<int64_t>(i)));
+  }
+  return tracker.Finish();
+}
+
+TEST(TrackerTest, OneWalkerGivesOneBlobTrackOverAllFrames) {
+  SyntheticScene scene;
+  scene.frame_count = 40;
+  SyntheticFigure f;
+  f.path = {{0, 40, 120}, {39, 280, 120}};
+  scene.figures.push_back(f);
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  TrackerOptions options;
+  options.background.training_frames = 20;
+  const TrackingResult result = RunTracker(video, options);
+  ASSERT_EQ(result.tracks.size(), 1u);
+  const Track& track = result.tracks[0];
+  EXPECT_EQ(track.kind, kTrackKindBlob);
+  EXPECT_EQ(track.local_id, 1);
+  // Replayed training frames get output too: the walker is seen in all 40 frames.
+  EXPECT_EQ(track.points.size(), 40u);
+  for (const TrackPoint& p : track.points) {
+    EXPECT_GT(IoU(p.box, video.truth[static_cast<size_t>(p.frame_index)].box), 0.8) << p.frame_index;
+  }
+  // True speed: 240 px in 39 frames at 10 fps = 61.5 px/s.
+  EXPECT_NEAR(track.points.back().velocity_x, 240.0 / 3.9, 3.0);
+  EXPECT_EQ(result.summary.at("frames"), 40);
+  EXPECT_EQ(result.summary.at("graph_bound_hits"), 0);
+}
+
+TEST(TrackerTest, StrictlyCausalModeHasNoOutputDuringTraining) {
+  SyntheticScene scene;
+  scene.frame_count = 40;
+  SyntheticFigure f;
+  f.path = {{0, 40, 120}, {39, 280, 120}};
+  scene.figures.push_back(f);
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  TrackerOptions options;
+  options.background.training_frames = 20;
+  options.background.replay_training_frames = false;
+  const TrackingResult result = RunTracker(video, options);
+  ASSERT_EQ(result.tracks.size(), 1u);
+  EXPECT_EQ(result.tracks[0].FirstFrame(), 20);
+  EXPECT_EQ(result.tracks[0].points.size(), 20u);
+}
+
+TEST(TrackerTest, RejectsOutOfOrderFrames) {
+  Tracker tracker(TrackerOptions{});
+  cv::Mat frame(20, 20, CV_8UC3, cv::Scalar::all(0));
+  tracker.ProcessFrame(frame, 3, 300);
+  EXPECT_THROW(tracker.ProcessFrame(frame, 3, 300), CheckError);
+}
+
+}  // namespace
+}  // namespace vidx
