@@ -48,5 +48,6 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterVideosCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterTracksCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx);
 
 }  // namespace vidx

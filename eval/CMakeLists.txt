@@ -1,1 +1,7 @@
-# placeholder: eval
+# Tracking and recognition metrics computed by vidx itself: MOTChallenge /
+# TrackEval CLEAR, identity and HOTA for tracks, temporal-IoU matching for
+# action segments. Depends on core only.
+add_library(vidx_eval mot_metrics.cc segment_metrics.cc)
+target_link_libraries(vidx_eval PUBLIC vidx_core)
+
+vidx_add_test(eval_test SOURCES mot_metrics_test.cc segment_metrics_test.cc LIBS vidx_eval)
