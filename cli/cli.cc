@@ -18,6 +18,8 @@ constexpr RegisterFn kCommands[] = {
     RegisterTracksCommand,
     RegisterExportCommand,
     RegisterEvalCommand,
+    RegisterSearchCommand,
+    RegisterLabelsCommand,
 };
 
 }  // namespace

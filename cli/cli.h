@@ -49,5 +49,7 @@ CommandFn RegisterVideosCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterTracksCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterLabelsCommand(CLI::App& app, CliContext& ctx);
 
 }  // namespace vidx

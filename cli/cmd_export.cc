@@ -1,5 +1,11 @@
-// vidx export tracks : trajectories as CSV, MOTChallenge text or JSON.
+// vidx export tracks   : trajectories as CSV, MOTChallenge text or JSON.
+// vidx export segments : action segments as CSV, JSON, or WebVTT/SRT subtitles
+//                        a video player shows over the footage.
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <memory>
 #include <set>
 
@@ -82,33 +88,135 @@ Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out
   return Status::Ok();
 }
 
+// Writes `write(stream)` to `path` through a temporary file and a rename, so
+// an existing file is never left half-written; "" or "-" is standard output.
+Status WriteOutput(const std::string& path, CliContext& ctx, const std::function<Status(std::ostream&)>& write) {
+  if (path.empty() || path == "-") return write(ctx.out);
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream file(tmp);
+    if (!file) return Status::IoError("cannot write " + path);
+    Status s = write(file);
+    file.close();
+    if (!s.ok() || !file) {
+      std::remove(tmp.c_str());
+      return s.ok() ? Status::IoError("writing " + path + " failed") : s;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Status::IoError("cannot write " + path);
+  }
+  ctx.err << "wrote " << path << "\n";
+  return Status::Ok();
+}
+
+struct ExportSegmentsOptions {
+  std::string db_path = "vidx.db";
+  std::string format = "csv";
+  std::string video;
+  std::string label;
+  double min_score = 0;
+  std::string output;  // File, or a folder for one subtitle file per video.
+};
+
+// "00:01:02.345" (WebVTT) or "00:01:02,345" (SRT).
+std::string CueTime(double ms, bool srt) {
+  std::string t = FormatHms(ms);
+  if (srt) t[8] = ',';
+  return t;
+}
+
+void WriteSubtitles(const std::vector<SegmentRecord>& segments, bool srt, std::ostream& out) {
+  if (!srt) out << "WEBVTT\n\n";
+  std::vector<SegmentRecord> sorted = segments;
+  std::sort(sorted.begin(), sorted.end(), [](const SegmentRecord& a, const SegmentRecord& b) {
+    return a.start_ms != b.start_ms ? a.start_ms < b.start_ms : a.track_local_id < b.track_local_id;
+  });
+  int cue = 1;
+  for (const SegmentRecord& s : sorted) {
+    out << cue++ << "\n" << CueTime(s.start_ms, srt) << " --> " << CueTime(std::max(s.end_ms, s.start_ms + 1), srt)
+        << "\nperson " << s.track_local_id << ": " << s.label << " (" << FormatFixed(s.score, 2) << ")\n\n";
+  }
+}
+
+int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
+  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  if (!db.ok()) return ReportError(ctx, db.status());
+  SegmentFilter f;
+  f.label = o.label;
+  f.min_score = o.min_score;
+  f.best_first = false;
+  if (!o.video.empty()) {
+    auto ids = (*db)->ResolveVideos(o.video);
+    if (!ids.ok()) return ReportError(ctx, ids.status());
+    if (ids->empty()) return ReportError(ctx, Status::NotFound("no indexed video matches '" + o.video + "'"));
+    f.video_ids = *ids;
+  }
+  auto found = (*db)->SearchSegments(f);
+  if (!found.ok()) return ReportError(ctx, found.status());
+
+  if (o.format == "csv" || o.format == "json") {
+    Status s = WriteOutput(o.output, ctx, [&](std::ostream& out) {
+      if (o.format == "csv") {
+        WriteCsvRow(out, {"segment", "video", "track", "label", "start_frame", "end_frame", "start_ms", "end_ms",
+                          "score", "margin", "model_id"});
+        for (const SegmentRecord& r : *found) {
+          WriteCsvRow(out, {std::to_string(r.id), r.video_path, std::to_string(r.track_local_id), r.label,
+                            std::to_string(r.start_frame), std::to_string(r.end_frame), FormatFixed(r.start_ms, 1),
+                            FormatFixed(r.end_ms, 1), FormatFixed(r.score, 4), FormatFixed(r.margin, 4),
+                            r.model_id ? std::to_string(*r.model_id) : ""});
+        }
+      } else {
+        nlohmann::json j = nlohmann::json::array();
+        for (const SegmentRecord& r : *found) {
+          j.push_back({{"segment", r.id}, {"video", r.video_path}, {"track", r.track_local_id}, {"label", r.label},
+                       {"start_frame", r.start_frame}, {"end_frame", r.end_frame}, {"start_ms", r.start_ms},
+                       {"end_ms", r.end_ms}, {"score", r.score}, {"margin", r.margin}});
+        }
+        out << j.dump(1) << "\n";
+      }
+      return Status::Ok();
+    });
+    return s.ok() ? kExitOk : ReportError(ctx, s);
+  }
+
+  // Subtitles: one file per video.
+  const bool srt = o.format == "srt";
+  std::map<std::string, std::vector<SegmentRecord>> by_video;
+  for (const SegmentRecord& r : *found) by_video[r.video_path].push_back(r);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool to_folder = !o.output.empty() && o.output != "-" && fs::is_directory(o.output, ec);
+  if (!to_folder && by_video.size() > 1) {
+    return ReportError(ctx, Status::InvalidArgument(
+                                std::to_string(by_video.size()) + " videos have segments; a subtitle file holds one: "
+                                "choose one with --video, or give an existing folder as -o to get a file per video"));
+  }
+  if (by_video.empty()) {
+    ctx.err << "No segments match; writing an empty subtitle file.\n";
+    by_video[""];
+  }
+  for (const auto& [video, segments] : by_video) {
+    const std::string path =
+        to_folder ? (fs::path(o.output) / (fs::path(video).stem().string() + (srt ? ".srt" : ".vtt"))).string()
+                  : o.output;
+    Status s = WriteOutput(path, ctx, [&](std::ostream& out) {
+      WriteSubtitles(segments, srt, out);
+      return Status::Ok();
+    });
+    if (!s.ok()) return ReportError(ctx, s);
+  }
+  return kExitOk;
+}
+
 int RunExportTracks(const ExportTracksOptions& o, CliContext& ctx) {
   Status valid = ValidateTrackQuery(o.query);
   if (!valid.ok()) return ReportError(ctx, valid);
   auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
   if (!db.ok()) return ReportError(ctx, db.status());
-  if (o.output.empty() || o.output == "-") {
-    Status s = ExportTracks(db->get(), o, ctx.out);
-    return s.ok() ? kExitOk : ReportError(ctx, s);
-  }
-  // Write beside the target and rename, so an existing file is never left half-written.
-  const std::string tmp = o.output + ".partial";
-  {
-    std::ofstream file(tmp);
-    if (!file) return ReportError(ctx, Status::IoError("cannot write " + o.output));
-    Status s = ExportTracks(db->get(), o, file);
-    file.close();
-    if (!s.ok() || !file) {
-      std::remove(tmp.c_str());
-      return ReportError(ctx, s.ok() ? Status::IoError("writing " + o.output + " failed") : s);
-    }
-  }
-  if (std::rename(tmp.c_str(), o.output.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return ReportError(ctx, Status::IoError("cannot write " + o.output));
-  }
-  ctx.err << "wrote " << o.output << "\n";
-  return kExitOk;
+  Status s = WriteOutput(o.output, ctx, [&](std::ostream& out) { return ExportTracks(db->get(), o, out); });
+  return s.ok() ? kExitOk : ReportError(ctx, s);
 }
 
 }  // namespace
@@ -127,8 +235,23 @@ CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx) {
       ->check(CLI::IsMember({"csv", "mot", "json"}))
       ->capture_default_str();
   tracks->add_option("-o,--output", o->output, "write to this file instead of standard output");
-  return [o, tracks, &ctx]() {
+  auto so = std::make_shared<ExportSegmentsOptions>();
+  CLI::App* segments = sub->add_subcommand("segments", "Export action segments as CSV, JSON, WebVTT or SRT");
+  segments->footer(
+      "WebVTT/SRT put the labels over the footage in a video player (one file per video).\n"
+      "Examples:\n  vidx export segments --video vtest.avi --format vtt -o vtest.vtt\n"
+      "  vidx export segments --format srt -o subtitles/      # a file per video into an existing folder");
+  AddDbOption(segments, &so->db_path);
+  segments->add_option("--format", so->format, "csv, json, vtt or srt")
+      ->check(CLI::IsMember({"csv", "json", "vtt", "srt"}))
+      ->capture_default_str();
+  segments->add_option("--video", so->video, "only this video: its id, path or file name");
+  segments->add_option("--label", so->label, "only this label");
+  segments->add_option("--min-score", so->min_score, "only segments scoring at least this")->check(CLI::Range(0.0, 1.0));
+  segments->add_option("-o,--output", so->output, "file (or, for vtt/srt, an existing folder); default stdout");
+  return [o, so, tracks, segments, &ctx]() {
     if (tracks->parsed()) return RunExportTracks(*o, ctx);
+    if (segments->parsed()) return RunExportSegments(*so, ctx);
     return kExitUsage;
   };
 }

@@ -449,6 +449,87 @@ StatusOr<std::vector<TrackPoint>> IndexDb::LoadTrackPoints(int64_t track_id) {
   return points;
 }
 
+namespace {
+
+constexpr const char* kSegmentColumns =
+    "s.id, s.video_id, v.path, s.track_id, t.local_id, s.label, s.start_frame, s.end_frame, s.start_ms, "
+    "s.end_ms, s.score, s.margin, s.model_id FROM segments s JOIN videos v ON v.id = s.video_id "
+    "JOIN tracks t ON t.id = s.track_id";
+
+SegmentRecord ReadSegmentRow(const Statement& s) {
+  SegmentRecord r;
+  r.id = s.ColumnInt(0);
+  r.video_id = s.ColumnInt(1);
+  r.video_path = s.ColumnText(2);
+  r.track_id = s.ColumnInt(3);
+  r.track_local_id = s.ColumnInt(4);
+  r.label = s.ColumnText(5);
+  r.start_frame = s.ColumnInt(6);
+  r.end_frame = s.ColumnInt(7);
+  r.start_ms = s.ColumnDouble(8);
+  r.end_ms = s.ColumnDouble(9);
+  r.score = s.ColumnDouble(10);
+  r.margin = s.ColumnDouble(11);
+  if (!s.ColumnIsNull(12)) r.model_id = s.ColumnInt(12);
+  return r;
+}
+
+std::string IdsJson(const std::vector<int64_t>& ids) {
+  std::string json = "[";
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (i) json += ",";
+    json += std::to_string(ids[i]);
+  }
+  return json + "]";
+}
+
+}  // namespace
+
+StatusOr<std::vector<SegmentRecord>> IndexDb::SearchSegments(const SegmentFilter& filter) {
+  // Two fixed statements (by score, by time); all values are bound. With a
+  // label, the (label, score DESC) index serves the best-first order directly.
+  const std::string where =
+      " WHERE (?1 = '' OR s.label = ?1) AND (?2 = '[]' OR s.video_id IN (SELECT value FROM json_each(?2))) "
+      "AND s.score >= ?3 AND (s.end_ms - s.start_ms) >= ?4 AND (?5 IS NULL OR s.end_ms >= ?5) "
+      "AND (?6 IS NULL OR s.start_ms <= ?6) ";
+  const std::string order = filter.best_first ? "ORDER BY s.score DESC, s.id " : "ORDER BY v.path, s.start_ms, s.id ";
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(std::string("SELECT ") + kSegmentColumns + where + order + "LIMIT ?7"));
+  s->Bind(1, filter.label).Bind(2, IdsJson(filter.video_ids)).Bind(3, filter.min_score);
+  s->Bind(4, filter.min_duration_ms).Bind(5, filter.from_ms).Bind(6, filter.to_ms).Bind(7, filter.limit);
+  std::vector<SegmentRecord> out;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    out.push_back(ReadSegmentRow(*s));
+  }
+  s->Reset();
+  return out;
+}
+
+StatusOr<std::optional<SegmentRecord>> IndexDb::GetSegment(int64_t segment_id) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(std::string("SELECT ") + kSegmentColumns + " WHERE s.id = ?1"));
+  s->Bind(1, segment_id);
+  VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+  std::optional<SegmentRecord> r;
+  if (row) r = ReadSegmentRow(*s);
+  s->Reset();
+  return r;
+}
+
+StatusOr<std::vector<LabelSummary>> IndexDb::ListLabels() {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached("SELECT label, count(*), sum(end_ms - start_ms), count(DISTINCT video_id) "
+                                    "FROM segments GROUP BY label ORDER BY sum(end_ms - start_ms) DESC, label"));
+  std::vector<LabelSummary> out;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    out.push_back({s->ColumnText(0), s->ColumnInt(1), s->ColumnDouble(2), s->ColumnInt(3)});
+  }
+  s->Reset();
+  return out;
+}
+
 StatusOr<int64_t> IndexDb::CountRows(const std::string& table) {
   VIDX_CHECK(KnownTables().count(table)) << "unknown table " << table;
   return db_->QueryInt("SELECT count(*) FROM " + table);

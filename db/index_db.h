@@ -83,6 +83,42 @@ struct TrackFilter {
   int64_t limit = -1;                   // < 0: no limit.
 };
 
+struct SegmentRecord {
+  int64_t id = 0;
+  int64_t video_id = 0;
+  std::string video_path;
+  int64_t track_id = 0;
+  int64_t track_local_id = 0;
+  std::string label;
+  int64_t start_frame = 0;
+  int64_t end_frame = 0;
+  double start_ms = 0;
+  double end_ms = 0;
+  double score = 0;
+  double margin = 0;
+  std::optional<int64_t> model_id;
+
+  double DurationMs() const { return end_ms - start_ms; }
+};
+
+struct SegmentFilter {
+  std::string label;                    // Empty: any label.
+  std::vector<int64_t> video_ids;       // Empty: all videos.
+  double min_score = 0;
+  double min_duration_ms = 0;
+  std::optional<double> from_ms;        // Segments ending before this are left out.
+  std::optional<double> to_ms;          // Segments starting after this are left out.
+  int64_t limit = -1;                   // < 0: no limit.
+  bool best_first = true;               // Order by score (else by video and time).
+};
+
+struct LabelSummary {
+  std::string label;
+  int64_t segments = 0;
+  double total_ms = 0;
+  int64_t videos = 0;
+};
+
 struct RunRecord {
   int64_t id = 0;
   std::string command;
@@ -128,6 +164,12 @@ class IndexDb {
   // Tracks.
   StatusOr<std::vector<TrackRecord>> ListTracks(const TrackFilter& filter);
   StatusOr<std::vector<TrackPoint>> LoadTrackPoints(int64_t track_id);
+
+  // Action segments.
+  StatusOr<std::vector<SegmentRecord>> SearchSegments(const SegmentFilter& filter);
+  StatusOr<std::optional<SegmentRecord>> GetSegment(int64_t segment_id);
+  // Labels with their segment counts and total time, most time first.
+  StatusOr<std::vector<LabelSummary>> ListLabels();
 
   // Counts rows of a table (for summaries and tests). `table` must be one of
   // the schema's tables.

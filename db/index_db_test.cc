@@ -282,5 +282,73 @@ TEST(IndexDbTest, ReindexReplacesRowsAndKeepsVideoId) {
   EXPECT_EQ(*(*reader)->CountRows("tracks"), 2);
 }
 
+ActionSegment Seg(int64_t track, const std::string& label, double start_s, double end_s, double score) {
+  ActionSegment s;
+  s.track_local_id = track;
+  s.label = label;
+  s.start_ms = start_s * 1000;
+  s.end_ms = end_s * 1000;
+  s.start_frame = static_cast<int64_t>(start_s * 10);
+  s.end_frame = static_cast<int64_t>(end_s * 10);
+  s.score = score;
+  s.margin = 0.1;
+  return s;
+}
+
+TEST(IndexDbTest, SegmentSearchFiltersAndRanks) {
+  auto db = IndexDb::Open(":memory:");
+  ASSERT_TRUE(db.ok());
+  VideoIndexData a = MakeVideo("/v/a.avi", 2);
+  a.segments = {Seg(1, "walk", 0, 1.5, 0.7), Seg(1, "run", 1.5, 1.9, 0.9), Seg(2, "walk", 1.0, 2.9, 0.8)};
+  VideoIndexData b = MakeVideo("/v/b.avi", 1);
+  b.segments = {Seg(1, "walk", 0.2, 1.2, 0.95)};
+  auto ida = (*db)->StoreVideo(a);
+  auto idb = (*db)->StoreVideo(b);
+  ASSERT_TRUE(ida.ok() && idb.ok());
+
+  SegmentFilter walk;
+  walk.label = "walk";
+  auto found = (*db)->SearchSegments(walk);
+  ASSERT_TRUE(found.ok());
+  ASSERT_EQ(found->size(), 3u);
+  EXPECT_DOUBLE_EQ((*found)[0].score, 0.95);  // best first
+  EXPECT_EQ((*found)[0].video_path, "/v/b.avi");
+  EXPECT_DOUBLE_EQ((*found)[2].score, 0.7);
+  EXPECT_EQ((*found)[1].track_local_id, 2);
+
+  walk.min_score = 0.75;
+  EXPECT_EQ((*db)->SearchSegments(walk)->size(), 2u);
+  walk.min_score = 0;
+  walk.min_duration_ms = 1100;  // 1.5 s and 1.9 s long
+  EXPECT_EQ((*db)->SearchSegments(walk)->size(), 2u);
+  walk.min_duration_ms = 0;
+  walk.from_ms = 1600;  // only the one ending at 2.9 s
+  EXPECT_EQ((*db)->SearchSegments(walk)->size(), 1u);
+  walk.from_ms.reset();
+  walk.video_ids = {*ida};
+  walk.limit = 1;
+  auto one = (*db)->SearchSegments(walk);
+  ASSERT_EQ(one->size(), 1u);
+  EXPECT_DOUBLE_EQ((*one)[0].score, 0.8);
+
+  SegmentFilter none;
+  none.label = "swim";
+  EXPECT_TRUE((*db)->SearchSegments(none)->empty());
+
+  auto seg = (*db)->GetSegment((*found)[0].id);
+  ASSERT_TRUE(seg.ok() && seg->has_value());
+  EXPECT_EQ((*seg)->label, "walk");
+  EXPECT_FALSE((*db)->GetSegment(999999)->has_value());
+
+  auto labels = (*db)->ListLabels();
+  ASSERT_TRUE(labels.ok());
+  ASSERT_EQ(labels->size(), 2u);
+  EXPECT_EQ((*labels)[0].label, "walk");
+  EXPECT_EQ((*labels)[0].segments, 3);
+  EXPECT_NEAR((*labels)[0].total_ms, 1500 + 1900 + 1000, 1e-9);
+  EXPECT_EQ((*labels)[0].videos, 2);
+  EXPECT_EQ((*labels)[1].label, "run");
+}
+
 }  // namespace
 }  // namespace vidx

@@ -10,3 +10,6 @@ vidx_add_test(index_integration_test SOURCES index_integration_test.cc
 
 vidx_add_test(interrupt_test SOURCES interrupt_test.cc
   LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json)
+
+vidx_add_test(search_cli_test SOURCES search_cli_test.cc
+  LIBS vidx_cli_runner vidx_db nlohmann_json::nlohmann_json)

@@ -1,0 +1,180 @@
+// vidx search LABEL : every segment where someone does LABEL, best first.
+// vidx labels       : the labels in the index with counts and total time.
+#include <memory>
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli.h"
+#include "cli/output.h"
+#include "db/index_db.h"
+
+namespace vidx {
+namespace {
+
+struct SearchOptions {
+  std::string db_path = "vidx.db";
+  std::string label;
+  std::string video;
+  double min_score = 0;
+  double min_duration_s = 0;
+  std::string from;
+  std::string to;
+  int64_t limit = 50;
+  bool json = false;
+  bool csv = false;
+};
+
+// Labels a user may search for: those found in segments and those any stored
+// model can produce.
+StatusOr<std::set<std::string>> KnownLabels(IndexDb* db) {
+  std::set<std::string> labels;
+  VIDX_ASSIGN_OR_RETURN(auto summaries, db->ListLabels());
+  for (const LabelSummary& l : summaries) labels.insert(l.label);
+  VIDX_ASSIGN_OR_RETURN(auto stmt, db->database()->Prepare("SELECT labels_json FROM models"));
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, stmt->Step());
+    if (!row) break;
+    const auto j = nlohmann::json::parse(stmt->ColumnText(0), nullptr, false);
+    if (j.is_array()) {
+      for (const auto& l : j) {
+        if (l.is_string()) labels.insert(l.get<std::string>());
+      }
+    }
+  }
+  return labels;
+}
+
+int RunSearch(const SearchOptions& o, CliContext& ctx) {
+  SegmentFilter f;
+  f.label = o.label;
+  f.min_score = o.min_score;
+  f.min_duration_ms = o.min_duration_s * 1000;
+  f.limit = o.limit;
+  for (auto [text, slot] : {std::pair{o.from, &f.from_ms}, std::pair{o.to, &f.to_ms}}) {
+    if (text.empty()) continue;
+    auto ms = ParseTimeMs(text);
+    if (!ms.ok()) return ReportError(ctx, ms.status());
+    *slot = *ms;
+  }
+  if (f.from_ms && f.to_ms && *f.from_ms > *f.to_ms) {
+    return ReportError(ctx, Status::InvalidArgument("--from " + o.from + " is after --to " + o.to));
+  }
+  if (o.json && o.csv) return ReportError(ctx, Status::InvalidArgument("choose one of --json and --csv"));
+
+  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  if (!db.ok()) return ReportError(ctx, db.status());
+  auto known = KnownLabels(db->get());
+  if (!known.ok()) return ReportError(ctx, known.status());
+  if (!known->count(o.label)) {
+    std::string list;
+    for (const std::string& l : *known) list += (list.empty() ? "" : ", ") + l;
+    return ReportError(ctx, Status::NotFound("unknown label '" + o.label + "'; " +
+                                             (list.empty() ? "the index has no action segments yet"
+                                                           : "labels in this index: " + list)));
+  }
+  if (!o.video.empty()) {
+    auto ids = (*db)->ResolveVideos(o.video);
+    if (!ids.ok()) return ReportError(ctx, ids.status());
+    if (ids->empty()) return ReportError(ctx, Status::NotFound("no indexed video matches '" + o.video + "'"));
+    f.video_ids = *ids;
+  }
+  auto found = (*db)->SearchSegments(f);
+  if (!found.ok()) return ReportError(ctx, found.status());
+
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const SegmentRecord& s : *found) {
+      j.push_back({{"segment", s.id}, {"video", s.video_path}, {"track", s.track_local_id}, {"label", s.label},
+                   {"start", FormatHms(s.start_ms)}, {"end", FormatHms(s.end_ms)}, {"start_ms", s.start_ms},
+                   {"end_ms", s.end_ms}, {"start_frame", s.start_frame}, {"end_frame", s.end_frame},
+                   {"duration_ms", s.DurationMs()}, {"score", s.score}, {"margin", s.margin}});
+    }
+    ctx.out << j.dump(2) << std::endl;
+    return kExitOk;
+  }
+  if (o.csv) {
+    WriteCsvRow(ctx.out, {"segment", "video", "track", "label", "start", "end", "duration_s", "score", "margin"});
+    for (const SegmentRecord& s : *found) {
+      WriteCsvRow(ctx.out, {std::to_string(s.id), s.video_path, std::to_string(s.track_local_id), s.label,
+                            FormatHms(s.start_ms), FormatHms(s.end_ms), FormatFixed(s.DurationMs() / 1000, 3),
+                            FormatFixed(s.score, 4), FormatFixed(s.margin, 4)});
+    }
+    return kExitOk;
+  }
+  if (found->empty()) {
+    ctx.out << "No '" << o.label << "' segments match.\n";
+    return kExitOk;
+  }
+  Table t({"SEGMENT", "VIDEO", "TRACK", "START", "END", "DURATION", "SCORE"});
+  for (size_t c : {0, 2, 5, 6}) t.RightAlign(c);
+  for (const SegmentRecord& s : *found) {
+    t.AddRow({std::to_string(s.id), BaseName(s.video_path), std::to_string(s.track_local_id), FormatHms(s.start_ms),
+              FormatHms(s.end_ms), FormatDuration(s.DurationMs()), FormatFixed(s.score, 2)});
+  }
+  t.Print(ctx.out);
+  ctx.out << found->size() << " segment" << (found->size() == 1 ? "" : "s")
+          << (static_cast<int64_t>(found->size()) == o.limit ? " (limit reached; see --limit)" : "") << "\n";
+  return kExitOk;
+}
+
+struct LabelsOptions {
+  std::string db_path = "vidx.db";
+  bool json = false;
+};
+
+int RunLabels(const LabelsOptions& o, CliContext& ctx) {
+  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  if (!db.ok()) return ReportError(ctx, db.status());
+  auto labels = (*db)->ListLabels();
+  if (!labels.ok()) return ReportError(ctx, labels.status());
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const LabelSummary& l : *labels) {
+      j.push_back({{"label", l.label}, {"segments", l.segments}, {"total_ms", l.total_ms}, {"videos", l.videos}});
+    }
+    ctx.out << j.dump(2) << std::endl;
+    return kExitOk;
+  }
+  if (labels->empty()) {
+    ctx.out << "No action segments in " << o.db_path << ".\n";
+    return kExitOk;
+  }
+  Table t({"LABEL", "SEGMENTS", "TOTAL TIME", "VIDEOS"});
+  for (size_t c : {1, 2, 3}) t.RightAlign(c);
+  for (const LabelSummary& l : *labels) {
+    t.AddRow({l.label, std::to_string(l.segments), FormatDuration(l.total_ms), std::to_string(l.videos)});
+  }
+  t.Print(ctx.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx) {
+  auto o = std::make_shared<SearchOptions>();
+  CLI::App* sub = app.add_subcommand("search", "Find every segment of an action, best first");
+  sub->footer("Examples:\n  vidx search run --min-duration 1 --limit 20\n  vidx search walk --video cam2.mp4 --from 1:00:00 --csv");
+  sub->add_option("label", o->label, "the action, e.g. walk or run (see `vidx labels`)")->required();
+  AddDbOption(sub, &o->db_path);
+  sub->add_option("--video", o->video, "only this video: its id, path or file name");
+  sub->add_option("--min-score", o->min_score, "only segments scoring at least this, 0..1")->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--min-duration", o->min_duration_s, "only segments at least this long, seconds")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--from", o->from, "only segments at or after this time (s, MM:SS or HH:MM:SS.mmm)");
+  sub->add_option("--to", o->to, "only segments at or before this time");
+  sub->add_option("--limit", o->limit, "at most this many segments (-1: all)")->capture_default_str();
+  sub->add_flag("--json", o->json, "print JSON");
+  sub->add_flag("--csv", o->csv, "print CSV");
+  return [o, &ctx]() { return RunSearch(*o, ctx); };
+}
+
+CommandFn RegisterLabelsCommand(CLI::App& app, CliContext& ctx) {
+  auto o = std::make_shared<LabelsOptions>();
+  CLI::App* sub = app.add_subcommand("labels", "List the action labels in the index with counts and total time");
+  AddDbOption(sub, &o->db_path);
+  sub->add_flag("--json", o->json, "print JSON");
+  return [o, &ctx]() { return RunLabels(*o, ctx); };
+}
+
+}  // namespace vidx

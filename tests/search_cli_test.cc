@@ -1,0 +1,150 @@
+// `vidx search`, `vidx labels` and `vidx export segments` on an index whose
+// segments are known exactly.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "db/index_db.h"
+#include "tests/cli_runner.h"
+
+namespace vidx {
+namespace {
+
+using testing::CliResult;
+using testing::RunVidx;
+using testing::TempDir;
+
+VideoIndexData VideoWithSegments(const std::string& path) {
+  VideoIndexData d;
+  d.info.path = path;
+  d.info.fingerprint = "f";
+  d.info.fps = 10;
+  d.info.frame_count = 600;
+  for (int id = 1; id <= 2; ++id) {
+    Track t;
+    t.local_id = id;
+    t.kind = kTrackKindPedestrian;
+    for (int f = 0; f < 600; f += 10) {
+      TrackPoint p;
+      p.frame_index = f;
+      p.timestamp_ms = f * 100.0;
+      p.box = BoxPx{10.0 * id, 20, 30, 80};
+      t.points.push_back(p);
+    }
+    d.tracks.push_back(t);
+  }
+  auto seg = [](int64_t track, const char* label, double s0, double s1, double score) {
+    ActionSegment s;
+    s.track_local_id = track;
+    s.label = label;
+    s.start_ms = s0 * 1000;
+    s.end_ms = s1 * 1000;
+    s.start_frame = static_cast<int64_t>(s0 * 10);
+    s.end_frame = static_cast<int64_t>(s1 * 10);
+    s.score = score;
+    return s;
+  };
+  d.segments = {seg(1, "walk", 0, 12.5, 0.81), seg(1, "run", 12.5, 15.0, 0.92), seg(2, "walk", 3, 40, 0.66),
+                seg(2, "run", 41, 43.25, 0.55)};
+  return d;
+}
+
+class SearchCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto db = IndexDb::Open(db_path_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE((*db)->StoreVideo(VideoWithSegments("/archive/cam1.avi")).ok());
+    ASSERT_TRUE((*db)->StoreVideo(VideoWithSegments("/archive/cam2.avi")).ok());
+  }
+  TempDir dir_{"search"};
+  std::string db_path_ = dir_.File("vidx.db");
+};
+
+TEST_F(SearchCliTest, FindsSegmentsBestFirstWithFilters) {
+  CliResult r = RunVidx({"search", "run", "--db", db_path_, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 4u);
+  EXPECT_DOUBLE_EQ(j[0]["score"].get<double>(), 0.92);
+  EXPECT_EQ(j[0]["start"], "00:00:12.500");
+  EXPECT_EQ(j[0]["end"], "00:00:15.000");
+  EXPECT_DOUBLE_EQ(j[3]["score"].get<double>(), 0.55);
+
+  r = RunVidx({"search", "run", "--db", db_path_, "--json", "--video", "cam2.avi", "--min-score", "0.6"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["video"], "/archive/cam2.avi");
+
+  r = RunVidx({"search", "walk", "--db", db_path_, "--json", "--min-duration", "20", "--from", "0:30"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out).size(), 2u);  // track 2's 37 s walk, in each video
+
+  r = RunVidx({"search", "walk", "--db", db_path_, "--limit", "1"});
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("00:00:00.000"), std::string::npos) << r.out;  // best walk (0.81) starts at 0
+  EXPECT_NE(r.out.find("limit reached"), std::string::npos);
+
+  r = RunVidx({"search", "walk", "--db", db_path_, "--csv"});
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_EQ(r.out.rfind("segment,video,track,label,start,end,duration_s,score,margin\n", 0), 0u) << r.out;
+}
+
+TEST_F(SearchCliTest, UnknownLabelEmptyResultAndBadRanges) {
+  CliResult unknown = RunVidx({"search", "swim", "--db", db_path_});
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.err.find("unknown label 'swim'"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("run, walk"), std::string::npos) << unknown.err;
+
+  CliResult empty = RunVidx({"search", "run", "--db", db_path_, "--min-score", "0.99"});
+  EXPECT_EQ(empty.exit_code, 0) << "nothing found is not an error";
+  EXPECT_NE(empty.out.find("No 'run' segments match"), std::string::npos);
+
+  EXPECT_EQ(RunVidx({"search", "run", "--db", db_path_, "--from", "2:00", "--to", "1:00"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"search", "run", "--db", db_path_, "--from", "soon"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"search", "run", "--db", db_path_, "--min-score", "7"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"search", "--db", db_path_}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"search", "run", "--db", db_path_, "--video", "cam9.avi"}).exit_code, 1);
+}
+
+TEST_F(SearchCliTest, LabelsSummariseCountsAndTime) {
+  CliResult r = RunVidx({"labels", "--db", db_path_, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["label"], "walk");
+  EXPECT_EQ(j[0]["segments"], 4);
+  EXPECT_DOUBLE_EQ(j[0]["total_ms"].get<double>(), 2 * (12500 + 37000));
+  EXPECT_EQ(j[1]["label"], "run");
+  EXPECT_DOUBLE_EQ(j[1]["total_ms"].get<double>(), 2 * (2500 + 2250));
+}
+
+TEST_F(SearchCliTest, ExportsSubtitlesPerVideo) {
+  CliResult vtt = RunVidx({"export", "segments", "--db", db_path_, "--video", "cam1.avi", "--format", "vtt"});
+  ASSERT_EQ(vtt.exit_code, 0) << vtt.err;
+  EXPECT_EQ(vtt.out.rfind("WEBVTT\n\n1\n00:00:00.000 --> 00:00:12.500\nperson 1: walk (0.81)\n", 0), 0u) << vtt.out;
+
+  CliResult srt = RunVidx({"export", "segments", "--db", db_path_, "--video", "cam1.avi", "--format", "srt"});
+  ASSERT_EQ(srt.exit_code, 0);
+  EXPECT_NE(srt.out.find("00:00:41,000 --> 00:00:43,250\nperson 2: run (0.55)"), std::string::npos) << srt.out;
+
+  // Two videos need a folder.
+  EXPECT_EQ(RunVidx({"export", "segments", "--db", db_path_, "--format", "vtt"}).exit_code, 2);
+  CliResult folder = RunVidx({"export", "segments", "--db", db_path_, "--format", "vtt", "-o", dir_.path()});
+  ASSERT_EQ(folder.exit_code, 0) << folder.err;
+  std::ifstream cam2(dir_.File("cam2.vtt"));
+  std::stringstream text;
+  text << cam2.rdbuf();
+  EXPECT_EQ(text.str().rfind("WEBVTT", 0), 0u);
+  EXPECT_NE(text.str().find("person 2: walk"), std::string::npos);
+
+  CliResult csv = RunVidx({"export", "segments", "--db", db_path_, "--format", "csv", "--label", "run"});
+  ASSERT_EQ(csv.exit_code, 0);
+  EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 5);  // header + 4 runs
+}
+
+}  // namespace
+}  // namespace vidx
