@@ -91,6 +91,17 @@ const std::set<std::string>& KnownTables() {
   return tables;
 }
 
+// The id list of a filter as a JSON array, bound as one value and expanded
+// by json_each, so the statement text never depends on the list.
+std::string IdsJson(const std::vector<int64_t>& ids) {
+  std::string json = "[";
+  for (size_t i = 0; i < ids.size(); ++i) {
+    if (i) json += ",";
+    json += std::to_string(ids[i]);
+  }
+  return json + "]";
+}
+
 }  // namespace
 
 std::string UtcNowIso8601() {
@@ -380,25 +391,24 @@ StatusOr<int64_t> IndexDb::StoreVideo(const VideoIndexData& data) {
 }
 
 StatusOr<std::vector<TrackRecord>> IndexDb::ListTracks(const TrackFilter& filter) {
-  // The video id list is bound as a JSON array and expanded by json_each, so
-  // the statement text never depends on user input.
-  std::string ids_json = "[";
-  for (size_t i = 0; i < filter.video_ids.size(); ++i) {
-    if (i) ids_json += ",";
-    ids_json += std::to_string(filter.video_ids[i]);
-  }
-  ids_json += "]";
-  VIDX_ASSIGN_OR_RETURN(
-      Statement * s,
-      db_->Cached("SELECT t.id, t.video_id, v.path, t.local_id, t.kind, t.first_frame, t.last_frame, t.start_ms, "
-                  "t.end_ms, t.num_points, t.path_length_px, t.path_length_m, t.mean_speed_mps, t.mean_width_px, "
-                  "t.mean_height_px FROM tracks t JOIN videos v ON v.id = t.video_id "
-                  "WHERE (?1 = '[]' OR t.video_id IN (SELECT value FROM json_each(?1))) "
-                  "AND (t.end_ms - t.start_ms) >= ?2 AND (?3 IS NULL OR t.end_ms >= ?3) "
-                  "AND (?4 IS NULL OR t.start_ms <= ?4) AND (?5 = '' OR t.kind = ?5) "
-                  "ORDER BY v.path, t.start_ms, t.local_id LIMIT ?6"));
-  s->Bind(1, ids_json).Bind(2, filter.min_duration_ms).Bind(3, filter.from_ms).Bind(4, filter.to_ms);
-  s->Bind(5, filter.kind).Bind(6, filter.limit);
+  // Fixed fragments per filter that is set (see SearchSegments); all values bound.
+  std::string sql =
+      "SELECT t.id, t.video_id, v.path, t.local_id, t.kind, t.first_frame, t.last_frame, t.start_ms, "
+      "t.end_ms, t.num_points, t.path_length_px, t.path_length_m, t.mean_speed_mps, t.mean_width_px, "
+      "t.mean_height_px FROM tracks t JOIN videos v ON v.id = t.video_id WHERE 1";
+  if (!filter.video_ids.empty()) sql += " AND t.video_id IN (SELECT value FROM json_each(?1))";
+  if (filter.min_duration_ms > 0) sql += " AND (t.end_ms - t.start_ms) >= ?2";
+  if (filter.from_ms) sql += " AND t.end_ms >= ?3";
+  if (filter.to_ms) sql += " AND t.start_ms <= ?4";
+  if (!filter.kind.empty()) sql += " AND t.kind = ?5";
+  sql += " ORDER BY v.path, t.start_ms, t.local_id LIMIT ?6";
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(sql));
+  if (!filter.video_ids.empty()) s->Bind(1, IdsJson(filter.video_ids));
+  if (filter.min_duration_ms > 0) s->Bind(2, filter.min_duration_ms);
+  if (filter.from_ms) s->Bind(3, *filter.from_ms);
+  if (filter.to_ms) s->Bind(4, *filter.to_ms);
+  if (!filter.kind.empty()) s->Bind(5, filter.kind);
+  s->Bind(6, filter.limit);
   std::vector<TrackRecord> tracks;
   while (true) {
     VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
@@ -474,28 +484,30 @@ SegmentRecord ReadSegmentRow(const Statement& s) {
   return r;
 }
 
-std::string IdsJson(const std::vector<int64_t>& ids) {
-  std::string json = "[";
-  for (size_t i = 0; i < ids.size(); ++i) {
-    if (i) json += ",";
-    json += std::to_string(ids[i]);
-  }
-  return json + "]";
-}
-
 }  // namespace
 
 StatusOr<std::vector<SegmentRecord>> IndexDb::SearchSegments(const SegmentFilter& filter) {
-  // Two fixed statements (by score, by time); all values are bound. With a
-  // label, the (label, score DESC) index serves the best-first order directly.
-  const std::string where =
-      " WHERE (?1 = '' OR s.label = ?1) AND (?2 = '[]' OR s.video_id IN (SELECT value FROM json_each(?2))) "
-      "AND s.score >= ?3 AND (s.end_ms - s.start_ms) >= ?4 AND (?5 IS NULL OR s.end_ms >= ?5) "
-      "AND (?6 IS NULL OR s.start_ms <= ?6) ";
-  const std::string order = filter.best_first ? "ORDER BY s.score DESC, s.id " : "ORDER BY v.path, s.start_ms, s.id ";
-  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(std::string("SELECT ") + kSegmentColumns + where + order + "LIMIT ?7"));
-  s->Bind(1, filter.label).Bind(2, IdsJson(filter.video_ids)).Bind(3, filter.min_score);
-  s->Bind(4, filter.min_duration_ms).Bind(5, filter.from_ms).Bind(6, filter.to_ms).Bind(7, filter.limit);
+  // The statement is assembled from fixed fragments, one per filter that is
+  // set, so that SQLite can use the (label, score DESC, ...) index (a
+  // condition like "?1 = '' OR label = ?1" would defeat it). Every value is
+  // bound; no user text reaches the SQL. Each combination is prepared once.
+  std::string sql = std::string("SELECT ") + kSegmentColumns + " WHERE 1";
+  if (!filter.label.empty()) sql += " AND s.label = ?1";
+  if (!filter.video_ids.empty()) sql += " AND s.video_id IN (SELECT value FROM json_each(?2))";
+  if (filter.min_score > 0) sql += " AND s.score >= ?3";
+  if (filter.min_duration_ms > 0) sql += " AND (s.end_ms - s.start_ms) >= ?4";
+  if (filter.from_ms) sql += " AND s.end_ms >= ?5";
+  if (filter.to_ms) sql += " AND s.start_ms <= ?6";
+  sql += filter.best_first ? " ORDER BY s.score DESC, s.id" : " ORDER BY v.path, s.start_ms, s.id";
+  sql += " LIMIT ?7";
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(sql));
+  if (!filter.label.empty()) s->Bind(1, filter.label);
+  if (!filter.video_ids.empty()) s->Bind(2, IdsJson(filter.video_ids));
+  if (filter.min_score > 0) s->Bind(3, filter.min_score);
+  if (filter.min_duration_ms > 0) s->Bind(4, filter.min_duration_ms);
+  if (filter.from_ms) s->Bind(5, *filter.from_ms);
+  if (filter.to_ms) s->Bind(6, *filter.to_ms);
+  s->Bind(7, filter.limit);
   std::vector<SegmentRecord> out;
   while (true) {
     VIDX_ASSIGN_OR_RETURN(bool row, s->Step());

@@ -98,6 +98,7 @@ CREATE TABLE blob_events (
   track_id     INTEGER REFERENCES tracks(id) ON DELETE SET NULL
 );
 CREATE INDEX blob_events_by_video ON blob_events(video_id, frame_index);
+CREATE INDEX blob_events_by_track ON blob_events(track_id);
 
 CREATE TABLE models (
   id              INTEGER PRIMARY KEY,
@@ -125,7 +126,10 @@ CREATE TABLE segments (
   model_id     INTEGER REFERENCES models(id) ON DELETE SET NULL,
   run_id       INTEGER REFERENCES runs(id) ON DELETE SET NULL
 );
-CREATE INDEX segments_by_label ON segments(label, score DESC);
+-- Covering for `vidx search LABEL` (best first, with duration/time/video
+-- filters) and for the per-label totals of `vidx labels`.
+CREATE INDEX segments_by_label ON segments(label, score DESC, start_ms, end_ms, video_id);
+CREATE INDEX segments_by_track ON segments(track_id);
 CREATE INDEX segments_by_video ON segments(video_id, start_ms);
 
 CREATE TABLE samples (
@@ -144,6 +148,8 @@ CREATE TABLE samples (
   created_at   TEXT NOT NULL
 );
 CREATE INDEX samples_by_label ON samples(label);
+CREATE INDEX samples_by_segment ON samples(segment_id);
+CREATE INDEX samples_by_video ON samples(video_id);
 )sql";
 
 }  // namespace

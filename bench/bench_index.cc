@@ -1,0 +1,130 @@
+// Benchmark: what indexing a video costs compared with only decoding it,
+// measured in the same run on the same machine.
+//
+//   bench_index [VIDEO] [--repeat N] [--json]
+//
+// For each repetition it times (1) decode only (VideoSource, every frame),
+// (2) decode + Tracker, (3) the whole `RunIndex` into a fresh SQLite index
+// (decode, track, store). Reports medians, the ratios (2)/(1) and (3)/(1),
+// frames per second, and the tracker's own time per frame ((2) - (1)).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "db/index_db.h"
+#include "indexer/indexer.h"
+#include "indexer/video_source.h"
+#include "tracker/tracker.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+int64_t DecodeOnly(const std::string& path) {
+  auto source = vidx::VideoSource::Open(path);
+  if (!source.ok()) {
+    std::cerr << "bench_index: " << path << ": " << source.status().message() << "\n";
+    std::exit(1);
+  }
+  vidx::DecodedFrame frame;
+  int64_t n = 0;
+  while ((*source)->Read(&frame)) ++n;
+  return n;
+}
+
+void DecodeAndTrack(const std::string& path) {
+  auto source = vidx::VideoSource::Open(path);
+  vidx::Tracker tracker{vidx::TrackerOptions{}};
+  vidx::DecodedFrame frame;
+  while ((*source)->Read(&frame)) tracker.ProcessFrame(frame.bgr, frame.index, frame.timestamp_ms);
+  tracker.Finish();
+}
+
+void IndexIntoFreshDb(const std::string& path) {
+  const std::string db_path = std::filesystem::temp_directory_path() / ("vidx_bench_" + std::to_string(getpid()) + ".db");
+  std::filesystem::remove(db_path);
+  auto db = vidx::IndexDb::Open(db_path);
+  vidx::IndexOptions options;
+  auto report = vidx::RunIndex(db->get(), {path}, {}, options);
+  if (!report.ok() || report->Count(vidx::VideoOutcomeKind::kIndexed) != 1) {
+    std::cerr << "bench_index: indexing failed\n";
+    std::exit(1);
+  }
+  db->reset();
+  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db_path + suffix);
+}
+
+template <typename Fn>
+double TimeIt(Fn fn) {
+  const auto start = Clock::now();
+  fn();
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  std::string video = std::string(VIDX_SOURCE_DIR) + "/../shared/data/pets09-s2l1/vtest.avi";
+  int repeat = 3;
+  bool json = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--json") json = true;
+    else if (a == "--help") {
+      std::cout << "usage: bench_index [VIDEO] [--repeat N] [--json]\n";
+      return 0;
+    } else video = a;
+  }
+  if (!std::filesystem::exists(video)) {
+    std::cerr << "bench_index: no video at " << video << " (give one as the first argument)\n";
+    return 1;
+  }
+  int64_t frames = 0;
+  std::vector<double> decode, track, index;
+  for (int r = 0; r < repeat; ++r) {
+    decode.push_back(TimeIt([&] { frames = DecodeOnly(video); }));
+    track.push_back(TimeIt([&] { DecodeAndTrack(video); }));
+    index.push_back(TimeIt([&] { IndexIntoFreshDb(video); }));
+  }
+  const double d = Median(decode), t = Median(track), x = Median(index);
+  const double tracker_ms = (t - d) / frames * 1000.0;
+  nlohmann::json j = {{"video", video},
+                      {"frames", frames},
+                      {"repeat", repeat},
+                      {"hardware_threads", std::thread::hardware_concurrency()},
+                      {"decode_s", d},
+                      {"decode_track_s", t},
+                      {"index_s", x},
+                      {"track_over_decode", t / d},
+                      {"index_over_decode", x / d},
+                      {"decode_fps", frames / d},
+                      {"index_fps", frames / x},
+                      {"tracker_ms_per_frame", tracker_ms}};
+  if (json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("video            %s (%lld frames)\n", video.c_str(), static_cast<long long>(frames));
+  std::printf("repetitions      %d (medians below)\n", repeat);
+  std::printf("decode only      %7.2f s  %7.1f frames/s\n", d, frames / d);
+  std::printf("decode + track   %7.2f s  %7.1f frames/s  %.2fx decode\n", t, frames / t, t / d);
+  std::printf("vidx index       %7.2f s  %7.1f frames/s  %.2fx decode\n", x, frames / x, x / d);
+  std::printf("tracker alone    %7.2f ms per frame (excluding decoding)\n", tracker_ms);
+  return 0;
+}
