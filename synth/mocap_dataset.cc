@@ -1,0 +1,290 @@
+#include "synth/mocap_dataset.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "synth/bvh.h"
+
+namespace vidx {
+namespace {
+
+// Splits one CSV line; fields may be double-quoted ("" inside quotes is a quote).
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else if (c != '\r') {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+bool ToDouble(const std::string& s, double* v) {
+  try {
+    size_t used = 0;
+    *v = std::stod(s, &used);
+    return used == s.size();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// FNV-1a, stable across platforms, to derive per-take seeds.
+uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ULL) {
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+std::vector<std::string> SplitLabels(const std::string& labels) {
+  std::vector<std::string> out;
+  std::stringstream in(labels);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+}  // namespace
+
+Status MocapDatasetOptions::Validate() const {
+  if (!(fps > 0 && fps <= 240)) return Status::InvalidArgument("fps must be in (0, 240]");
+  if (!(max_seconds >= 0)) return Status::InvalidArgument("max_seconds must be >= 0 (0 = whole take)");
+  if (variants_per_take < 1 || variants_per_take > 1000) {
+    return Status::InvalidArgument("variants_per_take must be in [1, 1000]");
+  }
+  if (procedural_performers < 0 || procedural_performers > 1000) {
+    return Status::InvalidArgument("procedural_performers must be in [0, 1000]");
+  }
+  if (procedural_takes < 0 || procedural_takes > 1000) return Status::InvalidArgument("procedural_takes must be in [0, 1000]");
+  VIDX_RETURN_IF_ERROR(render.Validate().WithContext("render"));
+  VIDX_RETURN_IF_ERROR(appearance.Validate().WithContext("appearance"));
+  return Status::Ok();
+}
+
+StatusOr<std::vector<MocapTake>> ReadMocapIndex(const std::string& root_dir) {
+  const std::string index_path = (std::filesystem::path(root_dir) / "index.csv").string();
+  std::ifstream in(index_path);
+  if (!in) return Status::NotFound("cannot open " + index_path + " (is the mocap-bandai folder there?)");
+  std::string line;
+  if (!std::getline(in, line)) return Status::Corrupt(index_path + ": empty file");
+  const std::vector<std::string> header = SplitCsv(line);
+  std::map<std::string, size_t> column;
+  for (size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+  const char* required[] = {"file", "dataset", "content", "style", "take", "recording_group", "frames", "fps",
+                            "seconds", "root_dx_cm", "root_dy_cm", "root_dz_cm"};
+  for (const char* name : required) {
+    if (!column.count(name)) return Status::Corrupt(index_path + ":1: missing column '" + name + "'");
+  }
+  std::vector<MocapTake> takes;
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::vector<std::string> f = SplitCsv(line);
+    if (f.size() != header.size()) {
+      return Status::Corrupt(index_path + ":" + std::to_string(line_number) + ": " + std::to_string(f.size()) +
+                             " fields, the header has " + std::to_string(header.size()));
+    }
+    auto get = [&](const char* name) -> const std::string& { return f[column[name]]; };
+    MocapTake t;
+    t.file = get("file");
+    t.path = (std::filesystem::path(root_dir) / t.file).string();
+    t.content = get("content");
+    t.style = get("style");
+    t.take = get("take");
+    t.recording_group = get("recording_group");
+    double dataset = 0, frames = 0;
+    if (!ToDouble(get("dataset"), &dataset) || !ToDouble(get("frames"), &frames) || !ToDouble(get("fps"), &t.fps) ||
+        !ToDouble(get("seconds"), &t.seconds) || !ToDouble(get("root_dx_cm"), &t.root_dx_cm) ||
+        !ToDouble(get("root_dy_cm"), &t.root_dy_cm) || !ToDouble(get("root_dz_cm"), &t.root_dz_cm)) {
+      return Status::Corrupt(index_path + ":" + std::to_string(line_number) + ": a numeric column does not parse");
+    }
+    t.dataset = static_cast<int>(dataset);
+    t.frames = static_cast<int>(frames);
+    if (t.file.empty() || t.content.empty()) {
+      return Status::Corrupt(index_path + ":" + std::to_string(line_number) + ": empty file or content");
+    }
+    takes.push_back(std::move(t));
+  }
+  return takes;
+}
+
+StatusOr<MocapClip> RenderMocapTake(const MocapTake& take, const MocapDatasetOptions& options, int variant,
+                                    const std::vector<cv::Mat>& plates) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  VIDX_ASSIGN_OR_RETURN(BvhMotion motion, ReadBvhFile(take.path));
+  FigureRendererOptions render = options.render;
+  render.fps = options.fps;
+  const std::vector<std::string> left_view = SplitLabels(options.left_view_labels);
+  if (std::find(left_view.begin(), left_view.end(), take.content) != left_view.end()) render.side_view_from_right = false;
+  const double length_s = (motion.frame_count() - 1) * motion.frame_time_s;
+  if (options.max_seconds > 0 && length_s > options.max_seconds) {
+    render.duration_s = options.max_seconds;
+    render.start_s = options.centre_window ? 0.5 * (length_s - options.max_seconds) : 0.0;
+  } else {
+    render.start_s = 0;
+    render.duration_s = 0;
+  }
+  const uint64_t seed = Fnv1a(take.file + "#" + std::to_string(variant), Fnv1a(std::to_string(options.seed)));
+  FigureAppearance appearance = SampleAppearance(seed, options.appearance, !plates.empty());
+  const cv::Mat plate = plates.empty() ? cv::Mat() : plates[seed % plates.size()];
+  const FigureRenderer renderer(render);
+  StatusOr<RenderedFigureClip> rendered = renderer.Render(motion, appearance, plate);
+  if (!rendered.ok()) return rendered.status().WithContext(take.path);
+  MocapClip clip;
+  clip.label = take.content;
+  clip.group = take.recording_group;
+  clip.style = take.style;
+  clip.source = take.file + "#" + std::to_string(variant);
+  clip.fps = rendered->fps;
+  clip.frames = std::move(rendered->frames);
+  clip.boxes = std::move(rendered->boxes);
+  clip.view = rendered->view.kind;
+  clip.figure_height_px = rendered->figure_height_px;
+  clip.baseline_y_px = rendered->baseline_y_px;
+  clip.appearance = appearance;
+  return clip;
+}
+
+Status ForEachMocapClip(const std::string& root_dir, const MocapDatasetOptions& options,
+                        const std::vector<cv::Mat>& plates, const std::function<bool(MocapClip&&)>& sink) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  VIDX_ASSIGN_OR_RETURN(std::vector<MocapTake> takes, ReadMocapIndex(root_dir));
+  const std::vector<std::string> labels = SplitLabels(options.labels);
+  std::vector<GaitKind> procedural;
+  for (const std::string& label : labels) {
+    const bool known = std::any_of(takes.begin(), takes.end(), [&](const MocapTake& t) { return t.content == label; });
+    GaitKind kind;
+    if (!known && ParseGaitKind(label, &kind)) {
+      procedural.push_back(kind);
+    } else if (!known) {
+      return Status::NotFound("label '" + label + "' has no take in " + root_dir +
+                              "/index.csv and is not a procedural action");
+    }
+  }
+  for (const MocapTake& take : takes) {
+    if (!labels.empty() && std::find(labels.begin(), labels.end(), take.content) == labels.end()) continue;
+    for (int variant = 0; variant < options.variants_per_take; ++variant) {
+      VIDX_ASSIGN_OR_RETURN(MocapClip clip, RenderMocapTake(take, options, variant, plates));
+      if (!sink(std::move(clip))) return Status::Ok();
+    }
+  }
+  for (GaitKind kind : procedural) {
+    for (int performer = 0; performer < options.procedural_performers; ++performer) {
+      for (int take = 0; take < options.procedural_takes; ++take) {
+        VIDX_ASSIGN_OR_RETURN(MocapClip clip, RenderProceduralClip(kind, performer, take, options, plates));
+        if (!sink(std::move(clip))) return Status::Ok();
+      }
+    }
+  }
+  return Status::Ok();
+}
+
+StatusOr<std::vector<MocapClip>> LoadMocapClips(const std::string& root_dir, const MocapDatasetOptions& options,
+                                                const std::vector<cv::Mat>& plates) {
+  std::vector<MocapClip> clips;
+  VIDX_RETURN_IF_ERROR(ForEachMocapClip(root_dir, options, plates, [&](MocapClip&& clip) {
+    clips.push_back(std::move(clip));
+    return true;
+  }));
+  return clips;
+}
+
+StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take, const MocapDatasetOptions& options,
+                                         const std::vector<cv::Mat>& plates) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  if (performer < 0 || take < 0) return Status::InvalidArgument("performer and take must be >= 0");
+  const std::string name = std::string(GaitKindName(kind)) + "/performer-" + std::to_string(performer) + "/take-" +
+                           std::to_string(take);
+  const uint64_t seed = Fnv1a(name, Fnv1a(std::to_string(options.seed)));
+  const double seconds = options.max_seconds > 0 ? options.max_seconds : 4.0;
+  constexpr double kLeadIn = 0.5;  // Skipped start, s.
+  const BvhMotion motion = MakeGaitMotion(kind, SampleGaitParameters(kind, seed, performer), seconds + 1.0);
+  FigureRendererOptions render = options.render;
+  render.fps = options.fps;
+  render.start_s = kLeadIn;
+  render.duration_s = seconds;
+  // Procedural actions always travel (slow line-walks cover under 1 m), so
+  // the view follows their travel, never the in-place rule.
+  render.in_place_max_displacement_cm = 0;
+  const FigureAppearance appearance = SampleAppearance(seed, options.appearance, !plates.empty());
+  const cv::Mat plate = plates.empty() ? cv::Mat() : plates[seed % plates.size()];
+  StatusOr<RenderedFigureClip> rendered = FigureRenderer(render).Render(motion, appearance, plate);
+  if (!rendered.ok()) return rendered.status().WithContext(name);
+  MocapClip clip;
+  clip.label = GaitKindName(kind);
+  clip.group = "performer-" + std::to_string(performer);
+  clip.style = "procedural";
+  clip.source = "procedural:" + name;
+  clip.fps = rendered->fps;
+  clip.frames = std::move(rendered->frames);
+  clip.boxes = std::move(rendered->boxes);
+  clip.figure_height_px = rendered->figure_height_px;
+  clip.baseline_y_px = rendered->baseline_y_px;
+  clip.view = rendered->view.kind;
+  clip.appearance = appearance;
+  return clip;
+}
+
+StatusOr<cv::Mat> MedianBackgroundPlate(const std::string& video_path, int frame_count) {
+  if (frame_count < 1) return Status::InvalidArgument("frame_count must be >= 1");
+  if (!std::filesystem::exists(video_path)) return Status::IoError("no such video file: " + video_path);
+  cv::VideoCapture capture(video_path);
+  if (!capture.isOpened()) return Status::IoError("cannot open video " + video_path);
+  // Keep every stride-th decoded frame (the container's count only sets the stride).
+  const double announced = capture.get(cv::CAP_PROP_FRAME_COUNT);
+  const int stride = announced > frame_count ? static_cast<int>(announced / frame_count) : 1;
+  std::vector<cv::Mat> frames;
+  cv::Mat frame;
+  for (int i = 0; static_cast<int>(frames.size()) < frame_count && capture.read(frame); ++i) {
+    if (i % stride != 0) continue;
+    cv::Mat gray;
+    if (frame.channels() == 3) {
+      cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+    } else {
+      gray = frame.clone();
+    }
+    frames.push_back(gray);
+  }
+  if (frames.empty()) return Status::Corrupt(video_path + ": no frame decodes");
+  // Per-pixel median over the selected frames.
+  cv::Mat median(frames[0].size(), CV_8UC1);
+  std::vector<uchar> values(frames.size());
+  for (int y = 0; y < median.rows; ++y) {
+    for (int x = 0; x < median.cols; ++x) {
+      for (size_t i = 0; i < frames.size(); ++i) values[i] = frames[i].at<uchar>(y, x);
+      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+      median.at<uchar>(y, x) = values[values.size() / 2];
+    }
+  }
+  return median;
+}
+
+}  // namespace vidx

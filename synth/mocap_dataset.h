@@ -1,0 +1,138 @@
+// Labelled training/evaluation clips rendered from the mocap-bandai motion
+// capture (../shared/data/mocap-bandai): reads its index.csv, parses the BVH
+// takes and renders each through FigureRenderer with a per-sample appearance.
+// Any video made this way is a rendering of real motion, not real video.
+//
+// Seeds: the appearance of (take, variant) depends only on options.seed, the
+// take's file name and the variant number, so a clip looks the same whichever
+// other labels are selected.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/status.h"
+#include "core/types.h"
+#include "synth/figure_renderer.h"
+#include "synth/procedural_motion.h"
+
+namespace vidx {
+
+// One row of mocap-bandai/index.csv.
+struct MocapTake {
+  std::string file;             // Relative to the data set folder, e.g. "bvh/dataset-1_walk_normal_001.bvh".
+  std::string path;             // Absolute path of the BVH file.
+  int dataset = 0;              // 1 or 2 (Bandai-Namco dataset number).
+  std::string content;          // The action label: walk, run, dash, walk-left, ...
+  std::string style;            // normal, active, elderly, ...
+  std::string take;             // "001", ...
+  std::string recording_group;  // Leave-one-group-out unit (G1A, G1B, G2A, ...).
+  int frames = 0;
+  double fps = 0;
+  double seconds = 0;
+  double root_dx_cm = 0, root_dy_cm = 0, root_dz_cm = 0;  // Hips displacement, first to last frame.
+};
+
+// Reads `<root_dir>/index.csv` (columns are found by name). kNotFound if it is
+// missing, kCorrupt (naming file and line) if a row does not parse.
+StatusOr<std::vector<MocapTake>> ReadMocapIndex(const std::string& root_dir);
+
+struct MocapDatasetOptions {
+  std::string labels;           // Comma-separated `content` values to render; empty = all.
+  double fps = 25;              // Output frame rate (the mocap is 30 fps), Hz.
+  double max_seconds = 3;       // Longest clip, s; 0 = the whole take.
+  bool centre_window = true;    // A shorter window is taken from the middle of the take (false: the start).
+  int variants_per_take = 1;    // Renderings of each take with different appearances.
+  // Comma-separated labels whose side views are taken from the person's left
+  // (the others from the right). E.g. "walk-right": mocap-bandai's walk-left
+  // and walk-right are forward walks along +X / -X with the body turned 10-45
+  // degrees towards +Z; seen from the right both go left-to-right, with this
+  // walk-right goes right-to-left and both are seen from the +Z side.
+  std::string left_view_labels;
+  // Labels that name a procedural action (skip, hop, march, line-walk,
+  // side-walk, side-skip) and have no mocap take are rendered procedurally:
+  // this many synthetic performers (groups "performer-<n>") x takes each.
+  int procedural_performers = 8;
+  int procedural_takes = 3;
+  uint64_t seed = 1;            // Seeds every appearance.
+  FigureRendererOptions render = DefaultRenderOptions();
+  AppearanceRanges appearance;
+
+  // Recommended camera for the recognizer: 80-px figure in 128-row frames,
+  // fixed camera, frames widened so the person crosses the frame in view.
+  static FigureRendererOptions DefaultRenderOptions() {
+    FigureRendererOptions r;
+    r.image_width_px = 160;
+    r.image_height_px = 128;
+    r.figure_height_px = 80;
+    r.ground_margin_px = 12;
+    r.fit_width_to_path = true;
+    r.max_image_width_px = 1024;
+    return r;
+  }
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("labels", labels, "comma-separated action labels to render; empty = all");
+    v.Field("fps", fps, "output frame rate, Hz (mocap is 30 fps)");
+    v.Field("max_seconds", max_seconds, "longest clip, s; 0 = whole take");
+    v.Field("centre_window", centre_window, "take a shorter window from the middle of the take");
+    v.Field("variants_per_take", variants_per_take, "renderings of each take with different appearances");
+    v.Field("left_view_labels", left_view_labels, "comma-separated labels seen from the person's left side");
+    v.Field("procedural_performers", procedural_performers, "synthetic performers of each procedural action");
+    v.Field("procedural_takes", procedural_takes, "takes of each procedural action per performer");
+    v.Field("seed", seed, "seed of every appearance");
+    v.Group("render", render);
+    v.Group("appearance", appearance);
+  }
+  Status Validate() const;
+};
+
+// A rendered, labelled clip.
+struct MocapClip {
+  std::string label;            // The take's `content`.
+  std::string group;            // The take's `recording_group`.
+  std::string style;
+  std::string source;           // "<file>#<variant>".
+  double fps = 0;
+  std::vector<cv::Mat> frames;  // CV_8UC1.
+  std::vector<BoxPx> boxes;     // Full-body box per frame (includes raised arms).
+  double figure_height_px = 0;  // Standing height of the figure, px (a stable h, thesis §4.3.2).
+  double baseline_y_px = 0;     // Image row of the ground line.
+  std::string view;             // CameraView::kind.
+  FigureAppearance appearance;
+};
+
+// Renders one take. `plates` may be empty (then no plate backgrounds); a
+// plate is chosen per sample. Errors name the BVH file.
+StatusOr<MocapClip> RenderMocapTake(const MocapTake& take, const MocapDatasetOptions& options, int variant,
+                                    const std::vector<cv::Mat>& plates = {});
+
+// Renders every selected take (all variants) in index order, then the
+// selected procedural actions (see procedural_performers), and hands each
+// clip to `sink`, so that callers need not hold them all. Stops at the first
+// error and returns it; a `sink` returning false stops early with Ok.
+Status ForEachMocapClip(const std::string& root_dir, const MocapDatasetOptions& options,
+                        const std::vector<cv::Mat>& plates, const std::function<bool(MocapClip&&)>& sink);
+
+// All selected clips in memory (about 3 MB each with the defaults).
+StatusOr<std::vector<MocapClip>> LoadMocapClips(const std::string& root_dir, const MocapDatasetOptions& options,
+                                                const std::vector<cv::Mat>& plates = {});
+
+// A clip of a procedural action (synth/procedural_motion.h) by synthetic
+// performer `performer` (group "performer-<n>", shared pace and arm use),
+// take `take`, rendered like the mocap clips (options.labels is ignored; the
+// label is GaitKindName(kind)). A procedural motion is 1 s longer than
+// options.max_seconds (4 s if that is 0) and the first 0.5 s are skipped.
+StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take, const MocapDatasetOptions& options,
+                                         const std::vector<cv::Mat>& plates = {});
+
+// A clean background plate from a static-camera video with people in it: the
+// per-pixel median of `frame_count` frames spread over the video (gray).
+StatusOr<cv::Mat> MedianBackgroundPlate(const std::string& video_path, int frame_count = 25);
+
+}  // namespace vidx

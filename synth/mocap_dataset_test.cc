@@ -1,0 +1,173 @@
+#include "synth/mocap_dataset.h"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace vidx {
+namespace {
+
+std::filesystem::path MocapRoot() { return std::filesystem::path(VIDX_SHARED_DATA_DIR) / "mocap-bandai"; }
+
+// A fresh temporary folder per test.
+std::filesystem::path TempDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("vidx_synth_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(MocapDatasetTest, ReadsTheIndex) {
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  StatusOr<std::vector<MocapTake>> takes = ReadMocapIndex(MocapRoot().string());
+  ASSERT_TRUE(takes.ok()) << takes.status().ToString();
+  ASSERT_EQ(takes->size(), 255u);
+  std::map<std::string, int> per_label;
+  for (const MocapTake& t : *takes) ++per_label[t.content];
+  EXPECT_EQ(per_label["walk"], 51);
+  EXPECT_EQ(per_label["run"], 36);
+  EXPECT_EQ(per_label["wave-both-hands"], 21);
+  const MocapTake& first = takes->front();
+  EXPECT_EQ(first.file, "bvh/dataset-1_bow_active_001.bvh");
+  EXPECT_EQ(first.dataset, 1);
+  EXPECT_EQ(first.content, "bow");
+  EXPECT_EQ(first.style, "active");
+  EXPECT_EQ(first.recording_group, "G1A");
+  EXPECT_EQ(first.frames, 128);
+  EXPECT_NEAR(first.root_dz_cm, 7.4, 1e-9);
+  EXPECT_TRUE(std::filesystem::exists(first.path));
+}
+
+TEST(MocapDatasetTest, MissingOrMalformedIndexIsAnError) {
+  const std::filesystem::path dir = TempDir("index");
+  StatusOr<std::vector<MocapTake>> missing = ReadMocapIndex(dir.string());
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), Status::Code::kNotFound);
+  {
+    std::ofstream out(dir / "index.csv");
+    out << "file,dataset,content,style,take,recording_group,frames,fps,seconds,root_dx_cm,root_dy_cm,root_dz_cm\n"
+        << "bvh/a.bvh,1,walk,normal,001,G1A,100,30.0,3.3,0,0,10\n"
+        << "bvh/b.bvh,1,walk,normal,001,G1A,lots,30.0,3.3,0,0,10\n";
+  }
+  StatusOr<std::vector<MocapTake>> bad = ReadMocapIndex(dir.string());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), Status::Code::kCorrupt);
+  EXPECT_NE(bad.status().message().find("index.csv:3:"), std::string::npos) << bad.status().message();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MocapDatasetTest, RendersLabelledClipsOfSelectedTakes) {
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  MocapDatasetOptions options;
+  options.labels = "walk-back, raise-up-both-hands";
+  options.max_seconds = 1.0;
+  std::map<std::string, int> per_label;
+  std::map<std::string, std::string> views;
+  int clips = 0;
+  const Status status = ForEachMocapClip(MocapRoot().string(), options, {}, [&](MocapClip&& clip) {
+    ++clips;
+    ++per_label[clip.label];
+    views[clip.label] = clip.view;
+    EXPECT_FALSE(clip.group.empty());
+    EXPECT_DOUBLE_EQ(clip.fps, 25.0);
+    EXPECT_EQ(clip.frames.size(), clip.boxes.size());
+    EXPECT_LE(clip.frames.size(), 26u);  // At most 1 s at 25 fps.
+    EXPECT_GE(clip.frames.size(), 20u) << clip.source;
+    for (size_t t = 0; t < clip.frames.size(); ++t) {
+      const BoxPx& b = clip.boxes[t];
+      EXPECT_EQ(clip.frames[t].rows, 128);
+      EXPECT_GT(b.h, 60) << clip.source << " frame " << t;  // 80-px figure, arms may rise above the head.
+      EXPECT_LT(b.h, 120) << clip.source << " frame " << t;
+      EXPECT_GE(b.x, 0);
+      EXPECT_LE(b.Right(), clip.frames[t].cols);
+    }
+    return true;
+  });
+  ASSERT_TRUE(status.ok()) << status.ToString();
+  EXPECT_EQ(clips, 15 + 21);
+  EXPECT_EQ(per_label["walk-back"], 15);
+  EXPECT_EQ(views["walk-back"], "side");
+  EXPECT_EQ(views["raise-up-both-hands"], "in-place-front");
+}
+
+TEST(MocapDatasetTest, SameTakeSameSeedSameClipAndVariantsDiffer) {
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  const std::vector<MocapTake> takes = ReadMocapIndex(MocapRoot().string()).value();
+  MocapDatasetOptions options;
+  options.max_seconds = 0.5;
+  const MocapClip a = RenderMocapTake(takes[3], options, 0).value();
+  const MocapClip b = RenderMocapTake(takes[3], options, 0).value();
+  const MocapClip c = RenderMocapTake(takes[3], options, 1).value();
+  EXPECT_EQ(cv::norm(a.frames[5], b.frames[5], cv::NORM_INF), 0.0);
+  EXPECT_NE(a.appearance.upper_gray, c.appearance.upper_gray);
+  EXPECT_EQ(a.source, takes[3].file + "#0");
+}
+
+TEST(MocapDatasetTest, ProceduralLabelsAreRenderedPerPerformer) {
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  MocapDatasetOptions options;
+  options.labels = "bow,hop";
+  options.max_seconds = 0.5;
+  options.procedural_performers = 3;
+  options.procedural_takes = 2;
+  std::map<std::string, int> per_label, per_group;
+  ASSERT_TRUE(ForEachMocapClip(MocapRoot().string(), options, {}, [&](MocapClip&& clip) {
+                ++per_label[clip.label];
+                if (clip.label == "hop") ++per_group[clip.group];
+                return true;
+              }).ok());
+  EXPECT_EQ(per_label["bow"], 15);
+  EXPECT_EQ(per_label["hop"], 6);
+  EXPECT_EQ(per_group["performer-0"], 2);
+  EXPECT_EQ(per_group["performer-2"], 2);
+}
+
+TEST(MocapDatasetTest, LeftViewLabelsReverseTheTravelDirection) {
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  const std::vector<MocapTake> takes = ReadMocapIndex(MocapRoot().string()).value();
+  MocapDatasetOptions options;
+  options.max_seconds = 1.0;
+  const MocapTake* right = nullptr;
+  for (const MocapTake& t : takes) {
+    if (t.content == "walk-right" && t.style == "normal") right = &t;
+  }
+  ASSERT_NE(right, nullptr);
+  const MocapClip from_right = RenderMocapTake(*right, options, 0).value();
+  options.left_view_labels = "walk-right";
+  const MocapClip from_left = RenderMocapTake(*right, options, 0).value();
+  EXPECT_GT(from_right.boxes.back().CenterX() - from_right.boxes.front().CenterX(), 40);
+  EXPECT_LT(from_left.boxes.back().CenterX() - from_left.boxes.front().CenterX(), -40);
+}
+
+TEST(MocapDatasetTest, UnknownLabelAndBadOptionsAreErrors) {
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  MocapDatasetOptions options;
+  options.labels = "moonwalk";
+  StatusOr<std::vector<MocapClip>> clips = LoadMocapClips(MocapRoot().string(), options);
+  ASSERT_FALSE(clips.ok());
+  EXPECT_EQ(clips.status().code(), Status::Code::kNotFound);
+  EXPECT_NE(clips.status().message().find("moonwalk"), std::string::npos);
+  options = MocapDatasetOptions();
+  options.render.figure_height_px = 1;
+  const Status bad = options.Validate();
+  EXPECT_NE(bad.message().find("render: figure_height_px"), std::string::npos) << bad.message();
+}
+
+TEST(MocapDatasetTest, MedianPlateRemovesThePedestrians) {
+  const std::filesystem::path video = std::filesystem::path(VIDX_SHARED_DATA_DIR) / "pets09-s2l1" / "vtest.avi";
+  if (!std::filesystem::exists(video)) GTEST_SKIP() << "vtest.avi not found at " << video;
+  StatusOr<cv::Mat> plate = MedianBackgroundPlate(video.string(), 15);
+  ASSERT_TRUE(plate.ok()) << plate.status().ToString();
+  EXPECT_EQ(plate->type(), CV_8UC1);
+  EXPECT_EQ(plate->cols, 768);
+  EXPECT_EQ(plate->rows, 576);
+  StatusOr<cv::Mat> missing = MedianBackgroundPlate("/nonexistent.avi");
+  EXPECT_EQ(missing.status().code(), Status::Code::kIoError);
+}
+
+}  // namespace
+}  // namespace vidx

@@ -1,0 +1,390 @@
+#include "synth/procedural_motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include <Eigen/Geometry>
+
+namespace vidx {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = 180.0 / kPi;
+
+// Skeleton (cm): thigh and shin lengths, hip joints relative to Hips, ankle
+// height of a flat foot.
+constexpr double kThighCm = 42, kShinCm = 42;
+constexpr double kHipHalfWidthCm = 8, kHipDropCm = 4;
+constexpr double kAnkleHeightCm = 7;
+// Legs never stretch fully (the knee keeps a little bend).
+constexpr double kMaxReachCm = 0.995 * (kThighCm + kShinCm);
+
+struct Interval {
+  double start, end;  // Cycle units.
+};
+
+// Per-action description (see the header): contact schedule in one cycle,
+// travel axis, foot placement and defaults.
+struct GaitSpec {
+  const char* name;
+  double cycle_lo_s, cycle_hi_s;  // Thesis Table 4.1.
+  std::vector<Interval> left, right;  // Contacts; empty = the foot never lands (free leg).
+  bool sideways;                  // Travel along +X (the person's left).
+  bool flight;                    // Hips height from contacts and flights (else a walking bounce).
+  double foot_lateral_cm;         // |x| of a planted ankle from the hips' line (0: on one line).
+  GaitParameters defaults;
+};
+
+const GaitSpec& Spec(GaitKind kind) {
+  // {cycle_s, stride_cm, lift_cm, flight_cm, arm_swing_deg, arm_raise_deg, lean_deg}
+  static const GaitSpec kSpecs[] = {
+      {"walk", 0.93, 1.77, {{0, 0.62}}, {{0.5, 1.12}}, false, false, 9, {0, 140, 14, 0, 20, 6, 3}},
+      {"march", 1.13, 1.93, {{0, 0.6}}, {{0.5, 1.1}}, false, false, 9, {0, 80, 38, 0, 45, 6, 0}},
+      {"line-walk", 1.47, 2.20, {{0, 0.65}}, {{0.5, 1.15}}, false, false, 0, {0, 55, 10, 0, 6, 50, 4}},
+      {"hop", 0.70, 1.67, {}, {{0, 0.45}}, false, true, 6, {0, 55, 6, 10, 15, 12, 8}},
+      {"skip", 1.10, 1.73, {{0, 0.2}, {0.3, 0.42}}, {{0.5, 0.7}, {0.8, 0.92}}, false, true, 9,
+       {0, 170, 26, 8, 35, 6, 5}},
+      {"side-walk", 1.06, 1.80, {{0, 0.65}}, {{0.5, 1.15}}, true, false, 13, {0, 60, 7, 0, 4, 8, 0}},
+      {"side-skip", 0.57, 0.93, {{0, 0.3}}, {{0.2, 0.5}}, true, true, 13, {0, 80, 6, 12, 8, 25, 0}},
+  };
+  return kSpecs[static_cast<int>(kind)];
+}
+
+double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
+
+uint64_t Mix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+// Contacts of one foot repeated over cycles -1 .. cycles+1, in time order.
+std::vector<Interval> Timeline(const std::vector<Interval>& cycle, int cycles) {
+  std::vector<Interval> out;
+  for (int k = -2; k <= cycles + 2; ++k) {
+    for (const Interval& c : cycle) out.push_back({k + c.start, k + c.end});
+  }
+  std::sort(out.begin(), out.end(), [](const Interval& a, const Interval& b) { return a.start < b.start; });
+  return out;
+}
+
+// Union of both feet's contacts, for the hips height of flight gaits.
+std::vector<Interval> Union(std::vector<Interval> a, const std::vector<Interval>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  std::sort(a.begin(), a.end(), [](const Interval& x, const Interval& y) { return x.start < y.start; });
+  std::vector<Interval> out;
+  for (const Interval& i : a) {
+    if (!out.empty() && i.start <= out.back().end) {
+      out.back().end = std::max(out.back().end, i.end);
+    } else {
+      out.push_back(i);
+    }
+  }
+  return out;
+}
+
+// Hip (z = roll, x = pitch), knee (x) and ankle (x) channel angles, degrees,
+// for an ankle target relative to the hip joint, knee forward, foot world
+// pitch `toe_down_deg`. Equations:
+//   roll  g = atan2(v.x, -v.y);  v' = Rz(-g) v  (the leg's sagittal plane)
+//   d = |v'| (clamped to reach), phi = atan2(v'.z, -v'.y)
+//   beta = acos((L1^2 + d^2 - L2^2) / (2 L1 d)),  kappa = pi - acos((L1^2 + L2^2 - d^2) / (2 L1 L2))
+//   thigh pitch forward theta = phi + beta;  hip = Rz(g) Rx(-theta), knee = Rx(kappa),
+//   ankle = Rx(p - kappa + theta) so that the foot's world pitch is p.
+struct LegAngles {
+  double hip_z, hip_x, knee_x, ankle_x;
+};
+LegAngles SolveLeg(const Eigen::Vector3d& v, double toe_down_deg) {
+  const double roll = std::atan2(v.x(), -v.y());
+  const Eigen::Vector3d vp = Eigen::AngleAxisd(-roll, Eigen::Vector3d::UnitZ()) * v;
+  const double d = Clamp(std::hypot(vp.y(), vp.z()), 20.0, kMaxReachCm);
+  const double phi = std::atan2(vp.z(), -vp.y());
+  const double beta = std::acos(Clamp((kThighCm * kThighCm + d * d - kShinCm * kShinCm) / (2 * kThighCm * d), -1, 1));
+  const double kappa =
+      kPi - std::acos(Clamp((kThighCm * kThighCm + kShinCm * kShinCm - d * d) / (2 * kThighCm * kShinCm), -1, 1));
+  const double theta = phi + beta;
+  return {roll * kDeg, -theta * kDeg, kappa * kDeg, toe_down_deg - (kappa - theta) * kDeg};
+}
+
+// Builds the skeleton: joints in depth-first order, channels assigned.
+BvhMotion MakeSkeleton(double fps) {
+  BvhMotion m;
+  m.source = "procedural";
+  m.frame_time_s = 1.0 / fps;
+  auto add = [&](const std::string& name, int parent, double x, double y, double z, bool end_site = false) {
+    BvhJoint j;
+    j.name = end_site ? m.joints[parent].name + "_End" : name;
+    j.parent = parent;
+    j.offset = Eigen::Vector3d(x, y, z);
+    j.end_site = end_site;
+    if (!end_site) {
+      j.first_channel = m.channel_count;
+      if (parent < 0) {
+        j.channels = {BvhChannel::kXposition, BvhChannel::kYposition, BvhChannel::kZposition};
+      }
+      j.channels.insert(j.channels.end(), {BvhChannel::kZrotation, BvhChannel::kXrotation, BvhChannel::kYrotation});
+      m.channel_count += static_cast<int>(j.channels.size());
+    }
+    const int index = static_cast<int>(m.joints.size());
+    m.joints.push_back(j);
+    if (parent >= 0) m.joints[parent].children.push_back(index);
+    return index;
+  };
+  const int hips = add("Hips", -1, 0, 0, 0);
+  const int spine = add("Spine", hips, 0, 12, 0);
+  const int chest = add("Chest", spine, 0, 12, 0);
+  const int neck = add("Neck", chest, 0, 20, 0);
+  const int head = add("Head", neck, 0, 8, 0);
+  add("", head, 0, 15, 0, true);
+  for (int side = 0; side < 2; ++side) {
+    const double sx = side == 0 ? 1 : -1;
+    const std::string s = side == 0 ? "_L" : "_R";
+    const int shoulder = add("Shoulder" + s, chest, 4 * sx, 16, 0);
+    const int upper = add("UpperArm" + s, shoulder, 12 * sx, 0, 0);
+    const int lower = add("LowerArm" + s, upper, 0, -28, 0);
+    const int hand = add("Hand" + s, lower, 0, -25, 0);
+    add("", hand, 0, -8, 0, true);
+  }
+  for (int side = 0; side < 2; ++side) {
+    const double sx = side == 0 ? 1 : -1;
+    const std::string s = side == 0 ? "_L" : "_R";
+    const int upper = add("UpperLeg" + s, hips, kHipHalfWidthCm * sx, -kHipDropCm, 0);
+    const int lower = add("LowerLeg" + s, upper, 0, -kThighCm, 0);
+    const int foot = add("Foot" + s, lower, 0, -kShinCm, 0);
+    const int toes = add("Toes" + s, foot, 0, -kAnkleHeightCm, 13);
+    add("", toes, 0, 0, 5, true);
+  }
+  return m;
+}
+
+void WriteJoint(const BvhMotion& m, int index, int depth, std::string* out) {
+  const BvhJoint& j = m.joints[index];
+  const std::string pad(static_cast<size_t>(depth) * 2, ' ');
+  char buffer[128];
+  if (j.end_site) {
+    *out += pad + "End Site\n";
+  } else {
+    *out += pad + (j.parent < 0 ? "ROOT " : "JOINT ") + j.name + "\n";
+  }
+  *out += pad + "{\n";
+  std::snprintf(buffer, sizeof(buffer), "%s  OFFSET %.6g %.6g %.6g\n", pad.c_str(), j.offset.x(), j.offset.y(), j.offset.z());
+  *out += buffer;
+  if (!j.end_site) {
+    *out += pad + "  CHANNELS " + std::to_string(j.channels.size());
+    for (BvhChannel c : j.channels) *out += std::string(" ") + BvhChannelName(c);
+    *out += "\n";
+    for (int child : j.children) WriteJoint(m, child, depth + 1, out);
+  }
+  *out += pad + "}\n";
+}
+
+}  // namespace
+
+const char* GaitKindName(GaitKind kind) { return Spec(kind).name; }
+
+bool ParseGaitKind(const std::string& name, GaitKind* kind) {
+  for (GaitKind k : AllGaitKinds()) {
+    if (name == GaitKindName(k)) {
+      *kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<GaitKind> AllGaitKinds() {
+  return {GaitKind::kWalk, GaitKind::kMarch, GaitKind::kLineWalk, GaitKind::kHop,
+          GaitKind::kSkip, GaitKind::kSideWalk, GaitKind::kSideSkip};
+}
+
+GaitParameters DefaultGaitParameters(GaitKind kind) {
+  const GaitSpec& spec = Spec(kind);
+  GaitParameters p = spec.defaults;
+  p.cycle_s = 0.5 * (spec.cycle_lo_s + spec.cycle_hi_s);
+  return p;
+}
+
+GaitParameters SampleGaitParameters(GaitKind kind, uint64_t seed, int performer) {
+  const GaitSpec& spec = Spec(kind);
+  // A performer's bias is shared by all actions: pace, stride, arm use, lift.
+  std::mt19937_64 person(Mix(static_cast<uint64_t>(performer) * 7919 + 11));
+  std::uniform_real_distribution<double> unit(-1, 1);
+  const double pace = unit(person), stride_bias = unit(person), arm_bias = unit(person), lift_bias = unit(person);
+  std::mt19937_64 take(Mix(seed ^ Mix(static_cast<uint64_t>(kind) + 101)));
+  GaitParameters p = spec.defaults;
+  // Cycle within Table 4.1's range: q = 0.5 + 0.35 * performer pace + 0.2 * take jitter.
+  const double q = Clamp(0.5 + 0.35 * pace + 0.2 * unit(take), 0, 1);
+  p.cycle_s = spec.cycle_lo_s + q * (spec.cycle_hi_s - spec.cycle_lo_s);
+  p.stride_cm *= 1 + 0.12 * stride_bias + 0.06 * unit(take);
+  p.lift_cm *= 1 + 0.2 * lift_bias + 0.1 * unit(take);
+  p.flight_cm *= 1 + 0.2 * lift_bias + 0.1 * unit(take);
+  p.arm_swing_deg *= 1 + 0.3 * arm_bias + 0.1 * unit(take);
+  p.arm_raise_deg *= 1 + 0.2 * arm_bias + 0.1 * unit(take);
+  p.lean_deg += 2 * unit(take);
+  return p;
+}
+
+BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double duration_s, double fps) {
+  VIDX_CHECK(duration_s > 0 && fps > 0) << "duration_s " << duration_s << ", fps " << fps;
+  const GaitSpec& spec = Spec(kind);
+  const GaitParameters defaults = DefaultGaitParameters(kind);
+  auto pick = [](double v, double d) { return v > 0 ? v : d; };
+  GaitParameters p;
+  p.cycle_s = pick(given.cycle_s, defaults.cycle_s);
+  p.stride_cm = pick(given.stride_cm, defaults.stride_cm);
+  p.lift_cm = pick(given.lift_cm, defaults.lift_cm);
+  p.flight_cm = pick(given.flight_cm, defaults.flight_cm);
+  p.arm_swing_deg = pick(given.arm_swing_deg, defaults.arm_swing_deg);
+  p.arm_raise_deg = pick(given.arm_raise_deg, defaults.arm_raise_deg);
+  p.lean_deg = given.lean_deg != 0 ? given.lean_deg : defaults.lean_deg;
+
+  BvhMotion m = MakeSkeleton(fps);
+  const int frames = static_cast<int>(std::floor(duration_s * fps)) + 1;
+  const int cycles = static_cast<int>(std::ceil(duration_s / p.cycle_s)) + 1;
+  const std::vector<Interval> contacts[2] = {Timeline(spec.left, cycles), Timeline(spec.right, cycles)};
+  const std::vector<Interval> any_contact = Union(contacts[0], contacts[1]);
+  const Eigen::Vector3d travel_dir = spec.sideways ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+  const double speed = p.stride_cm / p.cycle_s;  // cm/s
+  auto hips_ground = [&](double cycle_time) { return Eigen::Vector3d(travel_dir * speed * cycle_time * p.cycle_s); };
+  // Walking hips height: legs nearly straight at double support (ankles a
+  // quarter stride from the hips), bounce of 2 cm, highest at mid-stance.
+  const double quarter = 0.25 * p.stride_cm * (spec.sideways ? 0.5 : 1.0);
+  const double walk_base = kAnkleHeightCm + kHipDropCm + std::sqrt(std::max(0.0, 0.98 * kMaxReachCm * kMaxReachCm - quarter * quarter));
+  const double flight_base = kAnkleHeightCm + kHipDropCm + 0.95 * kMaxReachCm - 3;
+  const double bounce_cm = 2.0, dip_cm = 4.0;
+
+  const int spine = m.FindJoint("Spine");
+  const int leg[2][3] = {{m.FindJoint("UpperLeg_L"), m.FindJoint("LowerLeg_L"), m.FindJoint("Foot_L")},
+                         {m.FindJoint("UpperLeg_R"), m.FindJoint("LowerLeg_R"), m.FindJoint("Foot_R")}};
+  const int arm[2][2] = {{m.FindJoint("UpperArm_L"), m.FindJoint("LowerArm_L")},
+                         {m.FindJoint("UpperArm_R"), m.FindJoint("LowerArm_R")}};
+  // Channel columns: rotations are Z, X, Y after the root's 3 positions.
+  auto rot = [&](std::vector<double>& row, int joint, double z, double x) {
+    const int c = m.joints[joint].first_channel + (m.joints[joint].parent < 0 ? 3 : 0);
+    row[c] = z;
+    row[c + 1] = x;
+  };
+
+  m.frames.assign(static_cast<size_t>(frames), std::vector<double>(static_cast<size_t>(m.channel_count), 0.0));
+  for (int f = 0; f < frames; ++f) {
+    std::vector<double>& row = m.frames[f];
+    const double u = f / fps / p.cycle_s;  // Time in cycles.
+    const double phase = u - std::floor(u);
+
+    // Hips height.
+    double hips_y = walk_base + bounce_cm * std::cos(4 * kPi * (phase - 0.3));
+    if (spec.flight) {
+      hips_y = flight_base;
+      for (size_t i = 0; i < any_contact.size(); ++i) {
+        const Interval& c = any_contact[i];
+        if (u >= c.start && u < c.end) {
+          hips_y = flight_base - dip_cm * std::sin(kPi * (u - c.start) / (c.end - c.start));
+          break;
+        }
+        if (i + 1 < any_contact.size() && u >= c.end && u < any_contact[i + 1].start) {
+          hips_y = flight_base + p.flight_cm * std::sin(kPi * (u - c.end) / (any_contact[i + 1].start - c.end));
+          break;
+        }
+      }
+    }
+    const double rise = std::max(0.0, hips_y - flight_base) * (spec.flight ? 1.0 : 0.0);
+    Eigen::Vector3d hips_pos = hips_ground(u);
+    hips_pos.y() = hips_y;
+    row[0] = hips_pos.x();
+    row[1] = hips_pos.y();
+    row[2] = hips_pos.z();
+    rot(row, spine, 0, p.lean_deg);
+
+    // Legs.
+    for (int side = 0; side < 2; ++side) {
+      const double sx = side == 0 ? 1 : -1;
+      const Eigen::Vector3d hip_joint = hips_pos + Eigen::Vector3d(kHipHalfWidthCm * sx, -kHipDropCm, 0);
+      const Eigen::Vector3d lateral(spec.foot_lateral_cm * sx, 0, 0);
+      // Ankle behind the foot's centre: the planted ankle sits 4 cm behind the
+      // hips' position at mid-contact (forward gaits).
+      const Eigen::Vector3d plant_offset = lateral + (spec.sideways ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0, 0, -4));
+      auto plant = [&](const Interval& c) {
+        Eigen::Vector3d a = hips_ground(0.5 * (c.start + c.end)) + plant_offset;
+        a.y() = kAnkleHeightCm;
+        return a;
+      };
+      Eigen::Vector3d ankle;
+      double toe_down = 0;
+      const std::vector<Interval>& cs = contacts[side];
+      if (cs.empty()) {
+        // The free leg of a hop: held bent, foot behind and up, swinging a little.
+        ankle = hip_joint + Eigen::Vector3d(0, -52, -22 + 6 * std::sin(2 * kPi * phase));
+        toe_down = 30;
+      } else {
+        bool found = false;
+        for (size_t i = 0; i + 1 < cs.size() && !found; ++i) {
+          if (u >= cs[i].start && u < cs[i].end) {
+            ankle = plant(cs[i]);
+            found = true;
+          } else if (u >= cs[i].end && u < cs[i + 1].start) {
+            // Swing: s in [0, 1), eased travel to the next plant on a lifted arc.
+            const double gap = cs[i + 1].start - cs[i].end;
+            const double s = (u - cs[i].end) / gap;
+            const double ease = 0.5 - 0.5 * std::cos(kPi * s);
+            const double lift = p.lift_cm * Clamp(gap / 0.4, 0.2, 1.0);
+            ankle = plant(cs[i]) + ease * (plant(cs[i + 1]) - plant(cs[i]));
+            ankle.y() += lift * std::sin(kPi * s) + rise;
+            // High-knee gaits (march, skip) carry the foot forward under a raised
+            // knee: the ankle leads by up to 0.9 lift at mid-swing.
+            if (p.lift_cm > 20) ankle += (spec.sideways ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ()) * (0.9 * lift * std::sin(kPi * s));
+            // Toes down at push-off, up before landing (high-knee gaits keep them down).
+            toe_down = p.lift_cm > 20 ? 25 * std::sin(kPi * s) : 25 * (1 - s) - 15 * s;
+            found = true;
+          }
+        }
+        if (!found) ankle = plant(cs.front());
+      }
+      const LegAngles a = SolveLeg(ankle - hip_joint, toe_down);
+      rot(row, leg[side][0], a.hip_z, a.hip_x);
+      rot(row, leg[side][1], 0, a.knee_x);
+      rot(row, leg[side][2], 0, a.ankle_x);
+    }
+
+    // Arms: swing opposite to the legs (hop, side gaits: both together),
+    // abduction outwards, elbows a little bent (more on the forward swing).
+    for (int side = 0; side < 2; ++side) {
+      const double sx = side == 0 ? 1 : -1;
+      double swing = 0, raise = p.arm_raise_deg;
+      if (kind == GaitKind::kHop) {
+        swing = p.arm_swing_deg * std::sin(2 * kPi * phase);
+      } else if (spec.sideways) {
+        raise += p.arm_swing_deg * (0.5 - 0.5 * std::cos(2 * kPi * phase));
+      } else {
+        // Left leg forward at phase 0 brings the right arm forward.
+        swing = (side == 0 ? -1 : 1) * p.arm_swing_deg * std::cos(2 * kPi * phase);
+      }
+      const double elbow = 8 + 17 * Clamp(swing / std::max(1.0, p.arm_swing_deg), 0, 1);
+      // Forward swing is Rx(-swing); outward raise is Rz(+raise) on the left, Rz(-raise) on the right.
+      rot(row, arm[side][0], sx * raise, -swing);
+      rot(row, arm[side][1], 0, -elbow);
+    }
+  }
+  return m;
+}
+
+std::string WriteBvh(const BvhMotion& motion) {
+  std::string out = "HIERARCHY\n";
+  if (!motion.joints.empty()) WriteJoint(motion, 0, 0, &out);
+  out += "MOTION\nFrames: " + std::to_string(motion.frame_count()) + "\n";
+  char buffer[64];
+  std::snprintf(buffer, sizeof(buffer), "Frame Time: %.9g\n", motion.frame_time_s);
+  out += buffer;
+  for (const std::vector<double>& row : motion.frames) {
+    for (size_t c = 0; c < row.size(); ++c) {
+      std::snprintf(buffer, sizeof(buffer), c == 0 ? "%.6f" : " %.6f", row[c]);
+      out += buffer;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace vidx

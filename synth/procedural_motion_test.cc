@@ -1,0 +1,123 @@
+#include "synth/procedural_motion.h"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "synth/figure_renderer.h"
+#include "synth/mocap_dataset.h"
+
+namespace vidx {
+namespace {
+
+TEST(ProceduralMotionTest, NamesRoundTrip) {
+  for (GaitKind k : AllGaitKinds()) {
+    GaitKind parsed;
+    ASSERT_TRUE(ParseGaitKind(GaitKindName(k), &parsed)) << GaitKindName(k);
+    EXPECT_EQ(parsed, k);
+  }
+  GaitKind unused;
+  EXPECT_FALSE(ParseGaitKind("moonwalk", &unused));
+}
+
+TEST(ProceduralMotionTest, WrittenBvhParsesBackToTheSameMotion) {
+  const BvhMotion m = MakeGaitMotion(GaitKind::kSkip, GaitParameters(), 1.0);
+  StatusOr<BvhMotion> parsed = ParseBvh(WriteBvh(m), "written");
+  ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+  ASSERT_EQ(parsed->joints.size(), m.joints.size());
+  EXPECT_EQ(parsed->channel_count, m.channel_count);
+  EXPECT_EQ(parsed->frame_count(), 31);
+  const BvhPose a = ForwardKinematics(m, 17), b = ForwardKinematics(*parsed, 17);
+  for (size_t j = 0; j < a.positions.size(); ++j) EXPECT_LT((a.positions[j] - b.positions[j]).norm(), 1e-3) << j;
+}
+
+// Planted feet do not slide: while an ankle is at ground height its position
+// stays put, and the legs reach their targets (ankle on the ground at contact).
+TEST(ProceduralMotionTest, PlantedFeetStayPutAndTouchTheGround) {
+  for (GaitKind kind : {GaitKind::kWalk, GaitKind::kMarch, GaitKind::kSideWalk, GaitKind::kHop}) {
+    const BvhMotion m = MakeGaitMotion(kind, GaitParameters(), 3.0, 60);
+    const int foot = m.FindJoint("Foot_R");
+    double min_y = 1e9, max_slide = 0;
+    int planted = 0;
+    for (int f = 1; f < m.frame_count(); ++f) {
+      const Eigen::Vector3d p0 = ForwardKinematics(m, f - 1).positions[foot];
+      const Eigen::Vector3d p1 = ForwardKinematics(m, f).positions[foot];
+      min_y = std::min(min_y, p1.y());
+      if (p0.y() < 7.3 && p1.y() < 7.3) {
+        ++planted;
+        max_slide = std::max(max_slide, (p1 - p0).norm());
+      }
+    }
+    EXPECT_NEAR(min_y, 7.0, 0.3) << GaitKindName(kind);   // Ankle height of a flat foot.
+    EXPECT_GT(planted, 40) << GaitKindName(kind);          // Some 0.7 s or more of stance.
+    EXPECT_LT(max_slide, 0.4) << GaitKindName(kind);       // cm per 1/60 s (the hips move ~2 cm).
+  }
+}
+
+TEST(ProceduralMotionTest, TravelSpeedAndDirectionFollowTheParameters) {
+  GaitParameters p;
+  p.cycle_s = 1.2;
+  p.stride_cm = 120;
+  const BvhMotion walk = MakeGaitMotion(GaitKind::kWalk, p, 2.4);
+  const int hips = walk.FindJoint("Hips");
+  const Eigen::Vector3d d = ForwardKinematics(walk, walk.frame_count() - 1).positions[hips] -
+                            ForwardKinematics(walk, 0).positions[hips];
+  EXPECT_NEAR(d.z(), 240.0, 1e-6);  // Two cycles of 120 cm along +Z.
+  EXPECT_NEAR(d.x(), 0.0, 1e-6);
+  const BvhMotion side = MakeGaitMotion(GaitKind::kSideSkip, p, 2.4);
+  const Eigen::Vector3d s = ForwardKinematics(side, side.frame_count() - 1).positions[hips] -
+                            ForwardKinematics(side, 0).positions[hips];
+  EXPECT_NEAR(s.x(), 240.0, 1e-6);  // To the person's left.
+}
+
+TEST(ProceduralMotionTest, SampledCyclesStayInTheThesisRanges) {
+  // Table 4.1: hop 0.70-1.67 s, side-skip 0.57-0.93 s.
+  for (uint64_t seed = 0; seed < 50; ++seed) {
+    const GaitParameters hop = SampleGaitParameters(GaitKind::kHop, seed, static_cast<int>(seed % 7));
+    EXPECT_GE(hop.cycle_s, 0.70);
+    EXPECT_LE(hop.cycle_s, 1.67);
+    const GaitParameters side = SampleGaitParameters(GaitKind::kSideSkip, seed, 3);
+    EXPECT_GE(side.cycle_s, 0.57);
+    EXPECT_LE(side.cycle_s, 0.93);
+  }
+  EXPECT_NE(SampleGaitParameters(GaitKind::kSkip, 1, 0).cycle_s, SampleGaitParameters(GaitKind::kSkip, 1, 1).cycle_s);
+}
+
+TEST(ProceduralMotionTest, FlightGaitsLeaveTheGround) {
+  for (GaitKind kind : {GaitKind::kHop, GaitKind::kSkip, GaitKind::kSideSkip}) {
+    const BvhMotion m = MakeGaitMotion(kind, GaitParameters(), 3.0, 60);
+    int airborne = 0;
+    for (int f = 0; f < m.frame_count(); ++f) {
+      const BvhPose pose = ForwardKinematics(m, f);
+      const double lowest = std::min(pose.positions[m.FindJoint("Foot_L")].y(), pose.positions[m.FindJoint("Foot_R")].y());
+      airborne += lowest > 9.0;
+    }
+    EXPECT_GT(airborne, 10) << GaitKindName(kind);
+  }
+  const BvhMotion walk = MakeGaitMotion(GaitKind::kWalk, GaitParameters(), 3.0, 60);
+  for (int f = 0; f < walk.frame_count(); ++f) {
+    const BvhPose pose = ForwardKinematics(walk, f);
+    EXPECT_LT(std::min(pose.positions[walk.FindJoint("Foot_L")].y(), pose.positions[walk.FindJoint("Foot_R")].y()), 7.5)
+        << "walking keeps a foot down, frame " << f;
+  }
+}
+
+TEST(ProceduralMotionTest, RendersWithTheThesisViews) {
+  MocapDatasetOptions options;
+  options.max_seconds = 1.0;
+  const MocapClip skip = RenderProceduralClip(GaitKind::kSkip, 2, 0, options).value();
+  EXPECT_EQ(skip.label, "skip");
+  EXPECT_EQ(skip.group, "performer-2");
+  EXPECT_EQ(skip.view, "side");
+  EXPECT_EQ(skip.frames.size(), 26u);
+  const MocapClip side = RenderProceduralClip(GaitKind::kSideSkip, 2, 0, options).value();
+  EXPECT_EQ(side.view, "front");
+  for (const BoxPx& b : skip.boxes) {
+    EXPECT_GT(b.h, 70);
+    EXPECT_LT(b.h, 95);
+  }
+}
+
+}  // namespace
+}  // namespace vidx
