@@ -29,6 +29,7 @@ struct IndexCommandOptions {
   std::vector<std::string> manifests;
   std::string db_path = "vidx.db";
   IndexOptions index;
+  IndexSetupFiles setup;
   bool json = false;
   bool quiet = false;
   bool no_progress = false;
@@ -48,7 +49,7 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   g_interrupted.store(false);
   signal(SIGINT, HandleInterrupt);
   signal(SIGTERM, HandleInterrupt);
-  auto report = RunIndex(db->get(), o.paths, o.manifests, o.index, &progress, &g_interrupted);
+  auto report = RunIndex(db->get(), o.paths, o.manifests, o.index, &progress, &g_interrupted, o.setup);
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   progress.Clear();
@@ -129,6 +130,11 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("--manifest", o->manifests, "a file listing one video path a line (repeatable)")
       ->check(CLI::ExistingFile);
   AddDbOption(sub, &o->db_path);
+  sub->add_option("--camera", o->setup.camera_path,
+                  "Tsai camera calibration XML (as PETS 2009's); gives ground positions in metres")
+      ->check(CLI::ExistingFile);
+  sub->add_option("--scene", o->setup.scene_path, "scene knowledge JSON: entry zones and ignore masks (§3.4)")
+      ->check(CLI::ExistingFile);
   sub->add_option("-j,--jobs", o->index.jobs, "videos decoded and tracked at once")->capture_default_str();
   sub->add_flag("--reindex", o->index.reindex, "index again videos that are already indexed and unchanged");
   sub->add_flag("--json", o->json, "print the report as JSON");

@@ -390,6 +390,23 @@ StatusOr<int64_t> IndexDb::StoreVideo(const VideoIndexData& data) {
   return video_id;
 }
 
+StatusOr<int64_t> IndexDb::UpsertCamera(const std::string& name, const std::string& source_path, int width_px,
+                                        int height_px, const std::string& calibration_json,
+                                        const std::string& fingerprint) {
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * s,
+      db_->Cached("INSERT INTO cameras (name, source_path, width, height, calibration_json, fingerprint, created_at) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT (fingerprint) DO UPDATE SET "
+                  "name = excluded.name, source_path = excluded.source_path RETURNING id"));
+  s->Bind(1, name).Bind(2, source_path).Bind(3, width_px).Bind(4, height_px).Bind(5, calibration_json);
+  s->Bind(6, fingerprint).Bind(7, UtcNowIso8601());
+  VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+  if (!row) return Status::Internal("camera upsert returned no id");
+  const int64_t id = s->ColumnInt(0);
+  s->Reset();
+  return id;
+}
+
 StatusOr<std::vector<TrackRecord>> IndexDb::ListTracks(const TrackFilter& filter) {
   // Fixed fragments per filter that is set (see SearchSegments); all values bound.
   std::string sql =

@@ -161,6 +161,11 @@ class IndexDb {
   // transaction; returns the video id (kept across re-indexing).
   StatusOr<int64_t> StoreVideo(const VideoIndexData& data);
 
+  // Cameras: stored once per distinct calibration (keyed by its fingerprint);
+  // returns the camera's id.
+  StatusOr<int64_t> UpsertCamera(const std::string& name, const std::string& source_path, int width_px,
+                                 int height_px, const std::string& calibration_json, const std::string& fingerprint);
+
   // Tracks.
   StatusOr<std::vector<TrackRecord>> ListTracks(const TrackFilter& filter);
   StatusOr<std::vector<TrackPoint>> LoadTrackPoints(int64_t track_id);

@@ -6,8 +6,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -45,11 +48,48 @@ struct JobResult {
 // a frame or two of slack covers rounding in the container's duration).
 constexpr int64_t kAnnouncedFrameSlack = 2;
 
-JobResult ProcessVideo(const Job& job, const IndexOptions& options, int64_t run_id, IndexListener* listener,
-                       const std::atomic<bool>* cancel) {
+// What the batch knows about the scene, loaded once before any video.
+struct LoadedSetup {
+  TrackerSetup tracker;
+  std::optional<int64_t> camera_id;
+};
+
+StatusOr<std::string> ReadWholeFile(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::NotFound(std::string("cannot read ") + what + " file " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+StatusOr<LoadedSetup> LoadSetup(IndexDb* db, const IndexSetupFiles& files) {
+  LoadedSetup setup;
+  if (!files.camera_path.empty()) {
+    VIDX_ASSIGN_OR_RETURN(std::string xml, ReadWholeFile(files.camera_path, "camera"));
+    VIDX_ASSIGN_OR_RETURN(Camera camera, Camera::FromTsaiXml(xml, files.camera_path));
+    nlohmann::json calibration = {{"format", "tsai-xml"}, {"source", files.camera_path}, {"xml", xml}};
+    VIDX_ASSIGN_OR_RETURN(std::string fingerprint, FingerprintFile(files.camera_path));
+    VIDX_ASSIGN_OR_RETURN(int64_t id, db->UpsertCamera(std::filesystem::path(files.camera_path).filename().string(),
+                                                       std::filesystem::absolute(files.camera_path).string(),
+                                                       camera.width_px(), camera.height_px(), calibration.dump(),
+                                                       fingerprint));
+    setup.camera_id = id;
+    setup.tracker.camera = std::move(camera);
+  }
+  if (!files.scene_path.empty()) {
+    VIDX_ASSIGN_OR_RETURN(std::string json, ReadWholeFile(files.scene_path, "scene"));
+    VIDX_ASSIGN_OR_RETURN(SceneKnowledge scene, ParseSceneJson(json, files.scene_path));
+    setup.tracker.scene = std::move(scene);
+  }
+  return setup;
+}
+
+JobResult ProcessVideo(const Job& job, const IndexOptions& options, const LoadedSetup& setup, int64_t run_id,
+                       IndexListener* listener, const std::atomic<bool>* cancel) {
   const auto start = Clock::now();
   JobResult r;
   r.data.run_id = run_id;
+  r.data.camera_id = setup.camera_id;
   r.data.info.path = job.path;
   r.data.info.size_bytes = job.stat.size_bytes;
   r.data.info.mtime_ns = job.stat.mtime_ns;
@@ -74,10 +114,12 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, int64_t run_
   r.data.info.fps = announced.fps;
   r.data.info.width = announced.width;
   r.data.info.height = announced.height;
+  Status fits = ValidateTrackerSetup(options.tracker, setup.tracker, announced.width, announced.height);
+  if (!fits.ok()) return fail(fits.message());
   if (listener) listener->OnVideoStart(job.path, announced.frame_count);
 
   try {
-    Tracker tracker(options.tracker);
+    Tracker tracker(options.tracker, setup.tracker);
     DecodedFrame frame;
     int64_t frames = 0;
     double last_ms = 0;
@@ -178,12 +220,17 @@ StatusOr<int64_t> MarkAbandonedRuns(IndexDb* db) {
 
 StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inputs,
                                const std::vector<std::string>& manifests, const IndexOptions& options,
-                               IndexListener* listener, const std::atomic<bool>* cancel) {
+                               IndexListener* listener, const std::atomic<bool>* cancel,
+                               const IndexSetupFiles& setup_files) {
   VIDX_RETURN_IF_ERROR(options.Validate());
+  VIDX_ASSIGN_OR_RETURN(const LoadedSetup setup, LoadSetup(db, setup_files));
   const auto start = Clock::now();
   VIDX_ASSIGN_OR_RETURN(std::vector<InputFile> files, ExpandInputs(inputs, manifests));
   VIDX_RETURN_IF_ERROR(MarkAbandonedRuns(db).status());
-  VIDX_ASSIGN_OR_RETURN(const int64_t run_id, db->BeginRun("index", OptionsToJson(options).dump()));
+  nlohmann::json run_options = OptionsToJson(options);
+  run_options["camera_file"] = setup_files.camera_path;
+  run_options["scene_file"] = setup_files.scene_path;
+  VIDX_ASSIGN_OR_RETURN(const int64_t run_id, db->BeginRun("index", run_options.dump()));
 
   IndexReport report;
   report.run_id = run_id;
@@ -236,7 +283,7 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
         job = jobs.front();
         jobs.pop_front();
       }
-      JobResult r = ProcessVideo(job, options, run_id, listener, cancel);
+      JobResult r = ProcessVideo(job, options, setup, run_id, listener, cancel);
       {
         std::lock_guard<std::mutex> lock(mutex);
         results.push_back(std::move(r));

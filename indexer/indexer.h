@@ -32,6 +32,14 @@ struct IndexOptions {
   Status Validate() const;
 };
 
+// Files describing the scene, the same for every video of the batch (one
+// camera): a Tsai calibration XML and a scene-knowledge JSON (§3.4: entry
+// zones, ignore masks). Empty paths: none.
+struct IndexSetupFiles {
+  std::string camera_path;
+  std::string scene_path;
+};
+
 enum class VideoOutcomeKind { kIndexed, kPartial, kSkipped, kFailed };
 const char* VideoOutcomeName(VideoOutcomeKind kind);
 
@@ -72,12 +80,14 @@ class IndexListener {
 
 // Indexes `inputs` (files, folders, globs) and the paths listed in
 // `manifests` into `db`. Returns an error only when the batch cannot run at
-// all (bad options, unreadable manifest, index not writable); per-video
+// all (bad options, unreadable manifest, a malformed camera or scene file,
+// index not writable); per-video
 // failures are in the report. If `cancel` becomes true the workers stop, the
 // videos in progress are not written, and the run is recorded as interrupted.
 StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inputs,
                                const std::vector<std::string>& manifests, const IndexOptions& options,
-                               IndexListener* listener = nullptr, const std::atomic<bool>* cancel = nullptr);
+                               IndexListener* listener = nullptr, const std::atomic<bool>* cancel = nullptr,
+                               const IndexSetupFiles& setup_files = {});
 
 // Marks runs of this host whose process no longer exists as interrupted
 // (their videos were never half-written: see StoreVideo). Returns how many.

@@ -3,8 +3,13 @@ add_library(vidx_tracker
   background_model.cc
   blob_extractor.cc
   blob_graph.cc
+  camera.cc
+  kalman.cc
+  scene.cc
+  pedestrian_tracker.cc
   tracker.cc)
-target_link_libraries(vidx_tracker PUBLIC vidx_core ${OpenCV_LIBS} Eigen3::Eigen)
+target_link_libraries(vidx_tracker PUBLIC vidx_core ${OpenCV_LIBS} Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json)
 
 # Development tool: decodes a video, tracks it, writes MOT text (and metrics when
 # the eval library is available).
@@ -23,5 +28,16 @@ vidx_add_test(tracker_test
     background_model_test.cc
     blob_extractor_test.cc
     blob_graph_test.cc
+    camera_test.cc
+    kalman_test.cc
+    scene_test.cc
+    pedestrian_tracker_test.cc
+    pedestrian_scenes_test.cc
     tracker_test.cc
   LIBS vidx_tracker vidx_test_support)
+
+# PETS 2009 regression (real data; skips when absent). Links the metrics of eval/.
+if(EXISTS "${CMAKE_SOURCE_DIR}/eval/mot_metrics.h")
+  vidx_add_test(tracker_pets_test SOURCES pets_regression_test.cc LIBS vidx_tracker vidx_eval
+    LABELS real_data)
+endif()

@@ -36,6 +36,13 @@ BackgroundModel::BackgroundModel(const BackgroundOptions& options) : options_(op
     kernel_ = cv::getStructuringElement(
         cv::MORPH_RECT, cv::Size(options_.morphology_kernel_px, options_.morphology_kernel_px));
   }
+  if (options_.method == "mog2") {
+    subtractor_ = cv::createBackgroundSubtractorMOG2(options_.mog2_history_frames,
+                                                     options_.mog2_var_threshold, options_.detect_shadows);
+  } else if (options_.method == "knn") {
+    subtractor_ = cv::createBackgroundSubtractorKNN(options_.mog2_history_frames,
+                                                    options_.knn_dist2_threshold, options_.detect_shadows);
+  }
 }
 
 void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
@@ -60,6 +67,13 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr) {
     VIDX_CHECK(training_bgr[t].size() == training_bgr.front().size())
         << "training frames differ in size";
     Filter(training_bgr[t], filtered[t]);
+  }
+  if (subtractor_) {
+    cv::Mat ignored;
+    for (const cv::Mat& f : filtered) subtractor_->apply(f, ignored);
+    threshold_gray_ = 0;
+    learned_ = true;
+    return;
   }
   const int channels = filtered.front().channels();
   const int rows = filtered.front().rows;
@@ -102,49 +116,85 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr) {
 cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   VIDX_CHECK(learned_) << "BackgroundModel::Apply before Learn";
   Filter(bgr, filtered_);
-  VIDX_CHECK(filtered_.size() == background_.size()) << "frame size differs from the background";
-  const int channels = filtered_.channels();
-  const float threshold = static_cast<float>(threshold_gray_);
-  raw_mask_.create(filtered_.size(), CV_8UC1);
-  // Difference image: max over channels of |I - B| > threshold (§3.1).
-  for (int r = 0; r < filtered_.rows; ++r) {
-    const uchar* in = filtered_.ptr<uchar>(r);
-    const float* bg = background_.ptr<float>(r);
-    uchar* out = raw_mask_.ptr<uchar>(r);
-    for (int c = 0; c < filtered_.cols; ++c) {
-      float d = 0;
-      for (int k = 0; k < channels; ++k) {
-        d = std::max(d, std::abs(static_cast<float>(in[c * channels + k]) - bg[c * channels + k]));
-      }
-      out[c] = d > threshold ? 255 : 0;
+  if (subtractor_) {
+    subtractor_->apply(filtered_, raw_mask_);
+    // 255 = foreground, 127 = shadow (dropped), 0 = background.
+    cv::threshold(raw_mask_, raw_mask_, 200, 255, cv::THRESH_BINARY);
+    if (!kernel_.empty()) {
+      cv::erode(raw_mask_, mask_, kernel_);
+      cv::dilate(mask_, raw_mask_, kernel_);
     }
+    std::swap(mask_, raw_mask_);
+    return mask_;
   }
+  VIDX_CHECK(filtered_.size() == background_.size()) << "frame size differs from the background";
+  // Difference image: max over channels of |I - B| > threshold (§3.1), on a
+  // rounded 8-bit copy of the background (vectorised 8-bit operations).
+  background_.convertTo(background_8u_, CV_8U);
+  cv::absdiff(filtered_, background_8u_, difference_);
+  if (difference_.channels() == 3) {
+    cv::split(difference_, planes_);
+    cv::max(planes_[0], planes_[1], planes_[0]);
+    cv::max(planes_[0], planes_[2], difference_);
+  }
+  // |I - B| > threshold, with the threshold rounded down as the 8-bit values are integers.
+  cv::threshold(difference_, raw_mask_, std::floor(threshold_gray_), 255, cv::THRESH_BINARY);
   // §3.1: "a single step of erosion followed by a step of dilation".
   if (!kernel_.empty()) {
     cv::erode(raw_mask_, mask_, kernel_);
     cv::dilate(mask_, raw_mask_, kernel_);
   }
   std::swap(mask_, raw_mask_);
-  // §3.1: very slow recursive update, B <- B + a (I - B), at background pixels
+  // §3.1: very slow recursive update, B <- (1 - a) B + a I, at background pixels
   // (and with the usually zero foreground_update_rate at foreground pixels).
-  const float a_background = static_cast<float>(options_.update_rate);
-  const float a_foreground = static_cast<float>(options_.foreground_update_rate);
-  if (a_background > 0 || a_foreground > 0) {
-    for (int r = 0; r < filtered_.rows; ++r) {
-      const uchar* in = filtered_.ptr<uchar>(r);
-      const uchar* m = mask_.ptr<uchar>(r);
-      float* bg = background_.ptr<float>(r);
-      for (int c = 0; c < filtered_.cols; ++c) {
-        const float a = m[c] != 0 ? a_foreground : a_background;
-        if (a <= 0) continue;
-        for (int k = 0; k < channels; ++k) {
-          float& b = bg[c * channels + k];
-          b += a * (static_cast<float>(in[c * channels + k]) - b);
-        }
-      }
-    }
+  if (options_.update_rate > 0) {
+    cv::bitwise_not(mask_, raw_mask_);
+    cv::accumulateWeighted(filtered_, background_, options_.update_rate, raw_mask_);
+  }
+  if (options_.foreground_update_rate > 0) {
+    cv::accumulateWeighted(filtered_, background_, options_.foreground_update_rate, mask_);
   }
   return mask_;
+}
+
+double BackgroundModel::BoundaryEdgeRatio(const cv::Mat& labels, int label, const BoxPx& box) const {
+  VIDX_CHECK(learned_ && !filtered_.empty()) << "BoundaryEdgeRatio before Apply";
+  if (subtractor_) return 1.0;
+  const cv::Rect roi = cv::Rect(static_cast<int>(box.x) - 1, static_cast<int>(box.y) - 1,
+                                static_cast<int>(box.w) + 2, static_cast<int>(box.h) + 2) &
+                       cv::Rect(0, 0, labels.cols, labels.rows);
+  cv::Mat blob = labels(roi) == label;
+  cv::Mat inner;
+  cv::erode(blob, inner, cv::Mat());
+  const cv::Mat boundary = blob & ~inner;
+  auto mean_gradient = [&](const cv::Mat& image) {
+    cv::Mat grey;
+    if (image.channels() == 3) {
+      cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    } else {
+      grey = image;
+    }
+    grey.convertTo(grey, CV_32F);
+    cv::Mat gx, gy, magnitude;
+    cv::Sobel(grey, gx, CV_32F, 1, 0);
+    cv::Sobel(grey, gy, CV_32F, 0, 1);
+    cv::magnitude(gx, gy, magnitude);
+    return cv::mean(magnitude, boundary)[0];
+  };
+  cv::Mat background_8u;
+  background_(roi).convertTo(background_8u, CV_8U);
+  const double frame_edges = mean_gradient(filtered_(roi));
+  const double background_edges = mean_gradient(background_8u);
+  return frame_edges / std::max(1e-6, background_edges);
+}
+
+void BackgroundModel::Absorb(const cv::Mat& region) {
+  VIDX_CHECK(learned_ && !filtered_.empty()) << "Absorb before Apply";
+  if (subtractor_) return;
+  VIDX_CHECK(region.type() == CV_8UC1 && region.size() == background_.size());
+  cv::Mat frame;
+  filtered_.convertTo(frame, background_.type());
+  frame.copyTo(background_, region);
 }
 
 }  // namespace vidx

@@ -12,13 +12,19 @@
 //  - Apply(frame) returns the mask (CV_8UC1, 255 = foreground) after one erosion
 //    and one dilation, and then updates the background slowly at background pixels.
 //  - Small clusters are removed by the blob extractor (BlobOptions::min_area_px).
+//  - method "mog2"/"knn": OpenCV's adaptive subtractors replace the median
+//    background and fixed threshold (Learn feeds them the training frames);
+//    filtering, opening and the mask contract stay the same; ghost tests are
+//    not available (BoundaryEdgeRatio returns 1, Absorb does nothing).
 //  - Not thread-safe.
 #pragma once
 
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/video/background_segm.hpp>
 
+#include "core/types.h"
 #include "tracker/tracker_options.h"
 
 namespace vidx {
@@ -35,6 +41,17 @@ class BackgroundModel {
   // The returned mask shares memory with the model and is overwritten by the
   // next Apply (clone it to keep it).
   cv::Mat Apply(const cv::Mat& bgr);
+
+  // Ghost test for one blob of the last Apply()ed frame (`labels` as from
+  // ExtractBlobs, `label` = Blob::label): along the blob's boundary, the
+  // mean gradient magnitude of the current frame divided by that of the
+  // background. A moving object has its edges in the frame (ratio > 1 in
+  // general); a "ghost" left where an object stood during training has them in
+  // the background (ratio < 1).
+  double BoundaryEdgeRatio(const cv::Mat& labels, int label, const BoxPx& box) const;
+  // Copies the last Apply()ed frame into the background where `region` (CV_8UC1,
+  // frame size) is non-zero: dissolves a ghost at once.
+  void Absorb(const cv::Mat& region);
 
   // The fixed threshold in grey levels (valid after Learn).
   double threshold_gray() const { return threshold_gray_; }
@@ -54,6 +71,10 @@ class BackgroundModel {
   cv::Mat filtered_;
   cv::Mat raw_mask_;
   cv::Mat mask_;
+  cv::Mat background_8u_;
+  cv::Mat difference_;
+  std::vector<cv::Mat> planes_;
+  cv::Ptr<cv::BackgroundSubtractor> subtractor_;  // mog2/knn only.
 };
 
 }  // namespace vidx

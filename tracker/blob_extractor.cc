@@ -1,5 +1,7 @@
 #include "tracker/blob_extractor.h"
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
@@ -10,34 +12,46 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobOptions& options, 
   VIDX_CHECK(mask.type() == CV_8UC1) << "blob mask must be CV_8UC1";
   // §3.2.1 uses border following; OpenCV's raster-scan labelling gives the same
   // components (and also fills holes into the area, which §3.2.1 deems harmless).
-  cv::Mat component_labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, component_labels, stats, centroids,
-                                                 options.connectivity, CV_32S);
+  // The statistics are gathered in one pass here: OpenCV's WithStats variant is
+  // several times slower on 768 x 576 frames.
+  cv::Mat local;
+  cv::Mat& component = labels != nullptr ? *labels : local;
+  const int n = cv::connectedComponents(mask, component, options.connectivity, CV_32S);
+  struct Stats {
+    int64_t area = 0;
+    int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+    double sum_x = 0, sum_y = 0;
+  };
+  std::vector<Stats> stats(static_cast<size_t>(n));
+  for (int r = 0; r < component.rows; ++r) {
+    const int* row = component.ptr<int>(r);
+    for (int c = 0; c < component.cols; ++c) {
+      const int label = row[c];
+      if (label == 0) continue;
+      Stats& s = stats[static_cast<size_t>(label)];
+      ++s.area;
+      s.x0 = std::min(s.x0, c);
+      s.x1 = std::max(s.x1, c);
+      s.y0 = std::min(s.y0, r);
+      s.y1 = std::max(s.y1, r);
+      s.sum_x += c;
+      s.sum_y += r;
+    }
+  }
   std::vector<Blob> blobs;
-  std::vector<int> new_index(static_cast<size_t>(n), -1);
   for (int label = 1; label < n; ++label) {
-    const int area = stats.at<int>(label, cv::CC_STAT_AREA);
-    if (area < options.min_area_px) continue;  // §3.1: small clusters are totally removed.
+    const Stats& s = stats[static_cast<size_t>(label)];
+    if (s.area < options.min_area_px) continue;  // §3.1: small clusters are totally removed.
     Blob blob;
-    blob.area_px = area;
-    blob.box = BoxPx{static_cast<double>(stats.at<int>(label, cv::CC_STAT_LEFT)),
-                     static_cast<double>(stats.at<int>(label, cv::CC_STAT_TOP)),
-                     static_cast<double>(stats.at<int>(label, cv::CC_STAT_WIDTH)),
-                     static_cast<double>(stats.at<int>(label, cv::CC_STAT_HEIGHT))};
+    blob.label = label;
+    blob.area_px = static_cast<double>(s.area);
+    blob.box = BoxPx{static_cast<double>(s.x0), static_cast<double>(s.y0),
+                     static_cast<double>(s.x1 - s.x0 + 1), static_cast<double>(s.y1 - s.y0 + 1)};
     blob.density = blob.area_px / blob.box.Area();  // D(b) = A(b) / bounding box area.
-    blob.centroid_x = centroids.at<double>(label, 0);
-    blob.centroid_y = centroids.at<double>(label, 1);
-    new_index[static_cast<size_t>(label)] = static_cast<int>(blobs.size());
+    blob.centroid_x = s.sum_x / blob.area_px;
+    blob.centroid_y = s.sum_y / blob.area_px;
     blob.index = static_cast<int>(blobs.size());
     blobs.push_back(blob);
-  }
-  if (labels != nullptr) {
-    labels->create(mask.size(), CV_32SC1);
-    for (int r = 0; r < mask.rows; ++r) {
-      const int* in = component_labels.ptr<int>(r);
-      int* out = labels->ptr<int>(r);
-      for (int c = 0; c < mask.cols; ++c) out[c] = new_index[static_cast<size_t>(in[c])] + 1;
-    }
   }
   return blobs;
 }

@@ -14,6 +14,7 @@ namespace vidx {
 
 struct Blob {
   int index = 0;           // Position in the frame's blob vector.
+  int label = 0;           // Its component id in the label image (ExtractBlobs' `labels`).
   double area_px = 0;      // A(b): number of foreground pixels.
   BoxPx box;               // Smallest rectangle around the blob, px (x, y = top-left pixel).
   double density = 0;      // D(b) = A(b) / box area, in (0, 1].
@@ -28,8 +29,9 @@ struct Blob {
 // Extracts blobs from a CV_8UC1 mask (non-zero = foreground). Components with
 // fewer than options.min_area_px pixels are dropped. Blobs are ordered by their
 // first pixel in raster order (top row first, then left), velocity and age 0.
-// When `labels` is non-null it receives a CV_32SC1 image with blob index + 1
-// at each pixel of a kept blob and 0 elsewhere.
+// When `labels` is non-null it receives the CV_32SC1 component image: 0 for
+// background, a component id elsewhere (Blob::label; removed small clusters
+// keep ids that no Blob has).
 std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobOptions& options,
                                cv::Mat* labels = nullptr);
 

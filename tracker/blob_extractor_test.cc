@@ -34,9 +34,14 @@ TEST(BlobExtractorTest, AreasBoxesAndDensities) {
   EXPECT_DOUBLE_EQ(ell.box.w, 20);
   EXPECT_DOUBLE_EQ(ell.box.h, 20);
   EXPECT_DOUBLE_EQ(ell.density, 144.0 / 400.0);
-  EXPECT_EQ(labels.at<int>(8, 6), 1);
-  EXPECT_EQ(labels.at<int>(11, 50), 2);
-  EXPECT_EQ(labels.at<int>(51, 71), 0);  // Removed cluster.
+  EXPECT_EQ(labels.at<int>(8, 6), rect.label);
+  EXPECT_EQ(labels.at<int>(11, 50), ell.label);
+  EXPECT_NE(rect.label, ell.label);
+  EXPECT_EQ(labels.at<int>(0, 0), 0);
+  const int removed = labels.at<int>(51, 71);  // The removed cluster has no blob.
+  EXPECT_NE(removed, 0);
+  EXPECT_NE(removed, rect.label);
+  EXPECT_NE(removed, ell.label);
 }
 
 TEST(BlobExtractorTest, ConnectivityDecidesDiagonalNeighbours) {

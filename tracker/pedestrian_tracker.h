@@ -47,6 +47,8 @@ struct Pedestrian {
   double covered_fraction = 0;        // Shared overlap / box area, [0, 1].
   double absent_ms = 0;               // Time since blobs last covered it.
   int age_frames = 0;                 // Cycles since creation.
+  int duplicate_frames = 0;           // Consecutive cycles spent on top of an older pedestrian.
+  double size_scale = 1.0;            // This person's size relative to the model's average.
   std::optional<Eigen::Vector2d> ground_m;     // Ground position (with a camera).
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // px/s, or m/s with a camera.
 };
@@ -70,8 +72,15 @@ class PedestrianTracker {
   static double SharedOverlap(const BoxPx& box, const Blob& blob, const std::vector<BoxPx>& others);
 
  private:
-  BoxPx BoxAtFoot(const Eigen::Vector2d& foot_px) const;
+  // Patch standing at the foot point, its model size times `scale`.
+  BoxPx BoxAtFoot(const Eigen::Vector2d& foot_px, double scale = 1.0) const;
+  // Isolated pedestrians (§ extension): measure the foot point on the blobs'
+  // box when it has a person's size; true if it did.
+  bool MeasureIsolated(Pedestrian& p, size_t i, const std::vector<Blob>& blobs,
+                       Eigen::Vector2d* foot) ;
   Eigen::Vector2d FootFromState(const KalmanState& x) const;
+  // Velocity of the foot point in the image, px/s.
+  Eigen::Vector2d ImageVelocity(const Pedestrian& p) const;
   // Overlap of pedestrian i placed at `foot` with its blobs, sharing with the others at `feet`.
   double Score(size_t i, const Eigen::Vector2d& foot, const std::vector<Eigen::Vector2d>& feet,
                const std::vector<Blob>& blobs) const;

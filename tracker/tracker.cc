@@ -1,24 +1,43 @@
 #include "tracker/tracker.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
+
+#include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
 #include "tracker/background_model.h"
 #include "tracker/blob_extractor.h"
 #include "tracker/blob_graph.h"
+#include "tracker/pedestrian_tracker.h"
 
 namespace vidx {
 
-// Phase-1 wiring: image level (§3.1) -> blobs (§3.2.1) -> blob graph (§3.2.2),
-// with tracks of kind "blob" that follow blob identities through the graph:
-// a one-to-one edge continues the identity; on a split the largest child keeps
-// it; on a merge the largest parent's identity continues and the others end.
+Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px,
+                            int height_px) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  if (setup.camera && (setup.camera->width_px() != width_px || setup.camera->height_px() != height_px)) {
+    return Status::InvalidArgument(
+        "the video is " + std::to_string(width_px) + "x" + std::to_string(height_px) +
+        " but the camera calibration is for " + std::to_string(setup.camera->width_px()) + "x" +
+        std::to_string(setup.camera->height_px()) + "; use the calibration of this camera and size");
+  }
+  return Status::Ok();
+}
+
+// Wiring of the three levels (thesis Figure 3.2): image level (§3.1) -> blobs
+// (§3.2.1) -> blob graph (§3.2.2) -> pedestrians (§3.3). Blob tracks follow
+// blob identities through the graph (a one-to-one edge continues the
+// identity; on a split the largest child keeps it; on a merge the largest
+// parent's identity continues); pedestrian tracks follow pedestrian ids.
 class Tracker::Impl {
  public:
-  explicit Impl(const TrackerOptions& options) : options_(options), background_(options.background) {
+  Impl(const TrackerOptions& options, const TrackerSetup& setup)
+      : options_(options), setup_(setup), background_(options.background) {
     const Status status = options_.Validate();
     VIDX_CHECK(status.ok()) << status.ToString();
+    output_pedestrians_ = options_.output == "pedestrian";
   }
 
   void ProcessFrame(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms) {
@@ -26,9 +45,9 @@ class Tracker::Impl {
     VIDX_CHECK(bgr.type() == CV_8UC3) << "frames must be CV_8UC3 BGR";
     VIDX_CHECK(frame_index > last_input_frame_) << "frames must arrive in increasing order";
     VIDX_CHECK(frame_size_.empty() || bgr.size() == frame_size_) << "frame size changed";
-    frame_size_ = bgr.size();
+    if (frame_size_.empty()) Start(bgr.size());
     last_input_frame_ = frame_index;
-    ++summary_["frames"];
+    summary_["frames"] += 1;
     if (!background_.learned()) {
       training_.push_back({bgr.clone(), frame_index, timestamp_ms});
       if (static_cast<int>(training_.size()) >= options_.background.training_frames) {
@@ -66,6 +85,13 @@ class Tracker::Impl {
     result.events = std::move(events_);
     summary_["tracks"] = static_cast<double>(result.tracks.size());
     summary_["background_threshold_gray"] = background_.threshold_gray();
+    if (pedestrians_) {
+      for (const auto& [key, value] : pedestrians_->counters()) summary_[key] = value;
+      summary_["pedestrian_model_3d_dynamics"] =
+          pedestrians_->model() == PedestrianModel::k3D3D ? 1.0 : 0.0;
+      summary_["pedestrian_model_3d_shape"] =
+          pedestrians_->model() != PedestrianModel::k2D2D ? 1.0 : 0.0;
+    }
     result.summary = summary_;
     return result;
   }
@@ -76,6 +102,27 @@ class Tracker::Impl {
     int64_t frame_index;
     double timestamp_ms;
   };
+
+  void Start(cv::Size size) {
+    frame_size_ = size;
+    const Status status = ValidateTrackerSetup(options_, setup_, size.width, size.height);
+    VIDX_CHECK(status.ok()) << status.ToString();
+    if (!setup_.camera && options_.camera.height_m > 0) {
+      HeightTiltCamera spec;
+      spec.height_m = options_.camera.height_m;
+      spec.tilt_deg = options_.camera.tilt_deg;
+      spec.focal_px = options_.camera.focal_px;
+      spec.width_px = size.width;
+      spec.height_px = size.height;
+      setup_.camera = Camera::FromHeightTilt(spec);
+    }
+    if (setup_.scene && !setup_.scene->ignore_regions.empty()) {
+      cv::bitwise_not(setup_.scene->IgnoreMask(size), keep_mask_);
+    }
+    pedestrians_ = std::make_unique<PedestrianTracker>(
+        options_.pedestrian, setup_.camera ? &*setup_.camera : nullptr,
+        setup_.scene ? &*setup_.scene : nullptr, size);
+  }
 
   void LearnAndReplay() {
     std::vector<cv::Mat> frames;
@@ -88,11 +135,11 @@ class Tracker::Impl {
     training_.clear();
   }
 
-  int64_t NewTrack() {
-    const int64_t id = next_id_++;
+  int64_t NewTrack(const std::string& kind) {
+    const int64_t id = next_track_id_++;
     Track track;
     track.local_id = id;
-    track.kind = kTrackKindBlob;
+    track.kind = kind;
     open_[id] = std::move(track);
     return id;
   }
@@ -104,23 +151,8 @@ class Tracker::Impl {
     open_.erase(it);
   }
 
-  void Step(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms) {
-    const cv::Mat mask = background_.Apply(bgr);
-    std::vector<Blob> blobs = ExtractBlobs(mask, options_.blob);
-    double dt_ms = timestamp_ms - last_timestamp_ms_;
-    if (!has_previous_ || dt_ms <= 0) {
-      dt_ms = options_.fallback_frame_interval_ms *
-              static_cast<double>(has_previous_ ? frame_index - last_frame_index_ : 1);
-    }
-    const double dt_s = dt_ms / 1000.0;
-    const BlobGraph graph = ComputeBlobGraph(previous_, blobs, dt_s, options_.blob_graph);
-    UpdateBlobMotion(previous_, graph, dt_s, options_.blob_graph.velocity_beta, blobs);
-    summary_["blobs"] += static_cast<double>(blobs.size());
-    summary_["graph_components"] += graph.components;
-    summary_["graph_enumerated"] += graph.enumerated_graphs;
-    summary_["graph_bound_hits"] += graph.bound_hits;
-
-    // Identities along the graph.
+  // Blob identities along the graph; returns the blob-track id of each current blob.
+  std::vector<int64_t> FollowBlobs(const BlobGraph& graph, const std::vector<Blob>& blobs) {
     std::vector<int64_t> ids(blobs.size(), 0);
     std::vector<bool> continued(previous_.size(), false);
     for (size_t v = 0; v < blobs.size(); ++v) {
@@ -137,24 +169,116 @@ class Tracker::Impl {
         if (blobs[static_cast<size_t>(s)].area_px > blobs[static_cast<size_t>(heir)].area_px) heir = s;
       }
       if (heir == static_cast<int>(v)) {
-        ids[v] = previous_ids_[static_cast<size_t>(u)];
+        ids[v] = previous_blob_ids_[static_cast<size_t>(u)];
         continued[static_cast<size_t>(u)] = true;
       }
     }
     for (size_t u = 0; u < previous_.size(); ++u) {
-      if (!continued[u]) CloseTrack(previous_ids_[u]);
+      if (!continued[u] && !output_pedestrians_) CloseTrack(previous_blob_ids_[u]);
     }
     for (size_t v = 0; v < blobs.size(); ++v) {
-      if (ids[v] == 0) ids[v] = NewTrack();
-      TrackPoint point;
-      point.frame_index = frame_index;
-      point.timestamp_ms = timestamp_ms;
-      point.box = blobs[v].box;
-      point.velocity_x = blobs[v].velocity_x;
-      point.velocity_y = blobs[v].velocity_y;
-      point.covered_fraction = 1.0;
-      open_[ids[v]].points.push_back(point);
+      if (ids[v] == 0) ids[v] = output_pedestrians_ ? next_blob_id_++ : NewTrack(kTrackKindBlob);
     }
+    return ids;
+  }
+
+  // Absorbs still blobs whose edges belong to the background, not the frame
+  // (objects that stood there during training). Their blobs stay in this
+  // frame's graph and vanish in the next.
+  void RemoveGhosts(const std::vector<Blob>& blobs, const cv::Mat& labels) {
+    const BackgroundOptions& o = options_.background;
+    if (o.ghost_min_age_frames <= 0) return;
+    cv::Mat region;
+    for (const Blob& b : blobs) {
+      if (b.age_frames < o.ghost_min_age_frames || b.age_frames % o.ghost_min_age_frames != 0) continue;
+      if (std::hypot(b.velocity_x, b.velocity_y) > o.ghost_max_speed_px_s) continue;
+      if (background_.BoundaryEdgeRatio(labels, b.label, b.box) >= o.ghost_edge_ratio) continue;
+      if (region.empty()) region = cv::Mat::zeros(labels.size(), CV_8UC1);
+      region.setTo(255, labels == b.label);
+      summary_["ghosts_absorbed"] += 1;
+    }
+    if (!region.empty()) {
+      cv::dilate(region, region, cv::Mat(), cv::Point(-1, -1), 2);
+      background_.Absorb(region);
+    }
+  }
+
+  void Step(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms) {
+    cv::Mat mask = background_.Apply(bgr);
+    if (!keep_mask_.empty()) cv::bitwise_and(mask, keep_mask_, mask);  // §3.4 ignore regions.
+    cv::Mat labels;
+    std::vector<Blob> blobs = ExtractBlobs(mask, options_.blob, &labels);
+    double dt_ms = timestamp_ms - last_timestamp_ms_;
+    if (!has_previous_ || dt_ms <= 0) {
+      dt_ms = options_.fallback_frame_interval_ms *
+              static_cast<double>(has_previous_ ? frame_index - last_frame_index_ : 1);
+    }
+    const double dt_s = dt_ms / 1000.0;
+    const BlobGraph graph = ComputeBlobGraph(previous_, blobs, dt_s, options_.blob_graph);
+    UpdateBlobMotion(previous_, graph, dt_s, options_.blob_graph.velocity_beta, blobs);
+    RemoveGhosts(blobs, labels);
+    summary_["blobs"] += static_cast<double>(blobs.size());
+    summary_["graph_components"] += graph.components;
+    summary_["graph_enumerated"] += graph.enumerated_graphs;
+    summary_["graph_bound_hits"] += graph.bound_hits;
+
+    // Pedestrian ids of the previous blobs (for events), before the update.
+    std::vector<int64_t> previous_owner(previous_.size(), 0);
+    if (output_pedestrians_) {
+      for (const Pedestrian& p : pedestrians_->pedestrians()) {
+        for (int b : p.blobs) {
+          if (static_cast<size_t>(b) < previous_owner.size() && previous_owner[static_cast<size_t>(b)] == 0) {
+            previous_owner[static_cast<size_t>(b)] = track_of_pedestrian_[p.id];
+          }
+        }
+      }
+    }
+    const std::vector<int64_t> blob_ids = FollowBlobs(graph, blobs);
+    std::vector<int64_t> owner(blobs.size(), 0);
+    if (output_pedestrians_) {
+      pedestrians_->Update(blobs, graph, dt_s);
+      std::map<int64_t, int64_t> alive;
+      for (const Pedestrian& p : pedestrians_->pedestrians()) {
+        auto it = track_of_pedestrian_.find(p.id);
+        const int64_t track_id =
+            it != track_of_pedestrian_.end() ? it->second : NewTrack(options_.pedestrian.kind);
+        track_of_pedestrian_[p.id] = track_id;
+        alive[p.id] = track_id;
+        TrackPoint point;
+        point.frame_index = frame_index;
+        point.timestamp_ms = timestamp_ms;
+        point.box = p.box;
+        if (p.ground_m) {
+          point.world_x_m = p.ground_m->x();
+          point.world_y_m = p.ground_m->y();
+        }
+        point.velocity_x = p.velocity.x();
+        point.velocity_y = p.velocity.y();
+        point.covered_fraction = p.covered_fraction;
+        open_[track_id].points.push_back(point);
+        for (int b : p.blobs) {
+          if (owner[static_cast<size_t>(b)] == 0) owner[static_cast<size_t>(b)] = track_id;
+        }
+      }
+      for (const auto& [pedestrian_id, track_id] : track_of_pedestrian_) {
+        if (!alive.count(pedestrian_id)) CloseTrack(track_id);
+      }
+      track_of_pedestrian_ = std::move(alive);
+    } else {
+      for (size_t v = 0; v < blobs.size(); ++v) {
+        TrackPoint point;
+        point.frame_index = frame_index;
+        point.timestamp_ms = timestamp_ms;
+        point.box = blobs[v].box;
+        point.velocity_x = blobs[v].velocity_x;
+        point.velocity_y = blobs[v].velocity_y;
+        point.covered_fraction = blobs[v].density;
+        open_[blob_ids[v]].points.push_back(point);
+      }
+      owner = blob_ids;
+      previous_owner = previous_blob_ids_;
+    }
+    summary_["pedestrian_frames"] += output_pedestrians_ ? pedestrians_->pedestrians().size() : 0;
 
     for (const BlobGraphEvent& e : BlobGraphEvents(graph)) {
       BlobEvent event;
@@ -177,43 +301,51 @@ class Tracker::Impl {
       }
       if (e.previous_index >= 0) {
         event.box = previous_[static_cast<size_t>(e.previous_index)].box;
-        event.track_local_id = previous_ids_[static_cast<size_t>(e.previous_index)];
+        event.track_local_id = previous_owner[static_cast<size_t>(e.previous_index)];
       } else {
         event.box = blobs[static_cast<size_t>(e.current_index)].box;
-        event.track_local_id = ids[static_cast<size_t>(e.current_index)];
+        event.track_local_id = owner[static_cast<size_t>(e.current_index)];
       }
       summary_[std::string("events_") + BlobEventKindName(event.kind)] += 1;
       events_.push_back(event);
     }
 
     previous_ = std::move(blobs);
-    previous_ids_ = std::move(ids);
+    previous_blob_ids_ = blob_ids;
     last_timestamp_ms_ = timestamp_ms;
     last_frame_index_ = frame_index;
     has_previous_ = true;
   }
 
   TrackerOptions options_;
+  TrackerSetup setup_;
   BackgroundModel background_;
+  bool output_pedestrians_ = true;
+  std::unique_ptr<PedestrianTracker> pedestrians_;
+  cv::Mat keep_mask_;
   std::vector<BufferedFrame> training_;
   cv::Size frame_size_;
   int64_t last_input_frame_ = -1;
   bool finished_ = false;
 
   std::vector<Blob> previous_;
-  std::vector<int64_t> previous_ids_;
+  std::vector<int64_t> previous_blob_ids_;
   bool has_previous_ = false;
   double last_timestamp_ms_ = 0;
   int64_t last_frame_index_ = 0;
 
-  int64_t next_id_ = 1;
+  int64_t next_track_id_ = 1;
+  int64_t next_blob_id_ = 1;
+  std::map<int64_t, int64_t> track_of_pedestrian_;  // Pedestrian id -> open track id.
   std::map<int64_t, Track> open_;
   std::vector<Track> closed_;
   std::vector<BlobEvent> events_;
   Summary summary_;
 };
 
-Tracker::Tracker(const TrackerOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Tracker::Tracker(const TrackerOptions& options) : impl_(std::make_unique<Impl>(options, TrackerSetup{})) {}
+Tracker::Tracker(const TrackerOptions& options, const TrackerSetup& setup)
+    : impl_(std::make_unique<Impl>(options, setup)) {}
 Tracker::~Tracker() = default;
 
 void Tracker::ProcessFrame(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms) {

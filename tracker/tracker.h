@@ -6,32 +6,56 @@
 //
 // Contract:
 //  - Frames arrive in increasing frame_index order, all of one size, CV_8UC3 BGR.
-//  - Causal: the output for frame i depends only on frames <= i.
+//  - Causal: the output for frame i depends only on frames <= i, except that
+//    with background.replay_training_frames (the default) the output of the
+//    first training_frames frames depends on the whole training period (the
+//    background is learned from it first, then those frames are replayed).
+//    Short tracks (< min_track_frames) are dropped at Finish().
 //  - No I/O: the tracker never touches files, SQLite or the terminal.
 //  - Not thread-safe; one Tracker per video. Independent Trackers may run in
 //    parallel threads.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "core/status.h"
 #include "core/types.h"
+#include "tracker/camera.h"
+#include "tracker/scene.h"
 #include "tracker/tracker_options.h"
 
 namespace vidx {
 
 struct TrackingResult {
   std::vector<Track> tracks;         // Finished tracks, local ids 1..n, ordered by first frame.
+                                     // Kind per TrackerOptions::output / pedestrian.kind.
   std::vector<BlobEvent> events;     // Split/merge/appear/vanish events, ordered by frame.
   Summary summary;                   // Counters: frames, blobs, events, graph bound hits, ...
 };
 
+// Data about the scene that is not a tunable option: a calibrated camera
+// (e.g. Camera::FromTsaiXml of the file given to `vidx index --camera`) and
+// scene knowledge (§3.4). Without a camera here, TrackerOptions::camera is
+// used when its height_m > 0; without any camera the 2d2d model runs.
+struct TrackerSetup {
+  std::optional<Camera> camera;
+  std::optional<SceneKnowledge> scene;
+};
+
+// Checks that a video of width x height can be tracked with this setup: the
+// options are valid and a calibrated camera has the video's resolution.
+Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px,
+                            int height_px);
+
 class Tracker {
  public:
   explicit Tracker(const TrackerOptions& options);
+  // Throws CheckError if ValidateTrackerSetup would fail for the first frame.
+  Tracker(const TrackerOptions& options, const TrackerSetup& setup);
   ~Tracker();
   Tracker(const Tracker&) = delete;
   Tracker& operator=(const Tracker&) = delete;

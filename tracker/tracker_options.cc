@@ -17,6 +17,12 @@ Status CheckRange(const std::string& name, T value, T lo, T hi) {
 }  // namespace
 
 Status BackgroundOptions::Validate() const {
+  if (method != "thesis" && method != "mog2" && method != "knn") {
+    return Status::InvalidArgument("background.method must be thesis, mog2 or knn, got '" + method + "'");
+  }
+  VIDX_RETURN_IF_ERROR(CheckRange("background.mog2_history_frames", mog2_history_frames, 1, 1000000));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.mog2_var_threshold", mog2_var_threshold, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.knn_dist2_threshold", knn_dist2_threshold, 0.0, 1e9));
   VIDX_RETURN_IF_ERROR(CheckRange("background.training_frames", training_frames, 1, 10000));
   VIDX_RETURN_IF_ERROR(CheckRange("background.blur_sigma_px", blur_sigma_px, 0.0, 20.0));
   VIDX_RETURN_IF_ERROR(CheckRange("background.fluctuation_temporal_quantile",
@@ -33,6 +39,9 @@ Status BackgroundOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("background.update_rate", update_rate, 0.0, 1.0));
   VIDX_RETURN_IF_ERROR(
       CheckRange("background.foreground_update_rate", foreground_update_rate, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_min_age_frames", ghost_min_age_frames, 0, 1000000));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_max_speed_px_s", ghost_max_speed_px_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_edge_ratio", ghost_edge_ratio, 0.0, 100.0));
   return Status::Ok();
 }
 
@@ -82,8 +91,22 @@ Status PedestrianOptions::Validate() const {
                                   relaxation_start_step_px));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.release_fraction", release_fraction, 0.0, 1.0));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.acquire_fraction", acquire_fraction, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("pedestrian.reacquire_growth_px_per_s", reacquire_growth_px_per_s, 0.0, 1e4));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_blob_age_frames", min_blob_age_frames, 0, 100000));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.create_cover_fraction", create_cover_fraction, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.group_cover_fraction", group_cover_fraction, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_iou", duplicate_iou, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_frames", duplicate_frames, 1, 1000000));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("pedestrian.duplicate_max_speed_px_s", duplicate_max_speed_px_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_height_ratio", snap_min_height_ratio, 0.0, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_max_height_ratio", snap_max_height_ratio,
+                                  snap_min_height_ratio, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_width_ratio", snap_min_width_ratio, 0.0, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_max_width_ratio", snap_max_width_ratio,
+                                  snap_min_width_ratio, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.size_adaptation_rate", size_adaptation_rate, 0.0, 1.0));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.max_absence_ms", max_absence_ms, 0.0, 1e9));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_inside_fraction", min_inside_fraction, 0.0, 1.0));
   VIDX_RETURN_IF_ERROR(
@@ -109,6 +132,27 @@ Status TrackerOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("tracker.fallback_frame_interval_ms", fallback_frame_interval_ms,
                                   1e-3, 1e6));
   return Status::Ok();
+}
+
+}  // namespace vidx
+
+namespace vidx {
+
+TrackerOptions VehicleTrackerOptions() {
+  TrackerOptions options;
+  PedestrianOptions& p = options.pedestrian;
+  p.kind = "vehicle";
+  p.object_height_m = 1.5;   // A car seen from behind or ahead: 1.5 m high,
+  p.object_width_m = 1.8;    // 1.8 m wide.
+  p.fixed_width_px = 60;
+  p.fixed_height_px = 50;
+  p.acceleration_variance_m = 4.0;       // Cars brake and accelerate harder than walkers.
+  p.acceleration_variance_px = 20000;
+  p.group_split = false;                 // One blob, one vehicle unless it splits.
+  p.snap_max_height_ratio = 1.6;
+  p.snap_max_width_ratio = 2.5;
+  options.blob.min_area_px = 150;
+  return options;
 }
 
 }  // namespace vidx

@@ -13,6 +13,13 @@ namespace vidx {
 // background, a fixed threshold slightly above the largest fluctuation seen in
 // the training period, one erosion then one dilation, slow recursive update.
 struct BackgroundOptions {
+  // "thesis" (§3.1, below), or OpenCV's adaptive models "mog2" / "knn" behind the
+  // same interface (their own thresholds; shadows are dropped).
+  std::string method = "thesis";
+  int mog2_history_frames = 500;     // MOG2/KNN history length, frames.
+  double mog2_var_threshold = 16;    // MOG2 squared Mahalanobis threshold.
+  double knn_dist2_threshold = 400;  // KNN squared distance threshold.
+  bool detect_shadows = true;        // MOG2/KNN shadow labelling (shadows are not foreground).
   // Frames that make up the background training period (§3.1).
   int training_frames = 50;
   // true: the first `training_frames` frames are buffered, the background is
@@ -48,9 +55,21 @@ struct BackgroundOptions {
   // value dissolves "ghosts" left by people who stood still during training,
   // at the price of absorbing people who stand still much longer.
   double foreground_update_rate = 0.0;
+  // Ghosts: a blob tracked for at least ghost_min_age_frames that moves slower
+  // than ghost_max_speed_px_s and whose boundary edges are weaker in the frame
+  // than in the background (ratio below ghost_edge_ratio) is absorbed into the
+  // background (it is where something stood during training). 0 frames = off.
+  int ghost_min_age_frames = 10;
+  double ghost_max_speed_px_s = 10.0;
+  double ghost_edge_ratio = 0.8;
 
   template <typename V>
   void VisitFields(V& v) {
+    v.Field("method", method, "background model: thesis (§3.1), mog2 or knn (OpenCV)");
+    v.Field("mog2_history_frames", mog2_history_frames, "MOG2/KNN history, frames");
+    v.Field("mog2_var_threshold", mog2_var_threshold, "MOG2 variance threshold");
+    v.Field("knn_dist2_threshold", knn_dist2_threshold, "KNN squared distance threshold");
+    v.Field("detect_shadows", detect_shadows, "MOG2/KNN: detect shadows and drop them");
     v.Field("training_frames", training_frames, "frames in the background training period (§3.1)");
     v.Field("replay_training_frames", replay_training_frames,
             "buffer the training frames, learn, then replay them so they get output too (§3.1)");
@@ -72,6 +91,11 @@ struct BackgroundOptions {
             "recursive background update weight per frame at background pixels (§3.1)");
     v.Field("foreground_update_rate", foreground_update_rate,
             "the same update at foreground pixels (dissolves training ghosts), 0 = thesis");
+    v.Field("ghost_min_age_frames", ghost_min_age_frames,
+            "age before a still blob is tested for being a training ghost, frames; 0 = off");
+    v.Field("ghost_max_speed_px_s", ghost_max_speed_px_s, "only blobs slower than this, px/s");
+    v.Field("ghost_edge_ratio", ghost_edge_ratio,
+            "ghost if frame/background boundary edge ratio is below this");
   }
   Status Validate() const;
 };
@@ -143,7 +167,7 @@ struct PedestrianOptions {
   double fixed_height_px = 80;
   // Acceleration variance q of Q (§3.3.1): (px/s^2)^2 for 2-D dynamics, (m/s^2)^2 for 3-D.
   double acceleration_variance_px = 3000;
-  double acceleration_variance_m = 1.0;
+  double acceleration_variance_m = 0.5;
   // Measurement sigma at full cover, px; sigma = sigma_px / covered fraction (§3.3.2.3).
   double measurement_sigma_px = 3.0;
   double min_cover_for_sigma = 0.05;  // Covered fractions below this count as this.
@@ -153,9 +177,31 @@ struct PedestrianOptions {
   // Refinement (§3.3.2.5).
   double release_fraction = 0.10;   // (a) overlap below this share of both sizes: blob released.
   double acquire_fraction = 0.10;   // (b) overlap above this share of either: blob acquired.
-  int min_blob_age_frames = 3;      // (c) blobs tracked at least this long may create pedestrians.
+  // (b) extension: a pedestrian without blobs for t s tests rule b with its box
+  // grown by this much per second on every side (its prediction grows uncertain).
+  double reacquire_growth_px_per_s = 20;
+  int min_blob_age_frames = 4;      // (c) blobs tracked at least this long may create pedestrians.
   double create_cover_fraction = 0.30;  // (c, d) a new pedestrian must be this much covered.
   bool group_split = true;          // (d) extra pedestrians in a group blob.
+  // (d) cover by the free part of the group blob an extra pedestrian needs.
+  double group_cover_fraction = 0.5;
+  // Not in the thesis: two pedestrians whose boxes overlap with IoU above
+  // duplicate_iou for duplicate_frames cycles in a row are one; the younger is deleted.
+  // Only when their image velocities differ by less than duplicate_max_speed_px_s
+  // (people who cross each other move apart and are kept).
+  double duplicate_iou = 0.5;
+  int duplicate_frames = 5;
+  double duplicate_max_speed_px_s = 10000;
+  // Not in the thesis: a pedestrian alone on its blobs whose joint box has a
+  // person's size (height and width ratios to the model size within the
+  // bounds below) is measured at that box's bottom centre instead
+  // of the relaxed position, and its size adapts to the box height at this rate.
+  bool snap_isolated = true;
+  double snap_min_height_ratio = 0.8;
+  double snap_max_height_ratio = 1.25;
+  double snap_min_width_ratio = 0.7;
+  double snap_max_width_ratio = 1.6;
+  double size_adaptation_rate = 0.1;
   double max_absence_ms = 2000;     // (e) deleted after this long without blobs, ms.
   double min_inside_fraction = 0.5; // (e) deleted when less of its box than this is in view.
   // Initial uncertainty of a new pedestrian: position and velocity standard deviations
@@ -186,10 +232,25 @@ struct PedestrianOptions {
             "last relaxation step, px (§3.3.2.3, thesis 1)");
     v.Field("release_fraction", release_fraction, "(a) release a blob below this overlap share (§3.3.2.5)");
     v.Field("acquire_fraction", acquire_fraction, "(b) acquire a free blob above this overlap share");
+    v.Field("reacquire_growth_px_per_s", reacquire_growth_px_per_s,
+            "(b) box growth per second without blobs when re-acquiring, px/s (not in thesis)");
     v.Field("min_blob_age_frames", min_blob_age_frames, "(c) blob age needed to create a pedestrian");
     v.Field("create_cover_fraction", create_cover_fraction,
             "(c, d) cover a new pedestrian needs (§3.3.2.5, thesis 0.3)");
     v.Field("group_split", group_split, "(d) create extra pedestrians in group blobs");
+    v.Field("group_cover_fraction", group_cover_fraction,
+            "(d) cover by the free part of a group blob an extra pedestrian needs");
+    v.Field("duplicate_iou", duplicate_iou, "boxes overlapping above this IoU ... (not in thesis)");
+    v.Field("duplicate_frames", duplicate_frames, "... for this many cycles: the younger is deleted");
+    v.Field("duplicate_max_speed_px_s", duplicate_max_speed_px_s,
+            "... if their image velocities differ by less than this, px/s");
+    v.Field("snap_isolated", snap_isolated,
+            "measure a pedestrian alone on person-sized blobs at their box (not in thesis)");
+    v.Field("snap_min_height_ratio", snap_min_height_ratio, "blob/model height ratio, lower bound");
+    v.Field("snap_max_height_ratio", snap_max_height_ratio, "blob/model height ratio, upper bound");
+    v.Field("snap_min_width_ratio", snap_min_width_ratio, "blob/model width ratio, lower bound");
+    v.Field("snap_max_width_ratio", snap_max_width_ratio, "blob/model width ratio, upper bound");
+    v.Field("size_adaptation_rate", size_adaptation_rate, "per-cycle rate of the size adaptation");
     v.Field("max_absence_ms", max_absence_ms, "(e) delete after this long without blobs, ms");
     v.Field("min_inside_fraction", min_inside_fraction, "(e) delete when less of the box is in view");
     v.Field("initial_position_sigma_px", initial_position_sigma_px, "initial position sigma, px");
@@ -226,5 +287,13 @@ struct TrackerOptions {
   }
   Status Validate() const;
 };
+
+}  // namespace vidx
+
+namespace vidx {
+
+// The vehicle application of thesis §3.4.1: the same tracker with a vehicle's
+// size and dynamics instead of a pedestrian's (tracks of kind "vehicle").
+TrackerOptions VehicleTrackerOptions();
 
 }  // namespace vidx

@@ -36,3 +36,16 @@ TEST(TrackerOptionsTest, VisitsEveryGroup) {
 
 }  // namespace
 }  // namespace vidx
+
+namespace vidx {
+namespace {
+
+TEST(TrackerOptionsTest, VehicleOptionsAreValidAndOfKindVehicle) {
+  const TrackerOptions options = VehicleTrackerOptions();
+  EXPECT_TRUE(options.Validate().ok()) << options.Validate().ToString();
+  EXPECT_EQ(options.pedestrian.kind, "vehicle");
+  EXPECT_DOUBLE_EQ(options.pedestrian.object_width_m, 1.8);
+}
+
+}  // namespace
+}  // namespace vidx

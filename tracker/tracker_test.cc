@@ -16,7 +16,7 @@ TrackingResult RunTracker(const SyntheticVideo& video, const TrackerOptions& opt
   return tracker.Finish();
 }
 
-TEST(TrackerTest, OneWalkerGivesOneBlobTrackOverAllFrames) {
+TEST(TrackerTest, BlobOutputOneWalkerGivesOneTrackOverAllFrames) {
   SyntheticScene scene;
   scene.frame_count = 40;
   SyntheticFigure f;
@@ -25,6 +25,7 @@ TEST(TrackerTest, OneWalkerGivesOneBlobTrackOverAllFrames) {
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options;
   options.background.training_frames = 20;
+  options.output = "blob";
   const TrackingResult result = RunTracker(video, options);
   ASSERT_EQ(result.tracks.size(), 1u);
   const Track& track = result.tracks[0];
@@ -50,6 +51,7 @@ TEST(TrackerTest, StrictlyCausalModeHasNoOutputDuringTraining) {
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options;
   options.background.training_frames = 20;
+  options.output = "blob";
   options.background.replay_training_frames = false;
   const TrackingResult result = RunTracker(video, options);
   ASSERT_EQ(result.tracks.size(), 1u);

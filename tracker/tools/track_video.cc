@@ -1,11 +1,15 @@
 // vidx_track_dev: development tool for the tracker. Decodes a video, runs the
 // Tracker with options given as name=value, writes the tracks as MOTChallenge
-// text and prints timing (tracker time per frame, decoding excluded) and, when
+// text and prints timing (tracker CPU time per frame, single-threaded, decoding
+// excluded) and, when
 // built with eval/, CLEAR-MOT / identity / HOTA metrics against a GT file.
 //
 //   vidx_track_dev VIDEO [--gt GT.txt] [--out HYP.txt] [--set name=value ...]
-//                  [--frames N] [--list]
+//                  [--camera TSAI.xml] [--scene SCENE.json] [--frames N] [--list]
+#include <algorithm>
 #include <chrono>
+#include <ctime>
+#include <vector>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -13,6 +17,7 @@
 #include <string>
 #include <type_traits>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "core/options.h"
@@ -23,6 +28,14 @@
 #endif
 
 namespace {
+
+// CPU time of this thread, s: the tracker's cost without the machine's load.
+// OpenCV runs single-threaded here (cv::setNumThreads(1)) so that it is all of it.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 bool SetOption(vidx::TrackerOptions& options, const std::string& assignment) {
   const size_t eq = assignment.find('=');
@@ -46,7 +59,7 @@ bool SetOption(vidx::TrackerOptions& options, const std::string& assignment) {
   return found;
 }
 
-[[maybe_unused]] std::string ReadFile(const std::string& path) {
+std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
   std::stringstream buffer;
   buffer << in.rdbuf();
@@ -61,7 +74,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   vidx::TrackerOptions options;
-  std::string video = argv[1], gt_path, out_path;
+  std::string video = argv[1], gt_path, out_path, camera_path, scene_path;
   int64_t max_frames = -1;
   for (int i = 2; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -69,6 +82,10 @@ int main(int argc, char** argv) {
       gt_path = argv[++i];
     } else if (arg == "--out" && i + 1 < argc) {
       out_path = argv[++i];
+    } else if (arg == "--camera" && i + 1 < argc) {
+      camera_path = argv[++i];
+    } else if (arg == "--scene" && i + 1 < argc) {
+      scene_path = argv[++i];
     } else if (arg == "--frames" && i + 1 < argc) {
       max_frames = std::atoll(argv[++i]);
     } else if (arg == "--set" && i + 1 < argc) {
@@ -91,27 +108,55 @@ int main(int argc, char** argv) {
     std::cerr << valid.ToString() << "\n";
     return 2;
   }
+  cv::setNumThreads(1);
   cv::VideoCapture capture(video);
   if (!capture.isOpened()) {
     std::cerr << "cannot open video " << video << "\n";
     return 1;
   }
   const double fps = capture.get(cv::CAP_PROP_FPS);
-  vidx::Tracker tracker(options);
+  vidx::TrackerSetup setup;
+  if (!camera_path.empty()) {
+    auto camera = vidx::Camera::FromTsaiXml(ReadFile(camera_path), camera_path);
+    if (!camera.ok()) {
+      std::cerr << camera.status().ToString() << "\n";
+      return 1;
+    }
+    setup.camera = *camera;
+  }
+  if (!scene_path.empty()) {
+    auto scene = vidx::ParseSceneJson(ReadFile(scene_path), scene_path);
+    if (!scene.ok()) {
+      std::cerr << scene.status().ToString() << "\n";
+      return 1;
+    }
+    setup.scene = *scene;
+  }
+  const vidx::Status setup_status =
+      vidx::ValidateTrackerSetup(options, setup, static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH)),
+                                 static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT)));
+  if (!setup_status.ok()) {
+    std::cerr << setup_status.ToString() << "\n";
+    return 1;
+  }
+  vidx::Tracker tracker(options, setup);
   cv::Mat frame;
   int64_t index = 0;
   double tracker_s = 0;
+  std::vector<double> steady_ms;  // Per-frame time after the training period.
   while ((max_frames < 0 || index < max_frames) && capture.read(frame)) {
     const double timestamp_ms = fps > 0 ? 1000.0 * static_cast<double>(index) / fps
                                         : capture.get(cv::CAP_PROP_POS_MSEC);
-    const auto start = std::chrono::steady_clock::now();
+    const double start = ThreadCpuSeconds();
     tracker.ProcessFrame(frame, index, timestamp_ms);
-    tracker_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double s = ThreadCpuSeconds() - start;
+    tracker_s += s;
+    if (index > options.background.training_frames) steady_ms.push_back(1000.0 * s);
     ++index;
   }
-  const auto start = std::chrono::steady_clock::now();
+  const double finish_start = ThreadCpuSeconds();
   vidx::TrackingResult result = tracker.Finish();
-  tracker_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  tracker_s += ThreadCpuSeconds() - finish_start;
 
   std::ostringstream mot;
   for (const vidx::Track& track : result.tracks) {
@@ -123,7 +168,15 @@ int main(int argc, char** argv) {
   if (!out_path.empty()) std::ofstream(out_path) << mot.str();
   std::cout << "frames " << index << "  tracks " << result.tracks.size() << "  events "
             << result.events.size() << "\n";
-  std::cout << "tracker_ms_per_frame " << (index > 0 ? 1000.0 * tracker_s / index : 0) << "\n";
+  std::cout << "tracker_ms_per_frame " << (index > 0 ? 1000.0 * tracker_s / index : 0)
+            << " (all frames, incl. training and learning)\n";
+  if (!steady_ms.empty()) {
+    std::sort(steady_ms.begin(), steady_ms.end());
+    double sum = 0;
+    for (double v : steady_ms) sum += v;
+    std::cout << "steady_ms_per_frame median " << steady_ms[steady_ms.size() / 2] << " mean "
+              << sum / static_cast<double>(steady_ms.size()) << "\n";
+  }
   for (const auto& [key, value] : result.summary) std::cout << "summary." << key << " " << value << "\n";
 #ifdef VIDX_TRACK_DEV_HAS_EVAL
   if (!gt_path.empty()) {

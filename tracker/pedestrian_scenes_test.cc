@@ -1,0 +1,212 @@
+// The synthetic-scene tests of issue 3: pedestrian-level behaviour on scenes
+// with exact ground truth (tests/support/synthetic_scene.h).
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/synthetic_scene.h"
+#include "tracker/tracker.h"
+
+namespace vidx {
+namespace {
+
+TrackerOptions SceneOptions() {
+  TrackerOptions options;
+  options.background.training_frames = 20;
+  options.pedestrian.model = "2d2d";
+  options.pedestrian.fixed_width_px = 16;
+  options.pedestrian.fixed_height_px = 40;
+  options.min_track_frames = 1;
+  return options;
+}
+
+TrackingResult RunTracker(const SyntheticVideo& video, const TrackerOptions& options,
+                          const TrackerSetup& setup = {}) {
+  Tracker tracker(options, setup);
+  for (size_t i = 0; i < video.frames.size(); ++i) {
+    tracker.ProcessFrame(video.frames[i], static_cast<int64_t>(i),
+                         video.TimestampMs(static_cast<int64_t>(i)));
+  }
+  return tracker.Finish();
+}
+
+const SyntheticTruth* TruthAt(const SyntheticVideo& video, int64_t frame, int64_t id) {
+  for (const SyntheticTruth& t : video.truth) {
+    if (t.frame_index == frame && t.id == id) return &t;
+  }
+  return nullptr;
+}
+
+// The track whose box best overlaps `box` at `frame` (IoU >= 0.3), or 0.
+int64_t TrackAt(const TrackingResult& result, int64_t frame, const BoxPx& box) {
+  int64_t best = 0;
+  double best_iou = 0.3;
+  for (const Track& track : result.tracks) {
+    for (const TrackPoint& p : track.points) {
+      if (p.frame_index == frame && IoU(p.box, box) >= best_iou) {
+        best_iou = IoU(p.box, box);
+        best = track.local_id;
+      }
+    }
+  }
+  return best;
+}
+
+// Number of pedestrian tracks that have a point at `frame`.
+int AliveAt(const TrackingResult& result, int64_t frame) {
+  int n = 0;
+  for (const Track& track : result.tracks) {
+    for (const TrackPoint& p : track.points) n += p.frame_index == frame ? 1 : 0;
+  }
+  return n;
+}
+
+SyntheticFigure Walker(int64_t id, cv::Scalar color, PathPoint from, PathPoint to) {
+  SyntheticFigure f;
+  f.id = id;
+  f.color_bgr = color;
+  f.path = {from, to};
+  return f;
+}
+
+TEST(PedestrianScenesTest, TwoWalkersWhoCrossKeepTheirIdentities) {
+  SyntheticScene scene;
+  scene.frame_count = 50;
+  scene.figures.push_back(Walker(1, {40, 40, 200}, {0, 30, 120}, {49, 290, 120}));
+  scene.figures.push_back(Walker(2, {200, 60, 40}, {0, 290, 124}, {49, 30, 124}));
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  const TrackingResult result = RunTracker(video, SceneOptions());
+  const int64_t a_before = TrackAt(result, 8, TruthAt(video, 8, 1)->box);
+  const int64_t b_before = TrackAt(result, 8, TruthAt(video, 8, 2)->box);
+  const int64_t a_after = TrackAt(result, 44, TruthAt(video, 44, 1)->box);
+  const int64_t b_after = TrackAt(result, 44, TruthAt(video, 44, 2)->box);
+  ASSERT_NE(a_before, 0);
+  ASSERT_NE(b_before, 0);
+  EXPECT_NE(a_before, b_before);
+  EXPECT_EQ(a_after, a_before);
+  EXPECT_EQ(b_after, b_before);
+  EXPECT_EQ(AliveAt(result, 44), 2);
+}
+
+TEST(PedestrianScenesTest, WalkerHiddenOneSecondBehindOccluderKeepsItsIdentity) {
+  SyntheticScene scene;
+  scene.frame_count = 50;
+  // 6 px per frame; the occluder is 76 px wide: fully hidden for 10 frames = 1 s.
+  scene.figures.push_back(Walker(1, {40, 40, 200}, {0, 20, 120}, {49, 314, 120}));
+  scene.occluders.push_back({BoxPx{130, 90, 76, 60}, cv::Scalar(70, 150, 90)});
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  int hidden = 0;
+  for (const SyntheticTruth& t : video.truth) hidden += t.visible_fraction == 0 ? 1 : 0;
+  ASSERT_GE(hidden, 10);  // At least one second fully hidden.
+  const TrackingResult result = RunTracker(video, SceneOptions());
+  const int64_t before = TrackAt(result, 10, TruthAt(video, 10, 1)->box);
+  const int64_t after = TrackAt(result, 45, TruthAt(video, 45, 1)->box);
+  ASSERT_NE(before, 0);
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(result.tracks.size(), 1u);
+}
+
+TEST(PedestrianScenesTest, PersonSeenAsTwoBlobsStaysOnePedestrian) {
+  SyntheticScene scene;
+  scene.frame_count = 40;
+  SyntheticFigure f = Walker(1, {40, 40, 200}, {0, 40, 120}, {39, 280, 120});
+  f.gap_fraction = 0.2;  // An 8 px band across the middle is not drawn: two blobs.
+  scene.figures.push_back(f);
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  const TrackingResult result = RunTracker(video, SceneOptions());
+  EXPECT_GE(result.summary.at("blobs"), 1.8 * 40);  // Really two blobs a frame.
+  ASSERT_EQ(result.tracks.size(), 1u);
+  for (int64_t frame : {10, 20, 30}) {
+    EXPECT_EQ(AliveAt(result, frame), 1);
+    EXPECT_EQ(TrackAt(result, frame, TruthAt(video, frame, 1)->box), result.tracks[0].local_id);
+  }
+}
+
+TEST(PedestrianScenesTest, ThreePeopleWalkingTogetherAsOneBlobBecomeThree) {
+  SyntheticScene scene;
+  scene.frame_count = 50;
+  // Side by side, touching: one 48 px wide blob, 5 px per frame.
+  scene.figures.push_back(Walker(1, {40, 40, 200}, {0, 20, 120}, {49, 265, 120}));
+  scene.figures.push_back(Walker(2, {200, 60, 40}, {0, 36, 120}, {49, 281, 120}));
+  scene.figures.push_back(Walker(3, {60, 180, 60}, {0, 52, 120}, {49, 297, 120}));
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  const TrackingResult result = RunTracker(video, SceneOptions());
+  for (int64_t frame : {35, 45}) {
+    EXPECT_EQ(AliveAt(result, frame), 3) << "frame " << frame;
+    std::set<int64_t> matched;
+    for (int64_t id : {1, 2, 3}) matched.insert(TrackAt(result, frame, TruthAt(video, frame, id)->box));
+    matched.erase(0);
+    EXPECT_EQ(matched.size(), 3u) << "frame " << frame;
+  }
+}
+
+TEST(PedestrianScenesTest, TreeInTheWindCreatesNoPedestrian) {
+  SyntheticScene scene;
+  scene.frame_count = 60;
+  SyntheticDistractor tree;
+  tree.center_x_px = 200;
+  tree.center_y_px = 80;
+  tree.radius_x_px = 10;
+  tree.radius_y_px = 14;
+  tree.amplitude_px = 6;
+  tree.period_frames = 6;
+  scene.distractors.push_back(tree);
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  const TrackingResult result = RunTracker(video, SceneOptions());
+  EXPECT_GT(result.summary.at("blobs"), 0);  // The tree does make blobs...
+  EXPECT_EQ(result.tracks.size(), 0u);       // ...but no pedestrian.
+}
+
+TEST(PedestrianScenesTest, CalibratedCameraEkfGroundSpeedWithinFivePercent) {
+  SyntheticScene scene;
+  scene.frame_count = 50;
+  scene.camera = SyntheticCamera{};  // 6 m high, 30 deg tilt, f = 300 px, 320 x 240.
+  SyntheticFigure f;
+  f.width_m = 0.6;
+  f.height_m = 1.75;
+  // 1.4 m/s along x at 10 m: 6.86 m in 49 frames at 10 fps.
+  f.path = {{0, -3.43, 10}, {49, 3.43, 10}};
+  scene.figures.push_back(f);
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  TrackerOptions options = SceneOptions();
+  options.pedestrian.model = "3d3d";
+  options.pedestrian.object_height_m = 1.75;
+  options.pedestrian.object_width_m = 0.6;
+  TrackerSetup setup;
+  HeightTiltCamera spec;
+  setup.camera = Camera::FromHeightTilt(spec);
+  const TrackingResult result = RunTracker(video, options, setup);
+  ASSERT_EQ(result.tracks.size(), 1u);
+  const Track& track = result.tracks[0];
+  ASSERT_GE(track.points.size(), 30u);
+  double speed = 0;
+  int n = 0;
+  for (size_t i = track.points.size() - 10; i < track.points.size(); ++i) {
+    const TrackPoint& p = track.points[i];
+    ASSERT_TRUE(p.world_x_m.has_value());
+    speed += std::hypot(p.velocity_x, p.velocity_y);
+    ++n;
+  }
+  speed /= n;
+  EXPECT_NEAR(speed, 1.4, 0.05 * 1.4);
+  // Ground position within 0.3 m of the truth at the end.
+  const TrackPoint& last = track.points.back();
+  const SyntheticTruth* truth = TruthAt(video, last.frame_index, 1);
+  ASSERT_NE(truth, nullptr);
+  EXPECT_NEAR(*last.world_x_m, *truth->world_x_m, 0.3);
+  EXPECT_NEAR(*last.world_y_m, *truth->world_y_m, 0.3);
+}
+
+TEST(PedestrianScenesTest, VideoOfAnotherSizeThanTheCalibrationIsRefused) {
+  TrackerSetup setup;
+  setup.camera = Camera::FromHeightTilt(HeightTiltCamera{});  // 320 x 240.
+  const Status status = ValidateTrackerSetup(TrackerOptions{}, setup, 768, 576);
+  ASSERT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("768x576"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("320x240"), std::string::npos);
+  EXPECT_TRUE(ValidateTrackerSetup(TrackerOptions{}, setup, 320, 240).ok());
+}
+
+}  // namespace
+}  // namespace vidx
