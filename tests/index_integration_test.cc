@@ -237,6 +237,38 @@ TEST(IndexIntegrationTest, BadIndexPathsGiveClearMessagesAndLoseNothing) {
   EXPECT_FALSE(fs::exists(dir.File("absent.db")));
 }
 
+TEST(IndexIntegrationTest, CalibrationProblemsAreNamed) {
+  const std::string calibration = SharedData("pets09-s2l1/calibration/View_001.xml");
+  if (calibration.empty()) GTEST_SKIP() << "../shared/data/pets09-s2l1/calibration is not here";
+  TempDir dir("index_camera");
+  const std::string small = dir.File("small.avi");  // 320x240, the calibration is for 768x576
+  ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(TwoWalkers(30)), small).ok());
+  const std::string db = dir.File("vidx.db");
+
+  CliResult r = RunVidx({"index", small, "--db", db, "--camera", calibration});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("768x576"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("320x240"), std::string::npos) << r.err;
+  auto videos = nlohmann::json::parse(RunVidx({"videos", "--db", db, "--json"}).out);
+  ASSERT_EQ(videos.size(), 1u);
+  EXPECT_EQ(videos[0]["status"], "failed");
+
+  // A calibration with a field missing: the batch does not start, the message names file and field.
+  std::ifstream in(calibration);
+  std::stringstream xml;
+  xml << in.rdbuf();
+  std::string broken = xml.str();
+  const size_t at = broken.find("focal=");
+  ASSERT_NE(at, std::string::npos);
+  broken.replace(at, 6, "focus=");
+  const std::string bad = dir.File("broken.xml");
+  std::ofstream(bad) << broken;
+  CliResult b = RunVidx({"index", small, "--db", db, "--camera", bad});
+  EXPECT_EQ(b.exit_code, 1);
+  EXPECT_NE(b.err.find("broken.xml"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("focal"), std::string::npos) << b.err;
+}
+
 TEST(IndexIntegrationTest, UsageErrorsExitWithTwo) {
   EXPECT_EQ(RunVidx({"index", "x.avi", "--jobs", "0"}).exit_code, 2);
   EXPECT_EQ(RunVidx({"index", "x.avi", "--tracker.min_track_frames", "many"}).exit_code, 2);
