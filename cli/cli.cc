@@ -16,6 +16,7 @@ constexpr RegisterFn kCommands[] = {
     RegisterIndexCommand,
     RegisterVideosCommand,
     RegisterTracksCommand,
+    RegisterCountCommand,
     RegisterExportCommand,
     RegisterEvalCommand,
     RegisterSearchCommand,

@@ -51,5 +51,6 @@ CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterLabelsCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterCountCommand(CLI::App& app, CliContext& ctx);
 
 }  // namespace vidx

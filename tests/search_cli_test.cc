@@ -22,11 +22,12 @@ VideoIndexData VideoWithSegments(const std::string& path) {
   d.info.fingerprint = "f";
   d.info.fps = 10;
   d.info.frame_count = 600;
+  d.info.duration_ms = 60000;
   for (int id = 1; id <= 2; ++id) {
     Track t;
     t.local_id = id;
     t.kind = kTrackKindPedestrian;
-    for (int f = 0; f < 600; f += 10) {
+    for (int f = (id - 1) * 300; f < 600; f += 10) {  // track 2 enters at 30 s
       TrackPoint p;
       p.frame_index = f;
       p.timestamp_ms = f * 100.0;
@@ -144,6 +145,23 @@ TEST_F(SearchCliTest, ExportsSubtitlesPerVideo) {
   CliResult csv = RunVidx({"export", "segments", "--db", db_path_, "--format", "csv", "--label", "run"});
   ASSERT_EQ(csv.exit_code, 0);
   EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 5);  // header + 4 runs
+}
+
+TEST_F(SearchCliTest, CountsPeoplePerBucket) {
+  CliResult r = RunVidx({"count", "--db", db_path_, "--video", "cam1.avi", "--bucket", "20", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["people"], 2);
+  const auto& b = j[0]["buckets"];
+  ASSERT_EQ(b.size(), 3u);  // 0-20, 20-40, 40-60 s
+  EXPECT_EQ(b[0]["present"], 1);
+  EXPECT_EQ(b[0]["entered"], 1);
+  EXPECT_EQ(b[1]["present"], 2);  // track 2 enters at 30 s
+  EXPECT_EQ(b[1]["entered"], 1);
+  EXPECT_EQ(b[2]["present"], 2);
+  EXPECT_EQ(b[2]["entered"], 0);
+  EXPECT_EQ(RunVidx({"count", "--db", db_path_, "--bucket", "0"}).exit_code, 2);
 }
 
 }  // namespace

@@ -1,0 +1,125 @@
+// vidx count : how many people (tracks) per video and per time bucket, as in
+// the thesis's counting experiment (§3.4).
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli.h"
+#include "cli/output.h"
+#include "cli/track_query.h"
+
+namespace vidx {
+namespace {
+
+struct CountOptions {
+  std::string db_path = "vidx.db";
+  TrackQueryOptions query;
+  double bucket_s = 60;
+  bool json = false;
+  bool csv = false;
+};
+
+struct Bucket {
+  double start_ms = 0;
+  double end_ms = 0;
+  int64_t present = 0;  // Tracks overlapping the bucket.
+  int64_t entered = 0;  // Tracks whose first point is in the bucket.
+};
+
+int RunCount(const CountOptions& o, CliContext& ctx) {
+  if (!(o.bucket_s > 0)) return ReportError(ctx, Status::InvalidArgument("--bucket must be > 0 seconds"));
+  Status valid = ValidateTrackQuery(o.query);
+  if (!valid.ok()) return ReportError(ctx, valid);
+  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  if (!db.ok()) return ReportError(ctx, db.status());
+  TrackQueryOptions query = o.query;
+  if (query.kind.empty()) query.kind = kTrackKindPedestrian;
+  auto filter = BuildTrackFilter(db->get(), query);
+  if (!filter.ok()) return ReportError(ctx, filter.status());
+  auto tracks = (*db)->ListTracks(*filter);
+  if (!tracks.ok()) return ReportError(ctx, tracks.status());
+  auto videos = (*db)->ListVideos();
+  if (!videos.ok()) return ReportError(ctx, videos.status());
+
+  const double bucket_ms = o.bucket_s * 1000;
+  std::map<std::string, std::vector<Bucket>> per_video;
+  std::map<std::string, int64_t> totals;
+  for (const VideoRecord& v : *videos) {
+    if (!filter->video_ids.empty() &&
+        std::find(filter->video_ids.begin(), filter->video_ids.end(), v.id) == filter->video_ids.end()) {
+      continue;
+    }
+    if (v.status == kVideoFailed) continue;
+    const int n = std::max(1, static_cast<int>(std::ceil(v.info.duration_ms / bucket_ms)));
+    auto& buckets = per_video[v.info.path];
+    for (int i = 0; i < n; ++i) buckets.push_back({i * bucket_ms, std::min((i + 1) * bucket_ms, v.info.duration_ms), 0, 0});
+    totals[v.info.path] = 0;
+  }
+  for (const TrackRecord& t : *tracks) {
+    auto it = per_video.find(t.video_path);
+    if (it == per_video.end()) continue;
+    ++totals[t.video_path];
+    for (Bucket& b : it->second) {
+      if (t.end_ms >= b.start_ms && t.start_ms < b.end_ms) ++b.present;
+      if (t.start_ms >= b.start_ms && t.start_ms < b.end_ms) ++b.entered;
+    }
+  }
+
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& [path, buckets] : per_video) {
+      nlohmann::json jb = nlohmann::json::array();
+      for (const Bucket& b : buckets) {
+        jb.push_back({{"start_ms", b.start_ms}, {"end_ms", b.end_ms}, {"present", b.present}, {"entered", b.entered}});
+      }
+      j.push_back({{"video", path}, {"kind", query.kind}, {"people", totals[path]}, {"buckets", jb}});
+    }
+    ctx.out << j.dump(2) << std::endl;
+    return kExitOk;
+  }
+  if (o.csv) {
+    WriteCsvRow(ctx.out, {"video", "start", "end", "present", "entered"});
+    for (const auto& [path, buckets] : per_video) {
+      for (const Bucket& b : buckets) {
+        WriteCsvRow(ctx.out, {path, FormatHms(b.start_ms), FormatHms(b.end_ms), std::to_string(b.present),
+                              std::to_string(b.entered)});
+      }
+    }
+    return kExitOk;
+  }
+  if (per_video.empty()) {
+    ctx.out << "No videos match.\n";
+    return kExitOk;
+  }
+  for (const auto& [path, buckets] : per_video) {
+    ctx.out << path << ": " << totals[path] << " " << query.kind << " track" << (totals[path] == 1 ? "" : "s") << "\n";
+    Table t({"FROM", "TO", "PRESENT", "ENTERED"});
+    t.RightAlign(2);
+    t.RightAlign(3);
+    for (const Bucket& b : buckets) {
+      t.AddRow({FormatHms(b.start_ms), FormatHms(b.end_ms), std::to_string(b.present), std::to_string(b.entered)});
+    }
+    t.Print(ctx.out);
+    ctx.out << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandFn RegisterCountCommand(CLI::App& app, CliContext& ctx) {
+  auto o = std::make_shared<CountOptions>();
+  CLI::App* sub = app.add_subcommand("count", "Count people per video and per time bucket");
+  sub->footer("A person is a track of --kind (default pedestrian) lasting at least --min-duration.\n"
+              "Example:\n  vidx count --video vtest.avi --bucket 10 --min-duration 2");
+  AddDbOption(sub, &o->db_path);
+  AddTrackQueryOptions(sub, &o->query);
+  sub->add_option("--bucket", o->bucket_s, "bucket length, seconds")->capture_default_str();
+  sub->add_flag("--json", o->json, "print JSON");
+  sub->add_flag("--csv", o->csv, "print CSV");
+  return [o, &ctx]() { return RunCount(*o, ctx); };
+}
+
+}  // namespace vidx
