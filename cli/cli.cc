@@ -17,6 +17,7 @@ constexpr RegisterFn kCommands[] = {
     RegisterVideosCommand,
     RegisterTracksCommand,
     RegisterCountCommand,
+    RegisterPlotCommand,
     RegisterExportCommand,
     RegisterEvalCommand,
     RegisterSearchCommand,

@@ -52,5 +52,6 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterLabelsCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterCountCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterPlotCommand(CLI::App& app, CliContext& ctx);
 
 }  // namespace vidx

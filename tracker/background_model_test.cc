@@ -80,3 +80,28 @@ TEST(BackgroundModelTest, SlowUpdateOnlyAtBackgroundPixels) {
 
 }  // namespace
 }  // namespace vidx
+
+namespace vidx {
+namespace {
+
+TEST(BackgroundModelTest, Mog2AndKnnBehindTheSameInterface) {
+  for (const char* method : {"mog2", "knn"}) {
+    BackgroundOptions o;
+    o.method = method;
+    o.blur_sigma_px = 0;
+    BackgroundModel model(o);
+    std::vector<cv::Mat> training(30, cv::Mat(40, 60, CV_8UC3, cv::Scalar(100, 110, 120)));
+    model.Learn(training);
+    cv::Mat frame(40, 60, CV_8UC3, cv::Scalar(100, 110, 120));
+    frame(cv::Rect(10, 10, 12, 15)).setTo(cv::Scalar(20, 200, 30));
+    const cv::Mat mask = model.Apply(frame);
+    EXPECT_EQ(cv::countNonZero(mask(cv::Rect(10, 10, 12, 15))), 12 * 15) << method;
+    EXPECT_EQ(cv::countNonZero(mask), 12 * 15) << method;
+  }
+  BackgroundOptions bad;
+  bad.method = "median";
+  EXPECT_NE(bad.Validate().message().find("background.method"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vidx

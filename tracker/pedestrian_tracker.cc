@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include <Eigen/Dense>
 
@@ -458,6 +457,8 @@ bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
         InsideFraction(box, image_size_) < options_.min_inside_fraction) {
       continue;
     }
+    Eigen::Vector2d ground;
+    if (model_ == PedestrianModel::k3D3D && !camera_->ImageToGround(feet[i], &ground)) continue;
     // Initial velocity: the average of the blobs' velocities (rule c).
     velocity /= static_cast<double>(members.size());
     Pedestrian p = NewPedestrian(feet[i], velocity);
@@ -528,6 +529,8 @@ bool PedestrianTracker::CreateInGroupBlob(const std::vector<Blob>& blobs) {
       }
     }
     if (best_cover < std::max(options_.create_cover_fraction, options_.group_cover_fraction)) continue;
+    Eigen::Vector2d ground;
+    if (model_ == PedestrianModel::k3D3D && !camera_->ImageToGround(best_foot, &ground)) continue;
     Pedestrian p = NewPedestrian(best_foot, {blob.velocity_x, blob.velocity_y});
     p.id = next_id_++;
     p.blobs = {static_cast<int>(b)};

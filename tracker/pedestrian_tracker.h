@@ -11,6 +11,15 @@
 //     whose boxes cover the same part of a shared blob;
 //  4. estimation (3.9) / EKF (3.10) with sigma = measurement_sigma_px / cover;
 //  5. refinement rules a-e of §3.3.2.5.
+// Additions to the thesis, each an option of PedestrianOptions (documented there):
+//  - snap_isolated: a pedestrian alone on blobs of a person's size is measured
+//    at their joint box (the relaxation leaves it free inside a larger blob box),
+//    and its size adapts to that box's height;
+//  - reacquire_growth_px_per_s: rule b searches a growing box while a
+//    pedestrian has had no blobs (its prediction grows uncertain);
+//  - duplicate_iou / duplicate_frames: a pedestrian sitting on an older one is
+//    deleted (the same person counted twice after rules c/d);
+//  - group_cover_fraction: rule d's cover, stricter than rule c's 30%.
 // Positions: the patch's reference point is its bottom centre ("foot point").
 // 2-D dynamics: state [u, u', v, v'] in image px and px/s. 3-D dynamics: state
 // [x, x', y, y'] on the ground in m and m/s, measured through the camera.
@@ -77,7 +86,7 @@ class PedestrianTracker {
   // Isolated pedestrians (§ extension): measure the foot point on the blobs'
   // box when it has a person's size; true if it did.
   bool MeasureIsolated(Pedestrian& p, size_t i, const std::vector<Blob>& blobs,
-                       Eigen::Vector2d* foot) ;
+                       Eigen::Vector2d* foot);
   Eigen::Vector2d FootFromState(const KalmanState& x) const;
   // Velocity of the foot point in the image, px/s.
   Eigen::Vector2d ImageVelocity(const Pedestrian& p) const;
@@ -91,6 +100,8 @@ class PedestrianTracker {
   void Refine(const std::vector<Blob>& blobs, double dt_s);
   bool CreateFromFreeBlobs(const std::vector<Blob>& blobs);
   bool CreateInGroupBlob(const std::vector<Blob>& blobs);
+  // A pedestrian standing at `foot`; with 3-D dynamics the foot point must be on
+  // the ground (callers check ImageToGround before keeping it).
   Pedestrian NewPedestrian(const Eigen::Vector2d& foot, const Eigen::Vector2d& velocity_px) const;
 
   PedestrianOptions options_;

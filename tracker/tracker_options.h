@@ -166,7 +166,7 @@ struct PedestrianOptions {
   double fixed_width_px = 32;
   double fixed_height_px = 80;
   // Acceleration variance q of Q (§3.3.1): (px/s^2)^2 for 2-D dynamics, (m/s^2)^2 for 3-D.
-  double acceleration_variance_px = 3000;
+  double acceleration_variance_px = 1000;
   double acceleration_variance_m = 0.5;
   // Measurement sigma at full cover, px; sigma = sigma_px / covered fraction (§3.3.2.3).
   double measurement_sigma_px = 3.0;

@@ -144,7 +144,12 @@ int main(int argc, char** argv) {
   int64_t index = 0;
   double tracker_s = 0;
   std::vector<double> steady_ms;  // Per-frame time after the training period.
-  while ((max_frames < 0 || index < max_frames) && capture.read(frame)) {
+  double decode_s = 0;
+  while (max_frames < 0 || index < max_frames) {
+    const double decode_start = ThreadCpuSeconds();
+    const bool decoded = capture.read(frame);
+    decode_s += ThreadCpuSeconds() - decode_start;
+    if (!decoded) break;
     const double timestamp_ms = fps > 0 ? 1000.0 * static_cast<double>(index) / fps
                                         : capture.get(cv::CAP_PROP_POS_MSEC);
     const double start = ThreadCpuSeconds();
@@ -170,6 +175,7 @@ int main(int argc, char** argv) {
             << result.events.size() << "\n";
   std::cout << "tracker_ms_per_frame " << (index > 0 ? 1000.0 * tracker_s / index : 0)
             << " (all frames, incl. training and learning)\n";
+  std::cout << "decode_ms_per_frame " << (index > 0 ? 1000.0 * decode_s / index : 0) << "\n";
   if (!steady_ms.empty()) {
     std::sort(steady_ms.begin(), steady_ms.end());
     double sum = 0;
