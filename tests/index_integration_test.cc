@@ -91,7 +91,12 @@ TEST(IndexIntegrationTest, SyntheticVideoIsIndexedAndExported) {
   ASSERT_TRUE(WriteSyntheticAvi(video, avi).ok());
   const std::string db = dir.File("vidx.db");
 
-  CliResult r = RunVidx({"index", avi, "--db", db, "--tracker.background.training_frames", "20"});
+  // No camera: the 2-D shape model's patch is the walkers' size (§3.3.1, model 1).
+  const std::vector<std::string> size = {"--tracker.pedestrian.fixed_width_px", "19",
+                                         "--tracker.pedestrian.fixed_height_px", "47"};
+  std::vector<std::string> args = {"index", avi, "--db", db, "--tracker.background.training_frames", "20"};
+  args.insert(args.end(), size.begin(), size.end());
+  CliResult r = RunVidx(args);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("1 indexed"), std::string::npos) << r.out;
 
@@ -117,7 +122,8 @@ TEST(IndexIntegrationTest, SyntheticVideoIsIndexedAndExported) {
   CliResult again = RunVidx({"index", avi, "--db", db});
   EXPECT_EQ(again.exit_code, 0);
   EXPECT_NE(again.out.find("1 skipped"), std::string::npos) << again.out;
-  CliResult re = RunVidx({"index", avi, "--db", db, "--reindex", "--tracker.background.training_frames", "20"});
+  args.push_back("--reindex");
+  CliResult re = RunVidx(args);
   EXPECT_EQ(re.exit_code, 0);
   CliResult tracks2 = RunVidx({"tracks", "--db", db, "--json", "--min-duration", "4"});
   EXPECT_EQ(nlohmann::json::parse(tracks2.out).size(), tj.size());

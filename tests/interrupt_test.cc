@@ -66,7 +66,7 @@ TEST_P(InterruptTest, NoHalfWrittenVideoAndTheRerunCompletes) {
   const int sig = GetParam();
   TempDir dir("interrupt");
   const std::string first = dir.File("first.avi");
-  ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(Walker(160, 120, 25)), first).ok());
+  ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(Walker(320, 240, 30)), first).ok());
   std::string second = testing::SharedData("pets09-s2l1/vtest.avi");
   if (second.empty()) {
     second = dir.File("second.avi");
@@ -74,7 +74,12 @@ TEST_P(InterruptTest, NoHalfWrittenVideoAndTheRerunCompletes) {
   }
   const std::string db = dir.File("vidx.db");
 
-  const pid_t child = Spawn({"index", first, second, "--db", db, "--jobs", "1"});
+  // The walker's size for the 2-D shape model (no camera).
+  const std::vector<std::string> size = {"--tracker.pedestrian.fixed_width_px", "20",
+                                         "--tracker.pedestrian.fixed_height_px", "48"};
+  std::vector<std::string> args = {"index", first, second, "--db", db, "--jobs", "1"};
+  args.insert(args.end(), size.begin(), size.end());
+  const pid_t child = Spawn(args);
   ASSERT_GT(child, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (CountOrZero(db, "videos") < 1 && std::chrono::steady_clock::now() < deadline) {
@@ -109,7 +114,8 @@ TEST_P(InterruptTest, NoHalfWrittenVideoAndTheRerunCompletes) {
     EXPECT_EQ((*check)->ColumnText(0), "ok");
   }
 
-  testing::CliResult rerun = RunVidx({"index", first, second, "--db", db});
+  args.erase(args.begin() + 5, args.begin() + 7);  // same batch, default jobs
+  testing::CliResult rerun = RunVidx(args);
   ASSERT_EQ(rerun.exit_code, 0) << rerun.out << rerun.err;
   EXPECT_NE(rerun.out.find("1 indexed"), std::string::npos) << rerun.out;
   EXPECT_NE(rerun.out.find("1 skipped"), std::string::npos) << rerun.out;

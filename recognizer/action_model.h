@@ -1,0 +1,60 @@
+// The trained action model (thesis §4.2.2): the options it was trained with,
+// the labels, the eigenspace (mean and eigenvectors) and the reference
+// manifolds, with the MDA centroids derived from them; and its versioned
+// binary serialisation.
+//
+// Byte layout (all integers little-endian):
+//   "VIDXACTM"               8-byte magic
+//   u32 format_version       kActionModelFormatVersion
+//   u64 payload_size         bytes that follow the checksum
+//   u32 crc32                CRC-32 (IEEE 802.3) of the payload
+//   payload: options text ("dotted.name=value" lines), labels, n, m, mean (f32[n]),
+//            basis (f32[n*m], column-major), eigenvalues (f64), reference manifolds
+//            (label index, group, source, T, f32[m*T]). Strings are u32 length + bytes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/status.h"
+#include "recognizer/classifier.h"
+#include "recognizer/eigenspace.h"
+#include "recognizer/recognizer_options.h"
+
+namespace vidx {
+
+inline constexpr uint32_t kActionModelFormatVersion = 1;
+
+struct ActionModel {
+  RecognizerOptions options;                // As trained; feature extraction must match them.
+  std::vector<std::string> labels;          // Class labels, sorted.
+  Eigenspace eigenspace;                    // mu, Phi (n x m), eigenvalues.
+  std::vector<ReferenceManifold> references;  // One per training sample, m x T each.
+  std::vector<Eigen::MatrixXf> centroids;   // MDA centroid per label (derived, not stored).
+
+  int num_eigenvectors() const { return eigenspace.size(); }
+};
+
+// The MDA centroid method of validated options.
+CentroidMethod CentroidMethodOf(const RecognizerOptions& options);
+
+// Serialises the model into the byte layout above.
+std::string SerializeActionModel(const ActionModel& model);
+
+// Parses bytes made by SerializeActionModel. Fails with kCorrupt for a
+// truncated or damaged buffer (bad magic, size, checksum or content), and
+// kUnsupported for a format version or option this build does not know;
+// the message says what is wrong and what to do.
+StatusOr<ActionModel> ParseActionModel(const std::string& bytes);
+
+// The options as "dotted.name=value" lines (the form stored in the model),
+// e.g. for provenance.
+std::string OptionsToText(const RecognizerOptions& options);
+// Reads OptionsToText output onto `options` (fields not mentioned keep their
+// value). Fails on an unknown name or a value that does not parse.
+Status OptionsFromText(const std::string& text, RecognizerOptions* options);
+
+}  // namespace vidx

@@ -1,0 +1,114 @@
+#include "recognizer/action_model.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace vidx {
+namespace {
+
+ActionModel MakeModel() {
+  ActionModel model;
+  model.options.normalization.width_px = 4;
+  model.options.normalization.height_px = 5;
+  model.options.feature.alpha = 0.25;
+  model.options.classifier.method = "mad";
+  model.labels = {"bend", "jack"};
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> uniform(-1, 1);
+  const int n = 20, m = 3;
+  model.eigenspace.mean = Eigen::VectorXf::NullaryExpr(n, [&] { return uniform(rng); });
+  model.eigenspace.basis = Eigen::MatrixXf::NullaryExpr(n, m, [&] { return uniform(rng); });
+  model.eigenspace.eigenvalues = Eigen::VectorXd(4);
+  model.eigenspace.eigenvalues << 9, 4, 1, 0.5;
+  for (int r = 0; r < 3; ++r) {
+    ReferenceManifold reference;
+    reference.label_index = r % 2;
+    reference.group = "actor" + std::to_string(r);
+    reference.source = "clip" + std::to_string(r) + ".jpg";
+    reference.points = Eigen::MatrixXf::NullaryExpr(m, 5 + r, [&] { return uniform(rng); });
+    model.references.push_back(reference);
+  }
+  model.centroids = ComputeCentroidManifolds(model.references, 2);
+  return model;
+}
+
+TEST(ActionModelTest, RoundTrip) {
+  const ActionModel model = MakeModel();
+  const std::string bytes = SerializeActionModel(model);
+  StatusOr<ActionModel> parsed = ParseActionModel(bytes);
+  ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+  EXPECT_EQ(parsed->labels, model.labels);
+  EXPECT_EQ(parsed->options.feature.alpha, 0.25);
+  EXPECT_EQ(parsed->options.classifier.method, "mad");
+  EXPECT_EQ(parsed->options.normalization.width_px, 4);
+  EXPECT_EQ(parsed->eigenspace.mean, model.eigenspace.mean);
+  EXPECT_EQ(parsed->eigenspace.basis, model.eigenspace.basis);
+  EXPECT_EQ(parsed->eigenspace.eigenvalues, model.eigenspace.eigenvalues);
+  ASSERT_EQ(parsed->references.size(), 3u);
+  for (size_t r = 0; r < 3; ++r) {
+    EXPECT_EQ(parsed->references[r].label_index, model.references[r].label_index);
+    EXPECT_EQ(parsed->references[r].group, model.references[r].group);
+    EXPECT_EQ(parsed->references[r].source, model.references[r].source);
+    EXPECT_EQ(parsed->references[r].points, model.references[r].points);
+  }
+  ASSERT_EQ(parsed->centroids.size(), 2u);
+  EXPECT_EQ(parsed->centroids[0], model.centroids[0]);
+  // Serialisation is deterministic.
+  EXPECT_EQ(SerializeActionModel(*parsed), bytes);
+}
+
+TEST(ActionModelTest, RejectsTruncatedBuffers) {
+  const std::string bytes = SerializeActionModel(MakeModel());
+  for (size_t size : {size_t{0}, size_t{5}, size_t{12}, size_t{23}, size_t{24}, size_t{100},
+                      bytes.size() - 1}) {
+    StatusOr<ActionModel> parsed = ParseActionModel(bytes.substr(0, size));
+    ASSERT_FALSE(parsed.ok()) << "size " << size;
+    EXPECT_EQ(parsed.status().code(), Status::Code::kCorrupt) << parsed.status().ToString();
+  }
+  const StatusOr<ActionModel> cut = ParseActionModel(bytes.substr(0, 100));
+  EXPECT_NE(cut.status().message().find("truncated"), std::string::npos) << cut.status().message();
+}
+
+TEST(ActionModelTest, RejectsCorruptAndIncompatibleBuffers) {
+  const std::string bytes = SerializeActionModel(MakeModel());
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x20;
+  StatusOr<ActionModel> parsed = ParseActionModel(flipped);
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_NE(parsed.status().message().find("checksum"), std::string::npos);
+
+  std::string magic = bytes;
+  magic[0] = 'X';
+  parsed = ParseActionModel(magic);
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_NE(parsed.status().message().find("not a vidx action model"), std::string::npos);
+
+  std::string version = bytes;
+  version[8] = static_cast<char>(kActionModelFormatVersion + 1);
+  parsed = ParseActionModel(version);
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.status().code(), Status::Code::kUnsupported);
+  EXPECT_NE(parsed.status().message().find("format version 2"), std::string::npos);
+
+  parsed = ParseActionModel(bytes + "extra");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.status().code(), Status::Code::kCorrupt);
+}
+
+TEST(ActionModelTest, OptionsText) {
+  RecognizerOptions options;
+  options.eigenspace.frames_per_sample = 6;
+  options.direction.mirror_leftward = false;
+  const std::string text = OptionsToText(options);
+  EXPECT_NE(text.find("eigenspace.frames_per_sample=6\n"), std::string::npos);
+  RecognizerOptions parsed;
+  ASSERT_TRUE(OptionsFromText(text, &parsed).ok());
+  EXPECT_EQ(parsed.eigenspace.frames_per_sample, 6);
+  EXPECT_FALSE(parsed.direction.mirror_leftward);
+  EXPECT_EQ(OptionsFromText("feature.unknown=1\n", &parsed).code(), Status::Code::kUnsupported);
+  EXPECT_EQ(OptionsFromText("feature.alpha=abc\n", &parsed).code(), Status::Code::kCorrupt);
+}
+
+}  // namespace
+}  // namespace vidx

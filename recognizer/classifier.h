@@ -1,0 +1,107 @@
+// Classifiers over reference manifolds, thesis §4.2.3.2, all with the
+// distance (4.10):
+//  - MD (minimum distance): the class of the nearest reference manifold;
+//  - MAD (minimum average distance): the class with the smallest mean
+//    distance to its reference manifolds;
+//  - MDA (minimum distance to average, nearest centroid): the class whose
+//    centroid manifold is nearest. The centroid of a class has as many points
+//    as its reference manifolds have on average; its k-th point averages the
+//    temporally nearest point of every reference manifold (no interpolation).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/status.h"
+
+namespace vidx {
+
+enum class ClassifierKind { kMinimumDistance, kMinimumAverageDistance, kMinimumDistanceToAverage };
+
+// "md", "mad", "mda".
+const char* ClassifierName(ClassifierKind kind);
+StatusOr<ClassifierKind> ParseClassifierName(const std::string& name);
+inline constexpr ClassifierKind kAllClassifiers[] = {ClassifierKind::kMinimumDistance,
+                                                    ClassifierKind::kMinimumAverageDistance,
+                                                    ClassifierKind::kMinimumDistanceToAverage};
+
+// The manifold of one training sample (4.8).
+struct ReferenceManifold {
+  int label_index = 0;      // Index into the model's labels.
+  std::string group;        // Performer or recording group.
+  std::string source;       // Where the sample came from (file, clip name).
+  Eigen::MatrixXf points;   // m x T.
+};
+
+// One class and its distance to the test manifold; lower is nearer.
+struct RankedLabel {
+  std::string label;
+  double distance = 0;
+};
+
+// How MDA centroids are built.
+enum class CentroidMethod {
+  // §4.2.3.2 as written: T-bar points, the k-th averaging the temporally
+  // nearest point (relative time k / (T-bar - 1)) of every reference. Assumes
+  // the training samples of a class are temporally aligned (§4.2.2.2).
+  kTemporal,
+  // For clips that are not aligned (an extension): the class medoid (the
+  // reference with the smallest summed distance (4.10) to the others) is the
+  // template, and each of its points averages, over every reference, the
+  // reference's nearest point in eigenspace (unit-normalised points, as (4.9)
+  // compares them).
+  kAligned,
+};
+// "temporal", "aligned".
+const char* CentroidMethodName(CentroidMethod method);
+StatusOr<CentroidMethod> ParseCentroidMethod(const std::string& name);
+
+// Centroid manifold of every label index in [0, num_labels) (MDA, §4.2.3.2).
+// A label without references gets an empty (m x 0) centroid.
+std::vector<Eigen::MatrixXf> ComputeCentroidManifolds(
+    const std::vector<ReferenceManifold>& references, int num_labels,
+    CentroidMethod method = CentroidMethod::kTemporal);
+
+// Compares test manifolds to references. Holds unit-normalised copies of the
+// reference and centroid manifolds so that every query is matrix products.
+// Immutable after construction; Rank() may be called from several threads.
+class ManifoldClassifier {
+ public:
+  // `dimensions` keeps the first that many rows (eigenvectors) of every
+  // manifold; <= 0 keeps all. `directional[label]` marks labels whose
+  // references are unmirrored (see DirectionOptions); empty = none.
+  ManifoldClassifier(const std::vector<std::string>& labels,
+                     const std::vector<ReferenceManifold>& references,
+                     const std::vector<Eigen::MatrixXf>& centroids, int dimensions = 0,
+                     const std::vector<bool>& directional = {});
+
+  // Every label that has references, nearest first (ties by label order).
+  // The test manifold needs at least `dimensions` rows and one column.
+  // `unmirrored`, when given, is the test manifold before direction
+  // mirroring and is compared with the directional labels' references.
+  std::vector<RankedLabel> Rank(const Eigen::MatrixXf& test, ClassifierKind kind,
+                                const Eigen::MatrixXf* unmirrored = nullptr) const;
+
+  // The rankings of MD, MAD and MDA at once (each reference distance is
+  // computed once), indexed like kAllClassifiers.
+  std::vector<std::vector<RankedLabel>> RankAll(const Eigen::MatrixXf& test,
+                                                const Eigen::MatrixXf* unmirrored = nullptr) const;
+
+  int dimensions() const { return dimensions_; }
+
+ private:
+  std::vector<std::string> labels_;
+  std::vector<std::vector<RankedLabel>> RankKinds(const Eigen::MatrixXf& test,
+                                                  const Eigen::MatrixXf* unmirrored,
+                                                  bool references, bool centroids) const;
+
+  std::vector<int> reference_labels_;
+  std::vector<Eigen::MatrixXf> references_unit_;
+  std::vector<Eigen::MatrixXf> centroids_unit_;
+  std::vector<bool> directional_;
+  int dimensions_ = 0;
+};
+
+}  // namespace vidx

@@ -1,0 +1,319 @@
+#include "recognizer/evaluation.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "recognizer/eigenspace.h"
+
+namespace vidx {
+namespace {
+
+Status CheckProtocol(const EvaluationProtocol& protocol) {
+  if (protocol.name == "leave-one-group-out" || protocol.name == "leave-one-performer-out") {
+    return Status::Ok();
+  }
+  return Status::InvalidArgument("unknown evaluation protocol '" + protocol.name +
+                                 "' (expected leave-one-group-out or leave-one-performer-out)");
+}
+
+ClassifierReport EmptyReport(ClassifierKind kind, size_t num_labels) {
+  ClassifierReport report;
+  report.kind = kind;
+  report.per_class_recall.assign(num_labels, 0.0);
+  report.confusion.assign(num_labels, std::vector<int>(num_labels, 0));
+  return report;
+}
+
+void Finish(EvaluationReport* report) {
+  for (ClassifierReport& c : report->classifiers) {
+    c.accuracy = c.clips > 0 ? static_cast<double>(c.correct) / c.clips : 0;
+    c.top2_accuracy = c.clips > 0 ? static_cast<double>(c.correct_top2) / c.clips : 0;
+    for (size_t t = 0; t < c.confusion.size(); ++t) {
+      int total = 0;
+      for (int count : c.confusion[t]) total += count;
+      c.per_class_recall[t] = total > 0 ? static_cast<double>(c.confusion[t][t]) / total : 0;
+    }
+  }
+}
+
+// Runs every fold once and classifies its test clips with the first
+// dimensions[k] eigenvectors, giving one report per entry of `dimensions`.
+StatusOr<std::vector<EvaluationReport>> RunFolds(const std::vector<LabelledFeatures>& samples,
+                                                 const RecognizerOptions& options,
+                                                 const EvaluationProtocol& protocol,
+                                                 const std::vector<int>& dimensions) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  VIDX_RETURN_IF_ERROR(CheckProtocol(protocol));
+  std::set<std::string> label_set, group_set;
+  for (const LabelledFeatures& sample : samples) {
+    if (sample.label.empty()) return Status::InvalidArgument(sample.source + ": clip without a label");
+    label_set.insert(sample.label);
+    group_set.insert(sample.group);
+  }
+  if (group_set.size() < 2) {
+    return Status::InvalidArgument("leave-one-group-out needs clips of at least two groups, got " +
+                                   std::to_string(group_set.size()));
+  }
+  EvaluationReport base;
+  base.protocol = protocol.name;
+  base.labels.assign(label_set.begin(), label_set.end());
+  base.groups.assign(group_set.begin(), group_set.end());
+  std::map<std::string, int> label_index;
+  for (size_t i = 0; i < base.labels.size(); ++i) label_index[base.labels[i]] = static_cast<int>(i);
+  for (ClassifierKind kind : kAllClassifiers) {
+    base.classifiers.push_back(EmptyReport(kind, base.labels.size()));
+  }
+  std::vector<EvaluationReport> reports(dimensions.size(), base);
+  for (EvaluationReport& report : reports) report.eigenvectors = 1 << 30;
+
+  for (const std::string& group : base.groups) {
+    std::vector<LabelledFeatures> train;
+    std::vector<const LabelledFeatures*> test;
+    for (const LabelledFeatures& sample : samples) {
+      if (sample.group == group) test.push_back(&sample);
+      else train.push_back(sample);
+    }
+    VIDX_ASSIGN_OR_RETURN(ActionModel model, TrainFromFeatures(train, options));
+    for (size_t d = 0; d < dimensions.size(); ++d) {
+      const int m = std::min(dimensions[d], model.eigenspace.size());
+      EvaluationReport& report = reports[d];
+      report.eigenvectors = std::min(report.eigenvectors, m);
+      report.variance_share += model.eigenspace.VarianceShare(m) / base.groups.size();
+      const ActionRecognizer recognizer(model, m);
+      for (size_t t = 0; t < test.size(); ++t) {
+        ClipOutcome outcome{test[t]->source, group, test[t]->label, {}, {}};
+        const int truth = label_index[test[t]->label];
+        const Classification classification = recognizer.ClassifyFeatures(test[t]->features);
+        for (size_t k = 0; k < report.classifiers.size(); ++k) {
+          ClassifierReport& c = report.classifiers[k];
+          const std::vector<RankedLabel>& ranked = classification.Ranked(c.kind);
+          ++c.clips;
+          const int predicted = label_index[ranked.front().label];
+          ++c.confusion[truth][predicted];
+          if (predicted == truth) ++c.correct;
+          for (size_t r = 0; r < std::min<size_t>(2, ranked.size()); ++r) {
+            if (ranked[r].label == test[t]->label) ++c.correct_top2;
+          }
+          outcome.predicted.push_back(ranked.front().label);
+          outcome.distance.push_back(ranked.front().distance);
+        }
+        report.clips.push_back(std::move(outcome));
+      }
+    }
+  }
+  for (EvaluationReport& report : reports) Finish(&report);
+  return reports;
+}
+
+StatusOr<std::vector<LabelledFeatures>> ComputeFeatures(const std::vector<LabelledClip>& clips,
+                                                        const RecognizerOptions& options) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  std::vector<LabelledFeatures> samples;
+  samples.reserve(clips.size());
+  for (const LabelledClip& clip : clips) {
+    VIDX_ASSIGN_OR_RETURN(ActionFeatures features, ExtractActionFeatures(clip, options));
+    samples.push_back({clip.label, clip.group, clip.source, std::move(features)});
+  }
+  return samples;
+}
+
+void AppendRows(const std::string& parameter, const std::string& value,
+                const EvaluationReport& report, std::vector<SweepRow>* rows) {
+  for (const ClassifierReport& c : report.classifiers) {
+    rows->push_back({parameter, value, ClassifierName(c.kind), c.accuracy, c.top2_accuracy,
+                     report.eigenvectors, report.variance_share});
+  }
+}
+
+bool ParseInt(const std::string& text, int* value) {
+  std::istringstream s(text);
+  s >> *value;
+  return !s.fail() && s.eof();
+}
+
+bool ParseResolution(const std::string& text, int* width, int* height) {
+  const size_t x = text.find('x');
+  return x != std::string::npos && ParseInt(text.substr(0, x), width) &&
+         ParseInt(text.substr(x + 1), height);
+}
+
+}  // namespace
+
+const ClassifierReport& EvaluationReport::For(ClassifierKind kind) const {
+  for (const ClassifierReport& c : classifiers) {
+    if (c.kind == kind) return c;
+  }
+  VIDX_CHECK(false) << "no report for classifier " << ClassifierName(kind);
+  return classifiers.front();
+}
+
+StatusOr<EvaluationReport> EvaluateFeatures(const std::vector<LabelledFeatures>& samples,
+                                            const RecognizerOptions& options,
+                                            const EvaluationProtocol& protocol) {
+  VIDX_ASSIGN_OR_RETURN(std::vector<EvaluationReport> reports,
+                        RunFolds(samples, options, protocol, {options.eigenspace.eigenvectors}));
+  return std::move(reports.front());
+}
+
+StatusOr<EvaluationReport> Evaluate(const std::vector<LabelledClip>& clips,
+                                    const RecognizerOptions& options,
+                                    const EvaluationProtocol& protocol) {
+  VIDX_RETURN_IF_ERROR(CheckProtocol(protocol));
+  VIDX_ASSIGN_OR_RETURN(std::vector<LabelledFeatures> samples, ComputeFeatures(clips, options));
+  return EvaluateFeatures(samples, options, protocol);
+}
+
+std::string FormatEvaluationReport(const EvaluationReport& report) {
+  std::ostringstream out;
+  char line[256];
+  out << "protocol " << report.protocol << ": " << report.groups.size() << " groups, "
+      << report.labels.size() << " labels, "
+      << (report.classifiers.empty() ? 0 : report.classifiers.front().clips) << " clips, m = "
+      << report.eigenvectors << " (variance share " << report.variance_share << ")\n";
+  for (const ClassifierReport& c : report.classifiers) {
+    std::snprintf(line, sizeof(line), "%-4s accuracy %6.2f%% (%d/%d)  top-2 %6.2f%%\n",
+                  ClassifierName(c.kind), 100 * c.accuracy, c.correct, c.clips,
+                  100 * c.top2_accuracy);
+    out << line;
+  }
+  size_t width = 6;
+  for (const std::string& label : report.labels) width = std::max(width, label.size() + 1);
+  for (const ClassifierReport& c : report.classifiers) {
+    out << "\n" << ClassifierName(c.kind) << " confusion (rows: true, columns: predicted)\n";
+    out << std::string(width, ' ');
+    for (const std::string& label : report.labels) {
+      out << std::string(width - label.size(), ' ') << label;
+    }
+    out << "  recall\n";
+    for (size_t t = 0; t < report.labels.size(); ++t) {
+      out << report.labels[t] << std::string(width - report.labels[t].size(), ' ');
+      for (int count : c.confusion[t]) {
+        const std::string cell = std::to_string(count);
+        out << std::string(width - cell.size(), ' ') << cell;
+      }
+      std::snprintf(line, sizeof(line), "  %6.2f%%\n", 100 * c.per_class_recall[t]);
+      out << line;
+    }
+  }
+  return out.str();
+}
+
+StatusOr<SweepParameter> ParseSweepParameter(const std::string& name) {
+  if (name == "m") return SweepParameter::kEigenvectors;
+  if (name == "L") return SweepParameter::kFramesPerSample;
+  if (name == "resolution") return SweepParameter::kResolution;
+  return Status::InvalidArgument("unknown sweep parameter '" + name +
+                                 "' (expected m, L or resolution)");
+}
+
+const char* SweepParameterName(SweepParameter parameter) {
+  switch (parameter) {
+    case SweepParameter::kEigenvectors: return "m";
+    case SweepParameter::kFramesPerSample: return "L";
+    case SweepParameter::kResolution: return "resolution";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> DefaultSweepValues(SweepParameter parameter) {
+  std::vector<std::string> values;
+  switch (parameter) {
+    case SweepParameter::kEigenvectors:
+      values = {"1", "2", "3", "4", "5", "6", "8", "10", "12", "14", "17", "20", "25", "30", "40", "50"};
+      break;
+    case SweepParameter::kFramesPerSample:
+      values = {"1", "2", "3", "4", "6", "12", "18", "24"};
+      break;
+    case SweepParameter::kResolution:
+      values = {"5x6", "10x12", "15x19", "20x25", "25x31", "30x37", "40x50", "50x62"};
+      break;
+  }
+  return values;
+}
+
+StatusOr<std::vector<SweepRow>> SweepFeatures(const std::vector<LabelledFeatures>& samples,
+                                              const RecognizerOptions& options,
+                                              const EvaluationProtocol& protocol,
+                                              SweepParameter parameter,
+                                              const std::vector<std::string>& values) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  VIDX_RETURN_IF_ERROR(CheckProtocol(protocol));
+  if (values.empty()) return Status::InvalidArgument("sweep without values");
+  const std::string name = SweepParameterName(parameter);
+  std::vector<SweepRow> rows;
+  if (parameter == SweepParameter::kEigenvectors) {
+    std::vector<int> dimensions;
+    for (const std::string& value : values) {
+      int m = 0;
+      if (!ParseInt(value, &m) || m < 1) {
+        return Status::InvalidArgument("sweep m: bad value '" + value + "'");
+      }
+      dimensions.push_back(m);
+    }
+    // One training per fold with the largest m; smaller m use its leading
+    // eigenvectors (the projections' leading coordinates).
+    RecognizerOptions widest = options;
+    widest.eigenspace.eigenvectors = *std::max_element(dimensions.begin(), dimensions.end());
+    VIDX_ASSIGN_OR_RETURN(std::vector<EvaluationReport> reports,
+                          RunFolds(samples, widest, protocol, dimensions));
+    for (size_t k = 0; k < values.size(); ++k) AppendRows(name, values[k], reports[k], &rows);
+    return rows;
+  }
+  if (parameter == SweepParameter::kFramesPerSample) {
+    for (const std::string& value : values) {
+      RecognizerOptions changed = options;
+      if (!ParseInt(value, &changed.eigenspace.frames_per_sample) ||
+          changed.eigenspace.frames_per_sample < 1) {
+        return Status::InvalidArgument("sweep L: bad value '" + value + "'");
+      }
+      VIDX_ASSIGN_OR_RETURN(EvaluationReport report, EvaluateFeatures(samples, changed, protocol));
+      AppendRows(name, value, report, &rows);
+    }
+    return rows;
+  }
+  return Status::InvalidArgument("a resolution sweep recomputes features: pass the clips to Sweep");
+}
+
+StatusOr<std::vector<SweepRow>> Sweep(const std::vector<LabelledClip>& clips,
+                                      const RecognizerOptions& options,
+                                      const EvaluationProtocol& protocol,
+                                      SweepParameter parameter,
+                                      const std::vector<std::string>& values) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  VIDX_RETURN_IF_ERROR(CheckProtocol(protocol));
+  if (values.empty()) return Status::InvalidArgument("sweep without values");
+  if (parameter != SweepParameter::kResolution) {
+    // Features do not depend on m or L: compute them once.
+    VIDX_ASSIGN_OR_RETURN(std::vector<LabelledFeatures> samples, ComputeFeatures(clips, options));
+    return SweepFeatures(samples, options, protocol, parameter, values);
+  }
+  std::vector<SweepRow> rows;
+  for (const std::string& value : values) {
+    RecognizerOptions changed = options;
+    if (!ParseResolution(value, &changed.normalization.width_px,
+                         &changed.normalization.height_px)) {
+      return Status::InvalidArgument("sweep resolution: bad value '" + value +
+                                     "' (expected WxH, e.g. 25x31)");
+    }
+    VIDX_RETURN_IF_ERROR(changed.Validate());
+    VIDX_ASSIGN_OR_RETURN(EvaluationReport report, Evaluate(clips, changed, protocol));
+    AppendRows(SweepParameterName(parameter), value, report, &rows);
+  }
+  return rows;
+}
+
+std::string SweepRowsToCsv(const std::vector<SweepRow>& rows) {
+  std::ostringstream out;
+  out << "parameter,value,classifier,accuracy,top2_accuracy,eigenvectors,variance_share\n";
+  for (const SweepRow& row : rows) {
+    out << row.parameter << "," << row.value << "," << row.classifier << "," << row.accuracy
+        << "," << row.top2_accuracy << "," << row.eigenvectors << "," << row.variance_share
+        << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace vidx

@@ -1,0 +1,119 @@
+#include "recognizer/feature_image.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/check.h"
+
+namespace vidx {
+
+BoxPx FeatureBox(const BoxPx& person, const FeatureImageOptions& options, double height_px) {
+  // §4.1, Figure 4.4: 0.9h by 1.1h, bottom on the base line, centred on the mid line.
+  const double h = height_px > 0 ? height_px : person.h;
+  BoxPx box;
+  box.w = options.box_width_h * h;
+  box.h = options.box_height_h * h;
+  box.x = person.CenterX() - 0.5 * box.w;
+  box.y = person.Bottom() - box.h;
+  return box;
+}
+
+FeatureImageExtractor::FeatureImageExtractor(const FeatureImageOptions& options)
+    : options_(options) {
+  const Status status = options.Validate();
+  VIDX_CHECK(status.ok()) << status.ToString();
+}
+
+void FeatureImageExtractor::Reset() {
+  average_.release();
+  previous_.release();
+  frames_seen_ = 0;
+}
+
+cv::Mat FeatureImageExtractor::Feed(const cv::Mat& frame, const BoxPx& person, double height_px) {
+  VIDX_CHECK(!frame.empty()) << "empty frame";
+  VIDX_CHECK(frame.type() == CV_8UC1 || frame.type() == CV_8UC3)
+      << "frame must be CV_8UC1 or CV_8UC3, got type " << frame.type();
+  cv::Mat gray = frame;
+  if (frame.channels() == 3) cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+  cv::Mat current;
+  gray.convertTo(current, CV_32F);
+
+  if (frames_seen_ == 0) {
+    // No frame before I_0: start the average at M_0 = I_0 (no motion yet).
+    average_ = current.clone();
+  } else {
+    VIDX_CHECK(current.size() == previous_.size())
+        << "frame size changed from " << previous_.cols << "x" << previous_.rows << " to "
+        << current.cols << "x" << current.rows;
+    // (4.1): M_i = alpha * I_{i-1} + (1 - alpha) * M_{i-1}.
+    cv::addWeighted(previous_, options_.alpha, average_, 1.0 - options_.alpha, 0.0, average_);
+  }
+  previous_ = current;
+  ++frames_seen_;
+  if (frames_seen_ <= options_.warmup_frames) return cv::Mat();
+
+  const double h = height_px > 0 ? height_px : person.h;
+  VIDX_CHECK(h > 0) << "person height must be > 0";
+  const BoxPx box = FeatureBox(person, options_, h);
+  const int width = std::max(1, static_cast<int>(std::lround(box.w)));
+  const int height = std::max(1, static_cast<int>(std::lround(box.h)));
+  // The width x height patch centred on the mid line with its bottom on the
+  // base line, at sub-pixel precision (box coordinates are continuous: pixel
+  // (c, r) covers [c, c+1) x [r, r+1)), so that mirroring the patch mirrors
+  // the person about the mid line exactly.
+  const double center_x = box.CenterX();
+  const double center_y = box.Bottom() - 0.5 * height;
+  const int x0 = static_cast<int>(std::floor(center_x - 0.5 * width)) - 1;
+  const int y0 = static_cast<int>(std::floor(center_y - 0.5 * height)) - 1;
+  const cv::Rect padded(x0, y0, width + 3, height + 3);
+  const cv::Rect inside = padded & cv::Rect(0, 0, current.cols, current.rows);
+
+  // F_i = |M_i - I_i| over the part of the padded patch inside the frame
+  // (0 outside), divided by the full scale so that values lie in [0, 1] (§4.1).
+  cv::Mat difference = cv::Mat::zeros(padded.height, padded.width, CV_32F);
+  if (inside.area() > 0) {
+    cv::Mat target = difference(inside - padded.tl());
+    cv::absdiff(average_(inside), current(inside), target);
+    target *= 1.0 / options_.full_scale_gray;
+  }
+  cv::Mat feature;
+  // getRectSubPix takes the centre with pixel centres at integer coordinates.
+  cv::getRectSubPix(difference, cv::Size(width, height),
+                    cv::Point2f(static_cast<float>(center_x - 0.5 - x0),
+                                static_cast<float>(center_y - 0.5 - y0)),
+                    feature, CV_32F);
+  cv::min(feature, 1.0, feature);
+  // Threshold: changes below 0.05 are noise (§4.1).
+  cv::threshold(feature, feature, options_.threshold, 0.0, cv::THRESH_TOZERO);
+  // Low-pass filter (§4.1), with a sigma that scales with the person. (A
+  // Gaussian narrower than 0.05 px is the identity on a pixel grid.)
+  const double sigma_px = options_.lowpass_sigma_h * h;
+  if (sigma_px > 0.05) {
+    cv::GaussianBlur(feature, feature, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REPLICATE);
+  }
+  return feature;
+}
+
+std::vector<cv::Mat> ComputeFeatureImages(const std::vector<cv::Mat>& frames,
+                                          const std::vector<BoxPx>& boxes,
+                                          const FeatureImageOptions& options, double height_px,
+                                          std::vector<int>* frame_indices) {
+  VIDX_CHECK(frames.size() == boxes.size())
+      << frames.size() << " frames but " << boxes.size() << " boxes";
+  FeatureImageExtractor extractor(options);
+  std::vector<cv::Mat> images;
+  images.reserve(frames.size());
+  if (frame_indices != nullptr) frame_indices->clear();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    cv::Mat feature = extractor.Feed(frames[i], boxes[i], height_px);
+    if (feature.empty()) continue;
+    images.push_back(std::move(feature));
+    if (frame_indices != nullptr) frame_indices->push_back(static_cast<int>(i));
+  }
+  return images;
+}
+
+}  // namespace vidx

@@ -1,0 +1,71 @@
+// Motion feature images, thesis §4.1.
+//
+// A recursive (IIR) filter keeps a weighted average of the past frames,
+//   M_i = alpha * I_{i-1} + (1 - alpha) * M_{i-1},            (4.1)
+// and the feature image is F_i = |M_i - I_i|: recent motion is bright, older
+// motion fades like a capacitor discharge (Figure 4.2). F is taken in a box
+// 0.9h wide and 1.1h tall (h = the person's height) whose bottom is the
+// person's base line and whose centre is the person's mid line (Figure 4.4),
+// normalised to [0, 1], thresholded (0.05) and low-pass filtered.
+//
+// Coordinates: image pixels, origin top-left, x right, y down (core/types.h).
+// Parts of the feature box outside the frame are 0.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/types.h"
+#include "recognizer/recognizer_options.h"
+
+namespace vidx {
+
+// The feature box of §4.1 for a person box: width box_width_h * h, height
+// box_height_h * h, bottom at person.Bottom(), centred on person.CenterX().
+// `height_px` overrides the person's height (e.g. the clip's maximum height,
+// §4.3.2); <= 0 uses person.h.
+BoxPx FeatureBox(const BoxPx& person, const FeatureImageOptions& options, double height_px = 0);
+
+// Online feature-image extractor for one person in one video. Fed frame by
+// frame; keeps the filter state M over the whole frame, because motion trails
+// live in image coordinates, not in the (moving) person's box.
+//
+// Contract: frames are CV_8UC1 (CV_8UC3 BGR is converted to gray), all of one
+// size, in temporal order; violations throw vidx::CheckError. Not thread-safe.
+class FeatureImageExtractor {
+ public:
+  explicit FeatureImageExtractor(const FeatureImageOptions& options);
+
+  // Feeds frame I_i with the person's box. Returns F_i inside the feature box
+  // (CV_32FC1, values in [0, 1], size = the feature box rounded to pixels),
+  // or an empty Mat during the first `warmup_frames` frames.
+  // `height_px` as in FeatureBox().
+  cv::Mat Feed(const cv::Mat& frame, const BoxPx& person, double height_px = 0);
+
+  // Forgets the filter state; the next frame starts a new sequence.
+  void Reset();
+
+  // M_i after the last Feed (CV_32FC1, gray levels), empty before the first.
+  const cv::Mat& weighted_average() const { return average_; }
+  int frames_seen() const { return frames_seen_; }
+
+ private:
+  FeatureImageOptions options_;
+  cv::Mat average_;   // M_i, CV_32FC1.
+  cv::Mat previous_;  // I_{i-1}, CV_32FC1.
+  int frames_seen_ = 0;
+};
+
+// Whole clip: feature images of every frame after the warm-up, in order.
+// `boxes` has one person box per frame; `height_px` as in FeatureBox().
+// The returned images all have the size of their frame's feature box.
+// Returns the index of the frame each image belongs to in `frame_indices`
+// when it is not null.
+std::vector<cv::Mat> ComputeFeatureImages(const std::vector<cv::Mat>& frames,
+                                          const std::vector<BoxPx>& boxes,
+                                          const FeatureImageOptions& options,
+                                          double height_px = 0,
+                                          std::vector<int>* frame_indices = nullptr);
+
+}  // namespace vidx

@@ -1,0 +1,93 @@
+#include "recognizer/feature_image.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace vidx {
+namespace {
+
+// A uniform frame of one gray level.
+cv::Mat Uniform(int gray) { return cv::Mat(40, 40, CV_8UC1, cv::Scalar(gray)); }
+
+BoxPx PersonBox() { return BoxPx{10, 5, 10, 30}; }  // h = 30 px, bottom at y = 35.
+
+// Figure 4.2: the response to a step. With alpha = 0.5 and I = 0 before frame
+// 3 and 255 (= 1 normalised) from frame 3 on, (4.1) gives M_3 = 0, M_4 = 0.5,
+// M_5 = 0.75, ... so F = |M - I| = 1, 0.5, 0.25, 0.125, 0.0625, and then
+// 0.03125, which the 0.05 threshold removes.
+TEST(FeatureImageTest, StepResponseMatchesFigure42) {
+  FeatureImageOptions options;
+  options.alpha = 0.5;
+  options.warmup_frames = 0;
+  FeatureImageExtractor extractor(options);
+  const double expected[] = {0, 0, 0, 1, 0.5, 0.25, 0.125, 0.0625, 0, 0};
+  for (int i = 0; i < 10; ++i) {
+    const cv::Mat f = extractor.Feed(Uniform(i < 3 ? 0 : 255), PersonBox());
+    ASSERT_FALSE(f.empty());
+    EXPECT_NEAR(f.at<float>(f.rows / 2, f.cols / 2), expected[i], 1e-6) << "frame " << i;
+  }
+}
+
+// Without the threshold the tail keeps decaying as (1 - alpha)^k.
+TEST(FeatureImageTest, StepResponseDecaysGeometrically) {
+  FeatureImageOptions options;
+  options.alpha = 0.3;
+  options.threshold = 0;
+  options.warmup_frames = 0;
+  FeatureImageExtractor extractor(options);
+  extractor.Feed(Uniform(0), PersonBox());
+  for (int k = 0; k < 8; ++k) {
+    const cv::Mat f = extractor.Feed(Uniform(255), PersonBox());
+    EXPECT_NEAR(f.at<float>(3, 3), std::pow(0.7, k), 1e-5) << "k = " << k;
+  }
+}
+
+TEST(FeatureImageTest, BoxIsPointNineByOnePointOneHeightsOnTheBaseLine) {
+  FeatureImageOptions options;
+  const BoxPx person{100, 50, 20, 100};
+  const BoxPx box = FeatureBox(person, options);
+  EXPECT_DOUBLE_EQ(box.w, 90);
+  EXPECT_DOUBLE_EQ(box.h, 110);
+  EXPECT_DOUBLE_EQ(box.Bottom(), 150);
+  EXPECT_DOUBLE_EQ(box.CenterX(), 110);
+  const BoxPx taller = FeatureBox(person, options, 200);
+  EXPECT_DOUBLE_EQ(taller.h, 220);
+  EXPECT_DOUBLE_EQ(taller.Bottom(), 150);
+}
+
+// A bright square moving right by 1 px a frame leaves a trail behind it, is
+// brightest at its newly covered leading column, and the part of the feature
+// box outside the frame stays zero.
+TEST(FeatureImageTest, MovingEdgeLeavesTrailAndOutsideIsZero) {
+  FeatureImageOptions options;
+  options.lowpass_sigma_h = 0;
+  options.warmup_frames = 1;
+  FeatureImageExtractor extractor(options);
+  // Person centred on x = 5.5 (the middle of pixel column 5), h = 30, bottom
+  // 35: feature box 27 x 33 whose pixels start at column 5 - 13 = -8 (outside
+  // the frame) and row 2.
+  const BoxPx person{0.5, 5, 10, 30};
+  cv::Mat f;
+  for (int i = 0; i < 6; ++i) {
+    cv::Mat frame = Uniform(0);
+    frame(cv::Rect(2 + i, 15, 6, 6)).setTo(255);
+    f = extractor.Feed(frame, person);
+    if (i == 0) {
+      EXPECT_TRUE(f.empty());
+    }
+  }
+  ASSERT_FALSE(f.empty());
+  ASSERT_EQ(f.cols, 27);
+  ASSERT_EQ(f.rows, 33);
+  const int offset = 8;   // Feature column = frame column + 8.
+  const int row = 18 - 2;  // Frame row 18.
+  EXPECT_EQ(f.at<float>(row, 0), 0.0f);                    // Outside the frame.
+  EXPECT_FLOAT_EQ(f.at<float>(row, offset + 12), 1.0f);    // Newly covered: M = 0, I = 1.
+  EXPECT_GT(f.at<float>(row, offset + 6), 0.3f);           // Just uncovered: the trail.
+  EXPECT_GT(f.at<float>(row, offset + 6), f.at<float>(row, offset + 4));  // Older trail is dimmer.
+  EXPECT_EQ(f.at<float>(row, offset + 1), 0.0f);           // Never reached by the motion.
+}
+
+}  // namespace
+}  // namespace vidx

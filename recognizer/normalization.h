@@ -1,0 +1,47 @@
+// Magnitude and size normalisation of an action's feature images, thesis
+// §4.2.1, and the direction-of-travel normalisation (mirroring).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+#include <opencv2/core.hpp>
+
+#include "core/types.h"
+#include "recognizer/recognizer_options.h"
+
+namespace vidx {
+
+// Size normalisation: resizes a CV_32FC1 feature image to width_px x
+// height_px (area averaging when shrinking, which is itself a low-pass).
+cv::Mat ResizeFeatureImage(const cv::Mat& feature, int width_px, int height_px);
+
+// Stacks the columns of a CV_32FC1 image into one vector of rows*cols values
+// (column after column, §4.2.2.2).
+Eigen::VectorXf StackColumns(const cv::Mat& image);
+// The inverse of StackColumns for display: a rows x cols CV_32FC1 image.
+cv::Mat UnstackColumns(const Eigen::VectorXf& vector, int rows, int cols);
+
+// Magnitude normalisation (§4.2.1): the columns of `images` (one feature
+// image each) are divided by the 2-norm of all their values together and
+// multiplied by sqrt(number of columns). An all-zero action stays zero.
+void NormalizeMagnitude(Eigen::MatrixXf* images);
+
+// Direction of travel from the person's boxes: +1 right, -1 left, 0 in place
+// (net travel of the box centre, from a least-squares line through the
+// centres, below min_travel_h person heights). `height_px` is the person's
+// height (> 0).
+int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
+                    const DirectionOptions& options);
+
+// Mirrors stacked feature images (columns of `images`, each a width x height
+// image stacked column after column) horizontally.
+Eigen::MatrixXf MirrorStacked(const Eigen::MatrixXf& images, int width_px, int height_px);
+
+// Size-normalises every feature image, mirrors them horizontally when
+// `mirror` is set, stacks them as the columns of an n x T matrix
+// (n = width_px * height_px) and applies magnitude normalisation if enabled.
+Eigen::MatrixXf NormalizeAction(const std::vector<cv::Mat>& features, bool mirror,
+                                const NormalizationOptions& options);
+
+}  // namespace vidx

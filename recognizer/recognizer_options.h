@@ -1,0 +1,159 @@
+// Options of the action recognizer of thesis chapter 4, nested as
+// RecognizerOptions. Every field has a default (from the thesis where it gives
+// one), a unit in its name and a doc string; Validate() names the bad field
+// and its allowed range. The options a model was trained with are recorded in
+// the model (recognizer/action_model.h).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/status.h"
+
+namespace vidx {
+
+// Motion feature images, thesis §4.1.
+struct FeatureImageOptions {
+  double alpha = 0.3;            // IIR weight of the previous frame in (4.1); Figure 4.3 uses 0.3.
+  double box_width_h = 0.9;      // Feature box width, in person heights (§4.1, Figure 4.4).
+  double box_height_h = 1.1;     // Feature box height, in person heights; bottom on the base line.
+  double full_scale_gray = 255;  // |M - I| in gray levels that maps to 1 ("normalised to [0,1]").
+  double threshold = 0.05;       // Normalised values below this are set to 0 (§4.1).
+  double lowpass_sigma_h = 0.01; // Gaussian low-pass sigma, in person heights; 0 = off (§4.1).
+  int warmup_frames = 1;         // Leading frames without a feature image (M starts at I_0).
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("alpha", alpha, "IIR filter weight alpha of (4.1), in (0,1]; 1 = frame differencing (§4.1, Fig. 4.3)");
+    v.Field("box_width_h", box_width_h, "feature box width in person heights (§4.1: 0.9)");
+    v.Field("box_height_h", box_height_h, "feature box height in person heights, bottom on the base line (§4.1: 1.1)");
+    v.Field("full_scale_gray", full_scale_gray, "|M-I| in gray levels mapped to 1 when normalising to [0,1] (§4.1)");
+    v.Field("threshold", threshold, "normalised feature values below this become 0 (§4.1: 0.05)");
+    v.Field("lowpass_sigma_h", lowpass_sigma_h, "Gaussian low-pass sigma in person heights, 0 = off (§4.1)");
+    v.Field("warmup_frames", warmup_frames, "leading frames of a clip that give no feature image (filter warm-up)");
+  }
+  Status Validate() const;
+};
+
+// Magnitude and size normalisation, thesis §4.2.1.
+struct NormalizationOptions {
+  int width_px = 25;       // Feature image width after size normalisation (§4.4.1: 25).
+  int height_px = 31;      // Feature image height after size normalisation (§4.4.1: 31).
+  bool magnitude = true;   // Divide by the action's 2-norm, times sqrt(frame count) (§4.2.1).
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("width_px", width_px, "normalised feature image width, px (§4.4.1: 25)");
+    v.Field("height_px", height_px, "normalised feature image height, px (§4.4.1: 31)");
+    v.Field("magnitude", magnitude, "magnitude normalisation by the action's 2-norm times sqrt(frames) (§4.2.1)");
+  }
+  Status Validate() const;
+};
+
+// Direction of travel: an action performed left-to-right and right-to-left is
+// the same action. Clips whose person travels to the left are mirrored so
+// that travel always points to the right (an extension; the thesis filmed one
+// direction). Exception: labels whose image direction is the action itself
+// (side-stepping to the person's left or right, seen from the front, are
+// mirror images of each other) are compared unmirrored.
+struct DirectionOptions {
+  bool mirror_leftward = true;  // Mirror feature images of clips travelling to the left.
+  double min_travel_h = 0.5;    // Net horizontal travel, in person heights, below which a clip is "in place".
+  std::string directional_labels = "walk-left,walk-right";  // Comma-separated labels never mirrored.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("mirror_leftward", mirror_leftward, "mirror feature images of clips whose person travels left");
+    v.Field("min_travel_h", min_travel_h, "net horizontal travel in person heights below which a clip counts as in place");
+    v.Field("directional_labels", directional_labels, "comma-separated labels whose direction of travel is part of the action (never mirrored)");
+  }
+  // The labels of directional_labels, split at commas, blanks trimmed.
+  std::vector<std::string> DirectionalLabels() const;
+  Status Validate() const;
+};
+
+// Eigenspace, thesis §4.2.2.
+struct EigenspaceOptions {
+  int frames_per_sample = 12;  // L: evenly spaced feature images a training sample gives (§4.4.1: 12).
+  int eigenvectors = 50;       // m: eigenvectors kept (§4.4.1: up to 50).
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("frames_per_sample", frames_per_sample, "L, evenly spaced feature images per training sample (§4.2.2.2: 12)");
+    v.Field("eigenvectors", eigenvectors, "m, eigenvectors kept; clamped to the rank of the training data (§4.4.1: 50)");
+  }
+  Status Validate() const;
+};
+
+// Classification, thesis §4.2.3.2.
+struct ClassifierOptions {
+  std::string method = "mda";  // Primary classifier: "md", "mad" or "mda" (§4.2.3.2).
+  std::string mda_centroid = "temporal";  // MDA centroids: "temporal" (§4.2.3.2) or "aligned".
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("method", method, "primary classifier: md (minimum distance), mad (minimum average distance), mda (minimum distance to average) (§4.2.3.2)");
+    v.Field("mda_centroid", mda_centroid, "MDA centroid points: temporal (temporally nearest points, §4.2.3.2, assumes aligned training clips) or aligned (nearest points to the class medoid's)");
+  }
+  Status Validate() const;
+};
+
+// Locating the person in a clip without boxes, thesis §4.3.2: background
+// subtraction, horizontal position by frame-to-frame correlation of a
+// top-third template, height from the largest blob height.
+struct PersonLocatorOptions {
+  double foreground_threshold_gray = 25;  // |I - background| above this is foreground, gray levels.
+  int morphology_kernel_px = 3;           // Opening/closing kernel of the foreground mask, px; 0 = off.
+  double min_blob_area_fraction = 0.002;  // Smallest blob kept, as a fraction of the frame area.
+  double template_height_fraction = 1.0 / 3.0;  // Top part of the person used as the template (§4.3.2: a third).
+  double search_radius_h = 0.25;          // Horizontal correlation search radius, in person heights.
+  double min_correlation = 0.5;           // Below this normalised correlation the blob centre is used.
+  double template_width_h = 0.4;          // Template width for RefineMidLines, in person heights.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("foreground_threshold_gray", foreground_threshold_gray, "background subtraction threshold, gray levels (§4.3.2)");
+    v.Field("morphology_kernel_px", morphology_kernel_px, "opening/closing kernel of the foreground mask, px, 0 = off");
+    v.Field("min_blob_area_fraction", min_blob_area_fraction, "smallest foreground blob kept, fraction of the frame area");
+    v.Field("template_height_fraction", template_height_fraction, "top part of the person used as correlation template (§4.3.2: 1/3)");
+    v.Field("search_radius_h", search_radius_h, "horizontal correlation search radius, person heights (§4.3.2)");
+    v.Field("template_width_h", template_width_h, "template width when refining given boxes' mid lines, person heights (§4.3.2)");
+    v.Field("min_correlation", min_correlation, "normalised correlation below which the blob centre is used instead (§4.3.2)");
+  }
+  Status Validate() const;
+};
+
+struct RecognizerOptions {
+  FeatureImageOptions feature;
+  NormalizationOptions normalization;
+  DirectionOptions direction;
+  EigenspaceOptions eigenspace;
+  ClassifierOptions classifier;
+  PersonLocatorOptions locator;
+  // The person height of a clip is this quantile of its box heights (1 = the
+  // maximum, as §4.3.2 takes the maximum blob height across the sequence).
+  double height_quantile = 1.0;
+  // Half-width, in frames, of a moving average of the boxes' mid line and base
+  // line over the clip (0 = off); steadies the feature box against box jitter
+  // (e.g. an arm stretching the box) while keeping steady travel.
+  int box_smoothing_frames = 0;
+  // Refine given boxes' mid lines by frame-to-frame correlation (§4.3.2,
+  // "correlation can then be applied to find the exact displacement").
+  bool refine_mid_lines = false;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Group("feature", feature);
+    v.Group("normalization", normalization);
+    v.Group("direction", direction);
+    v.Group("eigenspace", eigenspace);
+    v.Group("classifier", classifier);
+    v.Group("locator", locator);
+    v.Field("height_quantile", height_quantile, "person height of a clip = this quantile of its box heights, 1 = max (§4.3.2)");
+    v.Field("refine_mid_lines", refine_mid_lines, "refine given boxes' mid lines by frame-to-frame correlation of the top third of the person (§4.3.2)");
+    v.Field("box_smoothing_frames", box_smoothing_frames, "half-width of a moving average of the boxes' mid and base lines, frames, 0 = off");
+  }
+  Status Validate() const;
+};
+
+}  // namespace vidx
