@@ -18,6 +18,8 @@ constexpr RegisterFn kCommands[] = {
     RegisterTracksCommand,
     RegisterCountCommand,
     RegisterPlotCommand,
+    RegisterTrainCommand,
+    RegisterClassifyCommand,
     RegisterExportCommand,
     RegisterEvalCommand,
     RegisterSearchCommand,

@@ -53,5 +53,9 @@ CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterLabelsCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterCountCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterPlotCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterClassifyCommand(CLI::App& app, CliContext& ctx);
+// Adds `eval actions` under `eval` (cmd_actions.cc); sets *run to its runner.
+CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run);
 
 }  // namespace vidx

@@ -127,7 +127,13 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   AddDbOption(tracks, &o->db_path);
   tracks->add_flag("--json", o->json, "print JSON");
   ForEachOption(o->mot, CliOptionVisitor(tracks));
-  return [o, &ctx]() { return RunEvalTracks(*o, ctx); };
+  auto actions_run = std::make_shared<CommandFn>();
+  CLI::App* actions = AddEvalActionsCommand(sub, ctx, actions_run.get());
+  return [o, tracks, actions, actions_run, &ctx]() {
+    if (tracks->parsed()) return RunEvalTracks(*o, ctx);
+    if (actions->parsed()) return (*actions_run)();
+    return kExitUsage;
+  };
 }
 
 }  // namespace vidx

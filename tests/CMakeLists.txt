@@ -13,3 +13,6 @@ vidx_add_test(interrupt_test SOURCES interrupt_test.cc
 
 vidx_add_test(search_cli_test SOURCES search_cli_test.cc
   LIBS vidx_cli_runner vidx_db nlohmann_json::nlohmann_json)
+
+vidx_add_test(actions_cli_test SOURCES actions_cli_test.cc
+  LIBS vidx_cli_runner vidx_db nlohmann_json::nlohmann_json ${OpenCV_LIBS})

@@ -1,0 +1,372 @@
+// vidx train DATASET -o MODEL   : an action model (thesis ch. 4) from labelled clips.
+// vidx classify CLIP... --model : ranked labels with distances for each clip.
+// vidx eval actions DATASET     : leave-one-performer-out accuracy, or a
+//                                 parameter sweep (thesis Figures 4.9, 4.13, 4.14).
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli/cli.h"
+#include "cli/output.h"
+#include "core/options.h"
+#include "core/version.h"
+#include "datasets/readers.h"
+#include "db/index_db.h"
+#include "indexer/options_json.h"
+#include "recognizer/evaluation.h"
+#include "recognizer/recognizer.h"
+#include "recognizer/sweep_plot.h"
+#include "synth/mocap_dataset.h"
+
+namespace vidx {
+namespace {
+
+namespace fs = std::filesystem;
+
+class OptionVisitor {
+ public:
+  OptionVisitor(CLI::App* app, std::string group) : app_(app), group_(std::move(group)) {}
+  template <typename T>
+  void operator()(const std::string& name, T& value, const char* doc) {
+    app_->add_option("--" + name, value, doc)->capture_default_str()->group(group_);
+  }
+
+ private:
+  CLI::App* app_;
+  std::string group_;
+};
+
+// Where the clips of a data set come from.
+struct DatasetOptions {
+  std::string path;
+  MocapDatasetOptions mocap;  // For a mocap-bandai folder (rendered, see synth/).
+};
+
+bool IsMocapFolder(const std::string& dir) {
+  std::ifstream in(dir + "/index.csv");
+  std::string header;
+  std::getline(in, header);
+  return fs::is_directory(dir + "/bvh") && header.find("recording_group") != std::string::npos;
+}
+
+// Reads a data set folder: Weizmann strips, a LABEL/clip folder, or BVH motion
+// capture, which is rendered into clips of a figure (a rendering, not video).
+StatusOr<std::vector<LabelledClip>> LoadDataset(const DatasetOptions& o, CliContext& ctx, std::string* kind) {
+  if (!fs::is_directory(o.path)) return Status::NotFound("no data set folder at " + o.path);
+  if (!IsMocapFolder(o.path)) {
+    *kind = "clips";
+    return ReadDataset(o.path);
+  }
+  *kind = "mocap (rendered)";
+  ctx.err << "Rendering motion capture in " << o.path << " (labels: " << (o.mocap.labels.empty() ? "all" : o.mocap.labels)
+          << ")...\n";
+  std::vector<LabelledClip> clips;
+  Status s = ForEachMocapClip(o.path, o.mocap, {}, [&](MocapClip&& m) {
+    LabelledClip c;
+    c.label = m.label;
+    c.group = m.group;
+    c.source = m.source;
+    c.fps = m.fps;
+    c.frames = std::move(m.frames);
+    c.boxes = std::move(m.boxes);
+    clips.push_back(std::move(c));
+    return true;
+  });
+  if (!s.ok()) return s;
+  return clips;
+}
+
+void AddDatasetOptions(CLI::App* sub, DatasetOptions* o) {
+  sub->add_option("dataset", o->path,
+                  "data set folder: LABEL/clip files (optional clips.csv), a Weizmann-style index.csv, "
+                  "or mocap-bandai BVH (rendered)")
+      ->required();
+  ForEachOption(o->mocap, OptionVisitor(sub, "Motion-capture rendering (mocap-bandai folders)"), "mocap.");
+}
+
+std::string ReadFile(const std::string& path, Status* status) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *status = Status::NotFound("cannot read " + path);
+    return {};
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) return Status::IoError("cannot write " + path);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      return Status::IoError("writing " + path + " failed (disk full?)");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Status::IoError("cannot write " + path);
+  }
+  return Status::Ok();
+}
+
+// ---------------------------------------------------------------- train
+
+struct TrainOptions {
+  DatasetOptions dataset;
+  RecognizerOptions recognizer;
+  std::string output;
+  std::string name;
+  std::string db_path = "vidx.db";
+  bool no_db = false;
+};
+
+StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, const std::string& bytes,
+                             const std::string& kind, size_t clips, std::set<std::string> groups, int* version) {
+  VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(o.db_path));
+  Database* d = db->database();
+  const std::string name = o.name.empty() ? fs::path(o.output).stem().string() : o.name;
+  VIDX_ASSIGN_OR_RETURN(auto max, d->Prepare("SELECT coalesce(max(version), 0) FROM models WHERE name = ?1"));
+  max->Bind(1, name);
+  VIDX_ASSIGN_OR_RETURN(bool row, max->Step());
+  *version = row ? static_cast<int>(max->ColumnInt(0)) + 1 : 1;
+  nlohmann::json provenance = {{"dataset", fs::absolute(o.dataset.path).string()},
+                               {"dataset_kind", kind},
+                               {"clips", clips},
+                               {"groups", groups},
+                               {"software_version", kVersion},
+                               {"file", fs::absolute(o.output).string()}};
+  if (kind != "clips") provenance["mocap"] = OptionsToJson(o.dataset.mocap);
+  VIDX_ASSIGN_OR_RETURN(auto ins, d->Prepare("INSERT INTO models (name, version, labels_json, options_json, "
+                                             "provenance_json, data, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
+  ins->Bind(1, name).Bind(2, *version).Bind(3, nlohmann::json(model.labels).dump());
+  ins->Bind(4, OptionsToJson(model.options).dump()).Bind(5, provenance.dump()).BindBlob(6, bytes);
+  ins->Bind(7, UtcNowIso8601());
+  VIDX_RETURN_IF_ERROR(ins->Run());
+  return d->LastInsertRowId();
+}
+
+int RunTrain(const TrainOptions& o, CliContext& ctx) {
+  Status valid = o.recognizer.Validate();
+  if (!valid.ok()) return ReportError(ctx, valid);
+  std::string kind;
+  auto clips = LoadDataset(o.dataset, ctx, &kind);
+  if (!clips.ok()) return ReportError(ctx, clips.status());
+  std::set<std::string> labels, groups;
+  for (const LabelledClip& c : *clips) {
+    labels.insert(c.label);
+    groups.insert(c.group);
+  }
+  ctx.err << "Training on " << clips->size() << " clips, " << labels.size() << " labels, " << groups.size()
+          << " performers/groups...\n";
+  auto model = Train(*clips, o.recognizer);
+  if (!model.ok()) return ReportError(ctx, model.status());
+  const std::string bytes = SerializeActionModel(*model);
+  Status w = WriteFileAtomically(o.output, bytes);
+  if (!w.ok()) return ReportError(ctx, w);
+  ctx.out << "Wrote " << o.output << " (" << FormatBytes(static_cast<int64_t>(bytes.size())) << "): labels";
+  for (const std::string& l : model->labels) ctx.out << " " << l;
+  ctx.out << "; m = " << model->num_eigenvectors() << " eigenvectors\n";
+  if (!o.no_db) {
+    int version = 0;
+    auto id = StoreModel(o, *model, bytes, kind, clips->size(), groups, &version);
+    if (!id.ok()) return ReportError(ctx, id.status().WithContext("storing the model in " + o.db_path));
+    ctx.out << "Stored in " << o.db_path << " as model " << *id << " ("
+            << (o.name.empty() ? fs::path(o.output).stem().string() : o.name) << " v" << version << ")\n";
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------- classify
+
+struct ClassifyOptions {
+  std::vector<std::string> clips;
+  std::string model_path;
+  std::string from;
+  std::string to;
+  std::vector<double> box;  // x, y, w, h of the person in every frame; empty: locate (§4.3.2).
+  int top = 3;
+  bool json = false;
+};
+
+int RunClassify(const ClassifyOptions& o, CliContext& ctx) {
+  if (!o.box.empty() && (o.box.size() != 4 || o.box[2] <= 0 || o.box[3] <= 0)) {
+    return ReportError(ctx, Status::InvalidArgument("--box needs x,y,w,h with w, h > 0 (image px)"));
+  }
+  double start_s = 0, end_s = 0;
+  if (!o.from.empty()) {
+    auto ms = ParseTimeMs(o.from);
+    if (!ms.ok()) return ReportError(ctx, ms.status());
+    start_s = *ms / 1000;
+  }
+  if (!o.to.empty()) {
+    auto ms = ParseTimeMs(o.to);
+    if (!ms.ok()) return ReportError(ctx, ms.status());
+    end_s = *ms / 1000;
+    if (end_s <= start_s) return ReportError(ctx, Status::InvalidArgument("--to must be after --from"));
+  }
+  Status read;
+  const std::string bytes = ReadFile(o.model_path, &read);
+  if (!read.ok()) return ReportError(ctx, read);
+  auto model = ParseActionModel(bytes);
+  if (!model.ok()) return ReportError(ctx, model.status().WithContext(o.model_path));
+  const ActionRecognizer recognizer(std::move(model).value());
+
+  nlohmann::json all = nlohmann::json::array();
+  int failures = 0;
+  for (const std::string& path : o.clips) {
+    auto clip = ReadVideoClip(path, start_s, end_s, "", "");
+    if (clip.ok() && o.box.size() == 4) clip->boxes.assign(clip->frames.size(), BoxPx{o.box[0], o.box[1], o.box[2], o.box[3]});
+    StatusOr<Classification> result = clip.ok() ? recognizer.Classify(*clip) : StatusOr<Classification>(clip.status());
+    if (!result.ok()) {
+      ++failures;
+      ctx.err << "vidx: " << path << ": " << result.status().message() << "\n";
+      continue;
+    }
+    const auto& ranked = result->Ranked();
+    if (o.json) {
+      nlohmann::json j = {{"clip", path}, {"label", result->BestLabel()}, {"ranked", nlohmann::json::array()}};
+      for (size_t i = 0; i < ranked.size() && static_cast<int>(i) < o.top; ++i) {
+        j["ranked"].push_back({{"label", ranked[i].label}, {"distance", ranked[i].distance}});
+      }
+      all.push_back(j);
+      continue;
+    }
+    ctx.out << path << ": " << result->BestLabel() << "\n";
+    Table t({"RANK", "LABEL", "DISTANCE"});
+    t.RightAlign(0);
+    t.RightAlign(2);
+    for (size_t i = 0; i < ranked.size() && static_cast<int>(i) < o.top; ++i) {
+      t.AddRow({std::to_string(i + 1), ranked[i].label, FormatFixed(ranked[i].distance, 4)});
+    }
+    t.Print(ctx.out);
+  }
+  if (o.json) ctx.out << all.dump(2) << std::endl;
+  return failures ? kExitFailure : kExitOk;
+}
+
+// ---------------------------------------------------------------- eval actions
+
+struct EvalActionsOptions {
+  DatasetOptions dataset;
+  RecognizerOptions recognizer;
+  std::string protocol = "leave-one-performer-out";
+  std::string sweep;
+  std::vector<std::string> values;
+  std::string out_dir = ".";
+  bool json = false;
+};
+
+int RunEvalActions(const EvalActionsOptions& o, CliContext& ctx) {
+  Status valid = o.recognizer.Validate();
+  if (!valid.ok()) return ReportError(ctx, valid);
+  if (o.protocol != "leave-one-performer-out" && o.protocol != "leave-one-group-out") {
+    return ReportError(ctx, Status::InvalidArgument("--protocol must be leave-one-performer-out or leave-one-group-out"));
+  }
+  std::optional<SweepParameter> sweep;
+  if (!o.sweep.empty()) {
+    auto p = ParseSweepParameter(o.sweep);
+    if (!p.ok()) return ReportError(ctx, Status::InvalidArgument(p.status().message()));
+    sweep = *p;
+  }
+  std::string kind;
+  auto clips = LoadDataset(o.dataset, ctx, &kind);
+  if (!clips.ok()) return ReportError(ctx, clips.status());
+  EvaluationProtocol protocol{o.protocol};
+
+  if (!sweep) {
+    auto report = Evaluate(*clips, o.recognizer, protocol);
+    if (!report.ok()) return ReportError(ctx, report.status());
+    if (o.json) {
+      nlohmann::json j = {{"dataset", o.dataset.path}, {"kind", kind}, {"protocol", o.protocol},
+                          {"clips", report->clips.size()}, {"labels", report->labels}, {"groups", report->groups},
+                          {"eigenvectors", report->eigenvectors}, {"variance_share", report->variance_share}};
+      for (const ClassifierReport& c : report->classifiers) {
+        const char* name = c.kind == ClassifierKind::kMinimumDistance          ? "md"
+                           : c.kind == ClassifierKind::kMinimumAverageDistance ? "mad"
+                                                                                : "mda";
+        j[name] = {{"accuracy", c.accuracy}, {"top2_accuracy", c.top2_accuracy},
+                   {"per_class_recall", c.per_class_recall}, {"confusion", c.confusion}};
+      }
+      ctx.out << j.dump(2) << std::endl;
+    } else {
+      ctx.out << o.dataset.path << " (" << kind << "): " << report->clips.size() << " clips, " << report->labels.size()
+              << " labels, " << report->groups.size() << " groups, " << o.protocol << "\n\n";
+      ctx.out << FormatEvaluationReport(*report);
+    }
+    return kExitOk;
+  }
+
+  std::vector<std::string> values = o.values.empty() ? DefaultSweepValues(*sweep) : o.values;
+  ctx.err << "Sweeping " << SweepParameterName(*sweep) << " over " << values.size() << " values...\n";
+  auto rows = Sweep(*clips, o.recognizer, protocol, *sweep, values);
+  if (!rows.ok()) return ReportError(ctx, rows.status());
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  const std::string base = (fs::path(o.out_dir) / ("sweep-" + std::string(SweepParameterName(*sweep)))).string();
+  Status w = WriteFileAtomically(base + ".csv", SweepRowsToCsv(*rows));
+  if (!w.ok()) return ReportError(ctx, w);
+  const cv::Mat plot = PlotSweep(*rows);
+  if (!cv::imwrite(base + ".png", plot)) return ReportError(ctx, Status::IoError("cannot write " + base + ".png"));
+  ctx.out << SweepRowsToCsv(*rows);
+  ctx.err << "wrote " << base << ".csv and " << base << ".png\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx) {
+  auto o = std::make_shared<TrainOptions>();
+  CLI::App* sub = app.add_subcommand("train", "Train an action model from a labelled data set (thesis ch. 4)");
+  sub->footer("Examples:\n  vidx train ../shared/data/weizmann-subset -o weizmann.vidxmodel\n"
+              "  vidx train ../shared/data/mocap-bandai --mocap.labels walk,run,bow -o mocap.vidxmodel");
+  AddDatasetOptions(sub, &o->dataset);
+  sub->add_option("-o,--output", o->output, "model file to write")->required();
+  sub->add_option("--name", o->name, "model name in the index (default: the file name)");
+  AddDbOption(sub, &o->db_path);
+  sub->add_flag("--no-db", o->no_db, "do not store the model in the index");
+  ForEachOption(o->recognizer, OptionVisitor(sub, "Recognizer options"), "recognizer.");
+  return [o, &ctx]() { return RunTrain(*o, ctx); };
+}
+
+CommandFn RegisterClassifyCommand(CLI::App& app, CliContext& ctx) {
+  auto o = std::make_shared<ClassifyOptions>();
+  CLI::App* sub = app.add_subcommand("classify", "Classify the action in video clips with a model");
+  sub->add_option("clips", o->clips, "video clips, one person each")->required()->check(CLI::ExistingFile);
+  sub->add_option("-m,--model", o->model_path, "model file from `vidx train`")->required();
+  sub->add_option("--from", o->from, "start of the clip inside each video (s, MM:SS or HH:MM:SS.mmm)");
+  sub->add_option("--to", o->to, "end of the clip inside each video");
+  sub->add_option("--box", o->box, "the person's box x,y,w,h (px) in every frame; default: found by background "
+                  "subtraction (§4.3.2)")->delimiter(',');
+  sub->add_option("--top", o->top, "labels to list per clip")->capture_default_str();
+  sub->add_flag("--json", o->json, "print JSON");
+  return [o, &ctx]() { return RunClassify(*o, ctx); };
+}
+
+CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, std::function<int()>* run) {
+  auto o = std::make_shared<EvalActionsOptions>();
+  CLI::App* sub = eval->add_subcommand("actions", "Recognition accuracy by leave-one-performer-out, or a parameter sweep");
+  sub->footer("Examples:\n  vidx eval actions ../shared/data/weizmann-subset\n"
+              "  vidx eval actions ../shared/data/weizmann-subset --sweep m --out sweeps/\n"
+              "  vidx eval actions ../shared/data/mocap-bandai --mocap.labels walk,run,dash,bow");
+  AddDatasetOptions(sub, &o->dataset);
+  sub->add_option("--protocol", o->protocol, "leave-one-performer-out (alias leave-one-group-out)")->capture_default_str();
+  sub->add_option("--sweep", o->sweep, "repeat for each value of m, L or resolution (thesis Figs. 4.9, 4.14, 4.13)");
+  sub->add_option("--values", o->values, "sweep values (default: the thesis's)")->delimiter(',');
+  sub->add_option("--out", o->out_dir, "folder for the sweep's CSV and PNG")->capture_default_str();
+  sub->add_flag("--json", o->json, "print JSON");
+  ForEachOption(o->recognizer, OptionVisitor(sub, "Recognizer options"), "recognizer.");
+  *run = [o, &ctx]() { return RunEvalActions(*o, ctx); };
+  return sub;
+}
+
+}  // namespace vidx

@@ -1,0 +1,99 @@
+// `vidx train`, `vidx classify` and `vidx eval actions` on the real Weizmann
+// clips (skipped when ../shared/data/weizmann-subset is absent).
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "db/index_db.h"
+#include "tests/cli_runner.h"
+
+namespace vidx {
+namespace {
+
+using testing::CliResult;
+using testing::RunVidx;
+using testing::SharedData;
+using testing::TempDir;
+
+TEST(ActionsCliTest, LeaveOnePerformerOutOnWeizmann) {
+  const std::string dir = SharedData("weizmann-subset");
+  if (dir.empty()) GTEST_SKIP() << "../shared/data/weizmann-subset is not here";
+  CliResult r = RunVidx({"eval", "actions", dir, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["clips"], 36);
+  EXPECT_EQ(j["groups"].size(), 9u);
+  // Measured 100% for all three (docs/RESULTS.md); the floor is 97%.
+  EXPECT_GE(j["mda"]["accuracy"].get<double>(), 0.97);
+  EXPECT_GE(j["mad"]["accuracy"].get<double>(), 0.97);
+  EXPECT_GE(j["md"]["accuracy"].get<double>(), 0.97);
+  EXPECT_EQ(j["mda"]["confusion"].size(), 4u);
+}
+
+TEST(ActionsCliTest, TrainStoresModelAndClassifyReadsIt) {
+  const std::string dir = SharedData("weizmann-subset");
+  if (dir.empty()) GTEST_SKIP() << "../shared/data/weizmann-subset is not here";
+  TempDir tmp("actions");
+  const std::string model = tmp.File("weizmann.vidxmodel");
+  const std::string db = tmp.File("vidx.db");
+  CliResult t = RunVidx({"train", dir, "-o", model, "--db", db});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  ASSERT_TRUE(std::filesystem::exists(model));
+  {
+    auto index = IndexDb::Open(db, IndexDb::Mode::kReadOnly);
+    ASSERT_TRUE(index.ok());
+    EXPECT_EQ(*(*index)->CountRows("models"), 1);
+  }
+  RunVidx({"train", dir, "-o", model, "--db", db});  // a second version, the first is kept
+  {
+    auto index = IndexDb::Open(db, IndexDb::Mode::kReadOnly);
+    EXPECT_EQ(*(*index)->CountRows("models"), 2);
+  }
+
+  // A real clip (a jumping jack of performer 0) as a video file.
+  cv::Mat strip = cv::imread(dir + "/jack_actor0_04.jpg");
+  ASSERT_FALSE(strip.empty());
+  const std::string clip = tmp.File("jack.avi");
+  cv::VideoWriter writer(clip, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, cv::Size(64, 64));
+  ASSERT_TRUE(writer.isOpened());
+  for (int x = 0; x + 64 <= strip.cols; x += 64) writer.write(strip(cv::Rect(x, 0, 64, 64)));
+  writer.release();
+  // The person's box as the Weizmann reader gives it for training: centred,
+  // standing on the bottom row, 64/1.1 px tall, half as wide.
+  CliResult c = RunVidx({"classify", clip, "-m", model, "--json", "--box", "17.4545,5.8182,29.0909,58.1818"});
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  auto j = nlohmann::json::parse(c.out);
+  ASSERT_EQ(j.size(), 1u);
+  EXPECT_EQ(j[0]["label"], "jack");
+
+  // Damaged model files are refused with a clear message.
+  std::ifstream in(model, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string truncated = tmp.File("truncated.vidxmodel");
+  std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  CliResult bad = RunVidx({"classify", clip, "-m", truncated});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("truncated"), std::string::npos) << bad.err;
+  const std::string text = tmp.File("notes.vidxmodel");
+  std::ofstream(text) << "not a model";
+  CliResult junk = RunVidx({"classify", clip, "-m", text});
+  EXPECT_EQ(junk.exit_code, 1);
+  EXPECT_NE(junk.err.find("not a vidx action model"), std::string::npos) << junk.err;
+}
+
+TEST(ActionsCliTest, BadArgumentsAreUsageErrors) {
+  EXPECT_EQ(RunVidx({"eval", "actions", "/nonexistent-dataset"}).exit_code, 1);
+  const std::string dir = SharedData("weizmann-subset");
+  if (dir.empty()) return;
+  EXPECT_EQ(RunVidx({"eval", "actions", dir, "--sweep", "colour"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"eval", "actions", dir, "--protocol", "random-split"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"train", dir, "-o", "/tmp/x.vidxmodel", "--recognizer.eigenspace.num_eigenvectors", "0"}).exit_code,
+            2);
+}
+
+}  // namespace
+}  // namespace vidx
