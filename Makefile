@@ -26,8 +26,11 @@ demo: build $(DEMO_VIDEO)
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
+PETS = ../shared/data/pets09-s2l1
 bench: build
-	@$(BUILD)/bench/bench_index $(if $(VIDEO),$(VIDEO),../shared/data/pets09-s2l1/vtest.avi)
+	@$(BUILD)/bench/bench_index $(if $(VIDEO),$(VIDEO),$(PETS)/vtest.avi) --repeat 3 \
+	  $(if $(wildcard $(PETS)/calibration/View_001.xml),--camera $(PETS)/calibration/View_001.xml)
+	@$(BUILD)/bench/bench_search --segments 1000000
 
 clean:
 	rm -rf $(BUILD)

@@ -5,7 +5,8 @@
 //
 // For each repetition it times (1) decode only (VideoSource, every frame),
 // (2) decode + Tracker, (3) the whole `RunIndex` into a fresh SQLite index
-// (decode, track, store). Reports medians, the ratios (2)/(1) and (3)/(1),
+// (decode, track, store). With --camera the tracker runs its best model
+// (3-D dynamics, EKF) as `vidx index --camera` does. Reports medians, the ratios (2)/(1) and (3)/(1),
 // frames per second, and the tracker's own time per frame ((2) - (1)).
 #include <unistd.h>
 
@@ -13,6 +14,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -46,9 +49,12 @@ int64_t DecodeOnly(const std::string& path) {
   return n;
 }
 
+vidx::TrackerSetup g_setup;
+vidx::IndexSetupFiles g_setup_files;
+
 void DecodeAndTrack(const std::string& path) {
   auto source = vidx::VideoSource::Open(path);
-  vidx::Tracker tracker{vidx::TrackerOptions{}};
+  vidx::Tracker tracker{vidx::TrackerOptions{}, g_setup};
   vidx::DecodedFrame frame;
   while ((*source)->Read(&frame)) tracker.ProcessFrame(frame.bgr, frame.index, frame.timestamp_ms);
   tracker.Finish();
@@ -59,7 +65,7 @@ void IndexIntoFreshDb(const std::string& path) {
   std::filesystem::remove(db_path);
   auto db = vidx::IndexDb::Open(db_path);
   vidx::IndexOptions options;
-  auto report = vidx::RunIndex(db->get(), {path}, {}, options);
+  auto report = vidx::RunIndex(db->get(), {path}, {}, options, nullptr, nullptr, g_setup_files);
   if (!report.ok() || report->Count(vidx::VideoOutcomeKind::kIndexed) != 1) {
     std::cerr << "bench_index: indexing failed\n";
     std::exit(1);
@@ -85,15 +91,27 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--camera" && i + 1 < argc) g_setup_files.camera_path = argv[++i];
     else if (a == "--json") json = true;
     else if (a == "--help") {
-      std::cout << "usage: bench_index [VIDEO] [--repeat N] [--json]\n";
+      std::cout << "usage: bench_index [VIDEO] [--camera TSAI.xml] [--repeat N] [--json]\n";
       return 0;
     } else video = a;
   }
   if (!std::filesystem::exists(video)) {
     std::cerr << "bench_index: no video at " << video << " (give one as the first argument)\n";
     return 1;
+  }
+  if (!g_setup_files.camera_path.empty()) {
+    std::ifstream in(g_setup_files.camera_path);
+    std::stringstream xml;
+    xml << in.rdbuf();
+    auto camera = vidx::Camera::FromTsaiXml(xml.str(), g_setup_files.camera_path);
+    if (!camera.ok()) {
+      std::cerr << "bench_index: " << camera.status().message() << "\n";
+      return 1;
+    }
+    g_setup.camera = *camera;
   }
   int64_t frames = 0;
   std::vector<double> decode, track, index;
@@ -105,6 +123,7 @@ int main(int argc, char** argv) {
   const double d = Median(decode), t = Median(track), x = Median(index);
   const double tracker_ms = (t - d) / frames * 1000.0;
   nlohmann::json j = {{"video", video},
+                      {"camera", g_setup_files.camera_path},
                       {"frames", frames},
                       {"repeat", repeat},
                       {"hardware_threads", std::thread::hardware_concurrency()},
@@ -121,6 +140,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf("video            %s (%lld frames)\n", video.c_str(), static_cast<long long>(frames));
+  std::printf("camera           %s\n", g_setup_files.camera_path.empty() ? "none (2-D model)" : g_setup_files.camera_path.c_str());
   std::printf("repetitions      %d (medians below)\n", repeat);
   std::printf("decode only      %7.2f s  %7.1f frames/s\n", d, frames / d);
   std::printf("decode + track   %7.2f s  %7.1f frames/s  %.2fx decode\n", t, frames / t, t / d);
