@@ -4,20 +4,30 @@ set -euo pipefail
 vidx="$1"
 video="$2"
 db="${DB:-vidx.db}"
-echo "== vidx index $video --db $db"
-"$vidx" index "$video" --db "$db" --reindex
+camera_args=()
+calibration="../shared/data/pets09-s2l1/calibration/View_001.xml"
+if [ -f "$calibration" ]; then
+  camera_args=(--camera "$calibration")   # world positions in metres and the 3-D model
+fi
+echo "== vidx index $video --db $db ${camera_args[*]}"
+"$vidx" index "$video" --db "$db" --reindex "${camera_args[@]}"
 echo
 echo "== vidx videos"
 "$vidx" videos --db "$db"
 echo
-echo "== vidx tracks --min-duration 3 --limit 20"
-"$vidx" tracks --db "$db" --min-duration 3 --limit 20
+echo "== vidx tracks --min-duration 5 --limit 15"
+"$vidx" tracks --db "$db" --min-duration 5 --limit 15
+echo
+echo "== vidx count --bucket 20 --min-duration 2"
+"$vidx" count --db "$db" --bucket 20 --min-duration 2
+echo "== vidx plot --min-duration 3 -o tracks.png"
+"$vidx" plot --db "$db" --min-duration 3 -o tracks.png
 echo
 cat <<TXT
-Try next:
-  $vidx tracks --from 0:20 --to 0:40              # who was there between 20 s and 40 s
-  $vidx tracks --json | head -40                 # the same for scripts
-  $vidx export tracks --format mot -o vtest.mot.txt   # MOTChallenge boxes
-  $vidx export tracks --format csv | head        # every track point as CSV
-  $vidx index --help                             # all options, including the tracker's
+Open tracks.png to see where people walked. Try next:
+  $vidx tracks --from 0:20 --to 0:40                  # who was there between 20 s and 40 s
+  $vidx tracks --json | head -40                     # the same, for scripts
+  $vidx export tracks --format mot -o vtest.mot.txt  # MOTChallenge boxes
+  $vidx export tracks --format csv | head            # every track point as CSV
+  $vidx index --help                                 # all options, the tracker's too
 TXT
