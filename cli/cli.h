@@ -13,6 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "core/options.h"
 #include "core/status.h"
 
 namespace vidx {
@@ -42,6 +43,19 @@ void AddDbOption(CLI::App* sub, std::string* db_path);
 // Prints "vidx: <message>" (and a hint for some codes) and returns the exit
 // code for a Status: kExitUsage for invalid arguments, else kExitFailure.
 int ReportError(CliContext& ctx, const Status& status);
+
+// Adds every field of an options struct (core/options.h) as a flag
+// --<prefix><dotted.name> with its doc and default, shown under `group` in
+// --help (e.g. --tracker.background.training_frames).
+template <typename S>
+void AddOptionFlags(CLI::App* app, S& options, const std::string& prefix, const std::string& group) {
+  ForEachOption(
+      options,
+      [app, &group](const std::string& name, auto& value, const char* doc) {
+        app->add_option("--" + name, value, doc)->capture_default_str()->group(group);
+      },
+      prefix);
+}
 
 // The commands (one per cmd_*.cc).
 CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx);

@@ -28,19 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class OptionVisitor {
- public:
-  OptionVisitor(CLI::App* app, std::string group) : app_(app), group_(std::move(group)) {}
-  template <typename T>
-  void operator()(const std::string& name, T& value, const char* doc) {
-    app_->add_option("--" + name, value, doc)->capture_default_str()->group(group_);
-  }
-
- private:
-  CLI::App* app_;
-  std::string group_;
-};
-
 // Where the clips of a data set come from.
 struct DatasetOptions {
   std::string path;
@@ -86,7 +73,7 @@ void AddDatasetOptions(CLI::App* sub, DatasetOptions* o) {
                   "data set folder: LABEL/clip files (optional clips.csv), a Weizmann-style index.csv, "
                   "or mocap-bandai BVH (rendered)")
       ->required();
-  ForEachOption(o->mocap, OptionVisitor(sub, "Motion-capture rendering (mocap-bandai folders)"), "mocap.");
+  AddOptionFlags(sub, o->mocap, "mocap.", "Motion-capture rendering (mocap-bandai folders)");
 }
 
 std::string ReadFile(const std::string& path, Status* status) {
@@ -100,23 +87,11 @@ std::string ReadFile(const std::string& path, Status* status) {
   return ss.str();
 }
 
-Status WriteFileAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) return Status::IoError("cannot write " + path);
+Status WriteBytes(const std::string& path, const std::string& bytes) {
+  return WriteFileAtomically(path, [&bytes](std::ostream& out) {
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      return Status::IoError("writing " + path + " failed (disk full?)");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status::IoError("cannot write " + path);
-  }
-  return Status::Ok();
+    return Status::Ok();
+  });
 }
 
 // ---------------------------------------------------------------- train
@@ -171,7 +146,7 @@ int RunTrain(const TrainOptions& o, CliContext& ctx) {
   auto model = Train(*clips, o.recognizer);
   if (!model.ok()) return ReportError(ctx, model.status());
   const std::string bytes = SerializeActionModel(*model);
-  Status w = WriteFileAtomically(o.output, bytes);
+  Status w = WriteBytes(o.output, bytes);
   if (!w.ok()) return ReportError(ctx, w);
   ctx.out << "Wrote " << o.output << " (" << FormatBytes(static_cast<int64_t>(bytes.size())) << "): labels";
   for (const std::string& l : model->labels) ctx.out << " " << l;
@@ -313,7 +288,7 @@ int RunEvalActions(const EvalActionsOptions& o, CliContext& ctx) {
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   const std::string base = (fs::path(o.out_dir) / ("sweep-" + std::string(SweepParameterName(*sweep)))).string();
-  Status w = WriteFileAtomically(base + ".csv", SweepRowsToCsv(*rows));
+  Status w = WriteBytes(base + ".csv", SweepRowsToCsv(*rows));
   if (!w.ok()) return ReportError(ctx, w);
   const cv::Mat plot = PlotSweep(*rows);
   if (!cv::imwrite(base + ".png", plot)) return ReportError(ctx, Status::IoError("cannot write " + base + ".png"));
@@ -334,7 +309,7 @@ CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("--name", o->name, "model name in the index (default: the file name)");
   AddDbOption(sub, &o->db_path);
   sub->add_flag("--no-db", o->no_db, "do not store the model in the index");
-  ForEachOption(o->recognizer, OptionVisitor(sub, "Recognizer options"), "recognizer.");
+  AddOptionFlags(sub, o->recognizer, "recognizer.", "Recognizer options");
   return [o, &ctx]() { return RunTrain(*o, ctx); };
 }
 
@@ -364,7 +339,7 @@ CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, std::function<i
   sub->add_option("--values", o->values, "sweep values (default: the thesis's)")->delimiter(',');
   sub->add_option("--out", o->out_dir, "folder for the sweep's CSV and PNG")->capture_default_str();
   sub->add_flag("--json", o->json, "print JSON");
-  ForEachOption(o->recognizer, OptionVisitor(sub, "Recognizer options"), "recognizer.");
+  AddOptionFlags(sub, o->recognizer, "recognizer.", "Recognizer options");
   *run = [o, &ctx]() { return RunEvalActions(*o, ctx); };
   return sub;
 }

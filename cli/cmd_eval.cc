@@ -97,18 +97,6 @@ int RunEvalTracks(EvalTracksOptions o, CliContext& ctx) {
   return kExitOk;
 }
 
-class CliOptionVisitor {
- public:
-  explicit CliOptionVisitor(CLI::App* app) : app_(app) {}
-  template <typename T>
-  void operator()(const std::string& name, T& value, const char* doc) {
-    app_->add_option("--" + name, value, doc)->capture_default_str();
-  }
-
- private:
-  CLI::App* app_;
-};
-
 }  // namespace
 
 CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
@@ -126,7 +114,7 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   tracks->add_option("--kind", o->kind, "only tracks of this kind (blob, pedestrian, vehicle)");
   AddDbOption(tracks, &o->db_path);
   tracks->add_flag("--json", o->json, "print JSON");
-  ForEachOption(o->mot, CliOptionVisitor(tracks));
+  AddOptionFlags(tracks, o->mot, "", "Matching options");
   auto actions_run = std::make_shared<CommandFn>();
   CLI::App* actions = AddEvalActionsCommand(sub, ctx, actions_run.get());
   return [o, tracks, actions, actions_run, &ctx]() {

@@ -88,25 +88,10 @@ Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out
   return Status::Ok();
 }
 
-// Writes `write(stream)` to `path` through a temporary file and a rename, so
-// an existing file is never left half-written; "" or "-" is standard output.
+// Writes to standard output for "" or "-", else to the file, atomically.
 Status WriteOutput(const std::string& path, CliContext& ctx, const std::function<Status(std::ostream&)>& write) {
   if (path.empty() || path == "-") return write(ctx.out);
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream file(tmp);
-    if (!file) return Status::IoError("cannot write " + path);
-    Status s = write(file);
-    file.close();
-    if (!s.ok() || !file) {
-      std::remove(tmp.c_str());
-      return s.ok() ? Status::IoError("writing " + path + " failed") : s;
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status::IoError("cannot write " + path);
-  }
+  VIDX_RETURN_IF_ERROR(WriteFileAtomically(path, write));
   ctx.err << "wrote " << path << "\n";
   return Status::Ok();
 }

@@ -102,20 +102,6 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   return failed ? kExitFailure : kExitOk;
 }
 
-// Exposes every tracker option as --tracker.<dotted.name>.
-class CliOptionVisitor {
- public:
-  CliOptionVisitor(CLI::App* app, const std::string& group) : app_(app), group_(group) {}
-  template <typename T>
-  void operator()(const std::string& name, T& value, const char* doc) {
-    app_->add_option("--" + name, value, doc)->capture_default_str()->group(group_);
-  }
-
- private:
-  CLI::App* app_;
-  std::string group_;
-};
-
 }  // namespace
 
 CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
@@ -140,7 +126,7 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
   sub->add_flag("--json", o->json, "print the report as JSON");
   sub->add_flag("-q,--quiet", o->quiet, "no line per video, only the summary");
   sub->add_flag("--no-progress", o->no_progress, "no progress bar, even on a terminal");
-  ForEachOption(o->index.tracker, CliOptionVisitor(sub, "Tracker options"), "tracker.");
+  AddOptionFlags(sub, o->index.tracker, "tracker.", "Tracker options");
   return [o, &ctx]() { return RunIndexCommand(*o, ctx); };
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 
 namespace vidx {
@@ -27,6 +28,25 @@ void Table::Print(std::ostream& out) const {
   };
   print(header_);
   for (const auto& row : rows_) print(row);
+}
+
+Status WriteFileAtomically(const std::string& path, const std::function<Status(std::ostream&)>& write) {
+  const std::string tmp = path + ".partial";
+  {
+    std::ofstream file(tmp, std::ios::binary);
+    if (!file) return Status::IoError("cannot write " + path);
+    Status s = write(file);
+    file.close();
+    if (!s.ok() || !file) {
+      std::remove(tmp.c_str());
+      return s.ok() ? Status::IoError("writing " + path + " failed (disk full?)") : s;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Status::IoError("cannot write " + path);
+  }
+  return Status::Ok();
 }
 
 void WriteCsvRow(std::ostream& out, const std::vector<std::string>& cells) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -28,6 +29,10 @@ class Table {
   std::vector<bool> right_;
   std::vector<std::vector<std::string>> rows_;
 };
+
+// Writes a file through `<path>.partial` and a rename, so that an existing
+// file is never left half-written and a failed write leaves nothing behind.
+Status WriteFileAtomically(const std::string& path, const std::function<Status(std::ostream&)>& write);
 
 // Writes one CSV record (RFC 4180 quoting) and a line end.
 void WriteCsvRow(std::ostream& out, const std::vector<std::string>& cells);

@@ -10,9 +10,22 @@
 // and a visitor provides `Field(name, T&, doc)` and `Group(name, S&)`.
 #pragma once
 
+#include <sstream>
 #include <string>
 
+#include "core/status.h"
+
 namespace vidx {
+
+// For Validate(): ok if lo <= value <= hi, else InvalidArgument
+// "<name> must be in [lo, hi], got <value>".
+template <typename T>
+Status CheckRange(const std::string& name, T value, T lo, T hi) {
+  if (value >= lo && value <= hi) return Status::Ok();
+  std::ostringstream message;
+  message << name << " must be in [" << lo << ", " << hi << "], got " << value;
+  return Status::InvalidArgument(message.str());
+}
 
 // Visits every field and reports its full dotted name, e.g. to list them.
 template <typename Fn>

@@ -1,20 +1,8 @@
 #include "tracker/tracker_options.h"
 
-#include <sstream>
+#include "core/options.h"
 
 namespace vidx {
-namespace {
-
-// "tracker.<name> must be in [lo, hi], got <value>".
-template <typename T>
-Status CheckRange(const std::string& name, T value, T lo, T hi) {
-  if (value >= lo && value <= hi) return Status::Ok();
-  std::ostringstream message;
-  message << name << " must be in [" << lo << ", " << hi << "], got " << value;
-  return Status::InvalidArgument(message.str());
-}
-
-}  // namespace
 
 Status BackgroundOptions::Validate() const {
   if (method != "thesis" && method != "mog2" && method != "knn") {
