@@ -1,6 +1,9 @@
 // vidx eval tracks : tracking accuracy against MOTChallenge ground truth
 // (CLEAR MOT, identity metrics and HOTA, computed by eval/).
+#include <fstream>
+#include <map>
 #include <memory>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -9,6 +12,7 @@
 #include "core/options.h"
 #include "db/index_db.h"
 #include "eval/mot_metrics.h"
+#include "eval/segment_metrics.h"
 
 namespace vidx {
 namespace {
@@ -97,6 +101,160 @@ int RunEvalTracks(EvalTracksOptions o, CliContext& ctx) {
   return kExitOk;
 }
 
+struct EvalSegmentsOptions {
+  std::string db_path = "vidx.db";
+  std::string gt_path;         // track,label,start_frame,end_frame,start_ms,end_ms
+  std::string gt_tracks_path;  // MOT boxes of the same people, to pair index tracks with them
+  std::string video;
+  SegmentEvalOptions segments;
+  bool json = false;
+};
+
+// Reads ground-truth segments: a CSV with the header
+// track,label,start_frame,end_frame[,start_ms,end_ms]; frames are 0-based, inclusive.
+StatusOr<std::vector<ActionSegment>> ReadSegmentCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return Status::NotFound("cannot read " + path);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("track,label,start_frame,end_frame", 0) != 0) {
+    return Status::Corrupt(path + ":1: expected the header track,label,start_frame,end_frame[,start_ms,end_ms]");
+  }
+  std::vector<ActionSegment> out;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty() || line == "\r") continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    ActionSegment seg;
+    try {
+      if (cells.size() < 4) throw std::invalid_argument("fields");
+      seg.track_local_id = std::stoll(cells[0]);
+      seg.label = cells[1];
+      seg.start_frame = std::stoll(cells[2]);
+      seg.end_frame = std::stoll(cells[3]);
+      if (cells.size() >= 6) {
+        seg.start_ms = std::stod(cells[4]);
+        seg.end_ms = std::stod(cells[5]);
+      }
+    } catch (const std::exception&) {
+      return Status::Corrupt(path + ":" + std::to_string(n) + ": expected track,label,start_frame,end_frame,...");
+    }
+    if (seg.label.empty() || seg.end_frame < seg.start_frame) {
+      return Status::Corrupt(path + ":" + std::to_string(n) + ": empty label or end_frame before start_frame");
+    }
+    out.push_back(seg);
+  }
+  return out;
+}
+
+int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
+  Status valid = o.segments.Validate();
+  if (!valid.ok()) return ReportError(ctx, Status::InvalidArgument("--" + valid.message()));
+  auto gt = ReadSegmentCsv(o.gt_path);
+  if (!gt.ok()) return ReportError(ctx, gt.status());
+  std::vector<MotBox> gt_boxes;
+  if (!o.gt_tracks_path.empty()) {
+    auto boxes = ReadMotFile(o.gt_tracks_path);
+    if (!boxes.ok()) return ReportError(ctx, boxes.status());
+    gt_boxes = std::move(boxes).value();
+  }
+  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  if (!db.ok()) return ReportError(ctx, db.status());
+  std::vector<int64_t> ids;
+  if (!o.video.empty()) {
+    auto resolved = (*db)->ResolveVideos(o.video);
+    if (!resolved.ok()) return ReportError(ctx, resolved.status());
+    if (resolved->size() != 1) {
+      return ReportError(ctx, Status::NotFound("'" + o.video + "' must match exactly one indexed video"));
+    }
+    ids = *resolved;
+  } else {
+    auto videos = (*db)->ListVideos();
+    if (!videos.ok()) return ReportError(ctx, videos.status());
+    if (videos->size() != 1) {
+      return ReportError(ctx, Status::InvalidArgument("the index holds " + std::to_string(videos->size()) +
+                                                      " videos; choose one with --video"));
+    }
+    ids = {(*videos)[0].id};
+  }
+  SegmentFilter f;
+  f.video_ids = ids;
+  f.best_first = false;
+  auto found = (*db)->SearchSegments(f);
+  if (!found.ok()) return ReportError(ctx, found.status());
+
+  // Pair each index track with the ground-truth person it overlaps most
+  // (frames with box IoU >= 0.5); several fragments may pair with one person.
+  std::map<int64_t, int64_t> person_of_track;
+  SegmentEvalOptions options = o.segments;
+  if (!gt_boxes.empty()) {
+    std::multimap<int64_t, const MotBox*> gt_by_frame;  // 0-based frame -> box
+    for (const MotBox& b : gt_boxes) gt_by_frame.emplace(b.frame - 1, &b);
+    TrackFilter tf;
+    tf.video_ids = ids;
+    auto tracks = (*db)->ListTracks(tf);
+    if (!tracks.ok()) return ReportError(ctx, tracks.status());
+    for (const TrackRecord& t : *tracks) {
+      auto points = (*db)->LoadTrackPoints(t.id);
+      if (!points.ok()) return ReportError(ctx, points.status());
+      std::map<int64_t, double> votes;  // person -> sum of IoU over shared frames
+      for (const TrackPoint& p : *points) {
+        auto range = gt_by_frame.equal_range(p.frame_index);
+        for (auto it = range.first; it != range.second; ++it) {
+          const double iou = IoU(p.box, it->second->box);
+          if (iou >= 0.5) votes[it->second->id] += iou;
+        }
+      }
+      double best = 0;
+      for (const auto& [person, n] : votes) {
+        if (n > best) {
+          best = n;
+          person_of_track[t.local_id] = person;
+        }
+      }
+    }
+  } else {
+    options.match_track_ids = false;  // Without the people's boxes, tracks cannot be paired.
+  }
+  std::vector<ActionSegment> pred;
+  for (const SegmentRecord& r : *found) {
+    ActionSegment s;
+    auto it = person_of_track.find(r.track_local_id);
+    s.track_local_id = it != person_of_track.end() ? it->second : -r.track_local_id;  // unpaired: never matches
+    s.label = r.label;
+    s.start_frame = r.start_frame;
+    s.end_frame = r.end_frame;
+    s.start_ms = r.start_ms;
+    s.end_ms = r.end_ms;
+    s.score = r.score;
+    pred.push_back(s);
+  }
+  const SegmentMetrics m = EvaluateSegments(*gt, pred, options);
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [name, value] : SegmentMetricsFields(m)) j[name] = value;
+    j["gt"] = o.gt_path;
+    j["tracks_paired"] = person_of_track.size();
+    ctx.out << j.dump(2) << std::endl;
+    return kExitOk;
+  }
+  ctx.out << "Ground truth " << o.gt_path << ": " << m.total.num_gt << " segments; index: " << m.total.num_pred
+          << " segments (temporal IoU >= " << FormatFixed(options.tiou_threshold, 2)
+          << (options.match_track_ids ? ", same person" : ", any track") << ")\n\n";
+  Table t({"LABEL", "GT", "FOUND", "TP", "PRECISION", "RECALL", "F1", "MEAN tIoU"});
+  for (size_t c = 1; c < 8; ++c) t.RightAlign(c);
+  auto row = [&](const SegmentCounts& c, const std::string& name) {
+    t.AddRow({name, std::to_string(c.num_gt), std::to_string(c.num_pred), std::to_string(c.tp),
+              FormatFixed(c.precision, 3), FormatFixed(c.recall, 3), FormatFixed(c.f1, 3), FormatFixed(c.mean_tiou, 3)});
+  };
+  for (const SegmentCounts& c : m.per_label) row(c, c.label);
+  row(m.total, "all");
+  t.Print(ctx.out);
+  return kExitOk;
+}
+
 }  // namespace
 
 CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
@@ -115,10 +273,23 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   AddDbOption(tracks, &o->db_path);
   tracks->add_flag("--json", o->json, "print JSON");
   AddOptionFlags(tracks, o->mot, "", "Matching options");
+  auto so = std::make_shared<EvalSegmentsOptions>();
+  CLI::App* segments = sub->add_subcommand("segments", "Segment precision, recall and F1 of the indexed action segments");
+  segments->footer(
+      "A found segment matches a ground-truth one of the same label, the same person and temporal IoU >= 0.5.\n"
+      "Index tracks are paired with ground-truth people by box overlap (--gt-tracks).\n"
+      "Example:\n  vidx eval segments --gt scene/gt_segments.csv --gt-tracks scene/gt_tracks.txt");
+  segments->add_option("--gt", so->gt_path, "ground truth: track,label,start_frame,end_frame,start_ms,end_ms")->required();
+  segments->add_option("--gt-tracks", so->gt_tracks_path, "the ground-truth people's boxes (MOT text)");
+  segments->add_option("--video", so->video, "the indexed video (id, path or file name)");
+  AddDbOption(segments, &so->db_path);
+  segments->add_flag("--json", so->json, "print JSON");
+  AddOptionFlags(segments, so->segments, "", "Matching options");
   auto actions_run = std::make_shared<CommandFn>();
   CLI::App* actions = AddEvalActionsCommand(sub, ctx, actions_run.get());
-  return [o, tracks, actions, actions_run, &ctx]() {
+  return [o, so, tracks, segments, actions, actions_run, &ctx]() {
     if (tracks->parsed()) return RunEvalTracks(*o, ctx);
+    if (segments->parsed()) return RunEvalSegments(*so, ctx);
     if (actions->parsed()) return (*actions_run)();
     return kExitUsage;
   };

@@ -147,6 +147,34 @@ TEST_F(SearchCliTest, ExportsSubtitlesPerVideo) {
   EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 5);  // header + 4 runs
 }
 
+TEST_F(SearchCliTest, EvaluatesSegmentsAgainstGroundTruth) {
+  // The same two people as in the index, numbered 7 and 8 by the ground truth.
+  std::ofstream tracks(dir_.File("gt_tracks.txt"));
+  for (int f = 0; f < 600; f += 10) {
+    tracks << f + 1 << ",7,10,20,30,80,1,-1,-1,-1\n";
+    if (f >= 300) tracks << f + 1 << ",8,20,20,30,80,1,-1,-1,-1\n";
+  }
+  tracks.close();
+  // Three segments as indexed, and a fourth whose label differs ("bend", indexed as "run").
+  std::ofstream gt(dir_.File("gt_segments.csv"));
+  gt << "track,label,start_frame,end_frame,start_ms,end_ms\n7,walk,0,125,0,12500\n7,run,125,150,12500,15000\n"
+     << "8,walk,30,400,3000,40000\n8,bend,410,432,41000,43250\n";
+  gt.close();
+  CliResult r = RunVidx({"eval", "segments", "--db", db_path_, "--video", "cam1.avi", "--gt", dir_.File("gt_segments.csv"),
+                         "--gt-tracks", dir_.File("gt_tracks.txt"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["tracks_paired"], 2);
+  EXPECT_EQ(j["tp"], 3);  // TP 3, FP 1 (run), FN 1 (bend): P = R = F1 = 0.75
+  EXPECT_DOUBLE_EQ(j["f1"].get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(j["precision"].get<double>(), 0.75);
+
+  std::ofstream(dir_.File("bad.csv")) << "start,end\n1,2\n";
+  CliResult bad = RunVidx({"eval", "segments", "--db", db_path_, "--video", "cam1.avi", "--gt", dir_.File("bad.csv")});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("bad.csv:1"), std::string::npos) << bad.err;
+}
+
 TEST_F(SearchCliTest, CountsPeoplePerBucket) {
   CliResult r = RunVidx({"count", "--db", db_path_, "--video", "cam1.avi", "--bucket", "20", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
