@@ -30,10 +30,13 @@ StatusOr<cv::Mat> MedianBackground(const std::string& path, int samples) {
   const int64_t frames = static_cast<int64_t>(capture.get(cv::CAP_PROP_FRAME_COUNT));
   std::vector<cv::Mat> picked;
   cv::Mat frame;
+  // Seek to each sample rather than decoding the whole video; a stream that
+  // cannot seek falls back to reading on from where it is.
   const int64_t step = std::max<int64_t>(1, frames / std::max(1, samples));
-  for (int64_t i = 0; capture.read(frame); ++i) {
-    if (i % step == 0) picked.push_back(frame.clone());
-    if (static_cast<int>(picked.size()) >= samples) break;
+  for (int64_t i = 0; static_cast<int>(picked.size()) < samples && (frames <= 0 || i < frames); i += step) {
+    if (i > 0) capture.set(cv::CAP_PROP_POS_FRAMES, static_cast<double>(i));
+    if (!capture.read(frame)) break;
+    picked.push_back(frame.clone());
   }
   if (picked.empty()) return Status::Corrupt("no decodable frame in " + path);
   cv::Mat out(picked[0].size(), CV_8UC3);

@@ -1,6 +1,6 @@
 // Real-motion benchmark: mocap-bandai takes rendered by synth/ (renderings of
 // real motion capture, not real video), leave-one-recording-group-out, one
-// model over the ten labels of the issue, with the default options.
+// model over the ten labels of the issue, with the default recognizer options.
 #include <cstdio>
 #include <filesystem>
 
@@ -12,13 +12,13 @@
 namespace vidx {
 namespace {
 
-TEST(MocapEvaluationTest, LeaveOneRecordingGroupOut) {
-  const std::string dir = std::string(VIDX_SHARED_DATA_DIR) + "/mocap-bandai";
-  if (!std::filesystem::exists(dir + "/index.csv")) GTEST_SKIP() << dir << "/index.csv is absent";
-  MocapDatasetOptions render;
-  render.labels =
-      "walk,run,dash,walk-left,walk-right,walk-back,wave-right-hand,wave-both-hands,"
-      "raise-up-both-hands,bow";
+constexpr char kIssueLabels[] =
+    "walk,run,dash,walk-left,walk-right,walk-back,wave-right-hand,wave-both-hands,"
+    "raise-up-both-hands,bow";
+
+// Renders every selected take with `render`, extracts features with the
+// default recognizer options and evaluates leave-one-recording-group-out.
+EvaluationReport Evaluate(const std::string& dir, const MocapDatasetOptions& render) {
   const RecognizerOptions options;
   std::vector<LabelledFeatures> samples;
   Status failure;
@@ -38,19 +38,54 @@ TEST(MocapEvaluationTest, LeaveOneRecordingGroupOut) {
     samples.push_back({clip.label, clip.group, clip.source, std::move(*features)});
     return true;
   });
-  ASSERT_TRUE(status.ok()) << status.ToString();
-  ASSERT_TRUE(failure.ok()) << failure.ToString();
-  ASSERT_EQ(samples.size(), 225u);
+  EXPECT_TRUE(status.ok()) << status.ToString();
+  EXPECT_TRUE(failure.ok()) << failure.ToString();
+  EXPECT_EQ(samples.size(), 225u);
   StatusOr<EvaluationReport> report = EvaluateFeatures(samples, options);
-  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  EXPECT_TRUE(report.ok()) << report.status().ToString();
+  if (!report.ok()) return EvaluationReport();
   std::printf("%s", FormatEvaluationReport(*report).c_str());
-  // Measured (2026-12-13, synth defaults: 80-px figure, 3-s centred windows):
-  // MD 65.8%, MAD 66.7%, MDA 59.6%. walk-left and walk-right are forward walks
-  // toward +-X in the capture room, rendered like `walk` (see the report), so
-  // they cannot be told apart; the test allows 3 points below the measurement.
-  EXPECT_GE(report->For(ClassifierKind::kMinimumDistanceToAverage).accuracy, 0.565);
-  EXPECT_GE(report->For(ClassifierKind::kMinimumDistance).accuracy, 0.625);
-  EXPECT_GE(report->For(ClassifierKind::kMinimumAverageDistance).accuracy, 0.635);
+  return *report;
+}
+
+double Accuracy(const EvaluationReport& report, ClassifierKind kind) {
+  for (const ClassifierReport& c : report.classifiers) {
+    if (c.kind == kind) return c.accuracy;
+  }
+  return 0;
+}
+
+TEST(MocapEvaluationTest, LeaveOneRecordingGroupOut) {
+  const std::string dir = std::string(VIDX_SHARED_DATA_DIR) + "/mocap-bandai";
+  if (!std::filesystem::exists(dir + "/index.csv")) GTEST_SKIP() << dir << "/index.csv is absent";
+  MocapDatasetOptions render;
+  render.labels = kIssueLabels;
+  const EvaluationReport report = Evaluate(dir, render);
+  // Measured (2026-12-14, synth defaults: 80-px figure, 3-s centred windows,
+  // walk-left / walk-right from the world-fixed camera on +Z, everything else
+  // perpendicular to travel): MD 69.3%, MAD 73.3%, MDA 68.9% (the automatic
+  // view for all labels gave 65.8 / 66.7 / 59.6). walk-left is mostly taken
+  // for walk (both go left-to-right), run and dash are confused (dash exists
+  // only in dataset 1, whose dashes look like dataset 2's runs). 3 points of
+  // slack below the measurement.
+  EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumDistance), 0.663);
+  EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumAverageDistance), 0.703);
+  EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumDistanceToAverage), 0.658);
+}
+
+TEST(MocapEvaluationTest, WalksFromTheWorldFixedCamera) {
+  const std::string dir = std::string(VIDX_SHARED_DATA_DIR) + "/mocap-bandai";
+  if (!std::filesystem::exists(dir + "/index.csv")) GTEST_SKIP() << dir << "/index.csv is absent";
+  MocapDatasetOptions render;
+  render.labels = kIssueLabels;
+  // All three walks by one static camera on +Z: walk (along +-Z) comes towards
+  // or goes away from it, walk-left / walk-right cross it in opposite ways.
+  render.world_view_labels = "walk,walk-left,walk-right";
+  const EvaluationReport report = Evaluate(dir, render);
+  // Measured (2026-12-14): MD 75.1%, MAD 72.4%, MDA 74.2%; 3 points of slack.
+  EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumDistance), 0.721);
+  EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumAverageDistance), 0.694);
+  EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumDistanceToAverage), 0.712);
 }
 
 }  // namespace

@@ -179,6 +179,7 @@ Status FigureRendererOptions::Validate() const {
   if (!(camera_distance_m >= 1 && camera_distance_m <= 1000)) return Status::InvalidArgument("camera_distance_m must be in [1, 1000]");
   if (!(follow_smoothing_s >= 0 && follow_smoothing_s <= 10)) return Status::InvalidArgument("follow_smoothing_s must be in [0, 10]");
   if (!(std::abs(view_azimuth_offset_deg) <= 360)) return Status::InvalidArgument("view_azimuth_offset_deg must be in [-360, 360]");
+  if (!(std::abs(world_view_azimuth_deg) <= 360)) return Status::InvalidArgument("world_view_azimuth_deg must be in [-360, 360]");
   if (!(std::abs(view_elevation_deg) <= 80)) return Status::InvalidArgument("view_elevation_deg must be in [-80, 80]");
   if (!(in_place_max_displacement_cm >= 0)) return Status::InvalidArgument("in_place_max_displacement_cm must be >= 0");
   if (!(side_step_angle_deg >= 0 && side_step_angle_deg <= 90)) return Status::InvalidArgument("side_step_angle_deg must be in [0, 90]");
@@ -380,7 +381,12 @@ StatusOr<RenderedFigureClip> FigureRenderer::Render(const BvhMotion& motion, con
   CameraView view;
   view.travel_cm = travel.norm();
   Eigen::Vector3d to_camera;  // Unit, horizontal, from the person towards the camera.
-  if (view.travel_cm < o.in_place_max_displacement_cm) {
+  if (o.world_view) {
+    // A static camera in the room: to_camera = (sin a, 0, cos a), a = world_view_azimuth_deg.
+    const double a = o.world_view_azimuth_deg * kPi / 180.0;
+    to_camera = Eigen::Vector3d(std::sin(a), 0.0, std::cos(a));
+    view.kind = "world";
+  } else if (view.travel_cm < o.in_place_max_displacement_cm) {
     view.kind = o.in_place_side_view ? "in-place-side" : "in-place-front";
     to_camera = o.in_place_side_view ? (o.side_view_from_right ? right : left) : facing;
   } else {

@@ -68,6 +68,13 @@ struct FigureRendererOptions {
   double follow_smoothing_s = 0.5;  // Moving-average window of the follow pan.
   double view_azimuth_offset_deg = 0;  // Camera rotated about the vertical from the automatic view.
   double view_elevation_deg = 0;  // Camera raised above the horizontal, looking down.
+  // World-fixed camera (default off): one view direction for every take, as a
+  // static camera in the capture room would have, instead of the automatic
+  // view. The camera sits on the horizontal direction world_view_azimuth_deg
+  // from the look-at point (0 = on +Z looking along -Z, 90 = on +X looking
+  // along -X); view_azimuth_offset_deg and view_elevation_deg still apply.
+  bool world_view = false;
+  double world_view_azimuth_deg = 0;  // Direction to the camera, degrees from +Z towards +X.
   bool side_view_from_right = true;   // Side views from the person's right (false: left).
   bool in_place_side_view = false;    // In-place motions seen from the side instead of the front.
   double in_place_max_displacement_cm = 100;  // Below this hips displacement a take is "in place".
@@ -95,6 +102,9 @@ struct FigureRendererOptions {
     v.Field("view_azimuth_offset_deg", view_azimuth_offset_deg,
             "camera rotation about the vertical from the automatic view, degrees (thesis §5.3.3 views)");
     v.Field("view_elevation_deg", view_elevation_deg, "camera elevation above horizontal, degrees");
+    v.Field("world_view", world_view, "world-fixed camera: the same view direction for every take (not the automatic one)");
+    v.Field("world_view_azimuth_deg", world_view_azimuth_deg,
+            "world-fixed camera's direction from the look-at point, degrees from +Z towards +X");
     v.Field("side_view_from_right", side_view_from_right, "side views from the person's right side");
     v.Field("in_place_side_view", in_place_side_view, "in-place motions from the side instead of the front");
     v.Field("in_place_max_displacement_cm", in_place_max_displacement_cm,
@@ -175,7 +185,7 @@ FigureAppearance SampleAppearance(uint64_t seed, const AppearanceRanges& ranges,
 
 // How the camera was placed for a clip (for reports and tests).
 struct CameraView {
-  std::string kind;               // "side", "front" or "in-place-front" / "in-place-side".
+  std::string kind;               // "side", "front", "in-place-front" / "in-place-side", or "world" (world_view).
   Eigen::Vector3d look_direction = Eigen::Vector3d::UnitZ();  // Unit viewing direction, world.
   double travel_cm = 0;           // Horizontal hips displacement, first to last frame of the motion.
   double pixels_per_cm = 0;       // Scale at the look-at depth.

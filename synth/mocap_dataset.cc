@@ -144,6 +144,8 @@ StatusOr<MocapClip> RenderMocapTake(const MocapTake& take, const MocapDatasetOpt
   render.fps = options.fps;
   const std::vector<std::string> left_view = SplitLabels(options.left_view_labels);
   if (std::find(left_view.begin(), left_view.end(), take.content) != left_view.end()) render.side_view_from_right = false;
+  const std::vector<std::string> world_view = SplitLabels(options.world_view_labels);
+  if (std::find(world_view.begin(), world_view.end(), take.content) != world_view.end()) render.world_view = true;
   const double length_s = (motion.frame_count() - 1) * motion.frame_time_s;
   if (options.max_seconds > 0 && length_s > options.max_seconds) {
     render.duration_s = options.max_seconds;

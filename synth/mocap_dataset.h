@@ -53,6 +53,15 @@ struct MocapDatasetOptions {
   // degrees towards +Z; seen from the right both go left-to-right, with this
   // walk-right goes right-to-left and both are seen from the +Z side.
   std::string left_view_labels;
+  // Comma-separated labels rendered by a world-fixed camera
+  // (render.world_view, azimuth render.world_view_azimuth_deg) instead of the
+  // automatic view; render.world_view = true puts every take there. From
+  // azimuth 0 (+Z) mocap-bandai's walk-left (+X) crosses left-to-right and
+  // walk-right right-to-left, both turned towards the camera; keep their travel
+  // direction in the recognizer (direction.directional_labels, whose default
+  // names the same two labels). Seen from the automatic view they look like
+  // `walk`, hence the default.
+  std::string world_view_labels = "walk-left,walk-right";
   // Labels that name a procedural action (skip, hop, march, line-walk,
   // side-walk, side-skip) and have no mocap take are rendered procedurally:
   // this many synthetic performers (groups "performer-<n>") x takes each.
@@ -83,6 +92,7 @@ struct MocapDatasetOptions {
     v.Field("centre_window", centre_window, "take a shorter window from the middle of the take");
     v.Field("variants_per_take", variants_per_take, "renderings of each take with different appearances");
     v.Field("left_view_labels", left_view_labels, "comma-separated labels seen from the person's left side");
+    v.Field("world_view_labels", world_view_labels, "comma-separated labels rendered by the world-fixed camera (render.world_view_azimuth_deg)");
     v.Field("procedural_performers", procedural_performers, "synthetic performers of each procedural action");
     v.Field("procedural_takes", procedural_takes, "takes of each procedural action per performer");
     v.Field("seed", seed, "seed of every appearance");

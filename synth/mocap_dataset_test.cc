@@ -136,11 +136,37 @@ TEST(MocapDatasetTest, LeftViewLabelsReverseTheTravelDirection) {
     if (t.content == "walk-right" && t.style == "normal") right = &t;
   }
   ASSERT_NE(right, nullptr);
+  options.world_view_labels = "";  // The automatic (travel-perpendicular) view.
   const MocapClip from_right = RenderMocapTake(*right, options, 0).value();
   options.left_view_labels = "walk-right";
   const MocapClip from_left = RenderMocapTake(*right, options, 0).value();
   EXPECT_GT(from_right.boxes.back().CenterX() - from_right.boxes.front().CenterX(), 40);
   EXPECT_LT(from_left.boxes.back().CenterX() - from_left.boxes.front().CenterX(), -40);
+}
+
+TEST(MocapDatasetTest, WorldViewShowsWalkLeftAndRightGoingOppositeWays) {
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  const std::vector<MocapTake> takes = ReadMocapIndex(MocapRoot().string()).value();
+  MocapDatasetOptions options;
+  options.max_seconds = 1.0;
+  options.world_view_labels = "walk-left,walk-right";
+  const MocapTake* left = nullptr;
+  const MocapTake* right = nullptr;
+  for (const MocapTake& t : takes) {
+    if (t.content == "walk-left" && t.style == "normal") left = &t;
+    if (t.content == "walk-right" && t.style == "normal") right = &t;
+  }
+  ASSERT_NE(left, nullptr);
+  ASSERT_NE(right, nullptr);
+  const MocapClip l = RenderMocapTake(*left, options, 0).value();
+  const MocapClip r = RenderMocapTake(*right, options, 0).value();
+  EXPECT_EQ(l.view, "world");
+  EXPECT_EQ(r.view, "world");
+  // Camera on +Z looking along -Z: +X (walk-left) is image right.
+  EXPECT_GT(l.boxes.back().CenterX() - l.boxes.front().CenterX(), 40);
+  EXPECT_LT(r.boxes.back().CenterX() - r.boxes.front().CenterX(), -40);
+  options.render.world_view_azimuth_deg = 400;
+  EXPECT_NE(options.Validate().message().find("world_view_azimuth_deg"), std::string::npos);
 }
 
 TEST(MocapDatasetTest, UnknownLabelAndBadOptionsAreErrors) {
