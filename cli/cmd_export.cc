@@ -207,7 +207,7 @@ int RunExportTracks(const ExportTracksOptions& o, CliContext& ctx) {
 }  // namespace
 
 CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx) {
-  CLI::App* sub = app.add_subcommand("export", "Export trajectories for other tools");
+  CLI::App* sub = app.add_subcommand("export", "Export tracks or action segments for other tools");
   sub->require_subcommand(1);
   auto o = std::make_shared<ExportTracksOptions>();
   CLI::App* tracks = sub->add_subcommand("tracks", "Export track points as CSV, MOTChallenge text or JSON");

@@ -275,6 +275,32 @@ TEST(IndexIntegrationTest, CalibrationProblemsAreNamed) {
   EXPECT_NE(b.err.find("focal"), std::string::npos) << b.err;
 }
 
+TEST(IndexIntegrationTest, ParallelJobsIndexAFolderWithOneWriter) {
+  TempDir dir("index_jobs");
+  fs::create_directories(dir.File("cam/day1"));
+  std::vector<std::string> paths = {dir.File("cam/a.avi"), dir.File("cam/day1/b.avi"), dir.File("cam/day1/c.avi")};
+  for (size_t i = 0; i < paths.size(); ++i) {
+    SyntheticScene scene = TwoWalkers(30 + 10 * static_cast<int>(i));
+    scene.seed = 11 + i;
+    ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(scene), paths[i]).ok());
+  }
+  std::ofstream(dir.File("cam/readme.txt")) << "not a video, and not picked up from a folder";
+  const std::string db = dir.File("vidx.db");
+  CliResult r = RunVidx({"index", dir.File("cam"), "--db", db, "--jobs", "2", "--tracker.pedestrian.fixed_width_px",
+                         "19", "--tracker.pedestrian.fixed_height_px", "47"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("3 indexed"), std::string::npos) << r.out;
+  auto videos = nlohmann::json::parse(RunVidx({"videos", "--db", db, "--json"}).out);
+  ASSERT_EQ(videos.size(), 3u);
+  int frames = 0;
+  for (const auto& v : videos) {
+    EXPECT_EQ(v["status"], "indexed");
+    EXPECT_GT(v["tracks"].get<int>(), 0) << v["path"];
+    frames += v["frames"].get<int>();
+  }
+  EXPECT_EQ(frames, 30 + 40 + 50);
+}
+
 TEST(IndexIntegrationTest, UsageErrorsExitWithTwo) {
   EXPECT_EQ(RunVidx({"index", "x.avi", "--jobs", "0"}).exit_code, 2);
   EXPECT_EQ(RunVidx({"index", "x.avi", "--tracker.min_track_frames", "many"}).exit_code, 2);
