@@ -20,6 +20,7 @@ constexpr RegisterFn kCommands[] = {
     RegisterPlotCommand,
     RegisterTrainCommand,
     RegisterClassifyCommand,
+    RegisterSamplesCommand,
     RegisterExportCommand,
     RegisterEvalCommand,
     RegisterSearchCommand,

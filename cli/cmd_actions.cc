@@ -2,7 +2,9 @@
 // vidx classify CLIP... --model : ranked labels with distances for each clip.
 // vidx eval actions DATASET     : leave-one-performer-out accuracy, or a
 //                                 parameter sweep (thesis Figures 4.9, 4.13, 4.14).
+#include <cmath>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <memory>
 #include <set>
@@ -68,11 +70,11 @@ StatusOr<std::vector<LabelledClip>> LoadDataset(const DatasetOptions& o, CliCont
   return clips;
 }
 
-void AddDatasetOptions(CLI::App* sub, DatasetOptions* o) {
-  sub->add_option("dataset", o->path,
-                  "data set folder: LABEL/clip files (optional clips.csv), a Weizmann-style index.csv, "
-                  "or mocap-bandai BVH (rendered)")
-      ->required();
+void AddDatasetOptions(CLI::App* sub, DatasetOptions* o, bool required = true) {
+  CLI::Option* dataset = sub->add_option("dataset", o->path,
+                                         "data set folder: LABEL/clip files (optional clips.csv), a Weizmann-style "
+                                         "index.csv, or mocap-bandai BVH (rendered)");
+  if (required) dataset->required();
   AddOptionFlags(sub, o->mocap, "mocap.", "Motion-capture rendering (mocap-bandai folders)");
 }
 
@@ -96,7 +98,42 @@ Status WriteBytes(const std::string& path, const std::string& bytes) {
 
 // ---------------------------------------------------------------- train
 
+// The clips of the index's training samples (`vidx samples`): each sample's
+// stretch of its video, with the person's boxes when they are known.
+StatusOr<std::vector<LabelledClip>> LoadSamples(const std::string& db_path, std::vector<int64_t>* ids) {
+  VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(db_path, IndexDb::Mode::kReadOnly));
+  VIDX_ASSIGN_OR_RETURN(auto samples, db->ListSamples());
+  if (samples.empty()) return Status::NotFound("no training samples in " + db_path + " (add some with `vidx samples add`)");
+  std::vector<LabelledClip> clips;
+  for (const SampleRecord& s : samples) {
+    const double start_s = s.start_ms.value_or(0) / 1000.0;
+    const double end_s = s.end_ms ? *s.end_ms / 1000.0 + 1e-6 : 0;  // inclusive end frame
+    const std::string group = s.performer.empty() ? "sample-" + std::to_string(s.id) : s.performer;
+    VIDX_ASSIGN_OR_RETURN(LabelledClip clip, ReadVideoClip(s.source_path, start_s, end_s, s.label, group));
+    clip.source = "sample " + std::to_string(s.id) + " (" + clip.source + ")";
+    if (!s.boxes_json.empty()) {
+      const auto boxes = nlohmann::json::parse(s.boxes_json, nullptr, false);
+      if (!boxes.is_array() || boxes.empty()) return Status::Corrupt("sample " + std::to_string(s.id) + " has bad boxes");
+      // Clip frame k is video frame first + k (ReadVideoClip: time = index / fps).
+      const int64_t first = static_cast<int64_t>(std::ceil(start_s * clip.fps - 1e-9));
+      std::map<int64_t, BoxPx> by_frame;
+      for (const auto& b : boxes) by_frame[b[0].get<int64_t>()] = BoxPx{b[1], b[2], b[3], b[4]};
+      clip.boxes.clear();
+      for (size_t k = 0; k < clip.frames.size(); ++k) {
+        auto it = by_frame.lower_bound(first + static_cast<int64_t>(k));
+        if (by_frame.begin()->first == -1) it = by_frame.begin();  // one box for all frames
+        else if (it == by_frame.end()) it = std::prev(by_frame.end());
+        clip.boxes.push_back(it->second);
+      }
+    }
+    clips.push_back(std::move(clip));
+    ids->push_back(s.id);
+  }
+  return clips;
+}
+
 struct TrainOptions {
+  bool from_samples = false;
   DatasetOptions dataset;
   RecognizerOptions recognizer;
   std::string output;
@@ -106,7 +143,8 @@ struct TrainOptions {
 };
 
 StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, const std::string& bytes,
-                             const std::string& kind, size_t clips, std::set<std::string> groups, int* version) {
+                             const std::string& kind, size_t clips, std::set<std::string> groups,
+                             const std::vector<int64_t>& sample_ids, int* version) {
   VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(o.db_path));
   Database* d = db->database();
   const std::string name = o.name.empty() ? fs::path(o.output).stem().string() : o.name;
@@ -114,13 +152,14 @@ StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, co
   max->Bind(1, name);
   VIDX_ASSIGN_OR_RETURN(bool row, max->Step());
   *version = row ? static_cast<int>(max->ColumnInt(0)) + 1 : 1;
-  nlohmann::json provenance = {{"dataset", fs::absolute(o.dataset.path).string()},
+  nlohmann::json provenance = {{"dataset", o.from_samples ? "samples:" + o.db_path : fs::absolute(o.dataset.path).string()},
+                               {"sample_ids", sample_ids},
                                {"dataset_kind", kind},
                                {"clips", clips},
                                {"groups", groups},
                                {"software_version", kVersion},
                                {"file", fs::absolute(o.output).string()}};
-  if (kind != "clips") provenance["mocap"] = OptionsToJson(o.dataset.mocap);
+  if (kind == "mocap (rendered)") provenance["mocap"] = OptionsToJson(o.dataset.mocap);
   VIDX_ASSIGN_OR_RETURN(auto ins, d->Prepare("INSERT INTO models (name, version, labels_json, options_json, "
                                              "provenance_json, data, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
   ins->Bind(1, name).Bind(2, *version).Bind(3, nlohmann::json(model.labels).dump());
@@ -133,8 +172,12 @@ StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, co
 int RunTrain(const TrainOptions& o, CliContext& ctx) {
   Status valid = o.recognizer.Validate();
   if (!valid.ok()) return ReportError(ctx, valid);
-  std::string kind;
-  auto clips = LoadDataset(o.dataset, ctx, &kind);
+  if (o.from_samples == !o.dataset.path.empty()) {
+    return ReportError(ctx, Status::InvalidArgument("give either a DATASET folder or --from-samples"));
+  }
+  std::string kind = "samples";
+  std::vector<int64_t> sample_ids;
+  auto clips = o.from_samples ? LoadSamples(o.db_path, &sample_ids) : LoadDataset(o.dataset, ctx, &kind);
   if (!clips.ok()) return ReportError(ctx, clips.status());
   std::set<std::string> labels, groups;
   for (const LabelledClip& c : *clips) {
@@ -153,7 +196,7 @@ int RunTrain(const TrainOptions& o, CliContext& ctx) {
   ctx.out << "; m = " << model->num_eigenvectors() << " eigenvectors\n";
   if (!o.no_db) {
     int version = 0;
-    auto id = StoreModel(o, *model, bytes, kind, clips->size(), groups, &version);
+    auto id = StoreModel(o, *model, bytes, kind, clips->size(), groups, sample_ids, &version);
     if (!id.ok()) return ReportError(ctx, id.status().WithContext("storing the model in " + o.db_path));
     ctx.out << "Stored in " << o.db_path << " as model " << *id << " ("
             << (o.name.empty() ? fs::path(o.output).stem().string() : o.name) << " v" << version << ")\n";
@@ -302,9 +345,12 @@ int RunEvalActions(const EvalActionsOptions& o, CliContext& ctx) {
 CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<TrainOptions>();
   CLI::App* sub = app.add_subcommand("train", "Train an action model from a labelled data set (thesis ch. 4)");
-  sub->footer("Examples:\n  vidx train ../shared/data/weizmann-subset -o weizmann.vidxmodel\n"
-              "  vidx train ../shared/data/mocap-bandai --mocap.labels walk,run,bow -o mocap.vidxmodel");
-  AddDatasetOptions(sub, &o->dataset);
+  sub->footer("Each training makes a new model version in the index; earlier ones are kept.\n"
+              "Examples:\n  vidx train ../shared/data/weizmann-subset -o weizmann.vidxmodel\n"
+              "  vidx train ../shared/data/mocap-bandai --mocap.labels walk,run,bow -o mocap.vidxmodel\n"
+              "  vidx train --from-samples -o mine.vidxmodel      # the samples added with `vidx samples add`");
+  AddDatasetOptions(sub, &o->dataset, /*required=*/false);
+  sub->add_flag("--from-samples", o->from_samples, "train on the index's training samples (`vidx samples`)");
   sub->add_option("-o,--output", o->output, "model file to write")->required();
   sub->add_option("--name", o->name, "model name in the index (default: the file name)");
   AddDbOption(sub, &o->db_path);

@@ -559,6 +559,65 @@ StatusOr<std::vector<LabelSummary>> IndexDb::ListLabels() {
   return out;
 }
 
+StatusOr<int64_t> IndexDb::AddSample(const SampleRecord& r) {
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * s,
+      db_->Cached("INSERT INTO samples (label, performer, source_kind, source_path, video_id, segment_id, "
+                  "track_local_id, start_ms, end_ms, boxes_json, original_label, created_at) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)"));
+  s->Bind(1, r.label);
+  if (r.performer.empty()) s->BindNull(2); else s->Bind(2, r.performer);
+  s->Bind(3, r.source_kind).Bind(4, r.source_path);
+  if (r.video_id) s->Bind(5, *r.video_id); else s->BindNull(5);
+  if (r.segment_id) s->Bind(6, *r.segment_id); else s->BindNull(6);
+  if (r.track_local_id) s->Bind(7, *r.track_local_id); else s->BindNull(7);
+  s->Bind(8, r.start_ms).Bind(9, r.end_ms);
+  if (r.boxes_json.empty()) s->BindNull(10); else s->Bind(10, r.boxes_json);
+  if (r.original_label.empty()) s->BindNull(11); else s->Bind(11, r.original_label);
+  s->Bind(12, UtcNowIso8601());
+  VIDX_RETURN_IF_ERROR(s->Run());
+  return db_->LastInsertRowId();
+}
+
+StatusOr<std::vector<SampleRecord>> IndexDb::ListSamples(const std::string& label) {
+  std::string sql =
+      "SELECT id, label, coalesce(performer, ''), source_kind, source_path, video_id, segment_id, track_local_id, "
+      "start_ms, end_ms, coalesce(boxes_json, ''), coalesce(original_label, ''), created_at FROM samples";
+  if (!label.empty()) sql += " WHERE label = ?1";
+  sql += " ORDER BY label, id";
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(sql));
+  if (!label.empty()) s->Bind(1, label);
+  std::vector<SampleRecord> out;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    SampleRecord r;
+    r.id = s->ColumnInt(0);
+    r.label = s->ColumnText(1);
+    r.performer = s->ColumnText(2);
+    r.source_kind = s->ColumnText(3);
+    r.source_path = s->ColumnText(4);
+    if (!s->ColumnIsNull(5)) r.video_id = s->ColumnInt(5);
+    if (!s->ColumnIsNull(6)) r.segment_id = s->ColumnInt(6);
+    if (!s->ColumnIsNull(7)) r.track_local_id = s->ColumnInt(7);
+    r.start_ms = s->ColumnOptionalDouble(8);
+    r.end_ms = s->ColumnOptionalDouble(9);
+    r.boxes_json = s->ColumnText(10);
+    r.original_label = s->ColumnText(11);
+    r.created_at = s->ColumnText(12);
+    out.push_back(std::move(r));
+  }
+  s->Reset();
+  return out;
+}
+
+StatusOr<bool> IndexDb::RemoveSample(int64_t sample_id) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached("DELETE FROM samples WHERE id = ?1"));
+  s->Bind(1, sample_id);
+  VIDX_RETURN_IF_ERROR(s->Run());
+  return sqlite3_changes(db_->handle()) > 0;
+}
+
 StatusOr<int64_t> IndexDb::CountRows(const std::string& table) {
   VIDX_CHECK(KnownTables().count(table)) << "unknown table " << table;
   return db_->QueryInt("SELECT count(*) FROM " + table);

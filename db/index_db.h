@@ -119,6 +119,24 @@ struct LabelSummary {
   int64_t videos = 0;
 };
 
+// A training sample: a labelled stretch of footage, from a found segment or a
+// clip the user gave, with where it came from.
+struct SampleRecord {
+  int64_t id = 0;
+  std::string label;
+  std::string performer;              // Group for leave-one-out; may be empty.
+  std::string source_kind;            // "segment", "clip" or "dataset".
+  std::string source_path;            // The video or clip file.
+  std::optional<int64_t> video_id;
+  std::optional<int64_t> segment_id;
+  std::optional<int64_t> track_local_id;
+  std::optional<double> start_ms;     // Within source_path; empty = from the start / to the end.
+  std::optional<double> end_ms;
+  std::string boxes_json;             // [[frame, x, y, w, h], ...] when the person's boxes are known.
+  std::string original_label;         // What the model said, when the user relabelled it.
+  std::string created_at;
+};
+
 struct RunRecord {
   int64_t id = 0;
   std::string command;
@@ -175,6 +193,12 @@ class IndexDb {
   StatusOr<std::optional<SegmentRecord>> GetSegment(int64_t segment_id);
   // Labels with their segment counts and total time, most time first.
   StatusOr<std::vector<LabelSummary>> ListLabels();
+
+  // Training samples.
+  StatusOr<int64_t> AddSample(const SampleRecord& sample);
+  StatusOr<std::vector<SampleRecord>> ListSamples(const std::string& label = "");
+  // Returns false when there is no such sample.
+  StatusOr<bool> RemoveSample(int64_t sample_id);
 
   // Counts rows of a table (for summaries and tests). `table` must be one of
   // the schema's tables.

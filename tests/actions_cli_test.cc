@@ -85,6 +85,45 @@ TEST(ActionsCliTest, TrainStoresModelAndClassifyReadsIt) {
   EXPECT_NE(junk.err.find("not a vidx action model"), std::string::npos) << junk.err;
 }
 
+// Writes one Weizmann strip (64x64 frames side by side) as an MJPG video.
+std::string StripToVideo(const std::string& strip_path, const std::string& out) {
+  cv::Mat strip = cv::imread(strip_path);
+  cv::VideoWriter writer(out, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, cv::Size(64, 64));
+  for (int x = 0; x + 64 <= strip.cols; x += 64) writer.write(strip(cv::Rect(x, 0, 64, 64)));
+  return out;
+}
+
+TEST(ActionsCliTest, TrainFromSamplesMakesAModelThatRecognisesANewPerformer) {
+  const std::string dir = SharedData("weizmann-subset");
+  if (dir.empty()) GTEST_SKIP() << "../shared/data/weizmann-subset is not here";
+  TempDir tmp("samples_loop");
+  const std::string db = tmp.File("vidx.db");
+  const std::string box = "17.4545,5.8182,29.0909,58.1818";  // as the Weizmann reader's training boxes
+  const std::vector<std::pair<std::string, std::string>> clips = {
+      {"bend_actor0_06", "bend"},  {"bend_actor1_14", "bend"},  {"jack_actor0_04", "jack"},
+      {"jack_actor1_12", "jack"},  {"wave1_actor0_02", "wave1"}, {"wave1_actor1_10", "wave1"},
+      {"wave2_actor0_00", "wave2"}, {"wave2_actor1_08", "wave2"}};
+  for (const auto& [file, label] : clips) {
+    const std::string video = StripToVideo(dir + "/" + file + ".jpg", tmp.File(file + ".avi"));
+    CliResult add = RunVidx({"samples", "add", "--db", db, "--clip", video, "--label", label, "--performer",
+                             file.substr(file.find("actor"), 6), "--box", box});
+    ASSERT_EQ(add.exit_code, 0) << add.err;
+  }
+  const std::string model = tmp.File("mine.vidxmodel");
+  CliResult train = RunVidx({"train", "--from-samples", "-o", model, "--db", db});
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  EXPECT_NE(train.out.find("labels bend jack wave1 wave2"), std::string::npos) << train.out;
+  // Performer 2 was never seen.
+  for (const auto& [file, label] : std::vector<std::pair<std::string, std::string>>{
+           {"jack_actor2_20", "jack"}, {"wave2_actor2_16", "wave2"}}) {
+    const std::string video = StripToVideo(dir + "/" + file + ".jpg", tmp.File(file + ".avi"));
+    CliResult c = RunVidx({"classify", video, "-m", model, "--json", "--box", box});
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    EXPECT_EQ(nlohmann::json::parse(c.out)[0]["label"], label) << file;
+  }
+  EXPECT_EQ(RunVidx({"train", dir, "--from-samples", "-o", model, "--db", db}).exit_code, 2);
+}
+
 TEST(ActionsCliTest, BadArgumentsAreUsageErrors) {
   EXPECT_EQ(RunVidx({"eval", "actions", "/nonexistent-dataset"}).exit_code, 1);
   const std::string dir = SharedData("weizmann-subset");

@@ -175,6 +175,37 @@ TEST_F(SearchCliTest, EvaluatesSegmentsAgainstGroundTruth) {
   EXPECT_NE(bad.err.find("bad.csv:1"), std::string::npos) << bad.err;
 }
 
+TEST_F(SearchCliTest, SamplesFromSegmentsAreAddedListedAndRemoved) {
+  auto run = nlohmann::json::parse(RunVidx({"search", "run", "--db", db_path_, "--json", "--limit", "1"}).out);
+  const std::string segment = std::to_string(run[0]["segment"].get<int64_t>());
+  CliResult confirm = RunVidx({"samples", "add", "--db", db_path_, "--segment", segment});
+  ASSERT_EQ(confirm.exit_code, 0) << confirm.err;
+  CliResult relabel = RunVidx({"samples", "add", "--db", db_path_, "--segment", segment, "--label", "skip"});
+  ASSERT_EQ(relabel.exit_code, 0) << relabel.err;
+  EXPECT_NE(relabel.out.find("skip (was run)"), std::string::npos) << relabel.out;
+
+  auto list = nlohmann::json::parse(RunVidx({"samples", "list", "--db", db_path_, "--json"}).out);
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0]["label"], "run");  // sorted by label
+  EXPECT_EQ(list[1]["label"], "skip");
+  EXPECT_EQ(list[1]["original_label"], "run");
+  EXPECT_DOUBLE_EQ(list[0]["start_ms"].get<double>(), 12500);
+  {
+    auto db = IndexDb::Open(db_path_, IndexDb::Mode::kReadOnly);
+    auto samples = (*db)->ListSamples("run");
+    ASSERT_EQ(samples->size(), 1u);
+    auto boxes = nlohmann::json::parse((*samples)[0].boxes_json);
+    EXPECT_EQ(boxes.size(), 3u);  // track 1's points at frames 130, 140, 150 of [125, 150]
+  }
+
+  EXPECT_EQ(RunVidx({"samples", "add", "--db", db_path_, "--segment", "999999"}).exit_code, 1);
+  EXPECT_EQ(RunVidx({"samples", "add", "--db", db_path_}).exit_code, 2);
+  CliResult removed = RunVidx({"samples", "remove", "--db", db_path_, std::to_string(list[1]["id"].get<int64_t>())});
+  EXPECT_EQ(removed.exit_code, 0) << removed.err;
+  EXPECT_EQ(nlohmann::json::parse(RunVidx({"samples", "list", "--db", db_path_, "--json"}).out).size(), 1u);
+  EXPECT_EQ(RunVidx({"samples", "remove", "--db", db_path_, "424242"}).exit_code, 1);
+}
+
 TEST_F(SearchCliTest, CountsPeoplePerBucket) {
   CliResult r = RunVidx({"count", "--db", db_path_, "--video", "cam1.avi", "--bucket", "20", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
