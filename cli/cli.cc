@@ -25,6 +25,7 @@ constexpr RegisterFn kCommands[] = {
     RegisterEvalCommand,
     RegisterSearchCommand,
     RegisterLabelsCommand,
+    RegisterClipCommand,
 };
 
 }  // namespace

@@ -70,6 +70,7 @@ CommandFn RegisterPlotCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterClassifyCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterSamplesCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterClipCommand(CLI::App& app, CliContext& ctx);
 // Adds `eval actions` under `eval` (cmd_actions.cc); sets *run to its runner.
 CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run);
 

@@ -16,3 +16,6 @@ vidx_add_test(search_cli_test SOURCES search_cli_test.cc
 
 vidx_add_test(actions_cli_test SOURCES actions_cli_test.cc
   LIBS vidx_cli_runner vidx_db nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+
+vidx_add_test(clip_cli_test SOURCES clip_cli_test.cc
+  LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json ${OpenCV_LIBS})
