@@ -11,6 +11,7 @@
 #include "cli/output.h"
 #include "cli/track_query.h"
 #include "indexer/video_source.h"
+#include "synth/mocap_dataset.h"
 
 namespace vidx {
 namespace {
@@ -39,18 +40,7 @@ StatusOr<cv::Mat> MedianBackground(const std::string& path, int samples) {
     picked.push_back(frame.clone());
   }
   if (picked.empty()) return Status::Corrupt("no decodable frame in " + path);
-  cv::Mat out(picked[0].size(), CV_8UC3);
-  std::vector<uchar> values(picked.size());
-  for (int y = 0; y < out.rows; ++y) {
-    for (int x = 0; x < out.cols; ++x) {
-      for (int c = 0; c < 3; ++c) {
-        for (size_t k = 0; k < picked.size(); ++k) values[k] = picked[k].at<cv::Vec3b>(y, x)[c];
-        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-        out.at<cv::Vec3b>(y, x)[c] = values[values.size() / 2];
-      }
-    }
-  }
-  return out;
+  return PerPixelMedian(picked);
 }
 
 cv::Scalar TrackColor(int64_t id) {

@@ -2,17 +2,10 @@
 
 #include <sstream>
 
+#include "core/options.h"
+
 namespace vidx {
 namespace {
-
-// "<name> must be in [lo, hi], got <value>".
-template <typename T>
-Status CheckRange(const std::string& name, T value, T lo, T hi) {
-  if (value >= lo && value <= hi) return Status::Ok();
-  std::ostringstream message;
-  message << name << " must be in [" << lo << ", " << hi << "], got " << value;
-  return Status::InvalidArgument(message.str());
-}
 
 Status Prefixed(const std::string& prefix, const Status& status) {
   if (status.ok()) return status;

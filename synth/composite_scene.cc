@@ -1072,37 +1072,8 @@ std::vector<CompositeSceneOptions> MakeDefaultCompositeSet(uint64_t seed, std::v
 }
 
 StatusOr<cv::Mat> MedianBackgroundPlateBgr(const std::string& video_path, int frame_count) {
-  if (frame_count < 1) return Status::InvalidArgument("frame_count must be >= 1");
-  if (!std::filesystem::exists(video_path)) return Status::IoError("no such video file: " + video_path);
-  cv::VideoCapture capture(video_path);
-  if (!capture.isOpened()) return Status::IoError("cannot open video " + video_path);
-  const double announced = capture.get(cv::CAP_PROP_FRAME_COUNT);
-  const int stride = announced > frame_count ? static_cast<int>(announced / frame_count) : 1;
-  std::vector<cv::Mat> frames;
-  cv::Mat frame;
-  for (int i = 0; static_cast<int>(frames.size()) < frame_count && capture.read(frame); ++i) {
-    if (i % stride != 0) continue;
-    cv::Mat bgr;
-    if (frame.channels() == 1) {
-      cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR);
-    } else {
-      bgr = frame.clone();
-    }
-    frames.push_back(bgr);
-  }
-  if (frames.empty()) return Status::Corrupt(video_path + ": no frame decodes");
-  cv::Mat median(frames[0].size(), CV_8UC3);
-  std::vector<uchar> values(frames.size());
-  for (int y = 0; y < median.rows; ++y) {
-    for (int x = 0; x < median.cols; ++x) {
-      for (int c = 0; c < 3; ++c) {
-        for (size_t i = 0; i < frames.size(); ++i) values[i] = frames[i].at<cv::Vec3b>(y, x)[c];
-        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-        median.at<cv::Vec3b>(y, x)[c] = values[values.size() / 2];
-      }
-    }
-  }
-  return median;
+  VIDX_ASSIGN_OR_RETURN(std::vector<cv::Mat> frames, SampleVideoFrames(video_path, frame_count, /*gray=*/false));
+  return PerPixelMedian(frames);
 }
 
 }  // namespace vidx

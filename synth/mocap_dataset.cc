@@ -255,7 +255,24 @@ StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take,
   return clip;
 }
 
-StatusOr<cv::Mat> MedianBackgroundPlate(const std::string& video_path, int frame_count) {
+cv::Mat PerPixelMedian(const std::vector<cv::Mat>& frames) {
+  VIDX_CHECK(!frames.empty()) << "no frames";
+  const int channels = frames[0].channels();
+  cv::Mat median(frames[0].size(), frames[0].type());
+  std::vector<uchar> values(frames.size());
+  for (int y = 0; y < median.rows; ++y) {
+    for (int x = 0; x < median.cols; ++x) {
+      for (int c = 0; c < channels; ++c) {
+        for (size_t i = 0; i < frames.size(); ++i) values[i] = frames[i].ptr<uchar>(y)[x * channels + c];
+        std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+        median.ptr<uchar>(y)[x * channels + c] = values[values.size() / 2];
+      }
+    }
+  }
+  return median;
+}
+
+StatusOr<std::vector<cv::Mat>> SampleVideoFrames(const std::string& video_path, int frame_count, bool gray) {
   if (frame_count < 1) return Status::InvalidArgument("frame_count must be >= 1");
   if (!std::filesystem::exists(video_path)) return Status::IoError("no such video file: " + video_path);
   cv::VideoCapture capture(video_path);
@@ -267,26 +284,23 @@ StatusOr<cv::Mat> MedianBackgroundPlate(const std::string& video_path, int frame
   cv::Mat frame;
   for (int i = 0; static_cast<int>(frames.size()) < frame_count && capture.read(frame); ++i) {
     if (i % stride != 0) continue;
-    cv::Mat gray;
-    if (frame.channels() == 3) {
-      cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+    cv::Mat out;
+    if (gray && frame.channels() == 3) {
+      cv::cvtColor(frame, out, cv::COLOR_BGR2GRAY);
+    } else if (!gray && frame.channels() == 1) {
+      cv::cvtColor(frame, out, cv::COLOR_GRAY2BGR);
     } else {
-      gray = frame.clone();
+      out = frame.clone();
     }
-    frames.push_back(gray);
+    frames.push_back(out);
   }
   if (frames.empty()) return Status::Corrupt(video_path + ": no frame decodes");
-  // Per-pixel median over the selected frames.
-  cv::Mat median(frames[0].size(), CV_8UC1);
-  std::vector<uchar> values(frames.size());
-  for (int y = 0; y < median.rows; ++y) {
-    for (int x = 0; x < median.cols; ++x) {
-      for (size_t i = 0; i < frames.size(); ++i) values[i] = frames[i].at<uchar>(y, x);
-      std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-      median.at<uchar>(y, x) = values[values.size() / 2];
-    }
-  }
-  return median;
+  return frames;
+}
+
+StatusOr<cv::Mat> MedianBackgroundPlate(const std::string& video_path, int frame_count) {
+  VIDX_ASSIGN_OR_RETURN(std::vector<cv::Mat> frames, SampleVideoFrames(video_path, frame_count, /*gray=*/true));
+  return PerPixelMedian(frames);
 }
 
 }  // namespace vidx

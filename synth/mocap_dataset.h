@@ -145,4 +145,12 @@ StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take,
 // per-pixel median of `frame_count` frames spread over the video (gray).
 StatusOr<cv::Mat> MedianBackgroundPlate(const std::string& video_path, int frame_count = 25);
 
+// `frame_count` frames spread evenly over a video (every stride-th decoded
+// frame), as CV_8UC1 when `gray`, else CV_8UC3.
+StatusOr<std::vector<cv::Mat>> SampleVideoFrames(const std::string& video_path, int frame_count, bool gray);
+
+// The per-pixel, per-channel median of same-size CV_8U frames (a background
+// without the people who pass through it). Precondition: frames not empty.
+cv::Mat PerPixelMedian(const std::vector<cv::Mat>& frames);
+
 }  // namespace vidx
