@@ -1,5 +1,6 @@
 #include "cli/cli.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -26,9 +27,34 @@ constexpr RegisterFn kCommands[] = {
     RegisterSearchCommand,
     RegisterLabelsCommand,
     RegisterClipCommand,
+    RegisterRescoreCommand,
+    RegisterReviewCommand,
+    RegisterModelsCommand,
 };
 
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void HandleInterrupt(int) {
+  // First Ctrl-C: finish cleanly (nothing half-written); a second one kills.
+  g_interrupted.store(true);
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+}
+
 }  // namespace
+
+InterruptScope::InterruptScope() {
+  g_interrupted.store(false);
+  signal(SIGINT, HandleInterrupt);
+  signal(SIGTERM, HandleInterrupt);
+}
+
+InterruptScope::~InterruptScope() {
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+}
+
+const std::atomic<bool>* InterruptScope::flag() const { return &g_interrupted; }
 
 void AddDbOption(CLI::App* sub, std::string* db_path) {
   sub->add_option("--db", *db_path, "the index file (SQLite)")->capture_default_str();

@@ -6,6 +6,7 @@
 // it. Adding a command is one file plus one row in kCommands (cli.cc).
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -44,6 +45,19 @@ void AddDbOption(CLI::App* sub, std::string* db_path);
 // code for a Status: kExitUsage for invalid arguments, else kExitFailure.
 int ReportError(CliContext& ctx, const Status& status);
 
+// While alive, the first SIGINT/SIGTERM sets flag() instead of killing the
+// process (long commands then stop cleanly, nothing half-written); a second
+// one kills. One at a time.
+class InterruptScope {
+ public:
+  InterruptScope();
+  ~InterruptScope();
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+  const std::atomic<bool>* flag() const;
+  bool interrupted() const { return flag()->load(); }
+};
+
 // Adds every field of an options struct (core/options.h) as a flag
 // --<prefix><dotted.name> with its doc and default, shown under `group` in
 // --help (e.g. --tracker.background.training_frames).
@@ -71,6 +85,9 @@ CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterClassifyCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterSamplesCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterClipCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterRescoreCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterReviewCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterModelsCommand(CLI::App& app, CliContext& ctx);
 // Adds `eval actions` under `eval` (cmd_actions.cc); sets *run to its runner.
 CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run);
 

@@ -186,7 +186,15 @@ int RunTrain(const TrainOptions& o, CliContext& ctx) {
   }
   ctx.err << "Training on " << clips->size() << " clips, " << labels.size() << " labels, " << groups.size()
           << " performers/groups...\n";
-  auto model = Train(*clips, o.recognizer);
+  RecognizerOptions recognizer = o.recognizer;
+  if (recognizer.fps <= 0) {
+    // Record the clips' frame rate (their median) so that indexing samples faster footage down to it.
+    std::vector<double> rates;
+    for (const LabelledClip& c : *clips) rates.push_back(c.fps);
+    std::nth_element(rates.begin(), rates.begin() + rates.size() / 2, rates.end());
+    if (!rates.empty()) recognizer.fps = rates[rates.size() / 2];
+  }
+  auto model = Train(*clips, recognizer);
   if (!model.ok()) return ReportError(ctx, model.status());
   const std::string bytes = SerializeActionModel(*model);
   Status w = WriteBytes(o.output, bytes);

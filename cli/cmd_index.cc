@@ -1,12 +1,11 @@
 // vidx index PATH... : track every video into the index.
-#include <signal.h>
-
 #include <atomic>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/cli.h"
+#include "cli/model_spec.h"
 #include "cli/output.h"
 #include "cli/progress.h"
 #include "core/options.h"
@@ -15,21 +14,13 @@
 namespace vidx {
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-
-extern "C" void HandleInterrupt(int) {
-  // First Ctrl-C: finish cleanly (nothing half-written); a second one kills.
-  g_interrupted.store(true);
-  signal(SIGINT, SIG_DFL);
-  signal(SIGTERM, SIG_DFL);
-}
-
 struct IndexCommandOptions {
   std::vector<std::string> paths;
   std::vector<std::string> manifests;
   std::string db_path = "vidx.db";
   IndexOptions index;
   IndexSetupFiles setup;
+  std::string model;
   bool json = false;
   bool quiet = false;
   bool no_progress = false;
@@ -44,14 +35,26 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   if (!valid.ok()) return ReportError(ctx, valid);
   auto db = IndexDb::Open(o.db_path);
   if (!db.ok()) return ReportError(ctx, db.status());
+  IndexSetupFiles setup = o.setup;
+  auto model = ResolveActionModel(db->get(), o.model);
+  if (!model.ok()) {
+    if (!o.model.empty() || model.status().code() != Status::Code::kNotFound) return ReportError(ctx, model.status());
+    ctx.err << "vidx: warning: " << model.status().message() << "\nvidx: indexing tracks only\n";
+  } else {
+    setup.model = *model;
+    if (!o.quiet && !o.json && setup.model.classifier) {
+      ctx.err << "Actions: " << setup.model.description << ", labels";
+      for (const std::string& l : setup.model.classifier->model().labels) ctx.err << " " << l;
+      ctx.err << " (+ standing, unknown)\n";
+    }
+  }
 
   IndexProgress progress(ctx.out, ctx.err, ctx.err_is_terminal && !o.no_progress && !o.json, o.quiet || o.json);
-  g_interrupted.store(false);
-  signal(SIGINT, HandleInterrupt);
-  signal(SIGTERM, HandleInterrupt);
-  auto report = RunIndex(db->get(), o.paths, o.manifests, o.index, &progress, &g_interrupted, o.setup);
-  signal(SIGINT, SIG_DFL);
-  signal(SIGTERM, SIG_DFL);
+  StatusOr<IndexReport> report = Status::Internal("not run");
+  {
+    InterruptScope interrupt;
+    report = RunIndex(db->get(), o.paths, o.manifests, o.index, &progress, interrupt.flag(), setup);
+  }
   progress.Clear();
   if (!report.ok()) return ReportError(ctx, report.status());
 
@@ -59,8 +62,11 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   const int64_t partial = report->Count(VideoOutcomeKind::kPartial);
   const int64_t skipped = report->Count(VideoOutcomeKind::kSkipped);
   const int64_t failed = report->Count(VideoOutcomeKind::kFailed);
-  int64_t tracks = 0;
-  for (const VideoOutcome& v : report->videos) tracks += v.tracks;
+  int64_t tracks = 0, segments = 0;
+  for (const VideoOutcome& v : report->videos) {
+    tracks += v.tracks;
+    segments += v.segments;
+  }
   const double fps = report->wall_seconds > 0 ? report->TotalFrames() / report->wall_seconds : 0;
 
   if (o.json) {
@@ -74,18 +80,22 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
     j["failed"] = failed;
     j["frames"] = report->TotalFrames();
     j["tracks"] = tracks;
+    j["segments"] = segments;
+    j["model"] = setup.model.classifier ? nlohmann::json(setup.model.description) : nlohmann::json(nullptr);
     j["wall_seconds"] = report->wall_seconds;
     j["videos"] = nlohmann::json::array();
     for (const VideoOutcome& v : report->videos) {
       j["videos"].push_back({{"path", v.path}, {"status", VideoOutcomeName(v.kind)}, {"message", v.message},
-                             {"frames", v.frames}, {"tracks", v.tracks}, {"seconds", v.seconds}});
+                             {"frames", v.frames}, {"tracks", v.tracks}, {"segments", v.segments}, {"seconds", v.seconds}});
     }
     ctx.out << j.dump(2) << std::endl;
   } else {
     ctx.out << "\n" << (report->interrupted ? "Interrupted: " : "Done: ") << indexed << " indexed";
     if (partial) ctx.out << ", " << partial << " partial";
     ctx.out << ", " << skipped << " skipped, " << failed << " failed";
-    ctx.out << " — " << report->TotalFrames() << " frames, " << tracks << " tracks in "
+    ctx.out << " — " << report->TotalFrames() << " frames, " << tracks << " tracks";
+    if (setup.model.classifier) ctx.out << ", " << segments << " action segments";
+    ctx.out << " in "
             << FormatFixed(report->wall_seconds, 1) << " s (" << FormatFixed(fps, 0) << " frames/s) into "
             << o.db_path << "\n";
     if (report->interrupted) {
@@ -111,7 +121,10 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
       "Videos already indexed and unchanged (size, mtime, content fingerprint) are skipped. A video that fails\n"
       "gets status 'failed' and the batch goes on. Ctrl-C stops cleanly: nothing is half-written.\n"
       "Examples:\n  vidx index footage/              # a folder, recursively\n"
-      "  vidx index 'cam*/2026-*.mp4' --jobs 2\n  vidx index --manifest archive.txt --db archive.db");
+      "  vidx index 'cam*/2026-*.mp4' --jobs 2\n  vidx index --manifest archive.txt --db archive.db\n"
+      "  vidx index footage/ --model mine.vidxmodel --actions.window_s 2\n"
+      "Actions are recognised along every pedestrian track with a sliding window (thesis ch. 4);\n"
+      "find them with `vidx search LABEL`, re-run them with another model with `vidx rescore`.");
   sub->add_option("paths", o->paths, "video files, folders (recursive) or glob patterns");
   sub->add_option("--manifest", o->manifests, "a file listing one video path a line (repeatable)")
       ->check(CLI::ExistingFile);
@@ -126,7 +139,11 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
   sub->add_flag("--json", o->json, "print the report as JSON");
   sub->add_flag("-q,--quiet", o->quiet, "no line per video, only the summary");
   sub->add_flag("--no-progress", o->no_progress, "no progress bar, even on a terminal");
+  sub->add_option("-m,--model", o->model,
+                  "action model: a file from `vidx train`, a model id or name in the index, or 'none' "
+                  "(default: the model that ships with vidx)");
   AddOptionFlags(sub, o->index.tracker, "tracker.", "Tracker options");
+  AddOptionFlags(sub, o->index.actions, "actions.", "Action recognition options");
   return [o, &ctx]() { return RunIndexCommand(*o, ctx); };
 }
 

@@ -52,8 +52,9 @@ void IndexProgress::OnVideoDone(const VideoOutcome& o) {
     line.resize(8, ' ');
     line += o.path;
     if (o.kind == VideoOutcomeKind::kIndexed || o.kind == VideoOutcomeKind::kPartial) {
-      line += "  " + std::to_string(o.frames) + " frames, " + std::to_string(o.tracks) + " tracks, " +
-              FormatFixed(o.seconds, 1) + " s";
+      line += "  " + std::to_string(o.frames) + " frames, " + std::to_string(o.tracks) + " tracks, ";
+      if (o.segments > 0) line += std::to_string(o.segments) + " segments, ";
+      line += FormatFixed(o.seconds, 1) + " s";
     }
     if (!o.message.empty() && o.kind != VideoOutcomeKind::kSkipped) line += "\n        " + o.message;
     // Problems go to the error stream, so scripts reading stdout see only results.

@@ -9,6 +9,8 @@
 #include <map>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "core/version.h"
 #include "db/schema.h"
 
@@ -390,6 +392,144 @@ StatusOr<int64_t> IndexDb::StoreVideo(const VideoIndexData& data) {
   return video_id;
 }
 
+Status IndexDb::ReplaceSegments(int64_t video_id, const std::vector<ActionSegment>& segments,
+                                std::optional<int64_t> model_id, int64_t run_id) {
+  VIDX_ASSIGN_OR_RETURN(auto txn, Transaction::Begin(db_.get()));
+  VIDX_ASSIGN_OR_RETURN(Statement * tracks, db_->Cached("SELECT local_id, id FROM tracks WHERE video_id = ?1"));
+  tracks->Bind(1, video_id);
+  std::map<int64_t, int64_t> track_ids;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, tracks->Step());
+    if (!row) break;
+    track_ids[tracks->ColumnInt(0)] = tracks->ColumnInt(1);
+  }
+  tracks->Reset();
+  VIDX_ASSIGN_OR_RETURN(Statement * exists, db_->Cached("SELECT 1 FROM videos WHERE id = ?1"));
+  exists->Bind(1, video_id);
+  VIDX_ASSIGN_OR_RETURN(bool found, exists->Step());
+  exists->Reset();
+  if (!found) return Status::NotFound("no video with id " + std::to_string(video_id) + " in the index");
+  VIDX_ASSIGN_OR_RETURN(Statement * del, db_->Cached("DELETE FROM segments WHERE video_id = ?1"));
+  del->Bind(1, video_id);
+  VIDX_RETURN_IF_ERROR(del->Run());
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * ins,
+      db_->Cached("INSERT INTO segments (video_id, track_id, label, start_frame, end_frame, start_ms, end_ms, "
+                  "score, margin, model_id, run_id) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)"));
+  for (const ActionSegment& seg : segments) {
+    auto it = track_ids.find(seg.track_local_id);
+    if (it == track_ids.end()) {
+      return Status::InvalidArgument("segment '" + seg.label + "' refers to track " +
+                                     std::to_string(seg.track_local_id) + ", which is not in video " +
+                                     std::to_string(video_id));
+    }
+    ins->Bind(1, video_id).Bind(2, it->second).Bind(3, seg.label);
+    ins->Bind(4, seg.start_frame).Bind(5, seg.end_frame).Bind(6, seg.start_ms).Bind(7, seg.end_ms);
+    ins->Bind(8, seg.score).Bind(9, seg.margin);
+    if (model_id) ins->Bind(10, *model_id); else ins->BindNull(10);
+    if (run_id > 0) ins->Bind(11, run_id); else ins->BindNull(11);
+    VIDX_RETURN_IF_ERROR(ins->Run());
+  }
+  return txn->Commit();
+}
+
+namespace {
+
+ModelRecord ReadModelRow(const Statement& s, bool with_data) {
+  ModelRecord m;
+  m.id = s.ColumnInt(0);
+  m.name = s.ColumnText(1);
+  m.version = s.ColumnInt(2);
+  const nlohmann::json labels = nlohmann::json::parse(s.ColumnText(3), nullptr, false);
+  if (labels.is_array()) {
+    for (const auto& l : labels) {
+      if (l.is_string()) m.labels.push_back(l.get<std::string>());
+    }
+  }
+  m.options_json = s.ColumnText(4);
+  m.provenance_json = s.ColumnText(5);
+  m.created_at = s.ColumnText(6);
+  if (with_data) m.data = s.ColumnBlob(7);
+  return m;
+}
+
+constexpr const char* kModelColumns =
+    "id, name, version, labels_json, options_json, provenance_json, created_at";
+
+}  // namespace
+
+StatusOr<int64_t> IndexDb::AddModel(ModelRecord* model) {
+  VIDX_ASSIGN_OR_RETURN(auto txn, Transaction::Begin(db_.get()));
+  VIDX_ASSIGN_OR_RETURN(Statement * max, db_->Cached("SELECT coalesce(max(version), 0) FROM models WHERE name = ?1"));
+  max->Bind(1, model->name);
+  VIDX_ASSIGN_OR_RETURN(bool row, max->Step());
+  model->version = row ? max->ColumnInt(0) + 1 : 1;
+  max->Reset();
+  model->created_at = UtcNowIso8601();
+  VIDX_ASSIGN_OR_RETURN(Statement * ins,
+                        db_->Cached("INSERT INTO models (name, version, labels_json, options_json, provenance_json, "
+                                    "data, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
+  ins->Bind(1, model->name).Bind(2, model->version).Bind(3, nlohmann::json(model->labels).dump());
+  ins->Bind(4, model->options_json.empty() ? std::string("{}") : model->options_json);
+  ins->Bind(5, model->provenance_json.empty() ? std::string("{}") : model->provenance_json);
+  ins->BindBlob(6, model->data).Bind(7, model->created_at);
+  VIDX_RETURN_IF_ERROR(ins->Run());
+  model->id = db_->LastInsertRowId();
+  VIDX_RETURN_IF_ERROR(txn->Commit());
+  return model->id;
+}
+
+StatusOr<int64_t> IndexDb::FindOrAddModel(ModelRecord* model) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached("SELECT id, version FROM models WHERE name = ?1 AND length(data) = ?2 AND data = ?3 "
+                                    "ORDER BY version DESC LIMIT 1"));
+  s->Bind(1, model->name).Bind(2, static_cast<int64_t>(model->data.size())).BindBlob(3, model->data);
+  VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+  if (row) {
+    model->id = s->ColumnInt(0);
+    model->version = s->ColumnInt(1);
+    s->Reset();
+    return model->id;
+  }
+  s->Reset();
+  return AddModel(model);
+}
+
+StatusOr<std::optional<ModelRecord>> IndexDb::GetModel(int64_t model_id, bool with_data) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(std::string("SELECT ") + kModelColumns +
+                                                   ", data FROM models WHERE id = ?1"));
+  s->Bind(1, model_id);
+  VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+  std::optional<ModelRecord> m;
+  if (row) m = ReadModelRow(*s, with_data);
+  s->Reset();
+  return m;
+}
+
+StatusOr<std::vector<ModelRecord>> IndexDb::ListModels() {
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(std::string("SELECT ") + kModelColumns +
+                                                   " FROM models ORDER BY id DESC"));
+  std::vector<ModelRecord> out;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    out.push_back(ReadModelRow(*s, false));
+  }
+  s->Reset();
+  return out;
+}
+
+StatusOr<std::optional<int64_t>> IndexDb::LatestModel(const std::string& name) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached("SELECT id FROM models WHERE name = ?1 ORDER BY version DESC LIMIT 1"));
+  s->Bind(1, name);
+  VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+  std::optional<int64_t> id;
+  if (row) id = s->ColumnInt(0);
+  s->Reset();
+  return id;
+}
+
 StatusOr<int64_t> IndexDb::UpsertCamera(const std::string& name, const std::string& source_path, int width_px,
                                         int height_px, const std::string& calibration_json,
                                         const std::string& fingerprint) {
@@ -525,6 +665,28 @@ StatusOr<std::vector<SegmentRecord>> IndexDb::SearchSegments(const SegmentFilter
   if (filter.from_ms) s->Bind(5, *filter.from_ms);
   if (filter.to_ms) s->Bind(6, *filter.to_ms);
   s->Bind(7, filter.limit);
+  std::vector<SegmentRecord> out;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    out.push_back(ReadSegmentRow(*s));
+  }
+  s->Reset();
+  return out;
+}
+
+StatusOr<std::vector<SegmentRecord>> IndexDb::ReviewQueue(const std::string& unknown_label,
+                                                          const std::string& skip_label, double max_score,
+                                                          const std::vector<int64_t>& video_ids, int64_t limit) {
+  std::string sql = std::string("SELECT ") + kSegmentColumns +
+                    " WHERE (s.label = ?1 OR (s.label <> ?2 AND s.score < ?3))";
+  if (!video_ids.empty()) sql += " AND s.video_id IN (SELECT value FROM json_each(?4))";
+  sql += " ORDER BY CASE WHEN s.label = ?1 THEN 0 ELSE 1 END, "
+         "CASE WHEN s.label = ?1 THEN s.start_ms - s.end_ms ELSE s.score END, s.id LIMIT ?5";
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(sql));
+  s->Bind(1, unknown_label).Bind(2, skip_label).Bind(3, max_score);
+  if (!video_ids.empty()) s->Bind(4, IdsJson(video_ids));
+  s->Bind(5, limit);
   std::vector<SegmentRecord> out;
   while (true) {
     VIDX_ASSIGN_OR_RETURN(bool row, s->Step());

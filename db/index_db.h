@@ -137,6 +137,18 @@ struct SampleRecord {
   std::string created_at;
 };
 
+// An action model version (recognizer/action_model.h) kept in the index.
+struct ModelRecord {
+  int64_t id = 0;
+  std::string name;
+  int64_t version = 0;                // 1, 2, ... per name; assigned by AddModel.
+  std::vector<std::string> labels;
+  std::string options_json;
+  std::string provenance_json;        // How it was made: data, sample ids, software version.
+  std::string data;                   // The serialised model (empty unless loaded with data).
+  std::string created_at;
+};
+
 struct RunRecord {
   int64_t id = 0;
   std::string command;
@@ -191,8 +203,36 @@ class IndexDb {
   // Action segments.
   StatusOr<std::vector<SegmentRecord>> SearchSegments(const SegmentFilter& filter);
   StatusOr<std::optional<SegmentRecord>> GetSegment(int64_t segment_id);
+  // The segments most worth a person's look (`vidx review`): those labelled
+  // `unknown_label` (longest first), then those of any other label but
+  // `skip_label` whose score is below `max_score` (lowest score first).
+  // `video_ids` empty: all videos.
+  StatusOr<std::vector<SegmentRecord>> ReviewQueue(const std::string& unknown_label, const std::string& skip_label,
+                                                   double max_score, const std::vector<int64_t>& video_ids,
+                                                   int64_t limit);
   // Labels with their segment counts and total time, most time first.
   StatusOr<std::vector<LabelSummary>> ListLabels();
+
+  // Replaces the segments of one video (all of its tracks) in one
+  // transaction, e.g. after re-running recognition with another model
+  // (`vidx rescore`). Segment track ids are the video's local track ids.
+  // Samples made from the old segments keep their frames (segment_id is
+  // cleared). kNotFound for an unknown video.
+  Status ReplaceSegments(int64_t video_id, const std::vector<ActionSegment>& segments,
+                         std::optional<int64_t> model_id, int64_t run_id);
+
+  // Action models. AddModel stores a new version of `model.name` (one more
+  // than the highest so far) and returns its id, setting model->version.
+  // FindOrAddModel returns the id of a stored model with the same name and
+  // identical bytes, or adds it.
+  StatusOr<int64_t> AddModel(ModelRecord* model);
+  StatusOr<int64_t> FindOrAddModel(ModelRecord* model);
+  // A model by id (with its bytes when `with_data`), or nullopt.
+  StatusOr<std::optional<ModelRecord>> GetModel(int64_t model_id, bool with_data = true);
+  // Every model (without bytes), newest first.
+  StatusOr<std::vector<ModelRecord>> ListModels();
+  // The id of the highest version of `name`, or nullopt.
+  StatusOr<std::optional<int64_t>> LatestModel(const std::string& name);
 
   // Training samples.
   StatusOr<int64_t> AddSample(const SampleRecord& sample);

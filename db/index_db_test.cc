@@ -350,5 +350,72 @@ TEST(IndexDbTest, SegmentSearchFiltersAndRanks) {
   EXPECT_EQ((*labels)[1].label, "run");
 }
 
+TEST(IndexDbTest, ModelsAreVersionedAndFoundByContent) {
+  TempDir dir;
+  auto db = IndexDb::Open(dir.File("i.db"));
+  ASSERT_TRUE(db.ok());
+  ModelRecord a;
+  a.name = "default";
+  a.labels = {"run", "walk"};
+  a.data = std::string("bytes\0with nul", 14);
+  auto id1 = (*db)->AddModel(&a);
+  ASSERT_TRUE(id1.ok()) << id1.status().ToString();
+  EXPECT_EQ(a.version, 1);
+  ModelRecord same = a;
+  auto again = (*db)->FindOrAddModel(&same);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, *id1);  // identical bytes: no new version
+  ModelRecord b = a;
+  b.data = "other bytes";
+  auto id2 = (*db)->FindOrAddModel(&b);
+  ASSERT_TRUE(id2.ok());
+  EXPECT_NE(*id2, *id1);
+  EXPECT_EQ(b.version, 2);
+  EXPECT_EQ(*(*db)->LatestModel("default"), std::optional<int64_t>(*id2));
+  EXPECT_FALSE((*db)->LatestModel("nope")->has_value());
+  auto got = (*db)->GetModel(*id1);
+  ASSERT_TRUE(got.ok() && got->has_value());
+  EXPECT_EQ((*got)->data, a.data);
+  EXPECT_EQ((*got)->labels, a.labels);
+  EXPECT_FALSE((*db)->GetModel(999)->has_value());
+  auto all = (*db)->ListModels();
+  ASSERT_EQ(all->size(), 2u);
+  EXPECT_EQ((*all)[0].id, *id2);
+  EXPECT_TRUE((*all)[0].data.empty());
+}
+
+TEST(IndexDbTest, ReplaceSegmentsIsAtomicPerVideo) {
+  TempDir dir;
+  auto db = IndexDb::Open(dir.File("i.db"));
+  ASSERT_TRUE(db.ok());
+  VideoIndexData data = MakeVideo("/v/a.avi", 2);
+  ActionSegment s;
+  s.track_local_id = 1;
+  s.label = "walk";
+  s.start_frame = 0;
+  s.end_frame = 10;
+  data.segments = {s};
+  auto vid = (*db)->StoreVideo(data);
+  ASSERT_TRUE(vid.ok());
+  auto other = (*db)->StoreVideo(MakeVideo("/v/b.avi", 1));
+  ASSERT_TRUE(other.ok());
+  ActionSegment r = s;
+  r.label = "run";
+  r.track_local_id = 2;
+  ActionSegment bad = s;
+  bad.track_local_id = 99;
+  // A segment on a track the video does not have: nothing changes.
+  Status st = (*db)->ReplaceSegments(*vid, {r, bad}, std::nullopt, 0);
+  EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+  SegmentFilter all;
+  auto before = (*db)->SearchSegments(all);
+  ASSERT_EQ(before->size(), 1u);
+  EXPECT_EQ((*before)[0].label, "walk");
+  ASSERT_TRUE((*db)->ReplaceSegments(*vid, {r, s}, std::nullopt, 0).ok());
+  auto after = (*db)->SearchSegments(all);
+  ASSERT_EQ(after->size(), 2u);
+  EXPECT_EQ((*db)->ReplaceSegments(12345, {}, std::nullopt, 0).code(), Status::Code::kNotFound);
+}
+
 }  // namespace
 }  // namespace vidx

@@ -52,6 +52,7 @@ constexpr int64_t kAnnouncedFrameSlack = 2;
 struct LoadedSetup {
   TrackerSetup tracker;
   std::optional<int64_t> camera_id;
+  ActionModelSetup model;
 };
 
 StatusOr<std::string> ReadWholeFile(const std::string& path, const char* what) {
@@ -64,6 +65,7 @@ StatusOr<std::string> ReadWholeFile(const std::string& path, const char* what) {
 
 StatusOr<LoadedSetup> LoadSetup(IndexDb* db, const IndexSetupFiles& files) {
   LoadedSetup setup;
+  setup.model = files.model;
   if (!files.camera_path.empty()) {
     VIDX_ASSIGN_OR_RETURN(std::string xml, ReadWholeFile(files.camera_path, "camera"));
     VIDX_ASSIGN_OR_RETURN(Camera camera, Camera::FromTsaiXml(xml, files.camera_path));
@@ -159,6 +161,27 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
     r.outcome.frames = frames;
     r.outcome.tracks = static_cast<int64_t>(r.data.tracks.size());
     r.outcome.video_ms = r.data.info.duration_ms;
+    if (setup.model.classifier) {
+      // Second pass: sliding-window recognition along the finished tracks
+      // (the same code as `vidx rescore`).
+      auto recognized = RecognizeVideoActions(job.path, r.data.tracks, *setup.model.classifier, options.actions, cancel);
+      if (!recognized.ok() && recognized.status().code() == Status::Code::kAborted) {
+        r.cancelled = true;
+        return r;
+      }
+      std::string warning;
+      if (!recognized.ok()) {
+        warning = "action recognition failed: " + recognized.status().message() + " (tracks kept)";
+      } else {
+        r.data.segments = std::move(recognized->segments);
+        r.data.model_id = setup.model.model_id;
+        warning = recognized->warning;
+      }
+      if (!warning.empty()) {
+        r.outcome.message += (r.outcome.message.empty() ? "" : "; ") + warning;
+      }
+      r.outcome.segments = static_cast<int64_t>(r.data.segments.size());
+    }
   } catch (const std::exception& e) {
     return fail(std::string("internal error while tracking (please report): ") + e.what());
   }
@@ -191,6 +214,8 @@ const char* VideoOutcomeName(VideoOutcomeKind kind) {
 
 Status IndexOptions::Validate() const {
   if (jobs < 1 || jobs > 64) return Status::InvalidArgument("jobs must be in 1..64, got " + std::to_string(jobs));
+  const Status a = actions.Validate();
+  if (!a.ok()) return Status::InvalidArgument("actions." + a.message());
   return tracker.Validate();
 }
 
@@ -230,7 +255,13 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
   nlohmann::json run_options = OptionsToJson(options);
   run_options["camera_file"] = setup_files.camera_path;
   run_options["scene_file"] = setup_files.scene_path;
-  VIDX_ASSIGN_OR_RETURN(const int64_t run_id, db->BeginRun("index", run_options.dump()));
+  if (setup.model.classifier) {
+    run_options["model"] = setup.model.description;
+  } else {
+    run_options.erase("actions");
+    run_options["model"] = nullptr;
+  }
+  VIDX_ASSIGN_OR_RETURN(const int64_t run_id, db->BeginRun("index", run_options.dump(), setup.model.model_id));
 
   IndexReport report;
   report.run_id = run_id;

@@ -12,12 +12,15 @@
 
 #include "core/status.h"
 #include "db/index_db.h"
+#include "indexer/recognition.h"
+#include "recognizer/track_segmenter.h"
 #include "tracker/tracker_options.h"
 
 namespace vidx {
 
 struct IndexOptions {
   TrackerOptions tracker;
+  SegmenterOptions actions;  // Sliding-window recognition along each track (when a model is given).
   int jobs = 1;            // Videos decoded and tracked at once (one writer regardless).
   bool reindex = false;    // Re-index videos that are indexed and unchanged.
   bool retry_failed = true;  // Try again videos whose last attempt failed, even if unchanged.
@@ -25,6 +28,7 @@ struct IndexOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Group("tracker", tracker);
+    v.Group("actions", actions);
     v.Field("jobs", jobs, "videos decoded and tracked at once, 1..64");
     v.Field("reindex", reindex, "re-index videos that are indexed and unchanged");
     v.Field("retry_failed", retry_failed, "retry unchanged videos whose last attempt failed");
@@ -35,9 +39,11 @@ struct IndexOptions {
 // Files describing the scene, the same for every video of the batch (one
 // camera): a Tsai calibration XML and a scene-knowledge JSON (§3.4: entry
 // zones, ignore masks). Empty paths: none.
+// `model`: the action model to recognise with (no classifier: tracking only).
 struct IndexSetupFiles {
   std::string camera_path;
   std::string scene_path;
+  ActionModelSetup model;
 };
 
 enum class VideoOutcomeKind { kIndexed, kPartial, kSkipped, kFailed };
@@ -49,6 +55,7 @@ struct VideoOutcome {
   std::string message;       // Why it failed / was partial / was skipped.
   int64_t frames = 0;        // Frames decoded.
   int64_t tracks = 0;        // Tracks stored.
+  int64_t segments = 0;      // Action segments stored.
   double seconds = 0;        // Wall time spent on this video.
   double video_ms = 0;       // Duration of the decoded footage.
 };

@@ -10,7 +10,8 @@ add_library(vidx_recognizer
   person_locator.cc
   recognizer.cc
   recognizer_options.cc
-  sweep_plot.cc)
+  sweep_plot.cc
+  track_segmenter.cc)
 target_link_libraries(vidx_recognizer PUBLIC vidx_core ${OpenCV_LIBS} Eigen3::Eigen)
 
 vidx_add_test(recognizer_test
@@ -23,4 +24,5 @@ vidx_add_test(recognizer_test
     normalization_test.cc
     person_locator_test.cc
     recognizer_test.cc
+    track_segmenter_test.cc
   LIBS vidx_recognizer)

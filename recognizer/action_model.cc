@@ -227,6 +227,7 @@ std::string SerializeActionModel(const ActionModel& model) {
     payload.String(reference.source);
     payload.U32(static_cast<uint32_t>(reference.points.cols()));
     payload.Floats(reference.points.data(), static_cast<size_t>(reference.points.size()));
+    payload.F64(reference.speed_h_s);
   }
 
   Writer header;
@@ -258,9 +259,9 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
   VIDX_RETURN_IF_ERROR(header.U32("format version", &version));
   VIDX_RETURN_IF_ERROR(header.U64("payload size", &payload_size));
   VIDX_RETURN_IF_ERROR(header.U32("checksum", &crc));
-  if (version != kActionModelFormatVersion) {
+  if (version < 1 || version > kActionModelFormatVersion) {
     return Status::Unsupported("action model format version " + std::to_string(version) +
-                               " is not supported by this build (it reads version " +
+                               " is not supported by this build (it reads versions 1 to " +
                                std::to_string(kActionModelFormatVersion) +
                                "); retrain the model with this vidx or use a matching version");
   }
@@ -340,6 +341,7 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
     reference.points.resize(m, length);
     VIDX_RETURN_IF_ERROR(in.Floats("reference manifold", static_cast<size_t>(m) * length,
                                    reference.points.data()));
+    if (version >= 2) VIDX_RETURN_IF_ERROR(in.F64("reference speed", &reference.speed_h_s));
   }
   if (!in.AtEnd()) {
     return Status::Corrupt("action model: " + std::to_string(in.remaining()) +

@@ -10,7 +10,8 @@
 //   u32 crc32                CRC-32 (IEEE 802.3) of the payload
 //   payload: options text ("dotted.name=value" lines), labels, n, m, mean (f32[n]),
 //            basis (f32[n*m], column-major), eigenvalues (f64), reference manifolds
-//            (label index, group, source, T, f32[m*T]). Strings are u32 length + bytes.
+//            (label index, group, source, T, f32[m*T], f64 speed [v2])). Strings are
+//            u32 length + bytes.
 #pragma once
 
 #include <cstdint>
@@ -26,7 +27,9 @@
 
 namespace vidx {
 
-inline constexpr uint32_t kActionModelFormatVersion = 1;
+// Version 2 adds each reference's travel speed; version 1 files still load
+// (speeds unknown).
+inline constexpr uint32_t kActionModelFormatVersion = 2;
 
 struct ActionModel {
   RecognizerOptions options;                // As trained; feature extraction must match them.

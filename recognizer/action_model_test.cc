@@ -27,6 +27,7 @@ ActionModel MakeModel() {
     reference.group = "actor" + std::to_string(r);
     reference.source = "clip" + std::to_string(r) + ".jpg";
     reference.points = Eigen::MatrixXf::NullaryExpr(m, 5 + r, [&] { return uniform(rng); });
+    reference.speed_h_s = r == 0 ? -1 : 0.25 * r;
     model.references.push_back(reference);
   }
   model.centroids = ComputeCentroidManifolds(model.references, 2);
@@ -51,6 +52,7 @@ TEST(ActionModelTest, RoundTrip) {
     EXPECT_EQ(parsed->references[r].group, model.references[r].group);
     EXPECT_EQ(parsed->references[r].source, model.references[r].source);
     EXPECT_EQ(parsed->references[r].points, model.references[r].points);
+    EXPECT_EQ(parsed->references[r].speed_h_s, model.references[r].speed_h_s);
   }
   ASSERT_EQ(parsed->centroids.size(), 2u);
   EXPECT_EQ(parsed->centroids[0], model.centroids[0]);
@@ -89,7 +91,7 @@ TEST(ActionModelTest, RejectsCorruptAndIncompatibleBuffers) {
   parsed = ParseActionModel(version);
   ASSERT_FALSE(parsed.ok());
   EXPECT_EQ(parsed.status().code(), Status::Code::kUnsupported);
-  EXPECT_NE(parsed.status().message().find("format version 2"), std::string::npos);
+  EXPECT_NE(parsed.status().message().find("format version " + std::to_string(kActionModelFormatVersion + 1)), std::string::npos);
 
   parsed = ParseActionModel(bytes + "extra");
   ASSERT_FALSE(parsed.ok());

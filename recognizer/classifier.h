@@ -33,6 +33,7 @@ struct ReferenceManifold {
   std::string group;        // Performer or recording group.
   std::string source;       // Where the sample came from (file, clip name).
   Eigen::MatrixXf points;   // m x T.
+  double speed_h_s = -1;    // The sample's horizontal travel speed, person heights per s; < 0 unknown.
 };
 
 // One class and its distance to the test manifold; lower is nearer.

@@ -33,6 +33,11 @@ void FeatureImageExtractor::Reset() {
 }
 
 cv::Mat FeatureImageExtractor::Feed(const cv::Mat& frame, const BoxPx& person, double height_px) {
+  Update(frame);
+  return Extract(person, height_px);
+}
+
+void FeatureImageExtractor::Update(const cv::Mat& frame) {
   VIDX_CHECK(!frame.empty()) << "empty frame";
   VIDX_CHECK(frame.type() == CV_8UC1 || frame.type() == CV_8UC3)
       << "frame must be CV_8UC1 or CV_8UC3, got type " << frame.type();
@@ -53,7 +58,11 @@ cv::Mat FeatureImageExtractor::Feed(const cv::Mat& frame, const BoxPx& person, d
   }
   previous_ = current;
   ++frames_seen_;
-  if (frames_seen_ <= options_.warmup_frames) return cv::Mat();
+}
+
+cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) const {
+  if (!ready()) return cv::Mat();
+  const cv::Mat& current = previous_;
 
   const double h = height_px > 0 ? height_px : person.h;
   VIDX_CHECK(h > 0) << "person height must be > 0";

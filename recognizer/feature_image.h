@@ -43,6 +43,14 @@ class FeatureImageExtractor {
   // `height_px` as in FeatureBox().
   cv::Mat Feed(const cv::Mat& frame, const BoxPx& person, double height_px = 0);
 
+  // The two halves of Feed, for several people in one video (the filter
+  // state M is a property of the image, not of the person): Update() feeds
+  // frame I_i; Extract() cuts F_i for one person from the last frame fed, or
+  // returns an empty Mat while ready() is false (filter warm-up).
+  void Update(const cv::Mat& frame);
+  bool ready() const { return frames_seen_ > options_.warmup_frames; }
+  cv::Mat Extract(const BoxPx& person, double height_px = 0) const;
+
   // Forgets the filter state; the next frame starts a new sequence.
   void Reset();
 

@@ -70,6 +70,26 @@ int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
   return travel_h > 0 ? 1 : -1;
 }
 
+double TravelSpeedPerFrame(const std::vector<BoxPx>& boxes, double height_px) {
+  VIDX_CHECK(height_px > 0) << "person height must be > 0";
+  const size_t n = boxes.size();
+  if (n < 2) return 0;
+  double mean_t = 0, mean_x = 0;
+  for (size_t i = 0; i < n; ++i) {
+    mean_t += static_cast<double>(i);
+    mean_x += boxes[i].CenterX();
+  }
+  mean_t /= static_cast<double>(n);
+  mean_x /= static_cast<double>(n);
+  double stt = 0, stx = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double dt = static_cast<double>(i) - mean_t;
+    stt += dt * dt;
+    stx += dt * (boxes[i].CenterX() - mean_x);
+  }
+  return std::abs(stx / stt) / height_px;
+}
+
 Eigen::MatrixXf MirrorStacked(const Eigen::MatrixXf& images, int width_px, int height_px) {
   VIDX_CHECK(images.rows() == static_cast<Eigen::Index>(width_px) * height_px)
       << images.rows() << " rows is not " << width_px << "x" << height_px;

@@ -34,6 +34,10 @@ void NormalizeMagnitude(Eigen::MatrixXf* images);
 int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
                     const DirectionOptions& options);
 
+// Horizontal travel speed of the box centre, person heights per frame (the
+// magnitude of the least-squares slope of TravelDirection). 0 for < 2 boxes.
+double TravelSpeedPerFrame(const std::vector<BoxPx>& boxes, double height_px);
+
 // Mirrors stacked feature images (columns of `images`, each a width x height
 // image stacked column after column) horizontally.
 Eigen::MatrixXf MirrorStacked(const Eigen::MatrixXf& images, int width_px, int height_px);

@@ -93,6 +93,7 @@ StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip,
                                    " frames) for a feature image after the filter warm-up");
   }
   features.travel_direction = TravelDirection(boxes, features.height_px, options.direction);
+  features.speed_h_s = TravelSpeedPerFrame(boxes, features.height_px) * clip.fps;
   features.mirrored = options.direction.mirror_leftward && features.travel_direction < 0;
   features.images = NormalizeAction(images, features.mirrored, options.normalization);
   return features;
@@ -189,6 +190,7 @@ StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& sam
     reference.group = samples[i].group;
     reference.source = samples[i].source;
     reference.points = Project(model.eigenspace, matrices[i]);
+    reference.speed_h_s = samples[i].features.speed_h_s;
     model.references.push_back(std::move(reference));
   }
   model.centroids = ComputeCentroidManifolds(

@@ -34,6 +34,7 @@ struct ActionFeatures {
   double height_px = 0;            // Person height used for the feature boxes.
   int travel_direction = 0;        // +1 right, -1 left, 0 in place.
   bool mirrored = false;           // `images` were mirrored so that travel points right.
+  double speed_h_s = -1;           // Horizontal travel speed, person heights per s; < 0 unknown.
 
   // The feature images as seen, before direction mirroring.
   Eigen::MatrixXf Unmirrored(const NormalizationOptions& options) const;

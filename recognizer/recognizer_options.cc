@@ -93,6 +93,7 @@ Status RecognizerOptions::Validate() const {
       Prefixed(prefix, CheckRange("height_quantile", height_quantile, 0.0, 1.0)));
   VIDX_RETURN_IF_ERROR(
       Prefixed(prefix, CheckRange("box_smoothing_frames", box_smoothing_frames, 0, 1000)));
+  VIDX_RETURN_IF_ERROR(Prefixed(prefix, CheckRange("fps", fps, 0.0, 1000.0)));
   return Status::Ok();
 }
 

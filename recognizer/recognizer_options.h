@@ -140,6 +140,10 @@ struct RecognizerOptions {
   // Refine given boxes' mid lines by frame-to-frame correlation (§4.3.2,
   // "correlation can then be applied to find the exact displacement").
   bool refine_mid_lines = false;
+  // Frame rate the model's training clips had, Hz (0 = unknown). The IIR
+  // trail (4.1) and the frames per action cycle depend on it, so the indexer
+  // samples faster footage down towards it (recognizer/track_segmenter.h).
+  double fps = 0;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -152,6 +156,7 @@ struct RecognizerOptions {
     v.Field("height_quantile", height_quantile, "person height of a clip = this quantile of its box heights, 1 = max (§4.3.2)");
     v.Field("refine_mid_lines", refine_mid_lines, "refine given boxes' mid lines by frame-to-frame correlation of the top third of the person (§4.3.2)");
     v.Field("box_smoothing_frames", box_smoothing_frames, "half-width of a moving average of the boxes' mid and base lines, frames, 0 = off");
+    v.Field("fps", fps, "frame rate of the training clips, Hz, 0 = unknown; faster footage is sampled down to it when indexing");
   }
   Status Validate() const;
 };

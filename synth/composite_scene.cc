@@ -38,11 +38,11 @@ constexpr double kStaturePercentile = 0.95;
 // Starting position: the hips this many standing heights outside the frame
 // edge, so that the first frame shows nobody.
 constexpr double kEntryOffsetHeights = 0.6;
-constexpr const char* kStandLabel = "stand";
+constexpr const char* kStandLabel = "standing";  // As recognizer/track_segmenter.h kStandingLabel.
 // Camera noise bank: frames of noise and the room for random offsets in them.
 constexpr int kNoiseBankFrames = 4;
 constexpr int kNoiseBankMarginPx = 64;
-// The take whose first (neutral, standing) frame "stand" holds.
+// The take whose first (neutral, standing) frame "standing" holds.
 constexpr const char* kStandPoseLabel = "raise-up-both-hands";
 constexpr const char* kProvenance =
     "rendered from Bandai-Namco mocap (CC BY-NC 4.0): Bandai-Namco-Research-Motiondataset, (c) 2022 Bandai Namco "
@@ -635,7 +635,7 @@ StatusOr<CompositeScene> RenderScene(const CompositeSceneOptions& o, const cv::M
       }
       if (!library.HasLabel(action.label)) {
         return Status::InvalidArgument(where + ": no mocap take has the label '" + action.label +
-                                       "' (use a mocap-bandai content label or 'stand')");
+                                       "' (use a mocap-bandai content label or 'standing')");
       }
       VIDX_ASSIGN_OR_RETURN(const TakeData* take, library.Pick(action.label, take_seed));
       if (ai == 0 && take->in_place) {
@@ -1047,17 +1047,17 @@ std::vector<CompositeSceneOptions> MakeDefaultCompositeSet(uint64_t seed, std::v
       "right 2 420: walk 4, bow 4, walk 1; "
       "left 9 540: run 2, raise-up-both-hands 3, walk 1",
       "right 1 500: walk 4, wave-both-hands 4, walk-back 1.5, walk 1; "
-      "left 2 440: walk 5, stand 3, walk 1; "
+      "left 2 440: walk 5, standing 3, walk 1; "
       "right 10 380: run 2, wave-right-hand 4, run 1; "
       "left 13 480: walk 3, bow 3, walk 1",
       "left 1 430: run 1.8, bow 3, walk 2, raise-up-both-hands 3, walk 1; "
       "right 1.5 480: walk 3.5, wave-right-hand 4, run 1; "
       "left 6 530: walk 3, wave-both-hands 4, walk 1; "
-      "right 12 400: walk 4, stand 2, walk 1",
+      "right 12 400: walk 4, standing 2, walk 1",
       "right 1 450: walk 3, raise-up-both-hands 3, walk 2, wave-both-hands 4, run 1; "
       "left 1 520: walk 2.5, bow 3, run 1; "
       "left 8 390: walk 4, wave-right-hand 4, walk 1; "
-      "right 9 560: run 1.8, stand 2, walk 1",
+      "right 9 560: run 1.8, standing 2, walk 1",
   };
   std::vector<CompositeSceneOptions> out;
   if (names) names->clear();

@@ -32,7 +32,7 @@
 // seen from the side; walk-back moves against the heading); in-place gestures
 // (wave-right-hand, bow, ...) are turned to face the camera (the recognizer's
 // front view of in-place actions, synth/figure_renderer.h) and keep the
-// person still. "stand" holds a neutral standing pose (the first frame of an
+// person still. "standing" holds a neutral standing pose (the first frame of an
 // in-place take) facing the heading. After the last listed action the person
 // goes on with their last travelling action until they are out of view.
 //
@@ -62,7 +62,7 @@ namespace vidx {
 
 // One action of a person's sequence.
 struct CompositeAction {
-  std::string label;        // mocap-bandai `content` (walk, run, bow, ...) or "stand".
+  std::string label;        // mocap-bandai `content` (walk, run, bow, ...) or "standing".
   double duration_s = 0;    // Length of the action, s (> 0).
 };
 

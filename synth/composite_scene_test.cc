@@ -98,7 +98,7 @@ TEST(CompositeSceneOptionsTest, ValidateNamesTheBadField) {
   o.fps = 0;
   EXPECT_NE(o.Validate().message().find("fps"), std::string::npos);
   o = CompositeSceneOptions();
-  o.people = "left 1 470: stand 2, walk 3";
+  o.people = "left 1 470: standing 2, walk 3";
   EXPECT_NE(o.Validate().message().find("travelling"), std::string::npos);
   o = CompositeSceneOptions();
   o.people = "left 1 900: walk 3";
@@ -334,7 +334,7 @@ TEST(CompositeSceneTest, DefaultSetIsValidAndCoversTheActions) {
     EXPECT_TRUE(left && right) << "people cross only if they come from both sides";
   }
   EXPECT_EQ(set[0].seed, 3001u);
-  for (const char* label : {"walk", "run", "walk-back", "stand", "wave-right-hand", "wave-both-hands", "bow",
+  for (const char* label : {"walk", "run", "walk-back", "standing", "wave-right-hand", "wave-both-hands", "bow",
                             "raise-up-both-hands"}) {
     EXPECT_GT(labels[label], 0) << label;
   }

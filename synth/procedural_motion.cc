@@ -20,6 +20,34 @@ constexpr double kHipHalfWidthCm = 8, kHipDropCm = 4;
 constexpr double kAnkleHeightCm = 7;
 // Legs never stretch fully (the knee keeps a little bend).
 constexpr double kMaxReachCm = 0.995 * (kThighCm + kShinCm);
+// Toe joint relative to the ankle of a flat foot (the skeleton's Toes offset).
+constexpr double kToeForwardCm = 13;
+
+// Run shape (running biomechanics, e.g. Novacheck 1998, "The biomechanics of
+// running"): the foot lands this fraction of its stance travel ahead of the
+// hips (the rest is behind them at push-off), the hips dip this much at
+// mid-stance, the heel rolls up to this pitch by push-off (more if the leg
+// needs the reach), the swinging ankle peaks at this fraction of the swing
+// (heel high behind the body) on a delayed travel clock, and the elbows keep
+// about a right angle.
+constexpr double kRunTouchdownLead = 0.35;
+constexpr double kRunStanceDipCm = 4;
+constexpr double kRunPushOffDeg = 35;
+constexpr double kRunHeelOffStart = 0.5;  // Stance fraction where the heel starts to rise.
+constexpr double kRunSwingPeak = 0.35;
+constexpr double kRunLandingClearanceCm = 4;  // Extra ankle lift sin(pi s) so the toes clear the ground.
+constexpr double kRunElbowDeg = 95, kRunElbowSwingDeg = 20;
+constexpr double kRunArmBackDeg = 8;      // The arm swings this much further back than forward.
+// Jog-to-run range of SampleGaitParameters: relative change of stride and of
+// heel lift / flight height from the slowest to the middle cadence.
+constexpr double kRunVigourStride = 0.12, kRunVigourLift = 0.45;
+// Bounds of a sampled run's stride per cycle and peak heel lift, cm.
+constexpr double kRunStrideMinCm = 200, kRunStrideMaxCm = 330;
+// Half-range of a sampled run's swing_delay around its default.
+constexpr double kRunSwingDelaySpread = 0.2;
+constexpr double kRunLiftMinCm = 25, kRunLiftMaxCm = 60;
+// The longest leg a run's stance uses, a little short of kMaxReachCm.
+constexpr double kRunReachCm = 0.985 * kMaxReachCm;
 
 struct Interval {
   double start, end;  // Cycle units.
@@ -38,7 +66,7 @@ struct GaitSpec {
 };
 
 const GaitSpec& Spec(GaitKind kind) {
-  // {cycle_s, stride_cm, lift_cm, flight_cm, arm_swing_deg, arm_raise_deg, lean_deg}
+  // {cycle_s, stride_cm, lift_cm, flight_cm, arm_swing_deg, arm_raise_deg, lean_deg, swing_delay}
   static const GaitSpec kSpecs[] = {
       {"walk", 0.93, 1.77, {{0, 0.62}}, {{0.5, 1.12}}, false, false, 9, {0, 140, 14, 0, 20, 6, 3}},
       {"march", 1.13, 1.93, {{0, 0.6}}, {{0.5, 1.1}}, false, false, 9, {0, 80, 38, 0, 45, 6, 0}},
@@ -48,6 +76,8 @@ const GaitSpec& Spec(GaitKind kind) {
        {0, 170, 26, 8, 35, 6, 5}},
       {"side-walk", 1.06, 1.80, {{0, 0.65}}, {{0.5, 1.15}}, true, false, 13, {0, 60, 7, 0, 4, 8, 0}},
       {"side-skip", 0.57, 0.93, {{0, 0.3}}, {{0.2, 0.5}}, true, true, 13, {0, 80, 6, 12, 8, 25, 0}},
+      // Stance 32% per foot: flights at 0.32-0.5 and 0.82-1.0 of the cycle.
+      {"run", 0.64, 0.86, {{0, 0.32}}, {{0.5, 0.82}}, false, true, 5, {0, 245, 45, 5, 38, 6, 9, 1.2}},
   };
   return kSpecs[static_cast<int>(kind)];
 }
@@ -196,8 +226,8 @@ bool ParseGaitKind(const std::string& name, GaitKind* kind) {
 }
 
 std::vector<GaitKind> AllGaitKinds() {
-  return {GaitKind::kWalk, GaitKind::kMarch, GaitKind::kLineWalk, GaitKind::kHop,
-          GaitKind::kSkip, GaitKind::kSideWalk, GaitKind::kSideSkip};
+  return {GaitKind::kWalk,  GaitKind::kMarch,    GaitKind::kLineWalk, GaitKind::kHop,
+          GaitKind::kSkip,  GaitKind::kSideWalk, GaitKind::kSideSkip, GaitKind::kRun};
 }
 
 GaitParameters DefaultGaitParameters(GaitKind kind) {
@@ -224,6 +254,18 @@ GaitParameters SampleGaitParameters(GaitKind kind, uint64_t seed, int performer)
   p.arm_swing_deg *= 1 + 0.3 * arm_bias + 0.1 * unit(take);
   p.arm_raise_deg *= 1 + 0.2 * arm_bias + 0.1 * unit(take);
   p.lean_deg += 2 * unit(take);
+  if (kind == GaitKind::kRun) {
+    // From a jog to a fast run: a slower cadence comes with a shorter
+    // stride, a lower heel and a shorter flight (vigour in [-1, 1]).
+    const double vigour = 1 - 2 * q;
+    p.stride_cm *= 1 + kRunVigourStride * vigour;
+    p.lift_cm *= 1 + kRunVigourLift * vigour;
+    p.flight_cm *= 1 + kRunVigourLift * vigour;
+    p.stride_cm = Clamp(p.stride_cm, kRunStrideMinCm, kRunStrideMaxCm);
+    p.lift_cm = Clamp(p.lift_cm, kRunLiftMinCm, kRunLiftMaxCm);
+    // Swing styles from an early to a late forward swing of the foot.
+    p.swing_delay += kRunSwingDelaySpread * (0.6 * lift_bias + 0.4 * unit(take));
+  }
   return p;
 }
 
@@ -240,6 +282,7 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
   p.arm_swing_deg = pick(given.arm_swing_deg, defaults.arm_swing_deg);
   p.arm_raise_deg = pick(given.arm_raise_deg, defaults.arm_raise_deg);
   p.lean_deg = given.lean_deg != 0 ? given.lean_deg : defaults.lean_deg;
+  p.swing_delay = pick(given.swing_delay, defaults.swing_delay);
 
   BvhMotion m = MakeSkeleton(fps);
   const int frames = static_cast<int>(std::floor(duration_s * fps)) + 1;
@@ -253,8 +296,68 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
   // quarter stride from the hips), bounce of 2 cm, highest at mid-stance.
   const double quarter = 0.25 * p.stride_cm * (spec.sideways ? 0.5 : 1.0);
   const double walk_base = kAnkleHeightCm + kHipDropCm + std::sqrt(std::max(0.0, 0.98 * kMaxReachCm * kMaxReachCm - quarter * quarter));
-  const double flight_base = kAnkleHeightCm + kHipDropCm + 0.95 * kMaxReachCm - 3;
-  const double bounce_cm = 2.0, dip_cm = 4.0;
+  const bool run = kind == GaitKind::kRun;
+  // Run: each foot's stance covers stance_travel cm of hips travel; it lands
+  // touchdown_lead cm ahead of the hips. The hips height at touchdown and
+  // take-off is the one at which that landing leg reaches kRunReachCm:
+  //   y_edge = ankle + hip drop + sqrt(R^2 - lead^2 - (hip half width - foot lateral)^2).
+  const double stance_travel = speed * (spec.left.empty() ? 0 : spec.left[0].end - spec.left[0].start) * p.cycle_s;
+  const double touchdown_lead = kRunTouchdownLead * stance_travel;
+  const double lateral_gap = kHipHalfWidthCm - spec.foot_lateral_cm;
+  const double flight_base =
+      run ? kAnkleHeightCm + kHipDropCm +
+                std::sqrt(std::max(0.0, kRunReachCm * kRunReachCm - touchdown_lead * touchdown_lead -
+                                            lateral_gap * lateral_gap))
+          : kAnkleHeightCm + kHipDropCm + 0.95 * kMaxReachCm - 3;
+  const double bounce_cm = 2.0, dip_cm = run ? kRunStanceDipCm : 4.0;
+
+  // Hips height at time u (cycles): a walking bounce, or for flight gaits a
+  // dip during each contact and an arc of flight_cm in each flight.
+  auto hips_height = [&](double u) {
+    const double phase = u - std::floor(u);
+    if (!spec.flight) return walk_base + bounce_cm * std::cos(4 * kPi * (phase - 0.3));
+    for (size_t i = 0; i < any_contact.size(); ++i) {
+      const Interval& c = any_contact[i];
+      if (u >= c.start && u < c.end) return flight_base - dip_cm * std::sin(kPi * (u - c.start) / (c.end - c.start));
+      if (i + 1 < any_contact.size() && u >= c.end && u < any_contact[i + 1].start) {
+        return flight_base + p.flight_cm * std::sin(kPi * (u - c.end) / (any_contact[i + 1].start - c.end));
+      }
+    }
+    return flight_base;
+  };
+  auto hip_joint_at = [&](double u, double sx) {
+    Eigen::Vector3d h = hips_ground(u) + Eigen::Vector3d(kHipHalfWidthCm * sx, -kHipDropCm, 0);
+    h.y() += hips_height(u);
+    return h;
+  };
+
+  // Run stance: the flat foot's ankle where it landed; its toe joint stays on
+  // the ground while the heel rolls up by pitch q (toes down), the ankle
+  // turning about the toe:  ankle(q) = toe + (0, a cos q + f sin q, a sin q - f cos q),
+  // a = ankle height, f = kToeForwardCm. q grows from 0 at kRunHeelOffStart of
+  // the stance to kRunPushOffDeg at take-off, and further where the hip is
+  // more than kRunReachCm from the ankle (the leg reaches by rolling the foot).
+  auto run_plant = [&](const Interval& c, double sx) {
+    Eigen::Vector3d a = hips_ground(c.start) + Eigen::Vector3d(spec.foot_lateral_cm * sx, 0, touchdown_lead);
+    a.y() = kAnkleHeightCm;
+    return a;
+  };
+  auto run_stance = [&](const Interval& c, double u, double sx, double* pitch_deg) {
+    const Eigen::Vector3d flat = run_plant(c, sx);
+    const Eigen::Vector3d toe = flat + Eigen::Vector3d(0, -kAnkleHeightCm, kToeForwardCm);
+    const Eigen::Vector3d hip = hip_joint_at(u, sx);
+    const double s = Clamp((u - c.start) / (c.end - c.start), 0, 1);
+    auto ankle_at = [&](double q_deg) {
+      const double q = q_deg / kDeg;
+      return Eigen::Vector3d(toe + Eigen::Vector3d(0, kAnkleHeightCm * std::cos(q) + kToeForwardCm * std::sin(q),
+                                                   kAnkleHeightCm * std::sin(q) - kToeForwardCm * std::cos(q)));
+    };
+    constexpr double kMaxPitchDeg = 80, kPitchStepDeg = 0.25;
+    double q = kRunPushOffDeg * Clamp((s - kRunHeelOffStart) / (1 - kRunHeelOffStart), 0, 1);
+    while (q < kMaxPitchDeg && (ankle_at(q) - hip).norm() > kRunReachCm) q += kPitchStepDeg;
+    *pitch_deg = q;
+    return ankle_at(q);
+  };
 
   const int spine = m.FindJoint("Spine");
   const int leg[2][3] = {{m.FindJoint("UpperLeg_L"), m.FindJoint("LowerLeg_L"), m.FindJoint("Foot_L")},
@@ -274,22 +377,7 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
     const double u = f / fps / p.cycle_s;  // Time in cycles.
     const double phase = u - std::floor(u);
 
-    // Hips height.
-    double hips_y = walk_base + bounce_cm * std::cos(4 * kPi * (phase - 0.3));
-    if (spec.flight) {
-      hips_y = flight_base;
-      for (size_t i = 0; i < any_contact.size(); ++i) {
-        const Interval& c = any_contact[i];
-        if (u >= c.start && u < c.end) {
-          hips_y = flight_base - dip_cm * std::sin(kPi * (u - c.start) / (c.end - c.start));
-          break;
-        }
-        if (i + 1 < any_contact.size() && u >= c.end && u < any_contact[i + 1].start) {
-          hips_y = flight_base + p.flight_cm * std::sin(kPi * (u - c.end) / (any_contact[i + 1].start - c.end));
-          break;
-        }
-      }
-    }
+    const double hips_y = hips_height(u);
     const double rise = std::max(0.0, hips_y - flight_base) * (spec.flight ? 1.0 : 0.0);
     Eigen::Vector3d hips_pos = hips_ground(u);
     hips_pos.y() = hips_y;
@@ -318,6 +406,34 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
         // The free leg of a hop: held bent, foot behind and up, swinging a little.
         ankle = hip_joint + Eigen::Vector3d(0, -52, -22 + 6 * std::sin(2 * kPi * phase));
         toe_down = 30;
+      } else if (run) {
+        bool found = false;
+        for (size_t i = 0; i + 1 < cs.size() && !found; ++i) {
+          if (u >= cs[i].start && u < cs[i].end) {
+            ankle = run_stance(cs[i], u, sx, &toe_down);
+            found = true;
+          } else if (u >= cs[i].end && u < cs[i + 1].start) {
+            // Swing from take-off (toes down) to the next flat landing. The
+            // travel is eased on a delayed clock w = s^d, so the foot stays
+            // behind the body early on and overtakes the hips late (then draws
+            // back a little before landing). The lift rises to lift_cm at
+            // s = peak (the heel high behind the body) and falls off faster:
+            //   lift(s) = sin(pi/2 s/peak) for s < peak, else cos^2(pi/2 (s-peak)/(1-peak)).
+            double takeoff_pitch = 0;
+            const Eigen::Vector3d from = run_stance(cs[i], cs[i].end, sx, &takeoff_pitch);
+            const Eigen::Vector3d to = run_plant(cs[i + 1], sx);
+            const double s = (u - cs[i].end) / (cs[i + 1].start - cs[i].end);
+            const double ease = 0.5 - 0.5 * std::cos(kPi * std::pow(s, p.swing_delay));
+            ankle = from + ease * (to - from);
+            const double fall = std::cos(0.5 * kPi * (s - kRunSwingPeak) / (1 - kRunSwingPeak));
+            ankle.y() += p.lift_cm * (s < kRunSwingPeak ? std::sin(0.5 * kPi * s / kRunSwingPeak) : fall * fall) +
+                         kRunLandingClearanceCm * std::sin(kPi * s);
+            // Toes down after push-off, the foot level at landing.
+            toe_down = (1 - s) * (1 - s) * (takeoff_pitch + 2 * kRunPushOffDeg * s);
+            found = true;
+          }
+        }
+        if (!found) ankle = run_plant(cs.front(), sx);
       } else {
         bool found = false;
         for (size_t i = 0; i + 1 < cs.size() && !found; ++i) {
@@ -349,7 +465,8 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
     }
 
     // Arms: swing opposite to the legs (hop, side gaits: both together),
-    // abduction outwards, elbows a little bent (more on the forward swing).
+    // abduction outwards, elbows a little bent (more on the forward swing);
+    // a run keeps the elbows near a right angle and swings further back.
     for (int side = 0; side < 2; ++side) {
       const double sx = side == 0 ? 1 : -1;
       double swing = 0, raise = p.arm_raise_deg;
@@ -361,7 +478,9 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
         // Left leg forward at phase 0 brings the right arm forward.
         swing = (side == 0 ? -1 : 1) * p.arm_swing_deg * std::cos(2 * kPi * phase);
       }
-      const double elbow = 8 + 17 * Clamp(swing / std::max(1.0, p.arm_swing_deg), 0, 1);
+      const double forward = Clamp(swing / std::max(1.0, p.arm_swing_deg), 0, 1);
+      const double elbow = run ? kRunElbowDeg + kRunElbowSwingDeg * forward : 8 + 17 * forward;
+      if (run) swing -= kRunArmBackDeg;
       // Forward swing is Rx(-swing); outward raise is Rz(+raise) on the left, Rz(-raise) on the right.
       rot(row, arm[side][0], sx * raise, -swing);
       rot(row, arm[side][1], 0, -elbow);

@@ -1,5 +1,6 @@
 // Procedural motion for the thesis's actions that the mocap lacks (§4.3.1:
-// Skip, Line-walk, Hop, March, Side-walk, Side-skip; plus Walk for reference),
+// Skip, Line-walk, Hop, March, Side-walk, Side-skip; plus Walk for reference
+// and Run, for models made without any mocap),
 // built as a BvhMotion on a simple Y-up skeleton whose joint names match
 // mocap-bandai, so FigureRenderer draws it unchanged.
 //
@@ -13,6 +14,16 @@
 // Coordinates: centimetres, Y up, the person faces +Z, their left is +X.
 // Forward actions travel along +Z, side actions along +X (to the left).
 // Cycle durations default to the ranges of the thesis's Table 4.1.
+//
+// Run (the thesis's Run: Table 4.1 gives 0.70-0.93 s a cycle; the rest from
+// running biomechanics): each foot is in stance 32% of a 0.64-0.86 s cycle,
+// so both feet are off the ground twice a cycle (flight); stride about
+// 2.0-2.9 m per cycle; the stance foot lands flat ahead of
+// the hips and rolls onto its toes behind them (the toes stay put: no
+// sliding); the swinging heel rises high behind the body before the knee
+// drives forward; elbows bent about 90 degrees swing forward and back; the
+// spine leans forward about 9 degrees; the hips are lowest at mid-stance and
+// highest in flight.
 #pragma once
 
 #include <cstdint>
@@ -24,9 +35,9 @@
 
 namespace vidx {
 
-enum class GaitKind { kWalk, kMarch, kLineWalk, kHop, kSkip, kSideWalk, kSideSkip };
+enum class GaitKind { kWalk, kMarch, kLineWalk, kHop, kSkip, kSideWalk, kSideSkip, kRun };
 
-// "walk", "march", "line-walk", "hop", "skip", "side-walk", "side-skip".
+// "walk", "march", "line-walk", "hop", "skip", "side-walk", "side-skip", "run".
 const char* GaitKindName(GaitKind kind);
 // Parses a name of GaitKindName; false if unknown.
 bool ParseGaitKind(const std::string& name, GaitKind* kind);
@@ -43,6 +54,8 @@ struct GaitParameters {
   double arm_swing_deg = 0;    // Shoulder swing amplitude, degrees.
   double arm_raise_deg = 0;    // Shoulder abduction (arms out), degrees.
   double lean_deg = 0;         // Forward lean of the spine, degrees.
+  double swing_delay = 0;      // Run: exponent d of the swing foot's travel clock s^d (1 = plain ease;
+                               // larger keeps the heel behind the body longer).
 };
 
 // Draws the parameters of one performance of `kind` from `seed`; `performer`

@@ -103,6 +103,68 @@ TEST(ProceduralMotionTest, FlightGaitsLeaveTheGround) {
   }
 }
 
+// The run: flight phases, stance per foot about a third of the cycle, the
+// toes planted without sliding while the heel rolls up, ground speed and
+// cycle in range, the heel high behind the body in swing, elbows bent.
+TEST(ProceduralMotionTest, RunHasFlightPlantedToesAndRunningShape) {
+  for (int performer = 0; performer < 6; ++performer) {
+    const GaitParameters params = SampleGaitParameters(GaitKind::kRun, 40 + performer, performer);
+    EXPECT_GE(params.cycle_s, 0.6);
+    EXPECT_LE(params.cycle_s, 0.9);
+    EXPECT_GE(params.stride_cm, 200.0);
+    EXPECT_LE(params.stride_cm, 350.0);
+    EXPECT_GE(params.lift_cm, 25.0);
+    EXPECT_GE(params.lean_deg, 5.0);
+    EXPECT_LE(params.lean_deg, 15.0);
+    constexpr double kFps = 120, kSeconds = 3;
+    const BvhMotion m = MakeGaitMotion(GaitKind::kRun, params, kSeconds, kFps);
+    const int hips = m.FindJoint("Hips");
+    const int toes[2] = {m.FindJoint("Toes_L"), m.FindJoint("Toes_R")};
+    const int ankles[2] = {m.FindJoint("Foot_L"), m.FindJoint("Foot_R")};
+    const int upper_arm = m.FindJoint("LowerArm_L"), shoulder = m.FindJoint("UpperArm_L"), hand = m.FindJoint("Hand_L");
+    int flight = 0, stance[2] = {0, 0};
+    double max_slide = 0, heel_behind_cm = 0, min_elbow = 180, max_elbow = 0;
+    BvhPose previous = ForwardKinematics(m, 0);
+    for (int f = 1; f < m.frame_count(); ++f) {
+      const BvhPose pose = ForwardKinematics(m, f);
+      bool airborne = true;
+      for (int side = 0; side < 2; ++side) {
+        const Eigen::Vector3d toe = pose.positions[toes[side]], toe0 = previous.positions[toes[side]];
+        if (toe.y() < 0.1) {
+          airborne = false;
+          ++stance[side];
+          if (toe0.y() < 0.1) max_slide = std::max(max_slide, (toe - toe0).norm());
+        }
+        const Eigen::Vector3d ankle = pose.positions[ankles[side]];
+        if (ankle.z() < pose.positions[hips].z() - 15) heel_behind_cm = std::max(heel_behind_cm, ankle.y());
+      }
+      flight += airborne;
+      const Eigen::Vector3d upper = pose.positions[upper_arm] - pose.positions[shoulder];
+      const Eigen::Vector3d fore = pose.positions[hand] - pose.positions[upper_arm];
+      const double elbow = std::acos(upper.normalized().dot(fore.normalized())) * 180 / 3.14159265358979;
+      min_elbow = std::min(min_elbow, elbow);
+      max_elbow = std::max(max_elbow, elbow);
+      previous = pose;
+    }
+    const double frames = m.frame_count() - 1;
+    const double travel = ForwardKinematics(m, m.frame_count() - 1).positions[hips].z() -
+                          ForwardKinematics(m, 0).positions[hips].z();
+    const std::string who = "performer " + std::to_string(performer);
+    EXPECT_GT(flight / frames, 0.25) << who;  // Two flights of 18% of the cycle each.
+    EXPECT_LT(flight / frames, 0.45) << who;
+    for (int side = 0; side < 2; ++side) {
+      EXPECT_GT(stance[side] / frames, 0.28) << who;
+      EXPECT_LT(stance[side] / frames, 0.40) << who;
+    }
+    EXPECT_LT(max_slide, 0.2) << who;             // cm per 1/120 s; the hips move ~3 cm.
+    EXPECT_GT(travel / kSeconds, 250.0) << who;    // Ground speed, cm/s.
+    EXPECT_LT(travel / kSeconds, 450.0) << who;
+    EXPECT_GT(heel_behind_cm, 30.0) << who;        // Ankle this high while behind the hips (a jog's ~35 cm).
+    EXPECT_GT(min_elbow, 80.0) << who;             // Elbow flexion, degrees.
+    EXPECT_LT(max_elbow, 125.0) << who;
+  }
+}
+
 TEST(ProceduralMotionTest, RendersWithTheThesisViews) {
   MocapDatasetOptions options;
   options.max_seconds = 1.0;

@@ -1,0 +1,119 @@
+// Development tool: prints every sliding window of every stored pedestrian
+// track of an indexed video (nearest label, distance, margin, energy, speed)
+// for tuning the segmenter options. Not installed.
+//   vidx_segment_dev INDEX.db VIDEO_ID MODEL.vidxmodel [--actions.* ...] [--csv]
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+
+#include "core/options.h"
+#include "db/index_db.h"
+#include "indexer/video_source.h"
+#include "recognizer/action_model.h"
+#include "recognizer/track_segmenter.h"
+#include "recognizer/feature_image.h"
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+int main(int argc, char** argv) {
+  using namespace vidx;
+  std::string db_path, model_path;
+  int64_t video_id = 0;
+  SegmenterOptions options;
+  bool csv = false;
+  std::string dump;
+  int64_t dump_track = 1;
+  CLI::App app{"print the sliding windows of every track"};
+  app.add_option("db", db_path)->required();
+  app.add_option("video_id", video_id)->required();
+  app.add_option("model", model_path)->required();
+  app.add_flag("--csv", csv);
+  app.add_option("--dump", dump, "write a PNG mosaic of the feature images of --track to this file");
+  app.add_option("--track", dump_track);
+  ForEachOption(options, [&](const std::string& name, auto& value, const char* doc) {
+    app.add_option("--" + name, value, doc)->capture_default_str();
+  }, "actions.");
+  CLI11_PARSE(app, argc, argv);
+  auto db = IndexDb::Open(db_path, IndexDb::Mode::kReadOnly);
+  if (!db.ok()) { std::cerr << db.status().ToString() << "\n"; return 1; }
+  std::ifstream in(model_path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  auto model = ParseActionModel(ss.str());
+  if (!model.ok()) { std::cerr << model.status().ToString() << "\n"; return 1; }
+  WindowClassifier classifier(*model);
+  auto videos = (*db)->ListVideos();
+  std::string path;
+  double fps = 25;
+  for (const auto& v : *videos) if (v.id == video_id) { path = v.info.path; fps = v.info.fps; }
+  TrackFilter f;
+  f.video_ids = {video_id};
+  f.kind = kTrackKindPedestrian;
+  std::vector<Track> tracks;
+  const auto records = (*db)->ListTracks(f);
+  for (const auto& r : *records) {
+    Track t;
+    t.local_id = r.local_id;
+    t.kind = r.kind;
+    t.points = *(*db)->LoadTrackPoints(r.id);
+    tracks.push_back(std::move(t));
+  }
+  auto source = VideoSource::Open(path);
+  if (!source.ok()) { std::cerr << source.status().ToString() << "\n"; return 1; }
+  TrackSegmenter segmenter(classifier, options, tracks, fps);
+  DecodedFrame frame;
+  FeatureImageExtractor extractor(model->options.feature);
+  const Track* dumped = nullptr;
+  for (const Track& t : tracks) if (t.local_id == dump_track) dumped = &t;
+  std::vector<cv::Mat> tiles;
+  while ((*source)->Read(&frame) && frame.index <= segmenter.last_needed_frame()) {
+    segmenter.AddFrame(frame.bgr, frame.index);
+    if (dump.empty() || dumped == nullptr) continue;
+    extractor.Update(frame.bgr);
+    for (const TrackPoint& p : dumped->points) {
+      if (p.frame_index != frame.index) continue;
+      cv::Mat f = extractor.Extract(p.box, p.box.h);
+      if (f.empty()) break;
+      cv::Mat g, crop;
+      cv::resize(f, g, cv::Size(50, 62), 0, 0, cv::INTER_AREA);
+      g.convertTo(g, CV_8U, 255);
+      const BoxPx fb = FeatureBox(p.box, model->options.feature, p.box.h);
+      cv::Rect r(cv::Point(std::max(0, (int)fb.x), std::max(0, (int)fb.y)),
+                 cv::Point(std::min(frame.bgr.cols, (int)(fb.x + fb.w)), std::min(frame.bgr.rows, (int)(fb.y + fb.h))));
+      cv::cvtColor(frame.bgr(r), crop, cv::COLOR_BGR2GRAY);
+      cv::resize(crop, crop, cv::Size(50, 62));
+      cv::Mat pair;
+      cv::vconcat(crop, g, pair);
+      tiles.push_back(pair);
+    }
+  }
+  if (!tiles.empty()) {
+    const int cols = 20;
+    std::vector<cv::Mat> rows;
+    for (size_t i = 0; i < tiles.size(); i += cols) {
+      std::vector<cv::Mat> row(tiles.begin() + i, tiles.begin() + std::min(tiles.size(), i + cols));
+      while (row.size() < static_cast<size_t>(cols)) row.push_back(cv::Mat::zeros(tiles[0].size(), CV_8U));
+      cv::Mat r;
+      cv::hconcat(row, r);
+      rows.push_back(r);
+      if (rows.size() >= 6) break;
+    }
+    cv::Mat mosaic;
+    cv::vconcat(rows, mosaic);
+    cv::imwrite(dump, mosaic);
+  }
+  const auto segments = segmenter.Finish();
+  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s\n" : "");
+  for (const auto& [track, windows] : segmenter.windows()) {
+    for (const WindowResult& w : windows) {
+      std::cout << track << (csv ? "," : " ") << w.first_frame << (csv ? "," : "-") << w.last_frame << (csv ? "," : " ")
+                << w.label << (csv ? "," : " ") << w.nearest << (csv ? "," : " d=") << w.distance << (csv ? "," : " m=")
+                << w.margin << (csv ? "," : " s=") << w.score << (csv ? "," : " e=") << w.energy << (csv ? "," : " v=")
+                << w.speed_h_s << "\n";
+    }
+  }
+  std::cerr << segments.size() << " segments\n";
+  return 0;
+}

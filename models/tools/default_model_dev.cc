@@ -1,0 +1,228 @@
+// vidx_default_model_dev: measures the default action model (models/README.md).
+//   vidx_default_model_dev [--model build/models/default.vidxmodel | --train] [--mocap ../shared/data/mocap-bandai]
+// Classifies (1) held-out procedural walk/run clips (other performers and
+// appearance seed than training), (2) mocap-bandai takes rendered at the
+// model's frame rate (side view; walk, run, dash = run, and other actions),
+// whole clips and 1.5-s windows, and prints accuracy per classifier and the
+// distribution of the primary classifier's best distance and margin
+// (second best - best) for the rejection threshold. --train makes the model
+// in-process from the DefaultModelOptions flags instead of loading it.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/options.h"
+#include "models/default_model.h"
+#include "recognizer/recognizer.h"
+
+namespace {
+
+struct Tally {
+  int total = 0;
+  std::map<std::string, int> correct;  // By classifier name.
+  std::vector<double> best, margin;    // Primary classifier.
+  std::map<std::string, int> predicted;
+};
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  const size_t hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+// The label a clip of `truth` should get from a walk/run model ("" = none: a rejection case).
+std::string Expected(const std::string& truth) {
+  if (truth == "dash") return "run";
+  if (truth == "walk" || truth == "run") return truth;
+  return "";
+}
+
+void Add(const vidx::Classification& c, const std::string& truth, Tally* t) {
+  ++t->total;
+  const std::string expected = Expected(truth);
+  for (vidx::ClassifierKind kind : {vidx::ClassifierKind::kMinimumDistance, vidx::ClassifierKind::kMinimumAverageDistance,
+                                    vidx::ClassifierKind::kMinimumDistanceToAverage}) {
+    if (!c.Ranked(kind).empty() && c.Ranked(kind).front().label == expected) ++t->correct[vidx::ClassifierName(kind)];
+  }
+  const auto& r = c.Ranked();
+  t->best.push_back(r.front().distance);
+  t->margin.push_back(r.size() > 1 ? r[1].distance - r[0].distance : NAN);
+  ++t->predicted[r.front().label];
+}
+
+void Print(const std::string& name, const Tally& t, bool accuracy) {
+  std::printf("%-34s n %4d", name.c_str(), t.total);
+  if (accuracy) {
+    for (const char* k : {"md", "mad", "mda"}) {
+      const auto it = t.correct.find(k);
+      std::printf("  %s %5.1f%%", k, 100.0 * (it == t.correct.end() ? 0 : it->second) / std::max(1, t.total));
+    }
+  }
+  std::printf("  | best min %.3f med %.3f p10 %.3f p90 %.3f | margin min %.3f med %.3f p10 %.3f p90 %.3f |", Quantile(t.best, 0),
+              Quantile(t.best, 0.5), Quantile(t.best, 0.1), Quantile(t.best, 0.9), Quantile(t.margin, 0), Quantile(t.margin, 0.5),
+              Quantile(t.margin, 0.1), Quantile(t.margin, 0.9));
+  for (const auto& [label, n] : t.predicted) std::printf(" %s:%d", label.c_str(), n);
+  std::printf("\n");
+}
+
+// Classifies the whole clip and its windows of `window` frames every `step` frames.
+void ClassifyClip(const vidx::ActionRecognizer& recognizer, const vidx::LabelledClip& clip, int window, int step,
+                  Tally* whole, Tally* windows, bool verbose = false) {
+  vidx::StatusOr<vidx::Classification> c = recognizer.Classify(clip);
+  if (!c.ok()) {
+    std::fprintf(stderr, "%s: %s\n", clip.source.c_str(), c.status().ToString().c_str());
+    return;
+  }
+  if (verbose) {
+    std::printf("%-50s %-12s ->", clip.source.c_str(), clip.label.c_str());
+    for (const vidx::RankedLabel& r : c->Ranked()) std::printf(" %s %.3f", r.label.c_str(), r.distance);
+    std::printf("\n");
+  }
+  Add(*c, clip.label, whole);
+  const int n = static_cast<int>(clip.frames.size());
+  for (int first = 0; first + window <= n; first += step) {
+    vidx::LabelledClip w;
+    w.label = clip.label;
+    w.fps = clip.fps;
+    w.source = clip.source;
+    w.frames.assign(clip.frames.begin() + first, clip.frames.begin() + first + window);
+    w.boxes.assign(clip.boxes.begin() + first, clip.boxes.begin() + first + window);
+    vidx::StatusOr<vidx::Classification> cw = recognizer.Classify(w);
+    if (cw.ok()) Add(*cw, clip.label, windows);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Measure vidx's default action model on held-out procedural and rendered mocap clips"};
+  std::string model_path = VIDX_DEFAULT_MODEL_PATH, mocap_dir = VIDX_DEFAULT_MOCAP_DIR;
+  bool train = false, verbose = false;
+  int heldout_performers = 10, heldout_first = 1000, window_frames = 15, window_step = 5;
+  uint64_t heldout_seed = 99;
+  std::string real_labels = "walk,run,dash";
+  // walk-left / walk-right are forward walks turned towards the camera
+  // (synth/README.md), so they are walks here: --extra-labels reports them apart.
+  std::string other_labels = "bow,wave-right-hand,wave-both-hands,raise-up-both-hands,walk-back,bye,byebye";
+  std::string extra_labels = "walk-left,walk-right";
+  vidx::DefaultModelOptions options;
+  std::vector<double> thresholds = {2.2, 2.25, 2.3, 2.35, 2.4};
+  app.add_option("--thresholds", thresholds, "best distances at which to report the accepted shares");
+  app.add_option("--model", model_path, "model file to measure");
+  app.add_flag("--verbose", verbose, "print every mocap clip's ranking");
+  app.add_flag("--train", train, "train the model in-process from the DefaultModelOptions flags instead");
+  app.add_option("--mocap", mocap_dir, "mocap-bandai folder ('' = skip the real-motion part)");
+  app.add_option("--heldout-performers", heldout_performers, "held-out procedural performers per label");
+  app.add_option("--heldout-first", heldout_first, "first held-out performer id");
+  app.add_option("--heldout-seed", heldout_seed, "appearance seed of the held-out clips");
+  app.add_option("--real-labels", real_labels, "mocap labels that should be walk / run (dash counts as run)");
+  app.add_option("--other-labels", other_labels, "mocap labels of other actions (rejection statistics)");
+  app.add_option("--extra-labels", extra_labels, "mocap labels reported on their own only");
+  app.add_option("--window-frames", window_frames, "frames of a short window (1.5 s at 10 fps)");
+  app.add_option("--window-step", window_step, "frames between window starts");
+  vidx::ForEachOption(options, [&](const std::string& name, auto& field, const char* doc) {
+    app.add_option("--" + name, field, doc);
+  });
+  CLI11_PARSE(app, argc, argv);
+
+  const auto start = std::chrono::steady_clock::now();
+  vidx::StatusOr<vidx::ActionModel> model = vidx::Status::NotFound("no model");
+  if (train) {
+    model = vidx::MakeDefaultModel(options);
+  } else {
+    std::ifstream in(model_path, std::ios::binary);
+    if (!in) {
+      std::fprintf(stderr, "cannot open %s\n", model_path.c_str());
+      return 1;
+    }
+    model = vidx::ParseActionModel(std::string(std::istreambuf_iterator<char>(in), {}));
+  }
+  if (!model.ok()) {
+    std::fprintf(stderr, "%s\n", model.status().ToString().c_str());
+    return 1;
+  }
+  std::printf("model: %zu references, %d eigenvectors, fps %.1f (%.1f s)\n", model->references.size(), model->num_eigenvectors(),
+              model->options.fps, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  const vidx::ActionRecognizer recognizer(*model);
+  const double fps = model->options.fps > 0 ? model->options.fps : options.clips.fps;
+
+  // (1) Held-out procedural clips.
+  vidx::DefaultModelOptions heldout = options;
+  heldout.first_performer = heldout_first;
+  heldout.performers = heldout_performers;
+  heldout.takes = 1;
+  heldout.clips.seed = heldout_seed;
+  heldout.clips.fps = fps;
+  vidx::StatusOr<std::vector<vidx::LabelledClip>> clips = vidx::RenderProceduralClips(heldout);
+  if (!clips.ok()) {
+    std::fprintf(stderr, "%s\n", clips.status().ToString().c_str());
+    return 1;
+  }
+  std::map<std::string, Tally> whole, windows;
+  for (const vidx::LabelledClip& clip : *clips) {
+    ClassifyClip(recognizer, clip, window_frames, window_step, &whole["procedural " + clip.label], &windows["procedural " + clip.label]);
+  }
+
+  // (2) Rendered mocap (side view for travelling takes, front for in-place ones).
+  if (!mocap_dir.empty()) {
+    vidx::MocapDatasetOptions render;
+    render.fps = fps;
+    render.labels = real_labels + "," + other_labels + (extra_labels.empty() ? "" : "," + extra_labels);
+    render.procedural_performers = 0;
+    const vidx::Status status = vidx::ForEachMocapClip(mocap_dir, render, {}, [&](vidx::MocapClip&& rendered) {
+      const bool extra = ("," + extra_labels + ",").find("," + rendered.label + ",") != std::string::npos;
+      const std::string group = extra ? "mocap extra" : Expected(rendered.label).empty() ? "mocap other" : "mocap " + rendered.label;
+      const std::string label = rendered.label;
+      vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(rendered));
+      ClassifyClip(recognizer, clip, window_frames, window_step, &whole[group], &windows[group], verbose);
+      ClassifyClip(recognizer, clip, window_frames, window_step, &whole["mocap " + label + " (each)"],
+                   &windows["mocap " + label + " (each)"]);
+      return true;
+    });
+    if (!status.ok()) std::fprintf(stderr, "mocap: %s\n", status.ToString().c_str());
+  }
+  std::printf("primary classifier: %s\n", model->options.classifier.method.c_str());
+  std::printf("-- whole clips (%.0f s at %.0f fps)\n", options.clips.max_seconds, fps);
+  for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos);
+  std::printf("-- windows of %d frames every %d\n", window_frames, window_step);
+  for (const auto& [name, t] : windows) Print(name, t, name.find("other") == std::string::npos);
+  // Rejection by a threshold on the primary classifier's best distance:
+  // accepted share of real walk/run/dash vs of other actions.
+  for (const auto* set : {&whole, &windows}) {
+    std::vector<double> real, other;
+    for (const char* g : {"mocap walk", "mocap run", "mocap dash"}) {
+      const auto it = set->find(g);
+      if (it != set->end()) real.insert(real.end(), it->second.best.begin(), it->second.best.end());
+    }
+    const auto it = set->find("mocap other");
+    if (it != set->end()) other = it->second.best;
+    if (real.empty() || other.empty()) continue;
+    std::printf("-- best-distance threshold (%s): real walk/run/dash n %zu, other actions n %zu\n",
+                set == &whole ? "whole clips" : "windows", real.size(), other.size());
+    for (double q : {0.5, 0.8, 0.9, 0.95, 1.0}) {
+      const double t = Quantile(real, q);
+      const double kept = std::count_if(other.begin(), other.end(), [&](double d) { return d <= t; });
+      std::printf("threshold %.3f: keeps %5.1f%% of real walk/run, %5.1f%% of other actions\n", t, 100 * q,
+                  100 * kept / other.size());
+    }
+    for (double t : thresholds) {
+      const double kept_real = std::count_if(real.begin(), real.end(), [&](double d) { return d <= t; });
+      const double kept = std::count_if(other.begin(), other.end(), [&](double d) { return d <= t; });
+      std::printf("threshold %.3f: keeps %5.1f%% of real walk/run, %5.1f%% of other actions\n", t,
+                  100 * kept_real / real.size(), 100 * kept / other.size());
+    }
+  }
+  std::printf("total %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return 0;
+}

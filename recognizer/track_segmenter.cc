@@ -1,0 +1,492 @@
+#include "recognizer/track_segmenter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <numeric>
+
+#include "core/check.h"
+#include "core/options.h"
+#include "recognizer/manifold_distance.h"
+#include "recognizer/normalization.h"
+#include "recognizer/recognizer.h"
+
+namespace vidx {
+
+Status SegmenterOptions::Validate() const {
+  VIDX_RETURN_IF_ERROR(CheckRange("window_s", window_s, 0.1, 60.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("stride_s", stride_s, 0.01, window_s));
+  VIDX_RETURN_IF_ERROR(CheckRange("min_window_fraction", min_window_fraction, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("reject_distance", reject_distance, 0.0, 4.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("min_margin", min_margin, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("hysteresis_windows", hysteresis_windows, 1, 100));
+  VIDX_RETURN_IF_ERROR(CheckRange("min_segment_s", min_segment_s, 0.0, 3600.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("standing_speed_h_s", standing_speed_h_s, 0.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("standing_energy", standing_energy, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("height_window_s", height_window_s, 0.0, 60.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("max_fps_ratio", max_fps_ratio, 1.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("speed_gate", speed_gate, 0.0, 10.0));
+  return Status::Ok();
+}
+
+// ---------------------------------------------------------------------------
+// WindowClassifier
+
+namespace {
+
+ClassifierKind KindOf(const ActionModel& model) {
+  auto kind = ParseClassifierName(model.options.classifier.method);
+  return kind.ok() ? *kind : ClassifierKind::kMinimumDistanceToAverage;
+}
+
+}  // namespace
+
+WindowClassifier::WindowClassifier(const ActionModel& model) : model_(model), kind_(KindOf(model)) {
+  const NormalizationOptions& norm = model_.options.normalization;
+  basis_[0] = model_.eigenspace.basis;
+  // mirror(x) = P x for a symmetric permutation P, so Phi^T P x = (P Phi)^T x.
+  basis_[1] = MirrorStacked(basis_[0], norm.width_px, norm.height_px);
+  c_ = basis_[0].transpose() * model_.eigenspace.mean;
+  cc_ = c_.squaredNorm();
+  directional_ = DirectionalLabelFlags(model_);
+
+  std::vector<Eigen::MatrixXf> manifolds;
+  if (kind_ == ClassifierKind::kMinimumDistanceToAverage) {
+    for (size_t label = 0; label < model_.centroids.size(); ++label) {
+      if (model_.centroids[label].cols() == 0) continue;
+      manifolds.push_back(NormalizeColumns(model_.centroids[label]));
+      manifold_label_.push_back(static_cast<int>(label));
+    }
+  } else {
+    for (const ReferenceManifold& reference : model_.references) {
+      manifolds.push_back(NormalizeColumns(reference.points));
+      manifold_label_.push_back(reference.label_index);
+    }
+  }
+  VIDX_CHECK(!manifolds.empty()) << "model without manifolds";
+  int total = 0;
+  for (const Eigen::MatrixXf& m : manifolds) {
+    manifold_start_.push_back(total);
+    total += static_cast<int>(m.cols());
+  }
+  manifold_start_.push_back(total);
+  units_.resize(basis_[0].cols(), total);
+  for (size_t k = 0; k < manifolds.size(); ++k) {
+    units_.middleCols(manifold_start_[k], manifolds[k].cols()) = manifolds[k];
+  }
+  uc_ = units_.transpose() * c_;
+
+  std::vector<std::vector<double>> speeds(model_.labels.size());
+  for (const ReferenceManifold& reference : model_.references) {
+    if (reference.speed_h_s >= 0) speeds[reference.label_index].push_back(reference.speed_h_s);
+  }
+  for (size_t label = 0; label < speeds.size(); ++label) {
+    std::vector<double>& v = speeds[label];
+    if (v.empty()) continue;
+    const size_t k = v.size() / 10;
+    std::nth_element(v.begin(), v.begin() + k, v.end());
+    slow_speed_[model_.labels[label]] = v[k];
+  }
+}
+
+double WindowClassifier::SlowSpeed(const std::string& label) const {
+  auto it = slow_speed_.find(label);
+  return it == slow_speed_.end() ? -1.0 : it->second;
+}
+
+WindowClassifier::FrameProjection WindowClassifier::ProjectFrame(const Eigen::VectorXf& x) const {
+  VIDX_CHECK(x.size() == basis_[0].rows()) << "feature image has " << x.size() << " values, model "
+                                           << basis_[0].rows();
+  FrameProjection p;
+  const int orientations = model_.options.direction.mirror_leftward ? 2 : 1;
+  for (int o = 0; o < orientations; ++o) {
+    const Eigen::VectorXf a = basis_[o].transpose() * x;  // Phi^T x, before mean removal (4.8).
+    p.dots[o] = units_.transpose() * a;
+    p.aa[o] = a.squaredNorm();
+    p.ac[o] = a.dot(c_);
+  }
+  p.xx = x.squaredNorm();
+  p.energy = x.size() > 0 ? x.mean() : 0;
+  return p;
+}
+
+std::vector<RankedLabel> WindowClassifier::Rank(const std::vector<const FrameProjection*>& frames,
+                                                bool mirrored) const {
+  VIDX_CHECK(!frames.empty()) << "empty window";
+  const double T = static_cast<double>(frames.size());
+  // Magnitude normalisation (§4.2.1): x / s with s = |X| / sqrt(T).
+  double inv_s = 1;
+  if (model_.options.normalization.magnitude) {
+    double xx = 0;
+    for (const FrameProjection* f : frames) xx += f->xx;
+    const double s = std::sqrt(xx / T);
+    inv_s = s > 0 ? 1.0 / s : 0.0;  // An all-zero window stays zero.
+  }
+  const int num_manifolds = static_cast<int>(manifold_label_.size());
+  const int N = num_points();
+  std::vector<double> row_sum(num_manifolds, 0.0);  // sum_t min_j |p_t - u_j| per manifold.
+  std::vector<float> column_min(N, std::numeric_limits<float>::infinity());
+  for (const FrameProjection* f : frames) {
+    for (int k = 0; k < num_manifolds; ++k) {
+      const int o = mirrored && !directional_[manifold_label_[k]] ? 1 : 0;
+      const double norm2 = f->aa[o] * inv_s * inv_s - 2 * f->ac[o] * inv_s + cc_;
+      const double norm = std::sqrt(std::max(0.0, norm2));
+      const float* dots = f->dots[o].data();
+      float best = std::numeric_limits<float>::infinity();
+      for (int j = manifold_start_[k]; j < manifold_start_[k + 1]; ++j) {
+        float d = 1;  // A zero point is at distance 1 from any unit point.
+        if (norm > 1e-12) {
+          const double dot = (dots[j] * inv_s - uc_[j]) / norm;
+          d = static_cast<float>(std::sqrt(std::max(0.0, 2.0 - 2.0 * dot)));
+        }
+        best = std::min(best, d);
+        column_min[j] = std::min(column_min[j], d);
+      }
+      row_sum[k] += best;
+    }
+  }
+  // (4.10): D = d(test, ref) + d(ref, test).
+  std::vector<double> distance(num_manifolds);
+  for (int k = 0; k < num_manifolds; ++k) {
+    double back = 0;
+    for (int j = manifold_start_[k]; j < manifold_start_[k + 1]; ++j) back += column_min[j];
+    distance[k] = row_sum[k] / T + back / (manifold_start_[k + 1] - manifold_start_[k]);
+  }
+  // Per label: MD the nearest manifold, MAD the mean, MDA the centroid's (§4.2.3.2).
+  const size_t num_labels = model_.labels.size();
+  std::vector<double> best(num_labels, std::numeric_limits<double>::infinity());
+  std::vector<double> sum(num_labels, 0.0);
+  std::vector<int> count(num_labels, 0);
+  for (int k = 0; k < num_manifolds; ++k) {
+    const int label = manifold_label_[k];
+    best[label] = std::min(best[label], distance[k]);
+    sum[label] += distance[k];
+    ++count[label];
+  }
+  std::vector<RankedLabel> ranked;
+  for (size_t label = 0; label < num_labels; ++label) {
+    if (count[label] == 0) continue;
+    const double d = kind_ == ClassifierKind::kMinimumAverageDistance ? sum[label] / count[label] : best[label];
+    ranked.push_back(RankedLabel{model_.labels[label], d});
+  }
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [](const RankedLabel& a, const RankedLabel& b) { return a.distance < b.distance; });
+  return ranked;
+}
+
+// ---------------------------------------------------------------------------
+// TrackSegmenter
+
+struct TrackSegmenter::TrackState {
+  const Track* track = nullptr;
+  std::vector<double> heights;  // Feature box height per point, px.
+  size_t cursor = 0;            // Next point to look at.
+  struct Entry {
+    int point = 0;
+    WindowClassifier::FrameProjection projection;
+  };
+  std::deque<Entry> ring;       // The last window_frames_ feature frames.
+  int since_window = 0;         // Feature frames since the last window was classified.
+  int feature_frames = 0;
+  std::vector<WindowResult> windows;
+};
+
+TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options,
+                               const std::vector<Track>& tracks, double video_fps)
+    : classifier_(classifier), options_(options), extractor_(classifier.model().options.feature) {
+  const Status status = options.Validate();
+  VIDX_CHECK(status.ok()) << status.ToString();
+  VIDX_CHECK(video_fps > 0) << "video fps must be > 0";
+  const double model_fps = classifier_.model().options.fps;
+  if (model_fps > 0 && video_fps > options_.max_fps_ratio * model_fps) {
+    step_ = std::max(1, static_cast<int>(std::lround(video_fps / model_fps)));
+  }
+  sampled_fps_ = video_fps / step_;
+  window_frames_ = std::max(2, static_cast<int>(std::lround(options_.window_s * sampled_fps_)));
+  stride_frames_ = std::max(1, static_cast<int>(std::lround(options_.stride_s * sampled_fps_)));
+  const int height_half = static_cast<int>(std::lround(0.5 * options_.height_window_s * video_fps));
+  for (const Track& track : tracks) {
+    if (track.points.empty()) continue;
+    auto state = std::make_unique<TrackState>();
+    state->track = &track;
+    // The feature box height: median box height over a centred window,
+    // steadier than one frame's box (arms, shadows, partial blobs).
+    const int n = static_cast<int>(track.points.size());
+    state->heights.resize(n);
+    std::vector<double> window;
+    for (int i = 0; i < n; ++i) {
+      window.clear();
+      for (int j = std::max(0, i - height_half); j <= std::min(n - 1, i + height_half); ++j) {
+        window.push_back(track.points[j].box.h);
+      }
+      std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
+      state->heights[i] = window[window.size() / 2];
+    }
+    last_needed_frame_ = std::max(last_needed_frame_, track.LastFrame());
+    starts_[track.FirstFrame()].push_back(state.get());
+    tracks_.push_back(std::move(state));
+  }
+}
+
+TrackSegmenter::~TrackSegmenter() = default;
+
+void TrackSegmenter::AddFrame(const cv::Mat& frame, int64_t frame_index) {
+  VIDX_CHECK(!finished_) << "AddFrame after Finish";
+  if (frame_index > last_needed_frame_ || frame_index % step_ != 0) return;
+  extractor_.Update(frame);
+  while (!starts_.empty() && starts_.begin()->first <= frame_index) {
+    for (TrackState* t : starts_.begin()->second) active_.push_back(t);
+    starts_.erase(starts_.begin());
+  }
+  const NormalizationOptions& norm = classifier_.model().options.normalization;
+  for (TrackState* t : active_) {
+    const std::vector<TrackPoint>& points = t->track->points;
+    while (t->cursor < points.size() && points[t->cursor].frame_index < frame_index) ++t->cursor;
+    if (t->cursor >= points.size() || points[t->cursor].frame_index != frame_index) continue;
+    const int point = static_cast<int>(t->cursor);
+    const double height = t->heights[point];
+    if (!extractor_.ready() || !(height >= 2)) continue;
+    const cv::Mat feature = extractor_.Extract(points[point].box, height);
+    const Eigen::VectorXf x = StackColumns(ResizeFeatureImage(feature, norm.width_px, norm.height_px));
+    t->ring.push_back(TrackState::Entry{point, classifier_.ProjectFrame(x)});
+    if (static_cast<int>(t->ring.size()) > window_frames_) t->ring.pop_front();
+    ++t->feature_frames;
+    ++t->since_window;
+    if (static_cast<int>(t->ring.size()) == window_frames_ &&
+        (t->windows.empty() || t->since_window >= stride_frames_)) {
+      ClassifyWindow(t, static_cast<int>(t->ring.size()));
+    }
+  }
+  // Tracks that have ended.
+  auto ended = [&](TrackState* t) {
+    if (t->track->LastFrame() > frame_index) return false;
+    const int needed = static_cast<int>(std::ceil(options_.min_window_fraction * window_frames_));
+    const int have = static_cast<int>(t->ring.size());
+    if (t->windows.empty() ? have >= std::max(1, needed) : 2 * t->since_window >= stride_frames_) {
+      ClassifyWindow(t, have);  // The track's tail (or its only window).
+    }
+    return true;
+  };
+  active_.erase(std::remove_if(active_.begin(), active_.end(), ended), active_.end());
+}
+
+void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
+  t->since_window = 0;
+  if (size <= 0) return;
+  const std::vector<TrackPoint>& points = t->track->points;
+  std::vector<const WindowClassifier::FrameProjection*> frames;
+  std::vector<BoxPx> boxes;
+  double energy = 0, height = 0;
+  const int first = static_cast<int>(t->ring.size()) - size;
+  std::vector<double> heights;
+  for (int i = first; i < static_cast<int>(t->ring.size()); ++i) {
+    const TrackState::Entry& e = t->ring[i];
+    frames.push_back(&e.projection);
+    boxes.push_back(points[e.point].box);
+    energy += e.projection.energy;
+    heights.push_back(t->heights[e.point]);
+  }
+  energy /= size;
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  height = heights[heights.size() / 2];
+
+  WindowResult w;
+  w.first_point = t->ring[first].point;
+  w.last_point = t->ring.back().point;
+  w.first_frame = points[w.first_point].frame_index;
+  w.last_frame = points[w.last_point].frame_index;
+  w.energy = energy;
+  const TrackPoint& a = points[w.first_point];
+  const TrackPoint& b = points[w.last_point];
+  const double dt_s = (b.timestamp_ms - a.timestamp_ms) / 1000.0;
+  const double travel_px = std::hypot(b.box.CenterX() - a.box.CenterX(), b.box.Bottom() - a.box.Bottom());
+  w.speed_h_s = dt_s > 0 ? travel_px / height / dt_s : 0;
+
+  const DirectionOptions& direction = classifier_.model().options.direction;
+  const bool mirrored = direction.mirror_leftward && TravelDirection(boxes, height, direction) < 0;
+  std::vector<RankedLabel> ranked = classifier_.Rank(frames, mirrored);
+  w.nearest = ranked.front().label;
+  // Kinematic gate: a label whose training samples all moved much faster
+  // than this window (e.g. run for a stroll) is not a candidate.
+  if (options_.speed_gate > 0) {
+    ranked.erase(std::remove_if(ranked.begin(), ranked.end(),
+                                [&](const RankedLabel& r) {
+                                  const double slow = classifier_.SlowSpeed(r.label);
+                                  return slow > 0 && w.speed_h_s < options_.speed_gate * slow;
+                                }),
+                 ranked.end());
+  }
+  if (!ranked.empty()) {
+    const double d1 = ranked.front().distance;
+    const double d2 = ranked.size() > 1 ? ranked[1].distance : options_.reject_distance;
+    w.distance = d1;
+    w.margin = d2 - d1;
+    w.score = d2 > 0 ? std::clamp((d2 - d1) / d2, 0.0, 1.0) : 0.0;
+  }
+  if (w.speed_h_s < options_.standing_speed_h_s && energy < options_.standing_energy) {
+    w.label = kStandingLabel;
+    w.score = options_.standing_energy > 0 ? 1.0 - energy / options_.standing_energy : 1.0;
+  } else if (ranked.empty() || w.distance > options_.reject_distance || w.score < options_.min_margin) {
+    w.label = kUnknownLabel;
+  } else {
+    w.label = ranked.front().label;
+  }
+  t->windows.push_back(std::move(w));
+}
+
+std::vector<ActionSegment> TrackSegmenter::Finish() {
+  VIDX_CHECK(!finished_) << "Finish called twice";
+  finished_ = true;
+  for (TrackState* t : active_) {
+    const int needed = static_cast<int>(std::ceil(options_.min_window_fraction * window_frames_));
+    const int have = static_cast<int>(t->ring.size());
+    if (t->windows.empty() ? have >= std::max(1, needed) : 2 * t->since_window >= stride_frames_) {
+      ClassifyWindow(t, have);
+    }
+  }
+  active_.clear();
+  std::vector<ActionSegment> segments;
+  std::vector<TrackState*> ordered;
+  for (auto& t : tracks_) ordered.push_back(t.get());
+  std::sort(ordered.begin(), ordered.end(),
+            [](const TrackState* a, const TrackState* b) { return a->track->local_id < b->track->local_id; });
+  for (TrackState* t : ordered) {
+    std::vector<ActionSegment> s = SegmentsFromWindows(*t->track, t->windows, options_);
+    segments.insert(segments.end(), s.begin(), s.end());
+    windows_[t->track->local_id] = std::move(t->windows);
+  }
+  return segments;
+}
+
+// ---------------------------------------------------------------------------
+// Windows -> segments
+
+std::vector<ActionSegment> SegmentsFromWindows(const Track& track, const std::vector<WindowResult>& windows,
+                                               const SegmenterOptions& options) {
+  std::vector<ActionSegment> segments;
+  const int n = static_cast<int>(windows.size());
+  if (n == 0 || track.points.empty()) return segments;
+  const int last_point = static_cast<int>(track.points.size()) - 1;
+
+  // Hysteresis: a new label takes over only after `h` consecutive windows.
+  const int h = options.hysteresis_windows;
+  auto stable_from = [&](int i) {
+    int run = 0;
+    while (i + run < n && run < h && windows[i + run].label == windows[i].label) ++run;
+    return run >= h || i + run == n;
+  };
+  std::vector<std::string> label(n);
+  std::string current = windows[0].label;
+  for (int i = 0; i < n; ++i) {
+    if (stable_from(i)) {
+      current = windows[i].label;
+      break;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (windows[i].label != current && stable_from(i)) current = windows[i].label;
+    label[i] = current;
+  }
+
+  // Each window owns the points up to the midpoints with its neighbours.
+  struct Piece {
+    std::string label;
+    int first_point = 0;
+    int last_point = 0;
+    std::vector<int> windows;
+  };
+  std::vector<Piece> pieces;
+  for (int i = 0; i < n; ++i) {
+    const double centre = 0.5 * (windows[i].first_point + windows[i].last_point);
+    int begin = 0, end = last_point;
+    if (i > 0) {
+      const double previous = 0.5 * (windows[i - 1].first_point + windows[i - 1].last_point);
+      begin = static_cast<int>(std::floor(0.5 * (previous + centre))) + 1;
+    }
+    if (i + 1 < n) {
+      const double next = 0.5 * (windows[i + 1].first_point + windows[i + 1].last_point);
+      end = static_cast<int>(std::floor(0.5 * (centre + next)));
+    }
+    begin = std::clamp(begin, 0, last_point);
+    end = std::clamp(end, begin, last_point);
+    if (!pieces.empty() && pieces.back().label == label[i]) {
+      pieces.back().last_point = end;
+      pieces.back().windows.push_back(i);
+    } else {
+      pieces.push_back(Piece{label[i], begin, end, {i}});
+    }
+  }
+  auto duration_s = [&](const Piece& p) {
+    return (track.points[p.last_point].timestamp_ms - track.points[p.first_point].timestamp_ms) / 1000.0;
+  };
+  auto mean_score = [&](const Piece& p) {
+    double sum = 0;
+    int count = 0;
+    for (int w : p.windows) {
+      if (windows[w].label != p.label) continue;
+      sum += windows[w].score;
+      ++count;
+    }
+    return count > 0 ? sum / count : 0.0;
+  };
+  // Minimum duration: the shortest short piece joins its better neighbour.
+  while (pieces.size() > 1) {
+    int shortest = -1;
+    for (int i = 0; i < static_cast<int>(pieces.size()); ++i) {
+      if (duration_s(pieces[i]) >= options.min_segment_s) continue;
+      if (shortest < 0 || duration_s(pieces[i]) < duration_s(pieces[shortest])) shortest = i;
+    }
+    if (shortest < 0) break;
+    int into;
+    if (shortest == 0) {
+      into = 1;
+    } else if (shortest + 1 == static_cast<int>(pieces.size())) {
+      into = shortest - 1;
+    } else {
+      into = mean_score(pieces[shortest - 1]) >= mean_score(pieces[shortest + 1]) ? shortest - 1 : shortest + 1;
+    }
+    Piece& target = pieces[into];
+    const Piece& gone = pieces[shortest];
+    target.first_point = std::min(target.first_point, gone.first_point);
+    target.last_point = std::max(target.last_point, gone.last_point);
+    target.windows.insert(target.windows.end(), gone.windows.begin(), gone.windows.end());
+    std::sort(target.windows.begin(), target.windows.end());
+    pieces.erase(pieces.begin() + shortest);
+    // Neighbours that now share a label merge.
+    for (size_t i = 1; i < pieces.size();) {
+      if (pieces[i].label == pieces[i - 1].label) {
+        pieces[i - 1].last_point = pieces[i].last_point;
+        pieces[i - 1].windows.insert(pieces[i - 1].windows.end(), pieces[i].windows.begin(),
+                                     pieces[i].windows.end());
+        pieces.erase(pieces.begin() + i);
+      } else {
+        ++i;
+      }
+    }
+  }
+  for (const Piece& p : pieces) {
+    // A lone piece shorter than the minimum (a short track) is kept: it is all we know.
+    ActionSegment s;
+    s.track_local_id = track.local_id;
+    s.label = p.label;
+    s.start_frame = track.points[p.first_point].frame_index;
+    s.end_frame = track.points[p.last_point].frame_index;
+    s.start_ms = track.points[p.first_point].timestamp_ms;
+    s.end_ms = track.points[p.last_point].timestamp_ms;
+    double score = 0, margin = 0;
+    int count = 0;
+    for (int w : p.windows) {
+      if (windows[w].label != p.label) continue;
+      score += windows[w].score;
+      margin += windows[w].margin;
+      ++count;
+    }
+    s.score = count > 0 ? score / count : 0;
+    s.margin = count > 0 ? margin / count : 0;
+    segments.push_back(std::move(s));
+  }
+  return segments;
+}
+
+}  // namespace vidx

@@ -1,0 +1,195 @@
+// Online action recognition along pedestrian tracks (thesis §4.4.3 and
+// §5.3.2: "the distance measure is updated upon receiving new frames"), and
+// the segments it produces: the indexer's half of chapter 4.
+//
+// For every track of a video, each sampled frame gives one feature image
+// (§4.1) in the track's box, and a sliding window of `window_s` seconds every
+// `stride_s` seconds is classified against the model's manifolds (4.10). A
+// window is `standing` when the person neither moves nor shows motion, and
+// `unknown` when its nearest class is too far (rejection) or too close to the
+// runner-up (ambiguity). Consecutive windows of one label merge into a
+// segment, with hysteresis against flicker and a minimum duration.
+//
+// Incremental distances. Magnitude normalisation (§4.2.1) divides a window's
+// feature images x_t by s = sqrt(sum_t |x_t|^2 / T), and a point is
+// p_t = Phi^T x_t / s - Phi^T mu (4.8). With a_t = Phi^T x_t and c = Phi^T mu,
+// the dot product of the unit point p_t/|p_t| with every unit reference point
+// u_j is (u_j . a_t / s - u_j . c) / |p_t|, and
+// |p_t|^2 = |a_t|^2 / s^2 - 2 a_t . c / s + |c|^2. So each frame is projected
+// and compared with every reference point ONCE, when it arrives (O(mn + Nm)
+// for N reference points); a window then costs O(TN) scalar operations
+// whatever the length of the track, and its distances are exactly those of
+// ActionRecognizer on the same window's features.
+//
+// Frame rate: a model records the frame rate it was trained at
+// (RecognizerOptions::fps); footage more than `max_fps_ratio` times faster is
+// sampled down to about that rate (every k-th frame feeds the IIR filter and
+// the feature images), because the motion trail of (4.1) and the frames per
+// action cycle depend on it.
+//
+// No I/O. Not thread-safe; one TrackSegmenter per video. The WindowClassifier
+// is immutable and may be shared by several threads.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <opencv2/core.hpp>
+
+#include "core/status.h"
+#include "core/types.h"
+#include "recognizer/action_model.h"
+#include "recognizer/classifier.h"
+#include "recognizer/feature_image.h"
+
+namespace vidx {
+
+inline constexpr const char* kUnknownLabel = "unknown";
+inline constexpr const char* kStandingLabel = "standing";
+
+struct SegmenterOptions {
+  double window_s = 1.5;           // Sliding window length, s (about one action cycle, Table 4.1).
+  double stride_s = 0.25;          // Time between window ends, s.
+  double min_window_fraction = 0.6;  // A track shorter than a window is classified once if it spans this share of one.
+  double reject_distance = 1.0;    // Best distance (4.10) above this: `unknown` (rejection).
+  double min_margin = 0.03;        // Relative margin (d2 - d1) / d2 below this: `unknown` (ambiguous).
+  int hysteresis_windows = 2;      // A label change needs this many consecutive windows of the new label.
+  double min_segment_s = 1.0;      // Shorter segments are absorbed by their neighbours, s.
+  double standing_speed_h_s = 0.15;  // Box speed below this (person heights per s) and ...
+  double standing_energy = 0.006;  // ... mean feature-image value below this: `standing`.
+  double height_window_s = 1.0;    // The feature box height is the median box height over this centred window, s.
+  double max_fps_ratio = 1.5;      // Footage faster than this times the model's fps is sampled down.
+  double speed_gate = 0.5;         // A window slower than this times a label's slow training speed cannot be it; 0 = off.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("window_s", window_s, "sliding window length, s (about one action cycle, thesis Table 4.1)");
+    v.Field("stride_s", stride_s, "time between consecutive windows, s");
+    v.Field("min_window_fraction", min_window_fraction, "a track shorter than one window is classified once if it covers this share of a window");
+    v.Field("reject_distance", reject_distance, "best manifold distance (4.10) above which a window is unknown, in [0, 4]");
+    v.Field("min_margin", min_margin, "relative margin (d2-d1)/d2 over the runner-up below which a window is unknown");
+    v.Field("hysteresis_windows", hysteresis_windows, "consecutive windows of a new label needed to change label");
+    v.Field("min_segment_s", min_segment_s, "shortest segment kept, s; shorter ones join their neighbours");
+    v.Field("standing_speed_h_s", standing_speed_h_s, "box speed in person heights per s below which (with low motion energy) a window is standing");
+    v.Field("standing_energy", standing_energy, "mean feature-image value below which (with low speed) a window is standing");
+    v.Field("height_window_s", height_window_s, "the feature box height is the median box height over this centred window, s");
+    v.Field("max_fps_ratio", max_fps_ratio, "footage faster than this times the model's training fps is sampled down to it");
+    v.Field("speed_gate", speed_gate, "a window moving slower than this times a label's slow (10th percentile) training speed cannot have that label; 0 = off");
+  }
+  Status Validate() const;
+};
+
+// The model's manifolds, unit-normalised and stacked for per-frame dot
+// products (MD and MAD use the reference manifolds, MDA the centroids; only
+// the model's primary classifier is evaluated). Immutable.
+class WindowClassifier {
+ public:
+  explicit WindowClassifier(const ActionModel& model);
+
+  const ActionModel& model() const { return model_; }
+  ClassifierKind kind() const { return kind_; }
+  int num_points() const { return static_cast<int>(units_.cols()); }
+  // The 10th percentile of the travel speeds of a label's training samples,
+  // person heights per s (< 0: unknown; e.g. a version-1 model).
+  double SlowSpeed(const std::string& label) const;
+
+  // Per frame: the projections of one size-normalised, stacked feature image
+  // x (not magnitude-normalised), unmirrored and mirrored.
+  struct FrameProjection {
+    Eigen::VectorXf dots[2];   // u_j . a for every reference point j; [0] unmirrored, [1] mirrored.
+    double aa[2] = {0, 0};     // |a|^2.
+    double ac[2] = {0, 0};     // a . c.
+    double xx = 0;             // |x|^2.
+    double energy = 0;         // Mean value of x.
+  };
+  FrameProjection ProjectFrame(const Eigen::VectorXf& x) const;
+
+  // Ranked labels (nearest first, ties by label order) of the window made of
+  // `frames`, mirrored when `mirrored` (labels marked directional always use
+  // the unmirrored projections).
+  std::vector<RankedLabel> Rank(const std::vector<const FrameProjection*>& frames, bool mirrored) const;
+
+ private:
+  ActionModel model_;
+  ClassifierKind kind_;
+  Eigen::MatrixXf basis_[2];        // Phi, and Phi with rows permuted so that Phi_m^T x = Phi^T mirror(x).
+  Eigen::VectorXf c_;               // Phi^T mu.
+  double cc_ = 0;                   // |c|^2.
+  Eigen::MatrixXf units_;           // m x N unit points of every manifold, manifold after manifold.
+  Eigen::VectorXf uc_;              // u_j . c.
+  std::vector<int> manifold_start_; // First column of each manifold; one extra entry = N.
+  std::vector<int> manifold_label_; // Label index of each manifold.
+  std::vector<bool> directional_;   // Per label.
+  std::map<std::string, double> slow_speed_;  // Per label.
+};
+
+// One classified window of a track.
+struct WindowResult {
+  int64_t first_frame = 0;   // Video frame indices, inclusive.
+  int64_t last_frame = 0;
+  int first_point = 0;       // Indices into the track's points.
+  int last_point = 0;
+  std::string label;         // Model label, kUnknownLabel or kStandingLabel.
+  std::string nearest;       // The model's nearest label (also for unknown/standing windows).
+  double distance = 0;       // Best distance (4.10); 0 for standing windows.
+  double margin = 0;         // d2 - d1.
+  double score = 0;          // Confidence in [0, 1]: (d2 - d1) / d2, or 1 - energy / standing_energy.
+  double energy = 0;         // Mean feature-image value.
+  double speed_h_s = 0;      // Box speed, person heights per s.
+};
+
+class TrackSegmenter {
+ public:
+  // `classifier` must outlive the segmenter. `tracks` are the video's tracks
+  // with all their points (as the tracker returns them). `video_fps` > 0.
+  TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options,
+                 const std::vector<Track>& tracks, double video_fps);
+  ~TrackSegmenter();
+
+  // Every decoded frame in order (CV_8UC1 or CV_8UC3, one size).
+  void AddFrame(const cv::Mat& frame, int64_t frame_index);
+  // The last frame index any track needs; later frames may be skipped.
+  int64_t last_needed_frame() const { return last_needed_frame_; }
+  // Every k-th frame is used (1 = all).
+  int frame_step() const { return step_; }
+
+  // Closes every track and returns the segments of all tracks, ordered by
+  // track then time. Call once, after the last AddFrame.
+  std::vector<ActionSegment> Finish();
+  // The windows of every track, after Finish (for inspection and tests).
+  const std::map<int64_t, std::vector<WindowResult>>& windows() const { return windows_; }
+
+ private:
+  struct TrackState;
+  void ClassifyWindow(TrackState* track, int end) ;
+  std::vector<ActionSegment> MakeSegments(const TrackState& track,
+                                          const std::vector<WindowResult>& windows) const;
+
+  const WindowClassifier& classifier_;
+  SegmenterOptions options_;
+  FeatureImageExtractor extractor_;
+  int step_ = 1;
+  double sampled_fps_ = 0;
+  int window_frames_ = 0;
+  int stride_frames_ = 0;
+  int64_t last_needed_frame_ = -1;
+  std::vector<std::unique_ptr<TrackState>> tracks_;
+  std::map<int64_t, std::vector<TrackState*>> starts_;  // First frame -> tracks starting there.
+  std::vector<TrackState*> active_;
+  std::map<int64_t, std::vector<WindowResult>> windows_;
+  bool finished_ = false;
+};
+
+// Labels and windows into segments (exposed for tests): window labels are
+// smoothed with hysteresis, each window owns the points between the
+// midpoints of its neighbours' centres (the first and last reach the track's
+// ends), runs of one label merge, and segments shorter than min_segment_s
+// join the neighbour with the higher score.
+std::vector<ActionSegment> SegmentsFromWindows(const Track& track, const std::vector<WindowResult>& windows,
+                                               const SegmenterOptions& options);
+
+}  // namespace vidx

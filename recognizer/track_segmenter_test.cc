@@ -1,0 +1,273 @@
+#include "recognizer/track_segmenter.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "recognizer/normalization.h"
+#include "recognizer/recognizer.h"
+
+namespace vidx {
+namespace {
+
+// A stick figure 40 px tall. kMarch travels (1.5 px/frame) swinging its legs
+// with one arm pointing forward; kWave waves an arm in place; kStill stands.
+enum class Motion { kMarch, kWave, kStill };
+
+struct Scene {
+  std::vector<cv::Mat> frames;
+  std::vector<BoxPx> boxes;
+};
+
+// Draws `frames` frames of `motion` starting at centre x `x0`, appending to
+// `scene`; returns the centre x after the last frame.
+double Draw(Motion motion, int direction, int frames, double x0, unsigned seed, Scene* scene) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> jitter(0.85, 1.15);
+  const double speed = 1.5 * jitter(rng), period = 12 * jitter(rng);
+  const int body_gray = static_cast<int>(50 * jitter(rng));
+  cv::RNG noise(seed);
+  const double bottom = 55;
+  double cx = x0;
+  for (int i = 0; i < frames; ++i) {
+    cv::Mat frame(64, 160, CV_8UC1);
+    noise.fill(frame, cv::RNG::NORMAL, 150, 3);
+    if (motion == Motion::kMarch) cx += direction * speed;
+    const double phase = 2 * M_PI * i / period;
+    auto p = [&](double dx, double dy) {
+      return cv::Point(static_cast<int>(std::lround(cx + dx)), static_cast<int>(std::lround(bottom - dy)));
+    };
+    const cv::Scalar color(body_gray);
+    cv::circle(frame, p(0, 36), 4, color, cv::FILLED);
+    cv::line(frame, p(0, 32), p(0, 18), color, 4);
+    if (motion == Motion::kMarch) {
+      cv::line(frame, p(0, 18), p(8 * std::sin(phase), 0), color, 3);
+      cv::line(frame, p(0, 18), p(-8 * std::sin(phase), 0), color, 3);
+      cv::line(frame, p(0, 28), p(direction * 11, 24), color, 2);
+    } else if (motion == Motion::kWave) {
+      cv::line(frame, p(0, 18), p(-4, 0), color, 3);
+      cv::line(frame, p(0, 18), p(4, 0), color, 3);
+      cv::line(frame, p(0, 28), p(10 * std::cos(phase), 28 + 10 * std::sin(phase)), color, 2);
+    } else {
+      cv::line(frame, p(0, 18), p(-4, 0), color, 3);
+      cv::line(frame, p(0, 18), p(4, 0), color, 3);
+    }
+    scene->frames.push_back(frame);
+    scene->boxes.push_back(BoxPx{cx - 10, bottom - 40, 20, 40});
+  }
+  return cx;
+}
+
+LabelledClip Clip(const std::string& label, Motion motion, int direction, unsigned seed) {
+  Scene scene;
+  Draw(motion, direction, 36, direction > 0 ? 30 : direction < 0 ? 130 : 80, seed, &scene);
+  LabelledClip clip;
+  clip.label = label;
+  clip.group = "g" + std::to_string(seed % 3);
+  clip.source = label + "#" + std::to_string(seed);
+  clip.frames = scene.frames;
+  clip.boxes = scene.boxes;
+  return clip;
+}
+
+ActionModel TrainModel(const std::string& method, const std::string& directional = "") {
+  std::vector<LabelledClip> clips;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    clips.push_back(Clip("march", Motion::kMarch, seed % 2 ? 1 : -1, seed));
+    clips.push_back(Clip("wave", Motion::kWave, 0, 100 + seed));
+  }
+  RecognizerOptions options;
+  options.eigenspace.eigenvectors = 10;
+  options.classifier.method = method;
+  options.direction.directional_labels = directional;
+  auto model = Train(clips, options);
+  EXPECT_TRUE(model.ok()) << model.status().ToString();
+  return *model;
+}
+
+// The incremental window distances equal ActionRecognizer's on the same
+// feature images, for every classifier and with mirroring.
+TEST(WindowClassifierTest, MatchesActionRecognizer) {
+  for (const std::string method : {"md", "mad", "mda"}) {
+    for (const std::string directional : {"", "march"}) {
+      const ActionModel model = TrainModel(method, directional);
+      const ActionRecognizer recognizer(model);
+      const WindowClassifier windows(model);
+      for (int direction : {1, -1, 0}) {
+        const LabelledClip clip =
+            Clip("x", direction == 0 ? Motion::kWave : Motion::kMarch, direction, 77 + direction);
+        auto features = ExtractActionFeatures(clip, model.options);
+        ASSERT_TRUE(features.ok());
+        const Classification expected = recognizer.ClassifyFeatures(*features);
+        const Eigen::MatrixXf raw = features->Unmirrored(model.options.normalization);
+        std::vector<WindowClassifier::FrameProjection> projections;
+        // Any common scale of the raw images is removed by the magnitude normalisation.
+        for (Eigen::Index t = 0; t < raw.cols(); ++t) projections.push_back(windows.ProjectFrame(3.0f * raw.col(t)));
+        std::vector<const WindowClassifier::FrameProjection*> frames;
+        for (const auto& p : projections) frames.push_back(&p);
+        const std::vector<RankedLabel> ranked = windows.Rank(frames, features->mirrored);
+        const std::vector<RankedLabel>& want = expected.Ranked();
+        ASSERT_EQ(ranked.size(), want.size());
+        for (size_t i = 0; i < want.size(); ++i) {
+          EXPECT_EQ(ranked[i].label, want[i].label) << method << " " << directional << " " << direction;
+          EXPECT_NEAR(ranked[i].distance, want[i].distance, 2e-4) << method << " " << i;
+        }
+      }
+    }
+  }
+}
+
+WindowResult Window(int first, int last, const std::string& label, double score = 0.5) {
+  WindowResult w;
+  w.first_point = first;
+  w.last_point = last;
+  w.first_frame = first;
+  w.last_frame = last;
+  w.label = label;
+  w.score = score;
+  w.margin = score;
+  return w;
+}
+
+Track LinearTrack(int points, double fps) {
+  Track track;
+  track.local_id = 7;
+  for (int i = 0; i < points; ++i) {
+    TrackPoint p;
+    p.frame_index = i;
+    p.timestamp_ms = 1000.0 * i / fps;
+    p.box = BoxPx{0, 0, 10, 40};
+    track.points.push_back(p);
+  }
+  return track;
+}
+
+TEST(SegmentsFromWindowsTest, OwnershipHysteresisAndMinimumDuration) {
+  const Track track = LinearTrack(100, 10);  // 10 s at 10 fps.
+  SegmenterOptions options;
+  options.hysteresis_windows = 2;
+  options.min_segment_s = 1.0;
+  std::vector<WindowResult> windows;
+  // Windows of 15 points every 5 points: ends 14, 19, ..., 99 (18 windows).
+  std::vector<std::string> labels = {"walk", "walk", "walk", "run",  "walk", "walk", "walk", "walk", "run",
+                                     "run",  "run",  "run",  "run",  "run",  "run",  "run",  "run",  "run"};
+  for (int i = 0; i < 18; ++i) windows.push_back(Window(5 * i, 5 * i + 14, labels[i], i < 8 ? 0.4 : 0.8));
+  const std::vector<ActionSegment> segments = SegmentsFromWindows(track, windows, options);
+  // The lone "run" at window 3 is flicker (hysteresis); walk ends at the
+  // midpoint of the centres of windows 7 (point 42) and 8 (point 47).
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_EQ(segments[0].label, "walk");
+  EXPECT_EQ(segments[0].start_frame, 0);
+  EXPECT_EQ(segments[0].end_frame, 44);
+  EXPECT_EQ(segments[1].label, "run");
+  EXPECT_EQ(segments[1].start_frame, 45);
+  EXPECT_EQ(segments[1].end_frame, 99);
+  EXPECT_EQ(segments[1].track_local_id, 7);
+  EXPECT_NEAR(segments[1].end_ms, 9900, 1e-9);
+  EXPECT_NEAR(segments[1].score, 0.8, 1e-12);
+  // Walk's score is the mean of its own windows (the flicker window is not walk).
+  EXPECT_NEAR(segments[0].score, 0.4, 1e-12);
+
+  // A short stable piece (2 windows = 1 s... shorter with a larger minimum) joins
+  // the neighbour with the higher score.
+  options.min_segment_s = 3.0;
+  labels = {"walk", "walk", "walk", "walk", "walk", "walk", "bow", "bow", "run",
+            "run",  "run",  "run",  "run",  "run",  "run",  "run",  "run",  "run"};
+  windows.clear();
+  for (int i = 0; i < 18; ++i) windows.push_back(Window(5 * i, 5 * i + 14, labels[i], i < 6 ? 0.3 : 0.9));
+  const std::vector<ActionSegment> merged = SegmentsFromWindows(track, windows, options);
+  ASSERT_EQ(merged.size(), 2u);
+  EXPECT_EQ(merged[0].label, "walk");
+  EXPECT_EQ(merged[1].label, "run");
+  EXPECT_EQ(merged[1].start_frame, merged[0].end_frame + 1);
+  EXPECT_LT(merged[1].start_frame, 40);  // "bow" went to run, the better neighbour.
+}
+
+TEST(SegmentsFromWindowsTest, EmptyAndSingleWindow) {
+  const Track track = LinearTrack(8, 10);
+  SegmenterOptions options;
+  EXPECT_TRUE(SegmentsFromWindows(track, {}, options).empty());
+  const auto one = SegmentsFromWindows(track, {Window(0, 7, "walk")}, options);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].start_frame, 0);
+  EXPECT_EQ(one[0].end_frame, 7);
+}
+
+// A person marches for 3.2 s, then stands still for 2.8 s: the segmenter
+// finds march then standing, with the boundary near the change.
+TEST(TrackSegmenterTest, MarchThenStand) {
+  const ActionModel model = TrainModel("mda");
+  const WindowClassifier classifier(model);
+  Scene scene;
+  const double x = Draw(Motion::kMarch, 1, 80, 15, 5, &scene);
+  Draw(Motion::kStill, 0, 70, x, 6, &scene);
+  Track track;
+  track.local_id = 3;
+  track.kind = kTrackKindPedestrian;
+  const double fps = 25;  // As the training clips.
+  for (size_t i = 0; i < scene.frames.size(); ++i) {
+    TrackPoint p;
+    p.frame_index = static_cast<int64_t>(i);
+    p.timestamp_ms = 1000.0 * i / fps;
+    p.box = scene.boxes[i];
+    track.points.push_back(p);
+  }
+  SegmenterOptions options;
+  options.reject_distance = 4;  // This test is about the segmentation, not rejection.
+  std::vector<Track> tracks = {track};
+  TrackSegmenter segmenter(classifier, options, tracks, fps);
+  EXPECT_EQ(segmenter.frame_step(), 1);  // The model's fps is unknown (0): every frame.
+  for (size_t i = 0; i < scene.frames.size(); ++i) segmenter.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+  const std::vector<ActionSegment> segments = segmenter.Finish();
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_EQ(segments[0].label, "march");
+  EXPECT_EQ(segments[1].label, kStandingLabel);
+  EXPECT_EQ(segments[0].start_frame, 0);
+  EXPECT_EQ(segments[1].end_frame, 149);
+  // The change is at frame 80; windows of 1.5 s (38 frames) blur it by less than a window.
+  EXPECT_NEAR(static_cast<double>(segments[1].start_frame), 80.0, 38.0);
+  EXPECT_GT(segments[0].score, 0.0);
+  const auto& windows = segmenter.windows().at(3);
+  EXPECT_GE(windows.size(), 20u);
+  EXPECT_GT(windows.front().speed_h_s, 0.3);
+  EXPECT_LT(windows.back().speed_h_s, 0.01);
+
+  // The same march at a third of the speed (an 8.3 fps clock): slower than half
+  // of every march training sample, so the kinematic gate rules march out.
+  EXPECT_GT(classifier.SlowSpeed("march"), 0.5);
+  EXPECT_NEAR(classifier.SlowSpeed("wave"), 0.0, 0.1);
+  for (TrackPoint& p : tracks[0].points) p.timestamp_ms *= 3;
+  TrackSegmenter slow(classifier, options, tracks, fps / 3);
+  for (size_t i = 0; i < scene.frames.size(); ++i) slow.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+  const std::vector<ActionSegment> gated = slow.Finish();
+  ASSERT_FALSE(gated.empty());
+  for (const ActionSegment& s : gated) EXPECT_NE(s.label, "march");
+}
+
+// Footage faster than the model's training rate is sampled down to it.
+TEST(TrackSegmenterTest, SamplesFastFootageDown) {
+  ActionModel model = TrainModel("mda");
+  model.options.fps = 10;
+  const WindowClassifier classifier(model);
+  SegmenterOptions options;
+  const std::vector<Track> none;
+  EXPECT_EQ(TrackSegmenter(classifier, options, none, 25).frame_step(), 3);   // 25 -> 8.3 fps
+  EXPECT_EQ(TrackSegmenter(classifier, options, none, 30).frame_step(), 3);
+  EXPECT_EQ(TrackSegmenter(classifier, options, none, 12).frame_step(), 1);   // within 1.5x
+  EXPECT_EQ(TrackSegmenter(classifier, options, none, 50).frame_step(), 5);
+}
+
+TEST(SegmenterOptionsTest, Validate) {
+  SegmenterOptions options;
+  EXPECT_TRUE(options.Validate().ok());
+  options.stride_s = 2 * options.window_s;
+  EXPECT_FALSE(options.Validate().ok());
+  options = SegmenterOptions();
+  options.reject_distance = 5;
+  EXPECT_NE(options.Validate().message().find("reject_distance"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vidx
