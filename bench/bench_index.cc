@@ -1,13 +1,16 @@
 // Benchmark: what indexing a video costs compared with only decoding it,
 // measured in the same run on the same machine.
 //
-//   bench_index [VIDEO] [--repeat N] [--json]
+//   bench_index [VIDEO] [--camera TSAI.xml] [--model MODEL] [--repeat N] [--json]
 //
 // For each repetition it times (1) decode only (VideoSource, every frame),
 // (2) decode + Tracker, (3) the whole `RunIndex` into a fresh SQLite index
-// (decode, track, store). With --camera the tracker runs its best model
-// (3-D dynamics, EKF) as `vidx index --camera` does. Reports medians, the ratios (2)/(1) and (3)/(1),
-// frames per second, and the tracker's own time per frame ((2) - (1)).
+// (decode, track, store) without action recognition, and (4) the same with
+// sliding-window action recognition along every track (the default model, or
+// --model). With --camera the tracker runs its best model (3-D dynamics, EKF)
+// as `vidx index --camera` does. Reports medians, the ratios (2)/(1), (3)/(1)
+// and (4)/(3) (what recognition costs), frames per second, and the tracker's
+// own time per frame ((2) - (1)).
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +29,7 @@
 #include "db/index_db.h"
 #include "indexer/indexer.h"
 #include "indexer/video_source.h"
+#include "recognizer/action_model.h"
 #include "tracker/tracker.h"
 
 namespace {
@@ -60,16 +64,21 @@ void DecodeAndTrack(const std::string& path) {
   tracker.Finish();
 }
 
-void IndexIntoFreshDb(const std::string& path) {
+vidx::ActionModelSetup g_model;
+
+void IndexIntoFreshDb(const std::string& path, bool recognize, int64_t* segments = nullptr) {
   const std::string db_path = std::filesystem::temp_directory_path() / ("vidx_bench_" + std::to_string(getpid()) + ".db");
   std::filesystem::remove(db_path);
   auto db = vidx::IndexDb::Open(db_path);
   vidx::IndexOptions options;
-  auto report = vidx::RunIndex(db->get(), {path}, {}, options, nullptr, nullptr, g_setup_files);
+  vidx::IndexSetupFiles files = g_setup_files;
+  if (recognize) files.model = g_model;
+  auto report = vidx::RunIndex(db->get(), {path}, {}, options, nullptr, nullptr, files);
   if (!report.ok() || report->Count(vidx::VideoOutcomeKind::kIndexed) != 1) {
     std::cerr << "bench_index: indexing failed\n";
     std::exit(1);
   }
+  if (segments) *segments = report->videos.front().segments;
   db->reset();
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db_path + suffix);
 }
@@ -88,13 +97,15 @@ int main(int argc, char** argv) {
   std::string video = std::string(VIDX_SOURCE_DIR) + "/../shared/data/pets09-s2l1/vtest.avi";
   int repeat = 3;
   bool json = false;
+  std::string model_path = VIDX_DEFAULT_MODEL_PATH;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--camera" && i + 1 < argc) g_setup_files.camera_path = argv[++i];
+    else if (a == "--model" && i + 1 < argc) model_path = argv[++i];
     else if (a == "--json") json = true;
     else if (a == "--help") {
-      std::cout << "usage: bench_index [VIDEO] [--camera TSAI.xml] [--repeat N] [--json]\n";
+      std::cout << "usage: bench_index [VIDEO] [--camera TSAI.xml] [--model MODEL] [--repeat N] [--json]\n";
       return 0;
     } else video = a;
   }
@@ -113,14 +124,27 @@ int main(int argc, char** argv) {
     }
     g_setup.camera = *camera;
   }
-  int64_t frames = 0;
-  std::vector<double> decode, track, index;
+  {
+    std::ifstream in(model_path, std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    auto model = vidx::ParseActionModel(bytes.str());
+    if (!in || !model.ok()) {
+      std::cerr << "bench_index: cannot load the action model " << model_path << " (give one with --model)\n";
+      return 1;
+    }
+    g_model.classifier = std::make_shared<vidx::WindowClassifier>(*model);
+    g_model.description = model_path;
+  }
+  int64_t frames = 0, segments = 0;
+  std::vector<double> decode, track, index, actions;
   for (int r = 0; r < repeat; ++r) {
     decode.push_back(TimeIt([&] { frames = DecodeOnly(video); }));
     track.push_back(TimeIt([&] { DecodeAndTrack(video); }));
-    index.push_back(TimeIt([&] { IndexIntoFreshDb(video); }));
+    index.push_back(TimeIt([&] { IndexIntoFreshDb(video, false); }));
+    actions.push_back(TimeIt([&] { IndexIntoFreshDb(video, true, &segments); }));
   }
-  const double d = Median(decode), t = Median(track), x = Median(index);
+  const double d = Median(decode), t = Median(track), x = Median(index), a = Median(actions);
   const double tracker_ms = (t - d) / frames * 1000.0;
   nlohmann::json j = {{"video", video},
                       {"camera", g_setup_files.camera_path},
@@ -130,6 +154,10 @@ int main(int argc, char** argv) {
                       {"decode_s", d},
                       {"decode_track_s", t},
                       {"index_s", x},
+                      {"index_actions_s", a},
+                      {"model", model_path},
+                      {"segments", segments},
+                      {"actions_over_index", a / x},
                       {"track_over_decode", t / d},
                       {"index_over_decode", x / d},
                       {"decode_fps", frames / d},
@@ -144,7 +172,10 @@ int main(int argc, char** argv) {
   std::printf("repetitions      %d (medians below)\n", repeat);
   std::printf("decode only      %7.2f s  %7.1f frames/s\n", d, frames / d);
   std::printf("decode + track   %7.2f s  %7.1f frames/s  %.2fx decode\n", t, frames / t, t / d);
-  std::printf("vidx index       %7.2f s  %7.1f frames/s  %.2fx decode\n", x, frames / x, x / d);
+  std::printf("vidx index       %7.2f s  %7.1f frames/s  %.2fx decode  (tracks only)\n", x, frames / x, x / d);
+  std::printf("  + actions      %7.2f s  %7.1f frames/s  %.2fx decode  %.2fx tracks only  (%lld segments)\n", a,
+              frames / a, a / d, a / x, static_cast<long long>(segments));
+  std::printf("model            %s\n", model_path.c_str());
   std::printf("tracker alone    %7.2f ms per frame (excluding decoding)\n", tracker_ms);
   return 0;
 }

@@ -23,9 +23,20 @@ echo "== vidx count --bucket 20 --min-duration 2"
 echo "== vidx plot --min-duration 3 -o tracks.png"
 "$vidx" plot --db "$db" --min-duration 3 -o tracks.png
 echo
+echo "== vidx labels          # actions found along the tracks (default model: see models/README.md)"
+"$vidx" labels --db "$db"
+echo
+echo "== vidx search walk --min-duration 2 --limit 8"
+"$vidx" search walk --db "$db" --min-duration 2 --limit 8
+echo
+echo "== vidx review --limit 5   # what is most worth a person's look"
+"$vidx" review --db "$db" --limit 5
+echo
 cat <<TXT
 Open tracks.png to see where people walked. Try next:
   $vidx tracks --from 0:20 --to 0:40                  # who was there between 20 s and 40 s
+  $vidx export segments --format vtt -o .            # vtest.vtt: the labels as subtitles
+  $vidx clip SEGMENT -o seg.mp4 --crop               # the footage of one found segment
   $vidx tracks --json | head -40                     # the same, for scripts
   $vidx export tracks --format mot -o vtest.mot.txt  # MOTChallenge boxes
   $vidx export tracks --format csv | head            # every track point as CSV
