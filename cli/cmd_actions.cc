@@ -146,12 +146,6 @@ StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, co
                              const std::string& kind, size_t clips, std::set<std::string> groups,
                              const std::vector<int64_t>& sample_ids, int* version) {
   VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(o.db_path));
-  Database* d = db->database();
-  const std::string name = o.name.empty() ? fs::path(o.output).stem().string() : o.name;
-  VIDX_ASSIGN_OR_RETURN(auto max, d->Prepare("SELECT coalesce(max(version), 0) FROM models WHERE name = ?1"));
-  max->Bind(1, name);
-  VIDX_ASSIGN_OR_RETURN(bool row, max->Step());
-  *version = row ? static_cast<int>(max->ColumnInt(0)) + 1 : 1;
   nlohmann::json provenance = {{"dataset", o.from_samples ? "samples:" + o.db_path : fs::absolute(o.dataset.path).string()},
                                {"sample_ids", sample_ids},
                                {"dataset_kind", kind},
@@ -160,13 +154,15 @@ StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, co
                                {"software_version", kVersion},
                                {"file", fs::absolute(o.output).string()}};
   if (kind == "mocap (rendered)") provenance["mocap"] = OptionsToJson(o.dataset.mocap);
-  VIDX_ASSIGN_OR_RETURN(auto ins, d->Prepare("INSERT INTO models (name, version, labels_json, options_json, "
-                                             "provenance_json, data, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
-  ins->Bind(1, name).Bind(2, *version).Bind(3, nlohmann::json(model.labels).dump());
-  ins->Bind(4, OptionsToJson(model.options).dump()).Bind(5, provenance.dump()).BindBlob(6, bytes);
-  ins->Bind(7, UtcNowIso8601());
-  VIDX_RETURN_IF_ERROR(ins->Run());
-  return d->LastInsertRowId();
+  ModelRecord record;
+  record.name = o.name.empty() ? fs::path(o.output).stem().string() : o.name;
+  record.labels = model.labels;
+  record.options_json = OptionsToJson(model.options).dump();
+  record.provenance_json = provenance.dump();
+  record.data = bytes;
+  VIDX_ASSIGN_OR_RETURN(const int64_t id, db->AddModel(&record));
+  *version = static_cast<int>(record.version);
+  return id;
 }
 
 int RunTrain(const TrainOptions& o, CliContext& ctx) {

@@ -8,6 +8,7 @@
 #include "cli/cli.h"
 #include "cli/output.h"
 #include "db/index_db.h"
+#include "recognizer/track_segmenter.h"
 
 namespace vidx {
 namespace {
@@ -31,6 +32,9 @@ StatusOr<std::set<std::string>> KnownLabels(IndexDb* db) {
   std::set<std::string> labels;
   VIDX_ASSIGN_OR_RETURN(auto summaries, db->ListLabels());
   for (const LabelSummary& l : summaries) labels.insert(l.label);
+  // The segmenter's own labels (recognizer/track_segmenter.h) exist whenever a model does.
+  VIDX_ASSIGN_OR_RETURN(const int64_t models, db->CountRows("models"));
+  if (models > 0) labels.insert({kUnknownLabel, kStandingLabel});
   VIDX_ASSIGN_OR_RETURN(auto stmt, db->database()->Prepare("SELECT labels_json FROM models"));
   while (true) {
     VIDX_ASSIGN_OR_RETURN(bool row, stmt->Step());

@@ -19,3 +19,16 @@ vidx_add_test(actions_cli_test SOURCES actions_cli_test.cc
 
 vidx_add_test(clip_cli_test SOURCES clip_cli_test.cc
   LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+
+# Composite scenes (rendered from mocap-bandai over the vtest plate): segment F1 regression.
+vidx_add_test(composite_segments_test SOURCES composite_segments_test.cc
+  LIBS vidx_cli_runner vidx_synth vidx_db nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  LABELS real_data)
+
+# The training-set loop end to end: index, search, correct, retrain, rescore, found.
+vidx_add_test(training_loop_test SOURCES training_loop_test.cc
+  LIBS vidx_cli_runner vidx_synth vidx_db nlohmann_json::nlohmann_json
+  LABELS real_data)
+
+vidx_add_test(rescore_cli_test SOURCES rescore_cli_test.cc
+  LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json)
