@@ -89,7 +89,7 @@ constexpr const char* kVideoColumns =
 const std::set<std::string>& KnownTables() {
   static const std::set<std::string> tables = {"runs",        "cameras",  "videos", "tracks",
                                                "track_points", "blob_events", "models", "segments",
-                                               "samples"};
+                                               "samples", "label_stats"};
   return tables;
 }
 
@@ -709,8 +709,8 @@ StatusOr<std::optional<SegmentRecord>> IndexDb::GetSegment(int64_t segment_id) {
 
 StatusOr<std::vector<LabelSummary>> IndexDb::ListLabels() {
   VIDX_ASSIGN_OR_RETURN(Statement * s,
-                        db_->Cached("SELECT label, count(*), sum(end_ms - start_ms), count(DISTINCT video_id) "
-                                    "FROM segments GROUP BY label ORDER BY sum(end_ms - start_ms) DESC, label"));
+                        db_->Cached("SELECT label, sum(segments), sum(total_ms), count(*) FROM label_stats "
+                                    "GROUP BY label ORDER BY sum(total_ms) DESC, label"));
   std::vector<LabelSummary> out;
   while (true) {
     VIDX_ASSIGN_OR_RETURN(bool row, s->Step());

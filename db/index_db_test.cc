@@ -417,5 +417,59 @@ TEST(IndexDbTest, ReplaceSegmentsIsAtomicPerVideo) {
   EXPECT_EQ((*db)->ReplaceSegments(12345, {}, std::nullopt, 0).code(), Status::Code::kNotFound);
 }
 
+// An index made by a version-1 vidx, with segments, is migrated in place and
+// its label totals are right before and after the segments change.
+TEST(IndexDbTest, VersionOneIndexMigratesWithLabelTotals) {
+  TempDir dir;
+  const std::string path = dir.File("v1.db");
+  {
+    auto raw = Database::Open(path, Database::Mode::kReadWrite);
+    ASSERT_TRUE(raw.ok());
+    ASSERT_TRUE((*raw)->Exec(IndexMigrations()[0].sql).ok());
+    ASSERT_TRUE((*raw)->Exec("PRAGMA application_id = " + std::to_string(kVidxApplicationId)).ok());
+    ASSERT_TRUE((*raw)->Exec("PRAGMA user_version = 1").ok());
+    ASSERT_TRUE((*raw)->Exec(
+        "INSERT INTO videos (id, path, size_bytes, mtime_ns, fingerprint, fps, frame_count, width, height, "
+        "duration_ms, status, indexed_at) VALUES (1, '/v/a.avi', 1, 1, 'f', 10, 100, 8, 8, 10000, 'indexed', 'now');"
+        "INSERT INTO tracks (id, video_id, local_id, kind, first_frame, last_frame, start_ms, end_ms, num_points, "
+        "path_length_px, mean_width_px, mean_height_px) VALUES (1, 1, 1, 'pedestrian', 0, 99, 0, 9900, 100, 0, 1, 1);"
+        "INSERT INTO segments (video_id, track_id, label, start_frame, end_frame, start_ms, end_ms, score, margin) "
+        "VALUES (1, 1, 'walk', 0, 9, 0, 900, 1, 1), (1, 1, 'walk', 10, 29, 1000, 2900, 1, 1), "
+        "(1, 1, 'run', 30, 39, 3000, 3900, 1, 1);").ok());
+  }
+  auto db = IndexDb::Open(path);
+  ASSERT_TRUE(db.ok()) << db.status().ToString();
+  EXPECT_EQ((*db)->schema_version(), LatestSchemaVersion());
+  auto labels = (*db)->ListLabels();
+  ASSERT_TRUE(labels.ok());
+  ASSERT_EQ(labels->size(), 2u);
+  EXPECT_EQ((*labels)[0].label, "walk");
+  EXPECT_EQ((*labels)[0].segments, 2);
+  EXPECT_NEAR((*labels)[0].total_ms, 2800, 1e-9);
+  EXPECT_EQ((*labels)[1].videos, 1);
+
+  // Replacing the video's segments keeps the totals exact; a label whose
+  // segments are all gone disappears.
+  ActionSegment s;
+  s.track_local_id = 1;
+  s.label = "bow";
+  s.start_ms = 100;
+  s.end_ms = 600;
+  ASSERT_TRUE((*db)->ReplaceSegments(1, {s, s}, std::nullopt, 0).ok());
+  labels = (*db)->ListLabels();
+  ASSERT_EQ(labels->size(), 1u);
+  EXPECT_EQ((*labels)[0].label, "bow");
+  EXPECT_EQ((*labels)[0].segments, 2);
+  EXPECT_NEAR((*labels)[0].total_ms, 1000, 1e-9);
+  ASSERT_TRUE((*db)->database()->Exec("UPDATE segments SET label = 'wave' WHERE id = (SELECT min(id) FROM segments)").ok());
+  labels = (*db)->ListLabels();
+  ASSERT_EQ(labels->size(), 2u);
+  EXPECT_EQ((*labels)[0].segments + (*labels)[1].segments, 2);
+  // Deleting the video removes its totals too.
+  ASSERT_TRUE((*db)->database()->Exec("DELETE FROM videos WHERE id = 1").ok());
+  EXPECT_TRUE((*db)->ListLabels()->empty());
+  EXPECT_EQ(*(*db)->CountRows("label_stats"), 0);
+}
+
 }  // namespace
 }  // namespace vidx

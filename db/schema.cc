@@ -152,11 +152,50 @@ CREATE INDEX samples_by_segment ON samples(segment_id);
 CREATE INDEX samples_by_video ON samples(video_id);
 )sql";
 
+// Version 2: per-label, per-video segment totals kept by triggers, so that
+// `vidx labels` reads a few rows per label instead of scanning every segment
+// (455 ms on an index of one million segments with version 1).
+constexpr const char* kSchemaV2 = R"sql(
+CREATE TABLE label_stats (
+  label     TEXT NOT NULL,
+  video_id  INTEGER NOT NULL REFERENCES videos(id) ON DELETE CASCADE,
+  segments  INTEGER NOT NULL,
+  total_ms  REAL NOT NULL,
+  PRIMARY KEY (label, video_id)
+) WITHOUT ROWID;
+CREATE INDEX label_stats_by_video ON label_stats(video_id);
+
+INSERT INTO label_stats (label, video_id, segments, total_ms)
+  SELECT label, video_id, count(*), sum(end_ms - start_ms) FROM segments GROUP BY label, video_id;
+
+CREATE TRIGGER segments_stats_insert AFTER INSERT ON segments BEGIN
+  INSERT INTO label_stats (label, video_id, segments, total_ms)
+    VALUES (new.label, new.video_id, 1, new.end_ms - new.start_ms)
+    ON CONFLICT (label, video_id) DO UPDATE SET segments = segments + 1, total_ms = total_ms + excluded.total_ms;
+END;
+
+CREATE TRIGGER segments_stats_delete AFTER DELETE ON segments BEGIN
+  UPDATE label_stats SET segments = segments - 1, total_ms = total_ms - (old.end_ms - old.start_ms)
+    WHERE label = old.label AND video_id = old.video_id;
+  DELETE FROM label_stats WHERE label = old.label AND video_id = old.video_id AND segments <= 0;
+END;
+
+CREATE TRIGGER segments_stats_update AFTER UPDATE OF label, video_id, start_ms, end_ms ON segments BEGIN
+  UPDATE label_stats SET segments = segments - 1, total_ms = total_ms - (old.end_ms - old.start_ms)
+    WHERE label = old.label AND video_id = old.video_id;
+  DELETE FROM label_stats WHERE label = old.label AND video_id = old.video_id AND segments <= 0;
+  INSERT INTO label_stats (label, video_id, segments, total_ms)
+    VALUES (new.label, new.video_id, 1, new.end_ms - new.start_ms)
+    ON CONFLICT (label, video_id) DO UPDATE SET segments = segments + 1, total_ms = total_ms + excluded.total_ms;
+END;
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& IndexMigrations() {
   static const std::vector<Migration> migrations = {
       {1, kSchemaV1},
+      {2, kSchemaV2},
   };
   return migrations;
 }
