@@ -28,18 +28,21 @@ ActionModel LoadDefaultModel() {
   return *std::move(model);
 }
 
-// Fraction of `clips` whose primary label is their own (dash counts as run),
-// over whole clips and over 15-frame (1.5 s at 10 fps) windows every 5 frames.
-struct Rates {
-  double whole = 0, windows = 0;
-  int clips = 0, window_count = 0;
+// Correct primary labels (dash counts as run) over whole clips and over
+// 15-frame (1.5 s at 10 fps) windows every 5 frames, and the whole clips'
+// best distances.
+struct Counts {
+  int clips = 0, clips_ok = 0, windows = 0, windows_ok = 0;
+  std::vector<double> best;
+  double window_rate() const { return windows > 0 ? static_cast<double>(windows_ok) / windows : 0; }
 };
-void Tally(const ActionRecognizer& recognizer, const LabelledClip& clip, Rates* r, int* whole_ok, int* windows_ok) {
+void Tally(const ActionRecognizer& recognizer, const LabelledClip& clip, Counts* counts) {
   const std::string expected = clip.label == "dash" ? "run" : clip.label;
   StatusOr<Classification> c = recognizer.Classify(clip);
   ASSERT_TRUE(c.ok()) << clip.source << ": " << c.status().ToString();
-  ++r->clips;
-  *whole_ok += c->BestLabel() == expected;
+  ++counts->clips;
+  counts->clips_ok += c->BestLabel() == expected;
+  counts->best.push_back(c->Ranked().front().distance);
   constexpr int kWindow = 15, kStep = 5;
   for (size_t first = 0; first + kWindow <= clip.frames.size(); first += kStep) {
     LabelledClip w;
@@ -49,8 +52,8 @@ void Tally(const ActionRecognizer& recognizer, const LabelledClip& clip, Rates* 
     w.boxes.assign(clip.boxes.begin() + first, clip.boxes.begin() + first + kWindow);
     StatusOr<Classification> cw = recognizer.Classify(w);
     ASSERT_TRUE(cw.ok()) << clip.source << " window at " << first << ": " << cw.status().ToString();
-    ++r->window_count;
-    *windows_ok += cw->BestLabel() == expected;
+    ++counts->windows;
+    counts->windows_ok += cw->BestLabel() == expected;
   }
 }
 
@@ -95,13 +98,12 @@ TEST(DefaultModelTest, ClassifiesHeldOutProceduralPerformers) {
   heldout.clips.seed = 99;         // Other appearances than training.
   StatusOr<std::vector<LabelledClip>> clips = RenderProceduralClips(heldout);
   ASSERT_TRUE(clips.ok()) << clips.status().ToString();
-  Rates r;
-  int whole_ok = 0, windows_ok = 0;
-  for (const LabelledClip& clip : *clips) Tally(recognizer, clip, &r, &whole_ok, &windows_ok);
-  ASSERT_EQ(r.clips, 16);
+  Counts counts;
+  for (const LabelledClip& clip : *clips) Tally(recognizer, clip, &counts);
+  ASSERT_EQ(counts.clips, 16);
   // Measured (2026-12-14): 100% of whole clips, 100% of windows.
-  EXPECT_GE(whole_ok, 15) << "of " << r.clips;
-  EXPECT_GE(static_cast<double>(windows_ok) / r.window_count, 0.95) << windows_ok << " of " << r.window_count;
+  EXPECT_GE(counts.clips_ok, 15);
+  EXPECT_GE(counts.window_rate(), 0.95) << counts.windows_ok << " of " << counts.windows;
 }
 
 // The honest check: renderings of real human walk and run motion capture
@@ -117,39 +119,30 @@ TEST(DefaultModelTest, ClassifiesRenderedRealWalkAndRunMotion) {
   render.labels = "walk,run,wave-right-hand,bow,raise-up-both-hands";
   render.fps = 10;
   render.procedural_performers = 0;
-  Rates walk, run;
-  int walk_ok = 0, walk_windows_ok = 0, run_ok = 0, run_windows_ok = 0;
-  std::vector<double> moving_best, gesture_best;
+  Counts walk, run, gestures;
   const Status status = ForEachMocapClip(dir, render, {}, [&](MocapClip&& rendered) {
     const LabelledClip clip = ToLabelledClip(std::move(rendered));
-    if (clip.label == "walk" || clip.label == "run") {
-      if (clip.label == "walk") {
-        Tally(recognizer, clip, &walk, &walk_ok, &walk_windows_ok);
-      } else {
-        Tally(recognizer, clip, &run, &run_ok, &run_windows_ok);
-      }
-    }
-    StatusOr<Classification> c = recognizer.Classify(clip);
-    EXPECT_TRUE(c.ok()) << clip.source << ": " << c.status().ToString();
-    if (c.ok()) (clip.label == "walk" || clip.label == "run" ? moving_best : gesture_best).push_back(c->Ranked().front().distance);
+    Tally(recognizer, clip, clip.label == "walk" ? &walk : clip.label == "run" ? &run : &gestures);
     return true;
   });
   ASSERT_TRUE(status.ok()) << status.ToString();
   ASSERT_EQ(walk.clips, 51);
   ASSERT_EQ(run.clips, 36);
-  ASSERT_EQ(gesture_best.size(), 57u);
+  ASSERT_EQ(gestures.clips, 57);
   // Measured (2026-12-14, MDA with aligned centroids): walk 50/51 clips
   // (98%), 97.5% of 1.5-s windows; run 30/36 (83%), 78.6% of windows.
-  EXPECT_GE(walk_ok, 47);
-  EXPECT_GE(static_cast<double>(walk_windows_ok) / walk.window_count, 0.92);
-  EXPECT_GE(run_ok, 27);
-  EXPECT_GE(static_cast<double>(run_windows_ok) / run.window_count, 0.72);
+  EXPECT_GE(walk.clips_ok, 47);
+  EXPECT_GE(walk.window_rate(), 0.92);
+  EXPECT_GE(run.clips_ok, 27);
+  EXPECT_GE(run.window_rate(), 0.72);
   // Rejection: the 80th percentile of the walks' and runs' best distances
-  // (measured 2.13) is below every gesture's (measured min 2.26).
-  std::sort(moving_best.begin(), moving_best.end());
-  const double p80 = moving_best[moving_best.size() * 8 / 10];
-  const double above = std::count_if(gesture_best.begin(), gesture_best.end(), [&](double d) { return d > p80; });
-  EXPECT_GE(above / gesture_best.size(), 0.9) << "80th percentile of walk/run " << p80;
+  // (measured about 2.1) is below every gesture's (measured min 2.26).
+  std::vector<double> moving = walk.best;
+  moving.insert(moving.end(), run.best.begin(), run.best.end());
+  std::sort(moving.begin(), moving.end());
+  const double p80 = moving[moving.size() * 8 / 10];
+  const double above = std::count_if(gestures.best.begin(), gestures.best.end(), [&](double d) { return d > p80; });
+  EXPECT_GE(above / gestures.best.size(), 0.9) << "80th percentile of walk/run " << p80;
 }
 
 }  // namespace

@@ -23,8 +23,8 @@ constexpr double kMaxReachCm = 0.995 * (kThighCm + kShinCm);
 // Toe joint relative to the ankle of a flat foot (the skeleton's Toes offset).
 constexpr double kToeForwardCm = 13;
 
-// Run shape (running biomechanics, e.g. Novacheck 1998, "The biomechanics of
-// running"): the foot lands this fraction of its stance travel ahead of the
+// Run shape (typical running kinematics, cf. Novacheck 1998, "The
+// biomechanics of running", Gait & Posture 7): the foot lands this fraction of its stance travel ahead of the
 // hips (the rest is behind them at push-off), the hips dip this much at
 // mid-stance, the heel rolls up to this pitch by push-off (more if the leg
 // needs the reach), the swinging ankle peaks at this fraction of the swing
@@ -39,13 +39,14 @@ constexpr double kRunLandingClearanceCm = 4;  // Extra ankle lift sin(pi s) so t
 constexpr double kRunElbowDeg = 95, kRunElbowSwingDeg = 20;
 constexpr double kRunArmBackDeg = 8;      // The arm swings this much further back than forward.
 // Jog-to-run range of SampleGaitParameters: relative change of stride and of
-// heel lift / flight height from the slowest to the middle cadence.
+// heel lift / flight height per unit of vigour (-1 at the slowest cadence of
+// the range, +1 at the fastest).
 constexpr double kRunVigourStride = 0.12, kRunVigourLift = 0.45;
 // Bounds of a sampled run's stride per cycle and peak heel lift, cm.
 constexpr double kRunStrideMinCm = 200, kRunStrideMaxCm = 330;
+constexpr double kRunLiftMinCm = 25, kRunLiftMaxCm = 60;
 // Half-range of a sampled run's swing_delay around its default.
 constexpr double kRunSwingDelaySpread = 0.2;
-constexpr double kRunLiftMinCm = 25, kRunLiftMaxCm = 60;
 // The longest leg a run's stance uses, a little short of kMaxReachCm.
 constexpr double kRunReachCm = 0.985 * kMaxReachCm;
 

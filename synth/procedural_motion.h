@@ -17,13 +17,13 @@
 //
 // Run (the thesis's Run: Table 4.1 gives 0.70-0.93 s a cycle; the rest from
 // running biomechanics): each foot is in stance 32% of a 0.64-0.86 s cycle,
-// so both feet are off the ground twice a cycle (flight); stride about
-// 2.0-2.9 m per cycle; the stance foot lands flat ahead of
-// the hips and rolls onto its toes behind them (the toes stay put: no
-// sliding); the swinging heel rises high behind the body before the knee
-// drives forward; elbows bent about 90 degrees swing forward and back; the
-// spine leans forward about 9 degrees; the hips are lowest at mid-stance and
-// highest in flight.
+// so both feet are off the ground twice a cycle (flight); stride 2.0-3.3 m
+// per cycle, slower cadences with shorter strides and lower heels (a jog);
+// the stance foot lands flat ahead of the hips and rolls onto its toes behind
+// them (the toes stay put: no sliding); the swinging heel rises high behind
+// the body before the knee drives forward; elbows bent about 90 degrees swing
+// forward and back; the spine leans forward about 9 degrees; the hips are
+// lowest at mid-stance and highest in flight.
 #pragma once
 
 #include <cstdint>
@@ -50,12 +50,12 @@ struct GaitParameters {
   double cycle_s = 0;          // One full cycle (two steps; one hop for hop), s (Table 4.1).
   double stride_cm = 0;        // Travel per cycle, cm.
   double lift_cm = 0;          // Peak ankle lift of a swinging foot, cm.
-  double flight_cm = 0;        // Peak hips rise in flight (hop, skip, side-skip), cm.
+  double flight_cm = 0;        // Peak hips rise in flight (hop, skip, side-skip, run), cm.
   double arm_swing_deg = 0;    // Shoulder swing amplitude, degrees.
   double arm_raise_deg = 0;    // Shoulder abduction (arms out), degrees.
   double lean_deg = 0;         // Forward lean of the spine, degrees.
-  double swing_delay = 0;      // Run: exponent d of the swing foot's travel clock s^d (1 = plain ease;
-                               // larger keeps the heel behind the body longer).
+  double swing_delay = 0;      // Run only: exponent d of the swing foot's travel clock s^d (1 = plain
+                               // ease; larger keeps the heel behind the body longer). Unused by the others.
 };
 
 // Draws the parameters of one performance of `kind` from `seed`; `performer`

@@ -194,9 +194,9 @@ int main(int argc, char** argv) {
   }
   std::printf("primary classifier: %s\n", model->options.classifier.method.c_str());
   std::printf("-- whole clips (%.0f s at %.0f fps)\n", options.clips.max_seconds, fps);
-  for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos);
+  for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
   std::printf("-- windows of %d frames every %d\n", window_frames, window_step);
-  for (const auto& [name, t] : windows) Print(name, t, name.find("other") == std::string::npos);
+  for (const auto& [name, t] : windows) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
   // Rejection by a threshold on the primary classifier's best distance:
   // accepted share of real walk/run/dash vs of other actions.
   for (const auto* set : {&whole, &windows}) {
