@@ -24,9 +24,14 @@ Status SegmenterOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("min_segment_s", min_segment_s, 0.0, 3600.0));
   VIDX_RETURN_IF_ERROR(CheckRange("standing_speed_h_s", standing_speed_h_s, 0.0, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("standing_energy", standing_energy, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("standing_peak_share", standing_peak_share, 1e-6, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("standing_peak_energy", standing_peak_energy, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("standing_window_s", standing_window_s, 0.0, window_s));
   VIDX_RETURN_IF_ERROR(CheckRange("height_window_s", height_window_s, 0.0, 60.0));
   VIDX_RETURN_IF_ERROR(CheckRange("max_fps_ratio", max_fps_ratio, 1.0, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("speed_gate", speed_gate, 0.0, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("fast_speed_gate", fast_speed_gate, 0.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("fast_speed_floor_h_s", fast_speed_floor_h_s, 0.0, 100.0));
   return Status::Ok();
 }
 
@@ -87,12 +92,20 @@ WindowClassifier::WindowClassifier(const ActionModel& model) : model_(model), ki
     const size_t k = v.size() / 10;
     std::nth_element(v.begin(), v.begin() + k, v.end());
     slow_speed_[model_.labels[label]] = v[k];
+    const size_t k9 = v.size() - 1 - v.size() / 10;
+    std::nth_element(v.begin(), v.begin() + k9, v.end());
+    fast_speed_[model_.labels[label]] = v[k9];
   }
 }
 
 double WindowClassifier::SlowSpeed(const std::string& label) const {
   auto it = slow_speed_.find(label);
   return it == slow_speed_.end() ? -1.0 : it->second;
+}
+
+double WindowClassifier::FastSpeed(const std::string& label) const {
+  auto it = fast_speed_.find(label);
+  return it == fast_speed_.end() ? -1.0 : it->second;
 }
 
 WindowClassifier::FrameProjection WindowClassifier::ProjectFrame(const Eigen::VectorXf& x) const {
@@ -178,6 +191,24 @@ std::vector<RankedLabel> WindowClassifier::Rank(const std::vector<const FramePro
 // ---------------------------------------------------------------------------
 // TrackSegmenter
 
+namespace {
+
+// The mean of the largest `share` of the values of x (at least one value):
+// a waving hand lights a few per cent of the feature image, which the mean
+// over the whole image hides.
+double PeakEnergy(const Eigen::VectorXf& x, double share) {
+  const int n = static_cast<int>(x.size());
+  if (n == 0) return 0;
+  const int k = std::clamp(static_cast<int>(std::lround(share * n)), 1, n);
+  std::vector<float> v(x.data(), x.data() + n);
+  std::nth_element(v.begin(), v.begin() + (n - k), v.end());
+  double sum = 0;
+  for (int i = n - k; i < n; ++i) sum += v[i];
+  return sum / k;
+}
+
+}  // namespace
+
 struct TrackSegmenter::TrackState {
   const Track* track = nullptr;
   std::vector<double> heights;  // Feature box height per point, px.
@@ -185,6 +216,7 @@ struct TrackSegmenter::TrackState {
   struct Entry {
     int point = 0;
     WindowClassifier::FrameProjection projection;
+    double peak = 0;  // Mean of the largest standing_peak_share of the feature image's values.
   };
   std::deque<Entry> ring;       // The last window_frames_ feature frames.
   int since_window = 0;         // Feature frames since the last window was classified.
@@ -249,7 +281,7 @@ void TrackSegmenter::AddFrame(const cv::Mat& frame, int64_t frame_index) {
     if (!extractor_.ready() || !(height >= 2)) continue;
     const cv::Mat feature = extractor_.Extract(points[point].box, height);
     const Eigen::VectorXf x = StackColumns(ResizeFeatureImage(feature, norm.width_px, norm.height_px));
-    t->ring.push_back(TrackState::Entry{point, classifier_.ProjectFrame(x)});
+    t->ring.push_back(TrackState::Entry{point, classifier_.ProjectFrame(x), PeakEnergy(x, options_.standing_peak_share)});
     if (static_cast<int>(t->ring.size()) > window_frames_) t->ring.pop_front();
     ++t->feature_frames;
     ++t->since_window;
@@ -297,26 +329,51 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
   w.first_frame = points[w.first_point].frame_index;
   w.last_frame = points[w.last_point].frame_index;
   w.energy = energy;
-  const TrackPoint& a = points[w.first_point];
-  const TrackPoint& b = points[w.last_point];
-  const double dt_s = (b.timestamp_ms - a.timestamp_ms) / 1000.0;
-  const double travel_px = std::hypot(b.box.CenterX() - a.box.CenterX(), b.box.Bottom() - a.box.Bottom());
-  w.speed_h_s = dt_s > 0 ? travel_px / height / dt_s : 0;
+  // Box speed between two ring entries, person heights per s.
+  auto speed = [&](int i, int j) {
+    const TrackPoint& a = points[t->ring[i].point];
+    const TrackPoint& b = points[t->ring[j].point];
+    const double dt_s = (b.timestamp_ms - a.timestamp_ms) / 1000.0;
+    const double travel_px = std::hypot(b.box.CenterX() - a.box.CenterX(), b.box.Bottom() - a.box.Bottom());
+    return dt_s > 0 ? travel_px / height / dt_s : 0.0;
+  };
+  const int last = static_cast<int>(t->ring.size()) - 1;
+  w.speed_h_s = speed(first, last);
+  // Standing is judged on the window's centre (the frames the window owns
+  // in SegmentsFromWindows), not on its whole length: a 2-s halt between
+  // walks has few windows that are still from end to end.
+  const int centre_frames =
+      std::clamp(static_cast<int>(std::lround(options_.standing_window_s * sampled_fps_)), 2, size);
+  const int c0 = first + (size - centre_frames) / 2, c1 = c0 + centre_frames - 1;
+  double centre_energy = 0;
+  for (int i = c0; i <= c1; ++i) {
+    centre_energy += t->ring[i].projection.energy;
+    w.peak_energy += t->ring[i].peak;
+  }
+  centre_energy /= centre_frames;
+  w.peak_energy /= centre_frames;
+  w.centre_speed_h_s = speed(c0, c1);
 
   const DirectionOptions& direction = classifier_.model().options.direction;
   const bool mirrored = direction.mirror_leftward && TravelDirection(boxes, height, direction) < 0;
   std::vector<RankedLabel> ranked = classifier_.Rank(frames, mirrored);
   w.nearest = ranked.front().label;
-  // Kinematic gate: a label whose training samples all moved much faster
-  // than this window (e.g. run for a stroll) is not a candidate.
-  if (options_.speed_gate > 0) {
-    ranked.erase(std::remove_if(ranked.begin(), ranked.end(),
-                                [&](const RankedLabel& r) {
-                                  const double slow = classifier_.SlowSpeed(r.label);
-                                  return slow > 0 && w.speed_h_s < options_.speed_gate * slow;
-                                }),
-                 ranked.end());
-  }
+  // Kinematic gates: a label whose training samples all moved much faster
+  // than this window (e.g. run for a stroll) is not a candidate, nor one
+  // whose samples all moved much slower (e.g. bow for a walker):
+  //   out if  v < speed_gate * v_10(label)  or  v > max(floor, fast_speed_gate * v_90(label)).
+  ranked.erase(std::remove_if(ranked.begin(), ranked.end(),
+                              [&](const RankedLabel& r) {
+                                const double slow = classifier_.SlowSpeed(r.label);
+                                const double fast = classifier_.FastSpeed(r.label);
+                                if (options_.speed_gate > 0 && slow > 0 && w.speed_h_s < options_.speed_gate * slow) {
+                                  return true;
+                                }
+                                return options_.fast_speed_gate > 0 && fast >= 0 &&
+                                       w.speed_h_s > std::max(options_.fast_speed_floor_h_s,
+                                                              options_.fast_speed_gate * fast);
+                              }),
+               ranked.end());
   if (!ranked.empty()) {
     const double d1 = ranked.front().distance;
     const double d2 = ranked.size() > 1 ? ranked[1].distance : options_.reject_distance;
@@ -324,9 +381,10 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
     w.margin = d2 - d1;
     w.score = d2 > 0 ? std::clamp((d2 - d1) / d2, 0.0, 1.0) : 0.0;
   }
-  if (w.speed_h_s < options_.standing_speed_h_s && energy < options_.standing_energy) {
+  if (w.centre_speed_h_s < options_.standing_speed_h_s && centre_energy < options_.standing_energy &&
+      w.peak_energy < options_.standing_peak_energy) {
     w.label = kStandingLabel;
-    w.score = options_.standing_energy > 0 ? 1.0 - energy / options_.standing_energy : 1.0;
+    w.score = options_.standing_peak_energy > 0 ? 1.0 - w.peak_energy / options_.standing_peak_energy : 1.0;
   } else if (ranked.empty() || w.distance > options_.reject_distance || w.score < options_.min_margin) {
     w.label = kUnknownLabel;
   } else {

@@ -55,15 +55,29 @@ struct SegmenterOptions {
   double window_s = 1.5;           // Sliding window length, s (about one action cycle, Table 4.1).
   double stride_s = 0.25;          // Time between window ends, s.
   double min_window_fraction = 0.6;  // A track shorter than a window is classified once if it spans this share of one.
-  double reject_distance = 1.0;    // Best distance (4.10) above this: `unknown` (rejection).
-  double min_margin = 0.03;        // Relative margin (d2 - d1) / d2 below this: `unknown` (ambiguous).
+  // Best distance (4.10) above this: `unknown` (rejection). Windows of the
+  // composite scenes lie at 1.2-2.1 (p10-p90) and real vtest walkers about 2.3.
+  double reject_distance = 2.6;
+  // Relative margin (d2 - d1) / d2 below this: `unknown` (ambiguous); 0 = off
+  // (on the composite scenes an ambiguous window's nearest label is mostly right).
+  double min_margin = 0.0;
   int hysteresis_windows = 2;      // A label change needs this many consecutive windows of the new label.
   double min_segment_s = 1.0;      // Shorter segments are absorbed by their neighbours, s.
-  double standing_speed_h_s = 0.15;  // Box speed below this (person heights per s) and ...
-  double standing_energy = 0.006;  // ... mean feature-image value below this: `standing`.
+  // `standing`: over the window's central standing_window_s, box speed below
+  // standing_speed_h_s (person heights per s), mean feature-image value below
+  // standing_energy and peak energy (the mean of each feature image's largest
+  // standing_peak_share values: a waving hand lights only a few per cent of
+  // the image) below standing_peak_energy.
+  double standing_speed_h_s = 0.15;
+  double standing_energy = 0.006;
+  double standing_peak_share = 0.03;
+  double standing_peak_energy = 0.02;
+  double standing_window_s = 0.8;
   double height_window_s = 1.0;    // The feature box height is the median box height over this centred window, s.
   double max_fps_ratio = 1.5;      // Footage faster than this times the model's fps is sampled down.
   double speed_gate = 0.5;         // A window slower than this times a label's slow training speed cannot be it; 0 = off.
+  double fast_speed_gate = 2.0;    // A window faster than this times a label's fast training speed ...
+  double fast_speed_floor_h_s = 0.2;  // ... and faster than this (person heights per s) cannot be it.
 
   template <typename V>
   void VisitFields(V& v) {
@@ -74,11 +88,16 @@ struct SegmenterOptions {
     v.Field("min_margin", min_margin, "relative margin (d2-d1)/d2 over the runner-up below which a window is unknown");
     v.Field("hysteresis_windows", hysteresis_windows, "consecutive windows of a new label needed to change label");
     v.Field("min_segment_s", min_segment_s, "shortest segment kept, s; shorter ones join their neighbours");
-    v.Field("standing_speed_h_s", standing_speed_h_s, "box speed in person heights per s below which (with low motion energy) a window is standing");
-    v.Field("standing_energy", standing_energy, "mean feature-image value below which (with low speed) a window is standing");
+    v.Field("standing_speed_h_s", standing_speed_h_s, "box speed in person heights per s below which (with low motion energy) a window's centre is standing");
+    v.Field("standing_energy", standing_energy, "mean feature-image value below which (with low speed and peak energy) a window's centre is standing");
+    v.Field("standing_peak_share", standing_peak_share, "share of a feature image's largest values whose mean is its peak energy, (0, 1]");
+    v.Field("standing_peak_energy", standing_peak_energy, "peak energy below which (with low speed and energy) a window is standing");
+    v.Field("standing_window_s", standing_window_s, "standing is judged on this central part of each window, s");
     v.Field("height_window_s", height_window_s, "the feature box height is the median box height over this centred window, s");
     v.Field("max_fps_ratio", max_fps_ratio, "footage faster than this times the model's training fps is sampled down to it");
     v.Field("speed_gate", speed_gate, "a window moving slower than this times a label's slow (10th percentile) training speed cannot have that label; 0 = off");
+    v.Field("fast_speed_gate", fast_speed_gate, "a window moving faster than this times a label's fast (90th percentile) training speed, and faster than fast_speed_floor_h_s, cannot have that label (a walker is not bowing); 0 = off");
+    v.Field("fast_speed_floor_h_s", fast_speed_floor_h_s, "speed in person heights per s below which the fast speed gate never rules a label out");
   }
   Status Validate() const;
 };
@@ -96,6 +115,8 @@ class WindowClassifier {
   // The 10th percentile of the travel speeds of a label's training samples,
   // person heights per s (< 0: unknown; e.g. a version-1 model).
   double SlowSpeed(const std::string& label) const;
+  // The 90th percentile of the same speeds (< 0: unknown).
+  double FastSpeed(const std::string& label) const;
 
   // Per frame: the projections of one size-normalised, stacked feature image
   // x (not magnitude-normalised), unmirrored and mirrored.
@@ -125,6 +146,7 @@ class WindowClassifier {
   std::vector<int> manifold_label_; // Label index of each manifold.
   std::vector<bool> directional_;   // Per label.
   std::map<std::string, double> slow_speed_;  // Per label.
+  std::map<std::string, double> fast_speed_;  // Per label.
 };
 
 // One classified window of a track.
@@ -137,8 +159,10 @@ struct WindowResult {
   std::string nearest;       // The model's nearest label (also for unknown/standing windows).
   double distance = 0;       // Best distance (4.10); 0 for standing windows.
   double margin = 0;         // d2 - d1.
-  double score = 0;          // Confidence in [0, 1]: (d2 - d1) / d2, or 1 - energy / standing_energy.
+  double score = 0;          // Confidence in [0, 1]: (d2 - d1) / d2, or 1 - peak_energy / standing_peak_energy.
   double energy = 0;         // Mean feature-image value.
+  double peak_energy = 0;    // Over the central standing_window_s: mean of each feature image's largest standing_peak_share values.
+  double centre_speed_h_s = 0;  // Box speed over the central standing_window_s, person heights per s.
   double speed_h_s = 0;      // Box speed, person heights per s.
 };
 

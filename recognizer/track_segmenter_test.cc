@@ -246,6 +246,71 @@ TEST(TrackSegmenterTest, MarchThenStand) {
   for (const ActionSegment& s : gated) EXPECT_NE(s.label, "march");
 }
 
+Track TrackOf(const Scene& scene, double fps, int64_t id) {
+  Track track;
+  track.local_id = id;
+  track.kind = kTrackKindPedestrian;
+  for (size_t i = 0; i < scene.frames.size(); ++i) {
+    TrackPoint p;
+    p.frame_index = static_cast<int64_t>(i);
+    p.timestamp_ms = 1000.0 * i / fps;
+    p.box = scene.boxes[i];
+    track.points.push_back(p);
+  }
+  return track;
+}
+
+// A person stands still for 2 s, then waves in place for 4 s: a waving arm
+// lights only part of the feature image, which the peak energy (not the mean)
+// tells from standing; the still part is standing, the wave is wave.
+TEST(TrackSegmenterTest, WaveInPlaceIsNotStanding) {
+  const ActionModel model = TrainModel("mda");
+  const WindowClassifier classifier(model);
+  Scene scene;
+  Draw(Motion::kStill, 0, 50, 80, 7, &scene);
+  Draw(Motion::kWave, 0, 100, 80, 8, &scene);
+  const double fps = 25;
+  const std::vector<Track> tracks = {TrackOf(scene, fps, 1)};
+  SegmenterOptions options;
+  TrackSegmenter segmenter(classifier, options, tracks, fps);
+  for (size_t i = 0; i < scene.frames.size(); ++i) segmenter.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+  const std::vector<ActionSegment> segments = segmenter.Finish();
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_EQ(segments[0].label, kStandingLabel);
+  EXPECT_EQ(segments[1].label, "wave");
+  EXPECT_NEAR(static_cast<double>(segments[1].start_frame), 50.0, 19.0);  // Half a window.
+  const auto& windows = segmenter.windows().at(1);
+  // Centre peak energy: about 0 when still, well above the standing threshold while waving.
+  EXPECT_LT(windows.front().peak_energy, 0.5 * options.standing_peak_energy);
+  EXPECT_GT(windows.back().peak_energy, 2 * options.standing_peak_energy);
+  EXPECT_LT(windows.back().centre_speed_h_s, options.standing_speed_h_s);
+}
+
+// The fast gate: the same waving figure with a track box that slides at
+// about 0.9 person heights per s (faster than any wave training sample, and
+// than fast_speed_floor_h_s) cannot be labelled wave.
+TEST(TrackSegmenterTest, FastWindowsAreNotInPlaceGestures) {
+  const ActionModel model = TrainModel("mda");
+  const WindowClassifier classifier(model);
+  EXPECT_LT(classifier.FastSpeed("wave"), 0.1);
+  EXPECT_GT(classifier.FastSpeed("march"), classifier.SlowSpeed("march"));
+  Scene scene;
+  Draw(Motion::kWave, 0, 100, 40, 9, &scene);
+  for (size_t i = 0; i < scene.boxes.size(); ++i) scene.boxes[i].x += 1.5 * i;  // 1.5 px/frame, 40-px box.
+  const double fps = 25;
+  const std::vector<Track> tracks = {TrackOf(scene, fps, 2)};
+  SegmenterOptions options;
+  TrackSegmenter segmenter(classifier, options, tracks, fps);
+  for (size_t i = 0; i < scene.frames.size(); ++i) segmenter.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+  segmenter.Finish();
+  const auto& windows = segmenter.windows().at(2);
+  ASSERT_FALSE(windows.empty());
+  for (const WindowResult& w : windows) {
+    EXPECT_GT(w.speed_h_s, 0.5);
+    EXPECT_NE(w.label, "wave");
+  }
+}
+
 // Footage faster than the model's training rate is sampled down to it.
 TEST(TrackSegmenterTest, SamplesFastFootageDown) {
   ActionModel model = TrainModel("mda");

@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <sstream>
 
@@ -87,7 +88,45 @@ struct TakeData {
   Eigen::Vector3d facing;        // Horizontal unit facing direction (mean over the take).
   bool in_place = false;
   double stature_cm = 170;       // 95th percentile of head top above the ground.
+  // Body motion between frames k and k + 1 (poses.size() - 1 values):
+  //   m_k = sum_j |(p_j(k+1) - hips(k+1)) - (p_j(k) - hips(k))|, cm.
+  std::vector<double> body_motion;
+  // In-place takes with CompositeSceneOptions::gesture_active_share > 0: the
+  // looped frames (ActiveWindow) and their median body motion, cm/s.
+  int loop_first = 0, loop_last = 0;
+  double loop_motion_cm_s = 0;
 };
+
+// The shortest run of frames [*w0, *w1] of `take` whose body motion is at
+// least `share` of the take's, widened about its centre to `min_frames`
+// (clamped to the take). Two pointers over the prefix sums, O(n).
+void ActiveWindow(const TakeData& take, double share, int min_frames, int* w0, int* w1) {
+  const int n = static_cast<int>(take.poses.size());
+  const std::vector<double>& m = take.body_motion;
+  const double total = std::accumulate(m.begin(), m.end(), 0.0);
+  *w0 = 0;
+  *w1 = n - 1;
+  if (total > 0) {
+    const double need = share * total;
+    double sum = 0;
+    int best = n;
+    // Frames [a, b + 1] hold the motion m_a ... m_b.
+    for (int a = 0, b = 0; b < static_cast<int>(m.size()); ++b) {
+      sum += m[b];
+      while (a < b && sum - m[a] >= need) sum -= m[a++];
+      if (sum >= need && b + 2 - a < best) {
+        best = b + 2 - a;
+        *w0 = a;
+        *w1 = b + 1;
+      }
+    }
+  }
+  min_frames = std::min(min_frames, n);
+  while (*w1 - *w0 + 1 < min_frames) {
+    if (*w0 > 0) --*w0;
+    if (*w1 - *w0 + 1 < min_frames && *w1 < n - 1) ++*w1;
+  }
+}
 
 Eigen::Vector3d HeadCentre(const Pose& p, const FigureAppearance& a, Eigen::Vector3d* axis) {
   Eigen::Vector3d u = p[kHead] - p[kNeck];
@@ -136,15 +175,29 @@ StatusOr<std::unique_ptr<TakeData>> LoadTake(const MocapTake& take, double fps, 
     tops.push_back(HeadCentre(p, neutral, nullptr).y() + 0.5 * neutral.head_height_cm - data->ground_y);
   }
   std::sort(tops.begin(), tops.end());
+  for (size_t k = 0; k + 1 < data->poses.size(); ++k) {
+    const Pose& p = data->poses[k];
+    const Pose& q = data->poses[k + 1];
+    double m = 0;
+    for (int j = 0; j < kJointCount; ++j) m += ((q[j] - q[kHips]) - (p[j] - p[kHips])).norm();
+    data->body_motion.push_back(m);
+  }
   data->stature_cm = std::max(1.0, tops[static_cast<size_t>(std::floor(kStaturePercentile * (tops.size() - 1)))]);
   return data;
 }
 
+// How in-place gestures are looped and which takes may play them.
+struct GestureRule {
+  double active_share = 0;     // CompositeSceneOptions::gesture_active_share.
+  int min_loop_frames = 0;     // gesture_min_loop_s in scene frames.
+  double min_motion_cm_s = 0;  // gesture_min_motion_cm_s.
+};
+
 // Reads and caches the takes of the mocap folder.
 class TakeLibrary {
  public:
-  TakeLibrary(std::vector<MocapTake> index, double fps, double in_place_cm)
-      : index_(std::move(index)), fps_(fps), in_place_cm_(in_place_cm) {}
+  TakeLibrary(std::vector<MocapTake> index, double fps, double in_place_cm, const GestureRule& gesture)
+      : index_(std::move(index)), fps_(fps), in_place_cm_(in_place_cm), gesture_(gesture) {}
 
   bool HasLabel(const std::string& label) const {
     for (const MocapTake& t : index_) {
@@ -153,26 +206,50 @@ class TakeLibrary {
     return false;
   }
 
-  // A take of `label` chosen by `seed`.
+  // A take of `label` chosen by `seed`. In-place takes must move enough in
+  // their looped part (GestureRule::min_motion_cm_s): some mocap-bandai
+  // "wave" takes raise the hand and then hold it still for 5 s. When no take
+  // of the label qualifies, every take may play it.
   StatusOr<const TakeData*> Pick(const std::string& label, uint64_t seed) {
-    std::vector<const MocapTake*> candidates;
+    std::vector<const MocapTake*> all;
     for (const MocapTake& t : index_) {
-      if (t.content == label) candidates.push_back(&t);
+      if (t.content == label) all.push_back(&t);
     }
-    if (candidates.empty()) return Status::InvalidArgument("no mocap take has the label '" + label + "'");
-    const MocapTake& take = *candidates[Mix(seed, 77) % candidates.size()];
+    if (all.empty()) return Status::InvalidArgument("no mocap take has the label '" + label + "'");
+    std::vector<const TakeData*> lively, any;
+    for (const MocapTake* t : all) {
+      VIDX_ASSIGN_OR_RETURN(const TakeData* data, Load(*t));
+      any.push_back(data);
+      if (!data->in_place || gesture_.active_share <= 0 || data->loop_motion_cm_s >= gesture_.min_motion_cm_s) {
+        lively.push_back(data);
+      }
+    }
+    const std::vector<const TakeData*>& candidates = lively.empty() ? any : lively;
+    return candidates[Mix(seed, 77) % candidates.size()];
+  }
+
+ private:
+  StatusOr<const TakeData*> Load(const MocapTake& take) {
     auto it = cache_.find(take.file);
     if (it == cache_.end()) {
       VIDX_ASSIGN_OR_RETURN(std::unique_ptr<TakeData> data, LoadTake(take, fps_, in_place_cm_));
+      if (data->in_place && gesture_.active_share > 0) {
+        ActiveWindow(*data, gesture_.active_share, gesture_.min_loop_frames, &data->loop_first, &data->loop_last);
+        // Median body motion over the looped part, cm/s.
+        std::vector<double> m(data->body_motion.begin() + data->loop_first,
+                              data->body_motion.begin() + std::max(data->loop_first + 1, data->loop_last));
+        std::nth_element(m.begin(), m.begin() + m.size() / 2, m.end());
+        data->loop_motion_cm_s = m[m.size() / 2] * fps_;
+      }
       it = cache_.emplace(take.file, std::move(data)).first;
     }
     return it->second.get();
   }
 
- private:
   std::vector<MocapTake> index_;
   double fps_;
   double in_place_cm_;
+  GestureRule gesture_;
   std::map<std::string, std::unique_ptr<TakeData>> cache_;
 };
 
@@ -532,6 +609,13 @@ Status CompositeSceneOptions::Validate() const {
   if (!(blend_s >= 0 && blend_s <= 2)) return Status::InvalidArgument("blend_s must be in [0, 2]");
   if (!(take_trim_s >= 0 && take_trim_s <= 5)) return Status::InvalidArgument("take_trim_s must be in [0, 5]");
   if (!(in_place_max_displacement_cm >= 0)) return Status::InvalidArgument("in_place_max_displacement_cm must be >= 0");
+  if (!(gesture_active_share >= 0 && gesture_active_share <= 1)) {
+    return Status::InvalidArgument("gesture_active_share must be in [0, 1]");
+  }
+  if (!(gesture_min_loop_s >= 0 && gesture_min_loop_s <= 10)) {
+    return Status::InvalidArgument("gesture_min_loop_s must be in [0, 10]");
+  }
+  if (!(gesture_min_motion_cm_s >= 0)) return Status::InvalidArgument("gesture_min_motion_cm_s must be >= 0");
   if (!(min_visible_fraction > 0 && min_visible_fraction <= 1)) return Status::InvalidArgument("min_visible_fraction must be in (0, 1]");
   if (!(max_exit_s > 0 && max_exit_s <= 600)) return Status::InvalidArgument("max_exit_s must be in (0, 600]");
   if (!(tail_s >= 0 && tail_s <= 60)) return Status::InvalidArgument("tail_s must be in [0, 60]");
@@ -583,7 +667,11 @@ StatusOr<CompositeScene> RenderScene(const CompositeSceneOptions& o, const cv::M
     cv::resize(plate, plate, cv::Size(o.image_width_px, o.image_height_px), 0, 0, cv::INTER_AREA);
   }
   VIDX_ASSIGN_OR_RETURN(std::vector<MocapTake> index, ReadMocapIndex(mocap_root));
-  TakeLibrary library(std::move(index), o.fps, o.in_place_max_displacement_cm);
+  GestureRule gesture;
+  gesture.active_share = o.gesture_active_share;
+  gesture.min_loop_frames = static_cast<int>(std::lround(o.gesture_min_loop_s * o.fps));
+  gesture.min_motion_cm_s = o.gesture_min_motion_cm_s;
+  TakeLibrary library(std::move(index), o.fps, o.in_place_max_displacement_cm, gesture);
   VIDX_ASSIGN_OR_RETURN(std::vector<CompositePerson> people, ParseCompositePeople(o.people));
 
   CompositeScene scene;
@@ -656,7 +744,12 @@ StatusOr<CompositeScene> RenderScene(const CompositeSceneOptions& o, const cv::M
       }
       const int count = static_cast<int>(take->poses.size());
       int w0 = trim, w1 = count - 1 - trim;
-      if (w1 - w0 + 1 < static_cast<int>(o.fps)) {
+      if (take->in_place && o.gesture_active_share > 0) {
+        // Loop the part of the gesture that moves, so that the whole
+        // labelled action shows it (a take may wave for 0.4 s of 2.5 s).
+        w0 = take->loop_first;
+        w1 = take->loop_last;
+      } else if (w1 - w0 + 1 < static_cast<int>(o.fps)) {
         w0 = 0;
         w1 = count - 1;
       }

@@ -22,7 +22,9 @@
 // at row 575). Nearer people (larger foot row) are drawn later (occlusion).
 //
 // Motion: each action of a person uses one take of that label (chosen from
-// the seed), looped if the action is longer than the take. The take's hips
+// the seed), looped if the action is longer than the take (an in-place
+// gesture loops only the part of its take that moves, gesture_active_share,
+// so that a label covers visible motion). The take's hips
 // translation is re-based at each piece so the person's ground position is
 // continuous, and the body pose cross-fades from the last pose of the
 // previous piece over `blend_s` (joint positions relative to the hips).
@@ -97,6 +99,17 @@ struct CompositeSceneOptions {
   double take_trim_s = 0.5;     // Skipped at both ends of every take (starting / stopping), s.
   double in_place_max_displacement_cm = 100;  // A take whose hips move less is an in-place gesture, cm.
   bool gestures_face_camera = true;  // In-place gestures turned to the camera (false: keep the heading, side view).
+  // An in-place gesture loops the shortest part of its take that holds this
+  // share of the take's body motion (joint movement relative to the hips),
+  // so the labelled time shows the gesture, not the still lead-in and
+  // lead-out; 0 = loop the take less take_trim_s at both ends.
+  double gesture_active_share = 0.9;
+  double gesture_min_loop_s = 1.0;  // The looped part is widened to at least this, s.
+  // Takes whose looped part moves less (median over its frames of the summed
+  // joint speeds relative to the hips) do not play gestures, cm/s; e.g. the
+  // feminine wave takes (about 30 cm/s: the hand is raised and held) are out,
+  // the elderly ones (about 75 cm/s) in.
+  double gesture_min_motion_cm_s = 50;
   double min_visible_fraction = 0.5;  // Ground truth only where this share of the box is in the image.
   double max_exit_s = 30;       // Longest walk-out after the last action before it is an error, s.
   double tail_s = 1;            // Frames after the last person has left, s.
@@ -125,6 +138,11 @@ struct CompositeSceneOptions {
     v.Field("in_place_max_displacement_cm", in_place_max_displacement_cm,
             "hips travel below which a take is an in-place gesture, cm");
     v.Field("gestures_face_camera", gestures_face_camera, "turn in-place gestures to face the camera");
+    v.Field("gesture_active_share", gesture_active_share,
+            "in-place gestures loop the shortest part of the take holding this share of its body motion; 0 = whole take less take_trim_s");
+    v.Field("gesture_min_loop_s", gesture_min_loop_s, "least length of the looped part of a gesture, s");
+    v.Field("gesture_min_motion_cm_s", gesture_min_motion_cm_s,
+            "least median body motion (summed joint speed relative to the hips) of a gesture's looped part, cm/s");
     v.Field("min_visible_fraction", min_visible_fraction, "ground truth where this share of the box is in view");
     v.Field("max_exit_s", max_exit_s, "longest walk-out after the last action, s");
     v.Field("tail_s", tail_s, "frames after the last person left, s");

@@ -200,7 +200,10 @@ TEST(CompositeSceneTest, WalkMovesInTheTravelDirectionAndTheWaveStaysPut) {
     bottom_lo = std::min(bottom_lo, box.Bottom());
     bottom_hi = std::max(bottom_hi, box.Bottom());
   }
-  EXPECT_LT(hi - lo, 4.0);
+  // The box holds the raised arm, so its centre sways with the wave (the
+  // looped part of the take raises and lowers the hand); a walk would move
+  // it 40 px a second.
+  EXPECT_LT(hi - lo, 16.0);
   EXPECT_LT(bottom_hi - bottom_lo, 4.0);
   EXPECT_NEAR(bottom_hi, 470, 4.0);
 }
@@ -373,6 +376,35 @@ TEST(CompositeSceneTest, WritesVideoTracksSegmentsAndMetadata) {
   EXPECT_NE(text.find("CC BY-NC 4.0"), std::string::npos);
   EXPECT_NE(text.find("dataset-"), std::string::npos);
   std::filesystem::remove_all(dir);
+}
+
+// Gestures play takes that move: mocap-bandai's feminine wave takes raise the
+// hand and hold it still for about 5 s (about 30 cm/s of body motion), under
+// gesture_min_motion_cm_s, so no seed picks them; the looped part of the take
+// is the moving part, shorter than the whole take.
+TEST(CompositeSceneTest, GesturesLoopTheMovingPartOfLivelyTakes) {
+  SKIP_WITHOUT_MOCAP();
+  CompositeSceneOptions o;
+  o.image_width_px = 320;
+  o.image_height_px = 240;
+  o.far_row_px = 60;
+  o.near_row_px = 240;
+  o.far_height_px = 30;
+  o.near_height_px = 70;
+  o.people = "left 0 200: walk 1.5, wave-right-hand 3, wave-both-hands 3, walk 1";
+  o.noise_sigma_gray = 0;
+  int gestures = 0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    o.seed = seed;
+    auto scene = RenderCompositeScene(o, PlainPlate(o), kMocapDir);
+    ASSERT_TRUE(scene.ok()) << scene.status().ToString();
+    for (const CompositePiece& piece : scene->pieces) {
+      if (piece.label.rfind("wave", 0) != 0) continue;
+      ++gestures;
+      EXPECT_EQ(piece.file.find("feminine"), std::string::npos) << "seed " << seed << ": " << piece.file;
+    }
+  }
+  EXPECT_GE(gestures, 8);
 }
 
 }  // namespace

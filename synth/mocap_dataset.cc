@@ -191,8 +191,15 @@ Status ForEachMocapClip(const std::string& root_dir, const MocapDatasetOptions& 
                               "/index.csv and is not a procedural action");
     }
   }
+  const std::vector<std::string> excluded = SplitLabels(options.exclude_files);
+  for (const std::string& file : excluded) {
+    if (std::none_of(takes.begin(), takes.end(), [&](const MocapTake& t) { return t.file == file; })) {
+      return Status::NotFound("exclude_files: '" + file + "' is not a take of " + root_dir + "/index.csv");
+    }
+  }
   for (const MocapTake& take : takes) {
     if (!labels.empty() && std::find(labels.begin(), labels.end(), take.content) == labels.end()) continue;
+    if (std::find(excluded.begin(), excluded.end(), take.file) != excluded.end()) continue;
     for (int variant = 0; variant < options.variants_per_take; ++variant) {
       VIDX_ASSIGN_OR_RETURN(MocapClip clip, RenderMocapTake(take, options, variant, plates));
       if (!sink(std::move(clip))) return Status::Ok();

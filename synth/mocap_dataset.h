@@ -43,6 +43,11 @@ StatusOr<std::vector<MocapTake>> ReadMocapIndex(const std::string& root_dir);
 
 struct MocapDatasetOptions {
   std::string labels;           // Comma-separated `content` values to render; empty = all.
+  // Comma-separated BVH files (index.csv `file`, relative to the data set
+  // folder, e.g. "bvh/dataset-1_walk_normal_001.bvh") left out, e.g. the takes
+  // an evaluation scene plays (its scene.json), so that a model is not trained
+  // on the motion it is evaluated on. A name not in index.csv is kNotFound.
+  std::string exclude_files;
   double fps = 25;              // Output frame rate (the mocap is 30 fps), Hz.
   double max_seconds = 3;       // Longest clip, s; 0 = the whole take.
   bool centre_window = true;    // A shorter window is taken from the middle of the take (false: the start).
@@ -87,6 +92,7 @@ struct MocapDatasetOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("labels", labels, "comma-separated action labels to render; empty = all");
+    v.Field("exclude_files", exclude_files, "comma-separated BVH files (relative to the mocap folder, as in index.csv) to leave out");
     v.Field("fps", fps, "output frame rate, Hz (mocap is 30 fps)");
     v.Field("max_seconds", max_seconds, "longest clip, s; 0 = whole take");
     v.Field("centre_window", centre_window, "take a shorter window from the middle of the take");

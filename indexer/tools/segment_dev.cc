@@ -105,13 +105,13 @@ int main(int argc, char** argv) {
     cv::imwrite(dump, mosaic);
   }
   const auto segments = segmenter.Finish();
-  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s\n" : "");
+  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s,peak_energy\n" : "");
   for (const auto& [track, windows] : segmenter.windows()) {
     for (const WindowResult& w : windows) {
       std::cout << track << (csv ? "," : " ") << w.first_frame << (csv ? "," : "-") << w.last_frame << (csv ? "," : " ")
                 << w.label << (csv ? "," : " ") << w.nearest << (csv ? "," : " d=") << w.distance << (csv ? "," : " m=")
                 << w.margin << (csv ? "," : " s=") << w.score << (csv ? "," : " e=") << w.energy << (csv ? "," : " v=")
-                << w.speed_h_s << "\n";
+                << w.speed_h_s << (csv ? "," : " p=") << w.peak_energy << "\n";
     }
   }
   std::cerr << segments.size() << " segments\n";
