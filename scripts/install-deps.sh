@@ -11,6 +11,7 @@ PACKAGES=(
   libcli11-dev           # CLI11 argument parsing
   nlohmann-json3-dev     # JSON
   libgtest-dev libgmock-dev  # GoogleTest
+  python3                # the evaluation scripts (scripts/eval-*.sh) format their tables with it
 )
 
 missing=()
