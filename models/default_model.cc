@@ -1,11 +1,13 @@
 #include "models/default_model.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <system_error>
 #include <type_traits>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +26,42 @@ nlohmann::json OptionsJson(S options) {
   return out;
 }
 
+// Comma-separated numbers of `field`, each in [lo, hi]; InvalidArgument naming
+// the field otherwise (empty list included).
+StatusOr<std::vector<double>> ParseNumberList(const std::string& field, const std::string& text, double lo,
+                                              double hi) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    item.erase(0, item.find_first_not_of(" \t"));
+    item.erase(item.find_last_not_of(" \t") + 1);
+    if (item.empty()) continue;
+    size_t used = 0;
+    double value = 0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size()) return Status::InvalidArgument(field + ": '" + item + "' is not a number");
+    if (!(value >= lo && value <= hi)) {
+      return Status::InvalidArgument(field + ": " + item + " is outside [" + std::to_string(lo) + ", " +
+                                     std::to_string(hi) + "]");
+    }
+    values.push_back(value);
+  }
+  if (values.empty()) return Status::InvalidArgument(field + " must list at least one value");
+  return values;
+}
+
+// "%g" without trailing zeros, for clip names.
+std::string Number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%g", value);
+  return buffer;
+}
+
 }  // namespace
 
 Status DefaultModelOptions::Validate() const {
@@ -32,6 +70,11 @@ Status DefaultModelOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("first_performer", first_performer, 0, 1000000));
   VIDX_RETURN_IF_ERROR(CheckRange("performers", performers, 1, 1000));
   VIDX_RETURN_IF_ERROR(CheckRange("takes", takes, 1, 1000));
+  VIDX_RETURN_IF_ERROR(CheckRange("renderings_per_take", renderings_per_take, 1, 100));
+  VIDX_RETURN_IF_ERROR(CheckRange("reject_distance", reject_distance, 0.01, 4.0));
+  VIDX_RETURN_IF_ERROR(ParseNumberList("view_azimuths_deg", view_azimuths_deg, -180, 180).status());
+  VIDX_RETURN_IF_ERROR(ParseNumberList("view_elevations_deg", view_elevations_deg, 0, 80).status());
+  VIDX_RETURN_IF_ERROR(ParseNumberList("capture_fps", capture_fps, 1, std::max(1.0, clips.fps)).status());
   VIDX_RETURN_IF_ERROR(clips.Validate().WithContext("clips"));
   VIDX_RETURN_IF_ERROR(recognizer.Validate().WithContext("recognizer"));
   return Status::Ok();
@@ -67,45 +110,84 @@ LabelledClip ToLabelledClip(MocapClip&& clip) {
   return out;
 }
 
-StatusOr<std::vector<LabelledClip>> RenderProceduralClips(const DefaultModelOptions& options) {
+StatusOr<std::vector<ProceduralClipSpec>> ListProceduralClips(const DefaultModelOptions& options) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   VIDX_ASSIGN_OR_RETURN(std::vector<GaitKind> kinds, ParseGaitLabels(options.labels));
-  std::vector<LabelledClip> clips;
+  VIDX_ASSIGN_OR_RETURN(std::vector<double> azimuths, ParseNumberList("view_azimuths_deg", options.view_azimuths_deg, -180, 180));
+  VIDX_ASSIGN_OR_RETURN(std::vector<double> elevations,
+                        ParseNumberList("view_elevations_deg", options.view_elevations_deg, 0, 80));
+  VIDX_ASSIGN_OR_RETURN(std::vector<double> rates, ParseNumberList("capture_fps", options.capture_fps, 1, options.clips.fps));
+  // Cameras: every (azimuth, elevation) pair, elevation-major.
+  std::vector<std::pair<double, double>> cameras;
+  for (double elevation : elevations) {
+    for (double azimuth : azimuths) cameras.emplace_back(azimuth, elevation);
+  }
+  std::vector<ProceduralClipSpec> specs;
   for (GaitKind kind : kinds) {
+    // Clip k of the label: camera k mod V, rate (k div V) mod F.
+    size_t k = 0;
     for (int p = 0; p < options.performers; ++p) {
       for (int take = 0; take < options.takes; ++take) {
-        // No plates: the backgrounds are plain or a noise texture
-        // (AppearanceRanges' plain / noise probabilities).
-        VIDX_ASSIGN_OR_RETURN(MocapClip clip,
-                              RenderProceduralClip(kind, options.first_performer + p, take, options.clips));
-        clips.push_back(ToLabelledClip(std::move(clip)));
+        for (int r = 0; r < options.renderings_per_take; ++r, ++k) {
+          ProceduralClipSpec spec;
+          spec.kind = kind;
+          spec.performer = options.first_performer + p;
+          spec.take = take;
+          spec.rendering = r;
+          spec.azimuth_deg = cameras[k % cameras.size()].first;
+          spec.elevation_deg = cameras[k % cameras.size()].second;
+          spec.capture_fps = rates[(k / cameras.size()) % rates.size()];
+          specs.push_back(spec);
+        }
       }
     }
+  }
+  return specs;
+}
+
+StatusOr<LabelledClip> RenderProceduralClip(const DefaultModelOptions& options, const ProceduralClipSpec& spec) {
+  MocapDatasetOptions render = options.clips;
+  render.seed = options.clips.seed + static_cast<uint64_t>(spec.rendering);
+  render.render.view_azimuth_offset_deg = spec.azimuth_deg;
+  render.render.view_elevation_deg = spec.elevation_deg;
+  // The motion is sampled at the capture rate and played at clips.fps: a
+  // clip of max_seconds * capture_fps frames (no plates: plain or noise
+  // backgrounds, AppearanceRanges' probabilities).
+  render.fps = spec.capture_fps;
+  VIDX_ASSIGN_OR_RETURN(MocapClip rendered, RenderProceduralClip(spec.kind, spec.performer, spec.take, render));
+  LabelledClip clip = ToLabelledClip(std::move(rendered));
+  clip.fps = options.clips.fps;
+  clip.source += "/az" + Number(spec.azimuth_deg) + "-el" + Number(spec.elevation_deg) + "-" + Number(spec.capture_fps) + "fps";
+  if (spec.rendering > 0) clip.source += "-r" + std::to_string(spec.rendering);
+  return clip;
+}
+
+StatusOr<std::vector<LabelledClip>> RenderProceduralClips(const DefaultModelOptions& options) {
+  VIDX_ASSIGN_OR_RETURN(std::vector<ProceduralClipSpec> specs, ListProceduralClips(options));
+  std::vector<LabelledClip> clips;
+  for (const ProceduralClipSpec& spec : specs) {
+    VIDX_ASSIGN_OR_RETURN(LabelledClip clip, RenderProceduralClip(options, spec));
+    clips.push_back(std::move(clip));
   }
   return clips;
 }
 
 StatusOr<ActionModel> MakeDefaultModel(const DefaultModelOptions& options) {
-  VIDX_RETURN_IF_ERROR(options.Validate());
-  VIDX_ASSIGN_OR_RETURN(std::vector<GaitKind> kinds, ParseGaitLabels(options.labels));
+  VIDX_ASSIGN_OR_RETURN(std::vector<ProceduralClipSpec> specs, ListProceduralClips(options));
   RecognizerOptions recognizer = options.recognizer;
   recognizer.fps = options.clips.fps;
   // Features clip by clip, so that only one clip's frames are in memory
   // (the same model as Train on all clips).
   std::vector<LabelledFeatures> samples;
-  for (GaitKind kind : kinds) {
-    for (int p = 0; p < options.performers; ++p) {
-      for (int take = 0; take < options.takes; ++take) {
-        VIDX_ASSIGN_OR_RETURN(MocapClip rendered,
-                              RenderProceduralClip(kind, options.first_performer + p, take, options.clips));
-        const LabelledClip clip = ToLabelledClip(std::move(rendered));
-        StatusOr<ActionFeatures> features = ExtractActionFeatures(clip, recognizer);
-        if (!features.ok()) return features.status().WithContext(clip.source);
-        samples.push_back({clip.label, clip.group, clip.source, *std::move(features)});
-      }
-    }
+  for (const ProceduralClipSpec& spec : specs) {
+    VIDX_ASSIGN_OR_RETURN(const LabelledClip clip, RenderProceduralClip(options, spec));
+    StatusOr<ActionFeatures> features = ExtractActionFeatures(clip, recognizer);
+    if (!features.ok()) return features.status().WithContext(clip.source);
+    samples.push_back({clip.label, clip.group, clip.source, *std::move(features)});
   }
-  return TrainFromFeatures(samples, recognizer);
+  VIDX_ASSIGN_OR_RETURN(ActionModel model, TrainFromFeatures(samples, recognizer));
+  model.reject_distance = options.reject_distance;
+  return model;
 }
 
 std::string DefaultModelProvenanceJson(const DefaultModelOptions& options, const ActionModel& model) {
@@ -120,11 +202,16 @@ std::string DefaultModelProvenanceJson(const DefaultModelOptions& options, const
   doc["performers"] = options.performers;
   doc["first_performer"] = options.first_performer;
   doc["takes"] = options.takes;
-  doc["clips_per_label"] = options.performers * options.takes;
+  doc["renderings_per_take"] = options.renderings_per_take;
+  doc["clips_per_label"] = options.performers * options.takes * options.renderings_per_take;
+  doc["view_azimuths_deg"] = options.view_azimuths_deg;
+  doc["view_elevations_deg"] = options.view_elevations_deg;
+  doc["capture_fps"] = options.capture_fps;
   doc["fps"] = options.clips.fps;
   doc["clip_seconds"] = options.clips.max_seconds;
   doc["appearance_seed"] = options.clips.seed;
   doc["eigenvectors"] = model.num_eigenvectors();
+  doc["recommended_reject_distance"] = model.reject_distance;
   doc["reference_manifolds"] = model.references.size();
   doc["options"] = OptionsJson(options);
   doc["model_options"] = OptionsJson(model.options);

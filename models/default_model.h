@@ -2,10 +2,12 @@
 // gives no --model. It is made at build time from data vidx makes itself
 // (no download, no ../shared): procedural walk and run motion
 // (synth/procedural_motion.h) by synthetic performers, rendered as
-// grayscale video of a solid figure (synth/figure_renderer.h) with varied
-// body widths, clothing contrast, plain and textured backgrounds and camera
-// noise, at 10 fps, then trained with the thesis's recognizer (chapter 4,
-// recognizer/recognizer.h). Everything is deterministic from the seed.
+// grayscale video of a solid figure (synth/figure_renderer.h) from several
+// cameras (side, oblique, towards/away, level and elevated; thesis §5.3.3)
+// with varied body widths, clothing contrast, plain and textured backgrounds
+// and camera noise, played at 10 fps (motion sampled at 10 or 7 fps), then
+// trained with the thesis's recognizer (chapter 4, recognizer/recognizer.h).
+// Everything is deterministic from the seed.
 //
 // Every clip made here is a rendering of procedural motion, not video of
 // real people; models/README.md reports how well the model transfers to
@@ -30,18 +32,46 @@ struct DefaultModelOptions {
   int first_performer = 0;          // Synthetic performers first_performer .. first_performer + performers - 1.
   int performers = 60;              // Performers per label (shared pace and arm use across labels).
   int takes = 2;                    // Takes per performer and label (different pace jitter and appearance).
+  // Views (thesis §5.3.3: "considering actions performed at different viewing
+  // angles"), folded into each label (walk from any of these cameras is
+  // `walk`): every (azimuth, elevation) pair of these lists is a camera.
+  // Azimuth: rotation about the vertical from the side view, degrees (0 =
+  // perpendicular to travel, +-90 = travel straight away from / towards the
+  // camera); elevation: camera above the horizontal, looking down, degrees.
+  // Defaults: surveillance-like views (vtest.avi's camera is 12.7 m up, people
+  // are seen 15-40 degrees from above, walking in all directions).
+  std::string view_azimuths_deg = "0,30,-30,60,-60,90,-90";
+  std::string view_elevations_deg = "0,15,30";
+  // Rates at which the motion is sampled while the clips are played, and
+  // recorded in the model, at clips.fps: footage captured slower than its
+  // container says (vtest.avi: about 7 fps in a 10-fps file) shows more motion
+  // per frame. Hz, comma-separated, each in [1, clips.fps].
+  std::string capture_fps = "10,7";
+  // Renderings of each performer's take. Clip k of a label (k counts takes
+  // and renderings, performer-major) gets camera k mod V and capture rate
+  // (k div V) mod F (V cameras, F rates), so that each label sees every
+  // camera and rate about equally often; rendering r > 0 of a take uses
+  // appearance and pace seed clips.seed + r.
+  int renderings_per_take = 6;
   // Rendering: frame rate, clip length, camera, appearance ranges and the
   // appearance seed (clips.seed). Its labels / procedural_* fields are unused.
   MocapDatasetOptions clips = DefaultClipOptions();
   // Recognizer options the model is trained with; fps is set to clips.fps.
   RecognizerOptions recognizer = DefaultRecognizerOptions();
+  // Recorded in the model as its recommended window rejection distance
+  // (ActionModel::reject_distance): at 2.25, 94% of 1.5-s windows of rendered
+  // real walk/run/dash (side view; 92% oblique) are kept and 3-5% of other
+  // actions' windows; vtest.avi windows: 44% walk, 6% run (models/README.md).
+  double reject_distance = 2.25;
 
-  // 10-fps, 3-s clips of an 80-px figure (MocapDatasetOptions' camera).
+  // 10-fps, 3-s clips of an 80-px figure (MocapDatasetOptions' camera),
+  // frames made taller where an elevated camera sees travel in depth.
   static MocapDatasetOptions DefaultClipOptions() {
     MocapDatasetOptions o;
     o.fps = 10;
     o.max_seconds = 3;
     o.seed = 20261214;
+    o.render.fit_height_to_path = true;
     return o;
   }
 
@@ -62,6 +92,13 @@ struct DefaultModelOptions {
     v.Field("first_performer", first_performer, "first synthetic performer id (held-out sets use other ids)");
     v.Field("performers", performers, "synthetic performers per label");
     v.Field("takes", takes, "takes per performer and label");
+    v.Field("view_azimuths_deg", view_azimuths_deg,
+            "comma-separated camera azimuths from the side view, degrees (thesis §5.3.3 views)");
+    v.Field("view_elevations_deg", view_elevations_deg, "comma-separated camera elevations, degrees (looking down)");
+    v.Field("capture_fps", capture_fps,
+            "comma-separated rates the motion is sampled at, Hz, each played at clips.fps (slow-capture footage)");
+    v.Field("renderings_per_take", renderings_per_take, "renderings (cameras / rates) of each performer's take");
+    v.Field("reject_distance", reject_distance, "window rejection distance (4.10) recorded in the model as its recommendation, (0, 4]");
     v.Group("clips", clips);
     v.Group("recognizer", recognizer);
   }
@@ -75,12 +112,32 @@ StatusOr<std::vector<GaitKind>> ParseGaitLabels(const std::string& labels);
 // A rendered procedural clip as the recognizer's input (frames and boxes moved).
 LabelledClip ToLabelledClip(MocapClip&& clip);
 
-// Renders labels x performers x takes procedural clips (label-major order).
-// Fails on invalid options or a clip that does not render.
+// One training clip of the default model: whose motion, which camera and
+// capture rate (DefaultModelOptions' views).
+struct ProceduralClipSpec {
+  GaitKind kind = GaitKind::kWalk;
+  int performer = 0;
+  int take = 0;
+  int rendering = 0;            // 0 .. renderings_per_take - 1.
+  double azimuth_deg = 0;       // FigureRendererOptions::view_azimuth_offset_deg.
+  double elevation_deg = 0;     // FigureRendererOptions::view_elevation_deg.
+  double capture_fps = 10;      // Motion sampling rate, Hz (the clip is played at clips.fps).
+};
+
+// Every clip the options make, label-major, then performer, take, rendering.
+// InvalidArgument naming the field on invalid options.
+StatusOr<std::vector<ProceduralClipSpec>> ListProceduralClips(const DefaultModelOptions& options);
+
+// Renders one clip of the list; its fps is options.clips.fps and its source
+// names performer, take, camera and capture rate.
+StatusOr<LabelledClip> RenderProceduralClip(const DefaultModelOptions& options, const ProceduralClipSpec& spec);
+
+// Renders every clip of ListProceduralClips. Fails on invalid options or a
+// clip that does not render.
 StatusOr<std::vector<LabelledClip>> RenderProceduralClips(const DefaultModelOptions& options);
 
-// Renders the clips and trains the model (recognizer options with fps =
-// clips.fps). Fails as RenderProceduralClips and vidx::Train do.
+// Renders the clips of ListProceduralClips and trains the model (recognizer
+// options with fps = clips.fps). Fails as RenderProceduralClips and vidx::Train do.
 StatusOr<ActionModel> MakeDefaultModel(const DefaultModelOptions& options);
 
 // How a model was made, as a JSON document: generator, software version,

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -62,7 +64,8 @@ TEST(DefaultModelTest, ParsesWithWalkAndRunAtTenFps) {
   EXPECT_EQ(model.labels, (std::vector<std::string>{"run", "walk"}));
   EXPECT_DOUBLE_EQ(model.options.fps, 10.0);
   const DefaultModelOptions defaults;
-  EXPECT_EQ(model.references.size(), static_cast<size_t>(2 * defaults.performers * defaults.takes));
+  EXPECT_EQ(model.references.size(),
+            static_cast<size_t>(2 * defaults.performers * defaults.takes * defaults.renderings_per_take));
   EXPECT_EQ(model.num_eigenvectors(), defaults.recognizer.eigenspace.eigenvectors);
 
   const std::string provenance_path =
@@ -73,6 +76,58 @@ TEST(DefaultModelTest, ParsesWithWalkAndRunAtTenFps) {
   EXPECT_EQ(provenance["labels"], nlohmann::json({"run", "walk"}));
   EXPECT_EQ(provenance["fps"], 10.0);
   EXPECT_EQ(provenance["performers"], defaults.performers);
+  EXPECT_EQ(provenance["view_azimuths_deg"], defaults.view_azimuths_deg);
+  EXPECT_EQ(provenance["capture_fps"], defaults.capture_fps);
+}
+
+// Every label sees every camera and capture rate equally often.
+TEST(DefaultModelTest, ListsEveryCameraAndRateForEachLabel) {
+  DefaultModelOptions options;
+  options.performers = 7;
+  options.takes = 1;
+  options.renderings_per_take = 6;  // 7 x 6 = 42 clips = 7 azimuths x 3 elevations x 2 rates.
+  const StatusOr<std::vector<ProceduralClipSpec>> specs = ListProceduralClips(options);
+  ASSERT_TRUE(specs.ok()) << specs.status().ToString();
+  ASSERT_EQ(specs->size(), 84u);
+  std::map<std::tuple<int, double, double, double>, int> seen;
+  for (const ProceduralClipSpec& s : *specs) ++seen[{static_cast<int>(s.kind), s.azimuth_deg, s.elevation_deg, s.capture_fps}];
+  EXPECT_EQ(seen.size(), 84u);
+  EXPECT_EQ(seen.count({static_cast<int>(GaitKind::kRun), -90.0, 30.0, 7.0}), 1u);
+
+  options.view_azimuths_deg = "0,abc";
+  EXPECT_NE(options.Validate().message().find("view_azimuths_deg"), std::string::npos);
+  options.view_azimuths_deg = "0";
+  options.capture_fps = "12";  // Faster than clips.fps (10).
+  EXPECT_NE(options.Validate().message().find("capture_fps"), std::string::npos);
+}
+
+// A walk straight towards an elevated camera moves down the frame; the
+// default clips' frames grow so that the whole path stays in view.
+TEST(DefaultModelTest, ElevatedViewOfTravelInDepthStaysInTheFrame) {
+  DefaultModelOptions options;
+  ProceduralClipSpec spec;
+  spec.kind = GaitKind::kWalk;
+  spec.azimuth_deg = 90;
+  spec.elevation_deg = 30;
+  spec.capture_fps = 10;
+  const StatusOr<LabelledClip> fitted = RenderProceduralClip(options, spec);
+  ASSERT_TRUE(fitted.ok()) << fitted.status().ToString();
+  ASSERT_GE(fitted->frames.size(), 30u);  // 3 s at 10 fps.
+  const int rows = fitted->frames[0].rows;
+  EXPECT_GT(rows, options.clips.render.image_height_px + 40);  // About 1.2 m/s x 3 s x sin 30 deg x 0.47 px/cm.
+  for (const BoxPx& box : fitted->boxes) {
+    ASSERT_GT(box.h, 60);  // The whole 80-px figure (x cos 30 deg) in view.
+    EXPECT_GT(box.y, 0);
+    EXPECT_LT(box.Bottom(), rows - 0.5 * options.clips.render.ground_margin_px);
+  }
+  options.clips.render.fit_height_to_path = false;
+  const StatusOr<LabelledClip> fixed = RenderProceduralClip(options, spec);
+  ASSERT_TRUE(fixed.ok()) << fixed.status().ToString();
+  EXPECT_EQ(fixed->frames[0].rows, options.clips.render.image_height_px);
+  const auto cut = std::count_if(fixed->boxes.begin(), fixed->boxes.end(), [&](const BoxPx& b) {
+    return b.h < 60 || b.Bottom() >= options.clips.render.image_height_px - 0.5;
+  });
+  EXPECT_GT(cut, 5) << "without fitting, the near part of the path should leave the frame";
 }
 
 // The build is deterministic: the same options give the same bytes.
@@ -93,17 +148,18 @@ TEST(DefaultModelTest, ClassifiesHeldOutProceduralPerformers) {
   const ActionRecognizer recognizer(LoadDefaultModel());
   DefaultModelOptions heldout;
   heldout.first_performer = 1000;  // Training uses 0 .. performers - 1.
-  heldout.performers = 8;
-  heldout.takes = 1;
+  heldout.performers = 7;
+  heldout.takes = 1;               // 7 x 6 renderings: every camera and rate once per label.
   heldout.clips.seed = 99;         // Other appearances than training.
   StatusOr<std::vector<LabelledClip>> clips = RenderProceduralClips(heldout);
   ASSERT_TRUE(clips.ok()) << clips.status().ToString();
   Counts counts;
   for (const LabelledClip& clip : *clips) Tally(recognizer, clip, &counts);
-  ASSERT_EQ(counts.clips, 16);
-  // Measured (2026-12-14): 100% of whole clips, 100% of windows.
-  EXPECT_GE(counts.clips_ok, 15);
-  EXPECT_GE(counts.window_rate(), 0.95) << counts.windows_ok << " of " << counts.windows;
+  ASSERT_EQ(counts.clips, 84);
+  // Measured (2026-12-14, MDA; its class averages blur the 42 views): 75 of
+  // 84 clips (89%), 224 of 252 windows (89%).
+  EXPECT_GE(counts.clips_ok, 72);
+  EXPECT_GE(counts.window_rate(), 0.86) << counts.windows_ok << " of " << counts.windows;
 }
 
 // The honest check: renderings of real human walk and run motion capture
@@ -129,14 +185,15 @@ TEST(DefaultModelTest, ClassifiesRenderedRealWalkAndRunMotion) {
   ASSERT_EQ(walk.clips, 51);
   ASSERT_EQ(run.clips, 36);
   ASSERT_EQ(gestures.clips, 57);
-  // Measured (2026-12-14, MDA with aligned centroids): walk 50/51 clips
-  // (98%), 97.5% of 1.5-s windows; run 30/36 (83%), 78.6% of windows.
-  EXPECT_GE(walk.clips_ok, 47);
-  EXPECT_GE(walk.window_rate(), 0.92);
-  EXPECT_GE(run.clips_ok, 27);
-  EXPECT_GE(run.window_rate(), 0.72);
+  // Measured (2026-12-14, MDA with aligned centroids, the multi-view model):
+  // walk 46/51 clips (90%), 90.5% of 1.5-s windows; run 30/36 (83%), 78.6% of
+  // windows (the side-view-only model: walk 98% / 97.5%, run 83% / 78.6%).
+  EXPECT_GE(walk.clips_ok, 44);
+  EXPECT_GE(walk.window_rate(), 0.87);
+  EXPECT_GE(run.clips_ok, 29);
+  EXPECT_GE(run.window_rate(), 0.75);
   // Rejection: the 80th percentile of the walks' and runs' best distances
-  // (measured about 2.1) is below every gesture's (measured min 2.26).
+  // (measured about 2.1) is below every gesture's (measured min 2.22).
   std::vector<double> moving = walk.best;
   moving.insert(moving.end(), run.best.begin(), run.best.end());
   std::sort(moving.begin(), moving.end());

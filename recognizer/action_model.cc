@@ -229,6 +229,7 @@ std::string SerializeActionModel(const ActionModel& model) {
     payload.Floats(reference.points.data(), static_cast<size_t>(reference.points.size()));
     payload.F64(reference.speed_h_s);
   }
+  payload.F64(model.reject_distance);
 
   Writer header;
   header.out().append(kMagic, sizeof(kMagic));
@@ -342,6 +343,12 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
     VIDX_RETURN_IF_ERROR(in.Floats("reference manifold", static_cast<size_t>(m) * length,
                                    reference.points.data()));
     if (version >= 2) VIDX_RETURN_IF_ERROR(in.F64("reference speed", &reference.speed_h_s));
+  }
+  if (version >= 2) {
+    VIDX_RETURN_IF_ERROR(in.F64("recommended rejection distance", &model.reject_distance));
+    if (!(model.reject_distance >= 0 && model.reject_distance <= 4)) {
+      return Status::Corrupt("action model: rejection distance out of [0, 4]");
+    }
   }
   if (!in.AtEnd()) {
     return Status::Corrupt("action model: " + std::to_string(in.remaining()) +

@@ -10,8 +10,8 @@
 //   u32 crc32                CRC-32 (IEEE 802.3) of the payload
 //   payload: options text ("dotted.name=value" lines), labels, n, m, mean (f32[n]),
 //            basis (f32[n*m], column-major), eigenvalues (f64), reference manifolds
-//            (label index, group, source, T, f32[m*T], f64 speed [v2])). Strings are
-//            u32 length + bytes.
+//            (label index, group, source, T, f32[m*T], f64 speed [v2])), f64 recommended
+//            rejection distance [v2]. Strings are u32 length + bytes.
 #pragma once
 
 #include <cstdint>
@@ -37,6 +37,10 @@ struct ActionModel {
   Eigenspace eigenspace;                    // mu, Phi (n x m), eigenvalues.
   std::vector<ReferenceManifold> references;  // One per training sample, m x T each.
   std::vector<Eigen::MatrixXf> centroids;   // MDA centroid per label (derived, not stored).
+  // The rejection distance (4.10) recommended for sliding windows with this
+  // model, measured by whoever made it (recognizer/track_segmenter.h uses it
+  // unless --actions.reject_distance is given); 0 = none recorded.
+  double reject_distance = 0;
 
   int num_eigenvectors() const { return eigenspace.size(); }
 };

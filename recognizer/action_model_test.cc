@@ -31,6 +31,7 @@ ActionModel MakeModel() {
     model.references.push_back(reference);
   }
   model.centroids = ComputeCentroidManifolds(model.references, 2);
+  model.reject_distance = 2.25;
   return model;
 }
 
@@ -53,6 +54,7 @@ TEST(ActionModelTest, RoundTrip) {
     EXPECT_EQ(parsed->references[r].source, model.references[r].source);
     EXPECT_EQ(parsed->references[r].points, model.references[r].points);
     EXPECT_EQ(parsed->references[r].speed_h_s, model.references[r].speed_h_s);
+    EXPECT_EQ(parsed->reject_distance, 2.25);
   }
   ASSERT_EQ(parsed->centroids.size(), 2u);
   EXPECT_EQ(parsed->centroids[0], model.centroids[0]);

@@ -235,6 +235,10 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
     step_ = std::max(1, static_cast<int>(std::lround(video_fps / model_fps)));
   }
   sampled_fps_ = video_fps / step_;
+  const double recommended = classifier_.model().reject_distance;
+  reject_distance_ = options_.reject_distance > 0 ? options_.reject_distance
+                     : recommended > 0            ? recommended
+                                                  : kDefaultRejectDistance;
   window_frames_ = std::max(2, static_cast<int>(std::lround(options_.window_s * sampled_fps_)));
   stride_frames_ = std::max(1, static_cast<int>(std::lround(options_.stride_s * sampled_fps_)));
   const int height_half = static_cast<int>(std::lround(0.5 * options_.height_window_s * video_fps));
@@ -376,7 +380,7 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
                ranked.end());
   if (!ranked.empty()) {
     const double d1 = ranked.front().distance;
-    const double d2 = ranked.size() > 1 ? ranked[1].distance : options_.reject_distance;
+    const double d2 = ranked.size() > 1 ? ranked[1].distance : reject_distance_;
     w.distance = d1;
     w.margin = d2 - d1;
     w.score = d2 > 0 ? std::clamp((d2 - d1) / d2, 0.0, 1.0) : 0.0;
@@ -385,7 +389,7 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
       w.peak_energy < options_.standing_peak_energy) {
     w.label = kStandingLabel;
     w.score = options_.standing_peak_energy > 0 ? 1.0 - w.peak_energy / options_.standing_peak_energy : 1.0;
-  } else if (ranked.empty() || w.distance > options_.reject_distance || w.score < options_.min_margin) {
+  } else if (ranked.empty() || w.distance > reject_distance_ || w.score < options_.min_margin) {
     w.label = kUnknownLabel;
   } else {
     w.label = ranked.front().label;

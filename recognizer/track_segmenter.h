@@ -50,6 +50,9 @@ namespace vidx {
 
 inline constexpr const char* kUnknownLabel = "unknown";
 inline constexpr const char* kStandingLabel = "standing";
+// Rejection distance for models that recommend none: window distances of
+// mocap-trained models on the composite scenes lie at 1.2-2.1 (docs/RESULTS.md).
+inline constexpr double kDefaultRejectDistance = 2.6;
 
 struct SegmenterOptions {
   double window_s = 1.5;           // Sliding window length, s (about one action cycle, Table 4.1).
@@ -57,7 +60,7 @@ struct SegmenterOptions {
   double min_window_fraction = 0.6;  // A track shorter than a window is classified once if it spans this share of one.
   // Best distance (4.10) above this: `unknown` (rejection). Windows of the
   // composite scenes lie at 1.2-2.1 (p10-p90) and real vtest walkers about 2.3.
-  double reject_distance = 2.6;
+  double reject_distance = 0;      // 0: the model's recommendation (ActionModel::reject_distance), else kDefaultRejectDistance.
   // Relative margin (d2 - d1) / d2 below this: `unknown` (ambiguous); 0 = off
   // (on the composite scenes an ambiguous window's nearest label is mostly right).
   double min_margin = 0.0;
@@ -84,7 +87,7 @@ struct SegmenterOptions {
     v.Field("window_s", window_s, "sliding window length, s (about one action cycle, thesis Table 4.1)");
     v.Field("stride_s", stride_s, "time between consecutive windows, s");
     v.Field("min_window_fraction", min_window_fraction, "a track shorter than one window is classified once if it covers this share of a window");
-    v.Field("reject_distance", reject_distance, "best manifold distance (4.10) above which a window is unknown, in [0, 4]");
+    v.Field("reject_distance", reject_distance, "best manifold distance (4.10) above which a window is unknown, in [0, 4]; 0 = the model's recommended one (2.6 if it has none)");
     v.Field("min_margin", min_margin, "relative margin (d2-d1)/d2 over the runner-up below which a window is unknown");
     v.Field("hysteresis_windows", hysteresis_windows, "consecutive windows of a new label needed to change label");
     v.Field("min_segment_s", min_segment_s, "shortest segment kept, s; shorter ones join their neighbours");
@@ -180,6 +183,8 @@ class TrackSegmenter {
   int64_t last_needed_frame() const { return last_needed_frame_; }
   // Every k-th frame is used (1 = all).
   int frame_step() const { return step_; }
+  // The rejection distance in force.
+  double reject_distance() const { return reject_distance_; }
 
   // Closes every track and returns the segments of all tracks, ordered by
   // track then time. Call once, after the last AddFrame.
@@ -197,6 +202,7 @@ class TrackSegmenter {
   SegmenterOptions options_;
   FeatureImageExtractor extractor_;
   int step_ = 1;
+  double reject_distance_ = 0;  // options_.reject_distance, or the model's, or kDefaultRejectDistance.
   double sampled_fps_ = 0;
   int window_frames_ = 0;
   int stride_frames_ = 0;

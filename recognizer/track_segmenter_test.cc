@@ -324,6 +324,22 @@ TEST(TrackSegmenterTest, SamplesFastFootageDown) {
   EXPECT_EQ(TrackSegmenter(classifier, options, none, 50).frame_step(), 5);
 }
 
+// The rejection distance: the option when given, else the model's recommendation, else the default.
+TEST(TrackSegmenterTest, RejectDistanceFromOptionsModelOrDefault) {
+  ActionModel model = TrainModel("mda");
+  const std::vector<Track> none;
+  SegmenterOptions options;
+  {
+    const WindowClassifier classifier(model);
+    EXPECT_EQ(TrackSegmenter(classifier, options, none, 25).reject_distance(), kDefaultRejectDistance);
+  }
+  model.reject_distance = 1.7;
+  const WindowClassifier classifier(model);
+  EXPECT_EQ(TrackSegmenter(classifier, options, none, 25).reject_distance(), 1.7);
+  options.reject_distance = 3;
+  EXPECT_EQ(TrackSegmenter(classifier, options, none, 25).reject_distance(), 3);
+}
+
 TEST(SegmenterOptionsTest, Validate) {
   SegmenterOptions options;
   EXPECT_TRUE(options.Validate().ok());

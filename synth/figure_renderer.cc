@@ -190,6 +190,9 @@ Status FigureRendererOptions::Validate() const {
   if (max_image_width_px < image_width_px || max_image_width_px > 8192) {
     return Status::InvalidArgument("max_image_width_px must be in [image_width_px, 8192]");
   }
+  if (max_image_height_px < image_height_px || max_image_height_px > 8192) {
+    return Status::InvalidArgument("max_image_height_px must be in [image_height_px, 8192]");
+  }
   if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) return Status::InvalidArgument("blur_sigma_px must be in [0, 20]");
   return Status::Ok();
 }
@@ -427,6 +430,25 @@ StatusOr<RenderedFigureClip> FigureRenderer::Render(const BvhMotion& motion, con
   proj.u0 = 0.5 * width_px;
   // The ground under the look-at point lands on row H - ground_margin (zero elevation).
   proj.v0 = o.image_height_px - o.ground_margin_px - s * o.camera_height_cm;
+  // Fixed camera, taller image: the hips' offsets from the path's midpoint
+  // along image-down span [lo, hi] px; the frame grows by hi - lo rows and the
+  // farthest point of the path (offset lo) gets the ground row above, so the
+  // nearest one (offset hi) stays ground_margin_px above the bottom edge.
+  int height_px = o.image_height_px;
+  double ground_shift_px = 0;  // Rows the look-at point's ground moves down.
+  if (o.fit_height_to_path && !o.follow) {
+    double lo = 0, hi = 0;
+    const Eigen::Vector3d mid_hips = 0.5 * (J(0, kHips) + J(n - 1, kHips));
+    for (int t = 0; t < n; ++t) {
+      const double v = s * (J(t, kHips) - mid_hips).dot(proj.down_axis);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    height_px = std::max(height_px, static_cast<int>(std::ceil((o.image_height_px + hi - lo) / 4.0)) * 4);
+    height_px = std::min(height_px, o.max_image_height_px);
+    ground_shift_px = -lo;
+    proj.v0 += ground_shift_px;
+  }
   view.look_direction = proj.z_axis;
   view.pixels_per_cm = s;
 
@@ -448,17 +470,17 @@ StatusOr<RenderedFigureClip> FigureRenderer::Render(const BvhMotion& motion, con
     pan_max = std::max(pan_max, pan[t]);
   }
   const int backdrop_width = width_px + static_cast<int>(std::ceil(pan_max - pan_min)) + 2;
-  VIDX_ASSIGN_OR_RETURN(cv::Mat backdrop, MakeBackdrop(a, plate, backdrop_width, o.image_height_px));
+  VIDX_ASSIGN_OR_RETURN(cv::Mat backdrop, MakeBackdrop(a, plate, backdrop_width, height_px));
 
   RenderedFigureClip clip;
   clip.fps = fps;
   clip.view = view;
   clip.figure_height_px = o.figure_height_px * a.height_scale;
-  clip.baseline_y_px = o.image_height_px - o.ground_margin_px;
+  clip.baseline_y_px = o.image_height_px - o.ground_margin_px + ground_shift_px;
   clip.frames.reserve(n);
   clip.boxes.reserve(n);
   cv::RNG noise_rng(a.noise_seed * 0x2545F4914F6CDD1DULL + 3);
-  const cv::Size size(width_px, o.image_height_px);
+  const cv::Size size(width_px, height_px);
 
   for (int t = 0; t < n; ++t) {
     proj.look_at = look_at[t];
@@ -467,7 +489,7 @@ StatusOr<RenderedFigureClip> FigureRenderer::Render(const BvhMotion& motion, con
     // Background, shifted by the pan (bilinear, sub-pixel).
     cv::Mat frame;
     const cv::Point2f centre(static_cast<float>(pan[t] - pan_min + 1 + 0.5 * width_px - 0.5),
-                             static_cast<float>(0.5 * o.image_height_px - 0.5));
+                             static_cast<float>(0.5 * height_px - 0.5));
     cv::getRectSubPix(backdrop, size, centre, frame);
 
     // Body parts.
@@ -615,7 +637,7 @@ StatusOr<RenderedFigureClip> FigureRenderer::Render(const BvhMotion& motion, con
     BoxPx box;
     if (max_u > min_u && max_v > min_v) {
       const double x0 = Clamp(min_u, 0, width_px), x1 = Clamp(max_u, 0, width_px);
-      const double y0 = Clamp(min_v, 0, o.image_height_px), y1 = Clamp(max_v, 0, o.image_height_px);
+      const double y0 = Clamp(min_v, 0, height_px), y1 = Clamp(max_v, 0, height_px);
       if (x1 > x0 && y1 > y0) box = BoxPx{x0, y0, x1 - x0, y1 - y0};
     }
 

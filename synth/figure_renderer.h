@@ -60,6 +60,11 @@ struct FigureRendererOptions {
   double figure_height_px = 100;  // Standing height of the figure (feet to top of head) at the look-at depth.
   bool fit_width_to_path = false;  // Fixed camera: widen the image so the whole path is in view.
   int max_image_width_px = 1280;  // Upper bound of that widening.
+  // Fixed camera: make the image taller so that the whole path stays in view
+  // when travel in depth moves the person up or down the frame (an elevated
+  // camera, view_elevation_deg > 0, and travel not parallel to the image).
+  bool fit_height_to_path = false;
+  int max_image_height_px = 1024;  // Upper bound of that heightening.
   double ground_margin_px = 20;   // Image rows between the ground line and the bottom edge.
   double camera_height_cm = 100;  // Height of the look-at point above the ground (perspective horizon).
   bool perspective = false;       // Pinhole camera instead of orthographic.
@@ -93,6 +98,9 @@ struct FigureRendererOptions {
     v.Field("figure_height_px", figure_height_px, "standing height of the figure, px (the h of thesis §4.1)");
     v.Field("fit_width_to_path", fit_width_to_path, "fixed camera: widen frames so the whole path is in view");
     v.Field("max_image_width_px", max_image_width_px, "largest frame width when fitting the path, px");
+    v.Field("fit_height_to_path", fit_height_to_path,
+            "fixed camera: make frames taller so the whole path is in view (elevated views of travel in depth)");
+    v.Field("max_image_height_px", max_image_height_px, "largest frame height when fitting the path, px");
     v.Field("ground_margin_px", ground_margin_px, "rows between the ground line and the bottom edge, px");
     v.Field("camera_height_cm", camera_height_cm, "height of the camera's look-at point above the ground, cm");
     v.Field("perspective", perspective, "pinhole camera instead of orthographic");
@@ -192,7 +200,9 @@ struct CameraView {
 };
 
 struct RenderedFigureClip {
-  std::vector<cv::Mat> frames;    // CV_8UC1, image_height_px rows; image_width_px columns (or wider, fit_width_to_path).
+  // CV_8UC1, image_height_px rows (or more, fit_height_to_path); image_width_px
+  // columns (or more, fit_width_to_path).
+  std::vector<cv::Mat> frames;
   std::vector<BoxPx> boxes;       // Full-body box per frame, clipped to the image (w = h = 0 if outside).
   double fps = 0;
   // The figure's standing height (options.figure_height_px * height_scale) and

@@ -6,7 +6,9 @@
 // whole clips and 1.5-s windows, and prints accuracy per classifier and the
 // distribution of the primary classifier's best distance and margin
 // (second best - best) for the rejection threshold. --train makes the model
-// in-process from the DefaultModelOptions flags instead of loading it.
+// in-process from the DefaultModelOptions flags instead of loading it;
+// --mocap.render.* (e.g. view_azimuth_offset_deg, view_elevation_deg) and
+// --mocap-capture-fps render the mocap from another camera / capture rate.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -118,6 +120,12 @@ int main(int argc, char** argv) {
   std::string extra_labels = "walk-left,walk-right";
   vidx::DefaultModelOptions options;
   std::vector<double> thresholds = {2.2, 2.25, 2.3, 2.35, 2.4};
+  // How the mocap is rendered (side view by default; e.g. --mocap.render.view_azimuth_offset_deg 45
+  // --mocap.render.view_elevation_deg 25 --mocap.render.fit_height_to_path 1 for an oblique, elevated camera).
+  vidx::MocapDatasetOptions render;
+  double mocap_capture_fps = 0;
+  app.add_option("--mocap-capture-fps", mocap_capture_fps,
+                 "sample the mocap at this rate and play it at the model's (slow-capture footage); 0 = the model's");
   app.add_option("--thresholds", thresholds, "best distances at which to report the accepted shares");
   app.add_option("--model", model_path, "model file to measure");
   app.add_flag("--verbose", verbose, "print every mocap clip's ranking");
@@ -134,6 +142,13 @@ int main(int argc, char** argv) {
   vidx::ForEachOption(options, [&](const std::string& name, auto& field, const char* doc) {
     app.add_option("--" + name, field, doc);
   });
+  vidx::ForEachOption(render.render, [&](const std::string& name, auto& field, const char* doc) {
+    app.add_option("--" + name, field, doc);
+  }, "mocap.render.");
+  vidx::ForEachOption(render.appearance, [&](const std::string& name, auto& field, const char* doc) {
+    app.add_option("--" + name, field, doc);
+  }, "mocap.appearance.");
+  app.add_option("--mocap.seed", render.seed, "appearance seed of the mocap renderings");
   CLI11_PARSE(app, argc, argv);
 
   const auto start = std::chrono::steady_clock::now();
@@ -176,8 +191,7 @@ int main(int argc, char** argv) {
 
   // (2) Rendered mocap (side view for travelling takes, front for in-place ones).
   if (!mocap_dir.empty()) {
-    vidx::MocapDatasetOptions render;
-    render.fps = fps;
+    render.fps = mocap_capture_fps > 0 ? mocap_capture_fps : fps;
     render.labels = real_labels + "," + other_labels + (extra_labels.empty() ? "" : "," + extra_labels);
     render.procedural_performers = 0;
     const vidx::Status status = vidx::ForEachMocapClip(mocap_dir, render, {}, [&](vidx::MocapClip&& rendered) {
@@ -185,6 +199,7 @@ int main(int argc, char** argv) {
       const std::string group = extra ? "mocap extra" : Expected(rendered.label).empty() ? "mocap other" : "mocap " + rendered.label;
       const std::string label = rendered.label;
       vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(rendered));
+      clip.fps = fps;
       ClassifyClip(recognizer, clip, window_frames, window_step, &whole[group], &windows[group], verbose);
       ClassifyClip(recognizer, clip, window_frames, window_step, &whole["mocap " + label + " (each)"],
                    &windows["mocap " + label + " (each)"]);

@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   std::string gait;
   int performer = 0;
   app.add_option("--bvh", bvh_path, "one BVH file to render");
-  app.add_option("--gait", gait, "render a procedural action instead: walk|march|line-walk|hop|skip|side-walk|side-skip");
+  app.add_option("--gait", gait, "render a procedural action instead: walk|run|march|line-walk|hop|skip|side-walk|side-skip");
   app.add_option("--performer", performer, "procedural performer (pace, arm use)");
   app.add_option("--dataset", dataset_dir, "mocap-bandai folder: render the data set (--set.* options)");
   app.add_option("--out", out_prefix, "output prefix");
