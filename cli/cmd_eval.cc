@@ -49,15 +49,7 @@ StatusOr<std::vector<MotBox>> HypothesisFromIndex(const EvalTracksOptions& o, in
   TrackFilter filter;
   filter.video_ids = ids;
   filter.kind = o.kind;
-  VIDX_ASSIGN_OR_RETURN(auto records, db->ListTracks(filter));
-  std::vector<Track> tracks;
-  for (const TrackRecord& r : records) {
-    Track t;
-    t.local_id = r.local_id;
-    t.kind = r.kind;
-    VIDX_ASSIGN_OR_RETURN(t.points, db->LoadTrackPoints(r.id));
-    tracks.push_back(std::move(t));
-  }
+  VIDX_ASSIGN_OR_RETURN(const std::vector<Track> tracks, db->LoadTracks(filter));
   return MotBoxesFromTracks(tracks);
 }
 

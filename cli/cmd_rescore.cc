@@ -40,16 +40,7 @@ StatusOr<std::vector<Track>> LoadTracks(IndexDb* db, int64_t video_id) {
   TrackFilter filter;
   filter.video_ids = {video_id};
   filter.kind = kTrackKindPedestrian;
-  VIDX_ASSIGN_OR_RETURN(auto records, db->ListTracks(filter));
-  std::vector<Track> tracks;
-  for (const TrackRecord& r : records) {
-    Track t;
-    t.local_id = r.local_id;
-    t.kind = r.kind;
-    VIDX_ASSIGN_OR_RETURN(t.points, db->LoadTrackPoints(r.id));
-    tracks.push_back(std::move(t));
-  }
-  return tracks;
+  return db->LoadTracks(filter);
 }
 
 // Why a stored video cannot be rescored as it is on disk, or "".

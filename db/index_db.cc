@@ -643,6 +643,22 @@ SegmentRecord ReadSegmentRow(const Statement& s) {
 
 }  // namespace
 
+namespace {
+
+// Every row of a statement selecting kSegmentColumns; resets it.
+StatusOr<std::vector<SegmentRecord>> CollectSegments(Statement* s) {
+  std::vector<SegmentRecord> out;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    out.push_back(ReadSegmentRow(*s));
+  }
+  s->Reset();
+  return out;
+}
+
+}  // namespace
+
 StatusOr<std::vector<SegmentRecord>> IndexDb::SearchSegments(const SegmentFilter& filter) {
   // The statement is assembled from fixed fragments, one per filter that is
   // set, so that SQLite can use the (label, score DESC, ...) index (a
@@ -665,14 +681,21 @@ StatusOr<std::vector<SegmentRecord>> IndexDb::SearchSegments(const SegmentFilter
   if (filter.from_ms) s->Bind(5, *filter.from_ms);
   if (filter.to_ms) s->Bind(6, *filter.to_ms);
   s->Bind(7, filter.limit);
-  std::vector<SegmentRecord> out;
-  while (true) {
-    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
-    if (!row) break;
-    out.push_back(ReadSegmentRow(*s));
+  return CollectSegments(s);
+}
+
+StatusOr<std::vector<Track>> IndexDb::LoadTracks(const TrackFilter& filter) {
+  VIDX_ASSIGN_OR_RETURN(const std::vector<TrackRecord> records, ListTracks(filter));
+  std::vector<Track> tracks;
+  tracks.reserve(records.size());
+  for (const TrackRecord& r : records) {
+    Track t;
+    t.local_id = r.local_id;
+    t.kind = r.kind;
+    VIDX_ASSIGN_OR_RETURN(t.points, LoadTrackPoints(r.id));
+    tracks.push_back(std::move(t));
   }
-  s->Reset();
-  return out;
+  return tracks;
 }
 
 StatusOr<std::vector<SegmentRecord>> IndexDb::ReviewQueue(const std::string& unknown_label,
@@ -687,14 +710,7 @@ StatusOr<std::vector<SegmentRecord>> IndexDb::ReviewQueue(const std::string& unk
   s->Bind(1, unknown_label).Bind(2, skip_label).Bind(3, max_score);
   if (!video_ids.empty()) s->Bind(4, IdsJson(video_ids));
   s->Bind(5, limit);
-  std::vector<SegmentRecord> out;
-  while (true) {
-    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
-    if (!row) break;
-    out.push_back(ReadSegmentRow(*s));
-  }
-  s->Reset();
-  return out;
+  return CollectSegments(s);
 }
 
 StatusOr<std::optional<SegmentRecord>> IndexDb::GetSegment(int64_t segment_id) {

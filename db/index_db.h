@@ -199,6 +199,8 @@ class IndexDb {
   // Tracks.
   StatusOr<std::vector<TrackRecord>> ListTracks(const TrackFilter& filter);
   StatusOr<std::vector<TrackPoint>> LoadTrackPoints(int64_t track_id);
+  // The tracks ListTracks selects, with all their points (local ids as stored).
+  StatusOr<std::vector<Track>> LoadTracks(const TrackFilter& filter);
 
   // Action segments.
   StatusOr<std::vector<SegmentRecord>> SearchSegments(const SegmentFilter& filter);

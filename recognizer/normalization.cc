@@ -46,12 +46,13 @@ void NormalizeMagnitude(Eigen::MatrixXf* images) {
   *images *= static_cast<float>(std::sqrt(static_cast<double>(images->cols())) / norm);
 }
 
-int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
-                    const DirectionOptions& options) {
-  VIDX_CHECK(height_px > 0) << "person height must be > 0";
+namespace {
+
+// Least-squares slope of the box centre's x over the frame index, px per
+// frame (0 for fewer than 2 boxes).
+double CentreSlope(const std::vector<BoxPx>& boxes) {
   const size_t n = boxes.size();
   if (n < 2) return 0;
-  // Least-squares slope of x_center(t); net travel = slope * (n - 1).
   double mean_t = 0, mean_x = 0;
   for (size_t i = 0; i < n; ++i) {
     mean_t += static_cast<double>(i);
@@ -65,29 +66,25 @@ int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
     stt += dt * dt;
     stx += dt * (boxes[i].CenterX() - mean_x);
   }
-  const double travel_h = (stx / stt) * static_cast<double>(n - 1) / height_px;
+  return stx / stt;
+}
+
+}  // namespace
+
+int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
+                    const DirectionOptions& options) {
+  VIDX_CHECK(height_px > 0) << "person height must be > 0";
+  const size_t n = boxes.size();
+  if (n < 2) return 0;
+  // Net travel = least-squares slope of x_center(t) * (n - 1).
+  const double travel_h = CentreSlope(boxes) * static_cast<double>(n - 1) / height_px;
   if (std::abs(travel_h) < options.min_travel_h) return 0;
   return travel_h > 0 ? 1 : -1;
 }
 
 double TravelSpeedPerFrame(const std::vector<BoxPx>& boxes, double height_px) {
   VIDX_CHECK(height_px > 0) << "person height must be > 0";
-  const size_t n = boxes.size();
-  if (n < 2) return 0;
-  double mean_t = 0, mean_x = 0;
-  for (size_t i = 0; i < n; ++i) {
-    mean_t += static_cast<double>(i);
-    mean_x += boxes[i].CenterX();
-  }
-  mean_t /= static_cast<double>(n);
-  mean_x /= static_cast<double>(n);
-  double stt = 0, stx = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const double dt = static_cast<double>(i) - mean_t;
-    stt += dt * dt;
-    stx += dt * (boxes[i].CenterX() - mean_x);
-  }
-  return std::abs(stx / stt) / height_px;
+  return std::abs(CentreSlope(boxes)) / height_px;
 }
 
 Eigen::MatrixXf MirrorStacked(const Eigen::MatrixXf& images, int width_px, int height_px) {

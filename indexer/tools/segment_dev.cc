@@ -52,14 +52,9 @@ int main(int argc, char** argv) {
   f.video_ids = {video_id};
   f.kind = kTrackKindPedestrian;
   std::vector<Track> tracks;
-  const auto records = (*db)->ListTracks(f);
-  for (const auto& r : *records) {
-    Track t;
-    t.local_id = r.local_id;
-    t.kind = r.kind;
-    t.points = *(*db)->LoadTrackPoints(r.id);
-    tracks.push_back(std::move(t));
-  }
+  auto loaded = (*db)->LoadTracks(f);
+  if (!loaded.ok()) { std::cerr << loaded.status().ToString() << "\n"; return 1; }
+  tracks = std::move(loaded).value();
   auto source = VideoSource::Open(path);
   if (!source.ok()) { std::cerr << source.status().ToString() << "\n"; return 1; }
   TrackSegmenter segmenter(classifier, options, tracks, fps);
