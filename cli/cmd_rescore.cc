@@ -153,7 +153,9 @@ int RunRescore(const RescoreOptions& o, CliContext& ctx) {
   }
   progress.Clear();
   nlohmann::json summary = {{"videos", outcomes.size()}, {"failed", failed}, {"labels", label_counts}};
-  (void)index->FinishRun(*run_id, interrupted ? "interrupted" : (failed ? "failed" : "finished"), summary.dump());
+  const Status finished =
+      index->FinishRun(*run_id, interrupted ? "interrupted" : (failed ? "failed" : "finished"), summary.dump());
+  if (!finished.ok()) ctx.err << "vidx: warning: could not record the run: " << finished.message() << "\n";
 
   int64_t segments = 0;
   for (const VideoOutcome& v : outcomes) segments += v.segments;

@@ -297,11 +297,7 @@ void TrackSegmenter::AddFrame(const cv::Mat& frame, int64_t frame_index) {
   // Tracks that have ended.
   auto ended = [&](TrackState* t) {
     if (t->track->LastFrame() > frame_index) return false;
-    const int needed = static_cast<int>(std::ceil(options_.min_window_fraction * window_frames_));
-    const int have = static_cast<int>(t->ring.size());
-    if (t->windows.empty() ? have >= std::max(1, needed) : 2 * t->since_window >= stride_frames_) {
-      ClassifyWindow(t, have);  // The track's tail (or its only window).
-    }
+    CloseTrack(t);
     return true;
   };
   active_.erase(std::remove_if(active_.begin(), active_.end(), ended), active_.end());
@@ -397,16 +393,19 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
   t->windows.push_back(std::move(w));
 }
 
+void TrackSegmenter::CloseTrack(TrackState* t) {
+  // The track's tail (or its only window, if the track is shorter than one).
+  const int needed = static_cast<int>(std::ceil(options_.min_window_fraction * window_frames_));
+  const int have = static_cast<int>(t->ring.size());
+  if (t->windows.empty() ? have >= std::max(1, needed) : 2 * t->since_window >= stride_frames_) {
+    ClassifyWindow(t, have);
+  }
+}
+
 std::vector<ActionSegment> TrackSegmenter::Finish() {
   VIDX_CHECK(!finished_) << "Finish called twice";
   finished_ = true;
-  for (TrackState* t : active_) {
-    const int needed = static_cast<int>(std::ceil(options_.min_window_fraction * window_frames_));
-    const int have = static_cast<int>(t->ring.size());
-    if (t->windows.empty() ? have >= std::max(1, needed) : 2 * t->since_window >= stride_frames_) {
-      ClassifyWindow(t, have);
-    }
-  }
+  for (TrackState* t : active_) CloseTrack(t);
   active_.clear();
   std::vector<ActionSegment> segments;
   std::vector<TrackState*> ordered;

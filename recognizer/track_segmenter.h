@@ -194,7 +194,8 @@ class TrackSegmenter {
 
  private:
   struct TrackState;
-  void ClassifyWindow(TrackState* track, int end) ;
+  void ClassifyWindow(TrackState* track, int size);
+  void CloseTrack(TrackState* track);
   std::vector<ActionSegment> MakeSegments(const TrackState& track,
                                           const std::vector<WindowResult>& windows) const;
 
