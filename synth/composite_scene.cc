@@ -18,24 +18,15 @@
 #include <opencv2/videoio.hpp>
 
 #include "synth/bvh.h"
+#include "synth/figure_geometry.h"
 #include "synth/mocap_dataset.h"
 
 namespace vidx {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr int kCirclePoints = 20;   // Polygon vertices per projected sphere.
+using namespace figure_geometry;  // The body both renderers draw (synth/figure_geometry.h).
+constexpr int kCirclePoints = 20;   // Polygon vertices per projected sphere (people are small here).
 constexpr int kEllipsePoints = 28;  // Polygon vertices of the head.
-constexpr int kDrawShift = 4;       // Sub-pixel bits for cv::fillConvexPoly.
-// Body geometry shared with FigureRenderer (synth/figure_renderer.cc): tapers,
-// hand and toe extents, head centre above the Head joint, stature percentile.
-constexpr double kUpperArmTaper = 0.85, kForearmTaper = 0.8, kThighTaper = 0.75, kShinTaper = 0.75;
-constexpr double kHandLengthCm = 8.0;
-constexpr double kHandRootScale = 0.9, kHandTipScale = 0.7;
-constexpr double kToeRadiusScale = 0.8, kToeTipLengthCm = 6.0, kToeTipScale = 0.6;
-constexpr double kHeadCentreAboveJoint = 0.8;
-constexpr double kPelvisCentreScale = 0.9, kNeckBaseScale = 1.2;
-constexpr double kStaturePercentile = 0.95;
 // Starting position: the hips this many standing heights outside the frame
 // edge, so that the first frame shows nobody.
 constexpr double kEntryOffsetHeights = 0.6;

@@ -8,28 +8,14 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
+#include "synth/figure_geometry.h"
+
 namespace vidx {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using namespace figure_geometry;  // The body both renderers draw (synth/figure_geometry.h).
 constexpr int kCirclePoints = 24;   // Polygon vertices per projected sphere.
 constexpr int kEllipsePoints = 32;  // Polygon vertices of the head.
-constexpr int kDrawShift = 4;       // Sub-pixel bits for cv::fillConvexPoly.
-
-// Body geometry not worth a per-sample option: segment tapers (distal radius
-// over proximal radius), the hand and toe-tip extents, where the head's
-// centre sits, and which percentile of head-top height counts as standing
-// height (robust to bows and crouches in part of a take).
-constexpr double kUpperArmTaper = 0.85, kForearmTaper = 0.8, kThighTaper = 0.75, kShinTaper = 0.75;
-constexpr double kHandLengthCm = 8.0;              // Beyond the wrist, along the forearm.
-constexpr double kHandRootScale = 0.9, kHandTipScale = 0.7;  // Of hand_radius_cm.
-constexpr double kToeRadiusScale = 0.8;            // Ball of the foot, of foot_radius_cm.
-constexpr double kToeTipLengthCm = 6.0;            // Beyond the ball, along ankle -> ball.
-constexpr double kToeTipScale = 0.6;               // Of foot_radius_cm.
-constexpr double kHeadCentreAboveJoint = 0.8;      // Head half-heights above the Head joint (skull base).
-constexpr double kPelvisCentreScale = 0.9;         // Of waist_radius_cm, the sphere at Hips.
-constexpr double kNeckBaseScale = 1.2;             // Of neck_radius_cm, the chest hull's top sphere.
-constexpr double kStaturePercentile = 0.95;
 
 double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
 
