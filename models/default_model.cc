@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/options.h"
+#include "core/strings.h"
 #include "core/version.h"
 #include "recognizer/recognizer.h"
 
@@ -24,35 +25,6 @@ nlohmann::json OptionsJson(S options) {
   nlohmann::json out = nlohmann::json::object();
   ForEachOption(options, [&](const std::string& name, auto& field, const char*) { out[name] = field; });
   return out;
-}
-
-// Comma-separated numbers of `field`, each in [lo, hi]; InvalidArgument naming
-// the field otherwise (empty list included).
-StatusOr<std::vector<double>> ParseNumberList(const std::string& field, const std::string& text, double lo,
-                                              double hi) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (item.empty()) continue;
-    size_t used = 0;
-    double value = 0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size()) return Status::InvalidArgument(field + ": '" + item + "' is not a number");
-    if (!(value >= lo && value <= hi)) {
-      return Status::InvalidArgument(field + ": " + item + " is outside [" + std::to_string(lo) + ", " +
-                                     std::to_string(hi) + "]");
-    }
-    values.push_back(value);
-  }
-  if (values.empty()) return Status::InvalidArgument(field + " must list at least one value");
-  return values;
 }
 
 // "%g" without trailing zeros, for clip names.
@@ -82,12 +54,7 @@ Status DefaultModelOptions::Validate() const {
 
 StatusOr<std::vector<GaitKind>> ParseGaitLabels(const std::string& labels) {
   std::vector<GaitKind> kinds;
-  std::stringstream in(labels);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (item.empty()) continue;
+  for (const std::string& item : SplitList(labels)) {
     GaitKind kind;
     if (!ParseGaitKind(item, &kind)) {
       std::string known;

@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "core/options.h"
+#include "core/strings.h"
 
 namespace vidx {
 namespace {
@@ -35,17 +36,7 @@ Status NormalizationOptions::Validate() const {
   return Status::Ok();
 }
 
-std::vector<std::string> DirectionOptions::DirectionalLabels() const {
-  std::vector<std::string> labels;
-  std::stringstream stream(directional_labels);
-  std::string label;
-  while (std::getline(stream, label, ',')) {
-    const size_t begin = label.find_first_not_of(" \t");
-    if (begin == std::string::npos) continue;
-    labels.push_back(label.substr(begin, label.find_last_not_of(" \t") - begin + 1));
-  }
-  return labels;
-}
+std::vector<std::string> DirectionOptions::DirectionalLabels() const { return SplitList(directional_labels); }
 
 Status DirectionOptions::Validate() const {
   return CheckRange("direction.min_travel_h", min_travel_h, 0.0, 1000.0);

@@ -13,6 +13,7 @@
 #   VIDX_DATA    shared data folder (default ../shared/data)
 #   RESCORE=1    keep WORK/index.db's tracks and only re-run recognition (vidx rescore)
 #   SET_SEED     seed of the default set (default 1; another seed = other takes and looks, a held-out check)
+#   TRAIN_ARGS   extra options for `vidx train` (default: the cameras below)
 # Prints a Markdown table on stdout; logs and JSON results stay in WORK.
 set -euo pipefail
 work="${1:-data/composite}"
@@ -43,9 +44,12 @@ for path in sys.argv[1:]:
         files.update(t["bvh"] for t in person["takes"])
 print(",".join(sorted(files)))' $(for s in $scenes; do echo "$work/$s/scene.json"; done))
 model="$work/eval.vidxmodel"
+# Training cameras (thesis §5.3.3): the scenes' people cross the PETS09 view
+# in every direction, seen from above.
+train_args="${TRAIN_ARGS---mocap.variants_per_take 4 --mocap.view_azimuths_deg 0,30,-30,60,-60 --mocap.view_elevations_deg 10,25 --mocap.render.fit_height_to_path 1}"
 if [ -z "${RESCORE:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
-    -o "$model" --no-db >"$work/train.log" 2>&1
+    $train_args -o "$model" --no-db >"$work/train.log" 2>&1
 fi
 t2=$(date +%s.%N)
 

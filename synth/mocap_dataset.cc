@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/strings.h"
 #include "synth/bvh.h"
 
 namespace vidx {
@@ -59,18 +60,6 @@ uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ULL) {
   return h;
 }
 
-std::vector<std::string> SplitLabels(const std::string& labels) {
-  std::vector<std::string> out;
-  std::stringstream in(labels);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    item.erase(0, item.find_first_not_of(" \t"));
-    item.erase(item.find_last_not_of(" \t") + 1);
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 }  // namespace
 
 Status MocapDatasetOptions::Validate() const {
@@ -85,7 +74,23 @@ Status MocapDatasetOptions::Validate() const {
   if (procedural_takes < 0 || procedural_takes > 1000) return Status::InvalidArgument("procedural_takes must be in [0, 1000]");
   VIDX_RETURN_IF_ERROR(render.Validate().WithContext("render"));
   VIDX_RETURN_IF_ERROR(appearance.Validate().WithContext("appearance"));
-  return Status::Ok();
+  return Cameras().status();
+}
+
+StatusOr<std::vector<std::pair<double, double>>> MocapDatasetOptions::Cameras() const {
+  std::vector<double> azimuths = {render.view_azimuth_offset_deg};
+  std::vector<double> elevations = {render.view_elevation_deg};
+  if (!SplitList(view_azimuths_deg).empty()) {
+    VIDX_ASSIGN_OR_RETURN(azimuths, ParseNumberList("view_azimuths_deg", view_azimuths_deg, -180, 180));
+  }
+  if (!SplitList(view_elevations_deg).empty()) {
+    VIDX_ASSIGN_OR_RETURN(elevations, ParseNumberList("view_elevations_deg", view_elevations_deg, -80, 80));
+  }
+  std::vector<std::pair<double, double>> cameras;
+  for (double elevation : elevations) {
+    for (double azimuth : azimuths) cameras.emplace_back(azimuth, elevation);
+  }
+  return cameras;
 }
 
 StatusOr<std::vector<MocapTake>> ReadMocapIndex(const std::string& root_dir) {
@@ -142,9 +147,13 @@ StatusOr<MocapClip> RenderMocapTake(const MocapTake& take, const MocapDatasetOpt
   VIDX_ASSIGN_OR_RETURN(BvhMotion motion, ReadBvhFile(take.path));
   FigureRendererOptions render = options.render;
   render.fps = options.fps;
-  const std::vector<std::string> left_view = SplitLabels(options.left_view_labels);
+  VIDX_ASSIGN_OR_RETURN(const auto cameras, options.Cameras());
+  const auto& camera = cameras[(Fnv1a(take.file) + static_cast<uint64_t>(variant)) % cameras.size()];
+  render.view_azimuth_offset_deg = camera.first;
+  render.view_elevation_deg = camera.second;
+  const std::vector<std::string> left_view = SplitList(options.left_view_labels);
   if (std::find(left_view.begin(), left_view.end(), take.content) != left_view.end()) render.side_view_from_right = false;
-  const std::vector<std::string> world_view = SplitLabels(options.world_view_labels);
+  const std::vector<std::string> world_view = SplitList(options.world_view_labels);
   if (std::find(world_view.begin(), world_view.end(), take.content) != world_view.end()) render.world_view = true;
   const double length_s = (motion.frame_count() - 1) * motion.frame_time_s;
   if (options.max_seconds > 0 && length_s > options.max_seconds) {
@@ -179,7 +188,7 @@ Status ForEachMocapClip(const std::string& root_dir, const MocapDatasetOptions& 
                         const std::vector<cv::Mat>& plates, const std::function<bool(MocapClip&&)>& sink) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   VIDX_ASSIGN_OR_RETURN(std::vector<MocapTake> takes, ReadMocapIndex(root_dir));
-  const std::vector<std::string> labels = SplitLabels(options.labels);
+  const std::vector<std::string> labels = SplitList(options.labels);
   std::vector<GaitKind> procedural;
   for (const std::string& label : labels) {
     const bool known = std::any_of(takes.begin(), takes.end(), [&](const MocapTake& t) { return t.content == label; });
@@ -191,7 +200,7 @@ Status ForEachMocapClip(const std::string& root_dir, const MocapDatasetOptions& 
                               "/index.csv and is not a procedural action");
     }
   }
-  const std::vector<std::string> excluded = SplitLabels(options.exclude_files);
+  const std::vector<std::string> excluded = SplitList(options.exclude_files);
   for (const std::string& file : excluded) {
     if (std::none_of(takes.begin(), takes.end(), [&](const MocapTake& t) { return t.file == file; })) {
       return Status::NotFound("exclude_files: '" + file + "' is not a take of " + root_dir + "/index.csv");
@@ -243,6 +252,10 @@ StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take,
   // Procedural actions always travel (slow line-walks cover under 1 m), so
   // the view follows their travel, never the in-place rule.
   render.in_place_max_displacement_cm = 0;
+  VIDX_ASSIGN_OR_RETURN(const auto cameras, options.Cameras());
+  const auto& camera = cameras[Fnv1a(name) % cameras.size()];
+  render.view_azimuth_offset_deg = camera.first;
+  render.view_elevation_deg = camera.second;
   const FigureAppearance appearance = SampleAppearance(seed, options.appearance, !plates.empty());
   const cv::Mat plate = plates.empty() ? cv::Mat() : plates[seed % plates.size()];
   StatusOr<RenderedFigureClip> rendered = FigureRenderer(render).Render(motion, appearance, plate);

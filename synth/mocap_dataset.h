@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -52,6 +53,18 @@ struct MocapDatasetOptions {
   double max_seconds = 3;       // Longest clip, s; 0 = the whole take.
   bool centre_window = true;    // A shorter window is taken from the middle of the take (false: the start).
   int variants_per_take = 1;    // Renderings of each take with different appearances.
+  // Cameras (thesis §5.3.3: actions "at different viewing angles"), folded
+  // into each label: every (azimuth, elevation) pair of these comma-separated
+  // lists is one camera; azimuth rotates about the vertical from the
+  // automatic view (render.view_azimuth_offset_deg), elevation looks down
+  // from above the horizontal (render.view_elevation_deg), degrees. Rendering
+  // v of a take uses camera (h + v) mod V, h a hash of the take's file name,
+  // so that with fewer renderings than cameras every camera is still used
+  // about equally over the takes. Empty = the render options' single camera
+  // (an empty list of the pair takes the render option's value). Elevated
+  // cameras want render.fit_height_to_path.
+  std::string view_azimuths_deg;
+  std::string view_elevations_deg;
   // Comma-separated labels whose side views are taken from the person's left
   // (the others from the right). E.g. "walk-right": mocap-bandai's walk-left
   // and walk-right are forward walks along +X / -X with the body turned 10-45
@@ -97,6 +110,10 @@ struct MocapDatasetOptions {
     v.Field("max_seconds", max_seconds, "longest clip, s; 0 = whole take");
     v.Field("centre_window", centre_window, "take a shorter window from the middle of the take");
     v.Field("variants_per_take", variants_per_take, "renderings of each take with different appearances");
+    v.Field("view_azimuths_deg", view_azimuths_deg,
+            "comma-separated camera azimuths from the automatic view, degrees; with view_elevations_deg, cameras cycled over each take's renderings (empty = render.view_azimuth_offset_deg)");
+    v.Field("view_elevations_deg", view_elevations_deg,
+            "comma-separated camera elevations, degrees (empty = render.view_elevation_deg)");
     v.Field("left_view_labels", left_view_labels, "comma-separated labels seen from the person's left side");
     v.Field("world_view_labels", world_view_labels, "comma-separated labels rendered by the world-fixed camera (render.world_view_azimuth_deg)");
     v.Field("procedural_performers", procedural_performers, "synthetic performers of each procedural action");
@@ -106,6 +123,10 @@ struct MocapDatasetOptions {
     v.Group("appearance", appearance);
   }
   Status Validate() const;
+
+  // The cameras as (azimuth, elevation) pairs, elevation-major; one pair
+  // (the render options') when both lists are empty.
+  StatusOr<std::vector<std::pair<double, double>>> Cameras() const;
 };
 
 // A rendered, labelled clip.

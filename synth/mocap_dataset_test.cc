@@ -1,5 +1,6 @@
 #include "synth/mocap_dataset.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -167,6 +168,37 @@ TEST(MocapDatasetTest, WorldViewShowsWalkLeftAndRightGoingOppositeWays) {
   EXPECT_LT(r.boxes.back().CenterX() - r.boxes.front().CenterX(), -40);
   options.render.world_view_azimuth_deg = 400;
   EXPECT_NE(options.Validate().message().find("world_view_azimuth_deg"), std::string::npos);
+}
+
+TEST(MocapDatasetTest, CameraListsAreCycledOverRenderings) {
+  MocapDatasetOptions options;
+  EXPECT_EQ(options.Cameras().value(), (std::vector<std::pair<double, double>>{{0.0, 0.0}}));
+  options.view_azimuths_deg = "0, 90";
+  options.view_elevations_deg = "0,30";
+  EXPECT_EQ(options.Cameras().value(),
+            (std::vector<std::pair<double, double>>{{0.0, 0.0}, {90.0, 0.0}, {0.0, 30.0}, {90.0, 30.0}}));
+  options.view_elevations_deg = "0,x";
+  EXPECT_NE(options.Validate().message().find("view_elevations_deg"), std::string::npos);
+  options.view_elevations_deg = "";
+  options.view_azimuths_deg = "0,200";
+  EXPECT_NE(options.Validate().message().find("view_azimuths_deg"), std::string::npos);
+
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  const std::vector<MocapTake> takes = ReadMocapIndex(MocapRoot().string()).value();
+  const MocapTake* walk = nullptr;
+  for (const MocapTake& t : takes) {
+    if (t.content == "walk" && t.dataset == 2 && walk == nullptr) walk = &t;
+  }
+  ASSERT_NE(walk, nullptr);
+  options.max_seconds = 1.0;
+  options.view_azimuths_deg = "0,90";  // Side view and travel towards/away from the camera.
+  const MocapClip a = RenderMocapTake(*walk, options, 0).value();
+  const MocapClip b = RenderMocapTake(*walk, options, 1).value();
+  const double travel_a = std::abs(a.boxes.back().CenterX() - a.boxes.front().CenterX());
+  const double travel_b = std::abs(b.boxes.back().CenterX() - b.boxes.front().CenterX());
+  // One of the two renderings crosses the image, the other hardly moves across it.
+  EXPECT_GT(std::max(travel_a, travel_b), 40);
+  EXPECT_LT(std::min(travel_a, travel_b), 10);
 }
 
 TEST(MocapDatasetTest, UnknownLabelAndBadOptionsAreErrors) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <Eigen/Dense>
+#include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
 
@@ -271,7 +272,8 @@ Pedestrian PedestrianTracker::NewPedestrian(const Eigen::Vector2d& foot,
   return p;
 }
 
-void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& graph, double dt_s) {
+void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& graph, double dt_s, const cv::Mat& bgr,
+                               const cv::Mat& foreground) {
   // 1. Pedestrian graph (3.5): EP_i = {(p, u) | (u, v) in E_i and (p, v) in EP_{i-1}}.
   for (Pedestrian& p : pedestrians_) {
     std::vector<int> next;
@@ -317,6 +319,9 @@ void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& 
     SetOutputs(p);
     ++p.age_frames;
   }
+
+  // Not in the thesis: colour appearance of the pedestrians that are alone.
+  if (!bgr.empty()) LearnAppearance(bgr, foreground);
 
   // 5. Refinement (§3.3.2.5).
   Refine(blobs, dt_s);
@@ -388,6 +393,12 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
           IoU(pedestrians_[i].box, pedestrians_[j].box) > options_.duplicate_iou &&
           (ImageVelocity(pedestrians_[i]) - ImageVelocity(pedestrians_[j])).norm() <
               options_.duplicate_max_speed_px_s) {
+        // Two people who each looked different while alone are not one.
+        const std::optional<double> distance = AppearanceDistance(pedestrians_[i], pedestrians_[j]);
+        if (distance && *distance > options_.duplicate_min_appearance_distance) {
+          counters_["duplicates_kept_by_appearance"] += 1;
+          continue;
+        }
         on_older = true;
       }
     }
@@ -409,6 +420,57 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
     }
   }
   pedestrians_ = std::move(kept);
+}
+
+void PedestrianTracker::LearnAppearance(const cv::Mat& bgr, const cv::Mat& foreground) {
+  VIDX_CHECK(bgr.type() == CV_8UC3) << "appearance needs a BGR frame";
+  VIDX_CHECK(foreground.empty() || (foreground.type() == CV_8UC1 && foreground.size() == bgr.size()))
+      << "foreground mask must be CV_8UC1 of the frame's size";
+  const cv::Rect frame_rect(0, 0, bgr.cols, bgr.rows);
+  for (size_t i = 0; i < pedestrians_.size(); ++i) {
+    Pedestrian& p = pedestrians_[i];
+    if (p.blobs.empty() || p.box.Area() <= 0) continue;
+    double covered_by_others = 0;
+    for (size_t j = 0; j < pedestrians_.size(); ++j) {
+      if (j != i) covered_by_others += IntersectionArea(p.box, pedestrians_[j].box);
+    }
+    if (covered_by_others > options_.appearance_max_overlap * p.box.Area()) continue;
+    const cv::Rect rect = cv::Rect(static_cast<int>(std::floor(p.box.x)), static_cast<int>(std::floor(p.box.y)),
+                                   static_cast<int>(std::ceil(p.box.w)), static_cast<int>(std::ceil(p.box.h))) &
+                          frame_rect;
+    if (rect.area() < 16) continue;
+    cv::Mat hsv;
+    cv::cvtColor(bgr(rect), hsv, cv::COLOR_BGR2HSV);
+    const cv::Mat mask = foreground.empty() ? cv::Mat() : foreground(rect);
+    if (!mask.empty() && cv::countNonZero(mask) < 16) continue;
+    // Hue x saturation x value: value keeps dark and light clothes of low
+    // saturation (and gray video) apart.
+    const int channels[] = {0, 1, 2};
+    const int bins[] = {8, 4, 4};
+    const float hue_range[] = {0, 180};
+    const float unit_range[] = {0, 256};
+    const float* ranges[] = {hue_range, unit_range, unit_range};
+    cv::Mat histogram;
+    cv::calcHist(&hsv, 1, channels, mask, histogram, 3, bins, ranges);
+    const double total = cv::sum(histogram)[0];
+    if (total <= 0) continue;
+    histogram /= total;
+    if (p.appearance.empty()) {
+      p.appearance = histogram;
+    } else {
+      // Running mean over the first cycles, then an exponential average.
+      const double rate = std::max(options_.appearance_rate, 1.0 / (p.appearance_frames + 1));
+      cv::addWeighted(p.appearance, 1.0 - rate, histogram, rate, 0.0, p.appearance);
+    }
+    ++p.appearance_frames;
+  }
+}
+
+std::optional<double> PedestrianTracker::AppearanceDistance(const Pedestrian& a, const Pedestrian& b) const {
+  if (a.appearance_frames < options_.appearance_min_frames || b.appearance_frames < options_.appearance_min_frames) {
+    return std::nullopt;
+  }
+  return cv::compareHist(a.appearance, b.appearance, cv::HISTCMP_BHATTACHARYYA);
 }
 
 bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {

@@ -19,7 +19,10 @@
 //    pedestrian has had no blobs (its prediction grows uncertain);
 //  - duplicate_iou / duplicate_frames: a pedestrian sitting on an older one is
 //    deleted (the same person counted twice after rules c/d);
-//  - group_cover_fraction: rule d's cover, stricter than rule c's 30%.
+//  - group_cover_fraction: rule d's cover, stricter than rule c's 30%;
+//  - appearance (appearance_*, duplicate_min_appearance_distance): a colour
+//    histogram learnt while a pedestrian is alone; two pedestrians whose
+//    histograms differ are two people standing together, not a duplicate.
 // Positions: the patch's reference point is its bottom centre ("foot point").
 // 2-D dynamics: state [u, u', v, v'] in image px and px/s. 3-D dynamics: state
 // [x, x', y, y'] on the ground in m and m/s, measured through the camera.
@@ -60,6 +63,8 @@ struct Pedestrian {
   double size_scale = 1.0;            // This person's size relative to the model's average.
   std::optional<Eigen::Vector2d> ground_m;     // Ground position (with a camera).
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // px/s, or m/s with a camera.
+  cv::Mat appearance;                 // Normalised HSV histogram (CV_32F), learnt while alone; may be empty.
+  int appearance_frames = 0;          // Cycles it was learnt in.
 };
 
 class PedestrianTracker {
@@ -68,7 +73,15 @@ class PedestrianTracker {
   PedestrianTracker(const PedestrianOptions& options, const Camera* camera,
                     const SceneKnowledge* scene, cv::Size image_size);
 
-  void Update(const std::vector<Blob>& blobs, const BlobGraph& graph, double dt_s);
+  // `bgr` (CV_8UC3) and `foreground` (CV_8UC1, non-zero = foreground) are
+  // the frame the blobs come from, for the appearance model; either may be
+  // empty (no appearance is learnt, the duplicate rule goes by boxes alone).
+  void Update(const std::vector<Blob>& blobs, const BlobGraph& graph, double dt_s, const cv::Mat& bgr = cv::Mat(),
+              const cv::Mat& foreground = cv::Mat());
+
+  // Bhattacharyya distance in [0, 1] between two pedestrians' appearances, or
+  // nullopt when either has fewer than appearance_min_frames of learning.
+  std::optional<double> AppearanceDistance(const Pedestrian& a, const Pedestrian& b) const;
 
   const std::vector<Pedestrian>& pedestrians() const { return pedestrians_; }
   PedestrianModel model() const { return model_; }
@@ -98,6 +111,8 @@ class PedestrianTracker {
   void Estimate(Pedestrian& p, const Eigen::Vector2d& measured_foot, double cover);
   void SetOutputs(Pedestrian& p);
   void Refine(const std::vector<Blob>& blobs, double dt_s);
+  // Learns the appearance of every pedestrian whose box no other one covers.
+  void LearnAppearance(const cv::Mat& bgr, const cv::Mat& foreground);
   bool CreateFromFreeBlobs(const std::vector<Blob>& blobs);
   bool CreateInGroupBlob(const std::vector<Blob>& blobs);
   // A pedestrian standing at `foot`; with 3-D dynamics the foot point must be on

@@ -236,7 +236,7 @@ class Tracker::Impl {
     const std::vector<int64_t> blob_ids = FollowBlobs(graph, blobs);
     std::vector<int64_t> owner(blobs.size(), 0);
     if (output_pedestrians_) {
-      pedestrians_->Update(blobs, graph, dt_s);
+      pedestrians_->Update(blobs, graph, dt_s, bgr.type() == CV_8UC3 ? bgr : cv::Mat(), mask);
       std::map<int64_t, int64_t> alive;
       for (const Pedestrian& p : pedestrians_->pedestrians()) {
         auto it = track_of_pedestrian_.find(p.id);

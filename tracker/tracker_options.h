@@ -192,6 +192,20 @@ struct PedestrianOptions {
   double duplicate_iou = 0.5;
   int duplicate_frames = 5;
   double duplicate_max_speed_px_s = 10000;
+  // Not in the thesis: appearance. While a pedestrian's box overlaps no other
+  // pedestrian's by more than appearance_max_overlap of its area, the colour
+  // histogram (HSV, 8x4x4 bins) of the foreground pixels in its box is
+  // averaged at appearance_rate per cycle. Two pedestrians that both have at
+  // least appearance_min_frames such cycles and whose histograms are further
+  // apart than duplicate_min_appearance_distance (Bhattacharyya, [0, 1]) are
+  // two people standing together, never a duplicate (1 = appearance unused).
+  // 0.65: on PETS09 S2.L1 the pedestrians the rule deletes rightly differ by
+  // up to 0.6 (a box half off its person sees other colours); differently
+  // dressed people in the composite scenes by 0.7-0.9.
+  double appearance_max_overlap = 0.05;
+  double appearance_rate = 0.1;
+  int appearance_min_frames = 5;
+  double duplicate_min_appearance_distance = 0.65;
   // Not in the thesis: a pedestrian alone on its blobs whose joint box has a
   // person's size (height and width ratios to the model size within the
   // bounds below) is measured at that box's bottom centre instead
@@ -244,6 +258,12 @@ struct PedestrianOptions {
     v.Field("duplicate_frames", duplicate_frames, "... for this many cycles: the younger is deleted");
     v.Field("duplicate_max_speed_px_s", duplicate_max_speed_px_s,
             "... if their image velocities differ by less than this, px/s");
+    v.Field("appearance_max_overlap", appearance_max_overlap,
+            "appearance is learnt while other boxes cover at most this share of the box (not in thesis)");
+    v.Field("appearance_rate", appearance_rate, "per-cycle learning rate of the colour histogram");
+    v.Field("appearance_min_frames", appearance_min_frames, "cycles of learning before the appearance is used");
+    v.Field("duplicate_min_appearance_distance", duplicate_min_appearance_distance,
+            "pedestrians whose appearances differ by more (Bhattacharyya) are never duplicates; 1 = off");
     v.Field("snap_isolated", snap_isolated,
             "measure a pedestrian alone on person-sized blobs at their box (not in thesis)");
     v.Field("snap_min_height_ratio", snap_min_height_ratio, "blob/model height ratio, lower bound");
