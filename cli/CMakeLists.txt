@@ -6,4 +6,4 @@ target_link_libraries(vidx_cli PUBLIC vidx_indexer vidx_db vidx_eval vidx_datase
 add_executable(vidx main.cc)
 target_link_libraries(vidx PRIVATE vidx_cli)
 
-vidx_add_test(cli_test SOURCES output_test.cc LIBS vidx_cli)
+vidx_add_test(cli_test SOURCES output_test.cc progress_test.cc LIBS vidx_cli)

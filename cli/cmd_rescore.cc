@@ -122,12 +122,12 @@ int RunRescore(const RescoreOptions& o, CliContext& ctx) {
     if (!tracks.ok()) {
       fail(tracks.status().message());
     } else {
-      progress.OnVideoStart(v.info.path, v.info.frame_count);
+      progress.OnVideoStart(v.info.path, v.info.frame_count, 1);
       auto result = RecognizeVideoActions(v.info.path, *tracks, *model->classifier, o.actions, interrupt.flag(),
-                                          [&](int64_t frames) { progress.OnFrames(v.info.path, frames); });
+                                          [&](int64_t frames) { progress.OnFrames(v.info.path, frames, 1); });
       if (!result.ok() && result.status().code() == Status::Code::kAborted) {
         interrupted = true;
-        progress.OnFrames(v.info.path, 0);
+        progress.OnFrames(v.info.path, 0, 1);
         break;
       }
       if (!result.ok()) {

@@ -23,26 +23,38 @@ void IndexProgress::OnBatchStart(int64_t total) {
   start_ = std::chrono::steady_clock::now();
 }
 
-void IndexProgress::OnVideoStart(const std::string& path, int64_t frames_announced) {
+void IndexProgress::OnVideoStart(const std::string& path, int64_t frames_announced, int passes) {
   std::lock_guard<std::mutex> lock(mutex_);
-  active_[path] = Active{frames_announced, 0};
+  Active a;
+  a.announced = frames_announced;
+  a.passes = std::max(1, passes);
+  active_[path] = a;
   current_ = path;
   DrawLocked(true);
 }
 
-void IndexProgress::OnFrames(const std::string& path, int64_t frames_done) {
+void IndexProgress::OnFrames(const std::string& path, int64_t frames_done, int pass) {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = active_.find(path);
-  if (it != active_.end()) it->second.done = frames_done;
+  if (it != active_.end()) {
+    Active& a = it->second;
+    if (pass > a.pass) {
+      if (a.pass == 1) a.first_pass_frames = a.done_in_pass;
+      a.pass = std::min(pass, a.passes);
+    }
+    a.done_in_pass = frames_done;
+  }
   DrawLocked(false);
 }
 
 void IndexProgress::OnVideoDone(const VideoOutcome& o) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++done_videos_;
-  active_.erase(o.path);
+  const auto it = active_.find(o.path);
+  const int64_t decoded = it != active_.end() ? std::max(it->second.Done(), o.frames) : o.frames;
+  if (it != active_.end()) active_.erase(it);
   if (o.kind != VideoOutcomeKind::kSkipped) {
-    frames_done_total_ += o.frames;
+    frames_done_total_ += decoded;
     if (o.frames > 0) ++processed_videos_;
   }
   if (bar_ && drawn_) err_ << "\r\033[K";
@@ -79,8 +91,8 @@ void IndexProgress::DrawLocked(bool force) {
   int64_t frames_active = 0;
   int64_t announced_active = 0;
   for (const auto& [path, a] : active_) {
-    frames_active += a.done;
-    announced_active += std::max(a.announced, a.done);
+    frames_active += a.Done();
+    announced_active += a.Total();
   }
   const int64_t frames = frames_done_total_ + frames_active;
   const double seconds = std::chrono::duration<double>(now - start_).count();
@@ -99,9 +111,15 @@ void IndexProgress::DrawLocked(bool force) {
   bar.resize(kBarWidth, '.');
   char line[512];
   const std::string eta = fps > 0 ? FormatHms(remaining / fps * 1000).substr(0, 8) : "--:--:--";
-  std::snprintf(line, sizeof(line), "\r\033[K[%s] %3d%%  %lld frames  %.0f fps  ETA %s  %s (%lld/%lld)", bar.c_str(),
+  // The pass of the current video, when it is decoded more than once.
+  std::string phase;
+  const auto current = active_.find(current_);
+  if (current != active_.end() && current->second.passes > 1) {
+    phase = current->second.pass == 1 ? " tracking" : " actions";
+  }
+  std::snprintf(line, sizeof(line), "\r\033[K[%s] %3d%%  %lld frames  %.0f fps  ETA %s  %s%s (%lld/%lld)", bar.c_str(),
                 static_cast<int>(fraction * 100), static_cast<long long>(frames), fps, eta.c_str(),
-                BaseName(current_).c_str(), static_cast<long long>(done_videos_ + 1),
+                BaseName(current_).c_str(), phase.c_str(), static_cast<long long>(done_videos_ + 1),
                 static_cast<long long>(total_videos_));
   err_ << line << std::flush;
   drawn_ = true;

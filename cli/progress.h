@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <ostream>
@@ -21,8 +22,8 @@ class IndexProgress : public IndexListener {
   ~IndexProgress() override;
 
   void OnBatchStart(int64_t total) override;
-  void OnVideoStart(const std::string& path, int64_t frames_announced) override;
-  void OnFrames(const std::string& path, int64_t frames_done) override;
+  void OnVideoStart(const std::string& path, int64_t frames_announced, int passes) override;
+  void OnFrames(const std::string& path, int64_t frames_done, int pass) override;
   void OnVideoDone(const VideoOutcome& outcome) override;
   // Removes the bar (before the final summary is printed).
   void Clear();
@@ -40,10 +41,20 @@ class IndexProgress : public IndexListener {
   int64_t total_videos_ = 0;
   int64_t done_videos_ = 0;
   int64_t processed_videos_ = 0;  // Done and actually decoded (for the frames-per-video estimate).
-  int64_t frames_done_total_ = 0;  // Frames of finished videos.
+  int64_t frames_done_total_ = 0;  // Frames decoded for finished videos (all passes).
+  // A video being decoded: `passes` decodings of `announced` frames (until
+  // the first pass ends and tells the real count).
   struct Active {
     int64_t announced = 0;
-    int64_t done = 0;
+    int passes = 1;
+    int pass = 1;
+    int64_t first_pass_frames = 0;  // Frames of pass 1, once it ended.
+    int64_t done_in_pass = 0;
+    int64_t Done() const { return (pass - 1) * first_pass_frames + done_in_pass; }
+    int64_t Total() const {
+      const int64_t per_pass = pass > 1 ? first_pass_frames : std::max(announced, done_in_pass);
+      return std::max(Done(), per_pass * passes);
+    }
   };
   std::map<std::string, Active> active_;
   std::string current_;

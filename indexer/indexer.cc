@@ -118,7 +118,7 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
   r.data.info.height = announced.height;
   Status fits = ValidateTrackerSetup(options.tracker, setup.tracker, announced.width, announced.height);
   if (!fits.ok()) return fail(fits.message());
-  if (listener) listener->OnVideoStart(job.path, announced.frame_count);
+  if (listener) listener->OnVideoStart(job.path, announced.frame_count, setup.model.classifier ? 2 : 1);
 
   try {
     Tracker tracker(options.tracker, setup.tracker);
@@ -140,9 +140,9 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
       tracker.ProcessFrame(frame.bgr, frame.index, frame.timestamp_ms);
       ++frames;
       last_ms = frame.timestamp_ms;
-      if (listener && frames % 8 == 0) listener->OnFrames(job.path, frames);
+      if (listener && frames % 8 == 0) listener->OnFrames(job.path, frames, 1);
     }
-    if (listener) listener->OnFrames(job.path, frames);
+    if (listener) listener->OnFrames(job.path, frames, 1);
     TrackingResult result = tracker.Finish();
     r.data.tracks = std::move(result.tracks);
     r.data.events = std::move(result.events);
@@ -164,7 +164,10 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
     if (setup.model.classifier) {
       // Second pass: sliding-window recognition along the finished tracks
       // (the same code as `vidx rescore`).
-      auto recognized = RecognizeVideoActions(job.path, r.data.tracks, *setup.model.classifier, options.actions, cancel);
+      auto recognized = RecognizeVideoActions(job.path, r.data.tracks, *setup.model.classifier, options.actions, cancel,
+                                              [&](int64_t decoded) {
+                                                if (listener) listener->OnFrames(job.path, decoded, 2);
+                                              });
       if (!recognized.ok() && recognized.status().code() == Status::Code::kAborted) {
         r.cancelled = true;
         return r;

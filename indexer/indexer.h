@@ -78,9 +78,12 @@ class IndexListener {
   // The batch is known: `total` videos will be looked at.
   virtual void OnBatchStart(int64_t total) {}
   // A worker starts decoding `path`; `frames_announced` may be 0 (unknown).
-  virtual void OnVideoStart(const std::string& path, int64_t frames_announced) {}
-  // A worker decoded `frames_done` frames of `path` so far.
-  virtual void OnFrames(const std::string& path, int64_t frames_done) {}
+  // `passes`: how often the video is decoded (2 = tracking, then action
+  // recognition along the tracks).
+  virtual void OnVideoStart(const std::string& path, int64_t frames_announced, int passes) {}
+  // A worker decoded `frames_done` frames of `path` so far in pass `pass`
+  // (1-based).
+  virtual void OnFrames(const std::string& path, int64_t frames_done, int pass) {}
   // A video is finished (stored, skipped or failed).
   virtual void OnVideoDone(const VideoOutcome& outcome) {}
 };
