@@ -147,29 +147,29 @@ TEST(PedestrianScenesTest, ThreePeopleWalkingTogetherAsOneBlobBecomeThree) {
 // while each was alone, keep both.
 TEST(PedestrianScenesTest, TwoPeopleStandingTogetherAreNotADuplicate) {
   SyntheticScene scene;
-  scene.frame_count = 70;
-  SyntheticFigure a = Walker(1, {40, 40, 200}, {0, 30, 120}, {25, 150, 120});
-  a.path.push_back({69, 150, 120});
-  SyntheticFigure b = Walker(2, {200, 160, 40}, {10, 290, 121}, {35, 156, 121});
-  b.path.push_back({69, 156, 121});
+  scene.frame_count = 100;
+  SyntheticFigure a = Walker(1, {40, 40, 200}, {0, 20, 120}, {45, 150, 120});
+  a.path.push_back({99, 150, 120});
+  SyntheticFigure b = Walker(2, {200, 160, 40}, {0, 300, 121}, {55, 156, 121});
+  b.path.push_back({99, 156, 121});
   a.width_px = b.width_px = 10;
   scene.figures = {a, b};
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options = SceneOptions();
   options.pedestrian.fixed_width_px = 24;
   const TrackingResult with_appearance = RunTracker(video, options);
-  EXPECT_EQ(AliveAt(with_appearance, 65), 2);
-  const int64_t a_track = TrackAt(with_appearance, 65, TruthAt(video, 65, 1)->box);
-  const int64_t b_track = TrackAt(with_appearance, 65, TruthAt(video, 65, 2)->box);
+  EXPECT_EQ(AliveAt(with_appearance, 95), 2);
+  const int64_t a_track = TrackAt(with_appearance, 95, TruthAt(video, 95, 1)->box);
+  const int64_t b_track = TrackAt(with_appearance, 95, TruthAt(video, 95, 2)->box);
   EXPECT_NE(a_track, 0);
   EXPECT_NE(b_track, 0);
   EXPECT_NE(a_track, b_track);
-  EXPECT_EQ(a_track, TrackAt(with_appearance, 20, TruthAt(video, 20, 1)->box));
-  EXPECT_EQ(b_track, TrackAt(with_appearance, 20, TruthAt(video, 20, 2)->box));
+  EXPECT_EQ(a_track, TrackAt(with_appearance, 30, TruthAt(video, 30, 1)->box));
+  EXPECT_EQ(b_track, TrackAt(with_appearance, 30, TruthAt(video, 30, 2)->box));
 
   options.pedestrian.duplicate_min_appearance_distance = 1.0;  // Boxes alone decide.
   const TrackingResult boxes_only = RunTracker(video, options);
-  EXPECT_EQ(AliveAt(boxes_only, 65), 1);
+  EXPECT_EQ(AliveAt(boxes_only, 95), 1);
 }
 
 TEST(PedestrianScenesTest, TreeInTheWindCreatesNoPedestrian) {

@@ -199,12 +199,14 @@ struct PedestrianOptions {
   // least appearance_min_frames such cycles and whose histograms are further
   // apart than duplicate_min_appearance_distance (Bhattacharyya, [0, 1]) are
   // two people standing together, never a duplicate (1 = appearance unused).
-  // 0.65: on PETS09 S2.L1 the pedestrians the rule deletes rightly differ by
-  // up to 0.6 (a box half off its person sees other colours); differently
-  // dressed people in the composite scenes by 0.7-0.9.
+  // On PETS09 S2.L1 the pedestrians the rule deletes rightly (a box half off
+  // its person sees other colours) differ by 0.25-0.8, but those that differ
+  // by more than 0.65 were alone for under 20 cycles; differently dressed
+  // people in the composite scenes differ by 0.7-0.9. At 0.65 and 20 cycles
+  // every PETS09 result is unchanged (5 cycles cost 2d3d 2.6 MOTA).
   double appearance_max_overlap = 0.05;
   double appearance_rate = 0.1;
-  int appearance_min_frames = 5;
+  int appearance_min_frames = 20;
   double duplicate_min_appearance_distance = 0.65;
   // Not in the thesis: a pedestrian alone on its blobs whose joint box has a
   // person's size (height and width ratios to the model size within the
