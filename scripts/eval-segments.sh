@@ -46,7 +46,7 @@ print(",".join(sorted(files)))' $(for s in $scenes; do echo "$work/$s/scene.json
 model="$work/eval.vidxmodel"
 # Training renderings: two appearances per take, camera 10 degrees above the
 # side view (the PETS09 camera looks down on the scenes). Measured 2026-12-14:
-# F1 0.710 / 0.600 (seeds 1 / 2) against 0.661 / 0.526 with one side-view
+# F1 0.710 / 0.600 (seeds 1 / 2, before the tracker's validation gate) against 0.661 / 0.526 with one side-view
 # rendering; 5 azimuths x 2 elevations was worse on seed 2 (0.479).
 train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10}"
 if [ -z "${RESCORE:-}" ] || [ ! -f "$model" ]; then

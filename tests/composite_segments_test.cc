@@ -79,9 +79,10 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   }
   ASSERT_EQ(gt, 51);  // 10 + 13 + 14 + 14 ground-truth segments.
   const double f1 = 2.0 * tp / (gt + pred);
-  // 0.710 (38 of 51 found, 56 predicted) at the defaults (2026-12-14, with
-  // the tracker's appearance model); a regression loses more than 0.03.
-  EXPECT_GE(f1, 0.68) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
+  // 0.734 (40 of 51 found, 58 predicted) at the defaults (2026-12-14, with
+  // the tracker's appearance rule and validation gate); a regression loses
+  // more than 0.03.
+  EXPECT_GE(f1, 0.70) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
   RecordProperty("segment_f1", std::to_string(f1));
   std::printf("composite segment F1 %.3f (tp %lld, gt %lld, predicted %lld)\n", f1, static_cast<long long>(tp),
               static_cast<long long>(gt), static_cast<long long>(pred));

@@ -28,27 +28,31 @@ void KalmanFilter::Predict(double dt_s, double q) {
   p_ = f * p_ * f.transpose() + ProcessNoise(dt_s, q);
 }
 
-void KalmanFilter::Correct(const Eigen::Matrix<double, 2, 4>& h, const Eigen::Vector2d& innovation,
-                           double sigma) {
+bool KalmanFilter::Correct(const Eigen::Matrix<double, 2, 4>& h, const Eigen::Vector2d& innovation, double sigma,
+                           double gate_sq) {
   // K = P^ H^T (H P^ H^T + R)^-1;  x = x^ + K (z - h(x^));  P = (I - K H) P^.
   const Eigen::Matrix2d r = Eigen::Matrix2d::Identity() * sigma * sigma;
   const Eigen::Matrix2d s = h * p_ * h.transpose() + r;
-  const Eigen::Matrix<double, 4, 2> k = p_ * h.transpose() * s.inverse();
+  const Eigen::Matrix2d s_inverse = s.inverse();
+  last_innovation_sq_ = innovation.dot(s_inverse * innovation);
+  if (gate_sq > 0 && last_innovation_sq_ > gate_sq) return false;
+  const Eigen::Matrix<double, 4, 2> k = p_ * h.transpose() * s_inverse;
   x_ = x_ + k * innovation;
   p_ = (Eigen::Matrix4d::Identity() - k * h) * p_;
+  return true;
 }
 
-void KalmanFilter::UpdateLinear(const Eigen::Vector2d& z, double sigma) {
+bool KalmanFilter::UpdateLinear(const Eigen::Vector2d& z, double sigma, double gate_sq) {
   // (3.8): H = [1 0 0 0; 0 0 1 0].
   Eigen::Matrix<double, 2, 4> h = Eigen::Matrix<double, 2, 4>::Zero();
   h(0, 0) = 1;
   h(1, 2) = 1;
-  Correct(h, z - h * x_, sigma);
+  return Correct(h, z - h * x_, sigma, gate_sq);
 }
 
 bool KalmanFilter::UpdateExtended(const Eigen::Vector2d& z, double sigma,
                                   const std::function<bool(const KalmanState&, Eigen::Vector2d*)>& h,
-                                  double jacobian_step) {
+                                  double jacobian_step, double gate_sq) {
   Eigen::Vector2d predicted;
   if (!h(x_, &predicted)) return false;
   // H = dh/dx at the prediction, by central differences.
@@ -61,8 +65,7 @@ bool KalmanFilter::UpdateExtended(const Eigen::Vector2d& z, double sigma,
     if (!h(plus, &hp) || !h(minus, &hm)) return false;
     jacobian.col(i) = (hp - hm) / (2 * jacobian_step);
   }
-  Correct(jacobian, z - predicted, sigma);
-  return true;
+  return Correct(jacobian, z - predicted, sigma, gate_sq);
 }
 
 }  // namespace vidx

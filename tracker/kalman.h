@@ -32,24 +32,33 @@ class KalmanFilter {
 
   // Prediction (3.6): x = F x, P = F P F^T + Q.
   void Predict(double dt_s, double q);
-  // Linear update (3.9) with z = H x + w.
-  void UpdateLinear(const Eigen::Vector2d& z, double sigma);
+  // Validation gate (not in the thesis): with gate_sq > 0, a measurement
+  // whose squared Mahalanobis distance to the prediction,
+  // (z - h(x))^T S^-1 (z - h(x)) with S = H P H^T + R, exceeds gate_sq is
+  // not applied (the updates return false); 0 = every measurement is applied.
+  // The distance of the last measurement offered is kept either way.
+  //
+  // Linear update (3.9) with z = H x + w. False if gated out.
+  bool UpdateLinear(const Eigen::Vector2d& z, double sigma, double gate_sq = 0);
   // Extended update (3.10): z = h(x) + w; h's Jacobian is taken numerically
   // with step `jacobian_step` in state units. Returns false (no update) if h
-  // fails at the prediction.
+  // fails at the prediction or the measurement is gated out.
   bool UpdateExtended(const Eigen::Vector2d& z, double sigma,
                       const std::function<bool(const KalmanState&, Eigen::Vector2d*)>& h,
-                      double jacobian_step);
+                      double jacobian_step, double gate_sq = 0);
+  // Squared Mahalanobis distance of the last measurement offered (0 before any).
+  double last_innovation_sq() const { return last_innovation_sq_; }
 
   const KalmanState& state() const { return x_; }
   const KalmanCovariance& covariance() const { return p_; }
   void set_state(const KalmanState& x) { x_ = x; }
 
  private:
-  void Correct(const Eigen::Matrix<double, 2, 4>& h, const Eigen::Vector2d& innovation, double sigma);
+  bool Correct(const Eigen::Matrix<double, 2, 4>& h, const Eigen::Vector2d& innovation, double sigma, double gate_sq);
 
   KalmanState x_;
   KalmanCovariance p_;
+  double last_innovation_sq_ = 0;
 };
 
 }  // namespace vidx

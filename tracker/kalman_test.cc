@@ -35,6 +35,27 @@ TEST(KalmanTest, LinearFilterConvergesToConstantVelocity) {
   EXPECT_NEAR(filter.state()(0), 10 + 30 * 6.0, 0.5);
 }
 
+TEST(KalmanTest, ValidationGateRejectsFarMeasurements) {
+  // P = diag(4, 1, 9, 1), R = 1: S = diag(5, 10) for H = [1 0 0 0; 0 0 1 0].
+  KalmanCovariance p = KalmanCovariance::Zero();
+  p.diagonal() << 4, 1, 9, 1;
+  const KalmanState x(10, 1, 20, -1);
+  KalmanFilter filter(x, p);
+  // Innovation (5, 10): d^2 = 25/5 + 100/10 = 15 > 13.8, not applied.
+  EXPECT_FALSE(filter.UpdateLinear({15, 30}, 1.0, 13.8));
+  EXPECT_DOUBLE_EQ(filter.last_innovation_sq(), 15.0);
+  EXPECT_EQ(filter.state(), x);
+  EXPECT_EQ(filter.covariance(), p);
+  // Innovation (2, 3): d^2 = 4/5 + 9/10 = 1.7, applied; x = x + P H^T S^-1 v.
+  EXPECT_TRUE(filter.UpdateLinear({12, 23}, 1.0, 13.8));
+  EXPECT_NEAR(filter.last_innovation_sq(), 1.7, 1e-12);
+  EXPECT_NEAR(filter.state()(0), 10 + 4.0 / 5 * 2, 1e-12);
+  EXPECT_NEAR(filter.state()(2), 20 + 9.0 / 10 * 3, 1e-12);
+  // No gate: every measurement is applied.
+  KalmanFilter ungated(x, p);
+  EXPECT_TRUE(ungated.UpdateLinear({1000, -1000}, 1.0));
+}
+
 TEST(KalmanTest, ExtendedFilterRecoversGroundVelocityThroughProjection) {
   HeightTiltCamera spec;
   const Camera camera = Camera::FromHeightTilt(spec);

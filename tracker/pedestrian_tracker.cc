@@ -209,17 +209,23 @@ void PedestrianTracker::Relax(const std::vector<Blob>& blobs, const std::vector<
 void PedestrianTracker::Estimate(Pedestrian& p, const Eigen::Vector2d& measured_foot, double cover) {
   // §3.3.2.3: sigma inversely proportional to the covered fraction.
   const double sigma = options_.measurement_sigma_px / std::max(cover, options_.min_cover_for_sigma);
+  bool applied = false;
+  const double gate_sq =
+      model_ == PedestrianModel::k3D3D ? options_.measurement_gate_sq_3d : options_.measurement_gate_sq_2d;
   if (model_ == PedestrianModel::k3D3D) {
     // (3.10): h(x) projects the ground point (x, y) into the image.
     const Camera* camera = camera_;
-    p.filter.UpdateExtended(
+    applied = p.filter.UpdateExtended(
         measured_foot, sigma,
         [camera](const KalmanState& x, Eigen::Vector2d* z) {
           return camera->WorldToImage({x(0), x(2), 0}, z);
         },
-        1e-3);
+        1e-3, gate_sq);
   } else {
-    p.filter.UpdateLinear(measured_foot, sigma);  // (3.9).
+    applied = p.filter.UpdateLinear(measured_foot, sigma, gate_sq);  // (3.9).
+  }
+  if (!applied && gate_sq > 0 && p.filter.last_innovation_sq() > gate_sq) {
+    counters_["measurements_gated"] += 1;
   }
 }
 

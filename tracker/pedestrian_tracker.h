@@ -20,6 +20,8 @@
 //  - duplicate_iou / duplicate_frames: a pedestrian sitting on an older one is
 //    deleted (the same person counted twice after rules c/d);
 //  - group_cover_fraction: rule d's cover, stricter than rule c's 30%;
+//  - measurement_gate_sq_3d/_2d: a validation gate; a relaxed position too
+//    far from the prediction (Mahalanobis) is not used;
 //  - appearance (appearance_*, duplicate_min_appearance_distance): a colour
 //    histogram learnt while a pedestrian is alone; two pedestrians whose
 //    histograms differ are two people standing together, not a duplicate.

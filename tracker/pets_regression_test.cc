@@ -15,11 +15,12 @@
 namespace vidx {
 namespace {
 
-// Measured with this commit's defaults (tools/track_video.cc prints the same).
-constexpr double kReachedMota = 0.720;
-constexpr double kReachedIdf1 = 0.703;
-constexpr double kReachedCausalMota = 0.693;
-constexpr double kReachedCausalIdf1 = 0.698;
+// Measured with this commit's defaults (tools/track_video.cc prints the same);
+// 2026-12-14: the 3-D validation gate (measurement_gate_sq_3d 30).
+constexpr double kReachedMota = 0.732;
+constexpr double kReachedIdf1 = 0.748;
+constexpr double kReachedCausalMota = 0.703;
+constexpr double kReachedCausalIdf1 = 0.713;
 constexpr double kAllowedDrop = 0.02;
 
 std::string ReadText(const std::string& path) {

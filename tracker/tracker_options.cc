@@ -88,6 +88,8 @@ Status PedestrianOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_frames", duplicate_frames, 1, 1000000));
   VIDX_RETURN_IF_ERROR(
       CheckRange("pedestrian.duplicate_max_speed_px_s", duplicate_max_speed_px_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_gate_sq_3d", measurement_gate_sq_3d, 0.0, 1e9));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_gate_sq_2d", measurement_gate_sq_2d, 0.0, 1e9));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_max_overlap", appearance_max_overlap, 0.0, 1.0));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_rate", appearance_rate, 0.001, 1.0));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_min_frames", appearance_min_frames, 1, 1000000));
