@@ -199,10 +199,12 @@ struct PedestrianOptions {
   // Not in the thesis: two pedestrians whose boxes overlap with IoU above
   // duplicate_iou for duplicate_frames cycles in a row are one; the younger is deleted.
   // Only when their image velocities differ by less than duplicate_max_speed_px_s
-  // (people who cross each other move apart and are kept).
+  // (people who cross each other move apart and are kept). 100 px/s: PETS09
+  // results are the same from 100 up (60 costs IDF1 2.1), and two people
+  // crossing in opposite directions in the composite scenes are kept.
   double duplicate_iou = 0.5;
   int duplicate_frames = 5;
-  double duplicate_max_speed_px_s = 10000;
+  double duplicate_max_speed_px_s = 100;
   // Not in the thesis: appearance. While a pedestrian's box overlaps no other
   // pedestrian's by more than appearance_max_overlap of its area, the colour
   // histogram (HSV, 8x4x4 bins) of the foreground pixels in its box is
