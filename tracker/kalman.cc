@@ -54,6 +54,7 @@ bool KalmanFilter::UpdateExtended(const Eigen::Vector2d& z, double sigma,
                                   const std::function<bool(const KalmanState&, Eigen::Vector2d*)>& h,
                                   double jacobian_step, double gate_sq) {
   Eigen::Vector2d predicted;
+  last_innovation_sq_ = 0;  // Unknown if h fails.
   if (!h(x_, &predicted)) return false;
   // H = dh/dx at the prediction, by central differences.
   Eigen::Matrix<double, 2, 4> jacobian;
@@ -62,7 +63,7 @@ bool KalmanFilter::UpdateExtended(const Eigen::Vector2d& z, double sigma,
     plus(i) += jacobian_step;
     minus(i) -= jacobian_step;
     Eigen::Vector2d hp, hm;
-    if (!h(plus, &hp) || !h(minus, &hm)) return false;
+    if (!h(plus, &hp) || !h(minus, &hm)) return false;  // last_innovation_sq_ stays 0.
     jacobian.col(i) = (hp - hm) / (2 * jacobian_step);
   }
   return Correct(jacobian, z - predicted, sigma, gate_sq);

@@ -46,7 +46,8 @@ class KalmanFilter {
   bool UpdateExtended(const Eigen::Vector2d& z, double sigma,
                       const std::function<bool(const KalmanState&, Eigen::Vector2d*)>& h,
                       double jacobian_step, double gate_sq = 0);
-  // Squared Mahalanobis distance of the last measurement offered (0 before any).
+  // Squared Mahalanobis distance of the last measurement offered (0 before
+  // any, and after an extended update whose h failed).
   double last_innovation_sq() const { return last_innovation_sq_; }
 
   const KalmanState& state() const { return x_; }
