@@ -195,6 +195,21 @@ TEST(SegmentsFromWindowsTest, EmptyAndSingleWindow) {
   EXPECT_EQ(one[0].end_frame, 7);
 }
 
+// The scene's boxes as track `id`, one point per frame at `fps`.
+Track TrackOf(const Scene& scene, double fps, int64_t id) {
+  Track track;
+  track.local_id = id;
+  track.kind = kTrackKindPedestrian;
+  for (size_t i = 0; i < scene.frames.size(); ++i) {
+    TrackPoint p;
+    p.frame_index = static_cast<int64_t>(i);
+    p.timestamp_ms = 1000.0 * i / fps;
+    p.box = scene.boxes[i];
+    track.points.push_back(p);
+  }
+  return track;
+}
+
 // A person marches for 3.2 s, then stands still for 2.8 s: the segmenter
 // finds march then standing, with the boundary near the change.
 TEST(TrackSegmenterTest, MarchThenStand) {
@@ -203,17 +218,8 @@ TEST(TrackSegmenterTest, MarchThenStand) {
   Scene scene;
   const double x = Draw(Motion::kMarch, 1, 80, 15, 5, &scene);
   Draw(Motion::kStill, 0, 70, x, 6, &scene);
-  Track track;
-  track.local_id = 3;
-  track.kind = kTrackKindPedestrian;
   const double fps = 25;  // As the training clips.
-  for (size_t i = 0; i < scene.frames.size(); ++i) {
-    TrackPoint p;
-    p.frame_index = static_cast<int64_t>(i);
-    p.timestamp_ms = 1000.0 * i / fps;
-    p.box = scene.boxes[i];
-    track.points.push_back(p);
-  }
+  const Track track = TrackOf(scene, fps, 3);
   SegmenterOptions options;
   options.reject_distance = 4;  // This test is about the segmentation, not rejection.
   std::vector<Track> tracks = {track};
@@ -244,20 +250,6 @@ TEST(TrackSegmenterTest, MarchThenStand) {
   const std::vector<ActionSegment> gated = slow.Finish();
   ASSERT_FALSE(gated.empty());
   for (const ActionSegment& s : gated) EXPECT_NE(s.label, "march");
-}
-
-Track TrackOf(const Scene& scene, double fps, int64_t id) {
-  Track track;
-  track.local_id = id;
-  track.kind = kTrackKindPedestrian;
-  for (size_t i = 0; i < scene.frames.size(); ++i) {
-    TrackPoint p;
-    p.frame_index = static_cast<int64_t>(i);
-    p.timestamp_ms = 1000.0 * i / fps;
-    p.box = scene.boxes[i];
-    track.points.push_back(p);
-  }
-  return track;
 }
 
 // A person stands still for 2 s, then waves in place for 4 s: a waving arm

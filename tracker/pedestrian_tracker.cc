@@ -445,10 +445,10 @@ void PedestrianTracker::LearnAppearance(const cv::Mat& bgr, const cv::Mat& foreg
                                    static_cast<int>(std::ceil(p.box.w)), static_cast<int>(std::ceil(p.box.h))) &
                           frame_rect;
     if (rect.area() < 16) continue;
-    cv::Mat hsv;
-    cv::cvtColor(bgr(rect), hsv, cv::COLOR_BGR2HSV);
     const cv::Mat mask = foreground.empty() ? cv::Mat() : foreground(rect);
     if (!mask.empty() && cv::countNonZero(mask) < 16) continue;
+    cv::Mat hsv;
+    cv::cvtColor(bgr(rect), hsv, cv::COLOR_BGR2HSV);
     // Hue x saturation x value: value keeps dark and light clothes of low
     // saturation (and gray video) apart.
     const int channels[] = {0, 1, 2};
