@@ -34,6 +34,7 @@ namespace fs = std::filesystem;
 struct DatasetOptions {
   std::string path;
   MocapDatasetOptions mocap;  // For a mocap-bandai folder (rendered, see synth/).
+  AnnotatedVideoOptions annotated;  // For annotated footage (datasets/readers.h).
 };
 
 bool IsMocapFolder(const std::string& dir) {
@@ -47,6 +48,12 @@ bool IsMocapFolder(const std::string& dir) {
 // capture, which is rendered into clips of a figure (a rendering, not video).
 StatusOr<std::vector<LabelledClip>> LoadDataset(const DatasetOptions& o, CliContext& ctx, std::string* kind) {
   if (!fs::is_directory(o.path)) return Status::NotFound("no data set folder at " + o.path);
+  if (IsAnnotatedVideoFolder(o.path)) {
+    *kind = "annotated footage";
+    ctx.err << "Reading the annotated segments of " << o.path << " (labels: "
+            << (o.annotated.labels.empty() ? "all" : o.annotated.labels) << ")...\n";
+    return ReadAnnotatedVideos(o.path, o.annotated);
+  }
   if (!IsMocapFolder(o.path)) {
     *kind = "clips";
     return ReadDataset(o.path);
@@ -73,9 +80,11 @@ StatusOr<std::vector<LabelledClip>> LoadDataset(const DatasetOptions& o, CliCont
 void AddDatasetOptions(CLI::App* sub, DatasetOptions* o, bool required = true) {
   CLI::Option* dataset = sub->add_option("dataset", o->path,
                                          "data set folder: LABEL/clip files (optional clips.csv), a Weizmann-style "
-                                         "index.csv, or mocap-bandai BVH (rendered)");
+                                         "index.csv, mocap-bandai BVH (rendered), or annotated footage (subfolders "
+                                         "with a video, gt_tracks.txt and gt_segments.csv)");
   if (required) dataset->required();
   AddOptionFlags(sub, o->mocap, "mocap.", "Motion-capture rendering (mocap-bandai folders)");
+  AddOptionFlags(sub, o->annotated, "annotated.", "Annotated footage (video + gt_tracks.txt + gt_segments.csv folders)");
 }
 
 std::string ReadFile(const std::string& path, Status* status) {
@@ -135,6 +144,7 @@ StatusOr<std::vector<LabelledClip>> LoadSamples(const std::string& db_path, std:
 struct TrainOptions {
   bool from_samples = false;
   DatasetOptions dataset;
+  std::vector<std::string> also;  // More data set folders, read with the same options.
   RecognizerOptions recognizer;
   std::string output;
   std::string name;
@@ -146,14 +156,18 @@ StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, co
                              const std::string& kind, size_t clips, std::set<std::string> groups,
                              const std::vector<int64_t>& sample_ids, int* version) {
   VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(o.db_path));
+  std::vector<std::string> also;
+  for (const std::string& path : o.also) also.push_back(fs::absolute(path).string());
   nlohmann::json provenance = {{"dataset", o.from_samples ? "samples:" + o.db_path : fs::absolute(o.dataset.path).string()},
+                               {"also", also},
                                {"sample_ids", sample_ids},
                                {"dataset_kind", kind},
                                {"clips", clips},
                                {"groups", groups},
                                {"software_version", kVersion},
                                {"file", fs::absolute(o.output).string()}};
-  if (kind == "mocap (rendered)") provenance["mocap"] = OptionsToJson(o.dataset.mocap);
+  if (kind.find("mocap (rendered)") != std::string::npos) provenance["mocap"] = OptionsToJson(o.dataset.mocap);
+  if (kind.find("annotated footage") != std::string::npos) provenance["annotated"] = OptionsToJson(o.dataset.annotated);
   ModelRecord record;
   record.name = o.name.empty() ? fs::path(o.output).stem().string() : o.name;
   record.labels = model.labels;
@@ -173,8 +187,20 @@ int RunTrain(const TrainOptions& o, CliContext& ctx) {
   }
   std::string kind = "samples";
   std::vector<int64_t> sample_ids;
+  if (o.from_samples && !o.also.empty()) {
+    return ReportError(ctx, Status::InvalidArgument("--also adds to a DATASET folder, not to --from-samples"));
+  }
   auto clips = o.from_samples ? LoadSamples(o.db_path, &sample_ids) : LoadDataset(o.dataset, ctx, &kind);
   if (!clips.ok()) return ReportError(ctx, clips.status());
+  for (const std::string& path : o.also) {
+    DatasetOptions more = o.dataset;
+    more.path = path;
+    std::string more_kind;
+    auto extra = LoadDataset(more, ctx, &more_kind);
+    if (!extra.ok()) return ReportError(ctx, extra.status());
+    for (LabelledClip& c : *extra) clips->push_back(std::move(c));
+    if (kind.find(more_kind) == std::string::npos) kind += " + " + more_kind;
+  }
   std::set<std::string> labels, groups;
   for (const LabelledClip& c : *clips) {
     labels.insert(c.label);
@@ -352,9 +378,12 @@ CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx) {
   sub->footer("Each training makes a new model version in the index; earlier ones are kept.\n"
               "Examples:\n  vidx train ../shared/data/weizmann-subset -o weizmann.vidxmodel\n"
               "  vidx train ../shared/data/mocap-bandai --mocap.labels walk,run,bow -o mocap.vidxmodel\n"
-              "  vidx train --from-samples -o mine.vidxmodel      # the samples added with `vidx samples add`");
+              "  vidx train --from-samples -o mine.vidxmodel      # the samples added with `vidx samples add`\n"
+              "  vidx train ../shared/data/mocap-bandai --also scenes/ -o mixed.vidxmodel  # + annotated footage");
   AddDatasetOptions(sub, &o->dataset, /*required=*/false);
   sub->add_flag("--from-samples", o->from_samples, "train on the index's training samples (`vidx samples`)");
+  sub->add_option("--also", o->also, "another data set folder whose clips join DATASET's (repeatable)")
+      ->check(CLI::ExistingDirectory);
   sub->add_option("-o,--output", o->output, "model file to write")->required();
   sub->add_option("--name", o->name, "model name in the index (default: the file name)");
   AddDbOption(sub, &o->db_path);

@@ -338,6 +338,194 @@ StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
   return clips;
 }
 
+Status AnnotatedVideoOptions::Validate() const {
+  if (!(max_seconds >= 0 && max_seconds <= 600)) return Status::InvalidArgument("max_seconds must be in [0, 600]");
+  if (!(min_seconds >= 0 && min_seconds <= 600)) return Status::InvalidArgument("min_seconds must be in [0, 600]");
+  if (max_seconds > 0 && min_seconds > max_seconds) {
+    return Status::InvalidArgument("min_seconds must not exceed max_seconds");
+  }
+  if (!(margin_h >= 0 && margin_h <= 10)) return Status::InvalidArgument("margin_h must be in [0, 10]");
+  return Status::Ok();
+}
+
+namespace {
+
+bool IsAnnotatedScene(const fs::path& folder) {
+  return fs::is_regular_file(folder / "gt_segments.csv") && fs::is_regular_file(folder / "gt_tracks.txt");
+}
+
+// The folder's video: video.* if there is one, else its only video file.
+StatusOr<fs::path> SceneVideo(const fs::path& folder) {
+  std::vector<fs::path> videos;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (!entry.is_regular_file() || !IsVideo(entry.path())) continue;
+    if (entry.path().stem() == "video") return entry.path();
+    videos.push_back(entry.path());
+  }
+  if (videos.size() == 1) return videos.front();
+  return Status::NotFound(folder.string() + ": " + (videos.empty() ? "no video file" : "several videos and none named video.*"));
+}
+
+// One clip to cut: a person's frames [first, last] of the video.
+struct PendingClip {
+  LabelledClip clip;
+  int64_t first = 0, last = 0;
+  std::vector<BoxPx> boxes;  // Per frame, video coordinates.
+  cv::Rect crop;
+};
+
+}  // namespace
+
+bool IsAnnotatedVideoFolder(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return false;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.is_directory() && IsAnnotatedScene(entry.path())) return true;
+  }
+  return false;
+}
+
+StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
+                                                        const AnnotatedVideoOptions& options) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  std::set<std::string> labels;
+  {
+    std::stringstream list(options.labels);
+    std::string label;
+    while (std::getline(list, label, ',')) {
+      if (!Trim(label).empty()) labels.insert(Trim(label));
+    }
+  }
+  std::vector<fs::path> scenes;
+  if (fs::is_directory(dir)) {
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.is_directory() && IsAnnotatedScene(entry.path())) scenes.push_back(entry.path());
+    }
+  }
+  if (scenes.empty()) return Status::NotFound(dir + ": no subfolder with gt_segments.csv and gt_tracks.txt");
+  std::sort(scenes.begin(), scenes.end());
+
+  std::vector<LabelledClip> clips;
+  for (const fs::path& scene : scenes) {
+    const std::string name = scene.filename().string();
+    VIDX_ASSIGN_OR_RETURN(const fs::path video, SceneVideo(scene));
+    // Boxes per (track, 0-based frame).
+    std::map<int64_t, std::map<int64_t, BoxPx>> boxes;
+    {
+      const std::string path = (scene / "gt_tracks.txt").string();
+      std::ifstream in(path);
+      if (!in) return Status::IoError(path + ": cannot open");
+      std::string line;
+      for (int number = 1; std::getline(in, line); ++number) {
+        if (Trim(line).empty()) continue;
+        const std::vector<std::string> cells = SplitCsvLine(line);
+        double f = 0, id = 0;
+        BoxPx b;
+        if (cells.size() < 6 || !ParseDouble(cells[0], &f) || !ParseDouble(cells[1], &id) ||
+            !ParseDouble(cells[2], &b.x) || !ParseDouble(cells[3], &b.y) || !ParseDouble(cells[4], &b.w) ||
+            !ParseDouble(cells[5], &b.h) || f < 1 || b.w <= 0 || b.h <= 0) {
+          return Status::Corrupt(path + ":" + std::to_string(number) +
+                                 ": expected frame (>= 1),id,left,top,width (> 0),height (> 0),...");
+        }
+        boxes[static_cast<int64_t>(id)][static_cast<int64_t>(f) - 1] = b;
+      }
+    }
+    const std::string segments_path = (scene / "gt_segments.csv").string();
+    VIDX_ASSIGN_OR_RETURN(CsvTable table, ReadCsv(segments_path));
+    for (const char* column : {"track", "label", "start_frame", "end_frame"}) {
+      if (std::find(table.header.begin(), table.header.end(), column) == table.header.end()) {
+        return Status::Corrupt(segments_path + ": no '" + column + "' column");
+      }
+    }
+    cv::VideoCapture capture(video.string());
+    if (!capture.isOpened()) return Status::IoError(video.string() + ": cannot open the video");
+    double fps = capture.get(cv::CAP_PROP_FPS);
+    if (!(fps > 0 && fps < 1000)) fps = 25;
+
+    std::vector<PendingClip> pending;
+    for (size_t r = 0; r < table.rows.size(); ++r) {
+      auto& row = table.rows[r];
+      const std::string where = segments_path + ":" + std::to_string(table.line_numbers[r]);
+      double track = 0, start = 0, end = 0;
+      if (!ParseDouble(row["track"], &track) || !ParseDouble(row["start_frame"], &start) ||
+          !ParseDouble(row["end_frame"], &end) || start < 0 || end < start) {
+        return Status::Corrupt(where + ": expected a numeric track and 0 <= start_frame <= end_frame");
+      }
+      const std::string label = row["label"];
+      if (label.empty()) return Status::Corrupt(where + ": empty label");
+      if (!labels.empty() && labels.count(label) == 0) continue;
+      int64_t first = static_cast<int64_t>(start), last = static_cast<int64_t>(end);
+      if ((last - first + 1) / fps < options.min_seconds) continue;
+      const int64_t max_frames = static_cast<int64_t>(std::lround(options.max_seconds * fps));
+      if (options.max_seconds > 0 && last - first + 1 > max_frames) {
+        first += (last - first + 1 - max_frames) / 2;
+        last = first + max_frames - 1;
+      }
+      auto person = boxes.find(static_cast<int64_t>(track));
+      if (person == boxes.end()) return Status::Corrupt(where + ": track " + row["track"] + " has no box in gt_tracks.txt");
+      PendingClip p;
+      p.first = first;
+      p.last = last;
+      std::vector<double> heights;
+      for (int64_t k = first; k <= last; ++k) {
+        // The box of frame k, or the nearest one of the person (a frame the annotation skips).
+        auto it = person->second.lower_bound(k);
+        if (it == person->second.end()) it = std::prev(it);
+        else if (it->first != k && it != person->second.begin() && k - std::prev(it)->first < it->first - k) it = std::prev(it);
+        p.boxes.push_back(it->second);
+        heights.push_back(it->second.h);
+      }
+      std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+      const double margin = options.margin_h * heights[heights.size() / 2];
+      double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+      for (const BoxPx& b : p.boxes) {
+        x0 = std::min(x0, b.x);
+        y0 = std::min(y0, b.y);
+        x1 = std::max(x1, b.x + b.w);
+        y1 = std::max(y1, b.y + b.h);
+      }
+      p.crop = cv::Rect(cv::Point(static_cast<int>(std::floor(x0 - margin)), static_cast<int>(std::floor(y0 - margin))),
+                        cv::Point(static_cast<int>(std::ceil(x1 + margin)), static_cast<int>(std::ceil(y1 + margin))));
+      p.clip.label = label;
+      p.clip.group = name + "#" + row["track"];
+      p.clip.fps = fps;
+      std::ostringstream source;
+      source << video.string() << "#track" << row["track"] << "@" << first << "-" << last;
+      p.clip.source = source.str();
+      pending.push_back(std::move(p));
+    }
+    if (pending.empty()) continue;
+    int64_t needed = 0;
+    for (const PendingClip& p : pending) needed = std::max(needed, p.last);
+    cv::Mat frame;
+    int64_t index = 0;
+    for (; index <= needed && capture.read(frame); ++index) {
+      cv::Mat gray;
+      for (PendingClip& p : pending) {
+        if (index < p.first || index > p.last) continue;
+        if (gray.empty()) gray = ToGray(frame);
+        if (p.clip.frames.empty()) p.crop &= cv::Rect(0, 0, gray.cols, gray.rows);
+        if (p.crop.area() <= 0) {
+          return Status::Corrupt(p.clip.source + ": the person's boxes lie outside the " +
+                                 std::to_string(gray.cols) + "x" + std::to_string(gray.rows) + " frame");
+        }
+        p.clip.frames.push_back(gray(p.crop).clone());
+        BoxPx b = p.boxes[static_cast<size_t>(index - p.first)];
+        b.x -= p.crop.x;
+        b.y -= p.crop.y;
+        p.clip.boxes.push_back(b);
+      }
+    }
+    if (index <= needed) {
+      return Status::Corrupt(video.string() + ": " + std::to_string(index) + " frames, but " + segments_path +
+                             " has a segment up to frame " + std::to_string(needed));
+    }
+    for (PendingClip& p : pending) clips.push_back(std::move(p.clip));
+  }
+  if (clips.empty()) return Status::NotFound(dir + ": no annotated segment with a kept label");
+  return clips;
+}
+
 StatusOr<std::vector<LabelledClip>> ReadDataset(const std::string& dir,
                                                 const ClipFolderOptions& options) {
   const fs::path index = fs::path(dir) / "index.csv";

@@ -72,6 +72,40 @@ struct ClipFolderOptions {
 StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
                                                    const ClipFolderOptions& options = {});
 
+// Annotated footage: every subfolder DIR/NAME that holds gt_segments.csv
+// (columns track,label,start_frame,end_frame: 0-based decoded frame indices,
+// inclusive; the format of the composite scenes and of `vidx export
+// segments --format csv`), gt_tracks.txt (MOTChallenge boxes: frame
+// (1-based), id, left, top, width, height, ...) and one video (video.* or the
+// folder's only video file). Every segment of a kept label becomes a clip of
+// that person: the video's frames cropped around the person's boxes, with
+// the boxes. Group (the leave-one-out unit) = "NAME#track".
+struct AnnotatedVideoOptions {
+  std::string labels;         // Comma-separated labels kept; empty = all.
+  double max_seconds = 3;     // A longer segment gives its central max_seconds, s; 0 = all of it.
+  double min_seconds = 0.5;   // Shorter segments are skipped, s.
+  double margin_h = 0.75;     // Crop margin around the union of a clip's boxes, person heights.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("labels", labels, "comma-separated labels of annotated footage to train on; empty = all");
+    v.Field("max_seconds", max_seconds, "longest clip from an annotated segment (its centre), s; 0 = whole segment");
+    v.Field("min_seconds", min_seconds, "annotated segments shorter than this are skipped, s");
+    v.Field("margin_h", margin_h, "crop margin around the person's boxes, person heights");
+  }
+  Status Validate() const;
+};
+
+// True when `dir` has a subfolder holding gt_segments.csv and gt_tracks.txt.
+bool IsAnnotatedVideoFolder(const std::string& dir);
+
+// Reads the annotated footage under `dir` (see AnnotatedVideoOptions), each
+// video decoded once. kNotFound when no subfolder is annotated or a video is
+// missing, kCorrupt naming the file and line for a bad row, a segment whose
+// person has no box, or a segment past the end of its video.
+StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
+                                                        const AnnotatedVideoOptions& options = {});
+
 // Reads any data set folder: a Weizmann-style folder (index.csv with file,
 // action and actor columns) by ReadWeizmannSubset, anything else by
 // ReadClipFolder.

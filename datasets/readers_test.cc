@@ -138,5 +138,100 @@ TEST(ReadersTest, TimeRangeOfALongerVideo) {
   EXPECT_FALSE(ReadVideoClip(path, 500, 0, "walk", "pets").ok());  // Past the end.
 }
 
+// Annotated footage: a 40-frame video in which a bright 10x20 block (the
+// "person") moves 2 px right per frame, its MOT boxes, and two segments.
+fs::path AnnotatedScene(const fs::path& root, const std::string& name) {
+  const fs::path scene = root / name;
+  fs::create_directories(scene);
+  cv::VideoWriter writer((scene / "video.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 20,
+                         cv::Size(160, 60));
+  EXPECT_TRUE(writer.isOpened());
+  std::ofstream tracks(scene / "gt_tracks.txt");
+  for (int k = 0; k < 40; ++k) {
+    cv::Mat frame(60, 160, CV_8UC3, cv::Scalar::all(40));
+    frame(cv::Rect(20 + 2 * k, 30, 10, 20)).setTo(cv::Scalar::all(220));
+    writer.write(frame);
+    tracks << k + 1 << ",7," << 20 + 2 * k << ",30,10,20,1,-1,-1,-1\n";
+  }
+  std::ofstream segments(scene / "gt_segments.csv");
+  segments << "track,label,start_frame,end_frame,start_ms,end_ms\n7,walk,0,29,0,1450\n7,bow,30,39,1500,1950\n";
+  return scene;
+}
+
+TEST(ReadersTest, AnnotatedFootageGivesOneClipPerSegmentInThePersonsBoxes) {
+  const fs::path root = TempDir("annotated");
+  AnnotatedScene(root, "scene-a");
+  fs::create_directories(root / "not-a-scene");
+  EXPECT_TRUE(IsAnnotatedVideoFolder(root.string()));
+  EXPECT_FALSE(IsAnnotatedVideoFolder((root / "not-a-scene").string()));
+
+  AnnotatedVideoOptions o;
+  o.max_seconds = 1.0;  // 20 frames: the central 20 of the walk's 30.
+  o.min_seconds = 0.25;
+  o.margin_h = 0.5;     // 10 px around the boxes.
+  auto clips = ReadAnnotatedVideos(root.string(), o);
+  ASSERT_TRUE(clips.ok()) << clips.status().ToString();
+  ASSERT_EQ(clips->size(), 2u);
+  const LabelledClip& walk = (*clips)[0];
+  EXPECT_EQ(walk.label, "walk");
+  EXPECT_EQ(walk.group, "scene-a#7");
+  EXPECT_DOUBLE_EQ(walk.fps, 20);
+  ASSERT_EQ(walk.frames.size(), 20u);
+  ASSERT_EQ(walk.boxes.size(), 20u);
+  // Frames 5..24; the crop spans the boxes' union (x 30..78, y 30..50) plus 10 px, clipped to the frame.
+  EXPECT_EQ(walk.frames[0].type(), CV_8UC1);
+  EXPECT_EQ(walk.frames[0].cols, 88 - 20);
+  EXPECT_EQ(walk.frames[0].rows, 60 - 20);  // y 20..60 (the frame's bottom).
+  for (size_t k = 0; k < walk.frames.size(); ++k) {
+    const BoxPx& b = walk.boxes[k];
+    EXPECT_DOUBLE_EQ(b.x, 20 + 2 * (5.0 + k) - 20);
+    EXPECT_DOUBLE_EQ(b.y, 10);
+    // The person is where its box says, in the cropped frame.
+    EXPECT_GT(walk.frames[k].at<uint8_t>(static_cast<int>(b.y + 10), static_cast<int>(b.x + 5)), 180);
+    EXPECT_LT(walk.frames[k].at<uint8_t>(5, 2), 80);
+  }
+  EXPECT_EQ((*clips)[1].label, "bow");
+  EXPECT_EQ((*clips)[1].frames.size(), 10u);
+
+  o.labels = "bow";
+  clips = ReadAnnotatedVideos(root.string(), o);
+  ASSERT_TRUE(clips.ok());
+  ASSERT_EQ(clips->size(), 1u);
+  EXPECT_EQ((*clips)[0].label, "bow");
+  o.labels = "";
+  o.min_seconds = 0.6;  // The bow's 0.5 s is skipped.
+  clips = ReadAnnotatedVideos(root.string(), o);
+  ASSERT_TRUE(clips.ok());
+  EXPECT_EQ(clips->size(), 1u);
+  fs::remove_all(root);
+}
+
+TEST(ReadersTest, AnnotatedFootageErrorsNameTheFileAndLine) {
+  const fs::path root = TempDir("annotated_bad");
+  const fs::path scene = AnnotatedScene(root, "s");
+  auto expect_error = [&](Status::Code code, const std::string& needle) {
+    auto clips = ReadAnnotatedVideos(root.string());
+    ASSERT_FALSE(clips.ok());
+    EXPECT_EQ(clips.status().code(), code) << clips.status().ToString();
+    EXPECT_NE(clips.status().message().find(needle), std::string::npos) << clips.status().ToString();
+  };
+  std::ofstream(scene / "gt_segments.csv") << "track,label,start_frame,end_frame\n7,walk,0,99\n";
+  expect_error(Status::Code::kCorrupt, "40 frames, but");  // The central 3 s reach frame 79.
+  std::ofstream(scene / "gt_segments.csv") << "track,label,start_frame,end_frame\n3,walk,0,20\n";
+  expect_error(Status::Code::kCorrupt, "gt_segments.csv:2: track 3 has no box");
+  std::ofstream(scene / "gt_segments.csv") << "track,label,start_frame,end_frame\n7,walk,9,2\n";
+  expect_error(Status::Code::kCorrupt, "gt_segments.csv:2");
+  std::ofstream(scene / "gt_segments.csv") << "track,label,first,end_frame\n7,walk,0,20\n";
+  expect_error(Status::Code::kCorrupt, "no 'start_frame' column");
+  std::ofstream(scene / "gt_segments.csv") << "track,label,start_frame,end_frame\n7,walk,0,20\n";
+  std::ofstream(scene / "gt_tracks.txt") << "1,7,20,30,10,20,1,-1,-1,-1\n2,7,x,30,10,20\n";
+  expect_error(Status::Code::kCorrupt, "gt_tracks.txt:2");
+  fs::remove(scene / "video.avi");
+  std::ofstream(scene / "gt_tracks.txt") << "1,7,20,30,10,20,1,-1,-1,-1\n";
+  expect_error(Status::Code::kNotFound, "no video file");
+  EXPECT_EQ(ReadAnnotatedVideos((root / "s").string()).status().code(), Status::Code::kNotFound);
+  fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace vidx

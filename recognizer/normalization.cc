@@ -71,13 +71,16 @@ double CentreSlope(const std::vector<BoxPx>& boxes) {
 
 }  // namespace
 
-int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
-                    const DirectionOptions& options) {
+double NetTravelH(const std::vector<BoxPx>& boxes, double height_px) {
   VIDX_CHECK(height_px > 0) << "person height must be > 0";
   const size_t n = boxes.size();
   if (n < 2) return 0;
-  // Net travel = least-squares slope of x_center(t) * (n - 1).
-  const double travel_h = CentreSlope(boxes) * static_cast<double>(n - 1) / height_px;
+  return CentreSlope(boxes) * static_cast<double>(n - 1) / height_px;
+}
+
+int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
+                    const DirectionOptions& options) {
+  const double travel_h = NetTravelH(boxes, height_px);
   if (std::abs(travel_h) < options.min_travel_h) return 0;
   return travel_h > 0 ? 1 : -1;
 }

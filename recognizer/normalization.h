@@ -34,6 +34,10 @@ void NormalizeMagnitude(Eigen::MatrixXf* images);
 int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
                     const DirectionOptions& options);
 
+// Signed net horizontal travel of the box centre over the boxes, person
+// heights (+ = right): the least-squares slope times (n - 1). 0 for < 2 boxes.
+double NetTravelH(const std::vector<BoxPx>& boxes, double height_px);
+
 // Horizontal travel speed of the box centre, person heights per frame (the
 // magnitude of the least-squares slope of TravelDirection). 0 for < 2 boxes.
 double TravelSpeedPerFrame(const std::vector<BoxPx>& boxes, double height_px);

@@ -356,6 +356,8 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
 
   const DirectionOptions& direction = classifier_.model().options.direction;
   const bool mirrored = direction.mirror_leftward && TravelDirection(boxes, height, direction) < 0;
+  w.mirrored = mirrored;
+  w.travel_h = NetTravelH(boxes, height);
   std::vector<RankedLabel> ranked = classifier_.Rank(frames, mirrored);
   w.nearest = ranked.front().label;
   // Kinematic gates: a label whose training samples all moved much faster
@@ -381,6 +383,7 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
     w.margin = d2 - d1;
     w.score = d2 > 0 ? std::clamp((d2 - d1) / d2, 0.0, 1.0) : 0.0;
   }
+  w.candidates = ranked;
   if (w.centre_speed_h_s < options_.standing_speed_h_s && centre_energy < options_.standing_energy &&
       w.peak_energy < options_.standing_peak_energy) {
     w.label = kStandingLabel;

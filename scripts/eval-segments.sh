@@ -45,10 +45,12 @@ for path in sys.argv[1:]:
 print(",".join(sorted(files)))' $(for s in $scenes; do echo "$work/$s/scene.json"; done))
 model="$work/eval.vidxmodel"
 # Training renderings: two appearances per take, camera 10 degrees above the
-# side view (the PETS09 camera looks down on the scenes). Measured 2026-12-14:
-# F1 0.710 / 0.600 (seeds 1 / 2, before the tracker's validation gate) against 0.661 / 0.526 with one side-view
+# side view. Measured 2026-12-14: F1 0.710 / 0.600 (seeds 1 / 2, before the
+# tracker's validation gate) against 0.661 / 0.526 with one side-view
 # rendering; 5 azimuths x 2 elevations was worse on seed 2 (0.479).
-train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10}"
+# Classifier MAD (thesis §4.2.3.2): over set seeds 1-4 (204 segments,
+# scripts/eval-segments-seeds.sh) F1 0.682 against MDA's 0.639 (2026-12-14).
+train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad}"
 if [ -z "${RESCORE:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
     $train_args -o "$model" --no-db >"$work/train.log" 2>&1

@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/strings.h"
 #include "synth/bvh.h"
 #include "synth/figure_geometry.h"
 #include "synth/mocap_dataset.h"
@@ -79,8 +80,11 @@ struct TakeData {
   Eigen::Vector3d facing;        // Horizontal unit facing direction (mean over the take).
   bool in_place = false;
   double stature_cm = 170;       // 95th percentile of head top above the ground.
-  // Body motion between frames k and k + 1 (poses.size() - 1 values):
-  //   m_k = sum_j |(p_j(k+1) - hips(k+1)) - (p_j(k) - hips(k))|, cm.
+  // Visible body motion between frames k and k + 1 (poses.size() - 1 values):
+  //   m_k = sum_j |P (p_j(k+1) - hips(k+1)) - P (p_j(k) - hips(k))|, cm,
+  // where P drops the component along the viewing direction of the take's
+  // in-place rendering (the facing direction when gestures face the camera,
+  // else the body's left-right axis): motion towards the camera is not seen.
   std::vector<double> body_motion;
   // In-place takes with CompositeSceneOptions::gesture_active_share > 0: the
   // looped frames (ActiveWindow) and their median body motion, cm/s.
@@ -126,7 +130,8 @@ Eigen::Vector3d HeadCentre(const Pose& p, const FigureAppearance& a, Eigen::Vect
   return p[kHead] + u * (kHeadCentreAboveJoint * 0.5 * a.head_height_cm * a.width_scale);
 }
 
-StatusOr<std::unique_ptr<TakeData>> LoadTake(const MocapTake& take, double fps, double in_place_cm) {
+StatusOr<std::unique_ptr<TakeData>> LoadTake(const MocapTake& take, double fps, double in_place_cm,
+                                             bool gestures_face_camera) {
   VIDX_ASSIGN_OR_RETURN(BvhMotion motion, ReadBvhFile(take.path));
   const FigureSkeleton k;
   const std::vector<const std::string*> names = {
@@ -166,11 +171,15 @@ StatusOr<std::unique_ptr<TakeData>> LoadTake(const MocapTake& take, double fps, 
     tops.push_back(HeadCentre(p, neutral, nullptr).y() + 0.5 * neutral.head_height_cm - data->ground_y);
   }
   std::sort(tops.begin(), tops.end());
+  const Eigen::Vector3d depth = gestures_face_camera ? data->facing : left;
   for (size_t k = 0; k + 1 < data->poses.size(); ++k) {
     const Pose& p = data->poses[k];
     const Pose& q = data->poses[k + 1];
     double m = 0;
-    for (int j = 0; j < kJointCount; ++j) m += ((q[j] - q[kHips]) - (p[j] - p[kHips])).norm();
+    for (int j = 0; j < kJointCount; ++j) {
+      const Eigen::Vector3d d = (q[j] - q[kHips]) - (p[j] - p[kHips]);
+      m += (d - d.dot(depth) * depth).norm();
+    }
     data->body_motion.push_back(m);
   }
   data->stature_cm = std::max(1.0, tops[static_cast<size_t>(std::floor(kStaturePercentile * (tops.size() - 1)))]);
@@ -182,6 +191,7 @@ struct GestureRule {
   double active_share = 0;     // CompositeSceneOptions::gesture_active_share.
   int min_loop_frames = 0;     // gesture_min_loop_s in scene frames.
   double min_motion_cm_s = 0;  // gesture_min_motion_cm_s.
+  bool face_camera = true;     // gestures_face_camera.
 };
 
 // Reads and caches the takes of the mocap folder.
@@ -223,7 +233,7 @@ class TakeLibrary {
   StatusOr<const TakeData*> Load(const MocapTake& take) {
     auto it = cache_.find(take.file);
     if (it == cache_.end()) {
-      VIDX_ASSIGN_OR_RETURN(std::unique_ptr<TakeData> data, LoadTake(take, fps_, in_place_cm_));
+      VIDX_ASSIGN_OR_RETURN(std::unique_ptr<TakeData> data, LoadTake(take, fps_, in_place_cm_, gesture_.face_camera));
       if (data->in_place && gesture_.active_share > 0) {
         ActiveWindow(*data, gesture_.active_share, gesture_.min_loop_frames, &data->loop_first, &data->loop_last);
         // Median body motion over the looped part, cm/s.
@@ -658,10 +668,24 @@ StatusOr<CompositeScene> RenderScene(const CompositeSceneOptions& o, const cv::M
     cv::resize(plate, plate, cv::Size(o.image_width_px, o.image_height_px), 0, 0, cv::INTER_AREA);
   }
   VIDX_ASSIGN_OR_RETURN(std::vector<MocapTake> index, ReadMocapIndex(mocap_root));
+  // Takes the scene may not play (e.g. an evaluation set's, when rendering
+  // training scenes).
+  const std::vector<std::string> excluded = SplitList(o.exclude_files);
+  for (const std::string& file : excluded) {
+    if (std::none_of(index.begin(), index.end(), [&](const MocapTake& t) { return t.file == file; })) {
+      return Status::NotFound("exclude_files: '" + file + "' is not a take of " + mocap_root + "/index.csv");
+    }
+  }
+  index.erase(std::remove_if(index.begin(), index.end(),
+                             [&](const MocapTake& t) {
+                               return std::find(excluded.begin(), excluded.end(), t.file) != excluded.end();
+                             }),
+              index.end());
   GestureRule gesture;
   gesture.active_share = o.gesture_active_share;
   gesture.min_loop_frames = static_cast<int>(std::lround(o.gesture_min_loop_s * o.fps));
   gesture.min_motion_cm_s = o.gesture_min_motion_cm_s;
+  gesture.face_camera = o.gestures_face_camera;
   TakeLibrary library(std::move(index), o.fps, o.in_place_max_displacement_cm, gesture);
   VIDX_ASSIGN_OR_RETURN(std::vector<CompositePerson> people, ParseCompositePeople(o.people));
 

@@ -106,9 +106,13 @@ struct CompositeSceneOptions {
   double gesture_active_share = 0.9;
   double gesture_min_loop_s = 1.0;  // The looped part is widened to at least this, s.
   // Takes whose looped part moves less (median over its frames of the summed
-  // joint speeds relative to the hips) do not play gestures, cm/s; e.g. the
-  // feminine wave takes (about 30 cm/s: the hand is raised and held) are out,
-  // the elderly ones (about 75 cm/s) in.
+  // joint speeds relative to the hips, in the image plane of the gesture's
+  // rendering: motion towards the camera is not seen) do not play gestures,
+  // cm/s. E.g. the feminine waves (about 20 cm/s: the hand is raised and
+  // held) and the elderly waves (about 40 cm/s: small flaps of a raised
+  // hand) are out; so are the shallowest bows seen from the front (sad,
+  // proud, not-confident: 38-48 cm/s), while every raise-up (52 cm/s and up)
+  // is in.
   double gesture_min_motion_cm_s = 50;
   double min_visible_fraction = 0.5;  // Ground truth only where this share of the box is in the image.
   double max_exit_s = 30;       // Longest walk-out after the last action before it is an error, s.
@@ -118,6 +122,11 @@ struct CompositeSceneOptions {
   double blur_sigma_px = 0.5;   // Gaussian blur of the people (optics), px; 0 = none.
   double far_limb_shade = 0.2;  // Limbs behind the torso are darkened by this share (depth cue), [0, 1).
   uint64_t seed = 1;            // Seeds take choice, appearance and noise.
+  // Comma-separated BVH files (index.csv `file`, e.g.
+  // "bvh/dataset-1_walk_normal_001.bvh") the scene may not play, e.g. the
+  // takes of an evaluation set when rendering scenes to train on. A name not
+  // in index.csv is kNotFound; a label left without takes is kInvalidArgument.
+  std::string exclude_files;
   // Body widths and size spread drawn by SampleAppearance (only its width,
   // torso and height scale ranges are used; clothing colours are drawn here,
   // against the plate, and the background is always the plate).
@@ -141,8 +150,9 @@ struct CompositeSceneOptions {
     v.Field("gesture_active_share", gesture_active_share,
             "in-place gestures loop the shortest part of the take holding this share of its body motion; 0 = whole take less take_trim_s");
     v.Field("gesture_min_loop_s", gesture_min_loop_s, "least length of the looped part of a gesture, s");
+    v.Field("exclude_files", exclude_files, "comma-separated BVH files (relative to the mocap folder, as in index.csv) the scene may not play");
     v.Field("gesture_min_motion_cm_s", gesture_min_motion_cm_s,
-            "least median body motion (summed joint speed relative to the hips) of a gesture's looped part, cm/s");
+            "least median visible body motion (summed joint speed relative to the hips, in the rendering's image plane) of a gesture's looped part, cm/s");
     v.Field("min_visible_fraction", min_visible_fraction, "ground truth where this share of the box is in view");
     v.Field("max_exit_s", max_exit_s, "longest walk-out after the last action, s");
     v.Field("tail_s", tail_s, "frames after the last person left, s");

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -378,10 +379,10 @@ TEST(CompositeSceneTest, WritesVideoTracksSegmentsAndMetadata) {
   std::filesystem::remove_all(dir);
 }
 
-// Gestures play takes that move: mocap-bandai's feminine wave takes raise the
-// hand and hold it still for about 5 s (about 30 cm/s of body motion), under
-// gesture_min_motion_cm_s, so no seed picks them; the looped part of the take
-// is the moving part, shorter than the whole take.
+// Gestures play takes that visibly move: mocap-bandai's feminine wave takes
+// raise the hand and hold it still for about 5 s (about 20 cm/s of body
+// motion), and the elderly ones flap a raised hand (about 40 cm/s seen from
+// the front), under gesture_min_motion_cm_s, so no seed picks them.
 TEST(CompositeSceneTest, GesturesLoopTheMovingPartOfLivelyTakes) {
   SKIP_WITHOUT_MOCAP();
   CompositeSceneOptions o;
@@ -402,9 +403,39 @@ TEST(CompositeSceneTest, GesturesLoopTheMovingPartOfLivelyTakes) {
       if (piece.label.rfind("wave", 0) != 0) continue;
       ++gestures;
       EXPECT_EQ(piece.file.find("feminine"), std::string::npos) << "seed " << seed << ": " << piece.file;
+      EXPECT_EQ(piece.file.find("elderly"), std::string::npos) << "seed " << seed << ": " << piece.file;
     }
   }
   EXPECT_GE(gestures, 8);
+}
+
+// exclude_files keeps a scene off the listed takes (an evaluation set's, when
+// rendering scenes to train on); an unknown name is an error.
+TEST(CompositeSceneTest, ExcludedTakesAreNeverPlayed) {
+  SKIP_WITHOUT_MOCAP();
+  CompositeSceneOptions o;
+  o.image_width_px = 320;
+  o.image_height_px = 240;
+  o.far_row_px = 60;
+  o.near_row_px = 240;
+  o.far_height_px = 30;
+  o.near_height_px = 70;
+  o.people = "left 0 200: walk 1.5, bow 2, walk 1";
+  o.noise_sigma_gray = 0;
+  auto first = RenderCompositeScene(o, PlainPlate(o), kMocapDir);
+  ASSERT_TRUE(first.ok()) << first.status().ToString();
+  std::set<std::string> played;
+  for (const CompositePiece& piece : first->pieces) played.insert(piece.file);
+  ASSERT_GE(played.size(), 2u);
+  for (const std::string& f : played) o.exclude_files += (o.exclude_files.empty() ? "" : ",") + f;
+  auto second = RenderCompositeScene(o, PlainPlate(o), kMocapDir);
+  ASSERT_TRUE(second.ok()) << second.status().ToString();
+  for (const CompositePiece& piece : second->pieces) EXPECT_EQ(played.count(piece.file), 0u) << piece.file;
+  o.exclude_files = "bvh/no-such-take.bvh";
+  auto bad = RenderCompositeScene(o, PlainPlate(o), kMocapDir);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().code(), Status::Code::kNotFound);
+  EXPECT_NE(bad.status().message().find("no-such-take"), std::string::npos);
 }
 
 }  // namespace

@@ -53,11 +53,11 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   for (const std::string& t : takes) exclude += (exclude.empty() ? "" : ",") + t;
 
   const std::string model = dir.File("eval.vidxmodel");
-  // The training renderings of scripts/eval-segments.sh: two appearances per
-  // take, camera 10 degrees above the side view.
+  // The training of scripts/eval-segments.sh: two appearances per take,
+  // camera 10 degrees above the side view, classifier MAD.
   CliResult r = RunVidx({"train", mocap, "--mocap.labels", kLabels, "--mocap.fps", "25", "--mocap.exclude_files",
-                         exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10", "-o", model,
-                         "--no-db"});
+                         exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10",
+                         "--recognizer.classifier.method", "mad", "-o", model, "--no-db"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string db = dir.File("index.db");
   index_args.insert(index_args.end(), {"--db", db, "--camera", camera, "--model", model, "-q", "--no-progress"});
@@ -79,10 +79,10 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   }
   ASSERT_EQ(gt, 51);  // 10 + 13 + 14 + 14 ground-truth segments.
   const double f1 = 2.0 * tp / (gt + pred);
-  // 0.734 (40 of 51 found, 58 predicted) at the defaults (2026-12-14, with
-  // the tracker's appearance rule and validation gate); a regression loses
-  // more than 0.03.
-  EXPECT_GE(f1, 0.70) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
+  // 0.762 (40 of 51 found, 54 predicted) at the defaults (2026-12-14: MAD,
+  // gestures chosen by their visible motion); a regression loses more than
+  // 0.03.
+  EXPECT_GE(f1, 0.73) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
   RecordProperty("segment_f1", std::to_string(f1));
   std::printf("composite segment F1 %.3f (tp %lld, gt %lld, predicted %lld)\n", f1, static_cast<long long>(tp),
               static_cast<long long>(gt), static_cast<long long>(pred));

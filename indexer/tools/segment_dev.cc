@@ -100,13 +100,18 @@ int main(int argc, char** argv) {
     cv::imwrite(dump, mosaic);
   }
   const auto segments = segmenter.Finish();
-  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s,peak_energy\n" : "");
+  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s,peak_energy,travel_h,mirrored,candidates\n" : "");
   for (const auto& [track, windows] : segmenter.windows()) {
     for (const WindowResult& w : windows) {
       std::cout << track << (csv ? "," : " ") << w.first_frame << (csv ? "," : "-") << w.last_frame << (csv ? "," : " ")
                 << w.label << (csv ? "," : " ") << w.nearest << (csv ? "," : " d=") << w.distance << (csv ? "," : " m=")
                 << w.margin << (csv ? "," : " s=") << w.score << (csv ? "," : " e=") << w.energy << (csv ? "," : " v=")
-                << w.speed_h_s << (csv ? "," : " p=") << w.peak_energy << "\n";
+                << w.speed_h_s << (csv ? "," : " p=") << w.peak_energy;
+      if (csv) {
+        std::cout << "," << w.travel_h << "," << w.mirrored << ",";
+        for (const RankedLabel& r : w.candidates) std::cout << r.label << ":" << r.distance << ";";
+      }
+      std::cout << "\n";
     }
   }
   std::cerr << segments.size() << " segments\n";

@@ -45,7 +45,10 @@ int main(int argc, char** argv) {
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   std::vector<vidx::CompositeSceneOptions> scenes = {options};
   std::vector<std::string> names = {""};
-  if (set) scenes = vidx::MakeDefaultCompositeSet(set_seed, &names);
+  if (set) {
+    scenes = vidx::MakeDefaultCompositeSet(set_seed, &names);
+    for (vidx::CompositeSceneOptions& s : scenes) s.exclude_files = options.exclude_files;  // --scene.exclude_files
+  }
   int failures = 0;
   for (size_t i = 0; i < scenes.size(); ++i) {
     const std::string folder = names[i].empty() ? out : (std::filesystem::path(out) / names[i]).string();
