@@ -2,6 +2,10 @@
 // clips (skipped when ../shared/data/weizmann-subset is absent).
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <vector>
+#include <sstream>
+#include <map>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -122,6 +126,70 @@ TEST(ActionsCliTest, TrainFromSamplesMakesAModelThatRecognisesANewPerformer) {
     EXPECT_EQ(nlohmann::json::parse(c.out)[0]["label"], label) << file;
   }
   EXPECT_EQ(RunVidx({"train", dir, "--from-samples", "-o", model, "--db", db}).exit_code, 2);
+}
+
+// Annotated footage (a video, MOTChallenge boxes and a segments CSV per
+// folder, as `vidx export tracks --format mot` and `vidx export segments`
+// write them): each Weizmann performer's clips joined into one video, one
+// segment per clip. Read this way the clips are the Weizmann reader's, so
+// leave-one-performer-out accuracy must match it; --also joins both sets.
+TEST(ActionsCliTest, AnnotatedFootageTrainsAndEvaluatesLikeItsClips) {
+  const std::string dir = SharedData("weizmann-subset");
+  if (dir.empty()) GTEST_SKIP() << "../shared/data/weizmann-subset is not here";
+  TempDir tmp("annotated");
+  const std::string root = tmp.File("footage");
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> by_actor;  // actor -> (file, action)
+  {
+    std::ifstream index(dir + "/index.csv");
+    std::string line;
+    std::getline(index, line);
+    while (std::getline(index, line)) {
+      std::stringstream row(line);
+      std::string file, action, actor;
+      std::getline(row, file, ',');
+      std::getline(row, action, ',');
+      std::getline(row, actor, ',');
+      by_actor[actor].emplace_back(file, action);
+    }
+  }
+  ASSERT_EQ(by_actor.size(), 9u);
+  for (const auto& [actor, clips] : by_actor) {
+    const std::filesystem::path scene = std::filesystem::path(root) / actor;
+    std::filesystem::create_directories(scene);
+    cv::VideoWriter writer((scene / "video.avi").string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                           25, cv::Size(64, 64));
+    ASSERT_TRUE(writer.isOpened());
+    std::ofstream tracks(scene / "gt_tracks.txt");
+    std::ofstream segments(scene / "gt_segments.csv");
+    segments << "track,label,start_frame,end_frame\n";
+    int frame = 0;
+    for (const auto& [file, action] : clips) {
+      const cv::Mat strip = cv::imread(dir + "/" + file);
+      ASSERT_FALSE(strip.empty()) << file;
+      const int first = frame;
+      for (int x = 0; x + 64 <= strip.cols; x += 64, ++frame) {
+        writer.write(strip(cv::Rect(x, 0, 64, 64)).clone());
+        // The Weizmann reader's box: centred, on the bottom row, 64/1.1 px tall.
+        tracks << frame + 1 << ",1,17.4545,5.8182,29.0909,58.1818,1,-1,-1,-1\n";
+      }
+      segments << "1," << action << "," << first << "," << frame - 1 << "\n";
+    }
+  }
+  CliResult r = RunVidx({"eval", "actions", root, "--annotated.max_seconds", "0", "--annotated.min_seconds", "0", "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["clips"], 36);
+  EXPECT_EQ(j["groups"].size(), 9u);
+  EXPECT_GE(j["mda"]["accuracy"].get<double>(), 0.97);
+
+  CliResult t = RunVidx({"train", dir, "--also", root, "--annotated.max_seconds", "0", "-o",
+                         tmp.File("both.vidxmodel"), "--no-db"});
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.err.find("Training on 72 clips"), std::string::npos) << t.err;
+  CliResult bad = RunVidx({"train", "--from-samples", "--also", root, "-o", tmp.File("x.vidxmodel"), "--db",
+                           tmp.File("v.db")});
+  EXPECT_EQ(bad.exit_code, 2);  // A usage error.
+  EXPECT_NE(bad.err.find("--also"), std::string::npos) << bad.err;
 }
 
 TEST(ActionsCliTest, BadArgumentsAreUsageErrors) {

@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
   auto model = ParseActionModel(ss.str());
   if (!model.ok()) { std::cerr << model.status().ToString() << "\n"; return 1; }
   WindowClassifier classifier(*model);
+  for (const std::string& label : model->labels) {
+    std::cerr << "label " << label << " training speed p10 " << classifier.SlowSpeed(label) << " p90 "
+              << classifier.FastSpeed(label) << " h/s\n";
+  }
   auto videos = (*db)->ListVideos();
   std::string path;
   double fps = 25;
