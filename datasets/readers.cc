@@ -12,6 +12,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/strings.h"
+
 namespace vidx {
 namespace fs = std::filesystem;
 namespace {
@@ -388,14 +390,8 @@ bool IsAnnotatedVideoFolder(const std::string& dir) {
 StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
                                                         const AnnotatedVideoOptions& options) {
   VIDX_RETURN_IF_ERROR(options.Validate());
-  std::set<std::string> labels;
-  {
-    std::stringstream list(options.labels);
-    std::string label;
-    while (std::getline(list, label, ',')) {
-      if (!Trim(label).empty()) labels.insert(Trim(label));
-    }
-  }
+  const std::vector<std::string> kept = SplitList(options.labels);
+  const std::set<std::string> labels(kept.begin(), kept.end());
   std::vector<fs::path> scenes;
   if (fs::is_directory(dir)) {
     for (const auto& entry : fs::directory_iterator(dir)) {
