@@ -368,6 +368,9 @@ StatusOr<fs::path> SceneVideo(const fs::path& folder) {
   return Status::NotFound(folder.string() + ": " + (videos.empty() ? "no video file" : "several videos and none named video.*"));
 }
 
+// Memory guard: the longest clip cut from annotated footage, frames.
+constexpr int64_t kMaxAnnotatedClipFrames = 5000;
+
 // One clip to cut: a person's frames [first, last] of the video.
 struct PendingClip {
   LabelledClip clip;
@@ -456,6 +459,10 @@ StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
       if (options.max_seconds > 0 && last - first + 1 > max_frames) {
         first += (last - first + 1 - max_frames) / 2;
         last = first + max_frames - 1;
+      }
+      if (last - first + 1 > kMaxAnnotatedClipFrames) {
+        return Status::InvalidArgument(where + ": a clip of " + std::to_string(last - first + 1) + " frames (more than " +
+                                       std::to_string(kMaxAnnotatedClipFrames) + "); give a max_seconds");
       }
       auto person = boxes.find(static_cast<int64_t>(track));
       if (person == boxes.end()) return Status::Corrupt(where + ": track " + row["track"] + " has no box in gt_tracks.txt");
