@@ -379,12 +379,8 @@ TEST(CompositeSceneTest, WritesVideoTracksSegmentsAndMetadata) {
   std::filesystem::remove_all(dir);
 }
 
-// Gestures play takes that visibly move: mocap-bandai's feminine wave takes
-// raise the hand and hold it still for about 5 s (about 20 cm/s of body
-// motion), and the elderly ones flap a raised hand (about 40 cm/s seen from
-// the front), under gesture_min_motion_cm_s, so no seed picks them.
-TEST(CompositeSceneTest, GesturesLoopTheMovingPartOfLivelyTakes) {
-  SKIP_WITHOUT_MOCAP();
+// A 320x240 scene of `people` without camera noise (fast to render).
+CompositeSceneOptions SmallScene(const std::string& people) {
   CompositeSceneOptions o;
   o.image_width_px = 320;
   o.image_height_px = 240;
@@ -392,8 +388,18 @@ TEST(CompositeSceneTest, GesturesLoopTheMovingPartOfLivelyTakes) {
   o.near_row_px = 240;
   o.far_height_px = 30;
   o.near_height_px = 70;
-  o.people = "left 0 200: walk 1.5, wave-right-hand 3, wave-both-hands 3, walk 1";
+  o.people = people;
   o.noise_sigma_gray = 0;
+  return o;
+}
+
+// Gestures play takes that visibly move: mocap-bandai's feminine wave takes
+// raise the hand and hold it still for about 5 s (about 20 cm/s of body
+// motion), and the elderly ones flap a raised hand (about 40 cm/s seen from
+// the front), under gesture_min_motion_cm_s, so no seed picks them.
+TEST(CompositeSceneTest, GesturesLoopTheMovingPartOfLivelyTakes) {
+  SKIP_WITHOUT_MOCAP();
+  CompositeSceneOptions o = SmallScene("left 0 200: walk 1.5, wave-right-hand 3, wave-both-hands 3, walk 1");
   int gestures = 0;
   for (uint64_t seed = 1; seed <= 4; ++seed) {
     o.seed = seed;
@@ -413,15 +419,7 @@ TEST(CompositeSceneTest, GesturesLoopTheMovingPartOfLivelyTakes) {
 // rendering scenes to train on); an unknown name is an error.
 TEST(CompositeSceneTest, ExcludedTakesAreNeverPlayed) {
   SKIP_WITHOUT_MOCAP();
-  CompositeSceneOptions o;
-  o.image_width_px = 320;
-  o.image_height_px = 240;
-  o.far_row_px = 60;
-  o.near_row_px = 240;
-  o.far_height_px = 30;
-  o.near_height_px = 70;
-  o.people = "left 0 200: walk 1.5, bow 2, walk 1";
-  o.noise_sigma_gray = 0;
+  CompositeSceneOptions o = SmallScene("left 0 200: walk 1.5, bow 2, walk 1");
   auto first = RenderCompositeScene(o, PlainPlate(o), kMocapDir);
   ASSERT_TRUE(first.ok()) << first.status().ToString();
   std::set<std::string> played;
