@@ -1,7 +1,7 @@
 # Reading recognizer training data from disk (Weizmann strips, a user folder
 # layout, clips by time range inside a longer video).
 add_library(vidx_datasets readers.cc)
-target_link_libraries(vidx_datasets PUBLIC vidx_recognizer vidx_core ${OpenCV_LIBS})
+target_link_libraries(vidx_datasets PUBLIC vidx_recognizer vidx_eval vidx_core ${OpenCV_LIBS})
 
 vidx_add_test(datasets_test
   SOURCES readers_test.cc weizmann_evaluation_test.cc

@@ -13,6 +13,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/strings.h"
+#include "eval/mot_metrics.h"
 
 namespace vidx {
 namespace fs = std::filesystem;
@@ -341,12 +342,12 @@ StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
 }
 
 Status AnnotatedVideoOptions::Validate() const {
-  if (!(max_seconds >= 0 && max_seconds <= 600)) return Status::InvalidArgument("max_seconds must be in [0, 600]");
-  if (!(min_seconds >= 0 && min_seconds <= 600)) return Status::InvalidArgument("min_seconds must be in [0, 600]");
+  if (!(max_seconds >= 0 && max_seconds <= 600)) return Status::InvalidArgument("annotated.max_seconds must be in [0, 600]");
+  if (!(min_seconds >= 0 && min_seconds <= 600)) return Status::InvalidArgument("annotated.min_seconds must be in [0, 600]");
   if (max_seconds > 0 && min_seconds > max_seconds) {
-    return Status::InvalidArgument("min_seconds must not exceed max_seconds");
+    return Status::InvalidArgument("annotated.min_seconds must not exceed annotated.max_seconds");
   }
-  if (!(margin_h >= 0 && margin_h <= 10)) return Status::InvalidArgument("margin_h must be in [0, 10]");
+  if (!(margin_h >= 0 && margin_h <= 10)) return Status::InvalidArgument("annotated.margin_h must be in [0, 10]");
   return Status::Ok();
 }
 
@@ -410,24 +411,14 @@ StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
     VIDX_ASSIGN_OR_RETURN(const fs::path video, SceneVideo(scene));
     // Boxes per (track, 0-based frame).
     std::map<int64_t, std::map<int64_t, BoxPx>> boxes;
-    {
-      const std::string path = (scene / "gt_tracks.txt").string();
-      std::ifstream in(path);
-      if (!in) return Status::IoError(path + ": cannot open");
-      std::string line;
-      for (int number = 1; std::getline(in, line); ++number) {
-        if (Trim(line).empty()) continue;
-        const std::vector<std::string> cells = SplitCsvLine(line);
-        double f = 0, id = 0;
-        BoxPx b;
-        if (cells.size() < 6 || !ParseDouble(cells[0], &f) || !ParseDouble(cells[1], &id) ||
-            !ParseDouble(cells[2], &b.x) || !ParseDouble(cells[3], &b.y) || !ParseDouble(cells[4], &b.w) ||
-            !ParseDouble(cells[5], &b.h) || f < 1 || b.w <= 0 || b.h <= 0) {
-          return Status::Corrupt(path + ":" + std::to_string(number) +
-                                 ": expected frame (>= 1),id,left,top,width (> 0),height (> 0),...");
-        }
-        boxes[static_cast<int64_t>(id)][static_cast<int64_t>(f) - 1] = b;
+    const std::string tracks_path = (scene / "gt_tracks.txt").string();
+    VIDX_ASSIGN_OR_RETURN(const std::vector<MotBox> mot, ReadMotFile(tracks_path));
+    for (const MotBox& b : mot) {
+      if (!(b.box.w > 0 && b.box.h > 0)) {
+        return Status::Corrupt(tracks_path + ": id " + std::to_string(b.id) + " has an empty box in frame " +
+                               std::to_string(b.frame));
       }
+      boxes[b.id][b.frame - 1] = b.box;
     }
     const std::string segments_path = (scene / "gt_segments.csv").string();
     VIDX_ASSIGN_OR_RETURN(CsvTable table, ReadCsv(segments_path));

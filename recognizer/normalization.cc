@@ -78,11 +78,14 @@ double NetTravelH(const std::vector<BoxPx>& boxes, double height_px) {
   return CentreSlope(boxes) * static_cast<double>(n - 1) / height_px;
 }
 
-int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
-                    const DirectionOptions& options) {
-  const double travel_h = NetTravelH(boxes, height_px);
+int TravelDirectionOf(double travel_h, const DirectionOptions& options) {
   if (std::abs(travel_h) < options.min_travel_h) return 0;
   return travel_h > 0 ? 1 : -1;
+}
+
+int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
+                    const DirectionOptions& options) {
+  return TravelDirectionOf(NetTravelH(boxes, height_px), options);
 }
 
 double TravelSpeedPerFrame(const std::vector<BoxPx>& boxes, double height_px) {

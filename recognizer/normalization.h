@@ -37,6 +37,8 @@ int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
 // Signed net horizontal travel of the box centre over the boxes, person
 // heights (+ = right): the least-squares slope times (n - 1). 0 for < 2 boxes.
 double NetTravelH(const std::vector<BoxPx>& boxes, double height_px);
+// TravelDirection of a net travel from NetTravelH.
+int TravelDirectionOf(double travel_h, const DirectionOptions& options);
 
 // Horizontal travel speed of the box centre, person heights per frame (the
 // magnitude of the least-squares slope of TravelDirection). 0 for < 2 boxes.

@@ -355,9 +355,9 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
   w.centre_speed_h_s = speed(c0, c1);
 
   const DirectionOptions& direction = classifier_.model().options.direction;
-  const bool mirrored = direction.mirror_leftward && TravelDirection(boxes, height, direction) < 0;
-  w.mirrored = mirrored;
   w.travel_h = NetTravelH(boxes, height);
+  const bool mirrored = direction.mirror_leftward && TravelDirectionOf(w.travel_h, direction) < 0;
+  w.mirrored = mirrored;
   std::vector<RankedLabel> ranked = classifier_.Rank(frames, mirrored);
   w.nearest = ranked.front().label;
   // Kinematic gates: a label whose training samples all moved much faster

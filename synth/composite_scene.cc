@@ -17,7 +17,6 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "core/strings.h"
 #include "synth/bvh.h"
 #include "synth/figure_geometry.h"
 #include "synth/mocap_dataset.h"
@@ -670,17 +669,7 @@ StatusOr<CompositeScene> RenderScene(const CompositeSceneOptions& o, const cv::M
   VIDX_ASSIGN_OR_RETURN(std::vector<MocapTake> index, ReadMocapIndex(mocap_root));
   // Takes the scene may not play (e.g. an evaluation set's, when rendering
   // training scenes).
-  const std::vector<std::string> excluded = SplitList(o.exclude_files);
-  for (const std::string& file : excluded) {
-    if (std::none_of(index.begin(), index.end(), [&](const MocapTake& t) { return t.file == file; })) {
-      return Status::NotFound("exclude_files: '" + file + "' is not a take of " + mocap_root + "/index.csv");
-    }
-  }
-  index.erase(std::remove_if(index.begin(), index.end(),
-                             [&](const MocapTake& t) {
-                               return std::find(excluded.begin(), excluded.end(), t.file) != excluded.end();
-                             }),
-              index.end());
+  VIDX_RETURN_IF_ERROR(RemoveExcludedTakes(o.exclude_files, mocap_root, &index));
   GestureRule gesture;
   gesture.active_share = o.gesture_active_share;
   gesture.min_loop_frames = static_cast<int>(std::lround(o.gesture_min_loop_s * o.fps));

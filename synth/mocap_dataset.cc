@@ -184,6 +184,22 @@ StatusOr<MocapClip> RenderMocapTake(const MocapTake& take, const MocapDatasetOpt
   return clip;
 }
 
+Status RemoveExcludedTakes(const std::string& exclude_files, const std::string& root_dir,
+                           std::vector<MocapTake>* takes) {
+  const std::vector<std::string> excluded = SplitList(exclude_files);
+  for (const std::string& file : excluded) {
+    if (std::none_of(takes->begin(), takes->end(), [&](const MocapTake& t) { return t.file == file; })) {
+      return Status::NotFound("exclude_files: '" + file + "' is not a take of " + root_dir + "/index.csv");
+    }
+  }
+  takes->erase(std::remove_if(takes->begin(), takes->end(),
+                              [&](const MocapTake& t) {
+                                return std::find(excluded.begin(), excluded.end(), t.file) != excluded.end();
+                              }),
+               takes->end());
+  return Status::Ok();
+}
+
 Status ForEachMocapClip(const std::string& root_dir, const MocapDatasetOptions& options,
                         const std::vector<cv::Mat>& plates, const std::function<bool(MocapClip&&)>& sink) {
   VIDX_RETURN_IF_ERROR(options.Validate());
@@ -200,15 +216,9 @@ Status ForEachMocapClip(const std::string& root_dir, const MocapDatasetOptions& 
                               "/index.csv and is not a procedural action");
     }
   }
-  const std::vector<std::string> excluded = SplitList(options.exclude_files);
-  for (const std::string& file : excluded) {
-    if (std::none_of(takes.begin(), takes.end(), [&](const MocapTake& t) { return t.file == file; })) {
-      return Status::NotFound("exclude_files: '" + file + "' is not a take of " + root_dir + "/index.csv");
-    }
-  }
+  VIDX_RETURN_IF_ERROR(RemoveExcludedTakes(options.exclude_files, root_dir, &takes));
   for (const MocapTake& take : takes) {
     if (!labels.empty() && std::find(labels.begin(), labels.end(), take.content) == labels.end()) continue;
-    if (std::find(excluded.begin(), excluded.end(), take.file) != excluded.end()) continue;
     for (int variant = 0; variant < options.variants_per_take; ++variant) {
       VIDX_ASSIGN_OR_RETURN(MocapClip clip, RenderMocapTake(take, options, variant, plates));
       if (!sink(std::move(clip))) return Status::Ok();

@@ -42,6 +42,12 @@ struct MocapTake {
 // missing, kCorrupt (naming file and line) if a row does not parse.
 StatusOr<std::vector<MocapTake>> ReadMocapIndex(const std::string& root_dir);
 
+// Removes from `takes` (as read from `root_dir`/index.csv) the comma-separated
+// index.csv `file` names of `exclude_files`; kNotFound naming a name that is
+// not one of `takes`.
+Status RemoveExcludedTakes(const std::string& exclude_files, const std::string& root_dir,
+                           std::vector<MocapTake>* takes);
+
 struct MocapDatasetOptions {
   std::string labels;           // Comma-separated `content` values to render; empty = all.
   // Comma-separated BVH files (index.csv `file`, relative to the data set
