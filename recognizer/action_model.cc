@@ -297,8 +297,7 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
   uint32_t n = 0, m = 0;
   VIDX_RETURN_IF_ERROR(in.U32("feature dimension", &n));
   VIDX_RETURN_IF_ERROR(in.U32("eigenvector count", &m));
-  const uint64_t expected_n = static_cast<uint64_t>(model.options.normalization.width_px) *
-                              model.options.normalization.height_px;
+  const uint64_t expected_n = static_cast<uint64_t>(model.options.FeatureDimension());
   if (n != expected_n || m == 0 || m > n ||
       static_cast<uint64_t>(n) * (m + 1) > in.remaining() / 4) {
     return Status::Corrupt("action model: bad eigenspace size n=" + std::to_string(n) +

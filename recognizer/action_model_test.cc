@@ -7,8 +7,9 @@
 namespace vidx {
 namespace {
 
-ActionModel MakeModel() {
+ActionModel MakeModel(const std::string& channels = "motion") {
   ActionModel model;
+  model.options.feature.channels = channels;
   model.options.normalization.width_px = 4;
   model.options.normalization.height_px = 5;
   model.options.feature.alpha = 0.25;
@@ -16,7 +17,7 @@ ActionModel MakeModel() {
   model.labels = {"bend", "jack"};
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> uniform(-1, 1);
-  const int n = 20, m = 3;
+  const int n = model.options.FeatureDimension(), m = 3;
   model.eigenspace.mean = Eigen::VectorXf::NullaryExpr(n, [&] { return uniform(rng); });
   model.eigenspace.basis = Eigen::MatrixXf::NullaryExpr(n, m, [&] { return uniform(rng); });
   model.eigenspace.eigenvalues = Eigen::VectorXd(4);
@@ -60,6 +61,23 @@ TEST(ActionModelTest, RoundTrip) {
   EXPECT_EQ(parsed->centroids[0], model.centroids[0]);
   // Serialisation is deterministic.
   EXPECT_EQ(SerializeActionModel(*parsed), bytes);
+}
+
+// A model with flow channels has five values per pixel; its eigenspace must
+// have that dimension, or the file is corrupt.
+TEST(ActionModelTest, FlowChannelsRoundTripAndCheckTheDimension) {
+  const ActionModel model = MakeModel("motion+flow");
+  ASSERT_EQ(model.eigenspace.mean.size(), 4 * 5 * 5);
+  StatusOr<ActionModel> parsed = ParseActionModel(SerializeActionModel(model));
+  ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+  EXPECT_EQ(parsed->options.feature.channels, "motion+flow");
+  EXPECT_EQ(parsed->eigenspace.basis, model.eigenspace.basis);
+  // The same eigenspace under motion-only options has the wrong dimension.
+  ActionModel mislabelled = model;
+  mislabelled.options.feature.channels = "motion";
+  parsed = ParseActionModel(SerializeActionModel(mislabelled));
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_NE(parsed.status().message().find("eigenspace size"), std::string::npos) << parsed.status().ToString();
 }
 
 TEST(ActionModelTest, RejectsTruncatedBuffers) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include "core/check.h"
 
@@ -29,6 +30,7 @@ FeatureImageExtractor::FeatureImageExtractor(const FeatureImageOptions& options)
 void FeatureImageExtractor::Reset() {
   average_.release();
   previous_.release();
+  before_.release();
   frames_seen_ = 0;
 }
 
@@ -56,6 +58,7 @@ void FeatureImageExtractor::Update(const cv::Mat& frame) {
     // (4.1): M_i = alpha * I_{i-1} + (1 - alpha) * M_{i-1}.
     cv::addWeighted(previous_, options_.alpha, average_, 1.0 - options_.alpha, 0.0, average_);
   }
+  if (options_.ChannelCount() > 1 && !previous_.empty()) previous_.convertTo(before_, CV_8U);
   previous_ = current;
   ++frames_seen_;
 }
@@ -103,7 +106,50 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
   if (sigma_px > 0.05) {
     cv::GaussianBlur(feature, feature, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REPLICATE);
   }
-  return feature;
+  if (options_.ChannelCount() == 1) return feature;
+  if (before_.empty()) return cv::Mat();
+
+  // Optical flow from I_{i-1} to I_i over the padded patch (0 outside the
+  // frame), computed with the person scaled to flow_height_px so that its
+  // parameters and cost do not depend on the person's size.
+  cv::Mat a = cv::Mat::zeros(padded.height, padded.width, CV_8U);
+  cv::Mat b = cv::Mat::zeros(padded.height, padded.width, CV_8U);
+  if (inside.area() > 0) {
+    before_(inside).copyTo(a(inside - padded.tl()));
+    current(inside).convertTo(b(inside - padded.tl()), CV_8U);
+  }
+  const double scale = options_.flow_height_px / h;
+  const cv::Size small(std::max(8, static_cast<int>(std::lround(padded.width * scale))),
+                       std::max(8, static_cast<int>(std::lround(padded.height * scale))));
+  const int interpolation = scale < 1 ? cv::INTER_AREA : cv::INTER_LINEAR;
+  cv::resize(a, a, small, 0, 0, interpolation);
+  cv::resize(b, b, small, 0, 0, interpolation);
+  cv::Mat flow;
+  // Farneback (OpenCV): 2 pyramid levels, 9-px windows at the scaled size.
+  // (Measured 2026-12-14: DIS, PRESET_MEDIUM, gave segment F1 0.708 against 0.746.)
+  cv::calcOpticalFlowFarneback(a, b, flow, 0.5, 2, 9, 3, 5, 1.1, 0);
+  cv::resize(flow, flow, padded.size(), 0, 0, cv::INTER_LINEAR);
+  // Scaled px per frame -> person heights per frame -> channel value.
+  flow *= options_.flow_gain / (scale * h);
+  cv::Mat components[2];
+  cv::split(flow, components);
+  cv::Mat mask = feature > 0;
+  std::vector<cv::Mat> channels{feature};
+  for (const cv::Mat& component : components) {
+    cv::Mat cut;
+    cv::getRectSubPix(component, cv::Size(width, height),
+                      cv::Point2f(static_cast<float>(center_x - 0.5 - x0),
+                                  static_cast<float>(center_y - 0.5 - y0)),
+                      cut, CV_32F);
+    cv::Mat positive = cv::max(cut, 0.0), negative = cv::max(-cut, 0.0);
+    channels.push_back(cv::Mat::zeros(cut.size(), CV_32F));
+    positive.copyTo(channels.back(), mask);
+    channels.push_back(cv::Mat::zeros(cut.size(), CV_32F));
+    negative.copyTo(channels.back(), mask);
+  }
+  cv::Mat merged;
+  cv::merge(channels, merged);
+  return merged;
 }
 
 std::vector<cv::Mat> ComputeFeatureImages(const std::vector<cv::Mat>& frames,

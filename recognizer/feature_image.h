@@ -21,6 +21,9 @@
 
 namespace vidx {
 
+// Channels of a "motion+flow" feature image (see FeatureImageExtractor::Feed).
+constexpr int kFlowFeatureChannels = 5;
+
 // The feature box of §4.1 for a person box: width box_width_h * h, height
 // box_height_h * h, bottom at person.Bottom(), centred on person.CenterX().
 // `height_px` overrides the person's height (e.g. the clip's maximum height,
@@ -39,7 +42,11 @@ class FeatureImageExtractor {
 
   // Feeds frame I_i with the person's box. Returns F_i inside the feature box
   // (CV_32FC1, values in [0, 1], size = the feature box rounded to pixels),
-  // or an empty Mat during the first `warmup_frames` frames.
+  // or an empty Mat during the first `warmup_frames` frames. With
+  // options.channels "motion+flow" F_i is CV_32FC(kFlowFeatureChannels):
+  // channel 0 is |M - I|, channels 1-4 the optical flow from I_{i-1} to I_i
+  // rectified into +x, -x, +y (down), -y (up), times flow_gain per person
+  // height per frame, where |M - I| is above the threshold (0 elsewhere).
   // `height_px` as in FeatureBox().
   cv::Mat Feed(const cv::Mat& frame, const BoxPx& person, double height_px = 0);
 
@@ -61,7 +68,8 @@ class FeatureImageExtractor {
  private:
   FeatureImageOptions options_;
   cv::Mat average_;   // M_i, CV_32FC1.
-  cv::Mat previous_;  // I_{i-1}, CV_32FC1.
+  cv::Mat previous_;  // The last frame fed, I_i, CV_32FC1 (I_{i-1} of the next update).
+  cv::Mat before_;    // The frame before it, I_{i-1}, CV_8UC1 (flow channels only).
   int frames_seen_ = 0;
 };
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 namespace vidx {
 namespace {
@@ -87,6 +88,60 @@ TEST(FeatureImageTest, MovingEdgeLeavesTrailAndOutsideIsZero) {
   EXPECT_GT(f.at<float>(row, offset + 6), 0.3f);           // Just uncovered: the trail.
   EXPECT_GT(f.at<float>(row, offset + 6), f.at<float>(row, offset + 4));  // Older trail is dimmer.
   EXPECT_EQ(f.at<float>(row, offset + 1), 0.0f);           // Never reached by the motion.
+}
+
+// A textured block moving 2 px a frame: with flow channels the feature image
+// has five channels, the flow shows up in the channel of its direction (+x
+// moving right, -x moving left) at about 2 px / h * flow_gain, and the
+// vertical channels stay small.
+cv::Mat MovingBlockFeature(int dx_px_per_frame, const FeatureImageOptions& options) {
+  FeatureImageExtractor extractor(options);
+  cv::Mat texture(20, 20, CV_8UC1);
+  cv::RNG rng(7);
+  rng.fill(texture, cv::RNG::UNIFORM, 40, 250);
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.0);
+  const BoxPx person{40, 20, 20, 40};  // h = 40 px.
+  cv::Mat f;
+  for (int i = 0; i < 6; ++i) {
+    cv::Mat frame(80, 100, CV_8UC1, cv::Scalar(20));
+    texture.copyTo(frame(cv::Rect(40 + dx_px_per_frame * (i - 3), 30, 20, 20)));
+    f = extractor.Feed(frame, person);
+  }
+  return f;
+}
+
+TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
+  FeatureImageOptions options;
+  options.channels = "motion+flow";
+  options.flow_height_px = 40;  // Flow at the frame's own scale.
+  for (int dx : {2, -2}) {
+    const cv::Mat f = MovingBlockFeature(dx, options);
+    ASSERT_EQ(f.channels(), kFlowFeatureChannels);
+    std::vector<cv::Mat> planes;
+    cv::split(f, planes);
+    const cv::Mat& along = planes[dx > 0 ? 1 : 2];
+    const cv::Mat& against = planes[dx > 0 ? 2 : 1];
+    const cv::Mat moving = planes[0] > 0;
+    ASSERT_GT(cv::countNonZero(moving), 50);
+    const double expected = 2.0 / 40 * options.flow_gain;  // 0.5.
+    double peak = 0;
+    cv::minMaxLoc(along, nullptr, &peak);
+    EXPECT_NEAR(peak, expected, 0.25) << "dx " << dx;
+    EXPECT_GT(cv::sum(along)[0], 5 * cv::sum(against)[0]) << "dx " << dx;
+    EXPECT_GT(cv::sum(along)[0], 3 * (cv::sum(planes[3])[0] + cv::sum(planes[4])[0])) << "dx " << dx;
+    // Flow only where the motion channel sees motion.
+    cv::Mat outside;
+    along.copyTo(outside, ~moving);
+    EXPECT_EQ(cv::countNonZero(outside), 0);
+  }
+  // The motion channel is the thesis's feature image.
+  FeatureImageOptions motion_only = options;
+  motion_only.channels = "motion";
+  const cv::Mat plain = MovingBlockFeature(2, motion_only);
+  std::vector<cv::Mat> planes;
+  cv::split(MovingBlockFeature(2, options), planes);
+  ASSERT_EQ(plain.channels(), 1);
+  EXPECT_EQ(cv::norm(plain, planes[0], cv::NORM_INF), 0);
 }
 
 }  // namespace

@@ -5,25 +5,41 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
+#include "recognizer/feature_image.h"
 
 namespace vidx {
 
 cv::Mat ResizeFeatureImage(const cv::Mat& feature, int width_px, int height_px) {
-  VIDX_CHECK(feature.type() == CV_32FC1) << "feature image must be CV_32FC1";
+  VIDX_CHECK(feature.depth() == CV_32F) << "feature image must be CV_32F";
   VIDX_CHECK(width_px > 0 && height_px > 0) << "bad size " << width_px << "x" << height_px;
-  cv::Mat resized;
   const bool shrinking = width_px <= feature.cols && height_px <= feature.rows;
-  cv::resize(feature, resized, cv::Size(width_px, height_px), 0, 0,
-             shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
+  const int interpolation = shrinking ? cv::INTER_AREA : cv::INTER_LINEAR;
+  cv::Mat resized;
+  if (feature.channels() <= 4) {
+    cv::resize(feature, resized, cv::Size(width_px, height_px), 0, 0, interpolation);
+    return resized;
+  }
+  // cv::resize takes at most 4 channels.
+  std::vector<cv::Mat> planes;
+  cv::split(feature, planes);
+  for (cv::Mat& plane : planes) {
+    cv::resize(plane, plane, cv::Size(width_px, height_px), 0, 0, interpolation);
+  }
+  cv::merge(planes, resized);
   return resized;
 }
 
 Eigen::VectorXf StackColumns(const cv::Mat& image) {
-  VIDX_CHECK(image.type() == CV_32FC1) << "image must be CV_32FC1";
-  Eigen::VectorXf vector(static_cast<Eigen::Index>(image.rows) * image.cols);
+  VIDX_CHECK(image.depth() == CV_32F) << "image must be CV_32F";
+  const int channels = image.channels();
+  Eigen::VectorXf vector(static_cast<Eigen::Index>(image.rows) * image.cols * channels);
   Eigen::Index k = 0;
-  for (int c = 0; c < image.cols; ++c) {
-    for (int r = 0; r < image.rows; ++r) vector[k++] = image.at<float>(r, c);
+  for (int channel = 0; channel < channels; ++channel) {
+    for (int c = 0; c < image.cols; ++c) {
+      const float* column = image.ptr<float>(0) + static_cast<ptrdiff_t>(c) * channels + channel;
+      const size_t step = image.step1();
+      for (int r = 0; r < image.rows; ++r) vector[k++] = column[r * step];
+    }
   }
   return vector;
 }
@@ -93,26 +109,51 @@ double TravelSpeedPerFrame(const std::vector<BoxPx>& boxes, double height_px) {
   return std::abs(CentreSlope(boxes)) / height_px;
 }
 
+int MirroredChannel(int channel, int channels) {
+  if (channels == kFlowFeatureChannels && (channel == 1 || channel == 2)) return 3 - channel;
+  return channel;
+}
+
 Eigen::MatrixXf MirrorStacked(const Eigen::MatrixXf& images, int width_px, int height_px) {
-  VIDX_CHECK(images.rows() == static_cast<Eigen::Index>(width_px) * height_px)
-      << images.rows() << " rows is not " << width_px << "x" << height_px;
-  // Image column c is the block of rows [c h, (c + 1) h); mirroring swaps
-  // block c with block w - 1 - c.
+  const Eigen::Index plane = static_cast<Eigen::Index>(width_px) * height_px;
+  VIDX_CHECK(plane > 0 && images.rows() % plane == 0)
+      << images.rows() << " rows is not a multiple of " << width_px << "x" << height_px;
+  const int channels = static_cast<int>(images.rows() / plane);
+  // Channel k, image column c is the block of rows [k w h + c h, k w h + (c + 1) h);
+  // mirroring moves it to column w - 1 - c of the mirrored channel.
   Eigen::MatrixXf mirrored(images.rows(), images.cols());
-  for (int c = 0; c < width_px; ++c) {
-    mirrored.middleRows(static_cast<Eigen::Index>(c) * height_px, height_px) =
-        images.middleRows(static_cast<Eigen::Index>(width_px - 1 - c) * height_px, height_px);
+  for (int k = 0; k < channels; ++k) {
+    const Eigen::Index from = k * plane, to = MirroredChannel(k, channels) * plane;
+    for (int c = 0; c < width_px; ++c) {
+      mirrored.middleRows(to + static_cast<Eigen::Index>(c) * height_px, height_px) =
+          images.middleRows(from + static_cast<Eigen::Index>(width_px - 1 - c) * height_px,
+                            height_px);
+    }
   }
   return mirrored;
 }
 
+cv::Mat MirrorFeatureImage(const cv::Mat& image) {
+  cv::Mat flipped;
+  cv::flip(image, flipped, 1);
+  const int channels = image.channels();
+  if (channels == 1) return flipped;
+  std::vector<cv::Mat> planes, mirrored(static_cast<size_t>(channels));
+  cv::split(flipped, planes);
+  for (int k = 0; k < channels; ++k) mirrored[MirroredChannel(k, channels)] = planes[k];
+  cv::merge(mirrored, flipped);
+  return flipped;
+}
+
 Eigen::MatrixXf NormalizeAction(const std::vector<cv::Mat>& features, bool mirror,
                                 const NormalizationOptions& options) {
-  const Eigen::Index n = static_cast<Eigen::Index>(options.width_px) * options.height_px;
+  const int channels = features.empty() ? 1 : features.front().channels();
+  const Eigen::Index n = static_cast<Eigen::Index>(options.width_px) * options.height_px * channels;
   Eigen::MatrixXf images(n, static_cast<Eigen::Index>(features.size()));
   for (size_t t = 0; t < features.size(); ++t) {
+    VIDX_CHECK(features[t].channels() == channels) << "feature images of different channel counts";
     cv::Mat resized = ResizeFeatureImage(features[t], options.width_px, options.height_px);
-    if (mirror) cv::flip(resized, resized, 1);
+    if (mirror) resized = MirrorFeatureImage(resized);
     images.col(static_cast<Eigen::Index>(t)) = StackColumns(resized);
   }
   if (options.magnitude) NormalizeMagnitude(&images);

@@ -12,12 +12,12 @@
 
 namespace vidx {
 
-// Size normalisation: resizes a CV_32FC1 feature image to width_px x
-// height_px (area averaging when shrinking, which is itself a low-pass).
+// Size normalisation: resizes a CV_32F feature image (any channel count) to
+// width_px x height_px (area averaging when shrinking, itself a low-pass).
 cv::Mat ResizeFeatureImage(const cv::Mat& feature, int width_px, int height_px);
 
-// Stacks the columns of a CV_32FC1 image into one vector of rows*cols values
-// (column after column, §4.2.2.2).
+// Stacks the columns of a CV_32F image into one vector of rows*cols*channels
+// values (column after column, §4.2.2.2; channel after channel).
 Eigen::VectorXf StackColumns(const cv::Mat& image);
 // The inverse of StackColumns for display: a rows x cols CV_32FC1 image.
 cv::Mat UnstackColumns(const Eigen::VectorXf& vector, int rows, int cols);
@@ -44,8 +44,15 @@ int TravelDirectionOf(double travel_h, const DirectionOptions& options);
 // magnitude of the least-squares slope of TravelDirection). 0 for < 2 boxes.
 double TravelSpeedPerFrame(const std::vector<BoxPx>& boxes, double height_px);
 
+// The channel a feature-image channel becomes when the image is mirrored: the
+// +x and -x flow channels of a kFlowFeatureChannels image swap; others stay.
+int MirroredChannel(int channel, int channels);
+
+// Mirrors a feature image horizontally (flow channels swapped as above).
+cv::Mat MirrorFeatureImage(const cv::Mat& image);
+
 // Mirrors stacked feature images (columns of `images`, each a width x height
-// image stacked column after column) horizontally.
+// image of one or more channels, stacked as StackColumns does) horizontally.
 Eigen::MatrixXf MirrorStacked(const Eigen::MatrixXf& images, int width_px, int height_px);
 
 // Size-normalises every feature image, mirrors them horizontally when

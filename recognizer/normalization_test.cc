@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include "recognizer/feature_image.h"
+
 namespace vidx {
 namespace {
 
@@ -44,6 +46,38 @@ TEST(NormalizationTest, StackAndMirror) {
   const cv::Mat small = ResizeFeatureImage(ramp, 2, 2);
   EXPECT_FLOAT_EQ(small.at<float>(0, 0), 0.5f);
   EXPECT_FLOAT_EQ(small.at<float>(1, 1), 2.5f);
+}
+
+// A five-channel (motion+flow) image stacks channel after channel; mirroring
+// flips every channel and swaps +x and -x flow, the same on images and on
+// stacked vectors (the segmenter mirrors the eigenvectors with MirrorStacked).
+TEST(NormalizationTest, StackAndMirrorFlowChannels) {
+  cv::Mat image(4, 3, CV_32FC(kFlowFeatureChannels));
+  cv::RNG rng(3);
+  rng.fill(image, cv::RNG::UNIFORM, 0.0, 1.0);
+  std::vector<cv::Mat> planes;
+  cv::split(image, planes);
+  const Eigen::VectorXf stacked = StackColumns(image);
+  ASSERT_EQ(stacked.size(), 4 * 3 * kFlowFeatureChannels);
+  for (int k = 0; k < kFlowFeatureChannels; ++k) {
+    EXPECT_EQ(stacked.segment(k * 12, 12), StackColumns(planes[k])) << "channel " << k;
+  }
+  const cv::Mat mirrored = MirrorFeatureImage(image);
+  std::vector<cv::Mat> mirrored_planes;
+  cv::split(mirrored, mirrored_planes);
+  const int expected_source[] = {0, 2, 1, 3, 4};
+  for (int k = 0; k < kFlowFeatureChannels; ++k) {
+    cv::Mat flipped;
+    cv::flip(planes[expected_source[k]], flipped, 1);
+    EXPECT_EQ(cv::norm(mirrored_planes[k], flipped, cv::NORM_INF), 0) << "channel " << k;
+  }
+  EXPECT_EQ(MirrorStacked(stacked, 3, 4).col(0), StackColumns(mirrored));
+  // Mirroring twice is the identity.
+  EXPECT_EQ(MirrorStacked(MirrorStacked(stacked, 3, 4), 3, 4).col(0), stacked);
+  // Size normalisation keeps the channels.
+  const cv::Mat small = ResizeFeatureImage(image, 2, 2);
+  EXPECT_EQ(small.channels(), kFlowFeatureChannels);
+  EXPECT_EQ(small.size(), cv::Size(2, 2));
 }
 
 TEST(NormalizationTest, TravelDirection) {

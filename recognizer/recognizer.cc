@@ -176,8 +176,7 @@ StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& sam
   matrices.reserve(samples.size());
   for (const LabelledFeatures& sample : samples) {
     const int label = label_index[sample.label];
-    if (sample.features.images.rows() !=
-        static_cast<Eigen::Index>(options.normalization.width_px) * options.normalization.height_px) {
+    if (sample.features.images.rows() != options.FeatureDimension()) {
       return Status::InvalidArgument(sample.source + ": features of another resolution");
     }
     matrices.push_back(directional[label] ? sample.features.Unmirrored(options.normalization)

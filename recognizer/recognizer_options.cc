@@ -27,6 +27,12 @@ Status FeatureImageOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("feature.threshold", threshold, 0.0, 1.0));
   VIDX_RETURN_IF_ERROR(CheckRange("feature.lowpass_sigma_h", lowpass_sigma_h, 0.0, 0.5));
   VIDX_RETURN_IF_ERROR(CheckRange("feature.warmup_frames", warmup_frames, 0, 1000));
+  if (channels != "motion" && channels != "motion+flow") {
+    return Status::InvalidArgument("feature.channels must be motion or motion+flow, got '" +
+                                   channels + "'");
+  }
+  VIDX_RETURN_IF_ERROR(CheckRange("feature.flow_gain", flow_gain, 0.001, 1000.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("feature.flow_height_px", flow_height_px, 8, 1024));
   return Status::Ok();
 }
 

@@ -21,6 +21,15 @@ struct FeatureImageOptions {
   double threshold = 0.05;       // Normalised values below this are set to 0 (§4.1).
   double lowpass_sigma_h = 0.01; // Gaussian low-pass sigma, in person heights; 0 = off (§4.1).
   int warmup_frames = 1;         // Leading frames without a feature image (M starts at I_0).
+  // Channels of a feature image. "motion" is the thesis's |M - I| alone.
+  // "motion+flow" (an extension) adds four channels of optical flow between
+  // I_{i-1} and I_i, half-wave rectified into +x, -x, +y, -y (the motion
+  // descriptor of Efros et al., "Recognizing action at a distance", 2003):
+  // |M - I| keeps neither the speed nor the direction of a motion, flow does
+  // (a sideways wave from a raise, a run from a walk).
+  std::string channels = "motion";
+  double flow_gain = 10;         // Channel value of a flow of 1 person height per frame.
+  int flow_height_px = 96;       // The person's height the frames are scaled to for the flow, px.
 
   template <typename V>
   void VisitFields(V& v) {
@@ -31,7 +40,12 @@ struct FeatureImageOptions {
     v.Field("threshold", threshold, "normalised feature values below this become 0 (§4.1: 0.05)");
     v.Field("lowpass_sigma_h", lowpass_sigma_h, "Gaussian low-pass sigma in person heights, 0 = off (§4.1)");
     v.Field("warmup_frames", warmup_frames, "leading frames of a clip that give no feature image (filter warm-up)");
+    v.Field("channels", channels, "feature image channels: motion (|M-I|, §4.1) or motion+flow (adds half-wave rectified optical flow +x,-x,+y,-y; an extension)");
+    v.Field("flow_gain", flow_gain, "flow channels: value of a flow of one person height per frame");
+    v.Field("flow_height_px", flow_height_px, "flow channels: person height the frames are scaled to for the optical flow, px");
   }
+  // Channels per feature image: 1 (motion) or 5 (motion+flow).
+  int ChannelCount() const { return channels == "motion+flow" ? 5 : 1; }
   Status Validate() const;
 };
 
@@ -157,6 +171,10 @@ struct RecognizerOptions {
     v.Field("refine_mid_lines", refine_mid_lines, "refine given boxes' mid lines by frame-to-frame correlation of the top third of the person (§4.3.2)");
     v.Field("box_smoothing_frames", box_smoothing_frames, "half-width of a moving average of the boxes' mid and base lines, frames, 0 = off");
     v.Field("fps", fps, "frame rate of the training clips, Hz, 0 = unknown; faster footage is sampled down to it when indexing");
+  }
+  // Values per stacked feature image: width_px * height_px * channels.
+  int FeatureDimension() const {
+    return normalization.width_px * normalization.height_px * feature.ChannelCount();
   }
   Status Validate() const;
 };

@@ -72,7 +72,8 @@ LabelledClip Clip(const std::string& label, Motion motion, int direction, unsign
   return clip;
 }
 
-ActionModel TrainModel(const std::string& method, const std::string& directional = "") {
+ActionModel TrainModel(const std::string& method, const std::string& directional = "",
+                       const std::string& channels = "motion") {
   std::vector<LabelledClip> clips;
   for (unsigned seed = 1; seed <= 6; ++seed) {
     clips.push_back(Clip("march", Motion::kMarch, seed % 2 ? 1 : -1, seed));
@@ -82,17 +83,22 @@ ActionModel TrainModel(const std::string& method, const std::string& directional
   options.eigenspace.eigenvectors = 10;
   options.classifier.method = method;
   options.direction.directional_labels = directional;
+  options.feature.channels = channels;
+  options.feature.flow_height_px = 40;
   auto model = Train(clips, options);
   EXPECT_TRUE(model.ok()) << model.status().ToString();
   return *model;
 }
 
 // The incremental window distances equal ActionRecognizer's on the same
-// feature images, for every classifier and with mirroring.
+// feature images, for every classifier, with mirroring, with and without flow
+// channels (whose mirroring also swaps the +x and -x channels).
 TEST(WindowClassifierTest, MatchesActionRecognizer) {
+  for (const std::string channels : {"motion", "motion+flow"}) {
   for (const std::string method : {"md", "mad", "mda"}) {
     for (const std::string directional : {"", "march"}) {
-      const ActionModel model = TrainModel(method, directional);
+      const ActionModel model = TrainModel(method, directional, channels);
+      ASSERT_EQ(model.eigenspace.mean.size(), model.options.FeatureDimension());
       const ActionRecognizer recognizer(model);
       const WindowClassifier windows(model);
       for (int direction : {1, -1, 0}) {
@@ -111,11 +117,12 @@ TEST(WindowClassifierTest, MatchesActionRecognizer) {
         const std::vector<RankedLabel>& want = expected.Ranked();
         ASSERT_EQ(ranked.size(), want.size());
         for (size_t i = 0; i < want.size(); ++i) {
-          EXPECT_EQ(ranked[i].label, want[i].label) << method << " " << directional << " " << direction;
-          EXPECT_NEAR(ranked[i].distance, want[i].distance, 2e-4) << method << " " << i;
+          EXPECT_EQ(ranked[i].label, want[i].label) << channels << " " << method << " " << directional << " " << direction;
+          EXPECT_NEAR(ranked[i].distance, want[i].distance, 2e-4) << channels << " " << method << " " << i;
         }
       }
     }
+  }
   }
 }
 

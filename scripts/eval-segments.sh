@@ -13,7 +13,7 @@
 #   VIDX_DATA    shared data folder (default ../shared/data)
 #   RESCORE=1    keep WORK/index.db's tracks and only re-run recognition (vidx rescore)
 #   SET_SEED     seed of the default set (default 1; another seed = other takes and looks, a held-out check)
-#   TRAIN_ARGS   extra options for `vidx train` (default: the cameras below)
+#   TRAIN_ARGS   extra options for `vidx train` (default: the cameras, classifier and features below)
 # Prints a Markdown table on stdout; logs and JSON results stay in WORK.
 set -euo pipefail
 work="${1:-data/composite}"
@@ -50,7 +50,9 @@ model="$work/eval.vidxmodel"
 # rendering; 5 azimuths x 2 elevations was worse on seed 2 (0.479).
 # Classifier MAD (thesis §4.2.3.2): over set seeds 1-4 (204 segments,
 # scripts/eval-segments-seeds.sh) F1 0.682 against MDA's 0.639 (2026-12-14).
-train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad}"
+# Flow channels beside |M - I| (--recognizer.feature.channels motion+flow,
+# the person scaled to 96 px for the flow): 0.746 against 0.682 (2026-12-14).
+train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.feature.channels motion+flow}"
 if [ -z "${RESCORE:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
     $train_args -o "$model" --no-db >"$work/train.log" 2>&1
