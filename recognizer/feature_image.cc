@@ -107,7 +107,6 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
     cv::GaussianBlur(feature, feature, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REPLICATE);
   }
   if (options_.ChannelCount() == 1) return feature;
-  if (before_.empty()) return cv::Mat();
 
   // Optical flow from I_{i-1} to I_i over the padded patch (0 outside the
   // frame), computed with the person scaled to flow_height_px so that its

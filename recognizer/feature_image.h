@@ -12,6 +12,7 @@
 // Parts of the feature box outside the frame are 0.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -55,7 +56,10 @@ class FeatureImageExtractor {
   // frame I_i; Extract() cuts F_i for one person from the last frame fed, or
   // returns an empty Mat while ready() is false (filter warm-up).
   void Update(const cv::Mat& frame);
-  bool ready() const { return frames_seen_ > options_.warmup_frames; }
+  // (Flow channels need two frames, whatever warmup_frames says.)
+  bool ready() const {
+    return frames_seen_ > std::max(options_.warmup_frames, options_.ChannelCount() > 1 ? 1 : 0);
+  }
   cv::Mat Extract(const BoxPx& person, double height_px = 0) const;
 
   // Forgets the filter state; the next frame starts a new sequence.

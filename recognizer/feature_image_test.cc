@@ -134,6 +134,13 @@ TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
     along.copyTo(outside, ~moving);
     EXPECT_EQ(cv::countNonZero(outside), 0);
   }
+  // Flow needs two frames even without a warm-up.
+  FeatureImageOptions no_warmup = options;
+  no_warmup.warmup_frames = 0;
+  FeatureImageExtractor extractor(no_warmup);
+  const cv::Mat frame(80, 100, CV_8UC1, cv::Scalar(20));
+  EXPECT_TRUE(extractor.Feed(frame, BoxPx{40, 20, 20, 40}).empty());
+  EXPECT_EQ(extractor.Feed(frame, BoxPx{40, 20, 20, 40}).channels(), kFlowFeatureChannels);
   // The motion channel is the thesis's feature image.
   FeatureImageOptions motion_only = options;
   motion_only.channels = "motion";
