@@ -30,6 +30,7 @@ FeatureImageExtractor::FeatureImageExtractor(const FeatureImageOptions& options)
 void FeatureImageExtractor::Reset() {
   average_.release();
   previous_.release();
+  gray_.release();
   before_.release();
   frames_seen_ = 0;
 }
@@ -58,7 +59,10 @@ void FeatureImageExtractor::Update(const cv::Mat& frame) {
     // (4.1): M_i = alpha * I_{i-1} + (1 - alpha) * M_{i-1}.
     cv::addWeighted(previous_, options_.alpha, average_, 1.0 - options_.alpha, 0.0, average_);
   }
-  if (options_.ChannelCount() > 1 && !previous_.empty()) previous_.convertTo(before_, CV_8U);
+  if (options_.ChannelCount() > 1) {
+    before_ = gray_;
+    gray_ = gray.data == frame.data ? gray.clone() : gray;  // The caller may reuse its buffer.
+  }
   previous_ = current;
   ++frames_seen_;
 }
@@ -93,10 +97,9 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
   }
   cv::Mat feature;
   // getRectSubPix takes the centre with pixel centres at integer coordinates.
-  cv::getRectSubPix(difference, cv::Size(width, height),
-                    cv::Point2f(static_cast<float>(center_x - 0.5 - x0),
-                                static_cast<float>(center_y - 0.5 - y0)),
-                    feature, CV_32F);
+  const cv::Point2f patch_center(static_cast<float>(center_x - 0.5 - x0),
+                                 static_cast<float>(center_y - 0.5 - y0));
+  cv::getRectSubPix(difference, cv::Size(width, height), patch_center, feature, CV_32F);
   cv::min(feature, 1.0, feature);
   // Threshold: changes below 0.05 are noise (§4.1).
   cv::threshold(feature, feature, options_.threshold, 0.0, cv::THRESH_TOZERO);
@@ -115,7 +118,7 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
   cv::Mat b = cv::Mat::zeros(padded.height, padded.width, CV_8U);
   if (inside.area() > 0) {
     before_(inside).copyTo(a(inside - padded.tl()));
-    current(inside).convertTo(b(inside - padded.tl()), CV_8U);
+    gray_(inside).copyTo(b(inside - padded.tl()));
   }
   const double scale = options_.flow_height_px / h;
   const cv::Size small(std::max(8, static_cast<int>(std::lround(padded.width * scale))),
@@ -136,10 +139,7 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
   std::vector<cv::Mat> channels{feature};
   for (const cv::Mat& component : components) {
     cv::Mat cut;
-    cv::getRectSubPix(component, cv::Size(width, height),
-                      cv::Point2f(static_cast<float>(center_x - 0.5 - x0),
-                                  static_cast<float>(center_y - 0.5 - y0)),
-                      cut, CV_32F);
+    cv::getRectSubPix(component, cv::Size(width, height), patch_center, cut, CV_32F);
     cv::Mat positive = cv::max(cut, 0.0), negative = cv::max(-cut, 0.0);
     channels.push_back(cv::Mat::zeros(cut.size(), CV_32F));
     positive.copyTo(channels.back(), mask);

@@ -22,9 +22,6 @@
 
 namespace vidx {
 
-// Channels of a "motion+flow" feature image (see FeatureImageExtractor::Feed).
-constexpr int kFlowFeatureChannels = 5;
-
 // The feature box of §4.1 for a person box: width box_width_h * h, height
 // box_height_h * h, bottom at person.Bottom(), centred on person.CenterX().
 // `height_px` overrides the person's height (e.g. the clip's maximum height,
@@ -73,7 +70,8 @@ class FeatureImageExtractor {
   FeatureImageOptions options_;
   cv::Mat average_;   // M_i, CV_32FC1.
   cv::Mat previous_;  // The last frame fed, I_i, CV_32FC1 (I_{i-1} of the next update).
-  cv::Mat before_;    // The frame before it, I_{i-1}, CV_8UC1 (flow channels only).
+  // Flow channels only: the last frame fed (I_i) and the one before (I_{i-1}), CV_8UC1.
+  cv::Mat gray_, before_;
   int frames_seen_ = 0;
 };
 

@@ -5,7 +5,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
-#include "recognizer/feature_image.h"
 
 namespace vidx {
 

@@ -5,8 +5,6 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
-#include "recognizer/feature_image.h"
-
 namespace vidx {
 namespace {
 

@@ -12,6 +12,10 @@
 
 namespace vidx {
 
+// Channels of a "motion+flow" feature image: |M - I|, then the flow's +x, -x,
+// +y and -y (recognizer/feature_image.h).
+constexpr int kFlowFeatureChannels = 5;
+
 // Motion feature images, thesis §4.1.
 struct FeatureImageOptions {
   double alpha = 0.3;            // IIR weight of the previous frame in (4.1); Figure 4.3 uses 0.3.
@@ -45,7 +49,7 @@ struct FeatureImageOptions {
     v.Field("flow_height_px", flow_height_px, "flow channels: person height the frames are scaled to for the optical flow, px");
   }
   // Channels per feature image: 1 (motion) or 5 (motion+flow).
-  int ChannelCount() const { return channels == "motion+flow" ? 5 : 1; }
+  int ChannelCount() const { return channels == "motion+flow" ? kFlowFeatureChannels : 1; }
   Status Validate() const;
 };
 
@@ -61,6 +65,8 @@ struct NormalizationOptions {
     v.Field("height_px", height_px, "normalised feature image height, px (§4.4.1: 31)");
     v.Field("magnitude", magnitude, "magnitude normalisation by the action's 2-norm times sqrt(frames) (§4.2.1)");
   }
+  // Values per channel of a normalised feature image.
+  int PixelCount() const { return width_px * height_px; }
   Status Validate() const;
 };
 
@@ -174,7 +180,7 @@ struct RecognizerOptions {
   }
   // Values per stacked feature image: width_px * height_px * channels.
   int FeatureDimension() const {
-    return normalization.width_px * normalization.height_px * feature.ChannelCount();
+    return normalization.PixelCount() * feature.ChannelCount();
   }
   Status Validate() const;
 };

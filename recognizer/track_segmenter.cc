@@ -121,9 +121,7 @@ WindowClassifier::FrameProjection WindowClassifier::ProjectFrame(const Eigen::Ve
   }
   p.xx = x.squaredNorm();
   // Energy of the motion channel (the first plane; the only one without flow).
-  const NormalizationOptions& norm = model_.options.normalization;
-  const Eigen::Index plane = std::min<Eigen::Index>(x.size(), static_cast<Eigen::Index>(norm.width_px) * norm.height_px);
-  p.energy = plane > 0 ? x.head(plane).mean() : 0;
+  p.energy = x.head(model_.options.normalization.PixelCount()).mean();
   return p;
 }
 
@@ -289,9 +287,8 @@ void TrackSegmenter::AddFrame(const cv::Mat& frame, int64_t frame_index) {
     const cv::Mat feature = extractor_.Extract(points[point].box, height);
     const Eigen::VectorXf x = StackColumns(ResizeFeatureImage(feature, norm.width_px, norm.height_px));
     // The standing test looks at the motion channel (the first plane).
-    const Eigen::Index plane = static_cast<Eigen::Index>(norm.width_px) * norm.height_px;
     t->ring.push_back(TrackState::Entry{point, classifier_.ProjectFrame(x),
-                                        PeakEnergy(x.head(plane), options_.standing_peak_share)});
+                                        PeakEnergy(x.head(norm.PixelCount()), options_.standing_peak_share)});
     if (static_cast<int>(t->ring.size()) > window_frames_) t->ring.pop_front();
     ++t->feature_frames;
     ++t->since_window;
