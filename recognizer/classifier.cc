@@ -122,8 +122,9 @@ std::vector<Eigen::MatrixXf> ComputeCentroidManifolds(
 ManifoldClassifier::ManifoldClassifier(const std::vector<std::string>& labels,
                                        const std::vector<ReferenceManifold>& references,
                                        const std::vector<Eigen::MatrixXf>& centroids,
-                                       int dimensions, const std::vector<bool>& directional)
-    : labels_(labels), directional_(directional) {
+                                       int dimensions, const std::vector<bool>& directional,
+                                       int mad_nearest)
+    : labels_(labels), directional_(directional), mad_nearest_(mad_nearest) {
   if (directional_.empty()) directional_.assign(labels.size(), false);
   VIDX_CHECK(directional_.size() == labels.size())
       << directional_.size() << " directional flags for " << labels.size() << " labels";
@@ -144,6 +145,16 @@ ManifoldClassifier::ManifoldClassifier(const std::vector<std::string>& labels,
                                   ? Eigen::MatrixXf(dimensions_, 0)
                                   : NormalizeColumns(centroid.topRows(dimensions_)));
   }
+}
+
+double MeanOfNearest(std::vector<double>* distances, int k) {
+  VIDX_CHECK(!distances->empty()) << "no distances";
+  const int n = static_cast<int>(distances->size());
+  const int count = k > 0 ? std::min(k, n) : n;
+  if (count < n) std::nth_element(distances->begin(), distances->begin() + (count - 1), distances->end());
+  double sum = 0;
+  for (int i = 0; i < count; ++i) sum += (*distances)[i];
+  return sum / count;
 }
 
 std::vector<RankedLabel> ManifoldClassifier::Rank(const Eigen::MatrixXf& test,
@@ -188,17 +199,15 @@ std::vector<std::vector<RankedLabel>> ManifoldClassifier::RankKinds(
     }
   }
   if (references) {
-    std::vector<double> sum(num_labels, 0.0);
-    std::vector<int> count(num_labels, 0);
+    std::vector<std::vector<double>> per_label(num_labels);
     for (size_t r = 0; r < references_unit_.size(); ++r) {
       const int label = reference_labels_[r];
       const double d = ManifoldDistanceNormalized(test_for(label), references_unit_[r]);
       distance[0][label] = std::min(distance[0][label], d);  // MD: nearest reference.
-      sum[label] += d;
-      ++count[label];
+      per_label[label].push_back(d);
     }
     for (size_t label = 0; label < num_labels; ++label) {
-      if (count[label] > 0) distance[1][label] = sum[label] / count[label];  // MAD: mean.
+      if (!per_label[label].empty()) distance[1][label] = MeanOfNearest(&per_label[label], mad_nearest_);  // MAD.
     }
   }
   std::vector<std::vector<RankedLabel>> ranked(3);

@@ -65,6 +65,10 @@ std::vector<Eigen::MatrixXf> ComputeCentroidManifolds(
     const std::vector<ReferenceManifold>& references, int num_labels,
     CentroidMethod method = CentroidMethod::kTemporal);
 
+// The mean of the k smallest of `distances` (all when k <= 0 or k exceeds
+// their number), reordering them; MAD's distance to a label (§4.2.3.2).
+double MeanOfNearest(std::vector<double>* distances, int k);
+
 // Compares test manifolds to references. Holds unit-normalised copies of the
 // reference and centroid manifolds so that every query is matrix products.
 // Immutable after construction; Rank() may be called from several threads.
@@ -72,11 +76,12 @@ class ManifoldClassifier {
  public:
   // `dimensions` keeps the first that many rows (eigenvectors) of every
   // manifold; <= 0 keeps all. `directional[label]` marks labels whose
-  // references are unmirrored (see DirectionOptions); empty = none.
+  // references are unmirrored (see DirectionOptions); empty = none. MAD
+  // averages a label's `mad_nearest` nearest references (<= 0: all).
   ManifoldClassifier(const std::vector<std::string>& labels,
                      const std::vector<ReferenceManifold>& references,
                      const std::vector<Eigen::MatrixXf>& centroids, int dimensions = 0,
-                     const std::vector<bool>& directional = {});
+                     const std::vector<bool>& directional = {}, int mad_nearest = 0);
 
   // Every label that has references, nearest first (ties by label order).
   // The test manifold needs at least `dimensions` rows and one column.
@@ -103,6 +108,7 @@ class ManifoldClassifier {
   std::vector<Eigen::MatrixXf> centroids_unit_;
   std::vector<bool> directional_;
   int dimensions_ = 0;
+  int mad_nearest_ = 0;
 };
 
 }  // namespace vidx

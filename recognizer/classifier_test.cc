@@ -67,6 +67,44 @@ TEST(ClassifierTest, MdMadMdaRanking) {
   EXPECT_NEAR(md[0].distance, chord1 + chord1, 1e-4);
 }
 
+// MAD over a label's k nearest references: k = 1 is MD, k >= the number of
+// references (or 0) the thesis's MAD; in between, "b"'s outlier and nearest
+// regular arc.
+TEST(ClassifierTest, MadOfTheNearestReferences) {
+  const std::vector<std::string> labels = {"a", "b"};
+  const std::vector<ReferenceManifold> references = {
+      {0, "g1", "a1", Arc({0, 5, 10})},      {0, "g2", "a2", Arc({-5, 0, 5})},
+      {1, "g1", "b1", Arc({85, 90, 95})},    {1, "g2", "b2", Arc({88, 92})},
+      {1, "g3", "b-outlier", Arc({19, 21})},
+  };
+  const auto centroids = ComputeCentroidManifolds(references, 2);
+  const Eigen::MatrixXf test = Arc({18, 20, 22});
+  const ManifoldClassifier all(labels, references, centroids);
+  auto distance_of = [](const std::vector<RankedLabel>& ranked, const std::string& label) {
+    for (const RankedLabel& r : ranked) {
+      if (r.label == label) return r.distance;
+    }
+    return -1.0;
+  };
+  const auto md = all.Rank(test, ClassifierKind::kMinimumDistance);
+  const auto mad = all.Rank(test, ClassifierKind::kMinimumAverageDistance);
+  for (int k : {1, 2, 3, 10}) {
+    const ManifoldClassifier nearest(labels, references, centroids, 0, {}, k);
+    const auto ranked = nearest.Rank(test, ClassifierKind::kMinimumAverageDistance);
+    if (k == 1) {
+      EXPECT_NEAR(distance_of(ranked, "b"), distance_of(md, "b"), 1e-12);
+      EXPECT_EQ(ranked[0].label, "b");  // The outlier wins, as with MD.
+    } else if (k >= 3) {
+      EXPECT_NEAR(distance_of(ranked, "b"), distance_of(mad, "b"), 1e-12) << k;
+    }
+    EXPECT_NEAR(distance_of(ranked, "a"), k == 1 ? distance_of(md, "a") : distance_of(mad, "a"), 1e-12) << k;
+  }
+  std::vector<double> d = {4, 1, 3, 2};
+  EXPECT_DOUBLE_EQ(MeanOfNearest(&d, 2), 1.5);
+  EXPECT_DOUBLE_EQ(MeanOfNearest(&d, 0), 2.5);
+  EXPECT_DOUBLE_EQ(MeanOfNearest(&d, 9), 2.5);
+}
+
 TEST(ClassifierTest, ParsesNames) {
   EXPECT_EQ(*ParseClassifierName("mad"), ClassifierKind::kMinimumAverageDistance);
   EXPECT_FALSE(ParseClassifierName("knn").ok());

@@ -228,7 +228,7 @@ ClassifierKind PrimaryOf(const ActionModel& model) {
 ActionRecognizer::ActionRecognizer(ActionModel model, int dimensions)
     : model_(std::move(model)),
       classifier_(model_.labels, model_.references, model_.centroids, dimensions,
-                  DirectionalLabelFlags(model_)),
+                  DirectionalLabelFlags(model_), model_.options.classifier.mad_nearest),
       primary_(PrimaryOf(model_)) {}
 
 Classification ActionRecognizer::ClassifyManifold(const Eigen::MatrixXf& manifold,

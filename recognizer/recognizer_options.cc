@@ -63,6 +63,7 @@ Status ClassifierOptions::Validate() const {
     return Status::InvalidArgument(
         "classifier.mda_centroid must be temporal or aligned, got '" + mda_centroid + "'");
   }
+  VIDX_RETURN_IF_ERROR(CheckRange("classifier.mad_nearest", mad_nearest, 0, 1000000));
   return Status::Ok();
 }
 

@@ -109,10 +109,14 @@ struct EigenspaceOptions {
 struct ClassifierOptions {
   std::string method = "mda";  // Primary classifier: "md", "mad" or "mda" (§4.2.3.2).
   std::string mda_centroid = "temporal";  // MDA centroids: "temporal" (§4.2.3.2) or "aligned".
+  // MAD averages the distances to a label's this many nearest reference
+  // manifolds; 0 = all of them (the thesis's MAD; 1 would be MD).
+  int mad_nearest = 0;
 
   template <typename V>
   void VisitFields(V& v) {
     v.Field("method", method, "primary classifier: md (minimum distance), mad (minimum average distance), mda (minimum distance to average) (§4.2.3.2)");
+    v.Field("mad_nearest", mad_nearest, "MAD: mean distance to a label's this many nearest reference manifolds; 0 = all (§4.2.3.2)");
     v.Field("mda_centroid", mda_centroid, "MDA centroid points: temporal (temporally nearest points, §4.2.3.2, assumes aligned training clips) or aligned (nearest points to the class medoid's)");
   }
   Status Validate() const;

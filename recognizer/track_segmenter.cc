@@ -170,18 +170,18 @@ std::vector<RankedLabel> WindowClassifier::Rank(const std::vector<const FramePro
   // Per label: MD the nearest manifold, MAD the mean, MDA the centroid's (§4.2.3.2).
   const size_t num_labels = model_.labels.size();
   std::vector<double> best(num_labels, std::numeric_limits<double>::infinity());
-  std::vector<double> sum(num_labels, 0.0);
-  std::vector<int> count(num_labels, 0);
+  std::vector<std::vector<double>> per_label(num_labels);
   for (int k = 0; k < num_manifolds; ++k) {
     const int label = manifold_label_[k];
     best[label] = std::min(best[label], distance[k]);
-    sum[label] += distance[k];
-    ++count[label];
+    per_label[label].push_back(distance[k]);
   }
   std::vector<RankedLabel> ranked;
   for (size_t label = 0; label < num_labels; ++label) {
-    if (count[label] == 0) continue;
-    const double d = kind_ == ClassifierKind::kMinimumAverageDistance ? sum[label] / count[label] : best[label];
+    if (per_label[label].empty()) continue;
+    const double d = kind_ == ClassifierKind::kMinimumAverageDistance
+                         ? MeanOfNearest(&per_label[label], model_.options.classifier.mad_nearest)
+                         : best[label];
     ranked.push_back(RankedLabel{model_.labels[label], d});
   }
   std::stable_sort(ranked.begin(), ranked.end(),

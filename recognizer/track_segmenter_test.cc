@@ -73,7 +73,7 @@ LabelledClip Clip(const std::string& label, Motion motion, int direction, unsign
 }
 
 ActionModel TrainModel(const std::string& method, const std::string& directional = "",
-                       const std::string& channels = "motion") {
+                       const std::string& channels = "motion", int mad_nearest = 0) {
   std::vector<LabelledClip> clips;
   for (unsigned seed = 1; seed <= 6; ++seed) {
     clips.push_back(Clip("march", Motion::kMarch, seed % 2 ? 1 : -1, seed));
@@ -82,6 +82,7 @@ ActionModel TrainModel(const std::string& method, const std::string& directional
   RecognizerOptions options;
   options.eigenspace.eigenvectors = 10;
   options.classifier.method = method;
+  options.classifier.mad_nearest = mad_nearest;
   options.direction.directional_labels = directional;
   options.feature.channels = channels;
   options.feature.flow_height_px = 40;
@@ -92,12 +93,14 @@ ActionModel TrainModel(const std::string& method, const std::string& directional
 
 // The incremental window distances equal ActionRecognizer's on the same
 // feature images, for every classifier, with mirroring, with and without flow
-// channels (whose mirroring also swaps the +x and -x channels).
+// channels (whose mirroring also swaps the +x and -x channels), and for MAD
+// over the 2 nearest references ("mad2").
 TEST(WindowClassifierTest, MatchesActionRecognizer) {
   for (const std::string channels : {"motion", "motion+flow"}) {
-  for (const std::string method : {"md", "mad", "mda"}) {
+  for (const std::string method : {"md", "mad", "mda", "mad2"}) {
     for (const std::string directional : {"", "march"}) {
-      const ActionModel model = TrainModel(method, directional, channels);
+      const ActionModel model = method == "mad2" ? TrainModel("mad", directional, channels, 2)
+                                                 : TrainModel(method, directional, channels);
       ASSERT_EQ(model.eigenspace.mean.size(), model.options.FeatureDimension());
       const ActionRecognizer recognizer(model);
       const WindowClassifier windows(model);
