@@ -32,6 +32,8 @@ Status SegmenterOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("speed_gate", speed_gate, 0.0, 10.0));
   VIDX_RETURN_IF_ERROR(CheckRange("fast_speed_gate", fast_speed_gate, 0.0, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("fast_speed_floor_h_s", fast_speed_floor_h_s, 0.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("change_speed_h_s", change_speed_h_s, 0.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("change_window_s", change_window_s, 0.04, 60.0));
   return Status::Ok();
 }
 
@@ -210,9 +212,49 @@ double PeakEnergy(const Eigen::VectorXf& x, double share) {
 
 }  // namespace
 
+std::vector<int> KinematicChangePoints(const Track& track, const std::vector<double>& heights,
+                                       double window_s, double min_change_h_s) {
+  const std::vector<TrackPoint>& p = track.points;
+  const int n = static_cast<int>(p.size());
+  VIDX_CHECK(static_cast<int>(heights.size()) == n) << heights.size() << " heights for " << n << " points";
+  const double window_ms = 1000.0 * window_s;
+  // change[i]: |v_after - v_before| / h, each velocity of the box's bottom
+  // centre over up to window_s; 0 where either side spans less than 80% of it.
+  std::vector<double> change(n, 0.0);
+  int before = 0, after = 0;
+  for (int i = 0; i < n; ++i) {
+    while (p[i].timestamp_ms - p[before].timestamp_ms > window_ms) ++before;
+    after = std::max(after, i);
+    while (after + 1 < n && p[after + 1].timestamp_ms - p[i].timestamp_ms <= window_ms) ++after;
+    const double dt0 = (p[i].timestamp_ms - p[before].timestamp_ms) / 1000.0;
+    const double dt1 = (p[after].timestamp_ms - p[i].timestamp_ms) / 1000.0;
+    if (dt0 < 0.8 * window_s || dt1 < 0.8 * window_s || !(heights[i] > 0)) continue;
+    const double vx0 = (p[i].box.CenterX() - p[before].box.CenterX()) / dt0;
+    const double vy0 = (p[i].box.Bottom() - p[before].box.Bottom()) / dt0;
+    const double vx1 = (p[after].box.CenterX() - p[i].box.CenterX()) / dt1;
+    const double vy1 = (p[after].box.Bottom() - p[i].box.Bottom()) / dt1;
+    change[i] = std::hypot(vx1 - vx0, vy1 - vy0) / heights[i];
+  }
+  // Local maxima above the threshold, at least window_s apart (the first of equals).
+  std::vector<int> points;
+  for (int i = 0; i < n; ++i) {
+    if (change[i] < min_change_h_s) continue;
+    bool peak = true;
+    for (int j = i - 1; j >= 0 && p[i].timestamp_ms - p[j].timestamp_ms < window_ms && peak; --j) {
+      peak = change[j] < change[i];
+    }
+    for (int j = i + 1; j < n && p[j].timestamp_ms - p[i].timestamp_ms < window_ms && peak; ++j) {
+      peak = change[j] <= change[i];
+    }
+    if (peak) points.push_back(i);
+  }
+  return points;
+}
+
 struct TrackSegmenter::TrackState {
   const Track* track = nullptr;
   std::vector<double> heights;  // Feature box height per point, px.
+  std::vector<int> changes;     // Kinematic change points (point indices), ascending.
   size_t cursor = 0;            // Next point to look at.
   struct Entry {
     int point = 0;
@@ -259,6 +301,9 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
       }
       std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
       state->heights[i] = window[window.size() / 2];
+    }
+    if (options_.change_speed_h_s > 0) {
+      state->changes = KinematicChangePoints(track, state->heights, options_.change_window_s, options_.change_speed_h_s);
     }
     last_needed_frame_ = std::max(last_needed_frame_, track.LastFrame());
     starts_[track.FirstFrame()].push_back(state.get());
@@ -314,15 +359,28 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
   std::vector<BoxPx> boxes;
   double energy = 0, height = 0;
   const int first = static_cast<int>(t->ring.size()) - size;
+  const int last = static_cast<int>(t->ring.size()) - 1;
+  // The part of the window between the change points nearest its centre.
+  int from = first, to = last;
+  if (!t->changes.empty()) {
+    const int centre_point = t->ring[first + (size - 1) / 2].point;
+    auto next = std::upper_bound(t->changes.begin(), t->changes.end(), centre_point);
+    if (next != t->changes.begin() && *std::prev(next) > t->ring[first].point) {
+      while (t->ring[from].point < *std::prev(next)) ++from;
+    }
+    if (next != t->changes.end() && *next <= t->ring[last].point) {
+      while (t->ring[to].point >= *next) --to;
+    }
+  }
   std::vector<double> heights;
-  for (int i = first; i < static_cast<int>(t->ring.size()); ++i) {
+  for (int i = from; i <= to; ++i) {
     const TrackState::Entry& e = t->ring[i];
     frames.push_back(&e.projection);
     boxes.push_back(points[e.point].box);
     energy += e.projection.energy;
     heights.push_back(t->heights[e.point]);
   }
-  energy /= size;
+  energy /= static_cast<double>(frames.size());
   std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
   height = heights[heights.size() / 2];
 
@@ -340,8 +398,7 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
     const double travel_px = std::hypot(b.box.CenterX() - a.box.CenterX(), b.box.Bottom() - a.box.Bottom());
     return dt_s > 0 ? travel_px / height / dt_s : 0.0;
   };
-  const int last = static_cast<int>(t->ring.size()) - 1;
-  w.speed_h_s = speed(first, last);
+  w.speed_h_s = speed(from, to);
   // Standing is judged on the window's centre (the frames the window owns
   // in SegmentsFromWindows), not on its whole length: a 2-s halt between
   // walks has few windows that are still from end to end.

@@ -81,6 +81,13 @@ struct SegmenterOptions {
   double speed_gate = 0.5;         // A window slower than this times a label's slow training speed cannot be it; 0 = off.
   double fast_speed_gate = 2.0;    // A window faster than this times a label's fast training speed ...
   double fast_speed_floor_h_s = 0.2;  // ... and faster than this (person heights per s) cannot be it.
+  // Kinematic change points: where the box velocity over the next change_window_s
+  // differs from that over the last change_window_s by more than change_speed_h_s
+  // (person heights per s; a walker stopping, turning back or breaking into a
+  // run), at most one per change_window_s. A window is cut at the change points
+  // nearest its centre so that it sees one side only. 0 = off.
+  double change_speed_h_s = 0;
+  double change_window_s = 0.5;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -101,6 +108,8 @@ struct SegmenterOptions {
     v.Field("speed_gate", speed_gate, "a window moving slower than this times a label's slow (10th percentile) training speed cannot have that label; 0 = off");
     v.Field("fast_speed_gate", fast_speed_gate, "a window moving faster than this times a label's fast (90th percentile) training speed, and faster than fast_speed_floor_h_s, cannot have that label (a walker is not bowing); 0 = off");
     v.Field("fast_speed_floor_h_s", fast_speed_floor_h_s, "speed in person heights per s below which the fast speed gate never rules a label out");
+    v.Field("change_speed_h_s", change_speed_h_s, "a change of box velocity (person heights per s) between the change_window_s before and after a point above which the point is a kinematic change point; windows are cut at change points; 0 = off");
+    v.Field("change_window_s", change_window_s, "time on each side of a point over which the velocity change is measured, s; also the least time between change points");
   }
   Status Validate() const;
 };
@@ -217,6 +226,15 @@ class TrackSegmenter {
   std::map<int64_t, std::vector<WindowResult>> windows_;
   bool finished_ = false;
 };
+
+// Kinematic change points of a track (exposed for tests): the indices of the
+// points where the velocity of the box's bottom centre over the next
+// `window_s` differs from that over the last `window_s` by at least
+// `min_change_h_s` person heights per s (`heights`: per point, px), local
+// maxima at least `window_s` apart. Points within 80% of window_s of either
+// end of the track are never change points.
+std::vector<int> KinematicChangePoints(const Track& track, const std::vector<double>& heights,
+                                       double window_s, double min_change_h_s);
 
 // Labels and windows into segments (exposed for tests): window labels are
 // smoothed with hysteresis, each window owns the points between the

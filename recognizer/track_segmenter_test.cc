@@ -195,6 +195,35 @@ TEST(SegmentsFromWindowsTest, OwnershipHysteresisAndMinimumDuration) {
   EXPECT_LT(merged[1].start_frame, 40);  // "bow" went to run, the better neighbour.
 }
 
+// A walker at 0.5 heights/s who stops at 4 s, and at 7 s runs back at 1.5
+// heights/s: two change points, at the stop and at the start.
+TEST(KinematicChangePointsTest, StopsStartsAndTurns) {
+  const double fps = 25;
+  Track track;
+  std::vector<double> heights;
+  double x = 100;
+  for (int i = 0; i < 10 * 25; ++i) {
+    const double t = i / fps;
+    const double v = t < 4 ? 0.5 : t < 7 ? 0.0 : -1.5;  // Heights per s.
+    x += v * 40 / fps;
+    TrackPoint p;
+    p.frame_index = i;
+    p.timestamp_ms = 1000.0 * t;
+    p.box = BoxPx{x - 5, 50, 10, 40};
+    track.points.push_back(p);
+    heights.push_back(40);
+  }
+  const std::vector<int> changes = KinematicChangePoints(track, heights, 0.5, 0.3);
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_NEAR(changes[0], 100, 1);
+  EXPECT_NEAR(changes[1], 175, 1);
+  // A smaller change than the threshold is none; nor is steady walking.
+  EXPECT_EQ(KinematicChangePoints(track, heights, 0.5, 2.5).size(), 0u);
+  Track steady = track;
+  for (int i = 0; i < static_cast<int>(steady.points.size()); ++i) steady.points[i].box.x = 2.0 * i;
+  EXPECT_TRUE(KinematicChangePoints(steady, heights, 0.5, 0.3).empty());
+}
+
 TEST(SegmentsFromWindowsTest, EmptyAndSingleWindow) {
   const Track track = LinearTrack(8, 10);
   SegmenterOptions options;
@@ -260,6 +289,48 @@ TEST(TrackSegmenterTest, MarchThenStand) {
   const std::vector<ActionSegment> gated = slow.Finish();
   ASSERT_FALSE(gated.empty());
   for (const ActionSegment& s : gated) EXPECT_NE(s.label, "march");
+}
+
+// Windows are cut at kinematic change points: a window that straddles the
+// halt at frame 80 sees only the side of its centre, so its box speed is the
+// march's (centre before the halt) or about 0 (centre after it), where the
+// uncut window mixes both.
+TEST(TrackSegmenterTest, WindowsAreCutAtKinematicChanges) {
+  const ActionModel model = TrainModel("mda");
+  const WindowClassifier classifier(model);
+  Scene scene;
+  const double x = Draw(Motion::kMarch, 1, 80, 15, 5, &scene);
+  Draw(Motion::kStill, 0, 70, x, 6, &scene);
+  const double fps = 25;
+  const std::vector<Track> tracks = {TrackOf(scene, fps, 3)};
+  SegmenterOptions options;
+  options.reject_distance = 4;
+  SegmenterOptions cutting = options;
+  cutting.change_speed_h_s = 0.3;
+  TrackSegmenter whole(classifier, options, tracks, fps), cut(classifier, cutting, tracks, fps);
+  for (size_t i = 0; i < scene.frames.size(); ++i) {
+    whole.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+    cut.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+  }
+  whole.Finish();
+  cut.Finish();
+  const auto& a = whole.windows().at(3);
+  const auto& b = cut.windows().at(3);
+  ASSERT_EQ(a.size(), b.size());
+  int straddling = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].first_frame, b[i].first_frame);  // Windows keep their nominal extent.
+    const double centre = 0.5 * (a[i].first_frame + a[i].last_frame);
+    if (a[i].first_frame > 74 || a[i].last_frame < 86 || std::abs(centre - 80) < 4) continue;
+    ++straddling;
+    if (centre > 80) {
+      EXPECT_LT(b[i].speed_h_s, 0.05) << i;
+      EXPECT_GT(a[i].speed_h_s, 0.1) << i;
+    } else {
+      EXPECT_GT(b[i].speed_h_s, a[i].speed_h_s + 0.05) << i;
+    }
+  }
+  EXPECT_GE(straddling, 3);
 }
 
 // A person stands still for 2 s, then waves in place for 4 s: a waving arm
