@@ -7,8 +7,10 @@
 // `stride_s` seconds is classified against the model's manifolds (4.10). A
 // window is `standing` when the person neither moves nor shows motion, and
 // `unknown` when its nearest class is too far (rejection) or too close to the
-// runner-up (ambiguity). Consecutive windows of one label merge into a
-// segment, with hysteresis against flicker and a minimum duration.
+// runner-up (ambiguity). A window that spans a kinematic change point (a
+// sudden change of the box velocity: a stop, a turn, a break into a run) is
+// classified on the side of its centre only. Consecutive windows of one label
+// merge into a segment, with hysteresis against flicker and a minimum duration.
 //
 // Incremental distances. Magnitude normalisation (§4.2.1) divides a window's
 // feature images x_t by s = sqrt(sum_t |x_t|^2 / T), and a point is
@@ -74,7 +76,10 @@ struct SegmenterOptions {
   double standing_speed_h_s = 0.15;
   double standing_energy = 0.006;
   double standing_peak_share = 0.03;
-  double standing_peak_energy = 0.02;
+  // 0.01: over the four composite sets 0.008 / 0.010 / 0.012 / 0.015 / 0.020
+  // gave F1 0.797 / 0.799 / 0.797 / 0.786 / 0.781 (held bows and raised
+  // arms were called standing at 0.02; docs/RESULTS.md).
+  double standing_peak_energy = 0.01;
   double standing_window_s = 0.8;
   double height_window_s = 1.0;    // The feature box height is the median box height over this centred window, s.
   double max_fps_ratio = 1.5;      // Footage faster than this times the model's fps is sampled down.
@@ -85,8 +90,10 @@ struct SegmenterOptions {
   // differs from that over the last change_window_s by more than change_speed_h_s
   // (person heights per s; a walker stopping, turning back or breaking into a
   // run), at most one per change_window_s. A window is cut at the change points
-  // nearest its centre so that it sees one side only. 0 = off.
-  double change_speed_h_s = 0;
+  // nearest its centre so that it sees one side only. 0 = off. Over the four
+  // composite sets (docs/RESULTS.md) 0.3 / 0.5 / 0.8 / 1.0 / 1.3 gave segment
+  // F1 0.752 / 0.767 / 0.781 / 0.775 / 0.764 against 0.766 without cuts.
+  double change_speed_h_s = 0.8;
   double change_window_s = 0.5;
 
   template <typename V>

@@ -249,14 +249,20 @@ Track TrackOf(const Scene& scene, double fps, int64_t id) {
   return track;
 }
 
+// 80 frames of a march to the right, then 70 of standing still there.
+Scene MarchThenStill() {
+  Scene scene;
+  const double x = Draw(Motion::kMarch, 1, 80, 15, 5, &scene);
+  Draw(Motion::kStill, 0, 70, x, 6, &scene);
+  return scene;
+}
+
 // A person marches for 3.2 s, then stands still for 2.8 s: the segmenter
 // finds march then standing, with the boundary near the change.
 TEST(TrackSegmenterTest, MarchThenStand) {
   const ActionModel model = TrainModel("mda");
   const WindowClassifier classifier(model);
-  Scene scene;
-  const double x = Draw(Motion::kMarch, 1, 80, 15, 5, &scene);
-  Draw(Motion::kStill, 0, 70, x, 6, &scene);
+  const Scene scene = MarchThenStill();
   const double fps = 25;  // As the training clips.
   const Track track = TrackOf(scene, fps, 3);
   SegmenterOptions options;
@@ -298,13 +304,12 @@ TEST(TrackSegmenterTest, MarchThenStand) {
 TEST(TrackSegmenterTest, WindowsAreCutAtKinematicChanges) {
   const ActionModel model = TrainModel("mda");
   const WindowClassifier classifier(model);
-  Scene scene;
-  const double x = Draw(Motion::kMarch, 1, 80, 15, 5, &scene);
-  Draw(Motion::kStill, 0, 70, x, 6, &scene);
+  const Scene scene = MarchThenStill();
   const double fps = 25;
   const std::vector<Track> tracks = {TrackOf(scene, fps, 3)};
   SegmenterOptions options;
   options.reject_distance = 4;
+  options.change_speed_h_s = 0;  // Uncut.
   SegmenterOptions cutting = options;
   cutting.change_speed_h_s = 0.3;
   TrackSegmenter whole(classifier, options, tracks, fps), cut(classifier, cutting, tracks, fps);

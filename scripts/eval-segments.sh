@@ -52,7 +52,9 @@ model="$work/eval.vidxmodel"
 # scripts/eval-segments-seeds.sh) F1 0.682 against MDA's 0.639 (2026-12-14).
 # Flow channels beside |M - I| (--recognizer.feature.channels motion+flow,
 # the person scaled to 96 px for the flow): 0.746 against 0.682 (2026-12-14).
-train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.feature.channels motion+flow}"
+# MAD over each label's 8 nearest references (--recognizer.classifier.mad_nearest
+# 8): 0.766 against 0.746 with all of them (k = 4 / 12 / 16: 0.733 / 0.763 / 0.763).
+train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow}"
 if [ -z "${RESCORE:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
     $train_args -o "$model" --no-db >"$work/train.log" 2>&1

@@ -54,11 +54,12 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
 
   const std::string model = dir.File("eval.vidxmodel");
   // The training of scripts/eval-segments.sh: two appearances per take,
-  // camera 10 degrees above the side view, classifier MAD, flow channels.
+  // camera 10 degrees above the side view, classifier MAD over each label's 8
+  // nearest references, flow channels.
   CliResult r = RunVidx({"train", mocap, "--mocap.labels", kLabels, "--mocap.fps", "25", "--mocap.exclude_files",
                          exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10",
-                         "--recognizer.classifier.method", "mad", "--recognizer.feature.channels", "motion+flow",
-                         "-o", model, "--no-db"});
+                         "--recognizer.classifier.method", "mad", "--recognizer.classifier.mad_nearest", "8",
+                         "--recognizer.feature.channels", "motion+flow", "-o", model, "--no-db"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string db = dir.File("index.db");
   index_args.insert(index_args.end(), {"--db", db, "--camera", camera, "--model", model, "-q", "--no-progress"});
@@ -80,10 +81,12 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   }
   ASSERT_EQ(gt, 51);  // 10 + 13 + 14 + 14 ground-truth segments.
   const double f1 = 2.0 * tp / (gt + pred);
-  // 0.796 (41 of 51 found, 52 predicted) at the defaults (2026-12-14: MAD, flow
-  // channels, gestures chosen by their visible motion; 0.762 without flow);
-  // a regression loses more than 0.03.
-  EXPECT_GE(f1, 0.766) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
+  // 0.876 (46 of 51 found, 54 predicted) at the defaults (2026-12-14: MAD over
+  // the 8 nearest references, flow channels, windows cut at kinematic change
+  // points, standing below a peak energy of 0.01; 0.796 with MAD over all
+  // references, uncut windows and 0.02; 0.762 without flow); a regression
+  // loses more than 0.03.
+  EXPECT_GE(f1, 0.846) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
   RecordProperty("segment_f1", std::to_string(f1));
   std::printf("composite segment F1 %.3f (tp %lld, gt %lld, predicted %lld)\n", f1, static_cast<long long>(tp),
               static_cast<long long>(gt), static_cast<long long>(pred));

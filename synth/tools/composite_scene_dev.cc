@@ -54,6 +54,18 @@ int main(int argc, char** argv) {
     const std::string folder = names[i].empty() ? out : (std::filesystem::path(out) / names[i]).string();
     const auto start = std::chrono::steady_clock::now();
     auto scene = vidx::RenderCompositeSceneToFolder(scenes[i], *plate, mocap_root, folder);
+    // A set's scene whose randomly chosen takes do not fit the plan (a fast
+    // run takes a person out of view and back) is drawn again with another
+    // scene seed, at most kRedraws times, so that every set seed gives a set.
+    constexpr int kRedraws = 5;
+    for (int redraw = 1; set && redraw <= kRedraws && !scene.ok() &&
+                         scene.status().code() == vidx::Status::Code::kInvalidArgument;
+         ++redraw) {
+      std::printf("%s: %s; drawing the takes again (scene seed %llu)\n", folder.c_str(),
+                  scene.status().message().c_str(), static_cast<unsigned long long>(scenes[i].seed + 100000));
+      scenes[i].seed += 100000;
+      scene = vidx::RenderCompositeSceneToFolder(scenes[i], *plate, mocap_root, folder);
+    }
     if (!scene.ok()) {
       std::fprintf(stderr, "%s: %s\n", folder.c_str(), scene.status().ToString().c_str());
       failures++;
