@@ -171,19 +171,18 @@ std::vector<RankedLabel> WindowClassifier::Rank(const std::vector<const FramePro
   }
   // Per label: MD the nearest manifold, MAD the mean, MDA the centroid's (§4.2.3.2).
   const size_t num_labels = model_.labels.size();
+  const bool average = kind_ == ClassifierKind::kMinimumAverageDistance;
   std::vector<double> best(num_labels, std::numeric_limits<double>::infinity());
-  std::vector<std::vector<double>> per_label(num_labels);
+  std::vector<std::vector<double>> per_label(average ? num_labels : 0);
   for (int k = 0; k < num_manifolds; ++k) {
     const int label = manifold_label_[k];
     best[label] = std::min(best[label], distance[k]);
-    per_label[label].push_back(distance[k]);
+    if (average) per_label[label].push_back(distance[k]);
   }
   std::vector<RankedLabel> ranked;
   for (size_t label = 0; label < num_labels; ++label) {
-    if (per_label[label].empty()) continue;
-    const double d = kind_ == ClassifierKind::kMinimumAverageDistance
-                         ? MeanOfNearest(&per_label[label], model_.options.classifier.mad_nearest)
-                         : best[label];
+    if (best[label] == std::numeric_limits<double>::infinity()) continue;  // No manifold of this label.
+    const double d = average ? MeanOfNearest(&per_label[label], model_.options.classifier.mad_nearest) : best[label];
     ranked.push_back(RankedLabel{model_.labels[label], d});
   }
   std::stable_sort(ranked.begin(), ranked.end(),
@@ -312,6 +311,15 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
 }
 
 TrackSegmenter::~TrackSegmenter() = default;
+
+std::map<int64_t, std::vector<int64_t>> TrackSegmenter::change_frames() const {
+  std::map<int64_t, std::vector<int64_t>> frames;
+  for (const auto& t : tracks_) {
+    std::vector<int64_t>& out = frames[t->track->local_id];
+    for (int point : t->changes) out.push_back(t->track->points[point].frame_index);
+  }
+  return frames;
+}
 
 void TrackSegmenter::AddFrame(const cv::Mat& frame, int64_t frame_index) {
   VIDX_CHECK(!finished_) << "AddFrame after Finish";

@@ -87,7 +87,7 @@ struct SegmenterOptions {
   double fast_speed_gate = 2.0;    // A window faster than this times a label's fast training speed ...
   double fast_speed_floor_h_s = 0.2;  // ... and faster than this (person heights per s) cannot be it.
   // Kinematic change points: where the box velocity over the next change_window_s
-  // differs from that over the last change_window_s by more than change_speed_h_s
+  // differs from that over the last change_window_s by at least change_speed_h_s
   // (person heights per s; a walker stopping, turning back or breaking into a
   // run), at most one per change_window_s. A window is cut at the change points
   // nearest its centre so that it sees one side only. 0 = off. Over the four
@@ -210,6 +210,9 @@ class TrackSegmenter {
   std::vector<ActionSegment> Finish();
   // The windows of every track, after Finish (for inspection and tests).
   const std::map<int64_t, std::vector<WindowResult>>& windows() const { return windows_; }
+  // The frame indices of every track's kinematic change points (known from
+  // construction; empty when change_speed_h_s is 0), for inspection.
+  std::map<int64_t, std::vector<int64_t>> change_frames() const;
 
  private:
   struct TrackState;

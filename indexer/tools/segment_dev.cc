@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   app.add_option("video_id", video_id)->required();
   app.add_option("model", model_path)->required();
   app.add_flag("--csv", csv);
+  bool change_points = false;
+  app.add_flag("--change-points", change_points, "print each track's kinematic change points (track,frame) and stop");
   app.add_option("--dump", dump, "write a PNG mosaic of the feature images of --track to this file");
   app.add_option("--track", dump_track);
   ForEachOption(options, [&](const std::string& name, auto& value, const char* doc) {
@@ -62,6 +64,13 @@ int main(int argc, char** argv) {
   auto source = VideoSource::Open(path);
   if (!source.ok()) { std::cerr << source.status().ToString() << "\n"; return 1; }
   TrackSegmenter segmenter(classifier, options, tracks, fps);
+  if (change_points) {  // Known from the tracks alone: no decoding.
+    std::cout << "track,frame\n";
+    for (const auto& [track, frames] : segmenter.change_frames()) {
+      for (int64_t f : frames) std::cout << track << "," << f << "\n";
+    }
+    return 0;
+  }
   DecodedFrame frame;
   FeatureImageExtractor extractor(model->options.feature);
   const Track* dumped = nullptr;
