@@ -34,6 +34,10 @@ Status SegmenterOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("fast_speed_floor_h_s", fast_speed_floor_h_s, 0.0, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("change_speed_h_s", change_speed_h_s, 0.0, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("change_window_s", change_window_s, 0.04, 60.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("still_speed_h_s", still_speed_h_s, 0.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("still_min_s", still_min_s, 0.0, 3600.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("still_max_s", still_max_s, std::max(0.1, still_min_s), 3600.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("still_standing_share", still_standing_share, 0.0, 1.0));
   return Status::Ok();
 }
 
@@ -250,10 +254,53 @@ std::vector<int> KinematicChangePoints(const Track& track, const std::vector<dou
   return points;
 }
 
+std::vector<StillSpan> FindStillSpans(const Track& track, const std::vector<double>& heights,
+                                      double speed_window_s, double max_speed_h_s, double min_s, double max_s) {
+  const std::vector<TrackPoint>& p = track.points;
+  const int n = static_cast<int>(p.size());
+  VIDX_CHECK(static_cast<int>(heights.size()) == n) << heights.size() << " heights for " << n << " points";
+  VIDX_CHECK(max_s > 0) << "max_s must be > 0";
+  std::vector<StillSpan> spans;
+  if (max_speed_h_s <= 0 || n < 2) return spans;
+  const double half_ms = 500.0 * speed_window_s;
+  // still[i]: the box speed between the points half a window before and after i.
+  std::vector<bool> still(n, false);
+  int before = 0, after = 0;
+  for (int i = 0; i < n; ++i) {
+    while (p[i].timestamp_ms - p[before].timestamp_ms > half_ms) ++before;
+    after = std::max(after, i);
+    while (after + 1 < n && p[after + 1].timestamp_ms - p[i].timestamp_ms <= half_ms) ++after;
+    const double dt_s = (p[after].timestamp_ms - p[before].timestamp_ms) / 1000.0;
+    if (!(dt_s > 0) || !(heights[i] > 0)) continue;
+    const double travel_px = std::hypot(p[after].box.CenterX() - p[before].box.CenterX(),
+                                        p[after].box.Bottom() - p[before].box.Bottom());
+    still[i] = travel_px / heights[i] / dt_s < max_speed_h_s;
+  }
+  for (int a = 0; a < n;) {
+    if (!still[a]) {
+      ++a;
+      continue;
+    }
+    int b = a;
+    while (b + 1 < n && still[b + 1]) ++b;
+    const double duration_s = (p[b].timestamp_ms - p[a].timestamp_ms) / 1000.0;
+    if (duration_s >= min_s) {
+      const int parts = std::max(1, static_cast<int>(std::ceil(duration_s / max_s - 1e-9)));
+      const int count = b - a + 1;
+      for (int k = 0; k < parts; ++k) {
+        spans.push_back(StillSpan{a + k * count / parts, a + (k + 1) * count / parts - 1});
+      }
+    }
+    a = b + 1;
+  }
+  return spans;
+}
+
 struct TrackSegmenter::TrackState {
   const Track* track = nullptr;
   std::vector<double> heights;  // Feature box height per point, px.
   std::vector<int> changes;     // Kinematic change points (point indices), ascending.
+  std::vector<StillSpan> spans;  // Still spans, ascending.
   size_t cursor = 0;            // Next point to look at.
   struct Entry {
     int point = 0;
@@ -304,6 +351,8 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
     if (options_.change_speed_h_s > 0) {
       state->changes = KinematicChangePoints(track, state->heights, options_.change_window_s, options_.change_speed_h_s);
     }
+    state->spans = FindStillSpans(track, state->heights, options_.standing_window_s, options_.still_speed_h_s,
+                                  options_.still_min_s, options_.still_max_s);
     last_needed_frame_ = std::max(last_needed_frame_, track.LastFrame());
     starts_[track.FirstFrame()].push_back(state.get());
     tracks_.push_back(std::move(state));
@@ -484,6 +533,7 @@ std::vector<ActionSegment> TrackSegmenter::Finish() {
   std::sort(ordered.begin(), ordered.end(),
             [](const TrackState* a, const TrackState* b) { return a->track->local_id < b->track->local_id; });
   for (TrackState* t : ordered) {
+    LabelStillSpans(*t->track, t->spans, options_, &t->windows);
     std::vector<ActionSegment> s = SegmentsFromWindows(*t->track, t->windows, options_);
     segments.insert(segments.end(), s.begin(), s.end());
     windows_[t->track->local_id] = std::move(t->windows);
@@ -493,6 +543,94 @@ std::vector<ActionSegment> TrackSegmenter::Finish() {
 
 // ---------------------------------------------------------------------------
 // Windows -> segments
+
+namespace {
+
+// LabelStillSpans on the windows [begin, end) of one still span.
+void LabelStillWindows(const Track& track, const SegmenterOptions& options, size_t begin, size_t end,
+                       std::vector<WindowResult>* windows) {
+  std::vector<WindowResult>& w = *windows;
+  if (begin >= end) return;
+  auto centre_ms = [&](size_t k) {
+    const int point = std::clamp((w[k].first_point + w[k].last_point) / 2, 0, static_cast<int>(track.points.size()) - 1);
+    return track.points[point].timestamp_ms;
+  };
+  // The time windows [a, b) own, as in SegmentsFromWindows: up to the
+  // midpoints with their neighbours, from the track's start or to its end.
+  auto owned_ms = [&](size_t a, size_t b) {
+    if (a >= b) return 0.0;
+    const double from = a == 0 ? track.points.front().timestamp_ms : 0.5 * (centre_ms(a - 1) + centre_ms(a));
+    const double to = b == w.size() ? track.points.back().timestamp_ms : 0.5 * (centre_ms(b - 1) + centre_ms(b));
+    return to - from;
+  };
+  const double min_ms = 1000.0 * options.still_min_s;
+  if (owned_ms(begin, end) < min_ms) return;  // Too short to be judged as a whole.
+  // A long run of standing windows beside a long part that is not (a person
+  // who stands, then waves) is two actions: the run stays standing and each
+  // side is judged on its own.
+  size_t run_begin = begin, run_end = begin;
+  for (size_t k = begin; k < end;) {
+    if (w[k].label != kStandingLabel) {
+      ++k;
+      continue;
+    }
+    size_t e = k;
+    while (e < end && w[e].label == kStandingLabel) ++e;
+    if (e - k > run_end - run_begin) run_begin = k, run_end = e;
+    k = e;
+  }
+  if (owned_ms(run_begin, run_end) >= min_ms &&
+      (owned_ms(begin, run_begin) >= min_ms || owned_ms(run_end, end) >= min_ms)) {
+    LabelStillWindows(track, options, begin, run_begin, windows);
+    LabelStillWindows(track, options, run_end, end, windows);
+    return;
+  }
+  int standing = 0;
+  std::map<std::string, std::pair<int, double>> votes;  // Label -> (windows, sum of scores).
+  for (size_t k = begin; k < end; ++k) {
+    if (w[k].label == kStandingLabel) {
+      ++standing;
+    } else {
+      auto& v = votes[w[k].label];
+      ++v.first;
+      v.second += w[k].score;
+    }
+  }
+  const int count = static_cast<int>(end - begin);
+  std::string label = kStandingLabel;
+  int agree = standing;
+  if (standing < options.still_standing_share * count) {
+    std::pair<int, double> best{-1, 0.0};
+    for (const auto& [l, v] : votes) {
+      if (v.first > best.first || (v.first == best.first && v.second > best.second)) {
+        best = v;
+        label = l;
+      }
+    }
+    agree = best.first;
+  }
+  // The span's windows agree now; their score is the share that did before.
+  for (size_t k = begin; k < end; ++k) {
+    w[k].label = label;
+    w[k].score = static_cast<double>(agree) / count;
+  }
+}
+
+}  // namespace
+
+void LabelStillSpans(const Track& track, const std::vector<StillSpan>& spans, const SegmenterOptions& options,
+                     std::vector<WindowResult>* windows) {
+  std::vector<WindowResult>& w = *windows;
+  auto centre = [&](size_t k) { return (w[k].first_point + w[k].last_point) / 2; };
+  size_t begin = 0;
+  for (const StillSpan& span : spans) {
+    while (begin < w.size() && centre(begin) < span.first_point) ++begin;
+    size_t end = begin;
+    while (end < w.size() && centre(end) <= span.last_point) ++end;
+    LabelStillWindows(track, options, begin, end, windows);
+    begin = end;
+  }
+}
 
 std::vector<ActionSegment> SegmentsFromWindows(const Track& track, const std::vector<WindowResult>& windows,
                                                const SegmenterOptions& options) {

@@ -95,6 +95,21 @@ struct SegmenterOptions {
   // F1 0.752 / 0.767 / 0.781 / 0.775 / 0.764 against 0.766 without cuts.
   double change_speed_h_s = 0.8;
   double change_window_s = 0.5;
+  // Still spans: where the box moves slower than still_speed_h_s (person
+  // heights per s, over a centred standing_window_s) for at least still_min_s,
+  // the person does one thing, and every window of the span takes the
+  // span's label: `standing` when at least still_standing_share of its
+  // windows are, else the commonest label of its other windows. A 1.5-s
+  // window sees part of a gesture (a bow's bend, its held pose, its rise; a
+  // wave's first raise of the arms); the span sees all of it. Spans longer
+  // than still_max_s are cut into equal parts. 0 = off. With 0.2 and share
+  // 0.3, composite F1 is 0.819 on the development sets 13-16 (0.784 without
+  // still spans) and 0.789 on the held-out sets 5-12 (0.754); docs/RESULTS.md
+  // has the sweeps.
+  double still_speed_h_s = 0.2;
+  double still_min_s = 1.0;
+  double still_max_s = 8.0;
+  double still_standing_share = 0.3;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -117,6 +132,10 @@ struct SegmenterOptions {
     v.Field("fast_speed_floor_h_s", fast_speed_floor_h_s, "speed in person heights per s below which the fast speed gate never rules a label out");
     v.Field("change_speed_h_s", change_speed_h_s, "a change of box velocity (person heights per s) between the change_window_s before and after a point above which the point is a kinematic change point; windows are cut at change points; 0 = off");
     v.Field("change_window_s", change_window_s, "time on each side of a point over which the velocity change is measured, s; also the least time between change points");
+    v.Field("still_speed_h_s", still_speed_h_s, "where the box moves slower than this (person heights per s) for at least still_min_s, all windows of the still span take its commonest label; 0 = off");
+    v.Field("still_min_s", still_min_s, "shortest still span labelled as a whole, s");
+    v.Field("still_max_s", still_max_s, "longer still spans are cut into equal parts of at most this, s");
+    v.Field("still_standing_share", still_standing_share, "a still span is standing when at least this share of its windows are standing, [0, 1]");
   }
   Status Validate() const;
 };
@@ -245,6 +264,33 @@ class TrackSegmenter {
 // end of the track are never change points.
 std::vector<int> KinematicChangePoints(const Track& track, const std::vector<double>& heights,
                                        double window_s, double min_change_h_s);
+
+// A still span of a track: its points first_point..last_point, inclusive.
+struct StillSpan {
+  int first_point = 0;
+  int last_point = 0;
+};
+
+// The still spans of a track (exposed for tests): maximal runs of points
+// whose box (bottom centre) moves slower than max_speed_h_s person heights
+// per s (`heights`: per point, px) over a centred window of speed_window_s,
+// lasting at least min_s; runs longer than max_s are cut into the fewest
+// equal parts of at most max_s. None when max_speed_h_s is 0.
+std::vector<StillSpan> FindStillSpans(const Track& track, const std::vector<double>& heights,
+                                      double speed_window_s, double max_speed_h_s, double min_s, double max_s);
+
+// Relabels the windows whose centre point lies in a still span (exposed for
+// tests; window centre times from `track`): all `standing` when at least
+// still_standing_share of them are standing, else all the commonest label of
+// the others (ties: the higher mean score); each window's score becomes the
+// share of the span's windows that had that label. A run of standing windows
+// that owns at least still_min_s beside a part of at least still_min_s that
+// is not (a person who stands, then waves) splits the span: the run stays
+// standing and each side is judged alone. Windows that own less than
+// still_min_s in all (as in SegmentsFromWindows: up to the midpoints with
+// their neighbours) are left as they are. Windows are in time order.
+void LabelStillSpans(const Track& track, const std::vector<StillSpan>& spans, const SegmenterOptions& options,
+                     std::vector<WindowResult>* windows);
 
 // Labels and windows into segments (exposed for tests): window labels are
 // smoothed with hysteresis, each window owns the points between the

@@ -224,6 +224,97 @@ TEST(KinematicChangePointsTest, StopsStartsAndTurns) {
   EXPECT_TRUE(KinematicChangePoints(steady, heights, 0.5, 0.3).empty());
 }
 
+// A walker (0.5 heights/s, 10 fps) who halts from 3 s to 6 s and for 0.5 s
+// at 8 s: one still span, over the halt to within half the speed window;
+// the short halt is none; a longer span is cut into equal parts.
+TEST(FindStillSpansTest, HaltsLongEnough) {
+  Track track;
+  std::vector<double> heights;
+  double x = 0;
+  for (int i = 0; i < 100; ++i) {
+    const double t = i / 10.0;
+    const bool halted = (t >= 3 && t < 6) || (t >= 8 && t < 8.5);
+    if (!halted) x += 0.5 * 40 / 10.0;
+    TrackPoint p;
+    p.frame_index = i;
+    p.timestamp_ms = 1000.0 * t;
+    p.box = BoxPx{x, 10, 20, 40};
+    track.points.push_back(p);
+    heights.push_back(40);
+  }
+  std::vector<StillSpan> spans = FindStillSpans(track, heights, 0.8, 0.2, 1.0, 8.0);
+  ASSERT_EQ(spans.size(), 1u);
+  // Within 0.4 s of the halt, at least 60% of the centred 0.8 s is travel.
+  EXPECT_NEAR(spans[0].first_point, 30, 3);
+  EXPECT_NEAR(spans[0].last_point, 60, 3);
+  // 0.5 s halts count with a shorter minimum.
+  EXPECT_EQ(FindStillSpans(track, heights, 0.8, 0.2, 0.05, 8.0).size(), 2u);
+  // At most 1.2 s each: the ~2.6-s span in three equal parts, end to end.
+  const std::vector<StillSpan> parts = FindStillSpans(track, heights, 0.8, 0.2, 1.0, 1.2);
+  ASSERT_EQ(parts.size(), 3u);
+  EXPECT_EQ(parts[0].first_point, spans[0].first_point);
+  EXPECT_EQ(parts[2].last_point, spans[0].last_point);
+  for (int k = 0; k < 2; ++k) EXPECT_EQ(parts[k].last_point + 1, parts[k + 1].first_point);
+  EXPECT_LE(std::abs((parts[0].last_point - parts[0].first_point) - (parts[2].last_point - parts[2].first_point)), 1);
+  // Off, or too fast to be still.
+  EXPECT_TRUE(FindStillSpans(track, heights, 0.8, 0.0, 1.0, 8.0).empty());
+  for (TrackPoint& p : track.points) p.box.x = 2.0 * p.frame_index;  // Steady travel, 0.5 heights/s.
+  EXPECT_TRUE(FindStillSpans(track, heights, 0.8, 0.2, 1.0, 8.0).empty());
+}
+
+// Windows whose centre lies in a still span take its label: the commonest
+// of its non-standing windows (a bow seen as bow, raise and standing in
+// turn), or standing when enough of them are; windows outside keep theirs;
+// a long run of standing windows beside a long other part splits the span.
+TEST(LabelStillSpansTest, CommonestLabelOrStanding) {
+  const Track track = LinearTrack(100, 10);  // Window centres 0.5 s apart.
+  SegmenterOptions options;
+  options.still_standing_share = 0.4;
+  options.still_min_s = 1.5;  // No run of standing windows below is long enough to split a span.
+  // Windows of 15 points every 5 points; centres 7, 12, ..., 92.
+  const std::vector<std::string> labels = {"walk", "walk", "bow",      "raise",    "standing", "standing",
+                                           "bow",  "bow",  "wave",     "walk",     "walk",     "standing",
+                                           "standing", "standing", "wave", "walk", "walk", "walk"};
+  std::vector<WindowResult> windows;
+  for (int i = 0; i < 18; ++i) windows.push_back(Window(5 * i, 5 * i + 14, labels[i], 0.1 * (i % 3)));
+  // Span 1 holds the windows centred 17-42 (bow, raise, standing x2, bow, bow):
+  // 2 of 6 standing (< 40%), bow 3 of the other 4. Span 2 holds those
+  // centred 57-77 (walk, standing x3, wave): 3 of 5 standing.
+  const std::vector<StillSpan> spans = {{15, 44}, {55, 79}};
+  LabelStillSpans(track, spans, options, &windows);
+  const std::vector<std::string> expected = {"walk",     "walk",     "bow",      "bow",      "bow",  "bow",
+                                             "bow",      "bow",      "wave",     "walk",     "standing", "standing",
+                                             "standing", "standing", "standing", "walk",     "walk",     "walk"};
+  for (int i = 0; i < 18; ++i) EXPECT_EQ(windows[i].label, expected[i]) << i;
+  // Their score is the share of the span that agreed: bow 3 of 6, standing 3 of 5.
+  EXPECT_NEAR(windows[4].score, 0.5, 1e-12);
+  EXPECT_NEAR(windows[12].score, 0.6, 1e-12);
+  EXPECT_NEAR(windows[9].score, 0.0, 1e-12);  // Outside: its own.
+  // A higher standing share: span 1 is not standing either way, span 2 is
+  // now its commonest other label: walk and wave have one window each, and
+  // wave's scores higher (0.2 against 0.1).
+  windows.clear();
+  for (int i = 0; i < 18; ++i) windows.push_back(Window(5 * i, 5 * i + 14, labels[i], 0.1 * (i % 3)));
+  options.still_standing_share = 0.7;
+  LabelStillSpans(track, spans, options, &windows);
+  for (int i = 10; i <= 14; ++i) EXPECT_EQ(windows[i].label, "wave") << i;
+  EXPECT_EQ(windows[3].label, "bow");
+  EXPECT_EQ(windows[9].label, "walk");
+
+  // A person who stands for 3.5 s, then waves: 6 of 18 standing windows are
+  // fewer than 40%, but they own 3.45 s (from the track's start to the
+  // midpoint of centres 32 and 37), so the span splits there.
+  windows.clear();
+  for (int i = 0; i < 18; ++i) windows.push_back(Window(5 * i, 5 * i + 14, i < 6 ? "standing" : "wave"));
+  options.still_standing_share = 0.4;
+  options.still_min_s = 1.0;
+  LabelStillSpans(track, {{0, 99}}, options, &windows);
+  for (int i = 0; i < 18; ++i) EXPECT_EQ(windows[i].label, i < 6 ? "standing" : "wave") << i;
+  options.still_min_s = 4.0;  // Now the run is too short to split: all wave.
+  LabelStillSpans(track, {{0, 99}}, options, &windows);
+  for (int i = 0; i < 18; ++i) EXPECT_EQ(windows[i].label, "wave") << i;
+}
+
 TEST(SegmentsFromWindowsTest, EmptyAndSingleWindow) {
   const Track track = LinearTrack(8, 10);
   SegmenterOptions options;
