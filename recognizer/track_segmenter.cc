@@ -114,21 +114,38 @@ double WindowClassifier::FastSpeed(const std::string& label) const {
   return it == fast_speed_.end() ? -1.0 : it->second;
 }
 
-WindowClassifier::FrameProjection WindowClassifier::ProjectFrame(const Eigen::VectorXf& x) const {
+WindowClassifier::FrameProjection WindowClassifier::Measure(const Eigen::VectorXf& x) const {
   VIDX_CHECK(x.size() == basis_[0].rows()) << "feature image has " << x.size() << " values, model "
                                            << basis_[0].rows();
   FrameProjection p;
-  const int orientations = model_.options.direction.mirror_leftward ? 2 : 1;
-  for (int o = 0; o < orientations; ++o) {
-    const Eigen::VectorXf a = basis_[o].transpose() * x;  // Phi^T x, before mean removal (4.8).
-    p.dots[o] = units_.transpose() * a;
-    p.aa[o] = a.squaredNorm();
-    p.ac[o] = a.dot(c_);
-  }
   p.xx = x.squaredNorm();
   // Energy of the motion channel (the first plane; the only one without flow).
   p.energy = x.head(model_.options.normalization.PixelCount()).mean();
   return p;
+}
+
+void WindowClassifier::Project(const Eigen::VectorXf& x, int o, FrameProjection* p) const {
+  VIDX_CHECK(o == 0 || (o == 1 && model_.options.direction.mirror_leftward)) << "orientation " << o;
+  if (p->projected[o]) return;
+  const Eigen::VectorXf a = basis_[o].transpose() * x;  // Phi^T x, before mean removal (4.8).
+  p->dots[o] = units_.transpose() * a;
+  p->aa[o] = a.squaredNorm();
+  p->ac[o] = a.dot(c_);
+  p->projected[o] = true;
+}
+
+WindowClassifier::FrameProjection WindowClassifier::ProjectFrame(const Eigen::VectorXf& x) const {
+  FrameProjection p = Measure(x);
+  Project(x, 0, &p);
+  if (model_.options.direction.mirror_leftward) Project(x, 1, &p);
+  return p;
+}
+
+int WindowClassifier::OrientationsFor(bool mirrored) const {
+  if (!mirrored) return 1;
+  int needed = 0;
+  for (int label : manifold_label_) needed |= directional_[label] ? 1 : 2;
+  return needed;
 }
 
 std::vector<RankedLabel> WindowClassifier::Rank(const std::vector<const FrameProjection*>& frames,
@@ -150,6 +167,7 @@ std::vector<RankedLabel> WindowClassifier::Rank(const std::vector<const FramePro
   for (const FrameProjection* f : frames) {
     for (int k = 0; k < num_manifolds; ++k) {
       const int o = mirrored && !directional_[manifold_label_[k]] ? 1 : 0;
+      VIDX_CHECK(f->projected[o]) << "frame not projected in orientation " << o;
       const double norm2 = f->aa[o] * inv_s * inv_s - 2 * f->ac[o] * inv_s + cc_;
       const double norm = std::sqrt(std::max(0.0, norm2));
       const float* dots = f->dots[o].data();
@@ -304,6 +322,7 @@ struct TrackSegmenter::TrackState {
   size_t cursor = 0;            // Next point to look at.
   struct Entry {
     int point = 0;
+    Eigen::VectorXf x;  // The size-normalised, stacked feature image.
     WindowClassifier::FrameProjection projection;
     double peak = 0;  // Mean of the largest standing_peak_share of the feature image's values.
   };
@@ -389,7 +408,8 @@ void TrackSegmenter::AddFrame(const cv::Mat& frame, int64_t frame_index) {
     const cv::Mat feature = extractor_.Extract(points[point].box, height);
     const Eigen::VectorXf x = StackColumns(ResizeFeatureImage(feature, norm.width_px, norm.height_px));
     // The standing test looks at the motion channel (the first plane).
-    t->ring.push_back(TrackState::Entry{point, classifier_.ProjectFrame(x),
+    // Projected lazily, in the orientations its windows need (ClassifyWindow).
+    t->ring.push_back(TrackState::Entry{point, x, classifier_.Measure(x),
                                         PeakEnergy(x.head(norm.PixelCount()), options_.standing_peak_share)});
     if (static_cast<int>(t->ring.size()) > window_frames_) t->ring.pop_front();
     ++t->feature_frames;
@@ -475,6 +495,13 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
   w.travel_h = NetTravelH(boxes, height);
   const bool mirrored = direction.mirror_leftward && TravelDirectionOf(w.travel_h, direction) < 0;
   w.mirrored = mirrored;
+  const int orientations = classifier_.OrientationsFor(mirrored);
+  for (int i = from; i <= to; ++i) {
+    TrackState::Entry& e = t->ring[i];
+    for (int o = 0; o < 2; ++o) {
+      if (orientations & (1 << o)) classifier_.Project(e.x, o, &e.projection);
+    }
+  }
   std::vector<RankedLabel> ranked = classifier_.Rank(frames, mirrored);
   w.nearest = ranked.front().label;
   // Kinematic gates: a label whose training samples all moved much faster

@@ -162,14 +162,23 @@ class WindowClassifier {
     Eigen::VectorXf dots[2];   // u_j . a for every reference point j; [0] unmirrored, [1] mirrored.
     double aa[2] = {0, 0};     // |a|^2.
     double ac[2] = {0, 0};     // a . c.
+    bool projected[2] = {false, false};  // Whether orientation [o] has been computed.
     double xx = 0;             // |x|^2.
     double energy = 0;         // Mean value of x.
   };
+  // Both orientations (the mirrored one when the model mirrors leftward travel).
   FrameProjection ProjectFrame(const Eigen::VectorXf& x) const;
+  // Neither orientation yet: |x|^2 and the energy only.
+  FrameProjection Measure(const Eigen::VectorXf& x) const;
+  // Computes orientation o (0 unmirrored, 1 mirrored) of `p` from the same x, if not yet done.
+  void Project(const Eigen::VectorXf& x, int orientation, FrameProjection* p) const;
+  // The orientations a window needs: bit 0 unmirrored, bit 1 mirrored.
+  int OrientationsFor(bool mirrored) const;
 
   // Ranked labels (nearest first, ties by label order) of the window made of
   // `frames`, mirrored when `mirrored` (labels marked directional always use
-  // the unmirrored projections).
+  // the unmirrored projections). The frames must have the orientations
+  // OrientationsFor(mirrored).
   std::vector<RankedLabel> Rank(const std::vector<const FrameProjection*>& frames, bool mirrored) const;
 
  private:

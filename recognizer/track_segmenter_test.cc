@@ -94,7 +94,8 @@ ActionModel TrainModel(const std::string& method, const std::string& directional
 // The incremental window distances equal ActionRecognizer's on the same
 // feature images, for every classifier, with mirroring, with and without flow
 // channels (whose mirroring also swaps the +x and -x channels), and for MAD
-// over the 2 nearest references ("mad2").
+// over the 2 nearest references ("mad2"), whether a frame is projected in
+// both orientations or only in those its window needs.
 TEST(WindowClassifierTest, MatchesActionRecognizer) {
   for (const std::string channels : {"motion", "motion+flow"}) {
   for (const std::string method : {"md", "mad", "mda", "mad2"}) {
@@ -112,8 +113,23 @@ TEST(WindowClassifierTest, MatchesActionRecognizer) {
         const Classification expected = recognizer.ClassifyFeatures(*features);
         const Eigen::MatrixXf raw = features->Unmirrored(model.options.normalization);
         std::vector<WindowClassifier::FrameProjection> projections;
-        // Any common scale of the raw images is removed by the magnitude normalisation.
-        for (Eigen::Index t = 0; t < raw.cols(); ++t) projections.push_back(windows.ProjectFrame(3.0f * raw.col(t)));
+        // Any common scale of the raw images is removed by the magnitude
+        // normalisation. Odd frames are projected lazily, in the orientations
+        // the window needs only (as TrackSegmenter does).
+        const int needed = windows.OrientationsFor(features->mirrored);
+        EXPECT_EQ(needed, !features->mirrored ? 1 : directional.empty() ? 2 : 3);
+        for (Eigen::Index t = 0; t < raw.cols(); ++t) {
+          const Eigen::VectorXf x = 3.0f * raw.col(t);
+          if (t % 2 == 0) {
+            projections.push_back(windows.ProjectFrame(x));
+            continue;
+          }
+          projections.push_back(windows.Measure(x));
+          for (int o = 0; o < 2; ++o) {
+            if (needed & (1 << o)) windows.Project(x, o, &projections.back());
+          }
+          EXPECT_EQ(projections.back().projected[1], (needed & 2) != 0);
+        }
         std::vector<const WindowClassifier::FrameProjection*> frames;
         for (const auto& p : projections) frames.push_back(&p);
         const std::vector<RankedLabel> ranked = windows.Rank(frames, features->mirrored);
