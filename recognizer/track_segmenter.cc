@@ -162,33 +162,38 @@ std::vector<RankedLabel> WindowClassifier::Rank(const std::vector<const FramePro
   }
   const int num_manifolds = static_cast<int>(manifold_label_.size());
   const int N = num_points();
+  // |p_t/|p_t| - u_j| = sqrt(2 - 2 cos_tj) falls as cos_tj rises, so the
+  // nearest points are found on the cosines and only the minima are rooted.
   std::vector<double> row_sum(num_manifolds, 0.0);  // sum_t min_j |p_t - u_j| per manifold.
-  std::vector<float> column_min(N, std::numeric_limits<float>::infinity());
+  Eigen::ArrayXf column_max = Eigen::ArrayXf::Constant(N, -std::numeric_limits<float>::infinity());
+  Eigen::ArrayXf cosines[2];
+  auto distance_of = [](float cosine) { return std::sqrt(std::max(0.0f, 2.0f - 2.0f * cosine)); };
+  const int needed = OrientationsFor(mirrored);
   for (const FrameProjection* f : frames) {
-    for (int k = 0; k < num_manifolds; ++k) {
-      const int o = mirrored && !directional_[manifold_label_[k]] ? 1 : 0;
+    for (int o = 0; o < 2; ++o) {
+      if (!(needed & (1 << o))) continue;
       VIDX_CHECK(f->projected[o]) << "frame not projected in orientation " << o;
       const double norm2 = f->aa[o] * inv_s * inv_s - 2 * f->ac[o] * inv_s + cc_;
       const double norm = std::sqrt(std::max(0.0, norm2));
-      const float* dots = f->dots[o].data();
-      float best = std::numeric_limits<float>::infinity();
-      for (int j = manifold_start_[k]; j < manifold_start_[k + 1]; ++j) {
-        float d = 1;  // A zero point is at distance 1 from any unit point.
-        if (norm > 1e-12) {
-          const double dot = (dots[j] * inv_s - uc_[j]) / norm;
-          d = static_cast<float>(std::sqrt(std::max(0.0, 2.0 - 2.0 * dot)));
-        }
-        best = std::min(best, d);
-        column_min[j] = std::min(column_min[j], d);
+      if (norm > 1e-12) {
+        cosines[o] = (f->dots[o].array() * static_cast<float>(inv_s) - uc_.array()) * static_cast<float>(1.0 / norm);
+      } else {
+        cosines[o] = Eigen::ArrayXf::Constant(N, 0.5f);  // A zero point is at distance 1 from any unit point.
       }
-      row_sum[k] += best;
+    }
+    for (int k = 0; k < num_manifolds; ++k) {
+      const int o = mirrored && !directional_[manifold_label_[k]] ? 1 : 0;
+      const int start = manifold_start_[k], size = manifold_start_[k + 1] - start;
+      const auto segment = cosines[o].segment(start, size);
+      row_sum[k] += distance_of(segment.maxCoeff());
+      column_max.segment(start, size) = column_max.segment(start, size).max(segment);
     }
   }
   // (4.10): D = d(test, ref) + d(ref, test).
   std::vector<double> distance(num_manifolds);
   for (int k = 0; k < num_manifolds; ++k) {
     double back = 0;
-    for (int j = manifold_start_[k]; j < manifold_start_[k + 1]; ++j) back += column_min[j];
+    for (int j = manifold_start_[k]; j < manifold_start_[k + 1]; ++j) back += distance_of(column_max[j]);
     distance[k] = row_sum[k] / T + back / (manifold_start_[k + 1] - manifold_start_[k]);
   }
   // Per label: MD the nearest manifold, MAD the mean, MDA the centroid's (§4.2.3.2).
