@@ -145,6 +145,14 @@ int main(int argc, char** argv) {
     actions.push_back(TimeIt([&] { IndexIntoFreshDb(video, true, &segments); }));
   }
   const double d = Median(decode), t = Median(track), x = Median(index), a = Median(actions);
+  // The cost of recognition as the median of each repetition's own ratio:
+  // the two runs of a repetition are back to back, so a slow spell of a
+  // shared machine slows both.
+  std::vector<double> ratios;
+  for (int r = 0; r < repeat; ++r) ratios.push_back(actions[r] / index[r]);
+  const double ratio = Median(ratios);
+  const double ratio_min = *std::min_element(ratios.begin(), ratios.end());
+  const double ratio_max = *std::max_element(ratios.begin(), ratios.end());
   const double tracker_ms = (t - d) / frames * 1000.0;
   nlohmann::json j = {{"video", video},
                       {"camera", g_setup_files.camera_path},
@@ -157,7 +165,9 @@ int main(int argc, char** argv) {
                       {"index_actions_s", a},
                       {"model", model_path},
                       {"segments", segments},
-                      {"actions_over_index", a / x},
+                      {"actions_over_index", ratio},
+                      {"actions_over_index_min", ratio_min},
+                      {"actions_over_index_max", ratio_max},
                       {"track_over_decode", t / d},
                       {"index_over_decode", x / d},
                       {"decode_fps", frames / d},
@@ -173,8 +183,10 @@ int main(int argc, char** argv) {
   std::printf("decode only      %7.2f s  %7.1f frames/s\n", d, frames / d);
   std::printf("decode + track   %7.2f s  %7.1f frames/s  %.2fx decode\n", t, frames / t, t / d);
   std::printf("vidx index       %7.2f s  %7.1f frames/s  %.2fx decode  (tracks only)\n", x, frames / x, x / d);
-  std::printf("  + actions      %7.2f s  %7.1f frames/s  %.2fx decode  %.2fx tracks only  (%lld segments)\n", a,
-              frames / a, a / d, a / x, static_cast<long long>(segments));
+  std::printf("  + actions      %7.2f s  %7.1f frames/s  %.2fx decode  (%lld segments)\n", a, frames / a, a / d,
+              static_cast<long long>(segments));
+  std::printf("recognition cost %.2fx tracks only (median of the repetitions' own ratios; %.2f-%.2f)\n", ratio,
+              ratio_min, ratio_max);
   std::printf("model            %s\n", model_path.c_str());
   std::printf("tracker alone    %7.2f ms per frame (excluding decoding)\n", tracker_ms);
   return 0;

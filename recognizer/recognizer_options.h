@@ -33,7 +33,11 @@ struct FeatureImageOptions {
   // (a sideways wave from a raise, a run from a walk).
   std::string channels = "motion";
   double flow_gain = 10;         // Channel value of a flow of 1 person height per frame.
-  int flow_height_px = 96;       // The person's height the frames are scaled to for the flow, px.
+  // The person's height the frames are scaled to for the flow, px. 64 (was
+  // 96): composite segment F1 0.829 / 0.799 on the development / held-out
+  // sets against 0.819 / 0.787, with a Farneback call 2.7 times cheaper
+  // (docs/RESULTS.md). The feature image itself is 31 px high.
+  int flow_height_px = 64;
 
   template <typename V>
   void VisitFields(V& v) {

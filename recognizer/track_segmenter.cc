@@ -238,6 +238,25 @@ double PeakEnergy(const Eigen::VectorXf& x, double share) {
 
 }  // namespace
 
+namespace {
+
+// For every point i of a track (in time order): the first point at most
+// radius_ms before it and the last at most radius_ms after it.
+std::vector<std::pair<int, int>> PointsWithin(const std::vector<TrackPoint>& p, double radius_ms) {
+  const int n = static_cast<int>(p.size());
+  std::vector<std::pair<int, int>> near(n);
+  int before = 0, after = 0;
+  for (int i = 0; i < n; ++i) {
+    while (p[i].timestamp_ms - p[before].timestamp_ms > radius_ms) ++before;
+    after = std::max(after, i);
+    while (after + 1 < n && p[after + 1].timestamp_ms - p[i].timestamp_ms <= radius_ms) ++after;
+    near[i] = {before, after};
+  }
+  return near;
+}
+
+}  // namespace
+
 std::vector<int> KinematicChangePoints(const Track& track, const std::vector<double>& heights,
                                        double window_s, double min_change_h_s) {
   const std::vector<TrackPoint>& p = track.points;
@@ -247,11 +266,9 @@ std::vector<int> KinematicChangePoints(const Track& track, const std::vector<dou
   // change[i]: |v_after - v_before| / h, each velocity of the box's bottom
   // centre over up to window_s; 0 where either side spans less than 80% of it.
   std::vector<double> change(n, 0.0);
-  int before = 0, after = 0;
+  const std::vector<std::pair<int, int>> near = PointsWithin(p, window_ms);
   for (int i = 0; i < n; ++i) {
-    while (p[i].timestamp_ms - p[before].timestamp_ms > window_ms) ++before;
-    after = std::max(after, i);
-    while (after + 1 < n && p[after + 1].timestamp_ms - p[i].timestamp_ms <= window_ms) ++after;
+    const auto [before, after] = near[i];
     const double dt0 = (p[i].timestamp_ms - p[before].timestamp_ms) / 1000.0;
     const double dt1 = (p[after].timestamp_ms - p[i].timestamp_ms) / 1000.0;
     if (dt0 < 0.8 * window_s || dt1 < 0.8 * window_s || !(heights[i] > 0)) continue;
@@ -288,11 +305,9 @@ std::vector<StillSpan> FindStillSpans(const Track& track, const std::vector<doub
   const double half_ms = 500.0 * speed_window_s;
   // still[i]: the box speed between the points half a window before and after i.
   std::vector<bool> still(n, false);
-  int before = 0, after = 0;
+  const std::vector<std::pair<int, int>> near = PointsWithin(p, half_ms);
   for (int i = 0; i < n; ++i) {
-    while (p[i].timestamp_ms - p[before].timestamp_ms > half_ms) ++before;
-    after = std::max(after, i);
-    while (after + 1 < n && p[after + 1].timestamp_ms - p[i].timestamp_ms <= half_ms) ++after;
+    const auto [before, after] = near[i];
     const double dt_s = (p[after].timestamp_ms - p[before].timestamp_ms) / 1000.0;
     if (!(dt_s > 0) || !(heights[i] > 0)) continue;
     const double travel_px = std::hypot(p[after].box.CenterX() - p[before].box.CenterX(),

@@ -81,12 +81,13 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   }
   ASSERT_EQ(gt, 51);  // 10 + 13 + 14 + 14 ground-truth segments.
   const double f1 = 2.0 * tp / (gt + pred);
-  // 0.876 (46 of 51 found, 54 predicted) at the defaults (2026-12-14: MAD over
-  // the 8 nearest references, flow channels, windows cut at kinematic change
-  // points, standing below a peak energy of 0.01; 0.796 with MAD over all
-  // references, uncut windows and 0.02; 0.762 without flow); a regression
-  // loses more than 0.03.
-  EXPECT_GE(f1, 0.846) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
+  // 0.857 (45 of 51 found, 54 predicted) at the defaults (2026-12-14, session
+  // 7: MAD over the 8 nearest references, flow at a 64-px person height,
+  // windows cut at kinematic change points, standing below a peak energy of
+  // 0.01, still spans labelled as a whole; 0.876 with flow at 96 px, which
+  // does worse on 12 other sets; 0.796 with MAD over all references, uncut
+  // windows and 0.02; 0.762 without flow); a regression loses more than 0.03.
+  EXPECT_GE(f1, 0.827) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
   RecordProperty("segment_f1", std::to_string(f1));
   std::printf("composite segment F1 %.3f (tp %lld, gt %lld, predicted %lld)\n", f1, static_cast<long long>(tp),
               static_cast<long long>(gt), static_cast<long long>(pred));
