@@ -9,8 +9,10 @@
 // `unknown` when its nearest class is too far (rejection) or too close to the
 // runner-up (ambiguity). A window that spans a kinematic change point (a
 // sudden change of the box velocity: a stop, a turn, a break into a run) is
-// classified on the side of its centre only. Consecutive windows of one label
-// merge into a segment, with hysteresis against flicker and a minimum duration.
+// classified on the side of its centre only. Where the person stays in place
+// (a still span), all the span's windows take one label, its commonest.
+// Consecutive windows of one label merge into a segment, with hysteresis
+// against flicker and a minimum duration.
 //
 // Incremental distances. Magnitude normalisation (§4.2.1) divides a window's
 // feature images x_t by s = sqrt(sum_t |x_t|^2 / T), and a point is
