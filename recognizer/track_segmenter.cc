@@ -87,6 +87,7 @@ WindowClassifier::WindowClassifier(const ActionModel& model) : model_(model), ki
     units_.middleCols(manifold_start_[k], manifolds[k].cols()) = manifolds[k];
   }
   uc_ = units_.transpose() * c_;
+  for (int label : manifold_label_) mirrored_orientations_ |= directional_[label] ? 1 : 2;
 
   std::vector<std::vector<double>> speeds(model_.labels.size());
   for (const ReferenceManifold& reference : model_.references) {
@@ -141,12 +142,7 @@ WindowClassifier::FrameProjection WindowClassifier::ProjectFrame(const Eigen::Ve
   return p;
 }
 
-int WindowClassifier::OrientationsFor(bool mirrored) const {
-  if (!mirrored) return 1;
-  int needed = 0;
-  for (int label : manifold_label_) needed |= directional_[label] ? 1 : 2;
-  return needed;
-}
+int WindowClassifier::OrientationsFor(bool mirrored) const { return mirrored ? mirrored_orientations_ : 1; }
 
 std::vector<RankedLabel> WindowClassifier::Rank(const std::vector<const FrameProjection*>& frames,
                                                 bool mirrored) const {
@@ -235,10 +231,6 @@ double PeakEnergy(const Eigen::VectorXf& x, double share) {
   for (int i = n - k; i < n; ++i) sum += v[i];
   return sum / k;
 }
-
-}  // namespace
-
-namespace {
 
 // For every point i of a track (in time order): the first point at most
 // radius_ms before it and the last at most radius_ms after it.

@@ -20,8 +20,9 @@
 // the dot product of the unit point p_t/|p_t| with every unit reference point
 // u_j is (u_j . a_t / s - u_j . c) / |p_t|, and
 // |p_t|^2 = |a_t|^2 / s^2 - 2 a_t . c / s + |c|^2. So each frame is projected
-// and compared with every reference point ONCE, when it arrives (O(mn + Nm)
-// for N reference points); a window then costs O(TN) scalar operations
+// and compared with every reference point ONCE, in each orientation (mirrored
+// or not) the first window that needs it asks for (O(mn + Nm) for N reference
+// points); a window then costs O(TN) scalar operations
 // whatever the length of the track, and its distances are exactly those of
 // ActionRecognizer on the same window's features.
 //
@@ -194,6 +195,7 @@ class WindowClassifier {
   std::vector<int> manifold_start_; // First column of each manifold; one extra entry = N.
   std::vector<int> manifold_label_; // Label index of each manifold.
   std::vector<bool> directional_;   // Per label.
+  int mirrored_orientations_ = 0;   // OrientationsFor(true): 2, plus 1 if a label is directional.
   std::map<std::string, double> slow_speed_;  // Per label.
   std::map<std::string, double> fast_speed_;  // Per label.
 };
