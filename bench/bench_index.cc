@@ -10,7 +10,10 @@
 // --model). With --camera the tracker runs its best model (3-D dynamics, EKF)
 // as `vidx index --camera` does. Reports medians, the ratios (2)/(1), (3)/(1)
 // and (4)/(3) (what recognition costs), frames per second, and the tracker's
-// own time per frame ((2) - (1)).
+// own time per frame ((2) - (1)). The cost of recognition is given in wall
+// time and in CPU time (user + system, all threads: OpenCV's own threads
+// included), which a busy machine disturbs less.
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -83,11 +86,35 @@ void IndexIntoFreshDb(const std::string& path, bool recognize, int64_t* segments
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db_path + suffix);
 }
 
+// CPU time of the process so far (user + system, every thread), s.
+double CpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + t.tv_usec / 1e6; };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+// Wall time of fn, s; its CPU time is added to *cpu when cpu is not null.
 template <typename Fn>
-double TimeIt(Fn fn) {
+double TimeIt(Fn fn, std::vector<double>* cpu = nullptr) {
+  const double cpu_start = CpuSeconds();
   const auto start = Clock::now();
   fn();
-  return std::chrono::duration<double>(Clock::now() - start).count();
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  if (cpu) cpu->push_back(CpuSeconds() - cpu_start);
+  return wall;
+}
+
+struct Spread {
+  double median, min, max;
+};
+
+// Median, min and max of a[r] / b[r] over the repetitions r.
+Spread RatioSpread(const std::vector<double>& a, const std::vector<double>& b) {
+  std::vector<double> ratios;
+  for (size_t r = 0; r < a.size(); ++r) ratios.push_back(a[r] / b[r]);
+  return {Median(ratios), *std::min_element(ratios.begin(), ratios.end()),
+          *std::max_element(ratios.begin(), ratios.end())};
 }
 
 }  // namespace
@@ -137,22 +164,19 @@ int main(int argc, char** argv) {
     g_model.description = model_path;
   }
   int64_t frames = 0, segments = 0;
-  std::vector<double> decode, track, index, actions;
+  std::vector<double> decode, track, index, actions, index_cpu, actions_cpu;
   for (int r = 0; r < repeat; ++r) {
     decode.push_back(TimeIt([&] { frames = DecodeOnly(video); }));
     track.push_back(TimeIt([&] { DecodeAndTrack(video); }));
-    index.push_back(TimeIt([&] { IndexIntoFreshDb(video, false); }));
-    actions.push_back(TimeIt([&] { IndexIntoFreshDb(video, true, &segments); }));
+    index.push_back(TimeIt([&] { IndexIntoFreshDb(video, false); }, &index_cpu));
+    actions.push_back(TimeIt([&] { IndexIntoFreshDb(video, true, &segments); }, &actions_cpu));
   }
   const double d = Median(decode), t = Median(track), x = Median(index), a = Median(actions);
   // The cost of recognition as the median of each repetition's own ratio:
   // the two runs of a repetition are back to back, so a slow spell of a
   // shared machine slows both.
-  std::vector<double> ratios;
-  for (int r = 0; r < repeat; ++r) ratios.push_back(actions[r] / index[r]);
-  const double ratio = Median(ratios);
-  const double ratio_min = *std::min_element(ratios.begin(), ratios.end());
-  const double ratio_max = *std::max_element(ratios.begin(), ratios.end());
+  const Spread wall = RatioSpread(actions, index);
+  const Spread cpu = RatioSpread(actions_cpu, index_cpu);
   const double tracker_ms = (t - d) / frames * 1000.0;
   nlohmann::json j = {{"video", video},
                       {"camera", g_setup_files.camera_path},
@@ -165,9 +189,14 @@ int main(int argc, char** argv) {
                       {"index_actions_s", a},
                       {"model", model_path},
                       {"segments", segments},
-                      {"actions_over_index", ratio},
-                      {"actions_over_index_min", ratio_min},
-                      {"actions_over_index_max", ratio_max},
+                      {"actions_over_index", wall.median},
+                      {"actions_over_index_min", wall.min},
+                      {"actions_over_index_max", wall.max},
+                      {"actions_over_index_cpu", cpu.median},
+                      {"actions_over_index_cpu_min", cpu.min},
+                      {"actions_over_index_cpu_max", cpu.max},
+                      {"index_cpu_s", Median(index_cpu)},
+                      {"index_actions_cpu_s", Median(actions_cpu)},
                       {"track_over_decode", t / d},
                       {"index_over_decode", x / d},
                       {"decode_fps", frames / d},
@@ -185,8 +214,10 @@ int main(int argc, char** argv) {
   std::printf("vidx index       %7.2f s  %7.1f frames/s  %.2fx decode  (tracks only)\n", x, frames / x, x / d);
   std::printf("  + actions      %7.2f s  %7.1f frames/s  %.2fx decode  (%lld segments)\n", a, frames / a, a / d,
               static_cast<long long>(segments));
-  std::printf("recognition cost %.2fx tracks only (median of the repetitions' own ratios; %.2f-%.2f)\n", ratio,
-              ratio_min, ratio_max);
+  std::printf("recognition cost %.2fx tracks only in wall time (median of the repetitions' own ratios; %.2f-%.2f)\n",
+              wall.median, wall.min, wall.max);
+  std::printf("                 %.2fx in CPU time (%.2f s against %.2f s; %.2f-%.2f)\n", cpu.median,
+              Median(actions_cpu), Median(index_cpu), cpu.min, cpu.max);
   std::printf("model            %s\n", model_path.c_str());
   std::printf("tracker alone    %7.2f ms per frame (excluding decoding)\n", tracker_ms);
   return 0;

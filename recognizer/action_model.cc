@@ -282,6 +282,9 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
   ActionModel model;
   std::string options_text;
   VIDX_RETURN_IF_ERROR(in.String("options", &options_text));
+  // Options a model does not list keep the value every model had before the
+  // option existed, not today's default.
+  model.options.feature.flow_iterations = 3;
   VIDX_RETURN_IF_ERROR(OptionsFromText(options_text, &model.options));
   Status valid = model.options.Validate();
   if (!valid.ok()) return Status::Corrupt("action model has invalid options: " + valid.message());

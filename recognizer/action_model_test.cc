@@ -118,6 +118,50 @@ TEST(ActionModelTest, RejectsCorruptAndIncompatibleBuffers) {
   EXPECT_EQ(parsed.status().code(), Status::Code::kCorrupt);
 }
 
+// The model file with one line of its options text taken out, as a model
+// written before that option existed (lengths and checksum made good).
+std::string WithoutOptionLine(std::string bytes, const std::string& line) {
+  auto u32 = [&](size_t at) {
+    uint32_t v = 0;
+    for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<uint8_t>(bytes[at + i]);
+    return v;
+  };
+  auto put = [&](size_t at, uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) bytes[at + i] = static_cast<char>((v >> (8 * i)) & 0xFF);
+  };
+  const size_t header = 8 + 4 + 8 + 4;
+  const size_t at = bytes.find(line);
+  if (at == std::string::npos) return "";
+  bytes.erase(at, line.size());
+  put(header, u32(header) - line.size(), 4);
+  const size_t payload = bytes.size() - header;
+  put(12, payload, 8);
+  uint32_t crc = 0xFFFFFFFFu;
+  for (size_t i = header; i < bytes.size(); ++i) {
+    crc ^= static_cast<uint8_t>(bytes[i]);
+    for (int k = 0; k < 8; ++k) crc = (crc & 1) ? 0xEDB88320u ^ (crc >> 1) : crc >> 1;
+  }
+  put(20, crc ^ 0xFFFFFFFFu, 4);
+  return bytes;
+}
+
+// A model that does not list feature.flow_iterations predates it and was
+// made with 3 Farneback iterations, whatever today's default is.
+TEST(ActionModelTest, OptionsAModelDoesNotListKeepTheirOldValue) {
+  ActionModel model = MakeModel("motion+flow");
+  model.options.feature.flow_iterations = 2;
+  const std::string bytes = SerializeActionModel(model);
+  StatusOr<ActionModel> parsed = ParseActionModel(bytes);
+  ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+  EXPECT_EQ(parsed->options.feature.flow_iterations, 2);
+  const std::string old = WithoutOptionLine(bytes, "feature.flow_iterations=2\n");
+  ASSERT_FALSE(old.empty());
+  parsed = ParseActionModel(old);
+  ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
+  EXPECT_EQ(parsed->options.feature.flow_iterations, 3);
+  EXPECT_NE(RecognizerOptions().feature.flow_iterations, 3);
+}
+
 TEST(ActionModelTest, OptionsText) {
   RecognizerOptions options;
   options.eigenspace.frames_per_sample = 6;

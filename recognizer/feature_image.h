@@ -36,16 +36,23 @@ BoxPx FeatureBox(const BoxPx& person, const FeatureImageOptions& options, double
 // size, in temporal order; violations throw vidx::CheckError. Not thread-safe.
 class FeatureImageExtractor {
  public:
-  explicit FeatureImageExtractor(const FeatureImageOptions& options);
+  // `output_size` empty: every F_i has its feature box's size. Otherwise F_i
+  // comes size-normalised to output_size (§4.2.1; the motion channel has
+  // exactly ResizeFeatureImage's values), and flow channels are resampled
+  // straight from the flow's own scale (flow_height_px) to it, never through
+  // the person's full size: the model's features, at a fraction of the cost.
+  explicit FeatureImageExtractor(const FeatureImageOptions& options,
+                                 cv::Size output_size = cv::Size());
 
   // Feeds frame I_i with the person's box. Returns F_i inside the feature box
-  // (CV_32FC1, values in [0, 1], size = the feature box rounded to pixels),
-  // or an empty Mat during the first `warmup_frames` frames. With
-  // options.channels "motion+flow" F_i is CV_32FC(kFlowFeatureChannels):
+  // (CV_32FC1, values in [0, 1], size = the feature box rounded to pixels, or
+  // output_size), or an empty Mat during the first `warmup_frames` frames.
+  // With options.channels "motion+flow" F_i is CV_32FC(kFlowFeatureChannels):
   // channel 0 is |M - I|, channels 1-4 the optical flow from I_{i-1} to I_i
-  // rectified into +x, -x, +y (down), -y (up), times flow_gain per person
-  // height per frame, where |M - I| is above the threshold (0 elsewhere).
-  // `height_px` as in FeatureBox().
+  // (computed with the person scaled to flow_height_px) rectified into +x,
+  // -x, +y (down), -y (up), times flow_gain per person height per frame, and
+  // times the share of the pixel where |M - I| is above the threshold (0
+  // where it is nowhere). `height_px` as in FeatureBox().
   cv::Mat Feed(const cv::Mat& frame, const BoxPx& person, double height_px = 0);
 
   // The two halves of Feed, for several people in one video (the filter
@@ -67,23 +74,32 @@ class FeatureImageExtractor {
   int frames_seen() const { return frames_seen_; }
 
  private:
+  // The four rectified flow channels of F_i at `size` (CV_32FC4); `motion`
+  // is the motion channel at the feature box's size.
+  cv::Mat FlowChannels(const cv::Rect& padded, const cv::Point2f& patch_center,
+                       const cv::Size& patch, double h, const cv::Mat& motion,
+                       const cv::Size& size) const;
+
   FeatureImageOptions options_;
-  cv::Mat average_;   // M_i, CV_32FC1.
-  cv::Mat previous_;  // The last frame fed, I_i, CV_32FC1 (I_{i-1} of the next update).
-  // Flow channels only: the last frame fed (I_i) and the one before (I_{i-1}), CV_8UC1.
+  cv::Size output_size_;
+  cv::Mat average_;  // M_i, CV_32FC1.
+  // The last frame fed (I_i; I_{i-1} of the next update) and, with flow
+  // channels, the one before it (I_{i-1}), CV_8UC1.
   cv::Mat gray_, before_;
   int frames_seen_ = 0;
 };
 
 // Whole clip: feature images of every frame after the warm-up, in order.
 // `boxes` has one person box per frame; `height_px` as in FeatureBox().
-// The returned images all have the size of their frame's feature box.
+// The returned images all have the size of their frame's feature box, or
+// `output_size` when it is not empty (see FeatureImageExtractor).
 // Returns the index of the frame each image belongs to in `frame_indices`
 // when it is not null.
 std::vector<cv::Mat> ComputeFeatureImages(const std::vector<cv::Mat>& frames,
                                           const std::vector<BoxPx>& boxes,
                                           const FeatureImageOptions& options,
                                           double height_px = 0,
-                                          std::vector<int>* frame_indices = nullptr);
+                                          std::vector<int>* frame_indices = nullptr,
+                                          cv::Size output_size = cv::Size());
 
 }  // namespace vidx

@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "core/check.h"
+#include "recognizer/normalization.h"
+
 namespace vidx {
 namespace {
 
@@ -114,6 +117,10 @@ TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
   FeatureImageOptions options;
   options.channels = "motion+flow";
   options.flow_height_px = 40;  // Flow at the frame's own scale.
+  // Three Farneback iterations measure the speed; one (the default) at least
+  // the direction.
+  for (int iterations : {3, 1}) {
+  options.flow_iterations = iterations;
   for (int dx : {2, -2}) {
     const cv::Mat f = MovingBlockFeature(dx, options);
     ASSERT_EQ(f.channels(), kFlowFeatureChannels);
@@ -126,13 +133,17 @@ TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
     const double expected = 2.0 / 40 * options.flow_gain;  // 0.5.
     double peak = 0;
     cv::minMaxLoc(along, nullptr, &peak);
-    EXPECT_NEAR(peak, expected, 0.25) << "dx " << dx;
+    if (iterations == 3) {
+      EXPECT_NEAR(peak, expected, 0.25) << "dx " << dx;
+    }
+    EXPECT_GT(peak, 0.5 * expected) << "dx " << dx << ", " << iterations << " iterations";
     EXPECT_GT(cv::sum(along)[0], 5 * cv::sum(against)[0]) << "dx " << dx;
     EXPECT_GT(cv::sum(along)[0], 3 * (cv::sum(planes[3])[0] + cv::sum(planes[4])[0])) << "dx " << dx;
     // Flow only where the motion channel sees motion.
     cv::Mat outside;
     along.copyTo(outside, ~moving);
     EXPECT_EQ(cv::countNonZero(outside), 0);
+  }
   }
   // Flow needs two frames even without a warm-up.
   FeatureImageOptions no_warmup = options;
@@ -149,6 +160,43 @@ TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
   cv::split(MovingBlockFeature(2, options), planes);
   ASSERT_EQ(plain.channels(), 1);
   EXPECT_EQ(cv::norm(plain, planes[0], cv::NORM_INF), 0);
+}
+
+// With an output size the extractor size-normalises as it cuts: the motion
+// channel is exactly ResizeFeatureImage of the full-size one, the flow
+// channels (resampled from the flow's own scale) nearly so.
+TEST(FeatureImageTest, NormalisedOutputMatchesResizedFeature) {
+  FeatureImageOptions options;
+  options.channels = "motion+flow";
+  options.flow_height_px = 24;  // The flow at a smaller scale than the 40-px person.
+  const cv::Size size(9, 11);
+  cv::Mat texture(20, 20, CV_8UC1);
+  cv::RNG rng(7);
+  rng.fill(texture, cv::RNG::UNIFORM, 40, 250);
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.0);
+  const BoxPx person{40, 20, 20, 40};
+  FeatureImageExtractor full(options), normalised(options, size);
+  cv::Mat a, b;
+  for (int i = 0; i < 6; ++i) {
+    cv::Mat frame(80, 100, CV_8UC1, cv::Scalar(20));
+    texture.copyTo(frame(cv::Rect(40 + 2 * (i - 3), 30, 20, 20)));
+    a = full.Feed(frame, person);
+    b = normalised.Feed(frame, person);
+  }
+  ASSERT_EQ(b.size(), size);
+  ASSERT_EQ(b.channels(), kFlowFeatureChannels);
+  std::vector<cv::Mat> expected, got;
+  cv::split(ResizeFeatureImage(a, size.width, size.height), expected);
+  cv::split(b, got);
+  EXPECT_EQ(cv::norm(expected[0], got[0], cv::NORM_INF), 0);
+  // +x carries the motion; the others stay near 0 in both.
+  const double peak = cv::norm(expected[1], cv::NORM_INF);
+  ASSERT_GT(peak, 0.1);
+  for (int k = 1; k < kFlowFeatureChannels; ++k) {
+    EXPECT_LT(cv::norm(expected[k], got[k], cv::NORM_L1), 0.1 * cv::norm(expected[1], cv::NORM_L1))
+        << "channel " << k;
+  }
+  EXPECT_THROW(FeatureImageExtractor(options, cv::Size(0, 5)), CheckError);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@ namespace vidx {
 cv::Mat ResizeFeatureImage(const cv::Mat& feature, int width_px, int height_px) {
   VIDX_CHECK(feature.depth() == CV_32F) << "feature image must be CV_32F";
   VIDX_CHECK(width_px > 0 && height_px > 0) << "bad size " << width_px << "x" << height_px;
+  if (feature.cols == width_px && feature.rows == height_px) return feature;
   const bool shrinking = width_px <= feature.cols && height_px <= feature.rows;
   const int interpolation = shrinking ? cv::INTER_AREA : cv::INTER_LINEAR;
   cv::Mat resized;

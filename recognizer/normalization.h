@@ -14,6 +14,7 @@ namespace vidx {
 
 // Size normalisation: resizes a CV_32F feature image (any channel count) to
 // width_px x height_px (area averaging when shrinking, itself a low-pass).
+// An image of that size already is returned as it is (not copied).
 cv::Mat ResizeFeatureImage(const cv::Mat& feature, int width_px, int height_px);
 
 // Stacks the columns of a CV_32F image into one vector of rows*cols*channels

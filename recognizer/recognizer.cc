@@ -85,8 +85,10 @@ StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip,
     boxes = RefineMidLines(clip.frames, boxes, features.height_px, options.locator);
   }
   boxes = SmoothBoxes(boxes, options.box_smoothing_frames);
+  // Size-normalised as they are cut (§4.2.1; FeatureImageExtractor).
   const std::vector<cv::Mat> images = ComputeFeatureImages(
-      clip.frames, boxes, options.feature, features.height_px, &features.frame_indices);
+      clip.frames, boxes, options.feature, features.height_px, &features.frame_indices,
+      cv::Size(options.normalization.width_px, options.normalization.height_px));
   if (images.empty()) {
     return Status::InvalidArgument(Name(clip) + ": too short (" +
                                    std::to_string(clip.frames.size()) +
@@ -113,7 +115,9 @@ std::vector<bool> DirectionalLabelFlags(const ActionModel& model) {
 }
 
 OnlineActionFeatures::OnlineActionFeatures(const RecognizerOptions& options)
-    : options_(options), extractor_(options.feature) {
+    : options_(options),
+      extractor_(options.feature,
+                 cv::Size(options.normalization.width_px, options.normalization.height_px)) {
   const Status status = options.Validate();
   VIDX_CHECK(status.ok()) << status.ToString();
 }
@@ -121,11 +125,10 @@ OnlineActionFeatures::OnlineActionFeatures(const RecognizerOptions& options)
 void OnlineActionFeatures::Feed(const cv::Mat& frame, const BoxPx& person) {
   const int index = static_cast<int>(boxes_.size());
   boxes_.push_back(person);
+  // Size-normalised now (§4.2.1): only width_px x height_px values a frame are kept.
   cv::Mat feature = extractor_.Feed(frame, person);
   if (feature.empty()) return;
-  // Size normalisation now (§4.2.1) keeps only width_px x height_px values a frame.
-  images_.push_back(ResizeFeatureImage(feature, options_.normalization.width_px,
-                                       options_.normalization.height_px));
+  images_.push_back(std::move(feature));
   image_frames_.push_back(index);
 }
 
@@ -152,6 +155,18 @@ StatusOr<ActionFeatures> OnlineActionFeatures::Features(int first_frame, int end
   features.images = NormalizeAction(window, features.mirrored, options_.normalization);
   return features;
 }
+
+namespace {
+
+// Columns 0, step, 2 step, ... of m.
+Eigen::MatrixXf EveryNthColumn(const Eigen::MatrixXf& m, int step) {
+  if (step <= 1) return m;
+  Eigen::MatrixXf kept(m.rows(), (m.cols() + step - 1) / step);
+  for (Eigen::Index c = 0; c < kept.cols(); ++c) kept.col(c) = m.col(c * step);
+  return kept;
+}
+
+}  // namespace
 
 StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& samples,
                                         const RecognizerOptions& options) {
@@ -188,7 +203,7 @@ StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& sam
     reference.label_index = label_index[samples[i].label];
     reference.group = samples[i].group;
     reference.source = samples[i].source;
-    reference.points = Project(model.eigenspace, matrices[i]);
+    reference.points = Project(model.eigenspace, EveryNthColumn(matrices[i], options.eigenspace.reference_step_frames));
     reference.speed_h_s = samples[i].features.speed_h_s;
     model.references.push_back(std::move(reference));
   }

@@ -33,6 +33,7 @@ Status FeatureImageOptions::Validate() const {
   }
   VIDX_RETURN_IF_ERROR(CheckRange("feature.flow_gain", flow_gain, 0.001, 1000.0));
   VIDX_RETURN_IF_ERROR(CheckRange("feature.flow_height_px", flow_height_px, 8, 1024));
+  VIDX_RETURN_IF_ERROR(CheckRange("feature.flow_iterations", flow_iterations, 1, 10));
   return Status::Ok();
 }
 
@@ -51,6 +52,7 @@ Status DirectionOptions::Validate() const {
 Status EigenspaceOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("eigenspace.frames_per_sample", frames_per_sample, 1, 10000));
   VIDX_RETURN_IF_ERROR(CheckRange("eigenspace.eigenvectors", eigenvectors, 1, 100000));
+  VIDX_RETURN_IF_ERROR(CheckRange("eigenspace.reference_step_frames", reference_step_frames, 1, 100));
   return Status::Ok();
 }
 

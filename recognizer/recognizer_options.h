@@ -33,11 +33,13 @@ struct FeatureImageOptions {
   // (a sideways wave from a raise, a run from a walk).
   std::string channels = "motion";
   double flow_gain = 10;         // Channel value of a flow of 1 person height per frame.
-  // The person's height the frames are scaled to for the flow, px. 64 (was
-  // 96): composite segment F1 0.829 / 0.799 on the development / held-out
-  // sets against 0.819 / 0.787, with a Farneback call 2.7 times cheaper
-  // (docs/RESULTS.md). The feature image itself is 31 px high.
-  int flow_height_px = 64;
+  // The person's height the frames are scaled to for the flow, px, and
+  // Farneback's iterations. 48 px and 1 iteration (session 7: 64 and 3; 96
+  // and 3 before): composite segment F1 0.840 against 0.827 on the
+  // development sets, with the flow 2.8 times cheaper (docs/RESULTS.md). The
+  // feature image itself is 31 px high.
+  int flow_height_px = 48;
+  int flow_iterations = 1;       // Farneback iterations per pyramid level (OpenCV's numIters).
 
   template <typename V>
   void VisitFields(V& v) {
@@ -51,6 +53,7 @@ struct FeatureImageOptions {
     v.Field("channels", channels, "feature image channels: motion (|M-I|, §4.1) or motion+flow (adds half-wave rectified optical flow +x,-x,+y,-y; an extension)");
     v.Field("flow_gain", flow_gain, "flow channels: value of a flow of one person height per frame");
     v.Field("flow_height_px", flow_height_px, "flow channels: person height the frames are scaled to for the optical flow, px");
+    v.Field("flow_iterations", flow_iterations, "flow channels: Farneback iterations per pyramid level");
   }
   // Channels per feature image: 1 (motion) or 5 (motion+flow).
   int ChannelCount() const { return channels == "motion+flow" ? kFlowFeatureChannels : 1; }
@@ -100,11 +103,16 @@ struct DirectionOptions {
 struct EigenspaceOptions {
   int frames_per_sample = 12;  // L: evenly spaced feature images a training sample gives (§4.4.1: 12).
   int eigenvectors = 50;       // m: eigenvectors kept (§4.4.1: up to 50).
+  // A training clip's reference manifold keeps every this many frames' points
+  // (1 = all, as §4.2.3 does). Recognition's cost per frame grows with the
+  // number of reference points.
+  int reference_step_frames = 1;
 
   template <typename V>
   void VisitFields(V& v) {
     v.Field("frames_per_sample", frames_per_sample, "L, evenly spaced feature images per training sample (§4.2.2.2: 12)");
     v.Field("eigenvectors", eigenvectors, "m, eigenvectors kept; clamped to the rank of the training data (§4.4.1: 50)");
+    v.Field("reference_step_frames", reference_step_frames, "reference manifolds keep every this many frames' points, 1 = all (§4.2.3); recognition cost grows with the points");
   }
   Status Validate() const;
 };

@@ -106,6 +106,29 @@ TEST(RecognizerTest, TrainClassifyAndRoundTrip) {
   }
 }
 
+// reference_step_frames keeps every k-th point of each training clip's
+// manifold (the first included), and the thinner model still recognises.
+TEST(RecognizerTest, ReferenceStepThinsTheManifolds) {
+  StatusOr<ActionModel> full = Train(TrainingSet(), SmallOptions());
+  RecognizerOptions options = SmallOptions();
+  options.eigenspace.reference_step_frames = 3;
+  StatusOr<ActionModel> thin = Train(TrainingSet(), options);
+  ASSERT_TRUE(full.ok() && thin.ok());
+  ASSERT_EQ(full->references.size(), thin->references.size());
+  for (size_t i = 0; i < full->references.size(); ++i) {
+    const Eigen::MatrixXf& all = full->references[i].points;
+    const Eigen::MatrixXf& kept = thin->references[i].points;
+    ASSERT_EQ(kept.cols(), (all.cols() + 2) / 3);
+    EXPECT_LT((kept.col(1) - all.col(3)).norm(), 1e-4f * all.col(3).norm());
+  }
+  const ActionRecognizer recognizer(*thin);
+  StatusOr<Classification> result = recognizer.Classify(Synthetic("", Motion::kWave, 0, 100));
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result->BestLabel(), "wave");
+  options.eigenspace.reference_step_frames = 0;
+  EXPECT_FALSE(Train(TrainingSet(), options).ok());
+}
+
 // A march to the left is recognised from right-marching training clips by
 // mirroring; without mirroring it is farther from its class.
 TEST(RecognizerTest, LeftwardTravelIsMirrored) {

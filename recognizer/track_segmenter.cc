@@ -346,7 +346,11 @@ struct TrackSegmenter::TrackState {
 
 TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options,
                                const std::vector<Track>& tracks, double video_fps)
-    : classifier_(classifier), options_(options), extractor_(classifier.model().options.feature) {
+    : classifier_(classifier),
+      options_(options),
+      extractor_(classifier.model().options.feature,
+                 cv::Size(classifier.model().options.normalization.width_px,
+                          classifier.model().options.normalization.height_px)) {
   const Status status = options.Validate();
   VIDX_CHECK(status.ok()) << status.ToString();
   VIDX_CHECK(video_fps > 0) << "video fps must be > 0";
@@ -417,8 +421,8 @@ void TrackSegmenter::AddFrame(const cv::Mat& frame, int64_t frame_index) {
     const int point = static_cast<int>(t->cursor);
     const double height = t->heights[point];
     if (!extractor_.ready() || !(height >= 2)) continue;
-    const cv::Mat feature = extractor_.Extract(points[point].box, height);
-    const Eigen::VectorXf x = StackColumns(ResizeFeatureImage(feature, norm.width_px, norm.height_px));
+    // Size-normalised as it is cut (§4.2.1; the extractor was made with the size).
+    const Eigen::VectorXf x = StackColumns(extractor_.Extract(points[point].box, height));
     // The standing test looks at the motion channel (the first plane).
     // Projected lazily, in the orientations its windows need (ClassifyWindow).
     t->ring.push_back(TrackState::Entry{point, x, classifier_.Measure(x),
