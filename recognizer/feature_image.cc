@@ -115,7 +115,7 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
   cv::Mat motion = ResizeFeatureImage(feature, size.width, size.height);
   if (options_.ChannelCount() == 1) return motion;
 
-  cv::Mat flow = FlowChannels(padded, patch_center, feature.size(), h, feature, size);
+  cv::Mat flow = FlowChannels(padded, patch_center, h, feature, size);
   if (output_size_.empty()) {
     // At the feature box's size: flow only where the motion channel has motion.
     flow.setTo(0.0, feature == 0);
@@ -126,8 +126,7 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
 }
 
 cv::Mat FeatureImageExtractor::FlowChannels(const cv::Rect& padded,
-                                            const cv::Point2f& patch_center,
-                                            const cv::Size& patch, double h,
+                                            const cv::Point2f& patch_center, double h,
                                             const cv::Mat& motion, const cv::Size& size) const {
   // Optical flow from I_{i-1} to I_i over the padded patch (0 outside the
   // frame), computed with the person scaled to flow_height_px so that its
@@ -156,8 +155,8 @@ cv::Mat FeatureImageExtractor::FlowChannels(const cv::Rect& padded,
   // beyond it (warpAffine takes the two channels at once; getRectSubPix one).
   const double sx = static_cast<double>(small.width) / padded.width;
   const double sy = static_cast<double>(small.height) / padded.height;
-  const cv::Size cut(std::max(1, static_cast<int>(std::lround(patch.width * sx))),
-                     std::max(1, static_cast<int>(std::lround(patch.height * sy))));
+  const cv::Size cut(std::max(1, static_cast<int>(std::lround(motion.cols * sx))),
+                     std::max(1, static_cast<int>(std::lround(motion.rows * sy))));
   // Patch centre in continuous coordinates at the small scale, then the
   // shift that puts the cut's centre there.
   const double cx = (patch_center.x + 0.5) * sx, cy = (patch_center.y + 0.5) * sy;

@@ -74,11 +74,12 @@ class FeatureImageExtractor {
   int frames_seen() const { return frames_seen_; }
 
  private:
-  // The four rectified flow channels of F_i at `size` (CV_32FC4); `motion`
-  // is the motion channel at the feature box's size.
-  cv::Mat FlowChannels(const cv::Rect& padded, const cv::Point2f& patch_center,
-                       const cv::Size& patch, double h, const cv::Mat& motion,
-                       const cv::Size& size) const;
+  // The four rectified flow channels of F_i at `size` (CV_32FC4). `padded`
+  // is the feature box with a margin, in frame pixels; `patch_center` the
+  // box's centre in it (getRectSubPix's convention); `motion` the motion
+  // channel at the feature box's size.
+  cv::Mat FlowChannels(const cv::Rect& padded, const cv::Point2f& patch_center, double h,
+                       const cv::Mat& motion, const cv::Size& size) const;
 
   FeatureImageOptions options_;
   cv::Size output_size_;

@@ -87,11 +87,12 @@ struct SegmenterOptions {
   double height_window_s = 1.0;    // The feature box height is the median box height over this centred window, s.
   double max_fps_ratio = 1.5;      // Footage faster than this times the model's fps is sampled down.
   // A window slower than this times a label's slow (10th percentile) training
-  // speed cannot be it; 0 = off. 0.3 (was 0.5): a slow, "sad" walk at 0.2
-  // person heights per s fell under walk's gate (0.5 x 0.44) but not
-  // walk-back's (0.5 x 0.31) and was called walk-back. Development sets
-  // (docs/RESULTS.md): 0.5 / 0.4 / 0.3 / off gave F1 0.840 / 0.858 / 0.867 / 0.865.
-  double speed_gate = 0.3;
+  // speed cannot be it; 0 = off. 0.3 was tried (a slow, "sad" walk at 0.2
+  // person heights per s falls under walk's gate, 0.5 x 0.44, but not
+  // walk-back's, 0.5 x 0.31, and is called walk-back): F1 0.867 against 0.840
+  // on the development sets, but 0.779 against 0.789 on the held-out ones,
+  // where slow walks became runs (docs/RESULTS.md). Kept at 0.5.
+  double speed_gate = 0.5;
   double fast_speed_gate = 2.0;    // A window faster than this times a label's fast training speed ...
   double fast_speed_floor_h_s = 0.2;  // ... and faster than this (person heights per s) cannot be it.
   // Kinematic change points: where the box velocity over the next change_window_s

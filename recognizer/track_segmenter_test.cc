@@ -392,14 +392,12 @@ TEST(TrackSegmenterTest, MarchThenStand) {
   EXPECT_GT(windows.front().speed_h_s, 0.3);
   EXPECT_LT(windows.back().speed_h_s, 0.01);
 
-  // The same march at a fifth of the speed (a 5 fps clock): slower than
-  // speed_gate (0.3) times march's slow training speed, so the kinematic gate
-  // rules march out.
+  // The same march at a third of the speed (an 8.3 fps clock): slower than half
+  // of every march training sample, so the kinematic gate rules march out.
   EXPECT_GT(classifier.SlowSpeed("march"), 0.5);
   EXPECT_NEAR(classifier.SlowSpeed("wave"), 0.0, 0.1);
-  ASSERT_LT(1.0 / 5, options.speed_gate);
-  for (TrackPoint& p : tracks[0].points) p.timestamp_ms *= 5;
-  TrackSegmenter slow(classifier, options, tracks, fps / 5);
+  for (TrackPoint& p : tracks[0].points) p.timestamp_ms *= 3;
+  TrackSegmenter slow(classifier, options, tracks, fps / 3);
   for (size_t i = 0; i < scene.frames.size(); ++i) slow.AddFrame(scene.frames[i], static_cast<int64_t>(i));
   const std::vector<ActionSegment> gated = slow.Finish();
   ASSERT_FALSE(gated.empty());
