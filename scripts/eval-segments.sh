@@ -51,11 +51,14 @@ model="$work/eval.vidxmodel"
 # Classifier MAD (thesis §4.2.3.2): over set seeds 1-4 (204 segments,
 # scripts/eval-segments-seeds.sh) F1 0.682 against MDA's 0.639 (2026-12-14).
 # Flow channels beside |M - I| (--recognizer.feature.channels motion+flow,
-# the person scaled to 96 px for the flow, 64 px since session 7): 0.746
-# against 0.682 (2026-12-14).
+# the person scaled to 96 px for the flow, 64 px since session 7, 48 px with
+# one Farneback iteration since session 8): 0.746 against 0.682 (2026-12-14).
 # MAD over each label's 8 nearest references (--recognizer.classifier.mad_nearest
 # 8): 0.766 against 0.746 with all of them (k = 4 / 12 / 16: 0.733 / 0.763 / 0.763).
-train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow}"
+# Reference manifolds every second frame (--recognizer.eigenspace.reference_step_frames 2,
+# session 8): recognition costs 1.89x tracks only instead of 2.11x, F1 over
+# 16 sets 0.801 against 0.802 (docs/RESULTS.md).
+train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow --recognizer.eigenspace.reference_step_frames 2}"
 if [ -z "${RESCORE:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
     $train_args -o "$model" --no-db >"$work/train.log" 2>&1

@@ -55,11 +55,12 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   const std::string model = dir.File("eval.vidxmodel");
   // The training of scripts/eval-segments.sh: two appearances per take,
   // camera 10 degrees above the side view, classifier MAD over each label's 8
-  // nearest references, flow channels.
+  // nearest references, flow channels, reference manifolds every second frame.
   CliResult r = RunVidx({"train", mocap, "--mocap.labels", kLabels, "--mocap.fps", "25", "--mocap.exclude_files",
                          exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10",
                          "--recognizer.classifier.method", "mad", "--recognizer.classifier.mad_nearest", "8",
-                         "--recognizer.feature.channels", "motion+flow", "-o", model, "--no-db"});
+                         "--recognizer.feature.channels", "motion+flow", "--recognizer.eigenspace.reference_step_frames", "2",
+                         "-o", model, "--no-db"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string db = dir.File("index.db");
   index_args.insert(index_args.end(), {"--db", db, "--camera", camera, "--model", model, "-q", "--no-progress"});
@@ -81,13 +82,14 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   }
   ASSERT_EQ(gt, 51);  // 10 + 13 + 14 + 14 ground-truth segments.
   const double f1 = 2.0 * tp / (gt + pred);
-  // 0.857 (45 of 51 found, 54 predicted) at the defaults (2026-12-14, session
-  // 7: MAD over the 8 nearest references, flow at a 64-px person height,
-  // windows cut at kinematic change points, standing below a peak energy of
-  // 0.01, still spans labelled as a whole; 0.876 with flow at 96 px, which
-  // does worse on 12 other sets; 0.796 with MAD over all references, uncut
-  // windows and 0.02; 0.762 without flow); a regression loses more than 0.03.
-  EXPECT_GE(f1, 0.827) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
+  // 0.868 (46 of 51 found, 55 predicted) at the defaults (2026-12-14, session
+  // 8: MAD over the 8 nearest references, flow at a 48-px person height with
+  // one Farneback iteration, references every second frame, windows cut at
+  // kinematic change points, standing below a peak energy of 0.01, still
+  // spans labelled as a whole; 0.857 with session 7's 64-px flow; 0.796 with
+  // MAD over all references, uncut windows and 0.02; 0.762 without flow); a
+  // regression loses more than 0.03.
+  EXPECT_GE(f1, 0.838) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
   RecordProperty("segment_f1", std::to_string(f1));
   std::printf("composite segment F1 %.3f (tp %lld, gt %lld, predicted %lld)\n", f1, static_cast<long long>(tp),
               static_cast<long long>(gt), static_cast<long long>(pred));
