@@ -50,9 +50,9 @@ class FeatureImageExtractor {
   // With options.channels "motion+flow" F_i is CV_32FC(kFlowFeatureChannels):
   // channel 0 is |M - I|, channels 1-4 the optical flow from I_{i-1} to I_i
   // (computed with the person scaled to flow_height_px) rectified into +x,
-  // -x, +y (down), -y (up), times flow_gain per person height per frame, and
-  // times the share of the pixel where |M - I| is above the threshold (0
-  // where it is nowhere). `height_px` as in FeatureBox().
+  // -x, +y (down), -y (up), times flow_gain per person height per frame,
+  // weighted by the share of each pixel where |M - I| is above the threshold
+  // (so 0 where nothing moves). `height_px` as in FeatureBox().
   cv::Mat Feed(const cv::Mat& frame, const BoxPx& person, double height_px = 0);
 
   // The two halves of Feed, for several people in one video (the filter

@@ -203,7 +203,8 @@ StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& sam
     reference.label_index = label_index[samples[i].label];
     reference.group = samples[i].group;
     reference.source = samples[i].source;
-    reference.points = Project(model.eigenspace, EveryNthColumn(matrices[i], options.eigenspace.reference_step_frames));
+    reference.points = Project(model.eigenspace,
+                               EveryNthColumn(matrices[i], options.eigenspace.reference_step_frames));
     reference.speed_h_s = samples[i].features.speed_h_s;
     model.references.push_back(std::move(reference));
   }
