@@ -12,6 +12,11 @@
 
 namespace vidx {
 
+// The size feature images are normalised to: width_px x height_px.
+inline cv::Size NormalizedSize(const NormalizationOptions& options) {
+  return cv::Size(options.width_px, options.height_px);
+}
+
 // Size normalisation: resizes a CV_32F feature image (any channel count) to
 // width_px x height_px (area averaging when shrinking, itself a low-pass).
 // An image of that size already is returned as it is (not copied).

@@ -88,7 +88,7 @@ StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip,
   // Size-normalised as they are cut (§4.2.1; FeatureImageExtractor).
   const std::vector<cv::Mat> images = ComputeFeatureImages(
       clip.frames, boxes, options.feature, features.height_px, &features.frame_indices,
-      cv::Size(options.normalization.width_px, options.normalization.height_px));
+      NormalizedSize(options.normalization));
   if (images.empty()) {
     return Status::InvalidArgument(Name(clip) + ": too short (" +
                                    std::to_string(clip.frames.size()) +
@@ -116,8 +116,7 @@ std::vector<bool> DirectionalLabelFlags(const ActionModel& model) {
 
 OnlineActionFeatures::OnlineActionFeatures(const RecognizerOptions& options)
     : options_(options),
-      extractor_(options.feature,
-                 cv::Size(options.normalization.width_px, options.normalization.height_px)) {
+      extractor_(options.feature, NormalizedSize(options.normalization)) {
   const Status status = options.Validate();
   VIDX_CHECK(status.ok()) << status.ToString();
 }

@@ -349,8 +349,7 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
     : classifier_(classifier),
       options_(options),
       extractor_(classifier.model().options.feature,
-                 cv::Size(classifier.model().options.normalization.width_px,
-                          classifier.model().options.normalization.height_px)) {
+                 NormalizedSize(classifier.model().options.normalization)) {
   const Status status = options.Validate();
   VIDX_CHECK(status.ok()) << status.ToString();
   VIDX_CHECK(video_fps > 0) << "video fps must be > 0";
