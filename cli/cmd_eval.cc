@@ -13,6 +13,7 @@
 #include "db/index_db.h"
 #include "eval/mot_metrics.h"
 #include "eval/segment_metrics.h"
+#include "recognizer/track_segmenter.h"
 
 namespace vidx {
 namespace {
@@ -99,6 +100,7 @@ struct EvalSegmentsOptions {
   std::string gt_tracks_path;  // MOT boxes of the same people, to pair index tracks with them
   std::string video;
   SegmentEvalOptions segments;
+  bool score_unknown = false;  // Count `unknown` segments (rejections) as predictions too.
   bool json = false;
 };
 
@@ -210,8 +212,16 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
   } else {
     options.match_track_ids = false;  // Without the people's boxes, tracks cannot be paired.
   }
+  // An `unknown` segment is the recognizer declining to name an action
+  // (rejection, §4.4.3): no claim, so not a prediction, as detection
+  // benchmarks score only detections of their classes. Counted apart.
   std::vector<ActionSegment> pred;
+  int64_t unknown = 0;
   for (const SegmentRecord& r : *found) {
+    if (r.label == kUnknownLabel && !o.score_unknown) {
+      ++unknown;
+      continue;
+    }
     ActionSegment s;
     auto it = person_of_track.find(r.track_local_id);
     s.track_local_id = it != person_of_track.end() ? it->second : -r.track_local_id;  // unpaired: never matches
@@ -229,12 +239,15 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
     for (const auto& [name, value] : SegmentMetricsFields(m)) j[name] = value;
     j["gt"] = o.gt_path;
     j["tracks_paired"] = person_of_track.size();
+    j["unknown_segments_not_scored"] = unknown;
     ctx.out << j.dump(2) << std::endl;
     return kExitOk;
   }
   ctx.out << "Ground truth " << o.gt_path << ": " << m.total.num_gt << " segments; index: " << m.total.num_pred
           << " segments (temporal IoU >= " << FormatFixed(options.tiou_threshold, 2)
-          << (options.match_track_ids ? ", same person" : ", any track") << ")\n\n";
+          << (options.match_track_ids ? ", same person" : ", any track") << ")";
+  if (unknown > 0) ctx.out << "; " << unknown << " unknown segments not scored (--score-unknown scores them)";
+  ctx.out << "\n\n";
   Table t({"LABEL", "GT", "FOUND", "TP", "PRECISION", "RECALL", "F1", "MEAN tIoU"});
   for (size_t c = 1; c < 8; ++c) t.RightAlign(c);
   auto row = [&](const SegmentCounts& c, const std::string& name) {
@@ -270,12 +283,14 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   segments->footer(
       "A found segment matches a ground-truth one of the same label, the same person and temporal IoU >= 0.5.\n"
       "Index tracks are paired with ground-truth people by box overlap (--gt-tracks).\n"
+      "Segments labelled unknown (the recognizer's rejections) are no claim and are not scored unless --score-unknown.\n"
       "Example:\n  vidx eval segments --gt scene/gt_segments.csv --gt-tracks scene/gt_tracks.txt");
   segments->add_option("--gt", so->gt_path, "ground truth: track,label,start_frame,end_frame,start_ms,end_ms")->required();
   segments->add_option("--gt-tracks", so->gt_tracks_path, "the ground-truth people's boxes (MOT text)");
   segments->add_option("--video", so->video, "the indexed video (id, path or file name)");
   AddDbOption(segments, &so->db_path);
   segments->add_flag("--json", so->json, "print JSON");
+  segments->add_flag("--score-unknown", so->score_unknown, "count unknown segments as predictions (false positives)");
   AddOptionFlags(segments, so->segments, "", "Matching options");
   auto actions_run = std::make_shared<CommandFn>();
   CLI::App* actions = AddEvalActionsCommand(sub, ctx, actions_run.get());

@@ -169,6 +169,35 @@ TEST_F(SearchCliTest, EvaluatesSegmentsAgainstGroundTruth) {
   EXPECT_DOUBLE_EQ(j["f1"].get<double>(), 0.75);
   EXPECT_DOUBLE_EQ(j["precision"].get<double>(), 0.75);
 
+  // An `unknown` segment (a rejection) is no claim: not scored unless asked.
+  {
+    auto db = IndexDb::Open(db_path_);
+    ASSERT_TRUE(db.ok());
+    VideoIndexData v = VideoWithSegments("/archive/cam2.avi");
+    ActionSegment unknown = v.segments.back();
+    unknown.label = "unknown";
+    unknown.start_frame = 440;
+    unknown.end_frame = 500;
+    unknown.start_ms = 44000;
+    unknown.end_ms = 50000;
+    v.segments.push_back(unknown);
+    ASSERT_TRUE((*db)->StoreVideo(v).ok());
+  }
+  const std::vector<std::string> cam2 = {"eval", "segments", "--db", db_path_, "--video", "cam2.avi", "--gt",
+                                         dir_.File("gt_segments.csv"), "--gt-tracks", dir_.File("gt_tracks.txt")};
+  std::vector<std::string> cam2_json = cam2;
+  cam2_json.push_back("--json");
+  auto not_scored = nlohmann::json::parse(RunVidx(cam2_json).out);
+  EXPECT_EQ(not_scored["num_pred"], 4);
+  EXPECT_EQ(not_scored["unknown_segments_not_scored"], 1);
+  EXPECT_DOUBLE_EQ(not_scored["precision"].get<double>(), 0.75);
+  cam2_json.push_back("--score-unknown");
+  auto scored = nlohmann::json::parse(RunVidx(cam2_json).out);
+  EXPECT_EQ(scored["num_pred"], 5);
+  EXPECT_DOUBLE_EQ(scored["precision"].get<double>(), 0.6);
+  CliResult table = RunVidx(cam2);
+  EXPECT_NE(table.out.find("1 unknown segments not scored"), std::string::npos) << table.out;
+
   std::ofstream(dir_.File("bad.csv")) << "start,end\n1,2\n";
   CliResult bad = RunVidx({"eval", "segments", "--db", db_path_, "--video", "cam1.avi", "--gt", dir_.File("bad.csv")});
   EXPECT_EQ(bad.exit_code, 1);

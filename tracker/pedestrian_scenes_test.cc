@@ -2,6 +2,7 @@
 // with exact ground truth (tests/support/synthetic_scene.h).
 #include <cmath>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -60,6 +61,12 @@ int AliveAt(const TrackingResult& result, int64_t frame) {
     for (const TrackPoint& p : track.points) n += p.frame_index == frame ? 1 : 0;
   }
   return n;
+}
+
+// A counter of the result's summary; 0 when it was never counted.
+double Counter(const TrackingResult& result, const std::string& name) {
+  auto it = result.summary.find(name);
+  return it == result.summary.end() ? 0.0 : it->second;
 }
 
 SyntheticFigure Walker(int64_t id, cv::Scalar color, PathPoint from, PathPoint to) {
@@ -170,6 +177,65 @@ TEST(PedestrianScenesTest, TwoPeopleStandingTogetherAreNotADuplicate) {
   options.pedestrian.duplicate_min_appearance_distance = 1.0;  // Boxes alone decide.
   const TrackingResult boxes_only = RunTracker(video, options);
   EXPECT_EQ(AliveAt(boxes_only, 95), 1);
+}
+
+// Two differently dressed people walk up to each other until one hides the
+// other, and walk back the way they came. Constant-velocity prediction
+// carries each box on through the meeting, onto the other person; their
+// appearances, learnt while alone, swap the identities back once they are
+// apart.
+TEST(PedestrianScenesTest, PeopleWhoMeetAndTurnBackKeepTheirIdentities) {
+  SyntheticScene scene;
+  scene.frame_count = 130;
+  SyntheticFigure a = Walker(1, {40, 40, 200}, {0, 20, 120}, {50, 160, 120});
+  a.path.push_back({129, 20, 120});
+  SyntheticFigure b = Walker(2, {200, 160, 40}, {0, 300, 121}, {50, 160, 121});
+  b.path.push_back({129, 300, 121});
+  scene.figures = {a, b};
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  TrackerOptions options = SceneOptions();
+  const TrackingResult result = RunTracker(video, options);
+  const int64_t a_before = TrackAt(result, 35, TruthAt(video, 35, 1)->box);
+  const int64_t b_before = TrackAt(result, 35, TruthAt(video, 35, 2)->box);
+  ASSERT_NE(a_before, 0);
+  ASSERT_NE(b_before, 0);
+  ASSERT_NE(a_before, b_before);
+  EXPECT_EQ(TrackAt(result, 120, TruthAt(video, 120, 1)->box), a_before);
+  EXPECT_EQ(TrackAt(result, 120, TruthAt(video, 120, 2)->box), b_before);
+  EXPECT_EQ(Counter(result, "identity_swaps"), 1);
+
+  // Without the swap the boxes come out on the wrong people (and then the
+  // appearance change gives each a new track).
+  options.pedestrian.appearance_swap_margin = 2;
+  const TrackingResult no_swap = RunTracker(video, options);
+  const int64_t a_no_swap = TrackAt(no_swap, 35, TruthAt(video, 35, 1)->box);
+  ASSERT_NE(a_no_swap, 0);
+  EXPECT_NE(TrackAt(no_swap, 120, TruthAt(video, 120, 1)->box), a_no_swap);
+  EXPECT_EQ(Counter(no_swap, "identity_swaps"), 0);
+}
+
+// One person walks to the middle and leaves the view there (the figure ends)
+// the moment another, dressed differently, steps out at the same spot and
+// walks on: one blob throughout, but two people, so two tracks.
+TEST(PedestrianScenesTest, BoxLeftOnAnotherPersonStartsANewTrack) {
+  SyntheticScene scene;
+  scene.frame_count = 120;
+  SyntheticFigure a = Walker(1, {40, 40, 200}, {0, 20, 120}, {60, 160, 120});
+  SyntheticFigure b = Walker(2, {200, 160, 40}, {61, 162, 120}, {119, 300, 120});
+  scene.figures = {a, b};
+  const SyntheticVideo video = RenderSyntheticScene(scene);
+  TrackerOptions options = SceneOptions();
+  const TrackingResult result = RunTracker(video, options);
+  const int64_t a_track = TrackAt(result, 50, TruthAt(video, 50, 1)->box);
+  const int64_t b_track = TrackAt(result, 110, TruthAt(video, 110, 2)->box);
+  ASSERT_NE(a_track, 0);
+  ASSERT_NE(b_track, 0);
+  EXPECT_NE(a_track, b_track);
+  EXPECT_EQ(Counter(result, "identity_changes"), 1);
+
+  options.pedestrian.appearance_change_distance = 1;  // Off: one track over both people.
+  const TrackingResult boxes_only = RunTracker(video, options);
+  EXPECT_EQ(TrackAt(boxes_only, 50, TruthAt(video, 50, 1)->box), TrackAt(boxes_only, 110, TruthAt(video, 110, 2)->box));
 }
 
 TEST(PedestrianScenesTest, TreeInTheWindCreatesNoPedestrian) {

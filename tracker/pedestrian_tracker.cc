@@ -327,7 +327,7 @@ void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& 
   }
 
   // Not in the thesis: colour appearance of the pedestrians that are alone.
-  if (!bgr.empty()) LearnAppearance(bgr, foreground);
+  if (!bgr.empty()) UpdateAppearance(bgr, foreground);
 
   // 5. Refinement (§3.3.2.5).
   Refine(blobs, dt_s);
@@ -428,45 +428,105 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
   pedestrians_ = std::move(kept);
 }
 
-void PedestrianTracker::LearnAppearance(const cv::Mat& bgr, const cv::Mat& foreground) {
+cv::Mat PedestrianTracker::BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foreground) const {
+  const cv::Rect frame_rect(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect rect = cv::Rect(static_cast<int>(std::floor(box.x)), static_cast<int>(std::floor(box.y)),
+                                 static_cast<int>(std::ceil(box.w)), static_cast<int>(std::ceil(box.h))) &
+                        frame_rect;
+  if (rect.area() < 16) return cv::Mat();
+  const cv::Mat mask = foreground.empty() ? cv::Mat() : foreground(rect);
+  if (!mask.empty() && cv::countNonZero(mask) < 16) return cv::Mat();
+  cv::Mat hsv;
+  cv::cvtColor(bgr(rect), hsv, cv::COLOR_BGR2HSV);
+  // Hue x saturation x value: value keeps dark and light clothes of low
+  // saturation (and gray video) apart.
+  const int channels[] = {0, 1, 2};
+  const int bins[] = {8, 4, 4};
+  const float hue_range[] = {0, 180};
+  const float unit_range[] = {0, 256};
+  const float* ranges[] = {hue_range, unit_range, unit_range};
+  cv::Mat histogram;
+  cv::calcHist(&hsv, 1, channels, mask, histogram, 3, bins, ranges);
+  const double total = cv::sum(histogram)[0];
+  if (total <= 0) return cv::Mat();
+  histogram /= total;
+  return histogram;
+}
+
+void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& foreground) {
   VIDX_CHECK(bgr.type() == CV_8UC3) << "appearance needs a BGR frame";
   VIDX_CHECK(foreground.empty() || (foreground.type() == CV_8UC1 && foreground.size() == bgr.size()))
       << "foreground mask must be CV_8UC1 of the frame's size";
-  const cv::Rect frame_rect(0, 0, bgr.cols, bgr.rows);
-  for (size_t i = 0; i < pedestrians_.size(); ++i) {
+  const size_t n = pedestrians_.size();
+  auto learnt = [&](const Pedestrian& p) { return p.appearance_frames >= options_.appearance_min_frames; };
+  auto distance = [](const cv::Mat& a, const cv::Mat& b) { return cv::compareHist(a, b, cv::HISTCMP_BHATTACHARYYA); };
+  // 1. Who is alone, and the frame's histogram of each pedestrian alone;
+  //    the others note whom they are grouped with.
+  std::vector<cv::Mat> histogram(n);
+  std::vector<bool> alone(n, false);
+  std::vector<bool> in_view(n, false);  // Alone with its box wholly in view: the identity rules apply.
+  for (size_t i = 0; i < n; ++i) {
     Pedestrian& p = pedestrians_[i];
     if (p.blobs.empty() || p.box.Area() <= 0) continue;
     double covered_by_others = 0;
-    for (size_t j = 0; j < pedestrians_.size(); ++j) {
-      if (j != i) covered_by_others += IntersectionArea(p.box, pedestrians_[j].box);
+    for (size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double shared = IntersectionArea(p.box, pedestrians_[j].box);
+      covered_by_others += shared;
+      if (shared > 0 && std::find(p.grouped_with.begin(), p.grouped_with.end(), pedestrians_[j].id) ==
+                            p.grouped_with.end()) {
+        p.grouped_with.push_back(pedestrians_[j].id);
+      }
     }
     if (covered_by_others > options_.appearance_max_overlap * p.box.Area()) continue;
-    const cv::Rect rect = cv::Rect(static_cast<int>(std::floor(p.box.x)), static_cast<int>(std::floor(p.box.y)),
-                                   static_cast<int>(std::ceil(p.box.w)), static_cast<int>(std::ceil(p.box.h))) &
-                          frame_rect;
-    if (rect.area() < 16) continue;
-    const cv::Mat mask = foreground.empty() ? cv::Mat() : foreground(rect);
-    if (!mask.empty() && cv::countNonZero(mask) < 16) continue;
-    cv::Mat hsv;
-    cv::cvtColor(bgr(rect), hsv, cv::COLOR_BGR2HSV);
-    // Hue x saturation x value: value keeps dark and light clothes of low
-    // saturation (and gray video) apart.
-    const int channels[] = {0, 1, 2};
-    const int bins[] = {8, 4, 4};
-    const float hue_range[] = {0, 180};
-    const float unit_range[] = {0, 256};
-    const float* ranges[] = {hue_range, unit_range, unit_range};
-    cv::Mat histogram;
-    cv::calcHist(&hsv, 1, channels, mask, histogram, 3, bins, ranges);
-    const double total = cv::sum(histogram)[0];
-    if (total <= 0) continue;
-    histogram /= total;
+    alone[i] = true;
+    histogram[i] = BoxHistogram(p.box, bgr, foreground);
+    in_view[i] = !histogram[i].empty() && InsideFraction(p.box, image_size_) >= 0.999;
+  }
+  // 2. Pedestrians that were grouped and are apart again: swapped identities?
+  for (size_t i = 0; i < n; ++i) {
+    Pedestrian& p = pedestrians_[i];
+    if (!alone[i]) continue;
+    for (int64_t other : p.grouped_with) {
+      size_t j = 0;
+      while (j < n && pedestrians_[j].id != other) ++j;
+      if (j == n || !alone[j] || !in_view[i] || !in_view[j]) continue;
+      Pedestrian& q = pedestrians_[j];
+      q.grouped_with.erase(std::remove(q.grouped_with.begin(), q.grouped_with.end(), p.id), q.grouped_with.end());
+      if (!learnt(p) || !learnt(q)) continue;
+      const double keep = distance(p.appearance, histogram[i]) + distance(q.appearance, histogram[j]);
+      const double swap = distance(p.appearance, histogram[j]) + distance(q.appearance, histogram[i]);
+      if (keep - swap <= options_.appearance_swap_margin) continue;
+      std::swap(p.id, q.id);
+      std::swap(p.appearance, q.appearance);
+      std::swap(p.appearance_frames, q.appearance_frames);
+      std::swap(p.age_frames, q.age_frames);
+      std::swap(p.size_scale, q.size_scale);
+      p.appearance_mismatch_frames = q.appearance_mismatch_frames = 0;
+      counters_["identity_swaps"] += 1;
+      break;  // p's partners were q's; p is alone now.
+    }
+    p.grouped_with.clear();
+  }
+  // 3. Learning, unless the pedestrian no longer looks like itself.
+  for (size_t i = 0; i < n; ++i) {
+    Pedestrian& p = pedestrians_[i];
+    if (!alone[i] || histogram[i].empty()) continue;
+    if (in_view[i] && learnt(p) && distance(p.appearance, histogram[i]) > options_.appearance_change_distance) {
+      if (++p.appearance_mismatch_frames < options_.appearance_change_frames) continue;  // Not learnt meanwhile.
+      p.id = next_id_++;
+      p.age_frames = 0;
+      p.appearance = cv::Mat();
+      p.appearance_frames = 0;
+      counters_["identity_changes"] += 1;
+    }
+    p.appearance_mismatch_frames = 0;
     if (p.appearance.empty()) {
-      p.appearance = histogram;
+      p.appearance = histogram[i];
     } else {
       // Running mean over the first cycles, then an exponential average.
       const double rate = std::max(options_.appearance_rate, 1.0 / (p.appearance_frames + 1));
-      cv::addWeighted(p.appearance, 1.0 - rate, histogram, rate, 0.0, p.appearance);
+      cv::addWeighted(p.appearance, 1.0 - rate, histogram[i], rate, 0.0, p.appearance);
     }
     ++p.appearance_frames;
   }

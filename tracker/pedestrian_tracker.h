@@ -24,7 +24,9 @@
 //    far from the prediction (Mahalanobis) is not used;
 //  - appearance (appearance_*, duplicate_min_appearance_distance): a colour
 //    histogram learnt while a pedestrian is alone; two pedestrians whose
-//    histograms differ are two people standing together, not a duplicate.
+//    histograms differ are two people standing together, not a duplicate;
+//    two that come apart on each other's people swap identities, and one
+//    left on another person gets a new identity.
 // Positions: the patch's reference point is its bottom centre ("foot point").
 // 2-D dynamics: state [u, u', v, v'] in image px and px/s. 3-D dynamics: state
 // [x, x', y, y'] on the ground in m and m/s, measured through the camera.
@@ -67,6 +69,8 @@ struct Pedestrian {
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // px/s, or m/s with a camera.
   cv::Mat appearance;                 // Normalised HSV histogram (CV_32F), learnt while alone; may be empty.
   int appearance_frames = 0;          // Cycles it was learnt in.
+  int appearance_mismatch_frames = 0; // Cycles in a row alone with a histogram unlike its appearance.
+  std::vector<int64_t> grouped_with;  // Ids of the pedestrians whose boxes overlapped it since it was last alone.
 };
 
 class PedestrianTracker {
@@ -113,8 +117,11 @@ class PedestrianTracker {
   void Estimate(Pedestrian& p, const Eigen::Vector2d& measured_foot, double cover);
   void SetOutputs(Pedestrian& p);
   void Refine(const std::vector<Blob>& blobs, double dt_s);
-  // Learns the appearance of every pedestrian whose box no other one covers.
-  void LearnAppearance(const cv::Mat& bgr, const cv::Mat& foreground);
+  // Learns the appearance of every pedestrian whose box no other one covers,
+  // after the identity rules (swap, change) that the appearances call for.
+  void UpdateAppearance(const cv::Mat& bgr, const cv::Mat& foreground);
+  // Normalised HSV histogram of the foreground in `box`; empty when too little is seen.
+  cv::Mat BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foreground) const;
   bool CreateFromFreeBlobs(const std::vector<Blob>& blobs);
   bool CreateInGroupBlob(const std::vector<Blob>& blobs);
   // A pedestrian standing at `foot`; with 3-D dynamics the foot point must be on

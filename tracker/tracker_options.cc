@@ -95,6 +95,9 @@ Status PedestrianOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_min_frames", appearance_min_frames, 1, 1000000));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_min_appearance_distance",
                                   duplicate_min_appearance_distance, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_swap_margin", appearance_swap_margin, 0.0, 2.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_change_distance", appearance_change_distance, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_change_frames", appearance_change_frames, 1, 1000000));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_height_ratio", snap_min_height_ratio, 0.0, 10.0));
   VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_max_height_ratio", snap_max_height_ratio,
                                   snap_min_height_ratio, 10.0));

@@ -221,6 +221,22 @@ struct PedestrianOptions {
   double appearance_rate = 0.1;
   int appearance_min_frames = 20;
   double duplicate_min_appearance_distance = 0.65;
+  // Not in the thesis: identity by appearance, for boxes wholly in view.
+  //  - Two pedestrians whose boxes overlapped, and that are both alone again,
+  //    exchange identities (id, appearance, age) when the frame's histograms
+  //    match each other's learnt appearances better than their own, by more
+  //    than appearance_swap_margin (a sum of two Bhattacharyya distances):
+  //    people who crossed and whose boxes came out on the wrong person.
+  //    2 = off.
+  //  - A pedestrian alone whose frame histogram is further than
+  //    appearance_change_distance from its learnt appearance for
+  //    appearance_change_frames cycles in a row (not learnt meanwhile) is
+  //    another person: it gets a new identity, i.e. its track ends and a new
+  //    one begins (a box left on someone else when its person walked out of a
+  //    group or out of view). 1 = off.
+  double appearance_swap_margin = 0.2;
+  double appearance_change_distance = 0.6;
+  int appearance_change_frames = 10;
   // Not in the thesis: a pedestrian alone on its blobs whose joint box has a
   // person's size (height and width ratios to the model size within the
   // bounds below) is measured at that box's bottom centre instead
@@ -282,6 +298,14 @@ struct PedestrianOptions {
     v.Field("appearance_min_frames", appearance_min_frames, "cycles of learning before the appearance is used");
     v.Field("duplicate_min_appearance_distance", duplicate_min_appearance_distance,
             "pedestrians whose appearances differ by more (Bhattacharyya) are never duplicates; 1 = off");
+    v.Field("appearance_swap_margin", appearance_swap_margin,
+            "two pedestrians apart again after their boxes overlapped swap identities when the swapped "
+            "appearance distances are smaller by more than this (sum of two Bhattacharyya distances); 2 = off");
+    v.Field("appearance_change_distance", appearance_change_distance,
+            "a pedestrian alone whose histogram is further than this from its learnt appearance for "
+            "appearance_change_frames cycles gets a new identity (track); 1 = off");
+    v.Field("appearance_change_frames", appearance_change_frames,
+            "cycles in a row of a changed appearance before a pedestrian gets a new identity");
     v.Field("snap_isolated", snap_isolated,
             "measure a pedestrian alone on person-sized blobs at their box (not in thesis)");
     v.Field("snap_min_height_ratio", snap_min_height_ratio, "blob/model height ratio, lower bound");
