@@ -38,6 +38,7 @@ Status SegmenterOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("still_min_s", still_min_s, 0.0, 3600.0));
   VIDX_RETURN_IF_ERROR(CheckRange("still_max_s", still_max_s, std::max(0.1, still_min_s), 3600.0));
   VIDX_RETURN_IF_ERROR(CheckRange("still_standing_share", still_standing_share, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("mirror_min_speed_h_s", mirror_min_speed_h_s, 0.0, 100.0));
   return Status::Ok();
 }
 
@@ -508,7 +509,10 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
 
   const DirectionOptions& direction = classifier_.model().options.direction;
   w.travel_h = NetTravelH(boxes, height);
-  const bool mirrored = direction.mirror_leftward && TravelDirectionOf(w.travel_h, direction) < 0;
+  const double duration_s = (points[t->ring[to].point].timestamp_ms - points[t->ring[from].point].timestamp_ms) / 1000.0;
+  const bool leftward_fast = options_.mirror_min_speed_h_s > 0 && duration_s > 0 && w.travel_h < 0 &&
+                             -w.travel_h / duration_s >= options_.mirror_min_speed_h_s;
+  const bool mirrored = direction.mirror_leftward && (TravelDirectionOf(w.travel_h, direction) < 0 || leftward_fast);
   w.mirrored = mirrored;
   const int orientations = classifier_.OrientationsFor(mirrored);
   for (int i = from; i <= to; ++i) {

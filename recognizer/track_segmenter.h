@@ -119,6 +119,13 @@ struct SegmenterOptions {
   double still_min_s = 1.0;
   double still_max_s = 8.0;
   double still_standing_share = 0.3;
+  // A window travelling left is mirrored (direction.mirror_leftward) when it
+  // travels the model's direction.min_travel_h (person heights) or moves
+  // left at least this fast (person heights per s; 0 = the distance alone).
+  // Training clips are 3 s long, so 0.5 heights there is 0.17 heights per s;
+  // a slow walker at 0.25 heights per s covers only 0.38 in a 1.5-s window,
+  // was left unmirrored, and was taken for walk-back or unknown.
+  double mirror_min_speed_h_s = 0.17;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -145,6 +152,7 @@ struct SegmenterOptions {
     v.Field("still_min_s", still_min_s, "shortest still span labelled as a whole, s");
     v.Field("still_max_s", still_max_s, "longer still spans are cut into equal parts of at most this, s");
     v.Field("still_standing_share", still_standing_share, "a still span is standing when at least this share of its windows are standing, [0, 1]");
+    v.Field("mirror_min_speed_h_s", mirror_min_speed_h_s, "a window travelling left at least this fast (person heights per s), or as far as the model's direction.min_travel_h, is mirrored; 0 = the distance alone");
   }
   Status Validate() const;
 };

@@ -496,6 +496,50 @@ TEST(TrackSegmenterTest, FastWindowsAreNotInPlaceGestures) {
   }
 }
 
+// A slow walker to the left: the march on an 8.3-fps clock (a third of the
+// speed, 0.3 person heights per s) travels under the model's 0.5 heights in
+// a 1.5-s window. It is mirrored for its speed, as a 3-s training clip of it
+// would be for its distance; without the speed rule it is not.
+TEST(TrackSegmenterTest, SlowWalkerToTheLeftIsMirrored) {
+  const ActionModel model = TrainModel("mda");
+  const WindowClassifier classifier(model);
+  ASSERT_TRUE(model.options.direction.mirror_leftward);
+  Scene scene;
+  Draw(Motion::kMarch, -1, 150, 140, 11, &scene);
+  const double fps = 25.0 / 3;
+  const std::vector<Track> tracks = {TrackOf(scene, fps, 4)};
+  SegmenterOptions options;
+  options.reject_distance = 4;
+  SegmenterOptions distance_only = options;
+  distance_only.mirror_min_speed_h_s = 0;
+  TrackSegmenter by_speed(classifier, options, tracks, fps), by_distance(classifier, distance_only, tracks, fps);
+  for (size_t i = 0; i < scene.frames.size(); ++i) {
+    by_speed.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+    by_distance.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+  }
+  by_speed.Finish();
+  by_distance.Finish();
+  const auto& a = by_speed.windows().at(4);
+  const auto& b = by_distance.windows().at(4);
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_GE(a.size(), 5u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_LT(a[i].travel_h, -0.2) << i;
+    ASSERT_GT(a[i].travel_h, -model.options.direction.min_travel_h) << i;
+    EXPECT_TRUE(a[i].mirrored) << i;
+    EXPECT_FALSE(b[i].mirrored) << i;
+  }
+
+  // A wave in place is never mirrored.
+  Scene wave;
+  Draw(Motion::kWave, 0, 100, 80, 12, &wave);
+  const std::vector<Track> wave_tracks = {TrackOf(wave, 25, 5)};
+  TrackSegmenter waving(classifier, options, wave_tracks, 25);
+  for (size_t i = 0; i < wave.frames.size(); ++i) waving.AddFrame(wave.frames[i], static_cast<int64_t>(i));
+  waving.Finish();
+  for (const WindowResult& w : waving.windows().at(5)) EXPECT_FALSE(w.mirrored);
+}
+
 // Footage faster than the model's training rate is sampled down to it.
 TEST(TrackSegmenterTest, SamplesFastFootageDown) {
   ActionModel model = TrainModel("mda");
