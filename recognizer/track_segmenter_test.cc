@@ -364,6 +364,15 @@ Scene MarchThenStill() {
   return scene;
 }
 
+// The windows of track `id` after running one segmenter over `scene`.
+std::vector<WindowResult> WindowsOf(const WindowClassifier& classifier, const SegmenterOptions& options,
+                                    const std::vector<Track>& tracks, const Scene& scene, double fps, int64_t id) {
+  TrackSegmenter segmenter(classifier, options, tracks, fps);
+  for (size_t i = 0; i < scene.frames.size(); ++i) segmenter.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+  segmenter.Finish();
+  return segmenter.windows().at(id);
+}
+
 // A person marches for 3.2 s, then stands still for 2.8 s: the segmenter
 // finds march then standing, with the boundary near the change.
 TEST(TrackSegmenterTest, MarchThenStand) {
@@ -419,15 +428,8 @@ TEST(TrackSegmenterTest, WindowsAreCutAtKinematicChanges) {
   options.change_speed_h_s = 0;  // Uncut.
   SegmenterOptions cutting = options;
   cutting.change_speed_h_s = 0.3;
-  TrackSegmenter whole(classifier, options, tracks, fps), cut(classifier, cutting, tracks, fps);
-  for (size_t i = 0; i < scene.frames.size(); ++i) {
-    whole.AddFrame(scene.frames[i], static_cast<int64_t>(i));
-    cut.AddFrame(scene.frames[i], static_cast<int64_t>(i));
-  }
-  whole.Finish();
-  cut.Finish();
-  const auto& a = whole.windows().at(3);
-  const auto& b = cut.windows().at(3);
+  const std::vector<WindowResult> a = WindowsOf(classifier, options, tracks, scene, fps, 3);
+  const std::vector<WindowResult> b = WindowsOf(classifier, cutting, tracks, scene, fps, 3);
   ASSERT_EQ(a.size(), b.size());
   int straddling = 0;
   for (size_t i = 0; i < a.size(); ++i) {
@@ -512,15 +514,8 @@ TEST(TrackSegmenterTest, SlowWalkerToTheLeftIsMirrored) {
   options.reject_distance = 4;
   SegmenterOptions distance_only = options;
   distance_only.mirror_min_speed_h_s = 0;
-  TrackSegmenter by_speed(classifier, options, tracks, fps), by_distance(classifier, distance_only, tracks, fps);
-  for (size_t i = 0; i < scene.frames.size(); ++i) {
-    by_speed.AddFrame(scene.frames[i], static_cast<int64_t>(i));
-    by_distance.AddFrame(scene.frames[i], static_cast<int64_t>(i));
-  }
-  by_speed.Finish();
-  by_distance.Finish();
-  const auto& a = by_speed.windows().at(4);
-  const auto& b = by_distance.windows().at(4);
+  const std::vector<WindowResult> a = WindowsOf(classifier, options, tracks, scene, fps, 4);
+  const std::vector<WindowResult> b = WindowsOf(classifier, distance_only, tracks, scene, fps, 4);
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GE(a.size(), 5u);
   for (size_t i = 0; i < a.size(); ++i) {
@@ -533,11 +528,9 @@ TEST(TrackSegmenterTest, SlowWalkerToTheLeftIsMirrored) {
   // A wave in place is never mirrored.
   Scene wave;
   Draw(Motion::kWave, 0, 100, 80, 12, &wave);
-  const std::vector<Track> wave_tracks = {TrackOf(wave, 25, 5)};
-  TrackSegmenter waving(classifier, options, wave_tracks, 25);
-  for (size_t i = 0; i < wave.frames.size(); ++i) waving.AddFrame(wave.frames[i], static_cast<int64_t>(i));
-  waving.Finish();
-  for (const WindowResult& w : waving.windows().at(5)) EXPECT_FALSE(w.mirrored);
+  for (const WindowResult& w : WindowsOf(classifier, options, {TrackOf(wave, 25, 5)}, wave, 25, 5)) {
+    EXPECT_FALSE(w.mirrored);
+  }
 }
 
 // Footage faster than the model's training rate is sampled down to it.
