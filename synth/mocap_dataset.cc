@@ -158,7 +158,10 @@ StatusOr<MocapClip> RenderMocapTake(const MocapTake& take, const MocapDatasetOpt
   const double length_s = (motion.frame_count() - 1) * motion.frame_time_s;
   if (options.max_seconds > 0 && length_s > options.max_seconds) {
     render.duration_s = options.max_seconds;
-    render.start_s = options.centre_window ? 0.5 * (length_s - options.max_seconds) : 0.0;
+    const std::vector<std::string> from_start = SplitList(options.start_window_labels);
+    const bool centre = options.centre_window &&
+                        std::find(from_start.begin(), from_start.end(), take.content) == from_start.end();
+    render.start_s = centre ? 0.5 * (length_s - options.max_seconds) : 0.0;
   } else {
     render.start_s = 0;
     render.duration_s = 0;

@@ -58,6 +58,10 @@ struct MocapDatasetOptions {
   double fps = 25;              // Output frame rate (the mocap is 30 fps), Hz.
   double max_seconds = 3;       // Longest clip, s; 0 = the whole take.
   bool centre_window = true;    // A shorter window is taken from the middle of the take (false: the start).
+  // Comma-separated labels whose shorter window is always the take's start:
+  // actions that begin from a neutral pose, whose opening (raising both arms
+  // to wave) the middle of a long take leaves out.
+  std::string start_window_labels;
   int variants_per_take = 1;    // Renderings of each take with different appearances.
   // Cameras (thesis §5.3.3: actions "at different viewing angles"), folded
   // into each label: every (azimuth, elevation) pair of these comma-separated
@@ -115,6 +119,7 @@ struct MocapDatasetOptions {
     v.Field("fps", fps, "output frame rate, Hz (mocap is 30 fps)");
     v.Field("max_seconds", max_seconds, "longest clip, s; 0 = whole take");
     v.Field("centre_window", centre_window, "take a shorter window from the middle of the take");
+    v.Field("start_window_labels", start_window_labels, "comma-separated labels whose shorter window is the take's start (actions that begin from a neutral pose)");
     v.Field("variants_per_take", variants_per_take, "renderings of each take with different appearances");
     v.Field("view_azimuths_deg", view_azimuths_deg,
             "comma-separated camera azimuths from the automatic view, degrees; with view_elevations_deg, cameras cycled over each take's renderings (empty = render.view_azimuth_offset_deg)");

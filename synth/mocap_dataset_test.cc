@@ -1,5 +1,6 @@
 #include "synth/mocap_dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -106,6 +107,34 @@ TEST(MocapDatasetTest, SameTakeSameSeedSameClipAndVariantsDiffer) {
   EXPECT_EQ(cv::norm(a.frames[5], b.frames[5], cv::NORM_INF), 0.0);
   EXPECT_NE(a.appearance.upper_gray, c.appearance.upper_gray);
   EXPECT_EQ(a.source, takes[3].file + "#0");
+}
+
+// start_window_labels: the shorter window of a take of those labels is its
+// start, as with centre_window = false; other labels keep the middle.
+TEST(MocapDatasetTest, StartWindowLabelsTakeTheStartOfTheTake) {
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  const std::vector<MocapTake> takes = ReadMocapIndex(MocapRoot().string()).value();
+  auto wave = std::find_if(takes.begin(), takes.end(), [](const MocapTake& t) { return t.content == "wave-both-hands"; });
+  ASSERT_NE(wave, takes.end());
+  MocapDatasetOptions centre;
+  centre.max_seconds = 0.5;
+  MocapDatasetOptions start = centre;
+  start.centre_window = false;
+  MocapDatasetOptions by_label = centre;
+  by_label.start_window_labels = "bow,wave-both-hands";
+  MocapDatasetOptions other_label = centre;
+  other_label.start_window_labels = "bow";
+  auto same = [](const MocapClip& x, const MocapClip& y) {
+    return x.frames.size() == y.frames.size() && x.frames[0].size() == y.frames[0].size() &&
+           cv::norm(x.frames[0], y.frames[0], cv::NORM_INF) == 0.0;
+  };
+  for (int variant : {0, 1}) {
+    const MocapClip a = RenderMocapTake(*wave, by_label, variant).value();
+    const MocapClip middle = RenderMocapTake(*wave, centre, variant).value();
+    EXPECT_TRUE(same(a, RenderMocapTake(*wave, start, variant).value())) << variant;
+    EXPECT_FALSE(same(a, middle)) << variant;  // The start is not the middle.
+    EXPECT_TRUE(same(RenderMocapTake(*wave, other_label, variant).value(), middle)) << variant;
+  }
 }
 
 TEST(MocapDatasetTest, ProceduralLabelsAreRenderedPerPerformer) {
