@@ -3,7 +3,8 @@
 # renders the default set of 4 scenes, trains an evaluation model on the
 # mocap-bandai takes the scenes do NOT play (--mocap.exclude_files, from each
 # scene.json), indexes the 4 videos with the PETS09 camera, and scores the
-# segments with `vidx eval segments` (tIoU >= 0.5, same person, same label).
+# segments with `vidx eval segments` (tIoU >= 0.5, same person, same label;
+# unknown segments are not scored).
 # Every scene is a rendering of real motion capture, not real video.
 #
 # Usage: scripts/eval-segments.sh [WORK] [-- extra options for vidx index]
@@ -58,7 +59,10 @@ model="$work/eval.vidxmodel"
 # Reference manifolds every second frame (--recognizer.eigenspace.reference_step_frames 2,
 # session 8): recognition costs 1.89x tracks only instead of 2.11x, F1 over
 # 16 sets 0.801 against 0.802 (docs/RESULTS.md).
-train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow --recognizer.eigenspace.reference_step_frames 2}"
+# Wave-both-hands clips from the start of their takes, which begin by raising
+# both arms (--mocap.start_window_labels wave-both-hands, session 9): F1 0.844
+# against 0.835 over 16 sets, 0.854 against 0.847 on the fresh sets 17-20.
+train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow --recognizer.eigenspace.reference_step_frames 2 --mocap.start_window_labels wave-both-hands}"
 if [ -z "${RESCORE:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
     $train_args -o "$model" --no-db >"$work/train.log" 2>&1

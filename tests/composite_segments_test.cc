@@ -55,12 +55,13 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   const std::string model = dir.File("eval.vidxmodel");
   // The training of scripts/eval-segments.sh: two appearances per take,
   // camera 10 degrees above the side view, classifier MAD over each label's 8
-  // nearest references, flow channels, reference manifolds every second frame.
+  // nearest references, flow channels, reference manifolds every second frame,
+  // wave-both-hands clips from the start of their takes.
   CliResult r = RunVidx({"train", mocap, "--mocap.labels", kLabels, "--mocap.fps", "25", "--mocap.exclude_files",
                          exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10",
                          "--recognizer.classifier.method", "mad", "--recognizer.classifier.mad_nearest", "8",
                          "--recognizer.feature.channels", "motion+flow", "--recognizer.eigenspace.reference_step_frames", "2",
-                         "-o", model, "--no-db"});
+                         "--mocap.start_window_labels", "wave-both-hands", "-o", model, "--no-db"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string db = dir.File("index.db");
   index_args.insert(index_args.end(), {"--db", db, "--camera", camera, "--model", model, "-q", "--no-progress"});
@@ -82,14 +83,15 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   }
   ASSERT_EQ(gt, 51);  // 10 + 13 + 14 + 14 ground-truth segments.
   const double f1 = 2.0 * tp / (gt + pred);
-  // 0.868 (46 of 51 found, 55 predicted) at the defaults (2026-12-14, session
-  // 8: MAD over the 8 nearest references, flow at a 48-px person height with
-  // one Farneback iteration, references every second frame, windows cut at
-  // kinematic change points, standing below a peak energy of 0.01, still
-  // spans labelled as a whole; 0.857 with session 7's 64-px flow; 0.796 with
-  // MAD over all references, uncut windows and 0.02; 0.762 without flow); a
-  // regression loses more than 0.03.
-  EXPECT_GE(f1, 0.838) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
+  // 0.876 (46 of 51 found, 54 predicted; unknown segments are not scored) at
+  // the defaults of session 9 (2026-12-14): the tracker's identity by
+  // appearance, slow leftward walkers mirrored, wave-both-hands clips from
+  // the start of their takes. 0.868 in session 8 (MAD over the 8 nearest
+  // references, flow at a 48-px person height with one Farneback iteration,
+  // references every second frame, windows cut at kinematic change points,
+  // still spans labelled as a whole); 0.762 without flow. A regression loses
+  // more than 0.03.
+  EXPECT_GE(f1, 0.846) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
   RecordProperty("segment_f1", std::to_string(f1));
   std::printf("composite segment F1 %.3f (tp %lld, gt %lld, predicted %lld)\n", f1, static_cast<long long>(tp),
               static_cast<long long>(gt), static_cast<long long>(pred));
