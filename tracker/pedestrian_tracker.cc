@@ -504,7 +504,7 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
       std::swap(p.size_scale, q.size_scale);
       p.appearance_mismatch_frames = q.appearance_mismatch_frames = 0;
       counters_["identity_swaps"] += 1;
-      break;  // p's partners were q's; p is alone now.
+      break;  // At most one swap per pedestrian and cycle.
     }
     p.grouped_with.clear();
   }
