@@ -146,8 +146,8 @@ cv::Mat FeatureImageExtractor::FlowChannels(const cv::Rect& padded,
   cv::resize(b, b, small, 0, 0, interpolation);
   cv::Mat flow;
   // Farneback (OpenCV): 9-px windows at the scaled size (a second pyramid
-  // level is asked for, but OpenCV skips levels under 32 px, so at 64 px
-  // there is one). (Measured 2026-12-14: DIS, PRESET_MEDIUM, gave segment F1
+  // level is asked for, but OpenCV skips levels under 32 px, so at the
+  // default 48 px there is one). (Measured 2026-12-14: DIS, PRESET_MEDIUM, gave segment F1
   // 0.708 against 0.746.)
   cv::calcOpticalFlowFarneback(a, b, flow, 0.5, 2, 9, options_.flow_iterations, 5, 1.1, 0);
 

@@ -24,6 +24,11 @@ double InsideFraction(const BoxPx& box, cv::Size size) {
   return IntersectionArea(box, image) / box.Area();
 }
 
+// Bhattacharyya distance in [0, 1] between two normalised histograms.
+double HistogramDistance(const cv::Mat& a, const cv::Mat& b) {
+  return cv::compareHist(a, b, cv::HISTCMP_BHATTACHARYYA);
+}
+
 // Unshared overlap of §3.3.2.3: X(BB(p), BB(b)) x D(b).
 double PlainOverlap(const BoxPx& box, const Blob& blob) {
   return IntersectionArea(box, blob.box) * blob.density;
@@ -459,7 +464,6 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
       << "foreground mask must be CV_8UC1 of the frame's size";
   const size_t n = pedestrians_.size();
   auto learnt = [&](const Pedestrian& p) { return p.appearance_frames >= options_.appearance_min_frames; };
-  auto distance = [](const cv::Mat& a, const cv::Mat& b) { return cv::compareHist(a, b, cv::HISTCMP_BHATTACHARYYA); };
   // 1. Who is alone, and the frame's histogram of each pedestrian alone;
   //    the others note whom they are grouped with.
   std::vector<cv::Mat> histogram(n);
@@ -494,8 +498,8 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
       Pedestrian& q = pedestrians_[j];
       q.grouped_with.erase(std::remove(q.grouped_with.begin(), q.grouped_with.end(), p.id), q.grouped_with.end());
       if (!learnt(p) || !learnt(q)) continue;
-      const double keep = distance(p.appearance, histogram[i]) + distance(q.appearance, histogram[j]);
-      const double swap = distance(p.appearance, histogram[j]) + distance(q.appearance, histogram[i]);
+      const double keep = HistogramDistance(p.appearance, histogram[i]) + HistogramDistance(q.appearance, histogram[j]);
+      const double swap = HistogramDistance(p.appearance, histogram[j]) + HistogramDistance(q.appearance, histogram[i]);
       if (keep - swap <= options_.appearance_swap_margin) continue;
       std::swap(p.id, q.id);
       std::swap(p.appearance, q.appearance);
@@ -512,7 +516,7 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
   for (size_t i = 0; i < n; ++i) {
     Pedestrian& p = pedestrians_[i];
     if (!alone[i] || histogram[i].empty()) continue;
-    if (in_view[i] && learnt(p) && distance(p.appearance, histogram[i]) > options_.appearance_change_distance) {
+    if (in_view[i] && learnt(p) && HistogramDistance(p.appearance, histogram[i]) > options_.appearance_change_distance) {
       if (++p.appearance_mismatch_frames < options_.appearance_change_frames) continue;  // Not learnt meanwhile.
       p.id = next_id_++;
       p.age_frames = 0;
@@ -536,7 +540,7 @@ std::optional<double> PedestrianTracker::AppearanceDistance(const Pedestrian& a,
   if (a.appearance_frames < options_.appearance_min_frames || b.appearance_frames < options_.appearance_min_frames) {
     return std::nullopt;
   }
-  return cv::compareHist(a.appearance, b.appearance, cv::HISTCMP_BHATTACHARYYA);
+  return HistogramDistance(a.appearance, b.appearance);
 }
 
 bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
