@@ -70,7 +70,12 @@ struct SegmenterOptions {
   // (on the composite scenes an ambiguous window's nearest label is mostly right).
   double min_margin = 0.0;
   int hysteresis_windows = 2;      // A label change needs this many consecutive windows of the new label.
-  double min_segment_s = 1.0;      // Shorter segments are absorbed by their neighbours, s.
+  // Shorter segments are absorbed by their neighbours, s. Over the 20
+  // composite sets (session 10, docs/RESULTS.md) 1.0 / 1.1 / 1.2-1.3 / 1.4
+  // gave F1 0.846 / 0.850 / 0.851 / 0.830: a 1.1-s run piece at the start of
+  // a walk is flicker, but the shortest real segments (a 1.4-s burst of
+  // running, a 1.5-s walk back) must survive.
+  double min_segment_s = 1.25;
   // `standing`: over the window's central standing_window_s, box speed below
   // standing_speed_h_s (person heights per s), mean feature-image value below
   // standing_energy and peak energy (the mean of each feature image's largest
@@ -87,12 +92,15 @@ struct SegmenterOptions {
   double height_window_s = 1.0;    // The feature box height is the median box height over this centred window, s.
   double max_fps_ratio = 1.5;      // Footage faster than this times the model's fps is sampled down.
   // A window slower than this times a label's slow (10th percentile) training
-  // speed cannot be it; 0 = off. 0.3 was tried (a slow, "sad" walk at 0.2
-  // person heights per s falls under walk's gate, 0.5 x 0.44, but not
-  // walk-back's, 0.5 x 0.31, and is called walk-back): F1 0.867 against 0.840
-  // on the development sets, but 0.779 against 0.789 on the held-out ones,
-  // where slow walks became runs (docs/RESULTS.md). Kept at 0.5.
-  double speed_gate = 0.5;
+  // speed cannot be it; 0 = off. A slow, "sad" walk at 0.2 person heights per
+  // s fell under walk's gate at 0.5 (0.5 x 0.44) but not walk-back's
+  // (0.5 x 0.31), and was called walk-back: walk-back was found 38 times for
+  // 20 over the 20 composite sets, its false positives at 0.2-0.3 heights per
+  // s. Session 10, over those sets: 0.3 / 0.4 / 0.5 / 0.6 gave F1 0.849 /
+  // 0.853 / 0.846 / 0.834 (with min_segment_s 1.25: 0.35 / 0.4 / 0.45 gave
+  // 0.857 / 0.857 / 0.853). Session 7 had tried 0.3 on 12 sets of an older
+  // recipe: better on 4, worse on 8, where slow walks became runs.
+  double speed_gate = 0.4;
   double fast_speed_gate = 2.0;    // A window faster than this times a label's fast training speed ...
   double fast_speed_floor_h_s = 0.2;  // ... and faster than this (person heights per s) cannot be it.
   // Kinematic change points: where the box velocity over the next change_window_s
