@@ -98,8 +98,10 @@ struct SegmenterOptions {
   // 20 over the 20 composite sets, its false positives at 0.2-0.3 heights per
   // s. Session 10, over those sets: 0.3 / 0.4 / 0.5 / 0.6 gave F1 0.849 /
   // 0.853 / 0.846 / 0.834 (with min_segment_s 1.25: 0.35 / 0.4 / 0.45 gave
-  // 0.857 / 0.857 / 0.853). Session 7 had tried 0.3 on 12 sets of an older
-  // recipe: better on 4, worse on 8, where slow walks became runs.
+  // 0.857 / 0.857 / 0.853; on eight fresh sets, 21-28, the pair gave 0.776
+  // against 0.769). Session 8 had tried 0.3 with an older recipe: better on
+  // the 4 development sets, worse on 8 held-out ones, where slow walks became
+  // runs.
   double speed_gate = 0.4;
   double fast_speed_gate = 2.0;    // A window faster than this times a label's fast training speed ...
   double fast_speed_floor_h_s = 0.2;  // ... and faster than this (person heights per s) cannot be it.
