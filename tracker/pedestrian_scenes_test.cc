@@ -54,6 +54,13 @@ int64_t TrackAt(const TrackingResult& result, int64_t frame, const BoxPx& box) {
   return best;
 }
 
+// The track on person `id` at `frame` (TrackAt on its true box), or 0 when
+// the person is not in the frame.
+int64_t TrackOfPerson(const TrackingResult& result, const SyntheticVideo& video, int64_t frame, int64_t id) {
+  const SyntheticTruth* truth = TruthAt(video, frame, id);
+  return truth == nullptr ? 0 : TrackAt(result, frame, truth->box);
+}
+
 // Number of pedestrian tracks that have a point at `frame`.
 int AliveAt(const TrackingResult& result, int64_t frame) {
   int n = 0;
@@ -84,10 +91,10 @@ TEST(PedestrianScenesTest, TwoWalkersWhoCrossKeepTheirIdentities) {
   scene.figures.push_back(Walker(2, {200, 60, 40}, {0, 290, 124}, {49, 30, 124}));
   const SyntheticVideo video = RenderSyntheticScene(scene);
   const TrackingResult result = RunTracker(video, SceneOptions());
-  const int64_t a_before = TrackAt(result, 8, TruthAt(video, 8, 1)->box);
-  const int64_t b_before = TrackAt(result, 8, TruthAt(video, 8, 2)->box);
-  const int64_t a_after = TrackAt(result, 44, TruthAt(video, 44, 1)->box);
-  const int64_t b_after = TrackAt(result, 44, TruthAt(video, 44, 2)->box);
+  const int64_t a_before = TrackOfPerson(result, video, 8, 1);
+  const int64_t b_before = TrackOfPerson(result, video, 8, 2);
+  const int64_t a_after = TrackOfPerson(result, video, 44, 1);
+  const int64_t b_after = TrackOfPerson(result, video, 44, 2);
   ASSERT_NE(a_before, 0);
   ASSERT_NE(b_before, 0);
   EXPECT_NE(a_before, b_before);
@@ -107,8 +114,8 @@ TEST(PedestrianScenesTest, WalkerHiddenOneSecondBehindOccluderKeepsItsIdentity) 
   for (const SyntheticTruth& t : video.truth) hidden += t.visible_fraction == 0 ? 1 : 0;
   ASSERT_GE(hidden, 10);  // At least one second fully hidden.
   const TrackingResult result = RunTracker(video, SceneOptions());
-  const int64_t before = TrackAt(result, 10, TruthAt(video, 10, 1)->box);
-  const int64_t after = TrackAt(result, 45, TruthAt(video, 45, 1)->box);
+  const int64_t before = TrackOfPerson(result, video, 10, 1);
+  const int64_t after = TrackOfPerson(result, video, 45, 1);
   ASSERT_NE(before, 0);
   EXPECT_EQ(after, before);
   EXPECT_EQ(result.tracks.size(), 1u);
@@ -126,7 +133,7 @@ TEST(PedestrianScenesTest, PersonSeenAsTwoBlobsStaysOnePedestrian) {
   ASSERT_EQ(result.tracks.size(), 1u);
   for (int64_t frame : {10, 20, 30}) {
     EXPECT_EQ(AliveAt(result, frame), 1);
-    EXPECT_EQ(TrackAt(result, frame, TruthAt(video, frame, 1)->box), result.tracks[0].local_id);
+    EXPECT_EQ(TrackOfPerson(result, video, frame, 1), result.tracks[0].local_id);
   }
 }
 
@@ -142,7 +149,7 @@ TEST(PedestrianScenesTest, ThreePeopleWalkingTogetherAsOneBlobBecomeThree) {
   for (int64_t frame : {35, 45}) {
     EXPECT_EQ(AliveAt(result, frame), 3) << "frame " << frame;
     std::set<int64_t> matched;
-    for (int64_t id : {1, 2, 3}) matched.insert(TrackAt(result, frame, TruthAt(video, frame, id)->box));
+    for (int64_t id : {1, 2, 3}) matched.insert(TrackOfPerson(result, video, frame, id));
     matched.erase(0);
     EXPECT_EQ(matched.size(), 3u) << "frame " << frame;
   }
@@ -166,13 +173,13 @@ TEST(PedestrianScenesTest, TwoPeopleStandingTogetherAreNotADuplicate) {
   options.pedestrian.fixed_width_px = 24;
   const TrackingResult with_appearance = RunTracker(video, options);
   EXPECT_EQ(AliveAt(with_appearance, 95), 2);
-  const int64_t a_track = TrackAt(with_appearance, 95, TruthAt(video, 95, 1)->box);
-  const int64_t b_track = TrackAt(with_appearance, 95, TruthAt(video, 95, 2)->box);
+  const int64_t a_track = TrackOfPerson(with_appearance, video, 95, 1);
+  const int64_t b_track = TrackOfPerson(with_appearance, video, 95, 2);
   EXPECT_NE(a_track, 0);
   EXPECT_NE(b_track, 0);
   EXPECT_NE(a_track, b_track);
-  EXPECT_EQ(a_track, TrackAt(with_appearance, 30, TruthAt(video, 30, 1)->box));
-  EXPECT_EQ(b_track, TrackAt(with_appearance, 30, TruthAt(video, 30, 2)->box));
+  EXPECT_EQ(a_track, TrackOfPerson(with_appearance, video, 30, 1));
+  EXPECT_EQ(b_track, TrackOfPerson(with_appearance, video, 30, 2));
 
   options.pedestrian.duplicate_min_appearance_distance = 1.0;  // Boxes alone decide.
   const TrackingResult boxes_only = RunTracker(video, options);
@@ -195,22 +202,22 @@ TEST(PedestrianScenesTest, PeopleWhoMeetAndTurnBackKeepTheirIdentities) {
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options = SceneOptions();
   const TrackingResult result = RunTracker(video, options);
-  const int64_t a_before = TrackAt(result, 35, TruthAt(video, 35, 1)->box);
-  const int64_t b_before = TrackAt(result, 35, TruthAt(video, 35, 2)->box);
+  const int64_t a_before = TrackOfPerson(result, video, 35, 1);
+  const int64_t b_before = TrackOfPerson(result, video, 35, 2);
   ASSERT_NE(a_before, 0);
   ASSERT_NE(b_before, 0);
   ASSERT_NE(a_before, b_before);
-  EXPECT_EQ(TrackAt(result, 120, TruthAt(video, 120, 1)->box), a_before);
-  EXPECT_EQ(TrackAt(result, 120, TruthAt(video, 120, 2)->box), b_before);
+  EXPECT_EQ(TrackOfPerson(result, video, 120, 1), a_before);
+  EXPECT_EQ(TrackOfPerson(result, video, 120, 2), b_before);
   EXPECT_EQ(Counter(result, "identity_swaps"), 1);
 
   // Without the swap the boxes come out on the wrong people (and then the
   // appearance change gives each a new track).
   options.pedestrian.appearance_swap_margin = 2;
   const TrackingResult no_swap = RunTracker(video, options);
-  const int64_t a_no_swap = TrackAt(no_swap, 35, TruthAt(video, 35, 1)->box);
+  const int64_t a_no_swap = TrackOfPerson(no_swap, video, 35, 1);
   ASSERT_NE(a_no_swap, 0);
-  EXPECT_NE(TrackAt(no_swap, 120, TruthAt(video, 120, 1)->box), a_no_swap);
+  EXPECT_NE(TrackOfPerson(no_swap, video, 120, 1), a_no_swap);
   EXPECT_EQ(Counter(no_swap, "identity_swaps"), 0);
 }
 
@@ -226,8 +233,8 @@ TEST(PedestrianScenesTest, BoxLeftOnAnotherPersonStartsANewTrack) {
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options = SceneOptions();
   const TrackingResult result = RunTracker(video, options);
-  const int64_t a_track = TrackAt(result, 50, TruthAt(video, 50, 1)->box);
-  const int64_t b_track = TrackAt(result, 110, TruthAt(video, 110, 2)->box);
+  const int64_t a_track = TrackOfPerson(result, video, 50, 1);
+  const int64_t b_track = TrackOfPerson(result, video, 110, 2);
   ASSERT_NE(a_track, 0);
   ASSERT_NE(b_track, 0);
   EXPECT_NE(a_track, b_track);
@@ -235,7 +242,7 @@ TEST(PedestrianScenesTest, BoxLeftOnAnotherPersonStartsANewTrack) {
 
   options.pedestrian.appearance_change_distance = 1;  // Off: one track over both people.
   const TrackingResult boxes_only = RunTracker(video, options);
-  EXPECT_EQ(TrackAt(boxes_only, 50, TruthAt(video, 50, 1)->box), TrackAt(boxes_only, 110, TruthAt(video, 110, 2)->box));
+  EXPECT_EQ(TrackOfPerson(boxes_only, video, 50, 1), TrackOfPerson(boxes_only, video, 110, 2));
 }
 
 TEST(PedestrianScenesTest, TreeInTheWindCreatesNoPedestrian) {

@@ -29,6 +29,32 @@ double HistogramDistance(const cv::Mat& a, const cv::Mat& b) {
   return cv::compareHist(a, b, cv::HISTCMP_BHATTACHARYYA);
 }
 
+// Normalised HSV histogram of the foreground in `box`; empty when too little is seen.
+cv::Mat BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foreground) {
+  const cv::Rect frame_rect(0, 0, bgr.cols, bgr.rows);
+  const cv::Rect rect = cv::Rect(static_cast<int>(std::floor(box.x)), static_cast<int>(std::floor(box.y)),
+                                 static_cast<int>(std::ceil(box.w)), static_cast<int>(std::ceil(box.h))) &
+                        frame_rect;
+  if (rect.area() < 16) return cv::Mat();
+  const cv::Mat mask = foreground.empty() ? cv::Mat() : foreground(rect);
+  if (!mask.empty() && cv::countNonZero(mask) < 16) return cv::Mat();
+  cv::Mat hsv;
+  cv::cvtColor(bgr(rect), hsv, cv::COLOR_BGR2HSV);
+  // Hue x saturation x value: value keeps dark and light clothes of low
+  // saturation (and gray video) apart.
+  const int channels[] = {0, 1, 2};
+  const int bins[] = {8, 4, 4};
+  const float hue_range[] = {0, 180};
+  const float unit_range[] = {0, 256};
+  const float* ranges[] = {hue_range, unit_range, unit_range};
+  cv::Mat histogram;
+  cv::calcHist(&hsv, 1, channels, mask, histogram, 3, bins, ranges);
+  const double total = cv::sum(histogram)[0];
+  if (total <= 0) return cv::Mat();
+  histogram /= total;
+  return histogram;
+}
+
 // Unshared overlap of §3.3.2.3: X(BB(p), BB(b)) x D(b).
 double PlainOverlap(const BoxPx& box, const Blob& blob) {
   return IntersectionArea(box, blob.box) * blob.density;
@@ -431,31 +457,6 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
     }
   }
   pedestrians_ = std::move(kept);
-}
-
-cv::Mat PedestrianTracker::BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foreground) const {
-  const cv::Rect frame_rect(0, 0, bgr.cols, bgr.rows);
-  const cv::Rect rect = cv::Rect(static_cast<int>(std::floor(box.x)), static_cast<int>(std::floor(box.y)),
-                                 static_cast<int>(std::ceil(box.w)), static_cast<int>(std::ceil(box.h))) &
-                        frame_rect;
-  if (rect.area() < 16) return cv::Mat();
-  const cv::Mat mask = foreground.empty() ? cv::Mat() : foreground(rect);
-  if (!mask.empty() && cv::countNonZero(mask) < 16) return cv::Mat();
-  cv::Mat hsv;
-  cv::cvtColor(bgr(rect), hsv, cv::COLOR_BGR2HSV);
-  // Hue x saturation x value: value keeps dark and light clothes of low
-  // saturation (and gray video) apart.
-  const int channels[] = {0, 1, 2};
-  const int bins[] = {8, 4, 4};
-  const float hue_range[] = {0, 180};
-  const float unit_range[] = {0, 256};
-  const float* ranges[] = {hue_range, unit_range, unit_range};
-  cv::Mat histogram;
-  cv::calcHist(&hsv, 1, channels, mask, histogram, 3, bins, ranges);
-  const double total = cv::sum(histogram)[0];
-  if (total <= 0) return cv::Mat();
-  histogram /= total;
-  return histogram;
 }
 
 void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& foreground) {

@@ -120,8 +120,6 @@ class PedestrianTracker {
   // Learns the appearance of every pedestrian whose box no other one covers,
   // after the identity rules (swap, change) that the appearances call for.
   void UpdateAppearance(const cv::Mat& bgr, const cv::Mat& foreground);
-  // Normalised HSV histogram of the foreground in `box`; empty when too little is seen.
-  cv::Mat BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foreground) const;
   bool CreateFromFreeBlobs(const std::vector<Blob>& blobs);
   bool CreateInGroupBlob(const std::vector<Blob>& blobs);
   // A pedestrian standing at `foot`; with 3-D dynamics the foot point must be on
