@@ -13,6 +13,7 @@
 #   VIDX_BUILD   build folder with cli/vidx and synth/vidx_composite_dev (default ./build)
 #   VIDX_DATA    shared data folder (default ../shared/data)
 #   RESCORE=1    keep WORK/index.db's tracks and only re-run recognition (vidx rescore)
+#   KEEP_MODEL=1 reuse WORK/eval.vidxmodel when it exists, but track again (tracker options)
 #   SET_SEED     seed of the default set (default 1; another seed = other takes and looks, a held-out check)
 #   TRAIN_ARGS   extra options for `vidx train` (default: the cameras, classifier and features below)
 # Prints a Markdown table on stdout; logs and JSON results stay in WORK.
@@ -63,7 +64,7 @@ model="$work/eval.vidxmodel"
 # both arms (--mocap.start_window_labels wave-both-hands, session 9): F1 0.844
 # against 0.835 over 16 sets, 0.854 against 0.847 on the fresh sets 17-20.
 train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow --recognizer.eigenspace.reference_step_frames 2 --mocap.start_window_labels wave-both-hands}"
-if [ -z "${RESCORE:-}" ] || [ ! -f "$model" ]; then
+if [ -z "${RESCORE:-}${KEEP_MODEL:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
     $train_args -o "$model" --no-db >"$work/train.log" 2>&1
 fi

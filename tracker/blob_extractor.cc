@@ -1,6 +1,7 @@
 #include "tracker/blob_extractor.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
@@ -51,9 +52,36 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobOptions& options, 
     blob.centroid_x = s.sum_x / blob.area_px;
     blob.centroid_y = s.sum_y / blob.area_px;
     blob.index = static_cast<int>(blobs.size());
+    // Its own pixels over its box (other components' pixels inside it are not
+    // its), smoothed (BlobOptions::pixel_blur_fraction), then integrated.
+    const cv::Rect rect(s.x0, s.y0, s.x1 - s.x0 + 1, s.y1 - s.y0 + 1);
+    cv::Mat own;
+    cv::compare(component(rect), label, own, cv::CMP_EQ);
+    own.convertTo(own, CV_64F, 1.0 / 255.0);
+    const int side = 2 * static_cast<int>(std::lround(0.5 * options.pixel_blur_fraction * std::min(rect.width, rect.height))) + 1;
+    if (side > 1) cv::blur(own, own, cv::Size(side, side), cv::Point(-1, -1), cv::BORDER_CONSTANT);
+    cv::integral(own, blob.pixel_integral, CV_64F);
     blobs.push_back(blob);
   }
   return blobs;
+}
+
+double Blob::AreaIn(const BoxPx& r, bool by_density) const {
+  if (by_density || pixel_integral.empty()) return IntersectionArea(r, box) * density;
+  // Box-local corners, clamped to the box.
+  const double u0 = std::clamp(r.x - box.x, 0.0, box.w), u1 = std::clamp(r.Right() - box.x, 0.0, box.w);
+  const double v0 = std::clamp(r.y - box.y, 0.0, box.h), v1 = std::clamp(r.Bottom() - box.y, 0.0, box.h);
+  if (u1 <= u0 || v1 <= v0) return 0;
+  // The integral image interpolated bilinearly between its grid points.
+  auto at = [&](double u, double v) {
+    const int c = std::min(static_cast<int>(u), pixel_integral.cols - 2);
+    const int row = std::min(static_cast<int>(v), pixel_integral.rows - 2);
+    const double fu = u - c, fv = v - row;
+    const double* top = pixel_integral.ptr<double>(row);
+    const double* bottom = pixel_integral.ptr<double>(row + 1);
+    return (1 - fv) * ((1 - fu) * top[c] + fu * top[c + 1]) + fv * ((1 - fu) * bottom[c] + fu * bottom[c + 1]);
+  };
+  return at(u1, v1) - at(u0, v1) - at(u1, v0) + at(u0, v0);
 }
 
 }  // namespace vidx

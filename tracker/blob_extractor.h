@@ -24,6 +24,17 @@ struct Blob {
   double velocity_y = 0;
   double age_ms = 0;       // Time the blob has been tracked, ms (set by the blob graph).
   int age_frames = 0;      // Frames the blob has been tracked before this one.
+  // Integral image (CV_64FC1, (box.h + 1) x (box.w + 1)) of the blob's own
+  // pixels over its box, smoothed by BlobOptions::pixel_blur_fraction: entry (r, c)
+  // sums them over the box's first r rows and c columns. Set by ExtractBlobs;
+  // empty on blobs made by hand.
+  cv::Mat pixel_integral;
+
+  // The blob's foreground area inside `r`, px^2. On its own pixels when
+  // pixel_integral is set and `by_density` is false (bilinear between pixel
+  // corners, so it is continuous in r), else |r ∩ BB(b)| x D(b) as in
+  // §3.3.2.3, which spreads the blob's pixels evenly over its box.
+  double AreaIn(const BoxPx& r, bool by_density = false) const;
 };
 
 // Extracts blobs from a CV_8UC1 mask (non-zero = foreground). Components with

@@ -56,5 +56,49 @@ TEST(BlobExtractorTest, ConnectivityDecidesDiagonalNeighbours) {
   EXPECT_EQ(ExtractBlobs(mask, options).size(), 2u);
 }
 
+TEST(BlobExtractorTest, PixelIntegralCountsOwnPixelsInAnyBox) {
+  cv::Mat mask(40, 40, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(10, 10, 10, 20)).setTo(255);  // A 10 x 20 body ...
+  mask(cv::Rect(20, 10, 6, 2)).setTo(255);    // ... with a 6 x 2 arm: box 16 x 20, 212 px.
+  mask(cv::Rect(22, 20, 3, 5)).setTo(255);    // Another blob, inside that box, under the arm.
+  BlobOptions options;
+  options.min_area_px = 1;
+  options.pixel_blur_fraction = 0;  // Exact pixels.
+  const std::vector<Blob> blobs = ExtractBlobs(mask, options);
+  ASSERT_EQ(blobs.size(), 2u);
+  const Blob& b = blobs[0];
+  ASSERT_DOUBLE_EQ(b.area_px, 212);
+  EXPECT_NEAR(b.AreaIn(b.box), 212, 1e-9);
+  EXPECT_NEAR(b.AreaIn(BoxPx{0, 0, 40, 40}), 212, 1e-9);  // Clamped to the box.
+  EXPECT_NEAR(b.AreaIn(BoxPx{20, 0, 20, 40}), 12, 1e-9);  // The arm only.
+  EXPECT_NEAR(b.AreaIn(BoxPx{20, 12, 6, 18}), 0, 1e-9);   // Under the arm: the other blob's pixels are not its.
+  EXPECT_NEAR(blobs[1].AreaIn(BoxPx{20, 12, 6, 18}), 15, 1e-9);
+  EXPECT_NEAR(b.AreaIn(BoxPx{9.5, 10, 1, 1}), 0.5, 1e-9);  // Half of one pixel: continuous in the box.
+  EXPECT_NEAR(b.AreaIn(BoxPx{15, 15, 2.25, 4}), 9, 1e-9);
+  // The thesis's density spreads the 212 px evenly over the 320 px box.
+  EXPECT_NEAR(b.AreaIn(BoxPx{20, 12, 6, 18}, /*by_density=*/true), 108 * 212.0 / 320.0, 1e-9);
+  // A blob made by hand has no integral: density.
+  Blob hand = b;
+  hand.pixel_integral = cv::Mat();
+  EXPECT_NEAR(hand.AreaIn(BoxPx{20, 12, 6, 18}), 108 * 212.0 / 320.0, 1e-9);
+}
+
+TEST(BlobExtractorTest, SmoothingDropsTheMassSpreadPastTheBox) {
+  cv::Mat mask(60, 60, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(10, 10, 40, 40)).setTo(255);  // Solid 40 x 40.
+  BlobOptions options;
+  options.min_area_px = 1;
+  options.pixel_blur_fraction = 0.5;  // A 21-px box filter (half of 40, made odd).
+  const std::vector<Blob> blobs = ExtractBlobs(mask, options);
+  ASSERT_EQ(blobs.size(), 1u);
+  const Blob& b = blobs[0];
+  // 10 px or more from every edge, a pixel keeps its whole mass; a corner
+  // pixel keeps the 11 x 11 of its 21 x 21 neighbourhood inside the box.
+  EXPECT_NEAR(b.AreaIn(BoxPx{30, 30, 1, 1}), 1.0, 1e-9);
+  EXPECT_NEAR(b.AreaIn(BoxPx{10, 10, 1, 1}), 121.0 / 441.0, 1e-9);
+  EXPECT_LT(b.AreaIn(b.box), b.area_px);
+  EXPECT_GT(b.AreaIn(b.box), 0.5 * b.area_px);
+}
+
 }  // namespace
 }  // namespace vidx

@@ -55,10 +55,8 @@ cv::Mat BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foregr
   return histogram;
 }
 
-// Unshared overlap of §3.3.2.3: X(BB(p), BB(b)) x D(b).
-double PlainOverlap(const BoxPx& box, const Blob& blob) {
-  return IntersectionArea(box, blob.box) * blob.density;
-}
+// Unshared overlap of §3.3.2.3: X(BB(p), BB(b)) x D(b), or the blob's pixels in the box.
+double PlainOverlap(const BoxPx& box, const Blob& blob, bool by_density) { return blob.AreaIn(box, by_density); }
 
 }  // namespace
 
@@ -150,8 +148,8 @@ Eigen::Vector2d PedestrianTracker::ImageVelocity(const Pedestrian& p) const {
   return (FootFromState(TransitionMatrix(kDt) * x) - FootFromState(x)) / kDt;
 }
 
-double PedestrianTracker::SharedOverlap(const BoxPx& box, const Blob& blob,
-                                        const std::vector<BoxPx>& others) {
+double PedestrianTracker::SharedOverlap(const BoxPx& box, const Blob& blob, const std::vector<BoxPx>& others,
+                                        bool by_density) {
   if (IntersectionArea(box, blob.box) <= 0) return 0;
   // Cells of the arrangement of all boxes inside BB(blob); each cell is covered
   // by a fixed set of pedestrian boxes.
@@ -178,8 +176,9 @@ double PedestrianTracker::SharedOverlap(const BoxPx& box, const Blob& blob,
       if (cy < box.y || cy >= box.Bottom()) continue;
       int n = 1;
       for (const BoxPx& o : others) n += Contains(o, cx, cy) ? 1 : 0;
-      // §3.3.2.3: area x D(b), divided by the number of pedestrians covering it.
-      total += (xs[i + 1] - xs[i]) * (ys[j + 1] - ys[j]) * blob.density / n;
+      // §3.3.2.3: area x D(b) (or the blob's pixels in the cell), divided by
+      // the number of pedestrians covering it.
+      total += blob.AreaIn(BoxPx{xs[i], ys[j], xs[i + 1] - xs[i], ys[j + 1] - ys[j]}, by_density) / n;
     }
   }
   return total;
@@ -198,7 +197,7 @@ double PedestrianTracker::Score(size_t i, const Eigen::Vector2d& foot,
       const auto& jb = pedestrians_[j].blobs;
       if (std::find(jb.begin(), jb.end(), b) != jb.end()) others.push_back(BoxAtFoot(feet[j], pedestrians_[j].size_scale));
     }
-    total += SharedOverlap(box, blobs[static_cast<size_t>(b)], others);
+    total += SharedOverlap(box, blobs[static_cast<size_t>(b)], others, !options_.pixel_overlap);
   }
   return total;
 }
@@ -384,7 +383,7 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
     std::vector<int> kept;
     for (int b : p.blobs) {
       const Blob& blob = blobs[static_cast<size_t>(b)];
-      const double overlap = PlainOverlap(p.box, blob);
+      const double overlap = PlainOverlap(p.box, blob, !options_.pixel_overlap);
       const bool release = overlap < options_.release_fraction * p.box.Area() &&
                            overlap < options_.release_fraction * blob.area_px;
       if (!release) kept.push_back(b);
@@ -406,7 +405,7 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
         const double grow = options_.reacquire_growth_px_per_s * (p.absent_ms + dt_s * 1000.0) / 1000.0;
         search = {p.box.x - grow, p.box.y - grow, p.box.w + 2 * grow, p.box.h + 2 * grow};
       }
-      const double overlap = PlainOverlap(search, blobs[b]);
+      const double overlap = PlainOverlap(search, blobs[b], !options_.pixel_overlap);
       if (overlap > options_.acquire_fraction * p.box.Area() ||
           overlap > options_.acquire_fraction * blobs[b].area_px) {
         p.blobs.push_back(static_cast<int>(b));
@@ -576,7 +575,7 @@ bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
     Eigen::Vector2d velocity(0, 0);
     for (int b : free_blobs) {
       const Blob& fb = blobs[static_cast<size_t>(b)];
-      const double o = PlainOverlap(box, fb);
+      const double o = PlainOverlap(box, fb, !options_.pixel_overlap);
       overlap += o;
       if (o > options_.acquire_fraction * box.Area() || o > options_.acquire_fraction * fb.area_px) {
         members.push_back(b);
@@ -651,7 +650,10 @@ bool PedestrianTracker::CreateInGroupBlob(const std::vector<Blob>& blobs) {
             if (!Contains(blob.box, cx, cy)) continue;
             bool covered = false;
             for (const BoxPx& o : others) covered = covered || Contains(o, cx, cy);
-            if (!covered) free_overlap += (xs[ix + 1] - xs[ix]) * (ys[iy + 1] - ys[iy]) * blob.density;
+            if (!covered) {
+              free_overlap += blob.AreaIn(BoxPx{xs[ix], ys[iy], xs[ix + 1] - xs[ix], ys[iy + 1] - ys[iy]},
+                                          !options_.pixel_overlap);
+            }
           }
         }
       }

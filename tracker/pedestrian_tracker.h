@@ -8,7 +8,8 @@
 //     `relaxation_start_step_px` halved down to `relaxation_end_step_px`, each
 //     pedestrian moves to the neighbour position that covers most of its blobs;
 //     overlap = box intersection x blob density, divided among the pedestrians
-//     whose boxes cover the same part of a shared blob;
+//     whose boxes cover the same part of a shared blob (by default on the
+//     blob's pixels instead of its density: pixel_overlap);
 //  4. estimation (3.9) / EKF (3.10) with sigma = measurement_sigma_px / cover;
 //  5. refinement rules a-e of §3.3.2.5.
 // Additions to the thesis, each an option of PedestrianOptions (documented there):
@@ -96,8 +97,11 @@ class PedestrianTracker {
 
   // Shared overlap (§3.3.2.3) of a box with one blob when `others` are the boxes
   // of the other pedestrians that share the blob: integral over
-  // box ∩ BB(blob) of D(blob) / (number of pedestrian boxes covering the point).
-  static double SharedOverlap(const BoxPx& box, const Blob& blob, const std::vector<BoxPx>& others);
+  // box ∩ BB(blob) of D(blob) / (number of pedestrian boxes covering the point),
+  // or, unless `by_density` (and when the blob has its pixel_integral), of the
+  // blob's own pixels / that number.
+  static double SharedOverlap(const BoxPx& box, const Blob& blob, const std::vector<BoxPx>& others,
+                              bool by_density = false);
 
  private:
   // Patch standing at the foot point, its model size times `scale`.

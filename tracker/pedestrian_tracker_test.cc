@@ -1,6 +1,9 @@
 #include "tracker/pedestrian_tracker.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+
+#include "tracker/blob_extractor.h"
 
 namespace vidx {
 namespace {
@@ -25,6 +28,37 @@ TEST(PedestrianTrackerTest, SharedOverlapDividesCommonAreaAsInFigure34) {
   EXPECT_DOUBLE_EQ(PedestrianTracker::SharedOverlap(p1, b2, {}), 60.0);
   // Disjoint: nothing.
   EXPECT_DOUBLE_EQ(PedestrianTracker::SharedOverlap(BoxPx{30, 0, 5, 5}, b2, {}), 0.0);
+}
+
+// Two people one above the other in one blob: the farther one (top, waving,
+// so the blob box is wide) and the nearer one (below, narrow, standing). The
+// nearer one's box is fixed; the farther one's box either stays on its person
+// or slides down beside the nearer one, where the 3-D shape makes it larger.
+// Box x density scores the larger, wrong place at least as high; the blob's
+// pixels do not.
+TEST(PedestrianTrackerTest, PixelOverlapKeepsAFartherPersonOffANearerOneInOneBlob) {
+  cv::Mat mask(260, 200, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(90, 20, 20, 100)).setTo(255);  // Farther person.
+  mask(cv::Rect(60, 40, 80, 10)).setTo(255);   // Its raised arms.
+  mask(cv::Rect(95, 120, 20, 120)).setTo(255); // Nearer person, touching: one blob.
+  BlobOptions options;
+  options.min_area_px = 1;
+  options.pixel_blur_fraction = 0;
+  const std::vector<Blob> blobs = ExtractBlobs(mask, options);
+  ASSERT_EQ(blobs.size(), 1u);
+  const Blob& blob = blobs[0];  // Box 60..140 x 20..240.
+  const BoxPx nearer{90, 120, 30, 121};
+  const BoxPx on_person{70, 20, 60, 100};
+  const BoxPx slid_down{60, 100, 80, 140};
+  const bool by_density = true;
+  EXPECT_GE(PedestrianTracker::SharedOverlap(slid_down, blob, {nearer}, by_density),
+            PedestrianTracker::SharedOverlap(on_person, blob, {nearer}, by_density));
+  EXPECT_GT(PedestrianTracker::SharedOverlap(on_person, blob, {nearer}),
+            1.25 * PedestrianTracker::SharedOverlap(slid_down, blob, {nearer}));
+  options.pixel_blur_fraction = BlobOptions().pixel_blur_fraction;  // The default smoothing too.
+  const Blob smoothed = ExtractBlobs(mask, options)[0];
+  EXPECT_GT(PedestrianTracker::SharedOverlap(on_person, smoothed, {nearer}),
+            PedestrianTracker::SharedOverlap(slid_down, smoothed, {nearer}));
 }
 
 }  // namespace

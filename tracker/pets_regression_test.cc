@@ -16,11 +16,16 @@ namespace vidx {
 namespace {
 
 // Measured with this commit's defaults (tools/track_video.cc prints the same);
-// 2026-12-14: the 3-D validation gate (measurement_gate_sq_3d 30).
-constexpr double kReachedMota = 0.732;
-constexpr double kReachedIdf1 = 0.748;
-constexpr double kReachedCausalMota = 0.703;
-constexpr double kReachedCausalIdf1 = 0.713;
+// 2026-12-15: overlaps on the blobs' smoothed pixels (pedestrian.pixel_overlap,
+// blob.pixel_blur_fraction 0.5). Before, with the thesis's box x density:
+// 0.732 / 0.748 / 0.703 / 0.713. One run's IDF1 moves by up to 10 points when
+// the Kalman noise changes by 7% (docs/RESULTS.md compares the two on the mean
+// of five such runs), so these guard against regressions; they do not rank
+// small changes.
+constexpr double kReachedMota = 0.747;
+constexpr double kReachedIdf1 = 0.698;
+constexpr double kReachedCausalMota = 0.717;
+constexpr double kReachedCausalIdf1 = 0.693;
 constexpr double kAllowedDrop = 0.02;
 
 std::string ReadText(const std::string& path) {

@@ -39,6 +39,7 @@ Status BlobOptions::Validate() const {
     return Status::InvalidArgument("blob.connectivity must be 4 or 8, got " +
                                    std::to_string(connectivity));
   }
+  VIDX_RETURN_IF_ERROR(CheckRange("blob.pixel_blur_fraction", pixel_blur_fraction, 0.0, 4.0));
   return Status::Ok();
 }
 

@@ -104,11 +104,27 @@ struct BackgroundOptions {
 struct BlobOptions {
   int min_area_px = 60;  // Smaller connected components are removed (§3.1 "small clusters").
   int connectivity = 8;  // Pixel connectivity of the components, 4 or 8.
+  // Not in the thesis: a blob's pixels are smoothed inside its bounding box
+  // by a box filter whose side is this fraction of the box's smaller side
+  // (0 = none) before their integral image (Blob::pixel_integral) is taken;
+  // the pedestrian level's pixel_overlap counts the smoothed pixels. Mass
+  // spread past the box is dropped, so a blob's interior weighs more than its
+  // ragged edges. Session 11 (docs/RESULTS.md), 0 / 0.5 / 1.0:
+  //  - PETS09 S2.L1, mean of five runs with the Kalman noise perturbed: HOTA
+  //    52.5 / 54.2 / 55.5, MOTA 68.5 / 74.6 / 73.3, IDF1 66.4 / 70.3 / 72.7;
+  //    the thesis's density: 53.9 / 71.9 / 70.9;
+  //  - action-segment F1 on the composite sets 21-28: 0.802 / 0.829 / 0.785;
+  //    the density: 0.776. A filter as wide as a person's raised arms
+  //    smears two stacked people back into one even blob.
+  double pixel_blur_fraction = 0.5;
 
   template <typename V>
   void VisitFields(V& v) {
     v.Field("min_area_px", min_area_px, "smallest blob kept, px; smaller clusters removed (§3.1)");
     v.Field("connectivity", connectivity, "pixel connectivity of blobs, 4 or 8 (§3.2.1)");
+    v.Field("pixel_blur_fraction", pixel_blur_fraction,
+            "side of the box filter smoothing a blob's pixels for pixel overlaps, as a fraction of the blob box's "
+            "smaller side; 0 = none (not in thesis)");
   }
   Status Validate() const;
 };
@@ -182,6 +198,19 @@ struct PedestrianOptions {
   // the 2-D dynamics every gate tried was worse or equal, so none.
   double measurement_gate_sq_3d = 30;
   double measurement_gate_sq_2d = 0;
+  // Not in the thesis: overlaps (relaxation, cover, rules a-d) count the
+  // blob's own foreground pixels inside a box (an integral image per blob)
+  // instead of §3.3.2.3's box intersection x blob density, which spreads a
+  // blob's pixels evenly over its bounding box. A merged blob of two people
+  // one above the other (the farther one's feet at the nearer one's head) is
+  // a tall box of even density: a box slid down onto the nearer person grows
+  // with perspective and scores more there, so the farther person's
+  // pedestrian left its person and the nearer one's drifted off it (a person
+  // waving behind one who stands, in the composite scenes: standing was found
+  // 13 times of 24 on the sets 21-28, wave-both-hands 11; with pixels, 16 and
+  // 19). The pixels are smoothed first (BlobOptions::pixel_blur_fraction).
+  // false = the thesis's density.
+  bool pixel_overlap = true;
   // Relaxation (§3.3.2.3): start step, halved down to the end step, px.
   int relaxation_start_step_px = 64;
   int relaxation_end_step_px = 1;
@@ -274,6 +303,8 @@ struct PedestrianOptions {
     v.Field("measurement_gate_sq_3d", measurement_gate_sq_3d,
             "3-D dynamics: squared Mahalanobis distance above which a measurement is not used; 0 = no gate (not in thesis)");
     v.Field("measurement_gate_sq_2d", measurement_gate_sq_2d, "the same for the 2-D dynamics models");
+    v.Field("pixel_overlap", pixel_overlap,
+            "overlaps count the blob's own pixels in a box, not box intersection x blob density (not in thesis)");
     v.Field("relaxation_start_step_px", relaxation_start_step_px,
             "first relaxation step, px (§3.3.2.3, thesis 64)");
     v.Field("relaxation_end_step_px", relaxation_end_step_px,
