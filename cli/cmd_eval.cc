@@ -101,6 +101,12 @@ struct EvalSegmentsOptions {
   std::string video;
   SegmentEvalOptions segments;
   bool score_unknown = false;  // Count `unknown` segments (rejections) as predictions too.
+  // How a found segment gets its ground-truth person: "segment", the person
+  // its track's boxes overlap most during the segment's own frames (as
+  // spatio-temporal action detection matches tubes), or "track", the person
+  // the whole track overlaps most, so that a segment after an identity switch
+  // is charged to the track's first person.
+  std::string pairing = "segment";
   bool json = false;
 };
 
@@ -181,7 +187,10 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
 
   // Pair each index track with the ground-truth person it overlaps most
   // (frames with box IoU >= 0.5); several fragments may pair with one person.
+  // With --pairing segment the votes are also kept per frame, so that each
+  // segment is paired on its own frames.
   std::map<int64_t, int64_t> person_of_track;
+  std::map<int64_t, std::map<int64_t, std::map<int64_t, double>>> votes_by_frame;  // track -> frame -> person -> IoU
   SegmentEvalOptions options = o.segments;
   if (!gt_boxes.empty()) {
     std::multimap<int64_t, const MotBox*> gt_by_frame;  // 0-based frame -> box
@@ -198,7 +207,9 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
         auto range = gt_by_frame.equal_range(p.frame_index);
         for (auto it = range.first; it != range.second; ++it) {
           const double iou = IoU(p.box, it->second->box);
-          if (iou >= 0.5) votes[it->second->id] += iou;
+          if (iou < 0.5) continue;
+          votes[it->second->id] += iou;
+          if (o.pairing == "segment") votes_by_frame[t.local_id][p.frame_index][it->second->id] = iou;
         }
       }
       double best = 0;
@@ -225,6 +236,20 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
     ActionSegment s;
     auto it = person_of_track.find(r.track_local_id);
     s.track_local_id = it != person_of_track.end() ? it->second : -r.track_local_id;  // unpaired: never matches
+    if (auto frames = votes_by_frame.find(r.track_local_id); frames != votes_by_frame.end()) {
+      std::map<int64_t, double> votes;
+      for (auto f = frames->second.lower_bound(r.start_frame);
+           f != frames->second.end() && f->first <= r.end_frame; ++f) {
+        for (const auto& [person, iou] : f->second) votes[person] += iou;
+      }
+      double best = 0;
+      for (const auto& [person, v] : votes) {
+        if (v > best) {
+          best = v;
+          s.track_local_id = person;
+        }
+      }
+    }
     s.label = r.label;
     s.start_frame = r.start_frame;
     s.end_frame = r.end_frame;
@@ -239,13 +264,17 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
     for (const auto& [name, value] : SegmentMetricsFields(m)) j[name] = value;
     j["gt"] = o.gt_path;
     j["tracks_paired"] = person_of_track.size();
+    j["pairing"] = options.match_track_ids ? o.pairing : "none";
     j["unknown_segments_not_scored"] = unknown;
     ctx.out << j.dump(2) << std::endl;
     return kExitOk;
   }
   ctx.out << "Ground truth " << o.gt_path << ": " << m.total.num_gt << " segments; index: " << m.total.num_pred
           << " segments (temporal IoU >= " << FormatFixed(options.tiou_threshold, 2)
-          << (options.match_track_ids ? ", same person" : ", any track") << ")";
+          << (!options.match_track_ids ? ", any track"
+              : o.pairing == "segment" ? ", same person under the segment's boxes"
+                                       : ", same person as the whole track")
+          << ")";
   if (unknown > 0) ctx.out << "; " << unknown << " unknown segments not scored (--score-unknown scores them)";
   ctx.out << "\n\n";
   Table t({"LABEL", "GT", "FOUND", "TP", "PRECISION", "RECALL", "F1", "MEAN tIoU"});
@@ -282,7 +311,8 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   CLI::App* segments = sub->add_subcommand("segments", "Segment precision, recall and F1 of the indexed action segments");
   segments->footer(
       "A found segment matches a ground-truth one of the same label, the same person and temporal IoU >= 0.5.\n"
-      "Index tracks are paired with ground-truth people by box overlap (--gt-tracks).\n"
+      "A found segment's person is the one its track's boxes overlap most (IoU >= 0.5) during the segment\n"
+      "(--pairing segment), or during the whole track (--pairing track) (--gt-tracks).\n"
       "Segments labelled unknown (the recognizer's rejections) are no claim and are not scored unless --score-unknown.\n"
       "Example:\n  vidx eval segments --gt scene/gt_segments.csv --gt-tracks scene/gt_tracks.txt");
   segments->add_option("--gt", so->gt_path, "ground truth: track,label,start_frame,end_frame,start_ms,end_ms")->required();
@@ -291,6 +321,11 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   AddDbOption(segments, &so->db_path);
   segments->add_flag("--json", so->json, "print JSON");
   segments->add_flag("--score-unknown", so->score_unknown, "count unknown segments as predictions (false positives)");
+  segments->add_option("--pairing", so->pairing,
+                       "a segment's person: the one under its boxes during the segment (segment) or during its whole "
+                       "track (track)")
+      ->check(CLI::IsMember({"segment", "track"}))
+      ->capture_default_str();
   AddOptionFlags(segments, so->segments, "", "Matching options");
   auto actions_run = std::make_shared<CommandFn>();
   CLI::App* actions = AddEvalActionsCommand(sub, ctx, actions_run.get());

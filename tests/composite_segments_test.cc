@@ -85,7 +85,8 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   const double f1 = 2.0 * tp / (gt + pred);
   // 0.900 (45 of 51 found, 49 predicted; unknown segments are not scored) at
   // the defaults of session 11 (2026-12-15): the tracker's overlaps on the
-  // blobs' smoothed pixels. This set lost one segment; over all 28 composite
+  // blobs' smoothed pixels (each found segment paired with the person under
+  // its boxes; 0.900 too with the whole track's person). This set lost one segment; over all 28 composite
   // sets F1 went from 0.834 to 0.856 (docs/RESULTS.md). 0.911 (46 of 51, 50
   // predicted) in session 10: speed gate 0.4, segments of at least 1.25 s. 0.876 (54 predicted) in session 9: the tracker's identity by
   // appearance, slow leftward walkers mirrored, wave-both-hands clips from

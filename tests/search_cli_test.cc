@@ -204,6 +204,63 @@ TEST_F(SearchCliTest, EvaluatesSegmentsAgainstGroundTruth) {
   EXPECT_NE(bad.err.find("bad.csv:1"), std::string::npos) << bad.err;
 }
 
+// A track that switches people (its box leaves person 7 at 20 s and is on
+// person 9 from 21 s): each segment belongs to the person under its boxes
+// (--pairing segment, the default), or to the track's main person (track).
+TEST_F(SearchCliTest, SegmentsArePairedWithThePersonUnderTheirBoxes) {
+  {
+    VideoIndexData d;
+    d.info.path = "/archive/switch.avi";
+    d.info.fingerprint = "s";
+    d.info.fps = 10;
+    d.info.frame_count = 600;
+    d.info.duration_ms = 60000;
+    Track t;
+    t.local_id = 1;
+    t.kind = kTrackKindPedestrian;
+    for (int f = 0; f < 600; f += 10) {
+      TrackPoint p;
+      p.frame_index = f;
+      p.timestamp_ms = f * 100.0;
+      p.box = f <= 200 ? BoxPx{10, 20, 30, 80} : BoxPx{200, 20, 30, 80};
+      t.points.push_back(p);
+    }
+    d.tracks.push_back(t);
+    ActionSegment walk, run;
+    walk.track_local_id = run.track_local_id = 1;
+    walk.label = "walk";
+    walk.start_frame = 0;
+    walk.end_frame = 200;
+    run.label = "run";
+    run.start_frame = 210;
+    run.end_frame = 590;
+    d.segments = {walk, run};
+    auto db = IndexDb::Open(db_path_);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE((*db)->StoreVideo(d).ok());
+  }
+  std::ofstream tracks(dir_.File("switch_tracks.txt"));
+  for (int f = 0; f < 600; f += 10) {
+    if (f <= 200) tracks << f + 1 << ",7,10,20,30,80,1,-1,-1,-1\n";
+    if (f >= 210) tracks << f + 1 << ",9,200,20,30,80,1,-1,-1,-1\n";
+  }
+  tracks.close();
+  std::ofstream(dir_.File("switch.csv")) << "track,label,start_frame,end_frame\n7,walk,0,200\n9,run,210,590\n";
+  std::vector<std::string> args = {"eval", "segments", "--db", db_path_, "--video", "switch.avi", "--gt",
+                                   dir_.File("switch.csv"), "--gt-tracks", dir_.File("switch_tracks.txt"), "--json"};
+  auto by_segment = nlohmann::json::parse(RunVidx(args).out);
+  EXPECT_EQ(by_segment["pairing"], "segment");
+  EXPECT_EQ(by_segment["tp"], 2);
+  args.insert(args.end(), {"--pairing", "track"});
+  auto by_track = nlohmann::json::parse(RunVidx(args).out);
+  EXPECT_EQ(by_track["pairing"], "track");
+  EXPECT_EQ(by_track["tp"], 1);  // The walk is charged to person 9, the track's main person.
+  args.back() = "tube";
+  CliResult bad = RunVidx(args);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("pairing"), std::string::npos) << bad.err;
+}
+
 TEST_F(SearchCliTest, SamplesFromSegmentsAreAddedListedAndRemoved) {
   auto run = nlohmann::json::parse(RunVidx({"search", "run", "--db", db_path_, "--json", "--limit", "1"}).out);
   const std::string segment = std::to_string(run[0]["segment"].get<int64_t>());
