@@ -58,7 +58,8 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobOptions& options, 
     cv::Mat own;
     cv::compare(component(rect), label, own, cv::CMP_EQ);
     own.convertTo(own, CV_64F, 1.0 / 255.0);
-    const int side = 2 * static_cast<int>(std::lround(0.5 * options.pixel_blur_fraction * std::min(rect.width, rect.height))) + 1;
+    const double half = 0.5 * options.pixel_blur_fraction * std::min(rect.width, rect.height);
+    const int side = 2 * static_cast<int>(std::lround(half)) + 1;  // Odd, centred.
     if (side > 1) cv::blur(own, own, cv::Size(side, side), cv::Point(-1, -1), cv::BORDER_CONSTANT);
     cv::integral(own, blob.pixel_integral, CV_64F);
     blobs.push_back(blob);

@@ -13,6 +13,8 @@
 //  4. estimation (3.9) / EKF (3.10) with sigma = measurement_sigma_px / cover;
 //  5. refinement rules a-e of §3.3.2.5.
 // Additions to the thesis, each an option of PedestrianOptions (documented there):
+//  - pixel_overlap: overlaps count each blob's own pixels, smoothed
+//    (Blob::pixel_integral), instead of box intersection x blob density;
 //  - snap_isolated: a pedestrian alone on blobs of a person's size is measured
 //    at their joint box (the relaxation leaves it free inside a larger blob box),
 //    and its size adapts to that box's height;
