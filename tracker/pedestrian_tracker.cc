@@ -55,9 +55,6 @@ cv::Mat BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foregr
   return histogram;
 }
 
-// Unshared overlap of §3.3.2.3: X(BB(p), BB(b)) x D(b), or the blob's pixels in the box.
-double PlainOverlap(const BoxPx& box, const Blob& blob, bool by_density) { return blob.AreaIn(box, by_density); }
-
 }  // namespace
 
 PedestrianTracker::PedestrianTracker(const PedestrianOptions& options, const Camera* camera,
@@ -182,6 +179,10 @@ double PedestrianTracker::SharedOverlap(const BoxPx& box, const Blob& blob, cons
     }
   }
   return total;
+}
+
+double PedestrianTracker::Overlap(const BoxPx& box, const Blob& blob) const {
+  return blob.AreaIn(box, !options_.pixel_overlap);
 }
 
 double PedestrianTracker::Score(size_t i, const Eigen::Vector2d& foot,
@@ -383,7 +384,7 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
     std::vector<int> kept;
     for (int b : p.blobs) {
       const Blob& blob = blobs[static_cast<size_t>(b)];
-      const double overlap = PlainOverlap(p.box, blob, !options_.pixel_overlap);
+      const double overlap = Overlap(p.box, blob);
       const bool release = overlap < options_.release_fraction * p.box.Area() &&
                            overlap < options_.release_fraction * blob.area_px;
       if (!release) kept.push_back(b);
@@ -405,7 +406,7 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
         const double grow = options_.reacquire_growth_px_per_s * (p.absent_ms + dt_s * 1000.0) / 1000.0;
         search = {p.box.x - grow, p.box.y - grow, p.box.w + 2 * grow, p.box.h + 2 * grow};
       }
-      const double overlap = PlainOverlap(search, blobs[b], !options_.pixel_overlap);
+      const double overlap = Overlap(search, blobs[b]);
       if (overlap > options_.acquire_fraction * p.box.Area() ||
           overlap > options_.acquire_fraction * blobs[b].area_px) {
         p.blobs.push_back(static_cast<int>(b));
@@ -575,7 +576,7 @@ bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
     Eigen::Vector2d velocity(0, 0);
     for (int b : free_blobs) {
       const Blob& fb = blobs[static_cast<size_t>(b)];
-      const double o = PlainOverlap(box, fb, !options_.pixel_overlap);
+      const double o = Overlap(box, fb);
       overlap += o;
       if (o > options_.acquire_fraction * box.Area() || o > options_.acquire_fraction * fb.area_px) {
         members.push_back(b);
@@ -651,8 +652,7 @@ bool PedestrianTracker::CreateInGroupBlob(const std::vector<Blob>& blobs) {
             bool covered = false;
             for (const BoxPx& o : others) covered = covered || Contains(o, cx, cy);
             if (!covered) {
-              free_overlap += blob.AreaIn(BoxPx{xs[ix], ys[iy], xs[ix + 1] - xs[ix], ys[iy + 1] - ys[iy]},
-                                          !options_.pixel_overlap);
+              free_overlap += Overlap(BoxPx{xs[ix], ys[iy], xs[ix + 1] - xs[ix], ys[iy + 1] - ys[iy]}, blob);
             }
           }
         }

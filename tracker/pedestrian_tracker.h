@@ -115,6 +115,9 @@ class PedestrianTracker {
   Eigen::Vector2d FootFromState(const KalmanState& x) const;
   // Velocity of the foot point in the image, px/s.
   Eigen::Vector2d ImageVelocity(const Pedestrian& p) const;
+  // Unshared overlap of §3.3.2.3, X(box, BB(b)) x D(b), or with pixel_overlap
+  // the blob's smoothed pixels inside `box`.
+  double Overlap(const BoxPx& box, const Blob& blob) const;
   // Overlap of pedestrian i placed at `foot` with its blobs, sharing with the others at `feet`.
   double Score(size_t i, const Eigen::Vector2d& foot, const std::vector<Eigen::Vector2d>& feet,
                const std::vector<Blob>& blobs) const;
