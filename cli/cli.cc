@@ -30,6 +30,7 @@ constexpr RegisterFn kCommands[] = {
     RegisterRescoreCommand,
     RegisterReviewCommand,
     RegisterModelsCommand,
+    RegisterCalibrateCommand,
 };
 
 std::atomic<bool> g_interrupted{false};

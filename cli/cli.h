@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
 
 #include "core/options.h"
 #include "core/status.h"
@@ -39,6 +40,10 @@ int RunCli(const std::vector<std::string>& args, CliContext& ctx);
 int RunCliMain(int argc, char** argv);
 
 // Helpers shared by the commands.
+// The per-pixel median of frames sampled evenly over the video at `path`:
+// the scene without the people passing through it.
+StatusOr<cv::Mat> MedianBackground(const std::string& path, int samples);
+
 // Adds --db PATH (default "vidx.db") to a subcommand.
 void AddDbOption(CLI::App* sub, std::string* db_path);
 // Prints "vidx: <message>" (and a hint for some codes) and returns the exit
@@ -60,7 +65,7 @@ class InterruptScope {
 
 // Adds every field of an options struct (core/options.h) as a flag
 // --<prefix><dotted.name> with its doc and default, shown under `group` in
-// --help (e.g. --tracker.background.training_frames).
+// --help (e.g. --tracker.background.training_period_s).
 template <typename S>
 void AddOptionFlags(CLI::App* app, S& options, const std::string& prefix, const std::string& group) {
   ForEachOption(
@@ -88,6 +93,7 @@ CommandFn RegisterClipCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterRescoreCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterReviewCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterModelsCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterCalibrateCommand(CLI::App& app, CliContext& ctx);
 // Adds `eval actions` under `eval` (cmd_actions.cc); sets *run to its runner.
 CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run);
 

@@ -130,7 +130,9 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
       ->check(CLI::ExistingFile);
   AddDbOption(sub, &o->db_path);
   sub->add_option("--camera", o->setup.camera_path,
-                  "Tsai camera calibration XML (as PETS 2009's); gives ground positions in metres")
+                  "camera: a Tsai calibration XML (as PETS 2009's) or a vidx camera JSON (`vidx calibrate`), "
+                  "made at this or any size of the same aspect; gives ground positions in metres. Without "
+                  "one, the camera is estimated from the people walking alone (--calibration.*)")
       ->check(CLI::ExistingFile);
   sub->add_option("--scene", o->setup.scene_path, "scene knowledge JSON: entry zones and ignore masks (§3.4)")
       ->check(CLI::ExistingFile);
@@ -143,6 +145,7 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
                   "action model: a file from `vidx train`, a model id or name in the index, or 'none' "
                   "(default: the model that ships with vidx)");
   AddOptionFlags(sub, o->index.tracker, "tracker.", "Tracker options");
+  AddOptionFlags(sub, o->index.calibration, "calibration.", "Self-calibration options (no --camera)");
   AddOptionFlags(sub, o->index.actions, "actions.", "Action recognition options");
   return [o, &ctx]() { return RunIndexCommand(*o, ctx); };
 }

@@ -23,6 +23,8 @@ struct PlotOptions {
   int background_frames = 25;  // Frames sampled for the median background.
 };
 
+}  // namespace
+
 // The per-pixel median of frames sampled evenly over the video: the scene
 // without the people passing through it.
 StatusOr<cv::Mat> MedianBackground(const std::string& path, int samples) {
@@ -42,6 +44,8 @@ StatusOr<cv::Mat> MedianBackground(const std::string& path, int samples) {
   if (picked.empty()) return Status::Corrupt("no decodable frame in " + path);
   return PerPixelMedian(picked);
 }
+
+namespace {
 
 cv::Scalar TrackColor(int64_t id) {
   // Evenly spread hues, full saturation, converted from HSV.

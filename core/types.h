@@ -97,6 +97,7 @@ struct VideoInfo {
   int64_t frame_count = 0;    // Frames decoded (or announced, before decoding).
   int width = 0;
   int height = 0;
+  double pixel_aspect = 1.0;  // Sample aspect ratio: a pixel's width / its height.
   double duration_ms = 0;
 };
 

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/options.h"
 #include "indexer/inputs.h"
 #include "indexer/options_json.h"
 #include "indexer/video_source.h"
@@ -38,6 +39,7 @@ struct Job {
 
 struct JobResult {
   VideoIndexData data;
+  std::optional<CameraEstimate> estimate;  // Self-calibrated camera (working-frame pixels).
   VideoOutcome outcome;
   Summary summary;
   bool cancelled = false;
@@ -67,9 +69,13 @@ StatusOr<LoadedSetup> LoadSetup(IndexDb* db, const IndexSetupFiles& files) {
   LoadedSetup setup;
   setup.model = files.model;
   if (!files.camera_path.empty()) {
-    VIDX_ASSIGN_OR_RETURN(std::string xml, ReadWholeFile(files.camera_path, "camera"));
-    VIDX_ASSIGN_OR_RETURN(Camera camera, Camera::FromTsaiXml(xml, files.camera_path));
-    nlohmann::json calibration = {{"format", "tsai-xml"}, {"source", files.camera_path}, {"xml", xml}};
+    VIDX_ASSIGN_OR_RETURN(std::string text, ReadWholeFile(files.camera_path, "camera"));
+    VIDX_ASSIGN_OR_RETURN(Camera camera, Camera::FromText(text, files.camera_path));
+    const bool json = text.find_first_not_of(" \t\r\n") != std::string::npos &&
+                      text[text.find_first_not_of(" \t\r\n")] == '{';
+    nlohmann::json calibration = {{"format", json ? "vidx-camera" : "tsai-xml"},
+                                  {"source", files.camera_path},
+                                  {json ? "json" : "xml", text}};
     VIDX_ASSIGN_OR_RETURN(std::string fingerprint, FingerprintFile(files.camera_path));
     VIDX_ASSIGN_OR_RETURN(int64_t id, db->UpsertCamera(std::filesystem::path(files.camera_path).filename().string(),
                                                        std::filesystem::absolute(files.camera_path).string(),
@@ -84,6 +90,31 @@ StatusOr<LoadedSetup> LoadSetup(IndexDb* db, const IndexSetupFiles& files) {
     setup.tracker.scene = std::move(scene);
   }
   return setup;
+}
+
+// The first pass of self-calibration: people who walk alone in the first
+// period_s seconds, tracked without a camera.
+StatusOr<CameraEstimate> EstimateCamera(VideoSource* source, const IndexOptions& options, TrackerSetup setup,
+                                        const std::atomic<bool>* cancel) {
+  setup.collect_people = true;
+  setup.camera.reset();
+  Tracker tracker(options.tracker, setup);
+  DecodedFrame frame;
+  const double end_ms = 1000.0 * options.calibration.period_s;
+  // A little under the interval, so that 10 frames/s footage at 0.2 s keeps every second frame.
+  const double interval_ms = 900.0 * options.calibration.frame_interval_s;
+  double last_ms = -1e300;
+  while (source->Read(&frame) && frame.timestamp_ms <= end_ms) {
+    if (cancel && cancel->load()) return Status::Aborted("interrupted");
+    if (frame.bgr.size() != cv::Size(source->info().width, source->info().height)) break;
+    if (frame.timestamp_ms - last_ms < interval_ms) continue;
+    last_ms = frame.timestamp_ms;
+    tracker.ProcessFrame(frame.bgr, frame.index, frame.timestamp_ms);
+  }
+  const TrackingResult result = tracker.Finish();
+  SelfCalibrationOptions o;
+  o.person_height_m = options.calibration.person_height_m;
+  return EstimateCameraFromPeople(result.people, result.working_size, o);
 }
 
 JobResult ProcessVideo(const Job& job, const IndexOptions& options, const LoadedSetup& setup, int64_t run_id,
@@ -116,12 +147,35 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
   r.data.info.fps = announced.fps;
   r.data.info.width = announced.width;
   r.data.info.height = announced.height;
-  Status fits = ValidateTrackerSetup(options.tracker, setup.tracker, announced.width, announced.height);
+  TrackerSetup tracker_setup = setup.tracker;
+  tracker_setup.pixel_aspect = announced.pixel_aspect;
+  Status fits = ValidateTrackerSetup(options.tracker, tracker_setup, announced.width, announced.height);
   if (!fits.ok()) return fail(fits.message());
   if (listener) listener->OnVideoStart(job.path, announced.frame_count, setup.model.classifier ? 2 : 1);
+  std::string calibration_note;
+  if (!tracker_setup.camera && options.calibration.self_calibrate) {
+    try {
+      auto estimate = EstimateCamera(source.get(), options, tracker_setup, cancel);
+      if (!estimate.ok() && estimate.status().code() == Status::Code::kAborted) {
+        r.cancelled = true;
+        return r;
+      }
+      if (estimate.ok()) {
+        tracker_setup.camera = estimate->ToCamera();
+        r.estimate = *estimate;
+      } else {
+        calibration_note = "camera not estimated (" + estimate.status().message() + "); tracked without one";
+      }
+    } catch (const std::exception& e) {
+      return fail(std::string("internal error while estimating the camera (please report): ") + e.what());
+    }
+    auto reopened = VideoSource::Open(job.path);
+    if (!reopened.ok()) return fail(reopened.status().message());
+    source = std::move(reopened).value();
+  }
 
   try {
-    Tracker tracker(options.tracker, setup.tracker);
+    Tracker tracker(options.tracker, tracker_setup);
     DecodedFrame frame;
     int64_t frames = 0;
     double last_ms = 0;
@@ -158,6 +212,9 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
     r.data.error = stop_reason;
     r.outcome.kind = stop_reason.empty() ? VideoOutcomeKind::kIndexed : VideoOutcomeKind::kPartial;
     r.outcome.message = stop_reason;
+    if (!calibration_note.empty()) {
+      r.outcome.message += (r.outcome.message.empty() ? "" : "; ") + calibration_note;
+    }
     r.outcome.frames = frames;
     r.outcome.tracks = static_cast<int64_t>(r.data.tracks.size());
     r.outcome.video_ms = r.data.info.duration_ms;
@@ -215,8 +272,27 @@ const char* VideoOutcomeName(VideoOutcomeKind kind) {
   return "unknown";
 }
 
+Status CalibrationOptions::Validate() const {
+  VIDX_RETURN_IF_ERROR(CheckRange("calibration.period_s", period_s, 1.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("calibration.frame_interval_s", frame_interval_s, 0.0, 10.0));
+  return CheckRange("calibration.person_height_m", person_height_m, 0.5, 3.0);
+}
+
+StatusOr<CameraEstimate> EstimateVideoCamera(const std::string& path, const IndexOptions& options,
+                                             const std::atomic<bool>* cancel) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  VIDX_ASSIGN_OR_RETURN(std::unique_ptr<VideoSource> source, VideoSource::Open(path));
+  TrackerSetup setup;
+  setup.pixel_aspect = source->info().pixel_aspect;
+  VIDX_RETURN_IF_ERROR(
+      ValidateTrackerSetup(options.tracker, setup, source->info().width, source->info().height));
+  return EstimateCamera(source.get(), options, setup, cancel);
+}
+
 Status IndexOptions::Validate() const {
   if (jobs < 1 || jobs > 64) return Status::InvalidArgument("jobs must be in 1..64, got " + std::to_string(jobs));
+  const Status c = calibration.Validate();
+  if (!c.ok()) return c;
   const Status a = actions.Validate();
   if (!a.ok()) return Status::InvalidArgument("actions." + a.message());
   return tracker.Validate();
@@ -344,6 +420,13 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
       continue;
     }
     if (cancel && cancel->load()) report.interrupted = true;
+    if (r.estimate) {
+      const std::string json = CameraEstimateToJson(*r.estimate, r.data.info.path);
+      auto camera_id = db->UpsertCamera("estimated: " + std::filesystem::path(r.data.info.path).filename().string(),
+                                        r.data.info.path, r.estimate->width_px, r.estimate->height_px, json,
+                                        "estimate:" + r.data.info.fingerprint);
+      if (camera_id.ok()) r.data.camera_id = *camera_id;
+    }
     auto stored = db->StoreVideo(r.data);
     if (!stored.ok()) {
       r.outcome.kind = VideoOutcomeKind::kFailed;

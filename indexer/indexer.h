@@ -14,12 +14,36 @@
 #include "db/index_db.h"
 #include "indexer/recognition.h"
 #include "recognizer/track_segmenter.h"
+#include "tracker/self_calibration.h"
 #include "tracker/tracker_options.h"
 
 namespace vidx {
 
+// Self-calibration (tracker/self_calibration.h) of videos indexed without a
+// camera: a first pass over the start of the video collects the people who
+// walk alone, the camera is estimated from them, and the video is tracked
+// with it (3-D shape and dynamics, positions in approximate metres).
+struct CalibrationOptions {
+  bool self_calibrate = true;     // Estimate a camera when none is given.
+  double period_s = 120;          // Footage the first pass looks at, s (from the start).
+  double frame_interval_s = 0.2;  // The first pass skips frames closer together than this.
+  double person_height_m = 1.7;   // Average height of the people seen, m.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("self_calibrate", self_calibrate,
+            "without --camera, estimate the camera from the people walking through the view first");
+    v.Field("period_s", period_s, "footage the self-calibration pass looks at, s from the start");
+    v.Field("frame_interval_s", frame_interval_s,
+            "the self-calibration pass skips frames closer together than this, s");
+    v.Field("person_height_m", person_height_m, "average height of the people seen, m (self-calibration)");
+  }
+  Status Validate() const;
+};
+
 struct IndexOptions {
   TrackerOptions tracker;
+  CalibrationOptions calibration;
   SegmenterOptions actions;  // Sliding-window recognition along each track (when a model is given).
   int jobs = 1;            // Videos decoded and tracked at once (one writer regardless).
   bool reindex = false;    // Re-index videos that are indexed and unchanged.
@@ -28,6 +52,7 @@ struct IndexOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Group("tracker", tracker);
+    v.Group("calibration", calibration);
     v.Group("actions", actions);
     v.Field("jobs", jobs, "videos decoded and tracked at once, 1..64");
     v.Field("reindex", reindex, "re-index videos that are indexed and unchanged");
@@ -98,6 +123,12 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
                                const std::vector<std::string>& manifests, const IndexOptions& options,
                                IndexListener* listener = nullptr, const std::atomic<bool>* cancel = nullptr,
                                const IndexSetupFiles& setup_files = {});
+
+// The self-calibration pass on its own (`vidx calibrate`): the camera of the
+// video at `path`, estimated from its first options.calibration.period_s
+// seconds, in the pixels of the tracker's working frame.
+StatusOr<CameraEstimate> EstimateVideoCamera(const std::string& path, const IndexOptions& options,
+                                             const std::atomic<bool>* cancel = nullptr);
 
 // Marks runs of this host whose process no longer exists as interrupted
 // (their videos were never half-written: see StoreVideo). Returns how many.

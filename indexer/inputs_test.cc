@@ -95,19 +95,19 @@ TEST_F(InputsTest, FingerprintChangesWithContentNotWithName) {
 TEST(IndexOptionsTest, JsonRoundTripAndValidation) {
   IndexOptions options;
   options.jobs = 3;
-  options.tracker.min_track_frames = 9;
+  options.tracker.min_track_s = 9;
   const nlohmann::json j = OptionsToJson(options);
   EXPECT_EQ(j["jobs"], 3);
-  EXPECT_EQ(j["tracker"]["min_track_frames"], 9);
+  EXPECT_EQ(j["tracker"]["min_track_s"], 9);
   IndexOptions back;
   ASSERT_TRUE(OptionsFromJson(j, &back).ok());
   EXPECT_EQ(back.jobs, 3);
-  EXPECT_EQ(back.tracker.min_track_frames, 9);
+  EXPECT_EQ(back.tracker.min_track_s, 9);
   nlohmann::json bad = j;
-  bad["tracker"]["min_track_frames"] = "many";
+  bad["tracker"]["min_track_s"] = "many";
   const Status s = OptionsFromJson(bad, &back);
   EXPECT_FALSE(s.ok());
-  EXPECT_NE(s.message().find("tracker.min_track_frames"), std::string::npos);
+  EXPECT_NE(s.message().find("tracker.min_track_s"), std::string::npos);
   options.jobs = 0;
   EXPECT_FALSE(options.Validate().ok());
 }

@@ -37,6 +37,12 @@ StatusOr<std::unique_ptr<VideoSource>> VideoSource::Open(const std::string& path
   info.width = static_cast<int>(source->capture_.get(cv::CAP_PROP_FRAME_WIDTH));
   info.height = static_cast<int>(source->capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
   info.duration_ms = info.frame_count > 0 ? info.frame_count * 1000.0 / info.fps : 0;
+  // Non-square pixels (CIF, anamorphic DV): the stream's sample aspect ratio.
+  const double sar_num = source->capture_.get(cv::CAP_PROP_SAR_NUM);
+  const double sar_den = source->capture_.get(cv::CAP_PROP_SAR_DEN);
+  if (sar_num > 0 && sar_den > 0 && sar_num / sar_den > 0.1 && sar_num / sar_den < 10) {
+    info.pixel_aspect = sar_num / sar_den;
+  }
 
   if (!source->Read(&source->first_)) {
     return Status::Corrupt("no decodable frame (damaged file or unsupported codec)");

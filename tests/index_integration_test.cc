@@ -92,9 +92,9 @@ TEST(IndexIntegrationTest, SyntheticVideoIsIndexedAndExported) {
   const std::string db = dir.File("vidx.db");
 
   // No camera: the 2-D shape model's patch is the walkers' size (§3.3.1, model 1).
-  const std::vector<std::string> size = {"--tracker.pedestrian.fixed_width_px", "19",
-                                         "--tracker.pedestrian.fixed_height_px", "47"};
-  std::vector<std::string> args = {"index", avi, "--db", db, "--tracker.background.training_frames", "20"};
+  const std::vector<std::string> size = {"--tracker.pedestrian.person_height_frame_h", "0.19583",
+                                         "--tracker.pedestrian.person_width_ratio", "0.404"};  // 19 x 47 px.
+  std::vector<std::string> args = {"index", avi, "--db", db, "--tracker.background.training_period_s", "2"};
   args.insert(args.end(), size.begin(), size.end());
   CliResult r = RunVidx(args);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
@@ -247,14 +247,17 @@ TEST(IndexIntegrationTest, CalibrationProblemsAreNamed) {
   const std::string calibration = SharedData("pets09-s2l1/calibration/View_001.xml");
   if (calibration.empty()) GTEST_SKIP() << "../shared/data/pets09-s2l1/calibration is not here";
   TempDir dir("index_camera");
-  const std::string small = dir.File("small.avi");  // 320x240, the calibration is for 768x576
-  ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(TwoWalkers(30)), small).ok());
+  // 320x180 (16:9); the calibration is for 768x576 (4:3): another aspect is refused.
+  const std::string small = dir.File("small.avi");
+  SyntheticScene wide = TwoWalkers(30);
+  wide.height_px = 180;
+  ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(wide), small).ok());
   const std::string db = dir.File("vidx.db");
 
   CliResult r = RunVidx({"index", small, "--db", db, "--camera", calibration});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("768x576"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("320x240"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("320x180"), std::string::npos) << r.err;
   auto videos = nlohmann::json::parse(RunVidx({"videos", "--db", db, "--json"}).out);
   ASSERT_EQ(videos.size(), 1u);
   EXPECT_EQ(videos[0]["status"], "failed");
@@ -286,8 +289,9 @@ TEST(IndexIntegrationTest, ParallelJobsIndexAFolderWithOneWriter) {
   }
   std::ofstream(dir.File("cam/readme.txt")) << "not a video, and not picked up from a folder";
   const std::string db = dir.File("vidx.db");
-  CliResult r = RunVidx({"index", dir.File("cam"), "--db", db, "--jobs", "2", "--tracker.pedestrian.fixed_width_px",
-                         "19", "--tracker.pedestrian.fixed_height_px", "47"});
+  CliResult r = RunVidx({"index", dir.File("cam"), "--db", db, "--jobs", "2",
+                         "--tracker.pedestrian.person_height_frame_h", "0.19583",
+                         "--tracker.pedestrian.person_width_ratio", "0.404"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("3 indexed"), std::string::npos) << r.out;
   auto videos = nlohmann::json::parse(RunVidx({"videos", "--db", db, "--json"}).out);
@@ -303,14 +307,14 @@ TEST(IndexIntegrationTest, ParallelJobsIndexAFolderWithOneWriter) {
 
 TEST(IndexIntegrationTest, UsageErrorsExitWithTwo) {
   EXPECT_EQ(RunVidx({"index", "x.avi", "--jobs", "0"}).exit_code, 2);
-  EXPECT_EQ(RunVidx({"index", "x.avi", "--tracker.min_track_frames", "many"}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"index", "x.avi", "--tracker.min_track_s", "many"}).exit_code, 2);
   EXPECT_EQ(RunVidx({"tracks", "--from", "1:99"}).exit_code, 2);
   EXPECT_EQ(RunVidx({"export", "tracks", "--format", "xml"}).exit_code, 2);
   EXPECT_EQ(RunVidx({"frobnicate"}).exit_code, 2);
   EXPECT_EQ(RunVidx({}).exit_code, 2);
   CliResult help = RunVidx({"index", "--help"});
   EXPECT_EQ(help.exit_code, 0);
-  EXPECT_NE(help.out.find("--tracker.background.training_frames"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--tracker.background.training_period_s"), std::string::npos) << help.out;
   EXPECT_EQ(RunVidx({"--version"}).exit_code, 0);
 }
 

@@ -75,8 +75,8 @@ TEST_P(InterruptTest, NoHalfWrittenVideoAndTheRerunCompletes) {
   const std::string db = dir.File("vidx.db");
 
   // The walker's size for the 2-D shape model (no camera).
-  const std::vector<std::string> size = {"--tracker.pedestrian.fixed_width_px", "20",
-                                         "--tracker.pedestrian.fixed_height_px", "48"};
+  const std::vector<std::string> size = {"--tracker.pedestrian.person_height_frame_h", "0.1",
+                                         "--tracker.pedestrian.person_width_ratio", "0.417"};  // 20 x 48 px.
   std::vector<std::string> args = {"index", first, second, "--db", db, "--jobs", "1"};
   args.insert(args.end(), size.begin(), size.end());
   const pid_t child = Spawn(args);

@@ -33,7 +33,7 @@ struct Fixture {
     // Indexed once (tracks only) for the video's row and fingerprint, so
     // that rescore sees the file unchanged; the track is then replaced by the truth.
     CliResult r = RunVidx({"index", avi, "--db", db, "--model", "none", "-q",
-                           "--tracker.pedestrian.fixed_width_px", "20", "--tracker.pedestrian.fixed_height_px", "50"});
+                           "--tracker.pedestrian.person_height_frame_h", "0.2083", "--tracker.pedestrian.person_width_ratio", "0.4"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     auto index = IndexDb::Open(db);
     auto stored = (*index)->FindVideo(std::filesystem::absolute(avi).string());

@@ -7,6 +7,7 @@ add_library(vidx_tracker
   kalman.cc
   scene.cc
   pedestrian_tracker.cc
+  self_calibration.cc
   tracker.cc)
 target_link_libraries(vidx_tracker PUBLIC vidx_core ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)
@@ -33,6 +34,7 @@ vidx_add_test(tracker_test
     scene_test.cc
     pedestrian_tracker_test.cc
     pedestrian_scenes_test.cc
+    self_calibration_test.cc
     tracker_test.cc
   LIBS vidx_tracker vidx_test_support)
 

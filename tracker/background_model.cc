@@ -29,9 +29,9 @@ T Quantile(std::vector<T>& values, double q) {
 
 }  // namespace
 
-BackgroundModel::BackgroundModel(const BackgroundOptions& options) : options_(options) {
-  const Status status = options_.Validate();
-  VIDX_CHECK(status.ok()) << status.ToString();
+BackgroundModel::BackgroundModel(const BackgroundParams& options) : options_(options) {
+  VIDX_CHECK(options_.method == "thesis" || options_.method == "mog2" || options_.method == "knn")
+      << "unknown background method " << options_.method;
   if (options_.morphology_kernel_px > 1) {
     kernel_ = cv::getStructuringElement(
         cv::MORPH_RECT, cv::Size(options_.morphology_kernel_px, options_.morphology_kernel_px));
@@ -130,7 +130,8 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   VIDX_CHECK(filtered_.size() == background_.size()) << "frame size differs from the background";
   // Difference image: max over channels of |I - B| > threshold (§3.1), on a
   // rounded 8-bit copy of the background (vectorised 8-bit operations).
-  background_.convertTo(background_8u_, CV_8U);
+  gain_ = options_.gain_tolerance < 1 ? GlobalGain() : 1.0;
+  background_.convertTo(background_8u_, CV_8U, gain_);
   cv::absdiff(filtered_, background_8u_, difference_);
   if (difference_.channels() == 3) {
     cv::split(difference_, planes_);
@@ -155,6 +156,36 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
     cv::accumulateWeighted(filtered_, background_, options_.foreground_update_rate, mask_);
   }
   return mask_;
+}
+
+double BackgroundModel::GlobalGain() const {
+  // Median of frame / background brightness over a grid of pixels that were
+  // background in the last mask: a global light change (clouds, auto
+  // exposure) scales them all alike, people and ghosts do not.
+  const int channels = filtered_.channels();
+  const int step = std::max(1, std::min(filtered_.rows, filtered_.cols) / 96);
+  const bool have_mask = mask_.size() == filtered_.size();
+  std::vector<float> ratios;
+  ratios.reserve(static_cast<size_t>(filtered_.rows / step + 1) * static_cast<size_t>(filtered_.cols / step + 1));
+  for (int r = 0; r < filtered_.rows; r += step) {
+    const uchar* f = filtered_.ptr<uchar>(r);
+    const float* b = background_.ptr<float>(r);
+    const uchar* m = have_mask ? mask_.ptr<uchar>(r) : nullptr;
+    for (int c = 0; c < filtered_.cols; c += step) {
+      if (m != nullptr && m[c] != 0) continue;
+      float fi = 0, bi = 0;
+      for (int k = 0; k < channels; ++k) {
+        fi += f[c * channels + k];
+        bi += b[c * channels + k];
+      }
+      if (bi > 16.0f * channels) ratios.push_back(fi / bi);
+    }
+  }
+  if (ratios.size() < 64) return 1.0;
+  auto middle = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+  std::nth_element(ratios.begin(), middle, ratios.end());
+  const double gain = *middle;
+  return std::abs(gain - 1) > options_.gain_tolerance ? gain : 1.0;
 }
 
 double BackgroundModel::BoundaryEdgeRatio(const cv::Mat& labels, int label, const BoxPx& box) const {

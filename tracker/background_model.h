@@ -9,9 +9,14 @@
 //    quantile over pixels of each pixel's temporal quantile of |frame - median|,
 //    plus a margin, clamped to [min, max]. With both quantiles at 1 this is the
 //    thesis's "slightly above the maximum fluctuation" exactly.
+//  - Not in the thesis: before the difference, the background is scaled by the
+//    frame's global brightness gain (median frame / background ratio over
+//    pixels that were background), when it differs from 1 by more than
+//    gain_tolerance, so that clouds and auto exposure do not turn the whole
+//    scene into foreground.
 //  - Apply(frame) returns the mask (CV_8UC1, 255 = foreground) after one erosion
 //    and one dilation, and then updates the background slowly at background pixels.
-//  - Small clusters are removed by the blob extractor (BlobOptions::min_area_px).
+//  - Small clusters are removed by the blob extractor (BlobParams::min_area_px).
 //  - method "mog2"/"knn": OpenCV's adaptive subtractors replace the median
 //    background and fixed threshold (Learn feeds them the training frames);
 //    filtering, opening and the mask contract stay the same; ghost tests are
@@ -25,13 +30,13 @@
 #include <opencv2/video/background_segm.hpp>
 
 #include "core/types.h"
-#include "tracker/tracker_options.h"
+#include "tracker/tracker_params.h"
 
 namespace vidx {
 
 class BackgroundModel {
  public:
-  explicit BackgroundModel(const BackgroundOptions& options);
+  explicit BackgroundModel(const BackgroundParams& options);
 
   // Learns background and threshold from the training frames (at least one).
   void Learn(const std::vector<cv::Mat>& training_bgr);
@@ -53,6 +58,9 @@ class BackgroundModel {
   // frame size) is non-zero: dissolves a ghost at once.
   void Absorb(const cv::Mat& region);
 
+  // Brightness of the last Apply()ed frame relative to the background (1 =
+  // the same light); the background was scaled by it before the difference.
+  double gain() const { return gain_; }
   // The fixed threshold in grey levels (valid after Learn).
   double threshold_gray() const { return threshold_gray_; }
   // The current background, CV_32FC3 (colour) or CV_32FC1 (grey), filtered.
@@ -61,10 +69,13 @@ class BackgroundModel {
  private:
   // Low-pass filtered frame, CV_8UC3 (colour) or CV_8UC1 (grey) per options.
   void Filter(const cv::Mat& bgr, cv::Mat& out) const;
+  // Global light change of the filtered frame against the background.
+  double GlobalGain() const;
 
-  BackgroundOptions options_;
+  BackgroundParams options_;
   bool learned_ = false;
   double threshold_gray_ = 0;
+  double gain_ = 1.0;
   cv::Mat background_;
   cv::Mat kernel_;
   // Buffers reused frame after frame (no per-frame allocation).

@@ -6,8 +6,8 @@ namespace vidx {
 namespace {
 
 // Options that make the threshold the thesis's: max fluctuation + margin, no clamping.
-BackgroundOptions ThesisOptions() {
-  BackgroundOptions o;
+BackgroundParams ThesisOptions() {
+  BackgroundParams o;
   o.blur_sigma_px = 0;
   o.use_color = false;
   o.fluctuation_temporal_quantile = 1.0;
@@ -42,7 +42,7 @@ TEST(BackgroundModelTest, MedianIgnoresAPersonPassingDuringTraining) {
   std::vector<cv::Mat> frames = EmptyTraining();
   // A bright "person" sits on a 5x5 patch in 3 of 9 frames.
   for (int t : {0, 1, 2}) frames[static_cast<size_t>(t)](cv::Rect(40, 5, 5, 5)).setTo(cv::Scalar::all(220));
-  BackgroundOptions o = ThesisOptions();
+  BackgroundParams o = ThesisOptions();
   o.fluctuation_temporal_quantile = 0.6;  // Per pixel, the 6th of 9 deviations.
   BackgroundModel model(o);
   model.Learn(frames);
@@ -65,8 +65,25 @@ TEST(BackgroundModelTest, ForegroundAboveThresholdOnlyAndSurvivesOpening) {
   EXPECT_EQ(cv::countNonZero(mask(cv::Rect(5, 5, 10, 12))), 120);
 }
 
+TEST(BackgroundModelTest, GlobalLightChangeLeavesOnlyThePersonInTheMask) {
+  // The whole scene brightens by 30% (a cloud passes, the exposure changes)
+  // while a person stands on a 10 x 12 patch.
+  cv::Mat frame(40, 60, CV_8UC3, cv::Scalar::all(130));
+  frame(cv::Rect(5, 5, 10, 12)).setTo(cv::Scalar::all(220));
+  BackgroundParams o = ThesisOptions();
+  BackgroundModel compensated(o);
+  compensated.Learn(EmptyTraining());
+  const cv::Mat mask = compensated.Apply(frame);
+  EXPECT_NEAR(compensated.gain(), 1.3, 0.01);
+  EXPECT_EQ(cv::countNonZero(mask), 10 * 12);
+  o.gain_tolerance = 1;  // Off: the whole frame is foreground.
+  BackgroundModel plain(o);
+  plain.Learn(EmptyTraining());
+  EXPECT_EQ(cv::countNonZero(plain.Apply(frame)), 40 * 60);
+}
+
 TEST(BackgroundModelTest, SlowUpdateOnlyAtBackgroundPixels) {
-  BackgroundOptions o = ThesisOptions();
+  BackgroundParams o = ThesisOptions();
   o.update_rate = 0.1;
   BackgroundModel model(o);
   model.Learn(EmptyTraining());
@@ -86,7 +103,7 @@ namespace {
 
 TEST(BackgroundModelTest, Mog2AndKnnBehindTheSameInterface) {
   for (const char* method : {"mog2", "knn"}) {
-    BackgroundOptions o;
+    BackgroundParams o;
     o.method = method;
     o.blur_sigma_px = 0;
     BackgroundModel model(o);

@@ -9,7 +9,7 @@
 
 namespace vidx {
 
-std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobOptions& options, cv::Mat* labels) {
+std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, cv::Mat* labels) {
   VIDX_CHECK(mask.type() == CV_8UC1) << "blob mask must be CV_8UC1";
   // §3.2.1 uses border following; OpenCV's raster-scan labelling gives the same
   // components (and also fills holes into the area, which §3.2.1 deems harmless).
@@ -53,7 +53,7 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobOptions& options, 
     blob.centroid_y = s.sum_y / blob.area_px;
     blob.index = static_cast<int>(blobs.size());
     // Its own pixels over its box (other components' pixels inside it are not
-    // its), smoothed (BlobOptions::pixel_blur_fraction), then integrated.
+    // its), smoothed (BlobParams::pixel_blur_fraction), then integrated.
     const cv::Rect rect(s.x0, s.y0, s.x1 - s.x0 + 1, s.y1 - s.y0 + 1);
     cv::Mat own;
     cv::compare(component(rect), label, own, cv::CMP_EQ);

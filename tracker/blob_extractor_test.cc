@@ -13,7 +13,7 @@ TEST(BlobExtractorTest, AreasBoxesAndDensities) {
   mask(cv::Rect(40, 10, 20, 4)).setTo(255);
   mask(cv::Rect(40, 14, 4, 16)).setTo(255);
   mask(cv::Rect(70, 50, 3, 3)).setTo(255);  // 9 px: below min_area_px, removed.
-  BlobOptions options;
+  BlobParams options;
   options.min_area_px = 10;
   cv::Mat labels;
   const std::vector<Blob> blobs = ExtractBlobs(mask, options, &labels);
@@ -48,7 +48,7 @@ TEST(BlobExtractorTest, ConnectivityDecidesDiagonalNeighbours) {
   cv::Mat mask(20, 20, CV_8UC1, cv::Scalar(0));
   mask(cv::Rect(2, 2, 4, 4)).setTo(255);
   mask(cv::Rect(6, 6, 4, 4)).setTo(255);  // Touches the first only at a corner.
-  BlobOptions options;
+  BlobParams options;
   options.min_area_px = 1;
   options.connectivity = 8;
   EXPECT_EQ(ExtractBlobs(mask, options).size(), 1u);
@@ -61,7 +61,7 @@ TEST(BlobExtractorTest, PixelIntegralCountsOwnPixelsInAnyBox) {
   mask(cv::Rect(10, 10, 10, 20)).setTo(255);  // A 10 x 20 body ...
   mask(cv::Rect(20, 10, 6, 2)).setTo(255);    // ... with a 6 x 2 arm: box 16 x 20, 212 px.
   mask(cv::Rect(22, 20, 3, 5)).setTo(255);    // Another blob, inside that box, under the arm.
-  BlobOptions options;
+  BlobParams options;
   options.min_area_px = 1;
   options.pixel_blur_fraction = 0;  // Exact pixels.
   const std::vector<Blob> blobs = ExtractBlobs(mask, options);
@@ -86,7 +86,7 @@ TEST(BlobExtractorTest, PixelIntegralCountsOwnPixelsInAnyBox) {
 TEST(BlobExtractorTest, SmoothingDropsTheMassSpreadPastTheBox) {
   cv::Mat mask(60, 60, CV_8UC1, cv::Scalar(0));
   mask(cv::Rect(10, 10, 40, 40)).setTo(255);  // Solid 40 x 40.
-  BlobOptions options;
+  BlobParams options;
   options.min_area_px = 1;
   options.pixel_blur_fraction = 0.5;  // A 21-px box filter (half of 40, made odd).
   const std::vector<Blob> blobs = ExtractBlobs(mask, options);

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <map>
 #include <regex>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include <Eigen/Dense>
 
@@ -10,6 +13,12 @@ namespace vidx {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+std::string FormatNumber(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
 
 // Attributes of the first <element ...> in `xml`, or nullopt if it is absent.
 std::optional<std::map<std::string, std::string>> Attributes(const std::string& xml,
@@ -55,11 +64,79 @@ Camera Camera::FromHeightTilt(const HeightTiltCamera& spec) {
       0, -std::sin(t), -std::cos(t),    //
       0, std::cos(t), -std::sin(t);
   const Eigen::Vector3d centre(0, 0, spec.height_m);
+  if (spec.roll_deg != 0) {
+    const double r = spec.roll_deg * kPi / 180.0;
+    Eigen::Matrix3d roll;
+    roll << std::cos(r), -std::sin(r), 0,  //
+        std::sin(r), std::cos(r), 0,       //
+        0, 0, 1;
+    c.rotation_ = roll * c.rotation_;
+  }
   c.translation_m_ = -c.rotation_ * centre;
   c.focal_ = spec.focal_px;
-  c.cx_px_ = 0.5 * spec.width_px;
-  c.cy_px_ = 0.5 * spec.height_px;
+  c.cx_px_ = spec.principal_x_px >= 0 ? spec.principal_x_px : 0.5 * spec.width_px;
+  c.cy_px_ = spec.principal_y_px >= 0 ? spec.principal_y_px : 0.5 * spec.height_px;
   return c;
+}
+
+namespace {
+
+// A finite number field of a camera JSON object within [lo, hi].
+Status ReadJsonNumber(const nlohmann::json& j, const std::string& source, const char* key, double lo, double hi,
+                      double* value, bool required = true) {
+  if (!j.contains(key)) {
+    return required ? Status::Corrupt(source + ": camera JSON has no \"" + key + "\"") : Status::Ok();
+  }
+  if (!j[key].is_number()) return Status::Corrupt(source + ": camera JSON \"" + key + "\" is not a number");
+  *value = j[key].get<double>();
+  if (!std::isfinite(*value) || *value < lo || *value > hi) {
+    return Status::Corrupt(source + ": camera JSON \"" + key + "\" must be in [" + FormatNumber(lo) + ", " +
+                           FormatNumber(hi) + "], got " + FormatNumber(*value));
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<Camera> Camera::FromJson(const std::string& json_text, const std::string& source) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(json_text);
+  } catch (const nlohmann::json::exception& e) {
+    return Status::Corrupt(source + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.is_object() || j.value("format", std::string()) != "vidx-camera") {
+    return Status::Corrupt(source + ": not a vidx camera file (\"format\": \"vidx-camera\" missing)");
+  }
+  HeightTiltCamera spec;
+  double width = 0, height = 0;
+  VIDX_RETURN_IF_ERROR(ReadJsonNumber(j, source, "image_width", 1, 100000, &width));
+  VIDX_RETURN_IF_ERROR(ReadJsonNumber(j, source, "image_height", 1, 100000, &height));
+  VIDX_RETURN_IF_ERROR(ReadJsonNumber(j, source, "height_m", 0.1, 10000, &spec.height_m));
+  VIDX_RETURN_IF_ERROR(ReadJsonNumber(j, source, "tilt_deg", -89, 90, &spec.tilt_deg));
+  VIDX_RETURN_IF_ERROR(ReadJsonNumber(j, source, "roll_deg", -90, 90, &spec.roll_deg, false));
+  VIDX_RETURN_IF_ERROR(ReadJsonNumber(j, source, "focal_px", 1, 1e6, &spec.focal_px));
+  spec.width_px = static_cast<int>(width);
+  spec.height_px = static_cast<int>(height);
+  if (j.contains("principal_point_px")) {
+    const nlohmann::json& p = j["principal_point_px"];
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
+      return Status::Corrupt(source + ": camera JSON \"principal_point_px\" must be [x, y]");
+    }
+    spec.principal_x_px = p[0].get<double>();
+    spec.principal_y_px = p[1].get<double>();
+    if (!(spec.principal_x_px >= 0 && spec.principal_x_px <= width && spec.principal_y_px >= 0 &&
+          spec.principal_y_px <= height)) {
+      return Status::Corrupt(source + ": camera JSON \"principal_point_px\" must lie in the image");
+    }
+  }
+  return FromHeightTilt(spec);
+}
+
+StatusOr<Camera> Camera::FromText(const std::string& text, const std::string& source) {
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text[first] == '{') return FromJson(text, source);
+  return FromTsaiXml(text, source);
 }
 
 StatusOr<Camera> Camera::FromTsaiXml(const std::string& xml_text, const std::string& source) {
@@ -113,6 +190,19 @@ StatusOr<Camera> Camera::FromTsaiXml(const std::string& xml_text, const std::str
   return c;
 }
 
+Camera Camera::Scaled(int width_px, int height_px) const {
+  const double kx = static_cast<double>(width_px) / width_px_;
+  const double ky = static_cast<double>(height_px) / height_px_;
+  Camera c = *this;
+  c.width_px_ = width_px;
+  c.height_px_ = height_px;
+  c.dpx_ = dpx_ / kx;
+  c.dpy_ = dpy_ / ky;
+  c.cx_px_ = cx_px_ * kx;
+  c.cy_px_ = cy_px_ * ky;
+  return c;
+}
+
 Eigen::Vector2d Camera::CameraToPixel(const Eigen::Vector3d& p) const {
   // Undistorted sensor coordinates Xu = f x / z, Yu = f y / z.
   const double xu = focal_ * p.x() / p.z();
@@ -142,6 +232,21 @@ Eigen::Vector3d Camera::PixelToRay(const Eigen::Vector2d& pixel) const {
   const double yd = (pixel.y() - cy_px_) * dpy_;
   const double k = 1 + kappa1_ * (xd * xd + yd * yd);
   return {xd * k, yd * k, focal_};
+}
+
+double Camera::HeightM() const { return (-rotation_.transpose() * translation_m_).z(); }
+
+std::optional<double> Camera::HorizonRow() const {
+  const Eigen::Vector3d centre = -rotation_.transpose() * translation_m_;
+  const Eigen::Vector3d axis = rotation_.row(2).transpose();  // Optical axis in world coordinates.
+  Eigen::Vector3d ahead(axis.x(), axis.y(), 0);
+  if (ahead.norm() < 1e-6) return std::nullopt;
+  ahead.normalize();
+  // Far enough that the head-to-foot angle is below a thousandth of a pixel.
+  const double distance = 1e6 * std::max(1.0, std::abs(centre.z()));
+  Eigen::Vector2d pixel;
+  if (!WorldToImage(Eigen::Vector3d(centre.x(), centre.y(), 0) + distance * ahead, &pixel)) return std::nullopt;
+  return pixel.y();
 }
 
 bool Camera::WorldToImage(const Eigen::Vector3d& world_m, Eigen::Vector2d* pixel) const {

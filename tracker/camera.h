@@ -11,6 +11,12 @@
 //    pitched down by the tilt; principal point at the image centre.
 //  - FromTsaiXml: a Tsai calibration (the PETS 2009 / ETISEO XML form with
 //    Geometry, Intrinsic incl. radial distortion kappa1, Extrinsic in mm).
+//  - FromJson: vidx's own camera file, the height/tilt parameters as JSON:
+//      {"format": "vidx-camera", "version": 1, "image_width": 768,
+//       "image_height": 576, "height_m": 10.5, "tilt_deg": 25, "roll_deg": 0,
+//       "focal_px": 900, "principal_point_px": [384, 288]}
+//    (roll and principal point optional). `vidx calibrate` writes it from the
+//    people in a video; values measured on site can be written by hand.
 // Immutable after construction; thread-safe.
 #pragma once
 
@@ -27,9 +33,12 @@ namespace vidx {
 struct HeightTiltCamera {
   double height_m = 6.0;    // Optical centre above the ground, m.
   double tilt_deg = 30.0;   // Pitch below the horizon, degrees.
+  double roll_deg = 0.0;    // Rotation about the optical axis, degrees (clockwise in the image).
   double focal_px = 300.0;  // Focal length, px.
   int width_px = 320;       // Resolution.
   int height_px = 240;
+  double principal_x_px = -1;  // Principal point; negative = the image centre.
+  double principal_y_px = -1;
 };
 
 class Camera {
@@ -38,9 +47,25 @@ class Camera {
   // Parses Tsai calibration XML text; `source` (e.g. the file name) prefixes
   // error messages, which also name the element and attribute at fault.
   static StatusOr<Camera> FromTsaiXml(const std::string& xml_text, const std::string& source);
+  // Parses a vidx-camera JSON text (above); errors name `source` and the field.
+  static StatusOr<Camera> FromJson(const std::string& json_text, const std::string& source);
+  // Either form, told apart by the first non-blank character ('{' = JSON).
+  static StatusOr<Camera> FromText(const std::string& text, const std::string& source);
 
   int width_px() const { return width_px_; }
   int height_px() const { return height_px_; }
+
+  // The same camera seen in an image scaled to width_px x height_px: pixel
+  // sizes and the principal point scale, the rest is unchanged (as when a
+  // calibration is carried to another resolution of the same sensor).
+  Camera Scaled(int width_px, int height_px) const;
+
+  // Height of the optical centre above the ground, m.
+  double HeightM() const;
+  // Row of the ground's horizon at the image's centre column: the image of
+  // a ground point far away straight ahead; none for a camera looking
+  // straight down or up.
+  std::optional<double> HorizonRow() const;
 
   // Projects a world point (m) to pixels; false if it is behind the camera.
   bool WorldToImage(const Eigen::Vector3d& world_m, Eigen::Vector2d* pixel) const;

@@ -1,5 +1,5 @@
-// The synthetic-scene tests of issue 3: pedestrian-level behaviour on scenes
-// with exact ground truth (tests/support/synthetic_scene.h).
+// Pedestrian-level behaviour on synthetic scenes with exact ground truth
+// (tests/support/synthetic_scene.h).
 #include <cmath>
 #include <set>
 #include <string>
@@ -14,11 +14,12 @@ namespace {
 
 TrackerOptions SceneOptions() {
   TrackerOptions options;
-  options.background.training_frames = 20;
+  options.background.training_period_s = 2.0;
+  options.working_height = 0;
   options.pedestrian.model = "2d2d";
-  options.pedestrian.fixed_width_px = 16;
-  options.pedestrian.fixed_height_px = 40;
-  options.min_track_frames = 1;
+  options.pedestrian.person_height_frame_h = 40.0 / 240;  // The figures' 16 x 40 px.
+  options.pedestrian.person_width_ratio = 0.4;
+  options.min_track_s = 0;
   return options;
 }
 
@@ -170,7 +171,7 @@ TEST(PedestrianScenesTest, TwoPeopleStandingTogetherAreNotADuplicate) {
   scene.figures = {a, b};
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options = SceneOptions();
-  options.pedestrian.fixed_width_px = 24;
+  options.pedestrian.person_width_ratio = 0.6;  // 24 px.
   const TrackingResult with_appearance = RunTracker(video, options);
   EXPECT_EQ(AliveAt(with_appearance, 95), 2);
   const int64_t a_track = TrackOfPerson(with_appearance, video, 95, 1);
@@ -302,14 +303,20 @@ TEST(PedestrianScenesTest, CalibratedCameraEkfGroundSpeedWithinFivePercent) {
   EXPECT_NEAR(*last.world_y_m, *truth->world_y_m, 0.3);
 }
 
-TEST(PedestrianScenesTest, VideoOfAnotherSizeThanTheCalibrationIsRefused) {
+TEST(PedestrianScenesTest, CalibrationCarriesOverToSizesOfTheSameAspectOnly) {
   TrackerSetup setup;
   setup.camera = Camera::FromHeightTilt(HeightTiltCamera{});  // 320 x 240.
-  const Status status = ValidateTrackerSetup(TrackerOptions{}, setup, 768, 576);
-  ASSERT_FALSE(status.ok());
-  EXPECT_NE(status.message().find("768x576"), std::string::npos) << status.message();
-  EXPECT_NE(status.message().find("320x240"), std::string::npos);
   EXPECT_TRUE(ValidateTrackerSetup(TrackerOptions{}, setup, 320, 240).ok());
+  EXPECT_TRUE(ValidateTrackerSetup(TrackerOptions{}, setup, 768, 576).ok());
+  const Status status = ValidateTrackerSetup(TrackerOptions{}, setup, 640, 360);
+  ASSERT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("640x360"), std::string::npos) << status.message();
+  EXPECT_NE(status.message().find("320x240"), std::string::npos);
+  // CIF: 352 x 288 pixels of aspect 12:11 show a 4:3 picture.
+  setup.pixel_aspect = 12.0 / 11;
+  EXPECT_TRUE(ValidateTrackerSetup(TrackerOptions{}, setup, 352, 288).ok());
+  setup.pixel_aspect = 1;
+  EXPECT_FALSE(ValidateTrackerSetup(TrackerOptions{}, setup, 352, 288).ok());
 }
 
 }  // namespace

@@ -57,11 +57,9 @@ cv::Mat BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foregr
 
 }  // namespace
 
-PedestrianTracker::PedestrianTracker(const PedestrianOptions& options, const Camera* camera,
+PedestrianTracker::PedestrianTracker(const PedestrianParams& options, const Camera* camera,
                                      const SceneKnowledge* scene, cv::Size image_size)
     : options_(options), camera_(camera), scene_(scene), image_size_(image_size) {
-  const Status status = options_.Validate();
-  VIDX_CHECK(status.ok()) << status.ToString();
   model_ = PedestrianModel::k2D2D;
   if (camera_ != nullptr) {
     if (options_.model == "2d3d") model_ = PedestrianModel::k2D3D;

@@ -12,7 +12,7 @@
 //     blob's pixels instead of its density: pixel_overlap);
 //  4. estimation (3.9) / EKF (3.10) with sigma = measurement_sigma_px / cover;
 //  5. refinement rules a-e of §3.3.2.5.
-// Additions to the thesis, each an option of PedestrianOptions (documented there):
+// Additions to the thesis, each an option of PedestrianParams (documented there):
 //  - pixel_overlap: overlaps count each blob's own pixels, smoothed
 //    (Blob::pixel_integral), instead of box intersection x blob density;
 //  - snap_isolated: a pedestrian alone on blobs of a person's size is measured
@@ -51,7 +51,7 @@
 #include "tracker/camera.h"
 #include "tracker/kalman.h"
 #include "tracker/scene.h"
-#include "tracker/tracker_options.h"
+#include "tracker/tracker_params.h"
 
 namespace vidx {
 
@@ -79,7 +79,7 @@ struct Pedestrian {
 class PedestrianTracker {
  public:
   // `camera` may be null (then the 2d2d model runs); `scene` may be null.
-  PedestrianTracker(const PedestrianOptions& options, const Camera* camera,
+  PedestrianTracker(const PedestrianParams& options, const Camera* camera,
                     const SceneKnowledge* scene, cv::Size image_size);
 
   // `bgr` (CV_8UC3) and `foreground` (CV_8UC1, non-zero = foreground) are
@@ -135,7 +135,7 @@ class PedestrianTracker {
   // the ground (callers check ImageToGround before keeping it).
   Pedestrian NewPedestrian(const Eigen::Vector2d& foot, const Eigen::Vector2d& velocity_px) const;
 
-  PedestrianOptions options_;
+  PedestrianParams options_;
   const Camera* camera_;
   const SceneKnowledge* scene_;
   cv::Size image_size_;

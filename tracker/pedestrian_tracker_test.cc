@@ -41,7 +41,7 @@ TEST(PedestrianTrackerTest, PixelOverlapKeepsAFartherPersonOffANearerOneInOneBlo
   mask(cv::Rect(90, 20, 20, 100)).setTo(255);  // Farther person.
   mask(cv::Rect(60, 40, 80, 10)).setTo(255);   // Its raised arms.
   mask(cv::Rect(95, 120, 20, 120)).setTo(255); // Nearer person, touching: one blob.
-  BlobOptions options;
+  BlobParams options;
   options.min_area_px = 1;
   options.pixel_blur_fraction = 0;
   const std::vector<Blob> blobs = ExtractBlobs(mask, options);
@@ -55,7 +55,7 @@ TEST(PedestrianTrackerTest, PixelOverlapKeepsAFartherPersonOffANearerOneInOneBlo
             PedestrianTracker::SharedOverlap(on_person, blob, {nearer}, by_density));
   EXPECT_GT(PedestrianTracker::SharedOverlap(on_person, blob, {nearer}),
             1.25 * PedestrianTracker::SharedOverlap(slid_down, blob, {nearer}));
-  options.pixel_blur_fraction = BlobOptions().pixel_blur_fraction;  // The default smoothing too.
+  options.pixel_blur_fraction = BlobParams().pixel_blur_fraction;  // The default smoothing too.
   const Blob smoothed = ExtractBlobs(mask, options)[0];
   EXPECT_GT(PedestrianTracker::SharedOverlap(on_person, smoothed, {nearer}),
             PedestrianTracker::SharedOverlap(slid_down, smoothed, {nearer}));

@@ -1,12 +1,15 @@
 // Regression test on real footage: PETS 2009 S2.L1 View_001 (vtest.avi) against
 // gt/gt.txt with the default options (3d3d model with the Tsai calibration),
-// causal, IoU 0.5. Fails if MOTA or IDF1 drop more than 2 points below what the
-// tracker reached when this test was written (see kReached*), and checks the
-// issue's targets (MOTA >= 65, IDF1 >= 65, HOTA >= 50).
+// IoU 0.5. Fails if MOTA or IDF1 drop more than 2 points below what the
+// tracker reaches (kReached*) or below the floors MOTA 65, IDF1 65, HOTA 50.
+// The same scene resized, with non-square pixels or at half the frame rate
+// must track within 3 points of the original.
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "eval/mot_metrics.h"
@@ -15,13 +18,10 @@
 namespace vidx {
 namespace {
 
-// Measured with this commit's defaults (tools/track_video.cc prints the same);
-// 2026-12-15: overlaps on the blobs' smoothed pixels (pedestrian.pixel_overlap,
-// blob.pixel_blur_fraction 0.5). Before, with the thesis's box x density:
-// 0.732 / 0.748 / 0.703 / 0.713. One run's IDF1 moves by up to 10 points when
-// the Kalman noise changes by 7% (docs/RESULTS.md compares the two on the mean
-// of five such runs), so these guard against regressions; they do not rank
-// small changes.
+// What the defaults reach (tools/track_video.cc prints the same). One run's
+// IDF1 moves by several points when the Kalman noise changes a little
+// (scripts/eval-pets-ensemble.sh compares on the mean of five), so these guard
+// against regressions; they do not rank small changes.
 constexpr double kReachedMota = 0.747;
 constexpr double kReachedIdf1 = 0.698;
 constexpr double kReachedCausalMota = 0.717;
@@ -35,13 +35,34 @@ std::string ReadText(const std::string& path) {
   return buffer.str();
 }
 
+// The footage as an archive might hold it: frames resized to width x height
+// (0 = as they are) with the given pixel aspect, and every `frame_step`-th frame.
+struct Variant {
+  int width = 0;
+  int height = 0;
+  double pixel_aspect = 1;
+  int frame_step = 1;
+};
+
 struct PetsRun {
   bool skipped = false;
   std::string skip_reason;
   MotMetrics metrics;
 };
 
-PetsRun RunPets(const TrackerOptions& options) {
+// Ground truth of the variant: boxes scaled like the frames, frames renumbered.
+std::vector<MotBox> TransformTruth(const std::vector<MotBox>& gt, const Variant& v, double kx, double ky) {
+  std::vector<MotBox> out;
+  for (MotBox b : gt) {
+    if ((b.frame - 1) % v.frame_step != 0) continue;
+    b.frame = (b.frame - 1) / v.frame_step + 1;
+    b.box = {b.box.x * kx, b.box.y * ky, b.box.w * kx, b.box.h * ky};
+    out.push_back(b);
+  }
+  return out;
+}
+
+PetsRun RunPets(const TrackerOptions& options, const Variant& variant = {}) {
   PetsRun run;
   const std::string dir = std::string(VIDX_SHARED_DATA_DIR) + "/pets09-s2l1";
   const std::string video_path = dir + "/vtest.avi";
@@ -63,15 +84,24 @@ PetsRun RunPets(const TrackerOptions& options) {
   EXPECT_TRUE(camera.ok()) << camera.status().ToString();
   if (!camera.ok()) return run;
   setup.camera = *camera;
+  setup.pixel_aspect = variant.pixel_aspect;
   Tracker tracker(options, setup);
   const double fps = capture.get(cv::CAP_PROP_FPS);
-  cv::Mat frame;
-  int64_t index = 0;
+  cv::Mat frame, resized;
+  int64_t decoded = 0, index = 0;
+  double kx = 1, ky = 1;
   while (capture.read(frame)) {
-    tracker.ProcessFrame(frame, index, 1000.0 * static_cast<double>(index) / fps);
+    if (decoded++ % variant.frame_step != 0) continue;
+    if (variant.width > 0) {
+      kx = static_cast<double>(variant.width) / frame.cols;
+      ky = static_cast<double>(variant.height) / frame.rows;
+      cv::resize(frame, resized, cv::Size(variant.width, variant.height), 0, 0, cv::INTER_AREA);
+      frame = resized;
+    }
+    tracker.ProcessFrame(frame, index, 1000.0 * static_cast<double>(index * variant.frame_step) / fps);
     ++index;
   }
-  EXPECT_EQ(index, 795);
+  EXPECT_EQ(decoded, 795);
   const TrackingResult result = tracker.Finish();
   std::vector<MotBox> hypotheses;
   for (const Track& track : result.tracks) {
@@ -81,7 +111,7 @@ PetsRun RunPets(const TrackerOptions& options) {
   }
   auto gt = ParseMotText(ReadText(gt_path), gt_path);
   EXPECT_TRUE(gt.ok()) << gt.status().ToString();
-  if (gt.ok()) run.metrics = EvaluateMot(*gt, hypotheses);
+  if (gt.ok()) run.metrics = EvaluateMot(TransformTruth(*gt, variant, kx, ky), hypotheses);
   return run;
 }
 
@@ -105,7 +135,7 @@ TEST(PetsRegressionTest, DefaultsKeepMotaAndIdf1) {
 TEST(PetsRegressionTest, StrictlyCausalMeetsTheTargets) {
   TrackerOptions options;
   options.background.replay_training_frames = false;
-  options.min_track_frames = 1;
+  options.min_track_s = 0;
   const PetsRun run = RunPets(options);
   if (run.skipped) GTEST_SKIP() << run.skip_reason;
   const MotMetrics& m = run.metrics;
@@ -114,6 +144,21 @@ TEST(PetsRegressionTest, StrictlyCausalMeetsTheTargets) {
   EXPECT_GE(m.mota, 0.65);
   EXPECT_GE(m.idf1, 0.65);
   EXPECT_GE(m.hota, 0.50);
+}
+
+// Three small variants of the "any footage" matrix (scripts/eval-variants.sh
+// runs all of them through the decoder too).
+TEST(PetsRegressionTest, ResizedAndHalfRateVariantsTrackLikeTheOriginal) {
+  const PetsRun original = RunPets(TrackerOptions{});
+  if (original.skipped) GTEST_SKIP() << original.skip_reason;
+  const std::vector<std::pair<std::string, Variant>> variants = {
+      {"384x288", {384, 288, 1, 1}}, {"352x288 CIF", {352, 288, 12.0 / 11, 1}}, {"5 fps", {0, 0, 1, 2}}};
+  for (const auto& [name, variant] : variants) {
+    const MotMetrics m = RunPets(TrackerOptions{}, variant).metrics;
+    RecordProperty(name + " mota", std::to_string(m.mota));
+    EXPECT_GE(m.mota, original.metrics.mota - 0.03) << name << ": MOTA " << m.mota;
+    EXPECT_GE(m.idf1, original.metrics.idf1 - 0.03) << name << ": IDF1 " << m.idf1;
+  }
 }
 
 }  // namespace

@@ -73,4 +73,14 @@ StatusOr<SceneKnowledge> ParseSceneJson(const std::string& json_text, const std:
   return scene;
 }
 
+SceneKnowledge SceneKnowledge::Scaled(double kx, double ky) const {
+  SceneKnowledge out = *this;
+  for (auto* polygons : {&out.entry_zones, &out.ignore_regions}) {
+    for (std::vector<cv::Point2d>& polygon : *polygons) {
+      for (cv::Point2d& p : polygon) p = {p.x * kx, p.y * ky};
+    }
+  }
+  return out;
+}
+
 }  // namespace vidx

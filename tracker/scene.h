@@ -25,6 +25,8 @@ struct SceneKnowledge {
   bool AllowsEntryAt(double x_px, double y_px) const;
   // CV_8UC1 mask of the given size, 255 inside ignore regions.
   cv::Mat IgnoreMask(cv::Size size) const;
+  // The same knowledge in an image scaled by (kx, ky).
+  SceneKnowledge Scaled(double kx, double ky) const;
 };
 
 // Parses the JSON text; errors name `source` and the offending field.

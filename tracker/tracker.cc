@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -11,17 +12,51 @@
 #include "tracker/blob_extractor.h"
 #include "tracker/blob_graph.h"
 #include "tracker/pedestrian_tracker.h"
+#include "tracker/tracker_params.h"
 
 namespace vidx {
+
+namespace {
+
+// Buffered training frames are capped so that memory stays bounded whatever
+// the frame rate (at 576 lines, about 170 MB); a longer training period at a
+// high frame rate learns from its first frames.
+constexpr size_t kMaxTrainingFrames = 128;
+
+// Self-calibration observations kept per video (a few minutes of people).
+constexpr size_t kMaxPeopleObservations = 50000;
+
+// Display aspect ratios closer than this are the same camera at another size.
+constexpr double kAspectTolerance = 0.01;
+
+}  // namespace
+
+cv::Size WorkingSize(const TrackerOptions& options, int width_px, int height_px, double pixel_aspect) {
+  const int height = options.working_height > 0 ? options.working_height : height_px;
+  const double display_width = width_px * (pixel_aspect > 0 ? pixel_aspect : 1.0);
+  const int width = std::max(1, static_cast<int>(std::lround(display_width * height / height_px)));
+  return {width, height};
+}
 
 Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px,
                             int height_px) {
   VIDX_RETURN_IF_ERROR(options.Validate());
-  if (setup.camera && (setup.camera->width_px() != width_px || setup.camera->height_px() != height_px)) {
-    return Status::InvalidArgument(
-        "the video is " + std::to_string(width_px) + "x" + std::to_string(height_px) +
-        " but the camera calibration is for " + std::to_string(setup.camera->width_px()) + "x" +
-        std::to_string(setup.camera->height_px()) + "; use the calibration of this camera and size");
+  if (width_px < 1 || height_px < 1) return Status::InvalidArgument("the video has no frame size");
+  if (!(setup.pixel_aspect > 0.05 && setup.pixel_aspect < 20)) {
+    return Status::InvalidArgument("pixel aspect ratio " + std::to_string(setup.pixel_aspect) +
+                                   " is out of range (0.05..20)");
+  }
+  if (setup.camera) {
+    const double video_aspect = width_px * setup.pixel_aspect / height_px;
+    const double camera_aspect = static_cast<double>(setup.camera->width_px()) / setup.camera->height_px();
+    if (std::abs(video_aspect / camera_aspect - 1) > kAspectTolerance) {
+      return Status::InvalidArgument(
+          "the video is " + std::to_string(width_px) + "x" + std::to_string(height_px) +
+          " (display aspect " + std::to_string(video_aspect) + ") but the camera calibration is for " +
+          std::to_string(setup.camera->width_px()) + "x" + std::to_string(setup.camera->height_px()) +
+          " (aspect " + std::to_string(camera_aspect) +
+          "); a calibration carries over to other sizes of the same aspect only");
+    }
   }
   return Status::Ok();
 }
@@ -31,10 +66,10 @@ Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& s
 // blob identities through the graph (a one-to-one edge continues the
 // identity; on a split the largest child keeps it; on a merge the largest
 // parent's identity continues); pedestrian tracks follow pedestrian ids.
+// Everything runs on the working frame; tracks leave in the video's pixels.
 class Tracker::Impl {
  public:
-  Impl(const TrackerOptions& options, const TrackerSetup& setup)
-      : options_(options), setup_(setup), background_(options.background) {
+  Impl(const TrackerOptions& options, const TrackerSetup& setup) : options_(options), setup_(setup) {
     const Status status = options_.Validate();
     VIDX_CHECK(status.ok()) << status.ToString();
     output_pedestrians_ = options_.output == "pedestrian";
@@ -44,23 +79,22 @@ class Tracker::Impl {
     VIDX_CHECK(!finished_) << "Tracker fed after Finish()";
     VIDX_CHECK(bgr.type() == CV_8UC3) << "frames must be CV_8UC3 BGR";
     VIDX_CHECK(frame_index > last_input_frame_) << "frames must arrive in increasing order";
-    VIDX_CHECK(frame_size_.empty() || bgr.size() == frame_size_) << "frame size changed";
-    if (frame_size_.empty()) Start(bgr.size());
+    VIDX_CHECK(native_size_.empty() || bgr.size() == native_size_) << "frame size changed";
+    if (native_size_.empty()) Start(bgr.size());
     last_input_frame_ = frame_index;
     summary_["frames"] += 1;
-    if (!background_.learned()) {
-      training_.push_back({bgr.clone(), frame_index, timestamp_ms});
-      if (static_cast<int>(training_.size()) >= options_.background.training_frames) {
-        LearnAndReplay();
-      }
+    const cv::Mat& frame = ToWorking(bgr);
+    if (!background_) {
+      training_.push_back({frame.clone(), frame_index, timestamp_ms});
+      if (TrainingComplete()) LearnAndReplay();
       return;
     }
-    Step(bgr, frame_index, timestamp_ms);
+    Step(frame, frame_index, timestamp_ms);
   }
 
   TrackingResult Finish() {
     VIDX_CHECK(!finished_) << "Finish() called twice";
-    if (!background_.learned() && !training_.empty()) LearnAndReplay();
+    if (!background_ && !training_.empty()) LearnAndReplay();
     finished_ = true;
     for (auto& [id, track] : open_) closed_.push_back(std::move(track));
     open_.clear();
@@ -72,7 +106,7 @@ class Tracker::Impl {
     });
     std::map<int64_t, int64_t> renumber;
     for (Track& track : closed_) {
-      if (static_cast<int>(track.points.size()) < options_.min_track_frames) continue;
+      if (static_cast<int>(track.points.size()) < params_.min_track_frames) continue;
       const int64_t id = static_cast<int64_t>(result.tracks.size()) + 1;
       renumber[track.local_id] = id;
       track.local_id = id;
@@ -84,7 +118,7 @@ class Tracker::Impl {
     }
     result.events = std::move(events_);
     summary_["tracks"] = static_cast<double>(result.tracks.size());
-    summary_["background_threshold_gray"] = background_.threshold_gray();
+    if (background_) summary_["background_threshold_gray"] = background_->threshold_gray();
     if (pedestrians_) {
       for (const auto& [key, value] : pedestrians_->counters()) summary_[key] = value;
       summary_["pedestrian_model_3d_dynamics"] =
@@ -93,6 +127,8 @@ class Tracker::Impl {
           pedestrians_->model() != PedestrianModel::k2D2D ? 1.0 : 0.0;
     }
     result.summary = summary_;
+    result.people = std::move(people_);
+    result.working_size = working_size_;
     return result;
   }
 
@@ -103,36 +139,112 @@ class Tracker::Impl {
     double timestamp_ms;
   };
 
-  void Start(cv::Size size) {
-    frame_size_ = size;
-    const Status status = ValidateTrackerSetup(options_, setup_, size.width, size.height);
+  // Fixes the working frame for this video and carries the camera and the
+  // scene knowledge to it.
+  void Start(cv::Size native) {
+    native_size_ = native;
+    const Status status = ValidateTrackerSetup(options_, setup_, native.width, native.height);
     VIDX_CHECK(status.ok()) << status.ToString();
+    working_size_ = WorkingSize(options_, native.width, native.height, setup_.pixel_aspect);
+    to_native_x_ = static_cast<double>(native.width) / working_size_.width;
+    to_native_y_ = static_cast<double>(native.height) / working_size_.height;
+    summary_["working_width"] = working_size_.width;
+    summary_["working_height"] = working_size_.height;
+    if (setup_.camera) setup_.camera = setup_.camera->Scaled(working_size_.width, working_size_.height);
+    if (setup_.scene) setup_.scene = setup_.scene->Scaled(1 / to_native_x_, 1 / to_native_y_);
+    if (setup_.scene && !setup_.scene->ignore_regions.empty()) {
+      cv::bitwise_not(setup_.scene->IgnoreMask(working_size_), keep_mask_);
+    }
+  }
+
+  // The frame at the working size; the video's own frame when it already is.
+  const cv::Mat& ToWorking(const cv::Mat& bgr) {
+    if (bgr.size() == working_size_) return bgr;
+    const bool shrink = working_size_.area() < bgr.size().area();
+    cv::resize(bgr, working_frame_, working_size_, 0, 0, shrink ? cv::INTER_AREA : cv::INTER_LINEAR);
+    return working_frame_;
+  }
+
+  // Nominal frame interval, from the training frames' timestamps.
+  double FrameIntervalS() const {
+    const double fallback_s = options_.fallback_frame_interval_ms / 1000.0;
+    if (training_.size() < 2) return fallback_s;
+    const double span_ms = training_.back().timestamp_ms - training_.front().timestamp_ms;
+    const double frames = static_cast<double>(training_.back().frame_index - training_.front().frame_index);
+    return span_ms > 0 && frames > 0 ? span_ms / frames / 1000.0 : fallback_s;
+  }
+
+  bool TrainingComplete() const {
+    if (training_.size() >= kMaxTrainingFrames) return true;
+    if (training_.size() < 2) return false;
+    const double interval_s = FrameIntervalS();
+    return static_cast<int>(training_.size()) >= FramesIn(options_.background.training_period_s, interval_s);
+  }
+
+  // Ends the training period: the options become this video's pixel and frame
+  // parameters, the background is learned and the levels are built.
+  void LearnAndReplay() {
+    const double interval_s = FrameIntervalS();
+    params_ = ResolveTrackerParams(options_, WorkingScale{working_size_.height, interval_s});
+    summary_["frame_interval_ms"] = 1000.0 * interval_s;
+    background_.emplace(params_.background);
+    std::vector<cv::Mat> frames;
+    frames.reserve(training_.size());
+    for (const BufferedFrame& f : training_) frames.push_back(f.bgr);
+    background_->Learn(frames);
     if (!setup_.camera && options_.camera.height_m > 0) {
       HeightTiltCamera spec;
       spec.height_m = options_.camera.height_m;
       spec.tilt_deg = options_.camera.tilt_deg;
-      spec.focal_px = options_.camera.focal_px;
-      spec.width_px = size.width;
-      spec.height_px = size.height;
+      spec.focal_px = params_.camera_focal_px;
+      spec.width_px = working_size_.width;
+      spec.height_px = working_size_.height;
       setup_.camera = Camera::FromHeightTilt(spec);
     }
-    if (setup_.scene && !setup_.scene->ignore_regions.empty()) {
-      cv::bitwise_not(setup_.scene->IgnoreMask(size), keep_mask_);
-    }
     pedestrians_ = std::make_unique<PedestrianTracker>(
-        options_.pedestrian, setup_.camera ? &*setup_.camera : nullptr,
-        setup_.scene ? &*setup_.scene : nullptr, size);
-  }
-
-  void LearnAndReplay() {
-    std::vector<cv::Mat> frames;
-    frames.reserve(training_.size());
-    for (const BufferedFrame& f : training_) frames.push_back(f.bgr);
-    background_.Learn(frames);
+        params_.pedestrian, setup_.camera ? &*setup_.camera : nullptr,
+        setup_.scene ? &*setup_.scene : nullptr, working_size_);
     if (options_.background.replay_training_frames) {
       for (const BufferedFrame& f : training_) Step(f.bgr, f.frame_index, f.timestamp_ms);
     }
     training_.clear();
+  }
+
+  // Blobs that hold exactly one pedestrian, alone, upright and wholly in view.
+  void CollectPeople(const std::vector<Blob>& blobs, const std::map<int64_t, int64_t>& track_of, double timestamp_ms) {
+    if (people_.size() >= kMaxPeopleObservations) return;
+    std::vector<int> holders(blobs.size(), 0);
+    for (const Pedestrian& p : pedestrians_->pedestrians()) {
+      for (int b : p.blobs) ++holders[static_cast<size_t>(b)];
+    }
+    const double margin = 0.01 * working_size_.height;
+    for (const Pedestrian& p : pedestrians_->pedestrians()) {
+      if (p.blobs.size() != 1 || holders[static_cast<size_t>(p.blobs.front())] != 1) continue;
+      const BoxPx& box = blobs[static_cast<size_t>(p.blobs.front())].box;
+      const double aspect = box.h / std::max(1.0, box.w);
+      if (aspect < 1.5 || aspect > 5 || box.x < margin || box.y < margin ||
+          box.Right() > working_size_.width - margin || box.Bottom() > working_size_.height - margin) {
+        continue;
+      }
+      people_.push_back({track_of.at(p.id), timestamp_ms, box.CenterX(), box.Bottom(), box.y});
+    }
+  }
+
+  BoxPx ToNative(const BoxPx& b) const {
+    return {b.x * to_native_x_, b.y * to_native_y_, b.w * to_native_x_, b.h * to_native_y_};
+  }
+
+  // A track point from working-frame quantities; image velocities in the
+  // video's px/s, ground ones unchanged.
+  TrackPoint NativePoint(int64_t frame_index, double timestamp_ms, const BoxPx& box, double vx, double vy,
+                         bool ground) const {
+    TrackPoint point;
+    point.frame_index = frame_index;
+    point.timestamp_ms = timestamp_ms;
+    point.box = ToNative(box);
+    point.velocity_x = ground ? vx : vx * to_native_x_;
+    point.velocity_y = ground ? vy : vy * to_native_y_;
+    return point;
   }
 
   int64_t NewTrack(const std::string& kind) {
@@ -186,28 +298,28 @@ class Tracker::Impl {
   // (objects that stood there during training). Their blobs stay in this
   // frame's graph and vanish in the next.
   void RemoveGhosts(const std::vector<Blob>& blobs, const cv::Mat& labels) {
-    const BackgroundOptions& o = options_.background;
+    const BackgroundParams& o = params_.background;
     if (o.ghost_min_age_frames <= 0) return;
     cv::Mat region;
     for (const Blob& b : blobs) {
       if (b.age_frames < o.ghost_min_age_frames || b.age_frames % o.ghost_min_age_frames != 0) continue;
       if (std::hypot(b.velocity_x, b.velocity_y) > o.ghost_max_speed_px_s) continue;
-      if (background_.BoundaryEdgeRatio(labels, b.label, b.box) >= o.ghost_edge_ratio) continue;
+      if (background_->BoundaryEdgeRatio(labels, b.label, b.box) >= o.ghost_edge_ratio) continue;
       if (region.empty()) region = cv::Mat::zeros(labels.size(), CV_8UC1);
       region.setTo(255, labels == b.label);
       summary_["ghosts_absorbed"] += 1;
     }
     if (!region.empty()) {
       cv::dilate(region, region, cv::Mat(), cv::Point(-1, -1), 2);
-      background_.Absorb(region);
+      background_->Absorb(region);
     }
   }
 
   void Step(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms) {
-    cv::Mat mask = background_.Apply(bgr);
+    cv::Mat mask = background_->Apply(bgr);
     if (!keep_mask_.empty()) cv::bitwise_and(mask, keep_mask_, mask);  // §3.4 ignore regions.
     cv::Mat labels;
-    std::vector<Blob> blobs = ExtractBlobs(mask, options_.blob, &labels);
+    std::vector<Blob> blobs = ExtractBlobs(mask, params_.blob, &labels);
     double dt_ms = timestamp_ms - last_timestamp_ms_;
     if (!has_previous_ || dt_ms <= 0) {
       dt_ms = options_.fallback_frame_interval_ms *
@@ -244,16 +356,12 @@ class Tracker::Impl {
             it != track_of_pedestrian_.end() ? it->second : NewTrack(options_.pedestrian.kind);
         track_of_pedestrian_[p.id] = track_id;
         alive[p.id] = track_id;
-        TrackPoint point;
-        point.frame_index = frame_index;
-        point.timestamp_ms = timestamp_ms;
-        point.box = p.box;
+        TrackPoint point = NativePoint(frame_index, timestamp_ms, p.box, p.velocity.x(), p.velocity.y(),
+                                       p.ground_m.has_value());
         if (p.ground_m) {
           point.world_x_m = p.ground_m->x();
           point.world_y_m = p.ground_m->y();
         }
-        point.velocity_x = p.velocity.x();
-        point.velocity_y = p.velocity.y();
         point.covered_fraction = p.covered_fraction;
         open_[track_id].points.push_back(point);
         for (int b : p.blobs) {
@@ -263,15 +371,12 @@ class Tracker::Impl {
       for (const auto& [pedestrian_id, track_id] : track_of_pedestrian_) {
         if (!alive.count(pedestrian_id)) CloseTrack(track_id);
       }
+      if (setup_.collect_people) CollectPeople(blobs, alive, timestamp_ms);
       track_of_pedestrian_ = std::move(alive);
     } else {
       for (size_t v = 0; v < blobs.size(); ++v) {
-        TrackPoint point;
-        point.frame_index = frame_index;
-        point.timestamp_ms = timestamp_ms;
-        point.box = blobs[v].box;
-        point.velocity_x = blobs[v].velocity_x;
-        point.velocity_y = blobs[v].velocity_y;
+        TrackPoint point = NativePoint(frame_index, timestamp_ms, blobs[v].box, blobs[v].velocity_x,
+                                       blobs[v].velocity_y, false);
         point.covered_fraction = blobs[v].density;
         open_[blob_ids[v]].points.push_back(point);
       }
@@ -300,10 +405,10 @@ class Tracker::Impl {
           break;
       }
       if (e.previous_index >= 0) {
-        event.box = previous_[static_cast<size_t>(e.previous_index)].box;
+        event.box = ToNative(previous_[static_cast<size_t>(e.previous_index)].box);
         event.track_local_id = previous_owner[static_cast<size_t>(e.previous_index)];
       } else {
-        event.box = blobs[static_cast<size_t>(e.current_index)].box;
+        event.box = ToNative(blobs[static_cast<size_t>(e.current_index)].box);
         event.track_local_id = owner[static_cast<size_t>(e.current_index)];
       }
       summary_[std::string("events_") + BlobEventKindName(event.kind)] += 1;
@@ -319,12 +424,17 @@ class Tracker::Impl {
 
   TrackerOptions options_;
   TrackerSetup setup_;
-  BackgroundModel background_;
+  TrackerParams params_;  // Resolved at the end of the training period.
+  std::optional<BackgroundModel> background_;  // Learned at the end of the training period.
   bool output_pedestrians_ = true;
   std::unique_ptr<PedestrianTracker> pedestrians_;
   cv::Mat keep_mask_;
   std::vector<BufferedFrame> training_;
-  cv::Size frame_size_;
+  cv::Size native_size_;
+  cv::Size working_size_;
+  double to_native_x_ = 1;  // Video px per working px.
+  double to_native_y_ = 1;
+  cv::Mat working_frame_;  // Reused resize buffer.
   int64_t last_input_frame_ = -1;
   bool finished_ = false;
 
@@ -340,6 +450,7 @@ class Tracker::Impl {
   std::map<int64_t, Track> open_;
   std::vector<Track> closed_;
   std::vector<BlobEvent> events_;
+  std::vector<PersonObservation> people_;
   Summary summary_;
 };
 

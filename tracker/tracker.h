@@ -6,11 +6,17 @@
 //
 // Contract:
 //  - Frames arrive in increasing frame_index order, all of one size, CV_8UC3 BGR.
+//  - Each frame is scaled once to the working size (TrackerOptions::
+//    working_height lines, square pixels); every level works there. Tracks and
+//    events come back in the frames' own pixels.
+//  - The options' seconds and person heights become frames and pixels at the
+//    end of the training period, from the working size and the frame interval
+//    of the training frames' timestamps (tracker_params.h).
 //  - Causal: the output for frame i depends only on frames <= i, except that
 //    with background.replay_training_frames (the default) the output of the
-//    first training_frames frames depends on the whole training period (the
+//    training period's frames depends on the whole training period (the
 //    background is learned from it first, then those frames are replayed).
-//    Short tracks (< min_track_frames) are dropped at Finish().
+//    Tracks shorter than min_track_s are dropped at Finish().
 //  - No I/O: the tracker never touches files, SQLite or the terminal.
 //  - Not thread-safe; one Tracker per video. Independent Trackers may run in
 //    parallel threads.
@@ -26,6 +32,7 @@
 #include "core/types.h"
 #include "tracker/camera.h"
 #include "tracker/scene.h"
+#include "tracker/self_calibration.h"
 #include "tracker/tracker_options.h"
 
 namespace vidx {
@@ -35,19 +42,31 @@ struct TrackingResult {
                                      // Kind per TrackerOptions::output / pedestrian.kind.
   std::vector<BlobEvent> events;     // Split/merge/appear/vanish events, ordered by frame.
   Summary summary;                   // Counters: frames, blobs, events, graph bound hits, ...
+  // With TrackerSetup::collect_people: the boxes of blobs that held exactly
+  // one person wholly in view, in working-frame pixels (for self-calibration).
+  std::vector<PersonObservation> people;
+  cv::Size working_size;             // The frame the tracker worked on.
 };
 
 // Data about the scene that is not a tunable option: a calibrated camera
 // (e.g. Camera::FromTsaiXml of the file given to `vidx index --camera`) and
 // scene knowledge (§3.4). Without a camera here, TrackerOptions::camera is
 // used when its height_m > 0; without any camera the 2d2d model runs.
+// The camera may be calibrated at another size of the same display aspect; it
+// is scaled to the working size. Scene knowledge is in the video's pixels.
 struct TrackerSetup {
   std::optional<Camera> camera;
   std::optional<SceneKnowledge> scene;
+  double pixel_aspect = 1.0;  // Sample aspect ratio of the video's pixels (width / height).
+  bool collect_people = false;  // Fill TrackingResult::people.
 };
 
+// The working frame size for a video of width x height pixels of the given
+// sample aspect ratio: working_height lines (or the video's own) with square pixels.
+cv::Size WorkingSize(const TrackerOptions& options, int width_px, int height_px, double pixel_aspect);
+
 // Checks that a video of width x height can be tracked with this setup: the
-// options are valid and a calibrated camera has the video's resolution.
+// options are valid and a calibrated camera has the video's display aspect.
 Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px,
                             int height_px);
 

@@ -1,6 +1,10 @@
 #include "tracker/tracker_options.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/options.h"
+#include "tracker/tracker_params.h"
 
 namespace vidx {
 
@@ -8,11 +12,11 @@ Status BackgroundOptions::Validate() const {
   if (method != "thesis" && method != "mog2" && method != "knn") {
     return Status::InvalidArgument("background.method must be thesis, mog2 or knn, got '" + method + "'");
   }
-  VIDX_RETURN_IF_ERROR(CheckRange("background.mog2_history_frames", mog2_history_frames, 1, 1000000));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.mog2_history_s", mog2_history_s, 0.01, 1e6));
   VIDX_RETURN_IF_ERROR(CheckRange("background.mog2_var_threshold", mog2_var_threshold, 0.0, 1e6));
   VIDX_RETURN_IF_ERROR(CheckRange("background.knn_dist2_threshold", knn_dist2_threshold, 0.0, 1e9));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.training_frames", training_frames, 1, 10000));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.blur_sigma_px", blur_sigma_px, 0.0, 20.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.training_period_s", training_period_s, 0.01, 3600.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.blur_sigma_person_h", blur_sigma_person_h, 0.0, 0.5));
   VIDX_RETURN_IF_ERROR(CheckRange("background.fluctuation_temporal_quantile",
                                   fluctuation_temporal_quantile, 0.0, 1.0));
   VIDX_RETURN_IF_ERROR(CheckRange("background.fluctuation_spatial_quantile",
@@ -23,18 +27,21 @@ Status BackgroundOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("background.min_threshold_gray", min_threshold_gray, 0.0, 255.0));
   VIDX_RETURN_IF_ERROR(
       CheckRange("background.max_threshold_gray", max_threshold_gray, min_threshold_gray, 255.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.morphology_kernel_px", morphology_kernel_px, 0, 31));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.update_rate", update_rate, 0.0, 1.0));
   VIDX_RETURN_IF_ERROR(
-      CheckRange("background.foreground_update_rate", foreground_update_rate, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_min_age_frames", ghost_min_age_frames, 0, 1000000));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_max_speed_px_s", ghost_max_speed_px_s, 0.0, 1e6));
+      CheckRange("background.morphology_kernel_person_h", morphology_kernel_person_h, 0.0, 0.5));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.update_time_s", update_time_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("background.foreground_update_time_s", foreground_update_time_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_min_age_s", ghost_min_age_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("background.ghost_max_speed_person_h_s", ghost_max_speed_person_h_s, 0.0, 1e3));
   VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_edge_ratio", ghost_edge_ratio, 0.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("background.gain_tolerance", gain_tolerance, 0.0, 1.0));
   return Status::Ok();
 }
 
 Status BlobOptions::Validate() const {
-  VIDX_RETURN_IF_ERROR(CheckRange("blob.min_area_px", min_area_px, 1, 1000000));
+  VIDX_RETURN_IF_ERROR(CheckRange("blob.min_area_person_area", min_area_person_area, 0.0, 10.0));
   if (connectivity != 4 && connectivity != 8) {
     return Status::InvalidArgument("blob.connectivity must be 4 or 8, got " +
                                    std::to_string(connectivity));
@@ -54,9 +61,162 @@ Status BlobGraphOptions::Validate() const {
 Status CameraOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("camera.height_m", height_m, 0.0, 10000.0));
   VIDX_RETURN_IF_ERROR(CheckRange("camera.tilt_deg", tilt_deg, 0.5, 90.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("camera.focal_px", focal_px, 1.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("camera.focal_frame_h", focal_frame_h, 0.01, 1000.0));
   return Status::Ok();
 }
+
+namespace {
+
+Status ValidatePedestrianSizes(const PedestrianOptions& o) {
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.object_height_m", o.object_height_m, 0.01, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.object_width_m", o.object_width_m, 0.01, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.person_height_frame_h", o.person_height_frame_h, 0.005, 2.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.person_width_ratio", o.person_width_ratio, 0.05, 20.0));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("pedestrian.acceleration_variance_person_h", o.acceleration_variance_person_h, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.acceleration_variance_m", o.acceleration_variance_m, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("pedestrian.measurement_sigma_person_h", o.measurement_sigma_person_h, 1e-5, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_cover_for_sigma", o.min_cover_for_sigma, 1e-4, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.relaxation_start_step_person_h",
+                                  o.relaxation_start_step_person_h, 1e-4, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.relaxation_end_step_person_h", o.relaxation_end_step_person_h,
+                                  1e-4, o.relaxation_start_step_person_h));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("pedestrian.reacquire_growth_person_h_s", o.reacquire_growth_person_h_s, 0.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_max_speed_person_h_s", o.duplicate_max_speed_person_h_s,
+                                  0.0, 1e4));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.initial_position_sigma_person_h",
+                                  o.initial_position_sigma_person_h, 1e-6, 1e4));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.initial_velocity_sigma_person_h_s",
+                                  o.initial_velocity_sigma_person_h_s, 1e-6, 1e4));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.initial_position_sigma_m", o.initial_position_sigma_m, 1e-6, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.initial_velocity_sigma_m", o.initial_velocity_sigma_m, 1e-6, 1e6));
+  return Status::Ok();
+}
+
+Status ValidatePedestrianRules(const PedestrianOptions& o) {
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.release_fraction", o.release_fraction, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.acquire_fraction", o.acquire_fraction, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_blob_age_s", o.min_blob_age_s, 0.0, 1e4));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.create_cover_fraction", o.create_cover_fraction, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.group_cover_fraction", o.group_cover_fraction, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_iou", o.duplicate_iou, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_s", o.duplicate_s, 0.0, 1e4));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_gate_sq_3d", o.measurement_gate_sq_3d, 0.0, 1e9));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_gate_sq_2d", o.measurement_gate_sq_2d, 0.0, 1e9));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_max_overlap", o.appearance_max_overlap, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_time_s", o.appearance_time_s, 1e-3, 1e4));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_min_s", o.appearance_min_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_min_appearance_distance",
+                                  o.duplicate_min_appearance_distance, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_swap_margin", o.appearance_swap_margin, 0.0, 2.0));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("pedestrian.appearance_change_distance", o.appearance_change_distance, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_change_s", o.appearance_change_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_height_ratio", o.snap_min_height_ratio, 0.0, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_max_height_ratio", o.snap_max_height_ratio,
+                                  o.snap_min_height_ratio, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_width_ratio", o.snap_min_width_ratio, 0.0, 10.0));
+  VIDX_RETURN_IF_ERROR(
+      CheckRange("pedestrian.snap_max_width_ratio", o.snap_max_width_ratio, o.snap_min_width_ratio, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.size_adaptation_time_s", o.size_adaptation_time_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.max_absence_s", o.max_absence_s, 0.0, 1e6));
+  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_inside_fraction", o.min_inside_fraction, 0.0, 1.0));
+  return Status::Ok();
+}
+
+// Update weight per frame of a recursive average with this time constant.
+double RatePerFrame(double time_constant_s, double interval_s) {
+  return time_constant_s > 0 ? std::min(1.0, interval_s / time_constant_s) : 0.0;
+}
+
+int OddKernel(double side_px) { return side_px < 1.5 ? 1 : 2 * static_cast<int>(std::lround((side_px - 1) / 2)) + 1; }
+
+int StepPx(double person_h, double px_per_person_h) {
+  return std::max(1, static_cast<int>(std::lround(person_h * px_per_person_h)));
+}
+
+BackgroundParams ResolveBackground(const BackgroundOptions& o, double person_px, double interval_s) {
+  BackgroundParams p;
+  p.method = o.method;
+  p.mog2_history_frames = FramesIn(o.mog2_history_s, interval_s);
+  p.mog2_var_threshold = o.mog2_var_threshold;
+  p.knn_dist2_threshold = o.knn_dist2_threshold;
+  p.detect_shadows = o.detect_shadows;
+  p.blur_sigma_px = o.blur_sigma_person_h * person_px;
+  p.use_color = o.use_color;
+  p.fluctuation_temporal_quantile = o.fluctuation_temporal_quantile;
+  p.fluctuation_spatial_quantile = o.fluctuation_spatial_quantile;
+  p.threshold_scale = o.threshold_scale;
+  p.threshold_margin_gray = o.threshold_margin_gray;
+  p.min_threshold_gray = o.min_threshold_gray;
+  p.max_threshold_gray = o.max_threshold_gray;
+  p.morphology_kernel_px = OddKernel(o.morphology_kernel_person_h * person_px);
+  p.update_rate = RatePerFrame(o.update_time_s, interval_s);
+  p.foreground_update_rate = RatePerFrame(o.foreground_update_time_s, interval_s);
+  p.ghost_min_age_frames = o.ghost_min_age_s > 0 ? FramesIn(o.ghost_min_age_s, interval_s) : 0;
+  p.ghost_max_speed_px_s = o.ghost_max_speed_person_h_s * person_px;
+  p.ghost_edge_ratio = o.ghost_edge_ratio;
+  p.gain_tolerance = o.gain_tolerance;
+  return p;
+}
+
+void ResolvePedestrianSizes(const PedestrianOptions& o, double person_px, PedestrianParams* p) {
+  p->fixed_height_px = person_px;
+  p->fixed_width_px = o.person_width_ratio * person_px;
+  p->acceleration_variance_px = o.acceleration_variance_person_h * person_px * person_px;
+  p->measurement_sigma_px = o.measurement_sigma_person_h * person_px;
+  p->relaxation_start_step_px = StepPx(o.relaxation_start_step_person_h, person_px);
+  p->relaxation_end_step_px =
+      std::min(p->relaxation_start_step_px, StepPx(o.relaxation_end_step_person_h, person_px));
+  p->reacquire_growth_px_per_s = o.reacquire_growth_person_h_s * person_px;
+  p->duplicate_max_speed_px_s = o.duplicate_max_speed_person_h_s * person_px;
+  p->initial_position_sigma_px = o.initial_position_sigma_person_h * person_px;
+  p->initial_velocity_sigma_px = o.initial_velocity_sigma_person_h_s * person_px;
+}
+
+PedestrianParams ResolvePedestrian(const PedestrianOptions& o, double person_px, double interval_s) {
+  PedestrianParams p;
+  p.model = o.model;
+  p.kind = o.kind;
+  p.object_height_m = o.object_height_m;
+  p.object_width_m = o.object_width_m;
+  ResolvePedestrianSizes(o, person_px, &p);
+  p.acceleration_variance_m = o.acceleration_variance_m;
+  p.min_cover_for_sigma = o.min_cover_for_sigma;
+  p.measurement_gate_sq_3d = o.measurement_gate_sq_3d;
+  p.measurement_gate_sq_2d = o.measurement_gate_sq_2d;
+  p.pixel_overlap = o.pixel_overlap;
+  p.release_fraction = o.release_fraction;
+  p.acquire_fraction = o.acquire_fraction;
+  p.min_blob_age_frames = FramesIn(o.min_blob_age_s, interval_s, 0);
+  p.create_cover_fraction = o.create_cover_fraction;
+  p.group_split = o.group_split;
+  p.group_cover_fraction = o.group_cover_fraction;
+  p.duplicate_iou = o.duplicate_iou;
+  p.duplicate_frames = FramesIn(o.duplicate_s, interval_s);
+  p.appearance_max_overlap = o.appearance_max_overlap;
+  p.appearance_rate = RatePerFrame(o.appearance_time_s, interval_s);
+  p.appearance_min_frames = FramesIn(o.appearance_min_s, interval_s);
+  p.duplicate_min_appearance_distance = o.duplicate_min_appearance_distance;
+  p.appearance_swap_margin = o.appearance_swap_margin;
+  p.appearance_change_distance = o.appearance_change_distance;
+  p.appearance_change_frames = FramesIn(o.appearance_change_s, interval_s);
+  p.snap_isolated = o.snap_isolated;
+  p.snap_min_height_ratio = o.snap_min_height_ratio;
+  p.snap_max_height_ratio = o.snap_max_height_ratio;
+  p.snap_min_width_ratio = o.snap_min_width_ratio;
+  p.snap_max_width_ratio = o.snap_max_width_ratio;
+  p.size_adaptation_rate = RatePerFrame(o.size_adaptation_time_s, interval_s);
+  p.max_absence_ms = 1000.0 * o.max_absence_s;
+  p.min_inside_fraction = o.min_inside_fraction;
+  p.initial_position_sigma_m = o.initial_position_sigma_m;
+  p.initial_velocity_sigma_m = o.initial_velocity_sigma_m;
+  return p;
+}
+
+}  // namespace
 
 Status PedestrianOptions::Validate() const {
   if (model != "2d2d" && model != "2d3d" && model != "3d3d") {
@@ -65,58 +225,8 @@ Status PedestrianOptions::Validate() const {
   if (kind != "pedestrian" && kind != "vehicle") {
     return Status::InvalidArgument("pedestrian.kind must be pedestrian or vehicle, got '" + kind + "'");
   }
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.object_height_m", object_height_m, 0.01, 100.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.object_width_m", object_width_m, 0.01, 100.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.fixed_width_px", fixed_width_px, 1.0, 10000.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.fixed_height_px", fixed_height_px, 1.0, 10000.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.acceleration_variance_px", acceleration_variance_px, 0.0, 1e9));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.acceleration_variance_m", acceleration_variance_m, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_sigma_px", measurement_sigma_px, 1e-3, 1e4));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_cover_for_sigma", min_cover_for_sigma, 1e-4, 1.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.relaxation_start_step_px", relaxation_start_step_px, 1, 1024));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.relaxation_end_step_px", relaxation_end_step_px, 1,
-                                  relaxation_start_step_px));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.release_fraction", release_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.acquire_fraction", acquire_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.reacquire_growth_px_per_s", reacquire_growth_px_per_s, 0.0, 1e4));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_blob_age_frames", min_blob_age_frames, 0, 100000));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.create_cover_fraction", create_cover_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.group_cover_fraction", group_cover_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_iou", duplicate_iou, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_frames", duplicate_frames, 1, 1000000));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.duplicate_max_speed_px_s", duplicate_max_speed_px_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_gate_sq_3d", measurement_gate_sq_3d, 0.0, 1e9));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_gate_sq_2d", measurement_gate_sq_2d, 0.0, 1e9));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_max_overlap", appearance_max_overlap, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_rate", appearance_rate, 0.001, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_min_frames", appearance_min_frames, 1, 1000000));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_min_appearance_distance",
-                                  duplicate_min_appearance_distance, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_swap_margin", appearance_swap_margin, 0.0, 2.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_change_distance", appearance_change_distance, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_change_frames", appearance_change_frames, 1, 1000000));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_height_ratio", snap_min_height_ratio, 0.0, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_max_height_ratio", snap_max_height_ratio,
-                                  snap_min_height_ratio, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_width_ratio", snap_min_width_ratio, 0.0, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_max_width_ratio", snap_max_width_ratio,
-                                  snap_min_width_ratio, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.size_adaptation_rate", size_adaptation_rate, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.max_absence_ms", max_absence_ms, 0.0, 1e9));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_inside_fraction", min_inside_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.initial_position_sigma_px", initial_position_sigma_px, 1e-6, 1e6));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.initial_velocity_sigma_px", initial_velocity_sigma_px, 1e-6, 1e6));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.initial_position_sigma_m", initial_position_sigma_m, 1e-6, 1e6));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.initial_velocity_sigma_m", initial_velocity_sigma_m, 1e-6, 1e6));
-  return Status::Ok();
+  VIDX_RETURN_IF_ERROR(ValidatePedestrianSizes(*this));
+  return ValidatePedestrianRules(*this);
 }
 
 Status TrackerOptions::Validate() const {
@@ -127,10 +237,37 @@ Status TrackerOptions::Validate() const {
   if (output != "pedestrian" && output != "blob") {
     return Status::InvalidArgument("tracker.output must be pedestrian or blob, got '" + output + "'");
   }
-  VIDX_RETURN_IF_ERROR(CheckRange("tracker.min_track_frames", min_track_frames, 1, 1000000));
+  VIDX_RETURN_IF_ERROR(CheckRange("tracker.working_height", working_height, 0, 8640));
+  if (working_height != 0 && working_height < 64) {
+    return Status::InvalidArgument("tracker.working_height must be 0 (native) or at least 64 lines, got " +
+                                   std::to_string(working_height));
+  }
+  VIDX_RETURN_IF_ERROR(CheckRange("tracker.min_track_s", min_track_s, 0.0, 1e6));
   VIDX_RETURN_IF_ERROR(CheckRange("tracker.fallback_frame_interval_ms", fallback_frame_interval_ms,
                                   1e-3, 1e6));
   return Status::Ok();
+}
+
+int FramesIn(double seconds, double interval_s, int min_frames) {
+  const double frames = seconds / interval_s;
+  if (!(frames < 1e9)) return 1000000000;
+  return std::max(min_frames, static_cast<int>(std::lround(frames)));
+}
+
+TrackerParams ResolveTrackerParams(const TrackerOptions& options, const WorkingScale& scale) {
+  const double person_px = scale.PersonHeightPx(options.pedestrian);
+  const double interval_s = scale.frame_interval_s;
+  TrackerParams params;
+  params.background = ResolveBackground(options.background, person_px, interval_s);
+  params.blob.min_area_px = std::max(
+      1, static_cast<int>(std::lround(options.blob.min_area_person_area * person_px * person_px *
+                                      options.pedestrian.person_width_ratio)));
+  params.blob.connectivity = options.blob.connectivity;
+  params.blob.pixel_blur_fraction = options.blob.pixel_blur_fraction;
+  params.pedestrian = ResolvePedestrian(options.pedestrian, person_px, interval_s);
+  params.min_track_frames = FramesIn(options.min_track_s, interval_s);
+  params.camera_focal_px = options.camera.focal_frame_h * scale.height_px;
+  return params;
 }
 
 }  // namespace vidx
@@ -143,14 +280,14 @@ TrackerOptions VehicleTrackerOptions() {
   p.kind = "vehicle";
   p.object_height_m = 1.5;   // A car seen from behind or ahead: 1.5 m high,
   p.object_width_m = 1.8;    // 1.8 m wide.
-  p.fixed_width_px = 60;
-  p.fixed_height_px = 50;
-  p.acceleration_variance_m = 4.0;       // Cars brake and accelerate harder than walkers.
-  p.acceleration_variance_px = 20000;
-  p.group_split = false;                 // One blob, one vehicle unless it splits.
+  p.person_height_frame_h = 50.0 / 576;  // The 2-D patch: 60 x 50 px in 576 lines.
+  p.person_width_ratio = 1.2;
+  p.acceleration_variance_m = 4.0;             // Cars brake and accelerate harder than walkers.
+  p.acceleration_variance_person_h = 8.0;
+  p.group_split = false;                       // One blob, one vehicle unless it splits.
   p.snap_max_height_ratio = 1.6;
   p.snap_max_width_ratio = 2.5;
-  options.blob.min_area_px = 150;
+  options.blob.min_area_person_area = 0.05;    // 150 px at 576 lines.
   return options;
 }
 

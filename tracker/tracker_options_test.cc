@@ -28,10 +28,10 @@ TEST(TrackerOptionsTest, VisitsEveryGroup) {
   TrackerOptions options;
   std::set<std::string> names;
   ForEachOption(options, [&](const std::string& name, auto&, const char*) { names.insert(name); });
-  EXPECT_TRUE(names.count("background.training_frames"));
-  EXPECT_TRUE(names.count("blob.min_area_px"));
+  EXPECT_TRUE(names.count("background.training_period_s"));
+  EXPECT_TRUE(names.count("blob.min_area_person_area"));
   EXPECT_TRUE(names.count("blob_graph.velocity_beta"));
-  EXPECT_TRUE(names.count("min_track_frames"));
+  EXPECT_TRUE(names.count("min_track_s"));
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ TEST(TrackerTest, BlobOutputOneWalkerGivesOneTrackOverAllFrames) {
   scene.figures.push_back(f);
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options;
-  options.background.training_frames = 20;
+  options.background.training_period_s = 2.0;
   options.output = "blob";
   const TrackingResult result = RunTracker(video, options);
   ASSERT_EQ(result.tracks.size(), 1u);
@@ -50,7 +50,7 @@ TEST(TrackerTest, StrictlyCausalModeHasNoOutputDuringTraining) {
   scene.figures.push_back(f);
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options;
-  options.background.training_frames = 20;
+  options.background.training_period_s = 2.0;
   options.output = "blob";
   options.background.replay_training_frames = false;
   const TrackingResult result = RunTracker(video, options);

@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
     tracker.ProcessFrame(frame, index, timestamp_ms);
     const double s = ThreadCpuSeconds() - start;
     tracker_s += s;
-    if (index > options.background.training_frames) steady_ms.push_back(1000.0 * s);
+    if (timestamp_ms > 1000.0 * options.background.training_period_s) steady_ms.push_back(1000.0 * s);
     ++index;
   }
   const double finish_start = ThreadCpuSeconds();

@@ -1,0 +1,143 @@
+// vidx calibrate : the camera of a video estimated from the people who walk
+// through it (tracker/self_calibration.h), written as a vidx camera JSON file
+// that `vidx index --camera` reads, with a check picture; optionally compared
+// with a reference calibration on ground-truth foot points.
+#include <fstream>
+#include <sstream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli/cli.h"
+#include "cli/output.h"
+#include "eval/mot_metrics.h"
+#include "indexer/indexer.h"
+
+namespace vidx {
+namespace {
+
+struct CalibrateOptions {
+  std::string video;
+  std::string output = "camera.json";
+  std::string picture;         // Check picture (.png); empty = none.
+  std::string reference;       // Reference calibration to compare with.
+  std::string gt;              // MOTChallenge ground truth: foot points for the comparison.
+  IndexOptions index;
+  bool json = false;
+};
+
+StatusOr<std::string> ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::NotFound("cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Compares the estimate with the reference on the ground-truth foot points.
+StatusOr<CameraComparison> Compare(const CalibrateOptions& o, const Camera& estimate) {
+  VIDX_ASSIGN_OR_RETURN(std::string text, ReadText(o.reference));
+  VIDX_ASSIGN_OR_RETURN(Camera reference, Camera::FromText(text, o.reference));
+  std::vector<Eigen::Vector2d> feet;
+  if (!o.gt.empty()) {
+    VIDX_ASSIGN_OR_RETURN(std::vector<MotBox> gt, ReadMotFile(o.gt));
+    const size_t stride = std::max<size_t>(1, gt.size() / 1500);
+    for (size_t i = 0; i < gt.size(); i += stride) feet.emplace_back(gt[i].box.CenterX(), gt[i].box.Bottom());
+  } else {
+    for (double fy = 0.5; fy < 1.0; fy += 0.05) {
+      for (double fx = 0.05; fx < 1.0; fx += 0.1) feet.emplace_back(fx * reference.width_px(), fy * reference.height_px());
+    }
+  }
+  return CompareCameras(estimate, reference, feet);
+}
+
+void PrintEstimate(const CalibrateOptions& o, const CameraEstimate& e, const CameraComparison* c, CliContext& ctx) {
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::parse(CameraEstimateToJson(e, o.video));
+    if (c) {
+      j["comparison"] = {{"reference", o.reference},
+                         {"horizon_row_estimate", c->horizon_row_estimate},
+                         {"horizon_row_reference", c->horizon_row_reference},
+                         {"horizon_error_frame_h", c->horizon_error_frame_h},
+                         {"height_estimate_m", c->height_estimate_m},
+                         {"height_reference_m", c->height_reference_m},
+                         {"median_distance_error", c->median_distance_error},
+                         {"pairs", c->pairs}};
+    }
+    ctx.out << j.dump(2) << "\n";
+    return;
+  }
+  Table t({"", "estimate", "±"});
+  t.AddRow({"camera height, m", FormatFixed(e.height_m, 2), FormatFixed(e.height_sigma_m, 2)});
+  t.AddRow({"tilt, degrees", FormatFixed(e.tilt_deg, 1), FormatFixed(e.tilt_sigma_deg, 1)});
+  t.AddRow({"focal length, px", FormatFixed(e.focal_px, 0), FormatFixed(e.focal_sigma_px, 0)});
+  t.AddRow({"horizon row, px", FormatFixed(e.horizon_row_px, 1), FormatFixed(e.horizon_sigma_px, 1)});
+  t.AddRow({"people / observations", std::to_string(e.tracks) + " / " + std::to_string(e.observations), ""});
+  t.Print(ctx.out);
+  if (c) {
+    ctx.out << "\nagainst " << o.reference << ": horizon " << FormatFixed(c->horizon_row_estimate, 1) << " vs "
+            << FormatFixed(c->horizon_row_reference, 1) << " px (error " << FormatFixed(100 * c->horizon_error_frame_h, 1)
+            << "% of the image height); camera height " << FormatFixed(c->height_estimate_m, 2) << " vs "
+            << FormatFixed(c->height_reference_m, 2) << " m; ground distances: median error "
+            << FormatFixed(100 * c->median_distance_error, 1) << "% over " << c->pairs << " pairs\n";
+  }
+}
+
+int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
+  auto estimate = EstimateVideoCamera(o.video, o.index);
+  if (!estimate.ok()) return ReportError(ctx, estimate.status().WithContext(o.video));
+  const Camera camera = estimate->ToCamera();
+  std::optional<CameraComparison> comparison;
+  if (!o.reference.empty()) {
+    auto c = Compare(o, camera);
+    if (!c.ok()) return ReportError(ctx, c.status());
+    comparison = *c;
+  }
+  const std::string json = CameraEstimateToJson(*estimate, o.video);
+  Status written = WriteFileAtomically(o.output, [&](std::ostream& out) {
+    out << json;
+    return Status::Ok();
+  });
+  if (!written.ok()) return ReportError(ctx, written);
+  if (!o.picture.empty()) {
+    auto background = MedianBackground(o.video, 25);
+    if (!background.ok()) return ReportError(ctx, background.status());
+    const cv::Mat check = DrawCameraCheck(*background, camera, o.index.calibration.person_height_m);
+    try {
+      if (!cv::imwrite(o.picture, check)) return ReportError(ctx, Status::IoError("cannot write " + o.picture));
+    } catch (const cv::Exception&) {
+      return ReportError(ctx, Status::InvalidArgument("cannot write " + o.picture + ": use a .png or .jpg name"));
+    }
+  }
+  PrintEstimate(o, *estimate, comparison ? &*comparison : nullptr, ctx);
+  ctx.err << "wrote " << o.output << (o.picture.empty() ? "" : " and " + o.picture)
+          << " (estimated: positions in approximate metres)\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+CommandFn RegisterCalibrateCommand(CLI::App& app, CliContext& ctx) {
+  auto o = std::make_shared<CalibrateOptions>();
+  CLI::App* sub = app.add_subcommand("calibrate", "Estimate a video's camera from the people walking through it");
+  sub->footer(
+      "The camera (height, tilt, focal length) is fitted to the sizes of people walking alone: their\n"
+      "image height grows with the row of their feet and vanishes at the horizon. `vidx index` does the\n"
+      "same by itself when no --camera is given; this command writes the estimate to reuse or correct.\n"
+      "Examples:\n"
+      "  vidx calibrate vtest.avi -o camera.json --picture camera-check.png\n"
+      "  vidx index footage/ --camera camera.json\n"
+      "  vidx calibrate vtest.avi --reference View_001.xml --gt gt.txt   # compare with a calibration");
+  sub->add_option("video", o->video, "the video")->required();
+  sub->add_option("-o,--output", o->output, "camera JSON file to write")->capture_default_str();
+  sub->add_option("--picture", o->picture, "check picture to write (.png): horizon, metre grid, person boxes");
+  sub->add_option("--reference", o->reference, "a calibration of the same view (Tsai XML or camera JSON) to compare with");
+  sub->add_option("--gt", o->gt, "MOTChallenge ground truth: its foot points are where distances are compared");
+  sub->add_flag("--json", o->json, "print the estimate (and comparison) as JSON");
+  AddOptionFlags(sub, o->index.tracker, "tracker.", "Tracker options");
+  AddOptionFlags(sub, o->index.calibration, "calibration.", "Self-calibration options");
+  return [o, &ctx]() { return RunCalibrate(*o, ctx); };
+}
+
+}  // namespace vidx

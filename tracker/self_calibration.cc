@@ -1,0 +1,497 @@
+#include "tracker/self_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace vidx {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kHuberDelta = 0.05;   // Relative head-row error where the cost turns linear.
+constexpr size_t kMaxFitObservations = 600;
+// Horizons further above the image than this many image heights: people hardly
+// shrink with distance (a camera looking down steeply), no usable horizon.
+constexpr double kMaxHorizonHeightsAbove = 4.0;
+constexpr int kRansacIterations = 600;
+
+struct Sample {
+  double foot = 0;    // Foot row, px.
+  double head = 0;    // Head row, px.
+  double height = 0;  // foot - head.
+  double x = 0;       // Foot column, px.
+  double t_ms = 0;
+};
+
+// One person's feet at two moments about a second apart.
+struct Step {
+  Eigen::Vector2d from, to;  // Foot points, px.
+  double seconds = 0;
+};
+
+struct Line {
+  double slope = 0;      // Image height per row.
+  double intercept = 0;  // Height at row 0.
+  double Horizon() const { return -intercept / slope; }
+};
+
+struct Fit {
+  double focal = 0;
+  double tilt = 0;   // Radians.
+  double ratio = 0;  // Person height / camera height.
+  double cost = 0;
+};
+
+double Huber(double e) {
+  const double a = std::abs(e);
+  return a <= kHuberDelta ? 0.5 * e * e : kHuberDelta * (a - 0.5 * kHuberDelta);
+}
+
+// Least-squares line through (foot, height) with relative weights 1/h^2.
+Line WeightedLine(const std::vector<Sample>& s) {
+  double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const Sample& p : s) {
+    const double w = 1.0 / (p.height * p.height);
+    sw += w;
+    sx += w * p.foot;
+    sy += w * p.height;
+    sxx += w * p.foot * p.foot;
+    sxy += w * p.foot * p.height;
+  }
+  const double det = sw * sxx - sx * sx;
+  if (std::abs(det) < 1e-12) return {};
+  Line line;
+  line.slope = (sw * sxy - sx * sy) / det;
+  line.intercept = (sy - line.slope * sx) / sw;
+  return line;
+}
+
+bool Inlier(const Line& line, const Sample& p, double tolerance) {
+  return std::abs(p.height - (line.slope * p.foot + line.intercept)) < tolerance * p.height;
+}
+
+// RANSAC over pairs of different people on clearly different rows; returns
+// the inliers of the best line (heights growing downwards) and the line.
+std::vector<Sample> RansacInliers(const std::vector<Sample>& samples, const std::vector<int64_t>& tracks,
+                                  double min_row_gap, double tolerance, std::mt19937_64& rng, Line* best_line) {
+  std::uniform_int_distribution<size_t> pick(0, samples.size() - 1);
+  size_t best_count = 0;
+  Line best;
+  for (int it = 0; it < kRansacIterations; ++it) {
+    const size_t i = pick(rng), j = pick(rng);
+    if (tracks[i] == tracks[j] || std::abs(samples[i].foot - samples[j].foot) < min_row_gap) continue;
+    Line line;
+    line.slope = (samples[j].height - samples[i].height) / (samples[j].foot - samples[i].foot);
+    if (!(line.slope > 0)) continue;
+    line.intercept = samples[i].height - line.slope * samples[i].foot;
+    size_t count = 0;
+    for (const Sample& p : samples) count += Inlier(line, p, tolerance);
+    if (count > best_count) {
+      best_count = count;
+      best = line;
+    }
+  }
+  std::vector<Sample> inliers;
+  if (best_count == 0) return inliers;
+  for (int round = 0; round < 2; ++round) {  // Refit on the inliers, then take the inliers of the refit.
+    inliers.clear();
+    for (const Sample& p : samples) {
+      if (Inlier(best, p, tolerance)) inliers.push_back(p);
+    }
+    const Line refit = WeightedLine(inliers);
+    if (refit.slope > 0) best = refit;
+  }
+  *best_line = best;
+  return inliers;
+}
+
+// Robust cost of a camera (focal, tilt) with the best person/camera height
+// ratio in closed form (least squares of tan(head depression) = k tan(foot depression)).
+Fit Evaluate(const std::vector<Sample>& s, double cy, double focal, double tilt) {
+  double stt = 0, sff = 0;
+  for (const Sample& p : s) {
+    const double tf = std::tan(tilt + std::atan((p.foot - cy) / focal));
+    const double th = std::tan(tilt + std::atan((p.head - cy) / focal));
+    stt += th * tf;
+    sff += tf * tf;
+  }
+  Fit fit{focal, tilt, 0, std::numeric_limits<double>::infinity()};
+  if (!(sff > 0)) return fit;
+  const double k = stt / sff;  // 1 - person / camera height.
+  if (!(k < 1)) return fit;
+  fit.ratio = 1 - k;
+  double cost = 0;
+  for (const Sample& p : s) {
+    const double phi_f = tilt + std::atan((p.foot - cy) / focal);
+    if (phi_f <= 1e-3 || phi_f >= kPi / 2) {
+      cost += Huber(1.0);  // Feet at or above the horizon: impossible for this camera.
+      continue;
+    }
+    const double head = cy + focal * std::tan(std::atan(k * std::tan(phi_f)) - tilt);
+    cost += Huber((p.head - head) / p.height);
+  }
+  fit.cost = cost / static_cast<double>(s.size());
+  return fit;
+}
+
+// Finer grids around `best`: focal lengths within +-6% then +-1.2%, tilts
+// within +-0.5 then +-0.1 degrees (a wider first pass when `wide`).
+Fit RefineCamera(const std::vector<Sample>& s, double cy, Fit best, bool wide) {
+  for (int pass = wide ? 0 : 1; pass < 3 && std::isfinite(best.cost); ++pass) {
+    const double df = pass == 0 ? 0.3 : pass == 1 ? 0.06 : 0.012;
+    const double dt = (pass == 0 ? 2.0 : pass == 1 ? 0.5 : 0.1) * kPi / 180;
+    const Fit centre = best;
+    for (int i = -8; i <= 8; ++i) {
+      for (int j = -8; j <= 8; ++j) {
+        const Fit fit = Evaluate(s, cy, centre.focal * std::exp(df * i / 8), centre.tilt + dt * j / 8);
+        if (fit.cost < best.cost) best = fit;
+      }
+    }
+  }
+  return best;
+}
+
+// Grid search over focal lengths (log-spaced) and tilts around the ones that
+// put the horizon where the line says, then a finer grid around the best.
+Fit SearchCamera(const std::vector<Sample>& s, double cy, double image_h, double horizon,
+                 const SelfCalibrationOptions& o) {
+  Fit best;
+  best.cost = std::numeric_limits<double>::infinity();
+  const int focal_steps = 40, tilt_steps = 48;
+  const double lo = std::log(o.min_focal_frame_h * image_h), hi = std::log(o.max_focal_frame_h * image_h);
+  for (int i = 0; i < focal_steps; ++i) {
+    const double focal = std::exp(lo + (hi - lo) * i / (focal_steps - 1));
+    const double tilt0 = std::atan((cy - horizon) / focal);
+    for (int j = 0; j < tilt_steps; ++j) {
+      const double tilt = tilt0 + (j - tilt_steps / 2) * (0.5 * kPi / 180);
+      if (tilt < -0.2 || tilt > 0.5 * kPi - 0.01) continue;
+      const Fit fit = Evaluate(s, cy, focal, tilt);
+      if (fit.cost < best.cost) best = fit;
+    }
+  }
+  return RefineCamera(s, cy, best, false);
+}
+
+double StdDev(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= static_cast<double>(v.size());
+  double ss = 0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
+// Observations grouped by track, at most kMaxFitObservations in all (evenly
+// thinned: consecutive frames of one person say little more than one).
+std::map<int64_t, std::vector<Sample>> GroupByTrack(const std::vector<PersonObservation>& observations) {
+  const size_t stride = std::max<size_t>(1, (observations.size() + kMaxFitObservations - 1) / kMaxFitObservations);
+  std::map<int64_t, std::vector<Sample>> by_track;
+  for (size_t i = 0; i < observations.size(); i += stride) {
+    const PersonObservation& o = observations[i];
+    const double h = o.foot_y_px - o.head_y_px;
+    if (!(h > 1) || !std::isfinite(o.foot_y_px)) continue;
+    by_track[o.track].push_back({o.foot_y_px, o.head_y_px, h, o.foot_x_px, o.timestamp_ms});
+  }
+  return by_track;
+}
+
+// Steps of 1 to 2 s along each track (observations in time order), where the
+// feet moved by at least a tenth of the person's height.
+std::vector<Step> WalkingSteps(const std::map<int64_t, std::vector<Sample>>& by_track) {
+  std::vector<Step> steps;
+  for (const auto& [track, samples] : by_track) {
+    size_t j = 0;
+    for (size_t i = 0; i < samples.size(); i = j) {
+      j = i + 1;
+      while (j < samples.size() && samples[j].t_ms - samples[i].t_ms < 1000) ++j;
+      if (j >= samples.size() || samples[j].t_ms - samples[i].t_ms > 2000) continue;
+      const Eigen::Vector2d a(samples[i].x, samples[i].foot), b(samples[j].x, samples[j].foot);
+      if ((b - a).norm() < 0.1 * samples[i].height) continue;
+      steps.push_back({a, b, (samples[j].t_ms - samples[i].t_ms) / 1000.0});
+    }
+  }
+  return steps;
+}
+
+double Median(std::vector<double> v) {
+  auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), middle, v.end());
+  return *middle;
+}
+
+// |log| of the ratio of median walking speeds towards or away from the camera
+// and across its view, through this camera; NaN with too few steps of either.
+double SpeedAnisotropy(const std::vector<Step>& steps, const Camera& camera) {
+  std::vector<double> depth, across;
+  for (const Step& s : steps) {
+    Eigen::Vector2d g0, g1;
+    if (!camera.ImageToGround(s.from, &g0) || !camera.ImageToGround(s.to, &g1)) continue;
+    const Eigen::Vector2d d = g1 - g0;
+    const double speed = d.norm() / s.seconds;
+    if (!(speed > 0)) continue;
+    const double towards = std::abs(d.y()) / d.norm();  // The camera looks along +y.
+    if (towards > 0.8) depth.push_back(std::log(speed));
+    if (towards < 0.5) across.push_back(std::log(speed));
+  }
+  if (depth.size() < 5 || across.size() < 5) return std::numeric_limits<double>::quiet_NaN();
+  return std::abs(Median(depth) - Median(across));
+}
+
+Camera CameraOf(const Fit& fit, cv::Size size, double person_height_m) {
+  HeightTiltCamera spec;
+  spec.height_m = person_height_m / fit.ratio;
+  spec.tilt_deg = fit.tilt * 180 / kPi;
+  spec.focal_px = fit.focal;
+  spec.width_px = size.width;
+  spec.height_px = size.height;
+  return Camera::FromHeightTilt(spec);
+}
+
+// Among the focal lengths whose best fit to the sizes costs at most 25% more
+// than the best one, the one under which walking speed is most isotropic.
+// Returns `best` itself when the steps cannot tell (too few either way).
+Fit ChooseFocalBySpeed(const std::vector<Sample>& s, const std::vector<Step>& steps, double cy, cv::Size size,
+                       const Fit& best, const SelfCalibrationOptions& o) {
+  const double lo = std::log(o.min_focal_frame_h * size.height), hi = std::log(o.max_focal_frame_h * size.height);
+  Fit chosen = best;
+  double chosen_anisotropy = SpeedAnisotropy(steps, CameraOf(best, size, o.person_height_m));
+  const int focal_steps = 32;
+  for (int i = 0; i < focal_steps; ++i) {
+    Fit f = best;
+    f.focal = std::exp(lo + (hi - lo) * i / (focal_steps - 1));
+    f.tilt = std::atan(std::tan(best.tilt) * best.focal / f.focal);  // The same horizon.
+    f.cost = std::numeric_limits<double>::infinity();
+    for (int j = -10; j <= 10; ++j) {
+      const Fit g = Evaluate(s, cy, f.focal, std::atan(std::tan(best.tilt) * best.focal / f.focal) + j * 0.002);
+      if (g.cost < f.cost) f = g;
+    }
+    if (!(f.cost <= 1.25 * best.cost) || !(f.ratio > 0)) continue;
+    const double a = SpeedAnisotropy(steps, CameraOf(f, size, o.person_height_m));
+    if (std::isfinite(a) && (!std::isfinite(chosen_anisotropy) || a < chosen_anisotropy)) {
+      chosen = f;
+      chosen_anisotropy = a;
+    }
+  }
+  return chosen;
+}
+
+}  // namespace
+
+Camera CameraEstimate::ToCamera() const {
+  HeightTiltCamera spec;
+  spec.height_m = height_m;
+  spec.tilt_deg = tilt_deg;
+  spec.focal_px = focal_px;
+  spec.width_px = width_px;
+  spec.height_px = height_px;
+  return Camera::FromHeightTilt(spec);
+}
+
+StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObservation>& observations,
+                                                  cv::Size image_size, const SelfCalibrationOptions& options) {
+  const std::map<int64_t, std::vector<Sample>> by_track = GroupByTrack(observations);
+  if (static_cast<int>(by_track.size()) < options.min_tracks) {
+    return Status::Unsupported("too few people walking alone to estimate the camera (" +
+                                      std::to_string(by_track.size()) + " seen, " +
+                                      std::to_string(options.min_tracks) + " needed)");
+  }
+  std::vector<Sample> samples;
+  std::vector<int64_t> tracks;
+  for (const auto& [track, s] : by_track) {
+    samples.insert(samples.end(), s.begin(), s.end());
+    tracks.insert(tracks.end(), s.size(), track);
+  }
+  std::mt19937_64 rng(options.seed);
+  const double cy = 0.5 * image_size.height;
+  Line line;
+  const std::vector<Sample> inliers = RansacInliers(samples, tracks, 0.05 * image_size.height,
+                                                    options.inlier_relative_error, rng, &line);
+  if (static_cast<int>(inliers.size()) < options.min_observations || 2 * inliers.size() < samples.size()) {
+    return Status::Unsupported(
+        "people's image sizes do not shrink towards a horizon (" + std::to_string(inliers.size()) + " of " +
+        std::to_string(samples.size()) +
+        " observations fit one; a camera looking straight down, or too few people alone)");
+  }
+  if (line.Horizon() < -kMaxHorizonHeightsAbove * image_size.height) {
+    return Status::Unsupported(
+        "people's image sizes hardly change with their distance: no horizon to estimate (a camera "
+        "looking straight down?)");
+  }
+  const Fit sizes_fit = SearchCamera(inliers, cy, image_size.height, line.Horizon(), options);
+  const Fit fit = ChooseFocalBySpeed(inliers, WalkingSteps(by_track), cy, image_size, sizes_fit, options);
+  if (!std::isfinite(fit.cost) || !(fit.ratio > 0)) {
+    return Status::Unsupported("no camera fits the people's sizes");
+  }
+  CameraEstimate e;
+  e.width_px = image_size.width;
+  e.height_px = image_size.height;
+  e.focal_px = fit.focal;
+  e.tilt_deg = fit.tilt * 180 / kPi;
+  e.height_m = options.person_height_m / fit.ratio;
+  e.horizon_row_px = cy - fit.focal * std::tan(fit.tilt);
+  e.tracks = static_cast<int>(by_track.size());
+  e.observations = static_cast<int>(inliers.size());
+  e.rejected = static_cast<int>(samples.size() - inliers.size());
+
+  // Bootstrap over people: resample tracks with replacement, refit.
+  std::vector<int64_t> ids;
+  for (const auto& [track, s] : by_track) ids.push_back(track);
+  std::uniform_int_distribution<size_t> pick(0, ids.size() - 1);
+  std::vector<double> heights, tilts, focals, horizons;
+  for (int round = 0; round < options.bootstrap_rounds; ++round) {
+    std::vector<Sample> resampled;
+    std::map<int64_t, std::vector<Sample>> resampled_tracks;
+    for (size_t k = 0; k < ids.size(); ++k) {
+      const std::vector<Sample>& track = by_track.at(ids[pick(rng)]);
+      resampled_tracks[static_cast<int64_t>(k)] = track;
+      for (const Sample& p : track) {
+        if (Inlier(line, p, options.inlier_relative_error)) resampled.push_back(p);
+      }
+    }
+    if (resampled.size() < 10) continue;
+    const Fit local = RefineCamera(resampled, cy, sizes_fit, true);
+    const Fit b = ChooseFocalBySpeed(resampled, WalkingSteps(resampled_tracks), cy, image_size, local, options);
+    if (!std::isfinite(b.cost) || !(b.ratio > 0)) continue;
+    heights.push_back(options.person_height_m / b.ratio);
+    tilts.push_back(b.tilt * 180 / kPi);
+    focals.push_back(b.focal);
+    horizons.push_back(cy - b.focal * std::tan(b.tilt));
+  }
+  e.height_sigma_m = StdDev(heights);
+  e.tilt_sigma_deg = StdDev(tilts);
+  e.focal_sigma_px = StdDev(focals);
+  e.horizon_sigma_px = StdDev(horizons);
+  return e;
+}
+
+StatusOr<CameraComparison> CompareCameras(const Camera& estimate_any, const Camera& reference,
+                                          const std::vector<Eigen::Vector2d>& points) {
+  const Camera estimate = estimate_any.Scaled(reference.width_px(), reference.height_px());
+  const std::optional<double> he = estimate.HorizonRow(), hr = reference.HorizonRow();
+  if (!he || !hr) return Status::Unsupported("a camera has no horizon (it looks straight down)");
+  CameraComparison c;
+  c.horizon_row_estimate = *he;
+  c.horizon_row_reference = *hr;
+  c.horizon_error_frame_h = std::abs(*he - *hr) / reference.height_px();
+  c.height_estimate_m = estimate.HeightM();
+  c.height_reference_m = reference.HeightM();
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ground;
+  for (const Eigen::Vector2d& p : points) {
+    Eigen::Vector2d ge, gr;
+    if (estimate.ImageToGround(p, &ge) && reference.ImageToGround(p, &gr)) ground.emplace_back(ge, gr);
+  }
+  if (ground.size() < 2) return Status::Unsupported("too few points reach the ground in both cameras");
+  std::vector<double> errors;
+  for (size_t i = 0; i < ground.size(); ++i) {
+    for (size_t j = i + 1; j < ground.size(); ++j) {
+      const double dr = (ground[i].second - ground[j].second).norm();
+      if (dr < 0.5) continue;  // Pairs closer than half a metre measure the box noise.
+      errors.push_back(std::abs((ground[i].first - ground[j].first).norm() - dr) / dr);
+    }
+  }
+  if (errors.empty()) return Status::Unsupported("no pair of points half a metre apart");
+  auto middle = errors.begin() + static_cast<std::ptrdiff_t>(errors.size() / 2);
+  std::nth_element(errors.begin(), middle, errors.end());
+  c.median_distance_error = *middle;
+  c.pairs = static_cast<int64_t>(errors.size());
+  return c;
+}
+
+std::string CameraEstimateToJson(const CameraEstimate& e, const std::string& source) {
+  nlohmann::json j = {
+      {"format", "vidx-camera"},
+      {"version", 1},
+      {"image_width", e.width_px},
+      {"image_height", e.height_px},
+      {"height_m", e.height_m},
+      {"tilt_deg", e.tilt_deg},
+      {"roll_deg", 0.0},
+      {"focal_px", e.focal_px},
+      {"principal_point_px", {0.5 * e.width_px, 0.5 * e.height_px}},
+      {"provenance", {{"kind", "estimated"}, {"source", source}, {"people", e.tracks},
+                      {"observations", e.observations}, {"rejected", e.rejected}}},
+      {"horizon_row_px", e.horizon_row_px},
+      {"uncertainty", {{"height_m", e.height_sigma_m}, {"tilt_deg", e.tilt_sigma_deg},
+                       {"focal_px", e.focal_sigma_px}, {"horizon_row_px", e.horizon_sigma_px}}},
+  };
+  return j.dump(2) + "\n";
+}
+
+namespace {
+
+// Ground points in view on a grid around the camera's footprint.
+double ChooseGridSpacing(const Camera& camera) {
+  Eigen::Vector2d a, b;
+  const double w = camera.width_px(), h = camera.height_px();
+  const double far_row = std::max(0.05 * h, camera.HorizonRow().value_or(0) + 0.1 * h);
+  if (!camera.ImageToGround({0.5 * w, 0.95 * h}, &a) || !camera.ImageToGround({0.5 * w, far_row}, &b)) return 1;
+  const double span = (b - a).norm();
+  for (double step : {0.5, 1.0, 2.0, 5.0, 10.0, 20.0}) {
+    if (span / step <= 25) return step;
+  }
+  return 50;
+}
+
+void DrawGroundGrid(cv::Mat& canvas, const Camera& camera, double step) {
+  const double w = camera.width_px(), h = camera.height_px();
+  Eigen::Vector2d centre;
+  if (!camera.ImageToGround({0.5 * w, 0.8 * h}, &centre)) return;
+  const int n = 40;
+  for (int axis = 0; axis < 2; ++axis) {
+    for (int i = -n; i <= n; ++i) {
+      std::vector<cv::Point> line;
+      for (int k = -4 * n; k <= 4 * n; ++k) {
+        const double along = i * step, across = 0.25 * k * step;
+        const Eigen::Vector2d g = centre + (axis == 0 ? Eigen::Vector2d(along, across) : Eigen::Vector2d(across, along));
+        Eigen::Vector2d px;
+        if (camera.WorldToImage({g.x(), g.y(), 0}, &px) && px.x() > -w && px.x() < 2 * w && px.y() > -h &&
+            px.y() < 2 * h) {
+          line.emplace_back(cvRound(px.x()), cvRound(px.y()));
+        } else if (line.size() > 1) {
+          cv::polylines(canvas, line, false, cv::Scalar(255, 255, 0), 1, cv::LINE_AA);
+          line.clear();
+        } else {
+          line.clear();
+        }
+      }
+      if (line.size() > 1) cv::polylines(canvas, line, false, cv::Scalar(255, 255, 0), 1, cv::LINE_AA);
+    }
+  }
+}
+
+}  // namespace
+
+cv::Mat DrawCameraCheck(const cv::Mat& background, const Camera& camera_any, double person_height_m, double grid_m) {
+  const Camera camera = camera_any.Scaled(background.cols, background.rows);
+  cv::Mat canvas = background.clone();
+  const double step = grid_m > 0 ? grid_m : ChooseGridSpacing(camera);
+  DrawGroundGrid(canvas, camera, step);
+  if (const auto horizon = camera.HorizonRow(); horizon && *horizon > 0 && *horizon < canvas.rows) {
+    cv::line(canvas, {0, cvRound(*horizon)}, {canvas.cols, cvRound(*horizon)}, cv::Scalar(0, 0, 255), 2, cv::LINE_AA);
+  }
+  for (double fy = 0.3; fy < 1.0; fy += 0.15) {
+    for (double fx = 0.1; fx < 1.0; fx += 0.2) {
+      const auto box = camera.ExpectedBoxAtFoot({fx * canvas.cols, fy * canvas.rows}, person_height_m, 0.4 * person_height_m);
+      if (!box || box->h < 2) continue;
+      cv::rectangle(canvas, cv::Rect(cvRound(box->x), cvRound(box->y), cvRound(box->w), cvRound(box->h)),
+                    cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
+    }
+  }
+  std::ostringstream caption;
+  caption.precision(3);
+  caption << "camera " << camera.HeightM() << " m high; grid " << step << " m; boxes: people " << person_height_m
+          << " m; red: horizon";
+  cv::putText(canvas, caption.str(), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(canvas, caption.str(), {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(255, 255, 255), 1,
+              cv::LINE_AA);
+  return canvas;
+}
+
+}  // namespace vidx

@@ -1,0 +1,112 @@
+// Self-calibration: the camera estimated from the people who walk through the
+// view (not in the thesis, which takes a calibrated camera, §1.5).
+//
+// The regularity used (Hoiem, Efros and Hebert 2006; Lv, Zhao and Nevatia
+// 2006): seen by a camera without roll, an upright person's image height
+// grows with the image row of their feet and vanishes at the horizon; with
+// the person's real height known on average (about 1.7 m), the rows of head
+// and feet at many places fix the camera's height, its tilt and, through the
+// curvature of that relation, its focal length.
+//
+// Model: a pinhole camera of focal length f (px) with its principal point at
+// the image centre, square pixels, no roll, tilted down by theta, at height H
+// above a flat ground. A foot point on row v lies at depression angle
+// phi = theta + atan((v - c_y) / f), at ground distance H / tan(phi); the head
+// of a person of height P there is at depression atan((1 - P/H) tan(phi)).
+//
+// Fit: observations are isolated people (boxes of blobs that hold one person,
+// wholly in view). A RANSAC line h = a (v - v_horizon) through the
+// (foot row, height) pairs removes groups, carried objects and partial boxes;
+// the inliers then fix (f, theta, H) by a robust (Huber) least-squares search
+// on the relative error of the head row. The sizes alone fix the horizon and
+// the height well but the focal length only weakly (through a slight
+// curvature), so among the focal lengths that fit the sizes almost as well
+// the one is taken under which people walk as fast towards or away from the
+// camera as across it (walking speed does not depend on the direction; a
+// wrong focal length stretches the ground in depth). Uncertainties come from
+// a bootstrap over the tracks (people are the independent samples, not frames).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/status.h"
+#include "tracker/camera.h"
+
+namespace vidx {
+
+// One person in one frame: the box of a blob holding one upright person, px.
+struct PersonObservation {
+  int64_t track = 0;  // Who it is (observations of one track are not independent).
+  double timestamp_ms = 0;
+  double foot_x_px = 0;
+  double foot_y_px = 0;  // Box bottom.
+  double head_y_px = 0;  // Box top.
+};
+
+struct SelfCalibrationOptions {
+  double person_height_m = 1.7;   // Average height of the people seen, m.
+  int min_tracks = 4;             // Fewer distinct people: no estimate.
+  int min_observations = 60;      // Fewer inlier observations: no estimate.
+  double inlier_relative_error = 0.15;  // RANSAC: |h - line| / h below this is an inlier.
+  double min_focal_frame_h = 0.4;       // Focal lengths searched, in frame heights
+  double max_focal_frame_h = 6.0;       // (horizontal fields of view of about 150 to 13 degrees at 4:3).
+  int bootstrap_rounds = 16;
+  uint64_t seed = 1;
+};
+
+// The estimate, in the pixels of the image it was made on.
+struct CameraEstimate {
+  int width_px = 0;
+  int height_px = 0;
+  double height_m = 0;
+  double tilt_deg = 0;
+  double focal_px = 0;
+  double horizon_row_px = 0;   // Row of the horizon (may be above the image: negative).
+  // Bootstrap standard deviations.
+  double height_sigma_m = 0;
+  double tilt_sigma_deg = 0;
+  double focal_sigma_px = 0;
+  double horizon_sigma_px = 0;
+  int tracks = 0;        // Distinct people used.
+  int observations = 0;  // Inlier observations used.
+  int rejected = 0;      // Observations rejected as outliers.
+
+  Camera ToCamera() const;
+};
+
+// Estimates the camera from observations made on an image of `image_size`.
+// Fails (Unsupported, with the reason) when there are too few people,
+// when their sizes do not follow a ground plane seen from the side (e.g. a
+// camera looking straight down), or when the fit does not converge.
+StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObservation>& observations,
+                                                  cv::Size image_size, const SelfCalibrationOptions& options = {});
+
+// How an estimated camera agrees with a reference calibration of the same
+// view, on points of the ground (e.g. ground-truth foot points, in the
+// reference's pixels).
+struct CameraComparison {
+  double horizon_row_estimate = 0;
+  double horizon_row_reference = 0;
+  double horizon_error_frame_h = 0;  // |difference| / image height.
+  double height_estimate_m = 0;
+  double height_reference_m = 0;
+  double median_distance_error = 0;  // Median over point pairs of |d_est - d_ref| / d_ref.
+  int64_t pairs = 0;
+};
+// Fails when a camera has no horizon or too few points reach the ground.
+StatusOr<CameraComparison> CompareCameras(const Camera& estimate, const Camera& reference,
+                                          const std::vector<Eigen::Vector2d>& ground_points_px);
+
+// A check picture of a camera over `background` (its size): the horizon, a
+// ground grid every `grid_m` metres (0 = chosen from the view) and the boxes
+// of people `person_height_m` tall standing on it.
+cv::Mat DrawCameraCheck(const cv::Mat& background, const Camera& camera, double person_height_m, double grid_m = 0);
+
+// The estimate as the camera JSON that Camera::FromJson reads, with its provenance.
+std::string CameraEstimateToJson(const CameraEstimate& estimate, const std::string& source);
+
+}  // namespace vidx
