@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -141,9 +142,20 @@ StatusOr<std::unique_ptr<IndexDb>> IndexDb::Open(const std::string& path, Mode m
       }
     }
   }
-  VIDX_ASSIGN_OR_RETURN(auto db, Database::Open(path, mode == Mode::kReadWrite ? Database::Mode::kReadWrite
-                                                                              : Database::Mode::kReadOnly));
+  // A read-only index in a folder that cannot be written (a read-only
+  // archive) cannot get its -shm file: it is opened immutable.
+  bool immutable = false;
+  if (!in_memory && mode == Mode::kReadOnly) {
+    std::error_code ec;
+    const std::string parent = fs::absolute(path, ec).parent_path().string();
+    immutable = access(parent.c_str(), W_OK) != 0;
+  }
+  const Database::Mode db_mode = mode == Mode::kReadWrite ? Database::Mode::kReadWrite
+                                 : immutable              ? Database::Mode::kImmutable
+                                                          : Database::Mode::kReadOnly;
+  VIDX_ASSIGN_OR_RETURN(auto db, Database::Open(path, db_mode));
   std::unique_ptr<IndexDb> index(new IndexDb(std::move(db), path));
+  index->immutable_ = immutable;
   Status s = index->Initialise(mode);
   if (!s.ok()) {
     if (s.code() == Status::Code::kCorrupt) {
@@ -180,14 +192,18 @@ Status IndexDb::Initialise(Mode mode) {
     }
     return Status::Ok();
   }
-  if (path_ != ":memory:") {
-    VIDX_ASSIGN_OR_RETURN(auto stmt, db_->Prepare("PRAGMA journal_mode = WAL"));
-    VIDX_RETURN_IF_ERROR(stmt->Step().status());
-  }
+  if (path_ != ":memory:") VIDX_RETURN_IF_ERROR(EnableWal());
   VIDX_RETURN_IF_ERROR(db_->Exec("PRAGMA synchronous = NORMAL"));
   for (const Migration& m : IndexMigrations()) {
     if (m.version <= schema_version_) continue;
+    // The write lock first, then the version again: another process may
+    // have migrated the index since it was read above.
     VIDX_ASSIGN_OR_RETURN(auto txn, Transaction::Begin(db_.get()));
+    VIDX_ASSIGN_OR_RETURN(const int64_t current, db_->QueryInt("PRAGMA user_version"));
+    if (current >= m.version) {
+      schema_version_ = static_cast<int>(current);
+      continue;
+    }
     Status s = db_->Exec(m.sql);
     if (!s.ok()) return s.WithContext("schema migration " + std::to_string(m.version));
     VIDX_RETURN_IF_ERROR(db_->Exec("PRAGMA application_id = " + std::to_string(kVidxApplicationId)));
@@ -196,6 +212,24 @@ Status IndexDb::Initialise(Mode mode) {
     schema_version_ = m.version;
   }
   return Status::Ok();
+}
+
+Status IndexDb::EnableWal() {
+  // Changing the journal mode needs the file to itself, and SQLite does not
+  // wait on its busy handler for that: a second process opening the same new
+  // index at the same moment gets SQLITE_BUSY, so this retries until the busy
+  // timeout.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(auto stmt, db_->Prepare("PRAGMA journal_mode = WAL"));
+    auto row = stmt->Step();
+    if (row.ok()) return Status::Ok();
+    const int rc = sqlite3_errcode(db_->handle()) & 0xff;
+    if ((rc != SQLITE_BUSY && rc != SQLITE_LOCKED) || std::chrono::steady_clock::now() >= deadline) {
+      return row.status();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 StatusOr<int64_t> IndexDb::BeginRun(const std::string& command, const std::string& options_json,

@@ -172,6 +172,10 @@ class IndexDb {
   static StatusOr<std::unique_ptr<IndexDb>> Open(const std::string& path, Mode mode = Mode::kReadWrite);
 
   int schema_version() const { return schema_version_; }
+  // True when a kReadOnly index was opened immutable because its folder
+  // cannot be written (a read-only archive): it cannot be changed, and
+  // writes another process makes meanwhile are not seen.
+  bool immutable() const { return immutable_; }
   const std::string& path() const { return path_; }
   Database* database() { return db_.get(); }
 
@@ -249,10 +253,12 @@ class IndexDb {
  private:
   IndexDb(std::unique_ptr<Database> db, std::string path) : db_(std::move(db)), path_(std::move(path)) {}
   Status Initialise(Mode mode);
+  Status EnableWal();
 
   std::unique_ptr<Database> db_;
   std::string path_;
   int schema_version_ = 0;
+  bool immutable_ = false;
 };
 
 // Current UTC time as ISO 8601 with milliseconds, e.g. "2026-12-13T22:47:11.123Z".

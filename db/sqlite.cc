@@ -1,5 +1,7 @@
 #include "db/sqlite.h"
 
+#include <cstdio>
+
 namespace vidx {
 
 Status SqliteStatus(int rc, sqlite3* db, const std::string& context) {
@@ -105,11 +107,31 @@ std::string Statement::ColumnBlob(int col) const {
   return std::string(static_cast<const char*>(data), sqlite3_column_bytes(stmt_, col));
 }
 
+namespace {
+
+// "file:" URI of a path, with the characters URIs reserve escaped.
+std::string FileUri(const std::string& path, bool immutable) {
+  std::string uri = "file:";
+  for (unsigned char c : path) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x21 || c > 0x7e) {
+      char hex[4];
+      std::snprintf(hex, sizeof(hex), "%%%02X", c);
+      uri += hex;
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + (immutable ? "?mode=ro&immutable=1" : "?mode=ro");
+}
+
+}  // namespace
+
 StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path, Mode mode) {
   sqlite3* handle = nullptr;
-  const int flags = mode == Mode::kReadWrite ? (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE)
-                                             : SQLITE_OPEN_READONLY;
-  const int rc = sqlite3_open_v2(path.c_str(), &handle, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+  const bool read_only = mode != Mode::kReadWrite && path != ":memory:";
+  const int flags = read_only ? (SQLITE_OPEN_READONLY | SQLITE_OPEN_URI) : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  const std::string name = read_only ? FileUri(path, mode == Mode::kImmutable) : path;
+  const int rc = sqlite3_open_v2(name.c_str(), &handle, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     Status s = SqliteStatus(rc, handle, "cannot open index " + path);
     sqlite3_close(handle);

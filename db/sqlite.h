@@ -68,7 +68,10 @@ class Statement {
 
 class Database {
  public:
-  enum class Mode { kReadWrite, kReadOnly };
+  // kReadOnly opens with mode=ro; kImmutable with immutable=1 as well, for a
+  // file whose folder cannot be written (SQLite then takes no locks and makes
+  // no -shm file, and assumes nobody changes the file meanwhile).
+  enum class Mode { kReadWrite, kReadOnly, kImmutable };
 
   // Opens (and with kReadWrite creates) the file at `path`; ":memory:" works.
   static StatusOr<std::unique_ptr<Database>> Open(const std::string& path, Mode mode);
