@@ -1,30 +1,53 @@
 #include "tracker/camera.h"
 
 #include <cmath>
+#include <cctype>
 #include <map>
-#include <regex>
 
 #include <Eigen/Dense>
+
+#include "core/limits.h"
 
 namespace vidx {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Attributes of the first <element ...> in `xml`, or nullopt if it is absent.
+bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ':'; }
+
+// Attributes of the first <element ...> in `xml`, or nullopt if it is absent
+// or its tag is malformed. A linear scan (a regex would recurse per byte on
+// hostile input).
 std::optional<std::map<std::string, std::string>> Attributes(const std::string& xml,
                                                              const std::string& element) {
-  const std::regex tag("<\\s*" + element + "\\b([^>]*)>");
-  std::smatch match;
-  if (!std::regex_search(xml, match, tag)) return std::nullopt;
-  std::map<std::string, std::string> out;
-  const std::string body = match[1].str();
-  const std::regex attribute("([A-Za-z_][A-Za-z0-9_]*)\\s*=\\s*\"([^\"]*)\"");
-  for (auto it = std::sregex_iterator(body.begin(), body.end(), attribute); it != std::sregex_iterator();
-       ++it) {
-    out[(*it)[1].str()] = (*it)[2].str();
+  size_t at = 0;
+  while ((at = xml.find('<', at)) != std::string::npos) {
+    size_t i = at + 1;
+    while (i < xml.size() && std::isspace(static_cast<unsigned char>(xml[i]))) ++i;
+    at = i;
+    if (xml.compare(i, element.size(), element) != 0) continue;
+    i += element.size();
+    if (i < xml.size() && IsNameChar(xml[i])) continue;
+    std::map<std::string, std::string> out;
+    while (i < xml.size()) {
+      while (i < xml.size() && std::isspace(static_cast<unsigned char>(xml[i]))) ++i;
+      if (i >= xml.size() || xml[i] == '>' || xml[i] == '/') return out;
+      const size_t name_start = i;
+      while (i < xml.size() && IsNameChar(xml[i])) ++i;
+      const std::string name = xml.substr(name_start, i - name_start);
+      while (i < xml.size() && std::isspace(static_cast<unsigned char>(xml[i]))) ++i;
+      if (name.empty() || i >= xml.size() || xml[i] != '=') return std::nullopt;
+      ++i;
+      while (i < xml.size() && std::isspace(static_cast<unsigned char>(xml[i]))) ++i;
+      if (i >= xml.size() || xml[i] != '"') return std::nullopt;
+      const size_t end = xml.find('"', i + 1);
+      if (end == std::string::npos) return std::nullopt;
+      out[name] = xml.substr(i + 1, end - i - 1);
+      i = end + 1;
+    }
+    return out;
   }
-  return out;
+  return std::nullopt;
 }
 
 // Reads a finite number attribute or names the element and attribute that fail.
@@ -38,7 +61,44 @@ Status ReadNumber(const std::map<std::string, std::string>& attributes, const st
   *value = std::strtod(it->second.c_str(), &end);
   if (it->second.empty() || end == nullptr || *end != '\0' || !std::isfinite(*value)) {
     return Status::Corrupt(source + ": <" + element + "> attribute '" + name + "' is not a number: '" +
-                           it->second + "'");
+                           Printable(it->second) + "'");
+  }
+  return Status::Ok();
+}
+
+// Tsai parameters as read, for the range checks.
+struct TsaiValues {
+  double width, height, dpx, dpy, focal, kappa1, cx, cy, sx, tx, ty, tz, rx, ry, rz;
+};
+
+// Physically meaningful ranges (generous): positive pixel sizes and focal
+// length with a focal length of 1 px to 10^6 px, radial distortion that at
+// most doubles the radius at the image corner, a principal point within a
+// frame's size of the image, a camera within 100 km of the world origin.
+Status CheckTsaiRanges(const TsaiValues& v, const std::string& source) {
+  auto bad = [&](const char* element, const char* name, const std::string& range) {
+    return Status::Corrupt(source + ": <" + element + "> attribute '" + name + "' is out of range (" + range + ")");
+  };
+  if (!(v.dpx > 0 && v.dpx <= 1e3)) return bad("Geometry", "dpx", "0 < dpx <= 1000");
+  if (!(v.dpy > 0 && v.dpy <= 1e3)) return bad("Geometry", "dpy", "0 < dpy <= 1000");
+  if (!(v.sx >= 0.01 && v.sx <= 100)) return bad("Intrinsic", "sx", "0.01 to 100");
+  const double focal_px = v.focal / v.dpy;
+  if (!(v.focal > 0 && focal_px >= 1 && focal_px <= 1e6)) return bad("Intrinsic", "focal", "1 to 10^6 px, i.e. focal/dpy");
+  const double half_w = 0.5 * v.width * v.dpx / v.sx, half_h = 0.5 * v.height * v.dpy;
+  if (!(std::abs(v.kappa1) * (half_w * half_w + half_h * half_h) <= 1)) {
+    return bad("Intrinsic", "kappa1", "|kappa1| r^2 <= 1 at the image corner");
+  }
+  if (!(v.cx >= -v.width && v.cx <= 2 * v.width)) return bad("Intrinsic", "cx", "-width to 2 width");
+  if (!(v.cy >= -v.height && v.cy <= 2 * v.height)) return bad("Intrinsic", "cy", "-height to 2 height");
+  const char* t_names[] = {"tx", "ty", "tz"};
+  const double t[] = {v.tx, v.ty, v.tz};
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(t[i]) <= 1e8)) return bad("Extrinsic", t_names[i], "|t| <= 1e8 mm");
+  }
+  const char* r_names[] = {"rx", "ry", "rz"};
+  const double r[] = {v.rx, v.ry, v.rz};
+  for (int i = 0; i < 3; ++i) {
+    if (!(std::abs(r[i]) <= 10 * kPi)) return bad("Extrinsic", r_names[i], "|angle| <= 10 pi rad");
   }
   return Status::Ok();
 }
@@ -88,10 +148,10 @@ StatusOr<Camera> Camera::FromTsaiXml(const std::string& xml_text, const std::str
   if (width < 1 || height < 1 || width != std::floor(width) || height != std::floor(height)) {
     return Status::Corrupt(source + ": <Geometry> width/height must be positive integers");
   }
-  if (dpx <= 0) return Status::Corrupt(source + ": <Geometry> attribute 'dpx' must be > 0");
-  if (dpy <= 0) return Status::Corrupt(source + ": <Geometry> attribute 'dpy' must be > 0");
-  if (focal <= 0) return Status::Corrupt(source + ": <Intrinsic> attribute 'focal' must be > 0");
-  if (sx <= 0) return Status::Corrupt(source + ": <Intrinsic> attribute 'sx' must be > 0");
+  Status size = CheckFrameSize(static_cast<int64_t>(std::min(width, 1e9)), static_cast<int64_t>(std::min(height, 1e9)),
+                               source + ": <Geometry> 'width' x 'height'");
+  if (!size.ok()) return Status::Corrupt(size.message());
+  VIDX_RETURN_IF_ERROR(CheckTsaiRanges({width, height, dpx, dpy, focal, kappa1, cx, cy, sx, tx, ty, tz, rx, ry, rz}, source));
 
   Camera c;
   c.width_px_ = static_cast<int>(width);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -73,6 +75,37 @@ TEST(CameraTest, TsaiErrorsNameSourceElementAndAttribute) {
   camera = Camera::FromTsaiXml("<Camera></Camera>", "empty.xml");
   ASSERT_FALSE(camera.ok());
   EXPECT_NE(camera.status().message().find("<Geometry>"), std::string::npos);
+}
+
+// Replaces the value of attribute `name` in the PETS calibration.
+std::string WithAttribute(const std::string& name, const std::string& value) {
+  std::string text = kTsai;
+  const size_t at = text.find(" " + name + "=\"") + name.size() + 3;
+  text.replace(at, text.find('"', at) - at, value);
+  return text;
+}
+
+TEST(CameraTest, TsaiRefusesValuesOutOfPhysicalRange) {
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
+           {"kappa1", "1e30"}, {"focal", "1e-300"}, {"tz", "1e308"}, {"dpx", "-1"}, {"sx", "0"},
+           {"cx", "1e12"}, {"rx", "1e300"}, {"width", "100000"}, {"kappa1", "nan"}, {"ty", "inf"}}) {
+    auto camera = Camera::FromTsaiXml(WithAttribute(name, value), "hostile.xml");
+    ASSERT_FALSE(camera.ok()) << name << "=" << value;
+    EXPECT_NE(camera.status().message().find("'" + name + "'"), std::string::npos)
+        << name << ": " << camera.status().message();
+  }
+  EXPECT_TRUE(Camera::FromTsaiXml(WithAttribute("kappa1", "-5e-3"), "ok.xml").ok());
+}
+
+TEST(CameraTest, TsaiMalformedTagsAndRawBytes) {
+  EXPECT_FALSE(Camera::FromTsaiXml("<Geometry width=\"768", "cut.xml").ok());
+  std::string raw = WithAttribute("focal", std::string("\x1b[31m\xff", 6));
+  auto camera = Camera::FromTsaiXml(raw, "raw.xml");
+  ASSERT_FALSE(camera.ok());
+  EXPECT_EQ(camera.status().message().find('\x1b'), std::string::npos) << camera.status().message();
+  // A long attribute value does not recurse per byte (a regex would).
+  std::string huge = WithAttribute("focal", std::string(1 << 20, '1'));
+  EXPECT_FALSE(Camera::FromTsaiXml(huge, "huge.xml").ok());
 }
 
 TEST(CameraTest, ReadsTheSharedCalibrationFileWhenPresent) {

@@ -1,7 +1,12 @@
 #include "tracker/scene.h"
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "core/json.h"
+#include "core/limits.h"
 
 namespace vidx {
 namespace {
@@ -11,10 +16,18 @@ Status ParsePolygons(const nlohmann::json& root, const std::string& key, const s
   if (!root.contains(key)) return Status::Ok();
   const nlohmann::json& list = root.at(key);
   if (!list.is_array()) return Status::Corrupt(source + ": '" + key + "' must be a list of polygons");
+  if (list.size() > kMaxPolygons) {
+    return Status::Corrupt(source + ": '" + key + "' has " + std::to_string(list.size()) + " polygons, more than " +
+                           std::to_string(kMaxPolygons));
+  }
   for (size_t i = 0; i < list.size(); ++i) {
     const std::string where = source + ": " + key + "[" + std::to_string(i) + "]";
     if (!list[i].is_array() || list[i].size() < 3) {
       return Status::Corrupt(where + " must be a polygon of at least 3 [x, y] points");
+    }
+    if (list[i].size() > kMaxPolygonVertices) {
+      return Status::Corrupt(where + " has " + std::to_string(list[i].size()) + " points, more than " +
+                             std::to_string(kMaxPolygonVertices));
     }
     std::vector<cv::Point2d> polygon;
     for (size_t j = 0; j < list[i].size(); ++j) {
@@ -22,7 +35,11 @@ Status ParsePolygons(const nlohmann::json& root, const std::string& key, const s
       if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number()) {
         return Status::Corrupt(where + "[" + std::to_string(j) + "] must be [x, y] numbers (px)");
       }
-      polygon.emplace_back(p[0].get<double>(), p[1].get<double>());
+      const double x = p[0].get<double>(), y = p[1].get<double>();
+      if (!(std::abs(x) <= kMaxCoordinatePx) || !(std::abs(y) <= kMaxCoordinatePx)) {
+        return Status::Corrupt(where + "[" + std::to_string(j) + "] is beyond +-1e6 px");
+      }
+      polygon.emplace_back(x, y);
     }
     out->push_back(std::move(polygon));
   }
@@ -54,16 +71,11 @@ cv::Mat SceneKnowledge::IgnoreMask(cv::Size size) const {
 }
 
 StatusOr<SceneKnowledge> ParseSceneJson(const std::string& json_text, const std::string& source) {
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return Status::Corrupt(source + ": not valid JSON: " + e.what());
-  }
+  VIDX_ASSIGN_OR_RETURN(const nlohmann::json root, ParseJsonText(json_text, source));
   if (!root.is_object()) return Status::Corrupt(source + ": the scene file must be a JSON object");
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (it.key() != "entry_zones" && it.key() != "ignore") {
-      return Status::Corrupt(source + ": unknown field '" + it.key() +
+      return Status::Corrupt(source + ": unknown field '" + Printable(it.key()) +
                              "' (expected 'entry_zones' or 'ignore')");
     }
   }

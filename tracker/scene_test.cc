@@ -40,5 +40,22 @@ TEST(SceneTest, ErrorsNameFileAndField) {
   EXPECT_NE(bad.status().message().find("broken.json"), std::string::npos);
 }
 
+TEST(SceneTest, RefusesHostileSizesAndCoordinates) {
+  std::string many = R"({"ignore": [[)";
+  for (int i = 0; i < 10001; ++i) many += (i ? "," : "") + std::string("[") + std::to_string(i % 300) + ",1]";
+  many += "]]}";
+  auto bad = ParseSceneJson(many, "many.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("more than 10000"), std::string::npos) << bad.status().message();
+
+  bad = ParseSceneJson(R"({"ignore": [[[0,0],[1e308,0],[1,1]]]})", "far.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("ignore[0][1]"), std::string::npos) << bad.status().message();
+
+  bad = ParseSceneJson(std::string(5000, '[') + std::string(5000, ']'), "deep.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("deep.json"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace vidx
