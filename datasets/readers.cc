@@ -12,6 +12,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/files.h"
+#include "core/limits.h"
 #include "core/strings.h"
 #include "eval/mot_metrics.h"
 
@@ -230,9 +232,12 @@ StatusOr<std::vector<LabelledClip>> ReadWeizmannSubset(const std::string& dir,
 StatusOr<LabelledClip> ReadVideoClip(const std::string& path, double start_s, double end_s,
                                      const std::string& label, const std::string& group,
                                      int max_frames) {
-  if (!fs::exists(path)) return Status::NotFound(path + ": no such file");
+  VIDX_RETURN_IF_ERROR(CheckReadableFile(path, "video"));
   cv::VideoCapture capture(path);
   if (!capture.isOpened()) return Status::IoError(path + ": cannot open the video");
+  const auto width = static_cast<int64_t>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
+  const auto height = static_cast<int64_t>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+  if (width > 0 || height > 0) VIDX_RETURN_IF_ERROR(CheckFrameSize(width, height, path));
   double fps = capture.get(cv::CAP_PROP_FPS);
   if (!(fps > 0 && fps < 1000)) fps = 25;
   LabelledClip clip;

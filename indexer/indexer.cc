@@ -284,6 +284,14 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
       if (!fp.ok()) {
         skip.kind = VideoOutcomeKind::kFailed;
         skip.message = fp.status().message();
+        // An unreadable file (permission, a link loop, a FIFO) is recorded
+        // as failed with the reason, as a video that does not decode is.
+        VideoIndexData failed;
+        failed.run_id = run_id;
+        failed.info.path = f.path;
+        failed.status = kVideoFailed;
+        failed.error = skip.message;
+        VIDX_RETURN_IF_ERROR(db->StoreVideo(failed).status());
       } else {
         VIDX_ASSIGN_OR_RETURN(auto existing, db->FindVideo(f.path));
         const bool unchanged = existing && existing->info.size_bytes == st->size_bytes &&

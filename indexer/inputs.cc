@@ -4,11 +4,13 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
+#include "core/files.h"
 #include "indexer/video_source.h"
 
 namespace vidx {
@@ -27,10 +29,14 @@ std::string Normalise(const fs::path& p) {
 
 void AddPath(const std::string& given, const fs::path& path, std::vector<InputFile>* out) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) {
+  struct stat st {};
+  struct stat link {};
+  if (stat(path.c_str(), &st) != 0 && errno == ENOENT && lstat(path.c_str(), &link) != 0) {
     out->push_back({"", given, "no such file or folder: " + given});
     return;
   }
+  // Anything else that exists (a link loop, a file vidx may not read, a FIFO)
+  // is kept: StatFile says why it cannot be indexed, and the index records it.
   if (fs::is_directory(path, ec)) {
     std::vector<std::string> found;
     for (auto it = fs::recursive_directory_iterator(path, fs::directory_options::skip_permission_denied, ec);
@@ -102,8 +108,11 @@ StatusOr<std::vector<InputFile>> ExpandInputs(const std::vector<std::string>& ar
 }
 
 StatusOr<FileStat> StatFile(const std::string& path) {
+  // Refuses FIFOs and devices before anything opens them: a FIFO blocks until
+  // a writer comes, a device never ends.
+  VIDX_RETURN_IF_ERROR(CheckReadableFile(path, "video"));
   struct stat st {};
-  if (stat(path.c_str(), &st) != 0) return Status::NotFound("cannot stat " + path);
+  if (stat(path.c_str(), &st) != 0) return Status::NotFound("cannot read video " + path + ": " + ErrnoText(errno));
   FileStat fstat;
   fstat.size_bytes = st.st_size;
   fstat.mtime_ns = static_cast<int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
@@ -116,7 +125,7 @@ StatusOr<std::string> FingerprintFile(const std::string& path) {
   constexpr int64_t kSample = 256 * 1024;
   VIDX_ASSIGN_OR_RETURN(FileStat st, StatFile(path));
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return Status::IoError("cannot read " + path);
+  if (f == nullptr) return Status::IoError("cannot read " + path + ": " + ErrnoText(errno));
   uint64_t h = kOffset;
   auto mix = [&h](const unsigned char* data, size_t n) {
     for (size_t i = 0; i < n; ++i) {

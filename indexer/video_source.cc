@@ -7,6 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/limits.h"
+
 namespace vidx {
 
 bool HasVideoExtension(const std::string& path) {
@@ -37,6 +39,8 @@ StatusOr<std::unique_ptr<VideoSource>> VideoSource::Open(const std::string& path
   info.width = static_cast<int>(source->capture_.get(cv::CAP_PROP_FRAME_WIDTH));
   info.height = static_cast<int>(source->capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
   info.duration_ms = info.frame_count > 0 ? info.frame_count * 1000.0 / info.fps : 0;
+  // Checked before the first frame is decoded: a header may claim any size.
+  if (info.width > 0 || info.height > 0) VIDX_RETURN_IF_ERROR(CheckFrameSize(info.width, info.height, "the video"));
 
   if (!source->Read(&source->first_)) {
     return Status::Corrupt("no decodable frame (damaged file or unsupported codec)");

@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/limits.h"
 #include "core/options.h"
 
 namespace vidx {
@@ -180,10 +181,11 @@ Status OptionsFromText(const std::string& text, RecognizerOptions* options) {
   std::istringstream lines(text);
   std::string line;
   while (std::getline(lines, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // A Windows line end.
     if (line.empty()) continue;
     const size_t eq = line.find('=');
     if (eq == std::string::npos) {
-      return Status::Corrupt("action model: options line without '=': '" + line + "'");
+      return Status::Corrupt("action model: options line without '=': '" + Printable(line) + "'");
     }
     values[line.substr(0, eq)] = line.substr(eq + 1);
   }
@@ -192,14 +194,14 @@ Status OptionsFromText(const std::string& text, RecognizerOptions* options) {
     auto it = values.find(name);
     if (it == values.end()) return;
     if (status.ok() && !ParseValue(it->second, &value)) {
-      status = Status::Corrupt("action model: option " + name + " has bad value '" + it->second +
+      status = Status::Corrupt("action model: option " + name + " has bad value '" + Printable(it->second) +
                                "'");
     }
     values.erase(it);
   });
   VIDX_RETURN_IF_ERROR(status);
   if (!values.empty()) {
-    return Status::Unsupported("action model: option '" + values.begin()->first +
+    return Status::Unsupported("action model: option '" + Printable(values.begin()->first) +
                                "' is unknown to this build of vidx; the model was made by a "
                                "newer version, upgrade vidx or retrain the model");
   }

@@ -176,5 +176,17 @@ TEST(ActionModelTest, OptionsText) {
   EXPECT_EQ(OptionsFromText("feature.alpha=abc\n", &parsed).code(), Status::Code::kCorrupt);
 }
 
+TEST(ActionModelTest, OptionsTextWithWindowsLineEndsAndRawBytes) {
+  RecognizerOptions parsed;
+  Status crlf = OptionsFromText("feature.alpha=0.25\r\neigenspace.frames_per_sample=6\r\n", &parsed);
+  ASSERT_TRUE(crlf.ok()) << crlf.message();
+  EXPECT_DOUBLE_EQ(parsed.feature.alpha, 0.25);
+  EXPECT_EQ(parsed.eigenspace.frames_per_sample, 6);
+  Status raw = OptionsFromText("feature.alpha=\x1b[2J\xff\n", &parsed);
+  ASSERT_EQ(raw.code(), Status::Code::kCorrupt);
+  EXPECT_EQ(raw.message().find('\x1b'), std::string::npos) << raw.message();
+  EXPECT_NE(raw.message().find("\\x1b"), std::string::npos) << raw.message();
+}
+
 }  // namespace
 }  // namespace vidx

@@ -75,6 +75,14 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
   const double h = height_px > 0 ? height_px : person.h;
   VIDX_CHECK(h > 0) << "person height must be > 0";
   const BoxPx box = FeatureBox(person, options_, h);
+  // The patch is allocated at the box's size and indexed in int: a box must be
+  // finite, at most a few frames large and near the frame (callers validate
+  // boxes from outside with CheckBoxInFrame, core/limits.h).
+  const double reach = 4.0 * std::max(gray_.cols, gray_.rows);
+  VIDX_CHECK(std::isfinite(box.x) && std::isfinite(box.y) && box.w <= reach && box.h <= reach &&
+             std::abs(box.x) <= reach && std::abs(box.y) <= reach)
+      << "person box " << person.x << "," << person.y << "," << person.w << "," << person.h << " (height " << h
+      << ") is beyond the " << gray_.cols << "x" << gray_.rows << " frame";
   const int width = std::max(1, static_cast<int>(std::lround(box.w)));
   const int height = std::max(1, static_cast<int>(std::lround(box.h)));
   // The width x height patch centred on the mid line with its bottom on the
