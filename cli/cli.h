@@ -8,16 +8,21 @@
 
 #include <atomic>
 #include <functional>
+#include <memory>
 #include <ostream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "cli/output.h"
 #include "core/options.h"
 #include "core/status.h"
 
 namespace vidx {
+
+class IndexDb;
 
 // Exit codes of every command.
 inline constexpr int kExitOk = 0;
@@ -41,13 +46,26 @@ int RunCliMain(int argc, char** argv);
 // Helpers shared by the commands.
 // Adds --db PATH (default "vidx.db") to a subcommand.
 void AddDbOption(CLI::App* sub, std::string* db_path);
+// Opens the index for a command that only reads it, with a note on `ctx.err`
+// when it is read-only (opened immutable).
+StatusOr<std::unique_ptr<IndexDb>> OpenQueryIndex(const std::string& db_path, CliContext& ctx);
+
+// Adds --force (replace an existing output file, write through a symbolic
+// link or to a device) to a subcommand with an -o option.
+void AddForceFlag(CLI::App* sub, bool* force);
+// Checks an output path (cli/output.h) against the index at `db_path`: never
+// the index itself or one of the videos it lists (read from the index when it
+// exists); an existing file, a link or a device only with `force`.
+StatusOr<OutputTarget> CheckOutputForIndex(const std::string& path, const std::string& db_path, bool force);
 // Prints "vidx: <message>" (and a hint for some codes) and returns the exit
 // code for a Status: kExitUsage for invalid arguments, else kExitFailure.
 int ReportError(CliContext& ctx, const Status& status);
 
-// While alive, the first SIGINT/SIGTERM sets flag() instead of killing the
-// process (long commands then stop cleanly, nothing half-written); a second
-// one kills. One at a time.
+// While alive, the first SIGINT/SIGTERM sets flag() (long commands check it
+// and stop cleanly, nothing half-written); a second one exits at once with
+// kExitInterrupted. In the `vidx` binary the handler is installed for every
+// command, and a command still running 1.5 s after the first signal is ended
+// with kExitInterrupted. One at a time.
 class InterruptScope {
  public:
   InterruptScope();
@@ -58,6 +76,16 @@ class InterruptScope {
   bool interrupted() const { return flag()->load(); }
 };
 
+// Validators for option values: a finite number (CLI11 alone takes "nan" and
+// "inf" for numbers, and NaN passes its range checks), a time the user types
+// (ParseTimeMs), a label or name (core/limits.h CheckLabel).
+const CLI::Validator& FiniteNumber();
+const CLI::Validator& TimeValue();
+const CLI::Validator& LabelValue();
+// An existing regular file this process may read (core/files.h): FIFOs and
+// devices are refused before anything opens them, with the reason.
+const CLI::Validator& ReadableFile();
+
 // Adds every field of an options struct (core/options.h) as a flag
 // --<prefix><dotted.name> with its doc and default, shown under `group` in
 // --help (e.g. --tracker.background.training_frames).
@@ -66,7 +94,9 @@ void AddOptionFlags(CLI::App* app, S& options, const std::string& prefix, const 
   ForEachOption(
       options,
       [app, &group](const std::string& name, auto& value, const char* doc) {
-        app->add_option("--" + name, value, doc)->capture_default_str()->group(group);
+        CLI::Option* option = app->add_option("--" + name, value, doc)->capture_default_str()->group(group);
+        using T = std::decay_t<decltype(value)>;
+        if constexpr (std::is_floating_point_v<T>) option->check(FiniteNumber());
       },
       prefix);
 }

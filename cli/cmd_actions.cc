@@ -7,6 +7,7 @@
 #include <map>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -15,6 +16,8 @@
 
 #include "cli/cli.h"
 #include "cli/output.h"
+#include "core/files.h"
+#include "core/limits.h"
 #include "core/options.h"
 #include "core/version.h"
 #include "datasets/readers.h"
@@ -88,18 +91,16 @@ void AddDatasetOptions(CLI::App* sub, DatasetOptions* o, bool required = true) {
 }
 
 std::string ReadFile(const std::string& path, Status* status) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *status = Status::NotFound("cannot read " + path);
+  auto bytes = ReadTextFile(path, "model file", int64_t{1} << 30);
+  if (!bytes.ok()) {
+    *status = bytes.status();
     return {};
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return std::move(bytes).value();
 }
 
-Status WriteBytes(const std::string& path, const std::string& bytes) {
-  return WriteFileAtomically(path, [&bytes](std::ostream& out) {
+Status WriteBytes(const OutputTarget& target, const std::string& bytes) {
+  return WriteFileAtomically(target, [&bytes](std::ostream& out) {
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     return Status::Ok();
   });
@@ -107,37 +108,66 @@ Status WriteBytes(const std::string& path, const std::string& bytes) {
 
 // ---------------------------------------------------------------- train
 
+// The boxes of a stored sample, one per clip frame, checked against the
+// clip's frames: "[[frame, x, y, w, h], ...]", frame -1 standing for all.
+Status SampleBoxes(const SampleRecord& s, double start_s, LabelledClip* clip) {
+  const auto boxes = nlohmann::json::parse(s.boxes_json, nullptr, false);
+  if (!boxes.is_array() || boxes.empty()) return Status::Corrupt("its boxes are not a list");
+  const int width = clip->frames.empty() ? 0 : clip->frames[0].cols;
+  const int height = clip->frames.empty() ? 0 : clip->frames[0].rows;
+  std::map<int64_t, BoxPx> by_frame;
+  for (const auto& b : boxes) {
+    if (!b.is_array() || b.size() != 5 || !b[0].is_number_integer()) return Status::Corrupt("a box is not [frame, x, y, w, h]");
+    for (size_t i = 1; i < 5; ++i) {
+      if (!b[i].is_number()) return Status::Corrupt("a box holds a value that is not a number");
+    }
+    const BoxPx box{b[1].get<double>(), b[2].get<double>(), b[3].get<double>(), b[4].get<double>()};
+    VIDX_RETURN_IF_ERROR(CheckBoxInFrame(box, width, height, "its box for frame " + std::to_string(b[0].get<int64_t>())));
+    by_frame[b[0].get<int64_t>()] = box;
+  }
+  // Clip frame k is video frame first + k (ReadVideoClip: time = index / fps).
+  const int64_t first = static_cast<int64_t>(std::ceil(start_s * clip->fps - 1e-9));
+  clip->boxes.clear();
+  for (size_t k = 0; k < clip->frames.size(); ++k) {
+    auto it = by_frame.lower_bound(first + static_cast<int64_t>(k));
+    if (by_frame.begin()->first == -1) it = by_frame.begin();  // one box for all frames
+    else if (it == by_frame.end()) it = std::prev(by_frame.end());
+    clip->boxes.push_back(it->second);
+  }
+  return Status::Ok();
+}
+
 // The clips of the index's training samples (`vidx samples`): each sample's
-// stretch of its video, with the person's boxes when they are known.
-StatusOr<std::vector<LabelledClip>> LoadSamples(const std::string& db_path, std::vector<int64_t>* ids) {
+// stretch of its video, with the person's boxes when they are known. A sample
+// that cannot be used (its video unreadable, a bad label or box stored by an
+// older vidx) is skipped with a message on `warn`.
+StatusOr<std::vector<LabelledClip>> LoadSamples(const std::string& db_path, std::ostream& warn,
+                                                std::vector<int64_t>* ids, const std::atomic<bool>* cancel) {
   VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(db_path, IndexDb::Mode::kReadOnly));
   VIDX_ASSIGN_OR_RETURN(auto samples, db->ListSamples());
   if (samples.empty()) return Status::NotFound("no training samples in " + db_path + " (add some with `vidx samples add`)");
   std::vector<LabelledClip> clips;
   for (const SampleRecord& s : samples) {
+    if (cancel && cancel->load()) return Status::Aborted("interrupted");
+    const std::string name = "sample " + std::to_string(s.id);
+    Status usable = CheckLabel(s.label, "its label");
     const double start_s = s.start_ms.value_or(0) / 1000.0;
     const double end_s = s.end_ms ? *s.end_ms / 1000.0 + 1e-6 : 0;  // inclusive end frame
     const std::string group = s.performer.empty() ? "sample-" + std::to_string(s.id) : s.performer;
-    VIDX_ASSIGN_OR_RETURN(LabelledClip clip, ReadVideoClip(s.source_path, start_s, end_s, s.label, group));
-    clip.source = "sample " + std::to_string(s.id) + " (" + clip.source + ")";
-    if (!s.boxes_json.empty()) {
-      const auto boxes = nlohmann::json::parse(s.boxes_json, nullptr, false);
-      if (!boxes.is_array() || boxes.empty()) return Status::Corrupt("sample " + std::to_string(s.id) + " has bad boxes");
-      // Clip frame k is video frame first + k (ReadVideoClip: time = index / fps).
-      const int64_t first = static_cast<int64_t>(std::ceil(start_s * clip.fps - 1e-9));
-      std::map<int64_t, BoxPx> by_frame;
-      for (const auto& b : boxes) by_frame[b[0].get<int64_t>()] = BoxPx{b[1], b[2], b[3], b[4]};
-      clip.boxes.clear();
-      for (size_t k = 0; k < clip.frames.size(); ++k) {
-        auto it = by_frame.lower_bound(first + static_cast<int64_t>(k));
-        if (by_frame.begin()->first == -1) it = by_frame.begin();  // one box for all frames
-        else if (it == by_frame.end()) it = std::prev(by_frame.end());
-        clip.boxes.push_back(it->second);
-      }
+    StatusOr<LabelledClip> clip = usable;
+    if (usable.ok()) clip = ReadVideoClip(s.source_path, start_s, end_s, s.label, group);
+    if (clip.ok() && !s.boxes_json.empty()) usable = SampleBoxes(s, start_s, &*clip);
+    if (!clip.ok()) usable = clip.status();
+    if (!usable.ok()) {
+      warn << "vidx: skipping " << name << ": " << usable.message() << " (remove it with `vidx samples remove "
+           << s.id << "`)\n";
+      continue;
     }
-    clips.push_back(std::move(clip));
+    clip->source = name + " (" + clip->source + ")";
+    clips.push_back(std::move(clip).value());
     ids->push_back(s.id);
   }
+  if (clips.empty()) return Status::InvalidArgument("no usable training samples in " + db_path);
   return clips;
 }
 
@@ -150,6 +180,7 @@ struct TrainOptions {
   std::string name;
   std::string db_path = "vidx.db";
   bool no_db = false;
+  bool force = false;  // Replace an existing model file.
 };
 
 StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, const std::string& bytes,
@@ -185,12 +216,17 @@ int RunTrain(const TrainOptions& o, CliContext& ctx) {
   if (o.from_samples == !o.dataset.path.empty()) {
     return ReportError(ctx, Status::InvalidArgument("give either a DATASET folder or --from-samples"));
   }
+  auto target = CheckOutputForIndex(o.output, o.db_path, o.force);
+  if (!target.ok()) return ReportError(ctx, target.status());
   std::string kind = "samples";
   std::vector<int64_t> sample_ids;
   if (o.from_samples && !o.also.empty()) {
     return ReportError(ctx, Status::InvalidArgument("--also adds to a DATASET folder, not to --from-samples"));
   }
-  auto clips = o.from_samples ? LoadSamples(o.db_path, &sample_ids) : LoadDataset(o.dataset, ctx, &kind);
+  InterruptScope interrupt;
+  auto clips = o.from_samples ? LoadSamples(o.db_path, ctx.err, &sample_ids, interrupt.flag())
+                              : LoadDataset(o.dataset, ctx, &kind);
+  if (interrupt.interrupted()) return kExitInterrupted;
   if (!clips.ok()) return ReportError(ctx, clips.status());
   for (const std::string& path : o.also) {
     DatasetOptions more = o.dataset;
@@ -216,10 +252,15 @@ int RunTrain(const TrainOptions& o, CliContext& ctx) {
     std::nth_element(rates.begin(), rates.begin() + rates.size() / 2, rates.end());
     if (!rates.empty()) recognizer.fps = rates[rates.size() / 2];
   }
+  if (interrupt.interrupted()) return kExitInterrupted;
   auto model = Train(*clips, recognizer);
+  if (interrupt.interrupted()) {
+    ctx.err << "vidx: interrupted; nothing written\n";
+    return kExitInterrupted;
+  }
   if (!model.ok()) return ReportError(ctx, model.status());
   const std::string bytes = SerializeActionModel(*model);
-  Status w = WriteBytes(o.output, bytes);
+  Status w = WriteBytes(*target, bytes);
   if (!w.ok()) return ReportError(ctx, w);
   ctx.out << "Wrote " << o.output << " (" << FormatBytes(static_cast<int64_t>(bytes.size())) << "): labels";
   for (const std::string& l : model->labels) ctx.out << " " << l;
@@ -247,8 +288,15 @@ struct ClassifyOptions {
 };
 
 int RunClassify(const ClassifyOptions& o, CliContext& ctx) {
-  if (!o.box.empty() && (o.box.size() != 4 || o.box[2] <= 0 || o.box[3] <= 0)) {
-    return ReportError(ctx, Status::InvalidArgument("--box needs x,y,w,h with w, h > 0 (image px)"));
+  std::optional<BoxPx> box;
+  if (!o.box.empty()) {
+    if (o.box.size() != 4) return ReportError(ctx, Status::InvalidArgument("--box needs x,y,w,h (image px)"));
+    box = BoxPx{o.box[0], o.box[1], o.box[2], o.box[3]};
+    // The frame is checked per clip; first what needs no clip.
+    for (double v : o.box) {
+      if (!std::isfinite(v)) return ReportError(ctx, Status::InvalidArgument("--box must be finite numbers x,y,w,h (image px)"));
+    }
+    if (!(box->w > 0 && box->h > 0)) return ReportError(ctx, Status::InvalidArgument("--box needs w, h > 0 (image px)"));
   }
   double start_s = 0, end_s = 0;
   if (!o.from.empty()) {
@@ -273,7 +321,11 @@ int RunClassify(const ClassifyOptions& o, CliContext& ctx) {
   int failures = 0;
   for (const std::string& path : o.clips) {
     auto clip = ReadVideoClip(path, start_s, end_s, "", "");
-    if (clip.ok() && o.box.size() == 4) clip->boxes.assign(clip->frames.size(), BoxPx{o.box[0], o.box[1], o.box[2], o.box[3]});
+    if (clip.ok() && box && !clip->frames.empty()) {
+      Status fits = CheckBoxInFrame(*box, clip->frames[0].cols, clip->frames[0].rows, "--box");
+      if (!fits.ok()) return ReportError(ctx, fits.WithContext(path));
+      clip->boxes.assign(clip->frames.size(), *box);
+    }
     StatusOr<Classification> result = clip.ok() ? recognizer.Classify(*clip) : StatusOr<Classification>(clip.status());
     if (!result.ok()) {
       ++failures;
@@ -361,7 +413,11 @@ int RunEvalActions(const EvalActionsOptions& o, CliContext& ctx) {
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   const std::string base = (fs::path(o.out_dir) / ("sweep-" + std::string(SweepParameterName(*sweep)))).string();
-  Status w = WriteBytes(base + ".csv", SweepRowsToCsv(*rows));
+  OutputPolicy overwrite;
+  overwrite.force = true;  // A sweep replaces the previous sweep's files.
+  auto csv = CheckOutputPath(base + ".csv", overwrite);
+  if (!csv.ok()) return ReportError(ctx, csv.status());
+  Status w = WriteBytes(*csv, SweepRowsToCsv(*rows));
   if (!w.ok()) return ReportError(ctx, w);
   const cv::Mat plot = PlotSweep(*rows);
   if (!cv::imwrite(base + ".png", plot)) return ReportError(ctx, Status::IoError("cannot write " + base + ".png"));
@@ -385,6 +441,7 @@ CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("--also", o->also, "another data set folder whose clips join DATASET's (repeatable)")
       ->check(CLI::ExistingDirectory);
   sub->add_option("-o,--output", o->output, "model file to write")->required();
+  AddForceFlag(sub, &o->force);
   sub->add_option("--name", o->name, "model name in the index (default: the file name)");
   AddDbOption(sub, &o->db_path);
   sub->add_flag("--no-db", o->no_db, "do not store the model in the index");
@@ -395,7 +452,7 @@ CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx) {
 CommandFn RegisterClassifyCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<ClassifyOptions>();
   CLI::App* sub = app.add_subcommand("classify", "Classify the action in video clips with a model");
-  sub->add_option("clips", o->clips, "video clips, one person each")->required()->check(CLI::ExistingFile);
+  sub->add_option("clips", o->clips, "video clips, one person each")->required()->check(ReadableFile());
   sub->add_option("-m,--model", o->model_path, "model file from `vidx train`")->required();
   sub->add_option("--from", o->from, "start of the clip inside each video (s, MM:SS or HH:MM:SS.mmm)");
   sub->add_option("--to", o->to, "end of the clip inside each video");

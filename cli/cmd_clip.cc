@@ -21,11 +21,60 @@ struct ClipOptions {
   std::string output;
   bool crop = false;
   double margin = 0.25;  // Crop margin, share of the person's box size on each side.
+  bool force = false;    // Replace an existing file.
 };
+
+// Frames that decode from a written clip: the encoder reports no write errors
+// (a full disk leaves a file without its index), so the clip is read back.
+int64_t DecodableFrames(const std::string& path) {
+  cv::VideoCapture capture(path, cv::CAP_FFMPEG);
+  if (!capture.isOpened()) return 0;
+  int64_t n = 0;
+  cv::Mat frame;
+  while (capture.read(frame)) ++n;
+  return n;
+}
+
+// Encodes `frames` [start_frame, end_frame] of `source`, cropped, to `target`
+// through a temporary file; returns the frames written.
+StatusOr<int64_t> WriteClip(VideoSource* source, const SegmentRecord& s, const cv::Rect& crop, double fps,
+                            const std::string& target) {
+  VIDX_ASSIGN_OR_RETURN(const std::string tmp, CreateTempBeside(target, ".partial.mp4"));
+  cv::VideoWriter writer(tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, crop.size());
+  if (!writer.isOpened()) {
+    std::remove(tmp.c_str());
+    return Status::IoError("cannot write " + target);
+  }
+  DecodedFrame frame;
+  int64_t written = 0;
+  while (source->Read(&frame) && frame.index <= s.end_frame) {
+    if (frame.index < s.start_frame) continue;
+    writer.write(frame.bgr(crop));
+    ++written;
+  }
+  writer.release();
+  if (written == 0) {
+    std::remove(tmp.c_str());
+    return Status::IoError("no frames of the segment could be decoded from " + s.video_path);
+  }
+  const int64_t readable = DecodableFrames(tmp);
+  if (readable != written) {
+    std::remove(tmp.c_str());
+    return Status::IoError("writing " + target + " failed (disk full?): " + std::to_string(readable) + " of " +
+                           std::to_string(written) + " frames read back");
+  }
+  VIDX_RETURN_IF_ERROR(ReplaceWithTemp(tmp, target));
+  return written;
+}
 
 int RunClip(const ClipOptions& o, CliContext& ctx) {
   if (o.margin < 0 || o.margin > 5) return ReportError(ctx, Status::InvalidArgument("--margin must be in [0, 5]"));
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto target = CheckOutputForIndex(o.output, o.db_path, o.force);
+  if (!target.ok()) return ReportError(ctx, target.status());
+  if (target->in_place) {
+    return ReportError(ctx, Status::InvalidArgument("will not write " + o.output + ": a clip is written to a regular file"));
+  }
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto segment = (*db)->GetSegment(o.segment_id);
   if (!segment.ok()) return ReportError(ctx, segment.status());
@@ -65,24 +114,10 @@ int RunClip(const ClipOptions& o, CliContext& ctx) {
   }
   if (crop.width < 2 || crop.height < 2) return ReportError(ctx, Status::InvalidArgument("the crop is empty"));
 
-  const std::string tmp = o.output + ".partial.mp4";
-  cv::VideoWriter writer(tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), info.fps, crop.size());
-  if (!writer.isOpened()) return ReportError(ctx, Status::IoError("cannot write " + o.output));
-  DecodedFrame frame;
-  int64_t written = 0;
-  while ((*source)->Read(&frame) && frame.index <= s.end_frame) {
-    if (frame.index < s.start_frame) continue;
-    writer.write(frame.bgr(crop));
-    ++written;
-  }
-  writer.release();
-  if (written == 0 || std::rename(tmp.c_str(), o.output.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return ReportError(ctx, Status::IoError(written == 0 ? "no frames of the segment could be decoded from " + s.video_path
-                                                         : "cannot write " + o.output));
-  }
+  auto written = WriteClip(source->get(), s, crop, info.fps, target->path);
+  if (!written.ok()) return ReportError(ctx, written.status());
   ctx.out << "Wrote " << o.output << ": segment " << s.id << " (" << s.label << ", person " << s.track_local_id
-          << ", " << FormatHms(s.start_ms) << "-" << FormatHms(s.end_ms) << "), " << written << " frames, "
+          << ", " << FormatHms(s.start_ms) << "-" << FormatHms(s.end_ms) << "), " << *written << " frames, "
           << crop.width << "x" << crop.height << "\n";
   return kExitOk;
 }
@@ -95,8 +130,11 @@ CommandFn RegisterClipCommand(CLI::App& app, CliContext& ctx) {
   sub->footer("Example:\n  vidx clip 42 -o run-42.mp4 --crop");
   sub->add_option("segment", o->segment_id, "segment id (from `vidx search`)")->required();
   sub->add_option("-o,--output", o->output, "video file to write (.mp4)")->required();
+  AddForceFlag(sub, &o->force);
   sub->add_flag("--crop", o->crop, "crop to the person, with a margin");
-  sub->add_option("--margin", o->margin, "crop margin, as a share of the person's height")->capture_default_str();
+  sub->add_option("--margin", o->margin, "crop margin, as a share of the person's height")
+      ->capture_default_str()
+      ->check(FiniteNumber());
   AddDbOption(sub, &o->db_path);
   return [o, &ctx]() { return RunClip(*o, ctx); };
 }

@@ -9,6 +9,7 @@
 #include "cli/cli.h"
 #include "cli/output.h"
 #include "cli/track_query.h"
+#include "core/limits.h"
 
 namespace vidx {
 namespace {
@@ -32,7 +33,7 @@ int RunCount(const CountOptions& o, CliContext& ctx) {
   if (!(o.bucket_s > 0)) return ReportError(ctx, Status::InvalidArgument("--bucket must be > 0 seconds"));
   Status valid = ValidateTrackQuery(o.query);
   if (!valid.ok()) return ReportError(ctx, valid);
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   TrackQueryOptions query = o.query;
   if (query.kind.empty()) query.kind = kTrackKindPedestrian;
@@ -46,16 +47,29 @@ int RunCount(const CountOptions& o, CliContext& ctx) {
   const double bucket_ms = o.bucket_s * 1000;
   std::map<std::string, std::vector<Bucket>> per_video;
   std::map<std::string, int64_t> totals;
+  std::vector<const VideoRecord*> counted;
+  double num_buckets = 0;  // Counted before any is made: a tiny bucket would fill memory.
   for (const VideoRecord& v : *videos) {
     if (!filter->video_ids.empty() &&
         std::find(filter->video_ids.begin(), filter->video_ids.end(), v.id) == filter->video_ids.end()) {
       continue;
     }
     if (v.status == kVideoFailed) continue;
-    const int n = std::max(1, static_cast<int>(std::ceil(v.info.duration_ms / bucket_ms)));
-    auto& buckets = per_video[v.info.path];
-    for (int i = 0; i < n; ++i) buckets.push_back({i * bucket_ms, std::min((i + 1) * bucket_ms, v.info.duration_ms), 0, 0});
-    totals[v.info.path] = 0;
+    counted.push_back(&v);
+    num_buckets += std::max(1.0, std::ceil(std::max(0.0, v.info.duration_ms) / bucket_ms));
+  }
+  if (!(num_buckets <= static_cast<double>(kMaxCountBuckets))) {
+    return ReportError(ctx, Status::InvalidArgument("--bucket " + FormatFixed(o.bucket_s, 6) + " s makes " +
+                                                    FormatFixed(num_buckets, 0) + " buckets, more than " +
+                                                    std::to_string(kMaxCountBuckets) + "; choose a longer bucket"));
+  }
+  for (const VideoRecord* v : counted) {
+    const int64_t n = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(std::max(0.0, v->info.duration_ms) / bucket_ms)));
+    auto& buckets = per_video[v->info.path];
+    for (int64_t i = 0; i < n; ++i) {
+      buckets.push_back({i * bucket_ms, std::min((i + 1) * bucket_ms, v->info.duration_ms), 0, 0});
+    }
+    totals[v->info.path] = 0;
   }
   for (const TrackRecord& t : *tracks) {
     auto it = per_video.find(t.video_path);
@@ -116,7 +130,7 @@ CommandFn RegisterCountCommand(CLI::App& app, CliContext& ctx) {
               "Example:\n  vidx count --video vtest.avi --bucket 10 --min-duration 2");
   AddDbOption(sub, &o->db_path);
   AddTrackQueryOptions(sub, &o->query);
-  sub->add_option("--bucket", o->bucket_s, "bucket length, seconds")->capture_default_str();
+  sub->add_option("--bucket", o->bucket_s, "bucket length, seconds")->capture_default_str()->check(FiniteNumber());
   sub->add_flag("--json", o->json, "print JSON");
   sub->add_flag("--csv", o->csv, "print CSV");
   return [o, &ctx]() { return RunCount(*o, ctx); };

@@ -28,8 +28,8 @@ struct EvalTracksOptions {
   bool json = false;
 };
 
-StatusOr<std::vector<MotBox>> HypothesisFromIndex(const EvalTracksOptions& o, int64_t* num_frames) {
-  VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly));
+StatusOr<std::vector<MotBox>> HypothesisFromIndex(const EvalTracksOptions& o, CliContext& ctx, int64_t* num_frames) {
+  VIDX_ASSIGN_OR_RETURN(auto db, OpenQueryIndex(o.db_path, ctx));
   std::vector<int64_t> ids;
   if (o.video.empty()) {
     VIDX_ASSIGN_OR_RETURN(auto videos, db->ListVideos());
@@ -60,7 +60,7 @@ int RunEvalTracks(EvalTracksOptions o, CliContext& ctx) {
   auto gt = ReadMotFile(o.gt_path);
   if (!gt.ok()) return ReportError(ctx, gt.status());
   int64_t num_frames = 0;
-  StatusOr<std::vector<MotBox>> hyp = o.hyp_path.empty() ? HypothesisFromIndex(o, &num_frames) : ReadMotFile(o.hyp_path);
+  StatusOr<std::vector<MotBox>> hyp = o.hyp_path.empty() ? HypothesisFromIndex(o, ctx, &num_frames) : ReadMotFile(o.hyp_path);
   if (!hyp.ok()) return ReportError(ctx, hyp.status());
   if (o.mot.num_frames == 0) o.mot.num_frames = num_frames;
   const MotMetrics m = EvaluateMot(*gt, *hyp, o.mot);
@@ -160,7 +160,7 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
     if (!boxes.ok()) return ReportError(ctx, boxes.status());
     gt_boxes = std::move(boxes).value();
   }
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   std::vector<int64_t> ids;
   if (!o.video.empty()) {

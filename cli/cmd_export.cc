@@ -23,6 +23,7 @@ struct ExportTracksOptions {
   TrackQueryOptions query;
   std::string format = "csv";
   std::string output;  // Empty or "-": standard output.
+  bool force = false;  // Replace an existing output file.
 };
 
 std::string Num(double v, int decimals) { return FormatFixed(v, decimals); }
@@ -88,10 +89,13 @@ Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out
   return Status::Ok();
 }
 
-// Writes to standard output for "" or "-", else to the file, atomically.
-Status WriteOutput(const std::string& path, CliContext& ctx, const std::function<Status(std::ostream&)>& write) {
-  if (path.empty() || path == "-") return write(ctx.out);
-  VIDX_RETURN_IF_ERROR(WriteFileAtomically(path, write));
+bool ToStdout(const std::string& path) { return path.empty() || path == "-"; }
+
+// Writes to standard output for "" or "-", else to the checked file, atomically.
+Status WriteOutput(const std::string& path, const OutputTarget& target, CliContext& ctx,
+                   const std::function<Status(std::ostream&)>& write) {
+  if (ToStdout(path)) return write(ctx.out);
+  VIDX_RETURN_IF_ERROR(WriteFileAtomically(target, write));
   ctx.err << "wrote " << path << "\n";
   return Status::Ok();
 }
@@ -103,6 +107,7 @@ struct ExportSegmentsOptions {
   std::string label;
   double min_score = 0;
   std::string output;  // File, or a folder for one subtitle file per video.
+  bool force = false;  // Replace existing output files.
 };
 
 // "00:01:02.345" (WebVTT) or "00:01:02,345" (SRT).
@@ -126,7 +131,7 @@ void WriteSubtitles(const std::vector<SegmentRecord>& segments, bool srt, std::o
 }
 
 int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   SegmentFilter f;
   f.label = o.label;
@@ -142,7 +147,13 @@ int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
   if (!found.ok()) return ReportError(ctx, found.status());
 
   if (o.format == "csv" || o.format == "json") {
-    Status s = WriteOutput(o.output, ctx, [&](std::ostream& out) {
+    OutputTarget target;
+    if (!ToStdout(o.output)) {
+      auto checked = CheckOutputForIndex(o.output, o.db_path, o.force);
+      if (!checked.ok()) return ReportError(ctx, checked.status());
+      target = *checked;
+    }
+    Status s = WriteOutput(o.output, target, ctx, [&](std::ostream& out) {
       if (o.format == "csv") {
         WriteCsvRow(out, {"segment", "video", "track", "label", "start_frame", "end_frame", "start_ms", "end_ms",
                           "score", "margin", "model_id"});
@@ -182,11 +193,24 @@ int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
     ctx.err << "No segments match; writing an empty subtitle file.\n";
     by_video[""];
   }
-  for (const auto& [video, segments] : by_video) {
+  // Every file is checked before any is written.
+  std::vector<std::pair<std::string, OutputTarget>> targets;
+  for (const auto& entry : by_video) {
     const std::string path =
-        to_folder ? (fs::path(o.output) / (fs::path(video).stem().string() + (srt ? ".srt" : ".vtt"))).string()
+        to_folder ? (fs::path(o.output) / (fs::path(entry.first).stem().string() + (srt ? ".srt" : ".vtt"))).string()
                   : o.output;
-    Status s = WriteOutput(path, ctx, [&](std::ostream& out) {
+    OutputTarget target;
+    if (!ToStdout(path)) {
+      auto checked = CheckOutputForIndex(path, o.db_path, o.force);
+      if (!checked.ok()) return ReportError(ctx, checked.status());
+      target = *checked;
+    }
+    targets.emplace_back(path, target);
+  }
+  size_t next = 0;
+  for (const auto& [video, segments] : by_video) {
+    const auto& [path, target] = targets[next++];
+    Status s = WriteOutput(path, target, ctx, [&](std::ostream& out) {
       WriteSubtitles(segments, srt, out);
       return Status::Ok();
     });
@@ -198,9 +222,15 @@ int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
 int RunExportTracks(const ExportTracksOptions& o, CliContext& ctx) {
   Status valid = ValidateTrackQuery(o.query);
   if (!valid.ok()) return ReportError(ctx, valid);
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  OutputTarget target;
+  if (!ToStdout(o.output)) {
+    auto checked = CheckOutputForIndex(o.output, o.db_path, o.force);
+    if (!checked.ok()) return ReportError(ctx, checked.status());
+    target = *checked;
+  }
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
-  Status s = WriteOutput(o.output, ctx, [&](std::ostream& out) { return ExportTracks(db->get(), o, out); });
+  Status s = WriteOutput(o.output, target, ctx, [&](std::ostream& out) { return ExportTracks(db->get(), o, out); });
   return s.ok() ? kExitOk : ReportError(ctx, s);
 }
 
@@ -220,6 +250,7 @@ CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx) {
       ->check(CLI::IsMember({"csv", "mot", "json"}))
       ->capture_default_str();
   tracks->add_option("-o,--output", o->output, "write to this file instead of standard output");
+  AddForceFlag(tracks, &o->force);
   auto so = std::make_shared<ExportSegmentsOptions>();
   CLI::App* segments = sub->add_subcommand("segments", "Export action segments as CSV, JSON, WebVTT or SRT");
   segments->footer(
@@ -232,8 +263,11 @@ CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx) {
       ->capture_default_str();
   segments->add_option("--video", so->video, "only this video: its id, path or file name");
   segments->add_option("--label", so->label, "only this label");
-  segments->add_option("--min-score", so->min_score, "only segments scoring at least this")->check(CLI::Range(0.0, 1.0));
+  segments->add_option("--min-score", so->min_score, "only segments scoring at least this")
+      ->check(FiniteNumber())
+      ->check(CLI::Range(0.0, 1.0));
   segments->add_option("-o,--output", so->output, "file (or, for vtt/srt, an existing folder); default stdout");
+  AddForceFlag(segments, &so->force);
   return [o, so, tracks, segments, &ctx]() {
     if (tracks->parsed()) return RunExportTracks(*o, ctx);
     if (segments->parsed()) return RunExportSegments(*so, ctx);

@@ -1,6 +1,7 @@
 // vidx index PATH... : track every video into the index.
 #include <atomic>
 #include <memory>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -8,6 +9,7 @@
 #include "cli/model_spec.h"
 #include "cli/output.h"
 #include "cli/progress.h"
+#include "core/files.h"
 #include "core/options.h"
 #include "indexer/indexer.h"
 
@@ -33,6 +35,11 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   }
   Status valid = o.index.Validate();
   if (!valid.ok()) return ReportError(ctx, valid);
+  for (const auto& [path, what] : {std::pair{o.setup.camera_path, "camera file"}, std::pair{o.setup.scene_path, "scene file"}}) {
+    if (path.empty()) continue;
+    auto text = ReadTextFile(path, what);  // Its size bounded before the indexer reads it.
+    if (!text.ok()) return ReportError(ctx, text.status());
+  }
   auto db = IndexDb::Open(o.db_path);
   if (!db.ok()) return ReportError(ctx, db.status());
   IndexSetupFiles setup = o.setup;
@@ -127,13 +134,13 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
       "find them with `vidx search LABEL`, re-run them with another model with `vidx rescore`.");
   sub->add_option("paths", o->paths, "video files, folders (recursive) or glob patterns");
   sub->add_option("--manifest", o->manifests, "a file listing one video path a line (repeatable)")
-      ->check(CLI::ExistingFile);
+      ->check(ReadableFile());
   AddDbOption(sub, &o->db_path);
   sub->add_option("--camera", o->setup.camera_path,
                   "Tsai camera calibration XML (as PETS 2009's); gives ground positions in metres")
-      ->check(CLI::ExistingFile);
+      ->check(ReadableFile());
   sub->add_option("--scene", o->setup.scene_path, "scene knowledge JSON: entry zones and ignore masks (§3.4)")
-      ->check(CLI::ExistingFile);
+      ->check(ReadableFile());
   sub->add_option("-j,--jobs", o->index.jobs, "videos decoded and tracked at once")->capture_default_str();
   sub->add_flag("--reindex", o->index.reindex, "index again videos that are already indexed and unchanged");
   sub->add_flag("--json", o->json, "print the report as JSON");

@@ -1,6 +1,7 @@
 // vidx plot tracks : a picture of where people walked — every track's foot
 // path drawn over the video's empty background (median of sampled frames).
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 
 #include <opencv2/imgcodecs.hpp>
@@ -20,6 +21,7 @@ struct PlotOptions {
   std::string db_path = "vidx.db";
   TrackQueryOptions query;
   std::string output = "tracks.png";
+  bool force = false;  // Replace an existing picture.
   int background_frames = 25;  // Frames sampled for the median background.
 };
 
@@ -55,7 +57,13 @@ cv::Scalar TrackColor(int64_t id) {
 int RunPlot(const PlotOptions& o, CliContext& ctx) {
   Status valid = ValidateTrackQuery(o.query);
   if (!valid.ok()) return ReportError(ctx, valid);
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  const std::string extension = std::filesystem::path(o.output).extension().string();
+  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg") {
+    return ReportError(ctx, Status::InvalidArgument("cannot write " + o.output + ": use a .png or .jpg name"));
+  }
+  auto target = CheckOutputForIndex(o.output, o.db_path, o.force);
+  if (!target.ok()) return ReportError(ctx, target.status());
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto filter = BuildTrackFilter(db->get(), o.query);
   if (!filter.ok()) return ReportError(ctx, filter.status());
@@ -100,11 +108,13 @@ int RunPlot(const PlotOptions& o, CliContext& ctx) {
                               " tracks (dot = first position, box = last)";
   cv::putText(canvas, caption, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(canvas, caption, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-  try {
-    if (!cv::imwrite(o.output, canvas)) return ReportError(ctx, Status::IoError("cannot write " + o.output));
-  } catch (const cv::Exception& e) {
-    return ReportError(ctx, Status::InvalidArgument("cannot write " + o.output + ": use a .png or .jpg name"));
-  }
+  std::vector<uchar> encoded;
+  if (!cv::imencode(extension, canvas, encoded)) return ReportError(ctx, Status::Internal("cannot encode the picture"));
+  Status written = WriteFileAtomically(*target, [&encoded](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(encoded.size()));
+    return Status::Ok();
+  });
+  if (!written.ok()) return ReportError(ctx, written);
   ctx.err << "wrote " << o.output << " (" << tracks->size() << " tracks)\n";
   return kExitOk;
 }
@@ -118,6 +128,7 @@ CommandFn RegisterPlotCommand(CLI::App& app, CliContext& ctx) {
   AddDbOption(sub, &o->db_path);
   AddTrackQueryOptions(sub, &o->query);
   sub->add_option("-o,--output", o->output, "picture to write (.png or .jpg)")->capture_default_str();
+  AddForceFlag(sub, &o->force);
   return [o, &ctx]() { return RunPlot(*o, ctx); };
 }
 

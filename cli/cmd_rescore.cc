@@ -197,7 +197,7 @@ int RunReview(const ReviewOptions& o, CliContext& ctx) {
   if (o.max_score < 0 || o.max_score > 1) {
     return ReportError(ctx, Status::InvalidArgument("--max-score must be in [0, 1]"));
   }
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   std::vector<int64_t> video_ids;
   if (!o.video.empty()) {
@@ -257,7 +257,7 @@ struct ModelsOptions {
 };
 
 int RunModels(const ModelsOptions& o, CliContext& ctx) {
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto models = (*db)->ListModels();
   if (!models.ok()) return ReportError(ctx, models.status());
@@ -316,7 +316,9 @@ CommandFn RegisterReviewCommand(CLI::App& app, CliContext& ctx) {
               "Examples:\n  vidx review\n  vidx review --video vtest.avi --max-score 0.3 --csv > queue.csv");
   AddDbOption(sub, &o->db_path);
   sub->add_option("--video", o->video, "only this video (id, path or file name)");
-  sub->add_option("--max-score", o->max_score, "labelled segments below this score are listed")->capture_default_str();
+  sub->add_option("--max-score", o->max_score, "labelled segments below this score are listed")
+      ->capture_default_str()
+      ->check(FiniteNumber());
   sub->add_option("-n,--limit", o->limit, "at most this many")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--json", o->json, "JSON for scripts");
   sub->add_flag("--csv", o->csv, "CSV for scripts");

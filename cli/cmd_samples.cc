@@ -10,6 +10,7 @@
 
 #include "cli/cli.h"
 #include "cli/output.h"
+#include "core/limits.h"
 #include "db/index_db.h"
 #include "indexer/video_source.h"
 
@@ -71,9 +72,9 @@ StatusOr<SampleRecord> SampleFromClip(const SamplesAddOptions& o) {
   }
   if (r.start_ms && r.end_ms && *r.end_ms <= *r.start_ms) return Status::InvalidArgument("--to must be after --from");
   if (!o.box.empty()) {
-    if (o.box.size() != 4 || o.box[2] <= 0 || o.box[3] <= 0) {
-      return Status::InvalidArgument("--box needs x,y,w,h with w, h > 0 (image px)");
-    }
+    if (o.box.size() != 4) return Status::InvalidArgument("--box needs x,y,w,h (image px)");
+    const VideoInfo info = (*source)->info();
+    VIDX_RETURN_IF_ERROR(CheckBoxInFrame({o.box[0], o.box[1], o.box[2], o.box[3]}, info.width, info.height, "--box"));
     // One box for every frame: frame -1 stands for "all frames".
     r.boxes_json = nlohmann::json::array({{-1, o.box[0], o.box[1], o.box[2], o.box[3]}}).dump();
   }
@@ -83,6 +84,14 @@ StatusOr<SampleRecord> SampleFromClip(const SamplesAddOptions& o) {
 int RunSamplesAdd(const SamplesAddOptions& o, CliContext& ctx) {
   if ((o.segment_id > 0) == !o.clip.empty()) {
     return ReportError(ctx, Status::InvalidArgument("give either --segment ID or --clip FILE"));
+  }
+  if (!o.label.empty() || !o.clip.empty()) {
+    Status label = CheckLabel(o.label, "--label");
+    if (!label.ok()) return ReportError(ctx, label);
+  }
+  if (!o.performer.empty()) {
+    Status performer = CheckLabel(o.performer, "--performer");
+    if (!performer.ok()) return ReportError(ctx, performer);
   }
   auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadWrite);
   if (!db.ok()) return ReportError(ctx, db.status());
@@ -108,7 +117,7 @@ struct SamplesListOptions {
 };
 
 int RunSamplesList(const SamplesListOptions& o, CliContext& ctx) {
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto samples = (*db)->ListSamples(o.label);
   if (!samples.ok()) return ReportError(ctx, samples.status());
@@ -175,7 +184,7 @@ CommandFn RegisterSamplesCommand(CLI::App& app, CliContext& ctx) {
             "  vidx samples add --clip jog.mp4 --label run --performer ana --from 0:02 --to 0:05");
   AddDbOption(a, &add->db_path);
   a->add_option("--segment", add->segment_id, "a segment id from `vidx search`");
-  a->add_option("--clip", add->clip, "a video file holding one person")->check(CLI::ExistingFile);
+  a->add_option("--clip", add->clip, "a video file holding one person")->check(ReadableFile());
   a->add_option("--label", add->label, "the action (for a segment: a correction of its label)");
   a->add_option("--performer", add->performer, "who performs it (the leave-one-out group)");
   a->add_option("--from", add->from, "start within the clip (s, MM:SS or HH:MM:SS.mmm)");

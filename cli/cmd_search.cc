@@ -1,5 +1,6 @@
 // vidx search LABEL : every segment where someone does LABEL, best first.
 // vidx labels       : the labels in the index with counts and total time.
+#include <limits>
 #include <memory>
 #include <set>
 
@@ -66,7 +67,7 @@ int RunSearch(const SearchOptions& o, CliContext& ctx) {
   }
   if (o.json && o.csv) return ReportError(ctx, Status::InvalidArgument("choose one of --json and --csv"));
 
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto known = KnownLabels(db->get());
   if (!known.ok()) return ReportError(ctx, known.status());
@@ -128,7 +129,7 @@ struct LabelsOptions {
 };
 
 int RunLabels(const LabelsOptions& o, CliContext& ctx) {
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto labels = (*db)->ListLabels();
   if (!labels.ok()) return ReportError(ctx, labels.status());
@@ -162,12 +163,18 @@ CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("label", o->label, "the action, e.g. walk or run (see `vidx labels`)")->required();
   AddDbOption(sub, &o->db_path);
   sub->add_option("--video", o->video, "only this video: its id, path or file name");
-  sub->add_option("--min-score", o->min_score, "only segments scoring at least this, 0..1")->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--min-score", o->min_score, "only segments scoring at least this, 0..1")
+      ->check(FiniteNumber())
+      ->check(CLI::Range(0.0, 1.0));
   sub->add_option("--min-duration", o->min_duration_s, "only segments at least this long, seconds")
+      ->check(FiniteNumber())
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--from", o->from, "only segments at or after this time (s, MM:SS or HH:MM:SS.mmm)");
-  sub->add_option("--to", o->to, "only segments at or before this time");
-  sub->add_option("--limit", o->limit, "at most this many segments (-1: all)")->capture_default_str();
+  sub->add_option("--from", o->from, "only segments at or after this time (s, MM:SS or HH:MM:SS.mmm)")
+      ->check(TimeValue());
+  sub->add_option("--to", o->to, "only segments at or before this time")->check(TimeValue());
+  sub->add_option("--limit", o->limit, "at most this many segments (-1: all)")
+      ->capture_default_str()
+      ->check(CLI::Range(int64_t{-1}, std::numeric_limits<int64_t>::max()));
   sub->add_flag("--json", o->json, "print JSON");
   sub->add_flag("--csv", o->csv, "print CSV");
   return [o, &ctx]() { return RunSearch(*o, ctx); };

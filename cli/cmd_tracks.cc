@@ -39,7 +39,7 @@ nlohmann::json TrackJson(const TrackRecord& t) {
 int RunTracksCommand(const TracksCommandOptions& o, CliContext& ctx) {
   Status valid = ValidateTrackQuery(o.query);
   if (!valid.ok()) return ReportError(ctx, valid);
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto filter = BuildTrackFilter(db->get(), o.query);
   if (!filter.ok()) return ReportError(ctx, filter.status());

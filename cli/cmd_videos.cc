@@ -21,7 +21,7 @@ int RunVideosCommand(const VideosCommandOptions& o, CliContext& ctx) {
     ctx.err << "vidx: --status must be indexed, partial or failed, got '" << o.status << "'\n";
     return kExitUsage;
   }
-  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadOnly);
+  auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto videos = (*db)->ListVideos();
   if (!videos.ok()) return ReportError(ctx, videos.status());

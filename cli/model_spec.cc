@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/files.h"
+#include "core/json.h"
 #include "core/version.h"
 #include "indexer/options_json.h"
 #include "recognizer/action_model.h"
@@ -24,12 +26,11 @@ std::string SelfDirectory() {
   return ec ? std::string() : exe.parent_path().string();
 }
 
+// Model files hold eigenvectors and reference manifolds: tens of MB.
+constexpr int64_t kMaxModelFileBytes = int64_t{1} << 30;
+
 StatusOr<std::string> ReadModelFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::NotFound("cannot read model file " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return ReadTextFile(path, "model file", kMaxModelFileBytes);
 }
 
 bool AllDigits(const std::string& s) {
@@ -61,9 +62,9 @@ StatusOr<ActionModelSetup> SetupFromFile(IndexDb* db, const std::string& path, c
   fs::path sidecar = fs::path(path);
   sidecar.replace_extension(".provenance.json");
   if (fs::exists(sidecar)) {
-    std::ifstream in(sidecar);
-    nlohmann::json made = nlohmann::json::parse(in, nullptr, false);
-    if (!made.is_discarded()) provenance["made"] = made;
+    auto text = ReadTextFile(sidecar.string(), "provenance file");
+    auto made = text.ok() ? ParseJsonText(*text, sidecar.string()) : StatusOr<nlohmann::json>(text.status());
+    if (made.ok()) provenance["made"] = *made;
   }
   record.provenance_json = provenance.dump();
   record.data = bytes;

@@ -1,10 +1,17 @@
 #include "cli/output.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
+
+#include "core/files.h"
 
 namespace vidx {
 
@@ -30,23 +37,121 @@ void Table::Print(std::ostream& out) const {
   for (const auto& row : rows_) print(row);
 }
 
-Status WriteFileAtomically(const std::string& path, const std::function<Status(std::ostream&)>& write) {
-  const std::string tmp = path + ".partial";
-  {
-    std::ofstream file(tmp, std::ios::binary);
-    if (!file) return Status::IoError("cannot write " + path);
-    Status s = write(file);
-    file.close();
-    if (!s.ok() || !file) {
-      std::remove(tmp.c_str());
-      return s.ok() ? Status::IoError("writing " + path + " failed (disk full?)") : s;
+namespace {
+
+bool SameFile(const struct stat& a, const std::string& path) {
+  struct stat b {};
+  return stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+// Why `st` (the target, links followed) may not be written, or "".
+std::string ProtectedReason(const struct stat& st, const OutputPolicy& policy) {
+  if (!policy.index_path.empty()) {
+    for (const char* side : {"", "-wal", "-shm", "-journal"}) {
+      if (SameFile(st, policy.index_path + side)) return "it is the index in use (" + policy.index_path + side + ")";
     }
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  for (const std::string& video : policy.source_videos) {
+    if (SameFile(st, video)) return "it is a source video of the index (" + video + ")";
+  }
+  return "";
+}
+
+}  // namespace
+
+StatusOr<OutputTarget> CheckOutputPath(const std::string& path, const OutputPolicy& policy) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return Status::InvalidArgument("the output file name is empty");
+  const std::string refuse = "will not write " + path + ": ";
+  struct stat link {};
+  if (lstat(path.c_str(), &link) != 0) {
+    if (errno != ENOENT) return Status::IoError("cannot write " + path + ": " + ErrnoText(errno));
+    std::error_code ec;
+    const fs::path parent = fs::absolute(path, ec).parent_path();
+    if (!fs::is_directory(parent, ec)) {
+      return Status::NotFound("cannot write " + path + ": folder " + parent.string() + " does not exist");
+    }
+    return OutputTarget{path, false};
+  }
+  struct stat st = link;
+  std::string resolved = path;
+  if (S_ISLNK(link.st_mode)) {
+    std::error_code ec;
+    const fs::path target = fs::read_symlink(path, ec);
+    if (!policy.force) {
+      return Status::InvalidArgument(refuse + "it is a symbolic link" + (ec ? "" : " to " + target.string()) +
+                                     "; pass --force to write to its target");
+    }
+    if (stat(path.c_str(), &st) != 0) {
+      if (errno == ELOOP) return Status::InvalidArgument(refuse + "it is a loop of symbolic links");
+      // A dangling link: the file it names is created.
+      const fs::path to = target.is_absolute() ? target : fs::path(path).parent_path() / target;
+      return CheckOutputPath(to.lexically_normal().string(), policy);
+    }
+    resolved = fs::canonical(path, ec).string();
+    if (ec) return Status::IoError("cannot resolve the symbolic link " + path + ": " + ec.message());
+  }
+  if (S_ISDIR(st.st_mode)) return Status::InvalidArgument(refuse + "it is a directory; give a file name");
+  const std::string reason = ProtectedReason(st, policy);
+  if (!reason.empty()) return Status::InvalidArgument(refuse + reason + "; choose another name");
+  if (!S_ISREG(st.st_mode)) {
+    if (!policy.force) {
+      return Status::InvalidArgument(refuse + "it is a device or FIFO, not a regular file; pass --force to "
+                                              "write to it");
+    }
+    return OutputTarget{resolved, true};
+  }
+  if (!policy.force) return Status::InvalidArgument(refuse + "the file exists; pass --force to replace it");
+  return OutputTarget{resolved, false};
+}
+
+StatusOr<std::string> CreateTempBeside(const std::string& path, const std::string& suffix) {
+  std::string pattern = path + ".XXXXXX" + suffix;
+  const int fd = mkstemps(pattern.data(), static_cast<int>(suffix.size()));
+  if (fd < 0) return Status::IoError("cannot write " + path + ": " + ErrnoText(errno));
+  struct stat existing {};
+  mode_t mode = 0;
+  if (stat(path.c_str(), &existing) == 0) {
+    mode = existing.st_mode & 07777;
+  } else {
+    const mode_t mask = umask(0);
+    umask(mask);
+    mode = 0666 & ~mask;
+  }
+  fchmod(fd, mode);
+  close(fd);
+  return pattern;
+}
+
+Status ReplaceWithTemp(const std::string& tmp, const std::string& target) {
+  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+    const int error = errno;
     std::remove(tmp.c_str());
-    return Status::IoError("cannot write " + path);
+    return Status::IoError("cannot write " + target + ": " + ErrnoText(error));
   }
   return Status::Ok();
+}
+
+Status WriteFileAtomically(const OutputTarget& target, const std::function<Status(std::ostream&)>& write) {
+  const std::string& path = target.path;
+  std::string tmp = path;
+  if (!target.in_place) {
+    VIDX_ASSIGN_OR_RETURN(tmp, CreateTempBeside(path, ".partial"));
+  }
+  std::ofstream file(tmp, std::ios::binary | (target.in_place ? std::ios::out : std::ios::trunc | std::ios::out));
+  if (!file) {
+    if (!target.in_place) std::remove(tmp.c_str());
+    return Status::IoError("cannot write " + path);
+  }
+  Status s = write(file);
+  file.flush();
+  const bool written = static_cast<bool>(file);
+  file.close();
+  if (!s.ok() || !written || !file) {
+    if (!target.in_place) std::remove(tmp.c_str());
+    return s.ok() ? Status::IoError("writing " + path + " failed (disk full?)") : s;
+  }
+  return target.in_place ? Status::Ok() : ReplaceWithTemp(tmp, path);
 }
 
 void WriteCsvRow(std::ostream& out, const std::vector<std::string>& cells) {

@@ -30,9 +30,40 @@ class Table {
   std::vector<std::vector<std::string>> rows_;
 };
 
-// Writes a file through `<path>.partial` and a rename, so that an existing
-// file is never left half-written and a failed write leaves nothing behind.
-Status WriteFileAtomically(const std::string& path, const std::function<Status(std::ostream&)>& write);
+// What `-o PATH` may write over.
+struct OutputPolicy {
+  // --force: replace an existing regular file, write to a symbolic link's
+  // target (the link stays), write to a device or FIFO in place.
+  bool force = false;
+  // Never written, even with --force: the index in use (with its -wal, -shm
+  // and -journal files) and the source videos it lists.
+  std::string index_path;
+  std::vector<std::string> source_videos;
+};
+
+// Where an output goes once checked.
+struct OutputTarget {
+  std::string path;       // The file to replace (a symbolic link resolved).
+  bool in_place = false;  // A device or FIFO (with --force): written directly, no rename.
+};
+
+// Checks `path` before any work is done. InvalidArgument naming the reason
+// for a directory, a protected file, and (without --force) an existing file,
+// a symbolic link or a device; NotFound if its folder does not exist.
+StatusOr<OutputTarget> CheckOutputPath(const std::string& path, const OutputPolicy& policy);
+
+// A new empty file beside `path` (same folder, a unique name ending in
+// `suffix`), created exclusively so that nothing already there is followed or
+// truncated. Its permissions are those the target will have.
+StatusOr<std::string> CreateTempBeside(const std::string& path, const std::string& suffix);
+
+// Renames `tmp` over `target`; removes `tmp` on failure.
+Status ReplaceWithTemp(const std::string& tmp, const std::string& target);
+
+// Writes the target through a temporary file beside it and a rename, so that
+// an existing file is never left half-written and a failed write (including
+// the final flush and close) leaves nothing behind; in place for a device.
+Status WriteFileAtomically(const OutputTarget& target, const std::function<Status(std::ostream&)>& write);
 
 // Writes one CSV record (RFC 4180 quoting) and a line end.
 void WriteCsvRow(std::ostream& out, const std::vector<std::string>& cells);

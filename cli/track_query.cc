@@ -7,11 +7,14 @@ namespace vidx {
 void AddTrackQueryOptions(CLI::App* sub, TrackQueryOptions* o) {
   sub->add_option("--video", o->video, "only this video: its id, path or file name");
   sub->add_option("--min-duration", o->min_duration_s, "only tracks lasting at least this long, seconds")
+      ->check(FiniteNumber())
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--from", o->from, "only tracks present at or after this time (s, MM:SS or HH:MM:SS.mmm)");
-  sub->add_option("--to", o->to, "only tracks present at or before this time");
-  sub->add_option("--kind", o->kind, "only tracks of this kind: blob, pedestrian, vehicle");
-  sub->add_option("--limit", o->limit, "at most this many tracks");
+  sub->add_option("--from", o->from, "only tracks present at or after this time (s, MM:SS or HH:MM:SS.mmm)")
+      ->check(TimeValue());
+  sub->add_option("--to", o->to, "only tracks present at or before this time")->check(TimeValue());
+  sub->add_option("--kind", o->kind, "only tracks of this kind: blob, pedestrian, vehicle")
+      ->check(CLI::IsMember({kTrackKindBlob, kTrackKindPedestrian, kTrackKindVehicle}));
+  sub->add_option("--limit", o->limit, "at most this many tracks")->check(CLI::Range(int64_t{0}, int64_t{1000000000000}));
 }
 
 Status ValidateTrackQuery(const TrackQueryOptions& o) {
