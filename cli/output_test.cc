@@ -1,5 +1,9 @@
 #include "cli/output.h"
 
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -39,6 +43,40 @@ TEST(OutputTest, TableAlignsColumns) {
   std::ostringstream out;
   t.Print(out);
   EXPECT_EQ(out.str(), "A   NUM  LAST\nxx    5  end\ny   123  e\n");
+}
+
+TEST(OutputTest, AFailedFinalFlushIsAnError) {
+  // /dev/full accepts the open and fails every write with ENOSPC; the text
+  // is small enough to sit in the stream's buffer until the final flush.
+  OutputTarget full{"/dev/full", true};
+  Status s = WriteFileAtomically(full, [](std::ostream& out) {
+    out << "a few bytes";
+    return Status::Ok();
+  });
+  EXPECT_EQ(s.code(), Status::Code::kIoError) << s.message();
+}
+
+TEST(OutputTest, TheTemporaryFileIsCreatedExclusively) {
+  const std::string dir = ::testing::TempDir();
+  const std::string path = dir + "/vidx_output_test_target.txt";
+  // A planted "<path>.partial" symbolic link is neither followed nor truncated.
+  const std::string victim = dir + "/vidx_output_test_victim.txt";
+  { std::ofstream(victim) << "precious"; }
+  std::remove((path + ".partial").c_str());
+  ASSERT_EQ(symlink(victim.c_str(), (path + ".partial").c_str()), 0);
+  auto target = CheckOutputPath(path, OutputPolicy{});
+  ASSERT_TRUE(target.ok()) << target.status().message();
+  ASSERT_TRUE(WriteFileAtomically(*target, [](std::ostream& out) {
+                out << "new";
+                return Status::Ok();
+              }).ok());
+  std::ifstream in(victim);
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "precious");
+  std::remove((path + ".partial").c_str());
+  std::remove(path.c_str());
+  std::remove(victim.c_str());
 }
 
 }  // namespace

@@ -32,3 +32,7 @@ vidx_add_test(training_loop_test SOURCES training_loop_test.cc
 
 vidx_add_test(rescore_cli_test SOURCES rescore_cli_test.cc
   LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json)
+
+# Hostile input: output safety, limits, refusals, signals, read-only indexes.
+vidx_add_test(hostile_input_test SOURCES hostile_input_test.cc
+  LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 #include <vector>
 #include <sstream>
 #include <map>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -52,7 +53,8 @@ TEST(ActionsCliTest, TrainStoresModelAndClassifyReadsIt) {
     ASSERT_TRUE(index.ok());
     EXPECT_EQ(*(*index)->CountRows("models"), 1);
   }
-  RunVidx({"train", dir, "-o", model, "--db", db});  // a second version, the first is kept
+  EXPECT_EQ(RunVidx({"train", dir, "-o", model, "--db", db}).exit_code, 2);  // the file exists
+  RunVidx({"train", dir, "-o", model, "--db", db, "--force"});  // a second version, the first is kept
   {
     auto index = IndexDb::Open(db, IndexDb::Mode::kReadOnly);
     EXPECT_EQ(*(*index)->CountRows("models"), 2);
@@ -73,6 +75,15 @@ TEST(ActionsCliTest, TrainStoresModelAndClassifyReadsIt) {
   auto j = nlohmann::json::parse(c.out);
   ASSERT_EQ(j.size(), 1u);
   EXPECT_EQ(j[0]["label"], "jack");
+
+  // Boxes that are huge, not numbers, or outside the frame are usage errors,
+  // not an abort (a 40 GB patch) or a segfault (int overflow of 1e308).
+  for (const std::string box : {"0,0,100000,100000", "1e308,1e308,1e308,1e308", "nan,nan,nan,nan",
+                                "-1e308,0,10,10", "500,500,10,10", "0,0,0,10", "inf,0,10,10"}) {
+    CliResult hostile = RunVidx({"classify", clip, "-m", model, "--box", box});
+    EXPECT_EQ(hostile.exit_code, 2) << box << ": " << hostile.err;
+    EXPECT_NE(hostile.err.find("--box"), std::string::npos) << box << ": " << hostile.err;
+  }
 
   // Damaged model files are refused with a clear message.
   std::ifstream in(model, std::ios::binary);
@@ -113,9 +124,36 @@ TEST(ActionsCliTest, TrainFromSamplesMakesAModelThatRecognisesANewPerformer) {
                              file.substr(file.find("actor"), 6), "--box", box});
     ASSERT_EQ(add.exit_code, 0) << add.err;
   }
+  // Samples an older vidx stored unchecked (null, huge and malformed boxes, a
+  // label with a tab, a video that is gone) are skipped with a message.
+  {
+    auto index = IndexDb::Open(db);
+    ASSERT_TRUE(index.ok());
+    const std::string video = tmp.File("bend_actor0_06.avi");
+    for (const auto& [label, boxes, path] : std::vector<std::tuple<std::string, std::string, std::string>>{
+             {"bend", "[[-1,null,null,null,null]]", video},
+             {"bend", "[[-1,1e308,1e308,1e308,1e308]]", video},
+             {"bend", "[[-1,0,0,100000,100000]]", video},
+             {"bend", "[\"x\"]", video},
+             {"be\tnd", "", video},
+             {"bend", "", tmp.File("gone.avi")}}) {
+      SampleRecord bad;
+      bad.label = label;
+      bad.source_kind = "clip";
+      bad.source_path = path;
+      bad.boxes_json = boxes;
+      ASSERT_TRUE((*index)->AddSample(bad).ok());
+    }
+  }
   const std::string model = tmp.File("mine.vidxmodel");
   CliResult train = RunVidx({"train", "--from-samples", "-o", model, "--db", db});
   ASSERT_EQ(train.exit_code, 0) << train.err;
+  size_t skipped = 0;
+  for (size_t at = train.err.find("skipping sample"); at != std::string::npos; at = train.err.find("skipping sample", at + 1)) {
+    ++skipped;
+  }
+  EXPECT_EQ(skipped, 6u) << train.err;
+  EXPECT_NE(train.out.find("Wrote"), std::string::npos);
   EXPECT_NE(train.out.find("labels bend jack wave1 wave2"), std::string::npos) << train.out;
   // Performer 2 was never seen.
   for (const auto& [file, label] : std::vector<std::pair<std::string, std::string>>{
@@ -125,7 +163,7 @@ TEST(ActionsCliTest, TrainFromSamplesMakesAModelThatRecognisesANewPerformer) {
     ASSERT_EQ(c.exit_code, 0) << c.err;
     EXPECT_EQ(nlohmann::json::parse(c.out)[0]["label"], label) << file;
   }
-  EXPECT_EQ(RunVidx({"train", dir, "--from-samples", "-o", model, "--db", db}).exit_code, 2);
+  EXPECT_EQ(RunVidx({"train", dir, "--from-samples", "-o", model, "--db", db, "--force"}).exit_code, 2);
 }
 
 // Annotated footage (a video, MOTChallenge boxes and a segments CSV per
