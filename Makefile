@@ -6,7 +6,7 @@ JOBS ?= 2
 VIDX = $(BUILD)/cli/vidx
 DEMO_VIDEO = data/vtest.avi
 
-.PHONY: all deps build demo test bench clean
+.PHONY: all deps build demo test sanitize bench clean
 
 all: build
 
@@ -25,6 +25,16 @@ demo: build $(DEMO_VIDEO)
 
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+# ASan + UBSan (with float-cast-overflow) build of everything, then the fast
+# tests (all but the real_data label). Takes about an hour on two cores
+# (docs/reliability.md).
+SANITIZE_BUILD ?= build-asan
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -DVIDX_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVIDX_BUILD_BENCH=OFF >/dev/null
+	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j$(JOBS) -LE real_data
 
 PETS = ../shared/data/pets09-s2l1
 bench: build

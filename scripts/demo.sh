@@ -21,7 +21,7 @@ echo
 echo "== vidx count --bucket 20 --min-duration 2"
 "$vidx" count --db "$db" --bucket 20 --min-duration 2
 echo "== vidx plot --min-duration 3 -o tracks.png"
-"$vidx" plot --db "$db" --min-duration 3 -o tracks.png
+"$vidx" plot --db "$db" --min-duration 3 -o tracks.png --force
 echo
 echo "== vidx labels          # actions found along the tracks (default model: see models/README.md)"
 "$vidx" labels --db "$db"

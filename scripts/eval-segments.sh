@@ -66,7 +66,7 @@ model="$work/eval.vidxmodel"
 train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow --recognizer.eigenspace.reference_step_frames 2 --mocap.start_window_labels wave-both-hands}"
 if [ -z "${RESCORE:-}${KEEP_MODEL:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
-    $train_args -o "$model" --no-db >"$work/train.log" 2>&1
+    $train_args -o "$model" --force --no-db >"$work/train.log" 2>&1
 fi
 t2=$(date +%s.%N)
 

@@ -380,8 +380,10 @@ TEST_F(HostileInputTest, AHeaderClaimingHugeFramesIsRefusedBeforeDecoding) {
   }
   ChildResult r = RunChild({"index", big, "--db", dir_.File("big.db"), "--model", "none"}, dir_.File("big.err"),
                            [] {
+#ifndef __SANITIZE_ADDRESS__  // AddressSanitizer reserves terabytes of address space.
                              rlimit limit{size_t{2} << 30, size_t{2} << 30};  // 2 GB of address space
                              setrlimit(RLIMIT_AS, &limit);
+#endif
                            });
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(r.signal, 0);
