@@ -154,8 +154,8 @@ StatusOr<std::vector<LabelledClip>> LoadSamples(const std::string& db_path, std:
     const double start_s = s.start_ms.value_or(0) / 1000.0;
     const double end_s = s.end_ms ? *s.end_ms / 1000.0 + 1e-6 : 0;  // inclusive end frame
     const std::string group = s.performer.empty() ? "sample-" + std::to_string(s.id) : s.performer;
-    StatusOr<LabelledClip> clip = usable;
-    if (usable.ok()) clip = ReadVideoClip(s.source_path, start_s, end_s, s.label, group);
+    StatusOr<LabelledClip> clip =
+        usable.ok() ? ReadVideoClip(s.source_path, start_s, end_s, s.label, group) : StatusOr<LabelledClip>(usable);
     if (clip.ok() && !s.boxes_json.empty()) usable = SampleBoxes(s, start_s, &*clip);
     if (!clip.ok()) usable = clip.status();
     if (!usable.ok()) {

@@ -172,9 +172,16 @@ Status IndexDb::Initialise(Mode mode) {
   VIDX_RETURN_IF_ERROR(db_->Exec("PRAGMA foreign_keys = ON"));
   // Reading the schema is the first access to the file: a file that is not
   // SQLite fails here with SQLITE_NOTADB.
-  VIDX_ASSIGN_OR_RETURN(const int64_t app_id, db_->QueryInt("PRAGMA application_id"));
-  VIDX_ASSIGN_OR_RETURN(const int64_t user_version, db_->QueryInt("PRAGMA user_version"));
-  VIDX_ASSIGN_OR_RETURN(const int64_t num_objects, db_->QueryInt("SELECT count(*) FROM sqlite_master"));
+  // The three values from one snapshot: another process may be migrating
+  // the new index between them.
+  VIDX_RETURN_IF_ERROR(db_->Exec("BEGIN"));
+  auto app_id_or = db_->QueryInt("PRAGMA application_id");
+  auto user_version_or = db_->QueryInt("PRAGMA user_version");
+  auto num_objects_or = db_->QueryInt("SELECT count(*) FROM sqlite_master");
+  db_->Exec("COMMIT");
+  VIDX_ASSIGN_OR_RETURN(const int64_t app_id, std::move(app_id_or));
+  VIDX_ASSIGN_OR_RETURN(const int64_t user_version, std::move(user_version_or));
+  VIDX_ASSIGN_OR_RETURN(const int64_t num_objects, std::move(num_objects_or));
   if (app_id != kVidxApplicationId && (app_id != 0 || num_objects > 0)) {
     return Status::Corrupt("an SQLite database of another application");
   }
