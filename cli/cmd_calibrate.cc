@@ -2,7 +2,9 @@
 // through it (tracker/self_calibration.h), written as a vidx camera JSON file
 // that `vidx index --camera` reads, with a check picture; optionally compared
 // with a reference calibration on ground-truth foot points.
+#include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <memory>
 
@@ -25,6 +27,7 @@ struct CalibrateOptions {
   std::string gt;              // MOTChallenge ground truth: foot points for the comparison.
   IndexOptions index;
   bool json = false;
+  bool force = false;  // Replace existing output files.
 };
 
 StatusOr<std::string> ReadText(const std::string& path) {
@@ -84,7 +87,30 @@ void PrintEstimate(const CalibrateOptions& o, const CameraEstimate& e, const Cam
   }
 }
 
+// Writes bytes to a checked output.
+Status WriteBytes(const OutputTarget& target, const std::string& bytes) {
+  return WriteFileAtomically(target, [&bytes](std::ostream& out) {
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    return Status::Ok();
+  });
+}
+
 int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
+  OutputPolicy policy;
+  policy.force = o.force;
+  policy.source_videos = {o.video};
+  auto json_target = CheckOutputPath(o.output, policy);
+  if (!json_target.ok()) return ReportError(ctx, json_target.status());
+  std::optional<OutputTarget> picture_target;
+  if (!o.picture.empty()) {
+    const std::string extension = std::filesystem::path(o.picture).extension().string();
+    if (extension != ".png" && extension != ".jpg" && extension != ".jpeg") {
+      return ReportError(ctx, Status::InvalidArgument("cannot write " + o.picture + ": use a .png or .jpg name"));
+    }
+    auto target = CheckOutputPath(o.picture, policy);
+    if (!target.ok()) return ReportError(ctx, target.status());
+    picture_target = *target;
+  }
   auto estimate = EstimateVideoCamera(o.video, o.index);
   if (!estimate.ok()) return ReportError(ctx, estimate.status().WithContext(o.video));
   const Camera camera = estimate->ToCamera();
@@ -94,21 +120,17 @@ int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
     if (!c.ok()) return ReportError(ctx, c.status());
     comparison = *c;
   }
-  const std::string json = CameraEstimateToJson(*estimate, o.video);
-  Status written = WriteFileAtomically(o.output, [&](std::ostream& out) {
-    out << json;
-    return Status::Ok();
-  });
+  Status written = WriteBytes(*json_target, CameraEstimateToJson(*estimate, o.video));
   if (!written.ok()) return ReportError(ctx, written);
-  if (!o.picture.empty()) {
+  if (picture_target) {
     auto background = MedianBackground(o.video, 25);
     if (!background.ok()) return ReportError(ctx, background.status());
     const cv::Mat check = DrawCameraCheck(*background, camera, o.index.calibration.person_height_m);
-    try {
-      if (!cv::imwrite(o.picture, check)) return ReportError(ctx, Status::IoError("cannot write " + o.picture));
-    } catch (const cv::Exception&) {
-      return ReportError(ctx, Status::InvalidArgument("cannot write " + o.picture + ": use a .png or .jpg name"));
-    }
+    std::vector<uchar> encoded;
+    const std::string extension = std::filesystem::path(o.picture).extension().string();
+    if (!cv::imencode(extension, check, encoded)) return ReportError(ctx, Status::Internal("cannot encode the picture"));
+    written = WriteBytes(*picture_target, std::string(encoded.begin(), encoded.end()));
+    if (!written.ok()) return ReportError(ctx, written);
   }
   PrintEstimate(o, *estimate, comparison ? &*comparison : nullptr, ctx);
   ctx.err << "wrote " << o.output << (o.picture.empty() ? "" : " and " + o.picture)
@@ -135,6 +157,7 @@ CommandFn RegisterCalibrateCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("--reference", o->reference, "a calibration of the same view (Tsai XML or camera JSON) to compare with");
   sub->add_option("--gt", o->gt, "MOTChallenge ground truth: its foot points are where distances are compared");
   sub->add_flag("--json", o->json, "print the estimate (and comparison) as JSON");
+  AddForceFlag(sub, &o->force);
   AddOptionFlags(sub, o->index.tracker, "tracker.", "Tracker options");
   AddOptionFlags(sub, o->index.calibration, "calibration.", "Self-calibration options");
   return [o, &ctx]() { return RunCalibrate(*o, ctx); };
