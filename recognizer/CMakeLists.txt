@@ -10,8 +10,12 @@ add_library(vidx_recognizer
   person_locator.cc
   recognizer.cc
   recognizer_options.cc
+  segmenter_options.cc
   sweep_plot.cc
-  track_segmenter.cc)
+  track_kinematics.cc
+  track_segmenter.cc
+  window_classifier.cc
+  window_segments.cc)
 target_link_libraries(vidx_recognizer PUBLIC vidx_core ${OpenCV_LIBS} Eigen3::Eigen)
 
 vidx_add_test(recognizer_test

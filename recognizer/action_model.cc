@@ -239,7 +239,11 @@ std::string SerializeActionModel(const ActionModel& model) {
   return header.out() + payload.out();
 }
 
-StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
+namespace {
+
+// Checks the header (magic, version, payload size, checksum) and returns the
+// format version; `payload` gets the bytes after the header.
+StatusOr<uint32_t> CheckHeader(const std::string& bytes, const char** payload, size_t* payload_bytes) {
   if (bytes.size() < sizeof(kMagic) && !bytes.empty() &&
       std::memcmp(bytes.data(), kMagic, bytes.size()) == 0) {
     return Status::Corrupt("action model is truncated: " + std::to_string(bytes.size()) +
@@ -277,36 +281,43 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
   if (Crc32(data, available) != crc) {
     return Status::Corrupt("action model is corrupt: checksum mismatch");
   }
+  *payload = data;
+  *payload_bytes = available;
+  return version;
+}
 
-  Reader in(data, available);
-  ActionModel model;
+// The options (validated) and the labels.
+Status ReadOptionsAndLabels(Reader& in, ActionModel* model) {
   std::string options_text;
   VIDX_RETURN_IF_ERROR(in.String("options", &options_text));
   // Options a model does not list keep the value every model had before the
   // option existed, not today's default.
-  model.options.feature.flow_iterations = 3;
-  VIDX_RETURN_IF_ERROR(OptionsFromText(options_text, &model.options));
-  Status valid = model.options.Validate();
+  model->options.feature.flow_iterations = 3;
+  VIDX_RETURN_IF_ERROR(OptionsFromText(options_text, &model->options));
+  Status valid = model->options.Validate();
   if (!valid.ok()) return Status::Corrupt("action model has invalid options: " + valid.message());
-
   uint32_t num_labels = 0;
   VIDX_RETURN_IF_ERROR(in.U32("label count", &num_labels));
   if (num_labels == 0 || num_labels > in.remaining() / 4) {
     return Status::Corrupt("action model: bad label count " + std::to_string(num_labels));
   }
-  model.labels.resize(num_labels);
-  for (std::string& label : model.labels) VIDX_RETURN_IF_ERROR(in.String("label", &label));
+  model->labels.resize(num_labels);
+  for (std::string& label : model->labels) VIDX_RETURN_IF_ERROR(in.String("label", &label));
+  return Status::Ok();
+}
 
+// The eigenspace: mean, m eigenvectors of the options' feature dimension, eigenvalues.
+Status ReadEigenspace(Reader& in, ActionModel* model) {
   uint32_t n = 0, m = 0;
   VIDX_RETURN_IF_ERROR(in.U32("feature dimension", &n));
   VIDX_RETURN_IF_ERROR(in.U32("eigenvector count", &m));
-  const uint64_t expected_n = static_cast<uint64_t>(model.options.FeatureDimension());
+  const uint64_t expected_n = static_cast<uint64_t>(model->options.FeatureDimension());
   if (n != expected_n || m == 0 || m > n ||
       static_cast<uint64_t>(n) * (m + 1) > in.remaining() / 4) {
     return Status::Corrupt("action model: bad eigenspace size n=" + std::to_string(n) +
                            ", m=" + std::to_string(m));
   }
-  Eigenspace& space = model.eigenspace;
+  Eigenspace& space = model->eigenspace;
   space.mean.resize(n);
   space.basis.resize(n, m);
   VIDX_RETURN_IF_ERROR(in.Floats("mean", n, space.mean.data()));
@@ -320,14 +331,21 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
   for (uint32_t i = 0; i < num_values; ++i) {
     VIDX_RETURN_IF_ERROR(in.F64("eigenvalues", &space.eigenvalues[i]));
   }
+  return Status::Ok();
+}
 
+// The reference manifolds (with their speeds from version 2) and the
+// recommended rejection distance.
+Status ReadReferences(Reader& in, uint32_t version, ActionModel* model) {
+  const uint32_t num_labels = static_cast<uint32_t>(model->labels.size());
+  const uint32_t m = static_cast<uint32_t>(model->eigenspace.basis.cols());
   uint32_t num_references = 0;
   VIDX_RETURN_IF_ERROR(in.U32("reference count", &num_references));
   if (num_references == 0 || num_references > in.remaining() / 16) {
     return Status::Corrupt("action model: bad reference count " + std::to_string(num_references));
   }
-  model.references.resize(num_references);
-  for (ReferenceManifold& reference : model.references) {
+  model->references.resize(num_references);
+  for (ReferenceManifold& reference : model->references) {
     uint32_t label = 0, length = 0;
     VIDX_RETURN_IF_ERROR(in.U32("reference label", &label));
     if (label >= num_labels) {
@@ -347,16 +365,30 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
     if (version >= 2) VIDX_RETURN_IF_ERROR(in.F64("reference speed", &reference.speed_h_s));
   }
   if (version >= 2) {
-    VIDX_RETURN_IF_ERROR(in.F64("recommended rejection distance", &model.reject_distance));
-    if (!(model.reject_distance >= 0 && model.reject_distance <= 4)) {
+    VIDX_RETURN_IF_ERROR(in.F64("recommended rejection distance", &model->reject_distance));
+    if (!(model->reject_distance >= 0 && model->reject_distance <= 4)) {
       return Status::Corrupt("action model: rejection distance out of [0, 4]");
     }
   }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
+  const char* data = nullptr;
+  size_t available = 0;
+  VIDX_ASSIGN_OR_RETURN(const uint32_t version, CheckHeader(bytes, &data, &available));
+  Reader in(data, available);
+  ActionModel model;
+  VIDX_RETURN_IF_ERROR(ReadOptionsAndLabels(in, &model));
+  VIDX_RETURN_IF_ERROR(ReadEigenspace(in, &model));
+  VIDX_RETURN_IF_ERROR(ReadReferences(in, version, &model));
   if (!in.AtEnd()) {
     return Status::Corrupt("action model: " + std::to_string(in.remaining()) +
                            " unexpected bytes after the reference manifolds");
   }
-  model.centroids = ComputeCentroidManifolds(model.references, static_cast<int>(num_labels),
+  model.centroids = ComputeCentroidManifolds(model.references, static_cast<int>(model.labels.size()),
                                              CentroidMethodOf(model.options));
   return model;
 }

@@ -147,8 +147,8 @@ cv::Mat FeatureImageExtractor::FlowChannels(const cv::Rect& padded,
   cv::Mat flow;
   // Farneback (OpenCV): 9-px windows at the scaled size (a second pyramid
   // level is asked for, but OpenCV skips levels under 32 px, so at the
-  // default 48 px there is one). (Measured 2026-12-14: DIS, PRESET_MEDIUM, gave segment F1
-  // 0.708 against 0.746.)
+  // default 48 px there is one). Farneback rather than DIS: it gave the better
+  // segments (docs/experiments/).
   cv::calcOpticalFlowFarneback(a, b, flow, 0.5, 2, 9, options_.flow_iterations, 5, 1.1, 0);
 
   // The feature patch at the flow's scale: a translation and no resampling

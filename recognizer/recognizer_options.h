@@ -34,10 +34,9 @@ struct FeatureImageOptions {
   std::string channels = "motion";
   double flow_gain = 10;         // Channel value of a flow of 1 person height per frame.
   // The person's height the frames are scaled to for the flow, px, and
-  // Farneback's iterations. 48 px and 1 iteration (session 7: 64 and 3; 96
-  // and 3 before): composite segment F1 0.802 against 0.806 over 16 sets
-  // (0.840 against 0.827 on the development sets alone), with the flow 2.8
-  // times cheaper (docs/RESULTS.md). The feature image itself is 31 px high.
+  // Farneback's iterations: 48 px and 1 iteration segment as well as larger
+  // sizes and more iterations at a fraction of the cost (docs/experiments/).
+  // The feature image itself is 31 px high.
   int flow_height_px = 48;
   int flow_iterations = 1;       // Farneback iterations per pyramid level (OpenCV's numIters).
 
