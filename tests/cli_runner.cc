@@ -1,8 +1,5 @@
 #include "tests/cli_runner.h"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,20 +22,6 @@ CliResult RunVidx(const std::vector<std::string>& args) {
 }
 
 std::string VidxBinary() { return std::string(VIDX_BINARY_DIR) + "/cli/vidx"; }
-
-TempDir::TempDir(const std::string& tag) {
-  static std::atomic<int> counter{0};
-  path_ = (fs::temp_directory_path() /
-           ("vidx_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++)))
-              .string();
-  fs::remove_all(path_);
-  fs::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  fs::remove_all(path_, ec);
-}
 
 std::string SharedData(const std::string& relative) {
   const std::string p = std::string(VIDX_SHARED_DATA_DIR) + "/" + relative;

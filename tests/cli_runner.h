@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "testing/temp_dir.h"  // TempDir, for the tests that include this.
+
 namespace vidx::testing {
 
 struct CliResult {
@@ -18,20 +20,6 @@ CliResult RunVidx(const std::vector<std::string>& args);
 
 // The vidx executable of this build.
 std::string VidxBinary();
-
-// A fresh folder removed at destruction.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag);
-  ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::string& path() const { return path_; }
-  std::string File(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
 
 // Path of a file under ../shared/data, or "" if it is not there.
 std::string SharedData(const std::string& relative);
