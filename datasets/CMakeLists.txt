@@ -5,7 +5,7 @@ target_link_libraries(vidx_datasets PUBLIC vidx_recognizer vidx_eval vidx_core $
 
 vidx_add_test(datasets_test
   SOURCES readers_test.cc weizmann_evaluation_test.cc
-  LIBS vidx_datasets)
+  LIBS vidx_datasets vidx_testing)
 
 # Developer tool: evaluations, sweeps and speed (not the user CLI).
 add_executable(vidx_recognizer_dev tools/recognizer_dev.cc)

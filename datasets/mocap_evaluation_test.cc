@@ -1,6 +1,6 @@
 // Real-motion benchmark: mocap-bandai takes rendered by synth/ (renderings of
 // real motion capture, not real video), leave-one-recording-group-out, one
-// model over the ten labels of the issue, with the default recognizer options.
+// model over ten labels, with the default recognizer options.
 #include <cstdio>
 #include <filesystem>
 
@@ -12,7 +12,7 @@
 namespace vidx {
 namespace {
 
-constexpr char kIssueLabels[] =
+constexpr char kTenLabels[] =
     "walk,run,dash,walk-left,walk-right,walk-back,wave-right-hand,wave-both-hands,"
     "raise-up-both-hands,bow";
 
@@ -23,13 +23,7 @@ EvaluationReport Evaluate(const std::string& dir, const MocapDatasetOptions& ren
   std::vector<LabelledFeatures> samples;
   Status failure;
   const Status status = ForEachMocapClip(dir, render, {}, [&](MocapClip&& rendered) {
-    LabelledClip clip;
-    clip.label = rendered.label;
-    clip.group = rendered.group;
-    clip.source = rendered.source;
-    clip.fps = rendered.fps;
-    clip.frames = std::move(rendered.frames);
-    clip.boxes = std::move(rendered.boxes);
+    const LabelledClip clip = ToLabelledClip(std::move(rendered));
     StatusOr<ActionFeatures> features = ExtractActionFeatures(clip, options);
     if (!features.ok()) {
       failure = features.status();
@@ -59,12 +53,11 @@ TEST(MocapEvaluationTest, LeaveOneRecordingGroupOut) {
   const std::string dir = std::string(VIDX_SHARED_DATA_DIR) + "/mocap-bandai";
   if (!std::filesystem::exists(dir + "/index.csv")) GTEST_SKIP() << dir << "/index.csv is absent";
   MocapDatasetOptions render;
-  render.labels = kIssueLabels;
+  render.labels = kTenLabels;
   const EvaluationReport report = Evaluate(dir, render);
-  // Measured (2026-12-14, synth defaults: 80-px figure, 3-s centred windows,
-  // walk-left / walk-right from the world-fixed camera on +Z, everything else
-  // perpendicular to travel): MD 69.3%, MAD 73.3%, MDA 68.9% (the automatic
-  // view for all labels gave 65.8 / 66.7 / 59.6). walk-left is mostly taken
+  // With the synth defaults (80-px figure, 3-s centred windows, walk-left /
+  // walk-right from the world-fixed camera on +Z, everything else
+  // perpendicular to travel): MD 69.3%, MAD 73.3%, MDA 68.9%. walk-left is mostly taken
   // for walk (both go left-to-right), run and dash are confused (dash exists
   // only in dataset 1, whose dashes look like dataset 2's runs). 3 points of
   // slack below the measurement.
@@ -77,12 +70,12 @@ TEST(MocapEvaluationTest, WalksFromTheWorldFixedCamera) {
   const std::string dir = std::string(VIDX_SHARED_DATA_DIR) + "/mocap-bandai";
   if (!std::filesystem::exists(dir + "/index.csv")) GTEST_SKIP() << dir << "/index.csv is absent";
   MocapDatasetOptions render;
-  render.labels = kIssueLabels;
+  render.labels = kTenLabels;
   // All three walks by one static camera on +Z: walk (along +-Z) comes towards
   // or goes away from it, walk-left / walk-right cross it in opposite ways.
   render.world_view_labels = "walk,walk-left,walk-right";
   const EvaluationReport report = Evaluate(dir, render);
-  // Measured (2026-12-14): MD 75.1%, MAD 72.4%, MDA 74.2%; 3 points of slack.
+  // MD 75.1%, MAD 72.4%, MDA 74.2%; 3 points of slack.
   EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumDistance), 0.721);
   EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumAverageDistance), 0.694);
   EXPECT_GE(Accuracy(report, ClassifierKind::kMinimumDistanceToAverage), 0.712);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -380,6 +381,129 @@ struct PendingClip {
   cv::Rect crop;
 };
 
+using TrackBoxes = std::map<int64_t, std::map<int64_t, BoxPx>>;  // Track -> 0-based frame -> box.
+
+// The boxes of gt_tracks.txt (MOTChallenge, 1-based frames).
+StatusOr<TrackBoxes> ReadTrackBoxes(const std::string& tracks_path) {
+  TrackBoxes boxes;
+  VIDX_ASSIGN_OR_RETURN(const std::vector<MotBox> mot, ReadMotFile(tracks_path));
+  for (const MotBox& b : mot) {
+    if (!(b.box.w > 0 && b.box.h > 0)) {
+      return Status::Corrupt(tracks_path + ": id " + std::to_string(b.id) + " has an empty box in frame " +
+                             std::to_string(b.frame));
+    }
+    boxes[b.id][b.frame - 1] = b.box;
+  }
+  return boxes;
+}
+
+// gt_segments.csv, with the columns a clip needs.
+StatusOr<CsvTable> ReadSegmentTable(const std::string& segments_path) {
+  VIDX_ASSIGN_OR_RETURN(CsvTable table, ReadCsv(segments_path));
+  for (const char* column : {"track", "label", "start_frame", "end_frame"}) {
+    if (std::find(table.header.begin(), table.header.end(), column) == table.header.end()) {
+      return Status::Corrupt(segments_path + ": no '" + column + "' column");
+    }
+  }
+  return table;
+}
+
+// The person's box in every frame first..last (a frame the annotation skips
+// takes the nearest one), and a crop around them all, `margin_h` of their
+// median height wide.
+void PersonBoxesAndCrop(const std::map<int64_t, BoxPx>& person, double margin_h, PendingClip* p) {
+  std::vector<double> heights;
+  for (int64_t k = p->first; k <= p->last; ++k) {
+    auto it = person.lower_bound(k);
+    if (it == person.end()) it = std::prev(it);
+    else if (it->first != k && it != person.begin() && k - std::prev(it)->first < it->first - k) it = std::prev(it);
+    p->boxes.push_back(it->second);
+    heights.push_back(it->second.h);
+  }
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  const double margin = margin_h * heights[heights.size() / 2];
+  double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+  for (const BoxPx& b : p->boxes) {
+    x0 = std::min(x0, b.x);
+    y0 = std::min(y0, b.y);
+    x1 = std::max(x1, b.x + b.w);
+    y1 = std::max(y1, b.y + b.h);
+  }
+  p->crop = cv::Rect(cv::Point(static_cast<int>(std::floor(x0 - margin)), static_cast<int>(std::floor(y0 - margin))),
+                     cv::Point(static_cast<int>(std::ceil(x1 + margin)), static_cast<int>(std::ceil(y1 + margin))));
+}
+
+// The clip one row of gt_segments.csv asks for, or none when its label is
+// not kept or it is shorter than min_seconds (centred and cut to max_seconds).
+StatusOr<std::optional<PendingClip>> PlanClip(std::map<std::string, std::string>& row, const std::string& where,
+                                              const std::set<std::string>& labels, const TrackBoxes& boxes,
+                                              double fps, const AnnotatedVideoOptions& options,
+                                              const std::string& scene_name, const std::string& video) {
+  double track = 0, start = 0, end = 0;
+  if (!ParseDouble(row["track"], &track) || !ParseDouble(row["start_frame"], &start) ||
+      !ParseDouble(row["end_frame"], &end) || start < 0 || end < start) {
+    return Status::Corrupt(where + ": expected a numeric track and 0 <= start_frame <= end_frame");
+  }
+  const std::string label = row["label"];
+  if (label.empty()) return Status::Corrupt(where + ": empty label");
+  if (!labels.empty() && labels.count(label) == 0) return std::optional<PendingClip>();
+  int64_t first = static_cast<int64_t>(start), last = static_cast<int64_t>(end);
+  if ((last - first + 1) / fps < options.min_seconds) return std::optional<PendingClip>();
+  const int64_t max_frames = static_cast<int64_t>(std::lround(options.max_seconds * fps));
+  if (options.max_seconds > 0 && last - first + 1 > max_frames) {
+    first += (last - first + 1 - max_frames) / 2;
+    last = first + max_frames - 1;
+  }
+  if (last - first + 1 > kMaxAnnotatedClipFrames) {
+    return Status::InvalidArgument(where + ": a clip of " + std::to_string(last - first + 1) + " frames (more than " +
+                                   std::to_string(kMaxAnnotatedClipFrames) + "); give a max_seconds");
+  }
+  auto person = boxes.find(static_cast<int64_t>(track));
+  if (person == boxes.end()) return Status::Corrupt(where + ": track " + row["track"] + " has no box in gt_tracks.txt");
+  PendingClip p;
+  p.first = first;
+  p.last = last;
+  PersonBoxesAndCrop(person->second, options.margin_h, &p);
+  p.clip.label = label;
+  p.clip.group = scene_name + "#" + row["track"];
+  p.clip.fps = fps;
+  std::ostringstream source;
+  source << video << "#track" << row["track"] << "@" << first << "-" << last;
+  p.clip.source = source.str();
+  return std::optional<PendingClip>(std::move(p));
+}
+
+// Decodes the video once and cuts every pending clip's frames and boxes.
+Status CutClips(cv::VideoCapture& capture, const std::string& video, const std::string& segments_path,
+                std::vector<PendingClip>* pending) {
+  int64_t needed = 0;
+  for (const PendingClip& p : *pending) needed = std::max(needed, p.last);
+  cv::Mat frame;
+  int64_t index = 0;
+  for (; index <= needed && capture.read(frame); ++index) {
+    cv::Mat gray;
+    for (PendingClip& p : *pending) {
+      if (index < p.first || index > p.last) continue;
+      if (gray.empty()) gray = ToGray(frame);
+      if (p.clip.frames.empty()) p.crop &= cv::Rect(0, 0, gray.cols, gray.rows);
+      if (p.crop.area() <= 0) {
+        return Status::Corrupt(p.clip.source + ": the person's boxes lie outside the " +
+                               std::to_string(gray.cols) + "x" + std::to_string(gray.rows) + " frame");
+      }
+      p.clip.frames.push_back(gray(p.crop).clone());
+      BoxPx b = p.boxes[static_cast<size_t>(index - p.first)];
+      b.x -= p.crop.x;
+      b.y -= p.crop.y;
+      p.clip.boxes.push_back(b);
+    }
+  }
+  if (index <= needed) {
+    return Status::Corrupt(video + ": " + std::to_string(index) + " frames, but " + segments_path +
+                           " has a segment up to frame " + std::to_string(needed));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 bool IsAnnotatedVideoFolder(const std::string& dir) {
@@ -407,113 +531,24 @@ StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
 
   std::vector<LabelledClip> clips;
   for (const fs::path& scene : scenes) {
-    const std::string name = scene.filename().string();
     VIDX_ASSIGN_OR_RETURN(const fs::path video, SceneVideo(scene));
-    // Boxes per (track, 0-based frame).
-    std::map<int64_t, std::map<int64_t, BoxPx>> boxes;
-    const std::string tracks_path = (scene / "gt_tracks.txt").string();
-    VIDX_ASSIGN_OR_RETURN(const std::vector<MotBox> mot, ReadMotFile(tracks_path));
-    for (const MotBox& b : mot) {
-      if (!(b.box.w > 0 && b.box.h > 0)) {
-        return Status::Corrupt(tracks_path + ": id " + std::to_string(b.id) + " has an empty box in frame " +
-                               std::to_string(b.frame));
-      }
-      boxes[b.id][b.frame - 1] = b.box;
-    }
+    VIDX_ASSIGN_OR_RETURN(const TrackBoxes boxes, ReadTrackBoxes((scene / "gt_tracks.txt").string()));
     const std::string segments_path = (scene / "gt_segments.csv").string();
-    VIDX_ASSIGN_OR_RETURN(CsvTable table, ReadCsv(segments_path));
-    for (const char* column : {"track", "label", "start_frame", "end_frame"}) {
-      if (std::find(table.header.begin(), table.header.end(), column) == table.header.end()) {
-        return Status::Corrupt(segments_path + ": no '" + column + "' column");
-      }
-    }
+    VIDX_ASSIGN_OR_RETURN(CsvTable table, ReadSegmentTable(segments_path));
     cv::VideoCapture capture(video.string());
     if (!capture.isOpened()) return Status::IoError(video.string() + ": cannot open the video");
     double fps = capture.get(cv::CAP_PROP_FPS);
     if (!(fps > 0 && fps < 1000)) fps = 25;
-
     std::vector<PendingClip> pending;
     for (size_t r = 0; r < table.rows.size(); ++r) {
-      auto& row = table.rows[r];
       const std::string where = segments_path + ":" + std::to_string(table.line_numbers[r]);
-      double track = 0, start = 0, end = 0;
-      if (!ParseDouble(row["track"], &track) || !ParseDouble(row["start_frame"], &start) ||
-          !ParseDouble(row["end_frame"], &end) || start < 0 || end < start) {
-        return Status::Corrupt(where + ": expected a numeric track and 0 <= start_frame <= end_frame");
-      }
-      const std::string label = row["label"];
-      if (label.empty()) return Status::Corrupt(where + ": empty label");
-      if (!labels.empty() && labels.count(label) == 0) continue;
-      int64_t first = static_cast<int64_t>(start), last = static_cast<int64_t>(end);
-      if ((last - first + 1) / fps < options.min_seconds) continue;
-      const int64_t max_frames = static_cast<int64_t>(std::lround(options.max_seconds * fps));
-      if (options.max_seconds > 0 && last - first + 1 > max_frames) {
-        first += (last - first + 1 - max_frames) / 2;
-        last = first + max_frames - 1;
-      }
-      if (last - first + 1 > kMaxAnnotatedClipFrames) {
-        return Status::InvalidArgument(where + ": a clip of " + std::to_string(last - first + 1) + " frames (more than " +
-                                       std::to_string(kMaxAnnotatedClipFrames) + "); give a max_seconds");
-      }
-      auto person = boxes.find(static_cast<int64_t>(track));
-      if (person == boxes.end()) return Status::Corrupt(where + ": track " + row["track"] + " has no box in gt_tracks.txt");
-      PendingClip p;
-      p.first = first;
-      p.last = last;
-      std::vector<double> heights;
-      for (int64_t k = first; k <= last; ++k) {
-        // The box of frame k, or the nearest one of the person (a frame the annotation skips).
-        auto it = person->second.lower_bound(k);
-        if (it == person->second.end()) it = std::prev(it);
-        else if (it->first != k && it != person->second.begin() && k - std::prev(it)->first < it->first - k) it = std::prev(it);
-        p.boxes.push_back(it->second);
-        heights.push_back(it->second.h);
-      }
-      std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
-      const double margin = options.margin_h * heights[heights.size() / 2];
-      double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
-      for (const BoxPx& b : p.boxes) {
-        x0 = std::min(x0, b.x);
-        y0 = std::min(y0, b.y);
-        x1 = std::max(x1, b.x + b.w);
-        y1 = std::max(y1, b.y + b.h);
-      }
-      p.crop = cv::Rect(cv::Point(static_cast<int>(std::floor(x0 - margin)), static_cast<int>(std::floor(y0 - margin))),
-                        cv::Point(static_cast<int>(std::ceil(x1 + margin)), static_cast<int>(std::ceil(y1 + margin))));
-      p.clip.label = label;
-      p.clip.group = name + "#" + row["track"];
-      p.clip.fps = fps;
-      std::ostringstream source;
-      source << video.string() << "#track" << row["track"] << "@" << first << "-" << last;
-      p.clip.source = source.str();
-      pending.push_back(std::move(p));
+      VIDX_ASSIGN_OR_RETURN(std::optional<PendingClip> p,
+                            PlanClip(table.rows[r], where, labels, boxes, fps, options, scene.filename().string(),
+                                     video.string()));
+      if (p) pending.push_back(std::move(*p));
     }
     if (pending.empty()) continue;
-    int64_t needed = 0;
-    for (const PendingClip& p : pending) needed = std::max(needed, p.last);
-    cv::Mat frame;
-    int64_t index = 0;
-    for (; index <= needed && capture.read(frame); ++index) {
-      cv::Mat gray;
-      for (PendingClip& p : pending) {
-        if (index < p.first || index > p.last) continue;
-        if (gray.empty()) gray = ToGray(frame);
-        if (p.clip.frames.empty()) p.crop &= cv::Rect(0, 0, gray.cols, gray.rows);
-        if (p.crop.area() <= 0) {
-          return Status::Corrupt(p.clip.source + ": the person's boxes lie outside the " +
-                                 std::to_string(gray.cols) + "x" + std::to_string(gray.rows) + " frame");
-        }
-        p.clip.frames.push_back(gray(p.crop).clone());
-        BoxPx b = p.boxes[static_cast<size_t>(index - p.first)];
-        b.x -= p.crop.x;
-        b.y -= p.crop.y;
-        p.clip.boxes.push_back(b);
-      }
-    }
-    if (index <= needed) {
-      return Status::Corrupt(video.string() + ": " + std::to_string(index) + " frames, but " + segments_path +
-                             " has a segment up to frame " + std::to_string(needed));
-    }
+    VIDX_RETURN_IF_ERROR(CutClips(capture, video.string(), segments_path, &pending));
     for (PendingClip& p : pending) clips.push_back(std::move(p.clip));
   }
   if (clips.empty()) return Status::NotFound(dir + ": no annotated segment with a kept label");

@@ -7,18 +7,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "testing/temp_dir.h"
+
 namespace vidx {
 namespace {
 namespace fs = std::filesystem;
-
-// A fresh folder for one test.
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vidx_datasets_" + name + "_" +
-                                                    std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 // A strip of `frames` square gray frames of side `side`; frame i has gray level 10 * i.
 cv::Mat Strip(int frames, int side) {
@@ -41,7 +34,8 @@ TEST(ReadersTest, SplitStrip) {
 }
 
 TEST(ReadersTest, ClipFolderWithStripsFramesVideoAndCsv) {
-  const fs::path root = TempDir("folder");
+  const testing::TempDir tmp("datasets_folder");
+  const fs::path root = tmp.path();
   fs::create_directories(root / "wave");
   fs::create_directories(root / "walk" / "anna2");
   ASSERT_TRUE(cv::imwrite((root / "wave" / "anna1.png").string(), Strip(5, 16)));
@@ -84,7 +78,8 @@ TEST(ReadersTest, ClipFolderWithStripsFramesVideoAndCsv) {
 }
 
 TEST(ReadersTest, ErrorsNameTheFile) {
-  const fs::path root = TempDir("errors");
+  const testing::TempDir tmp("datasets_errors");
+  const fs::path root = tmp.path();
   fs::create_directories(root / "wave");
   std::ofstream(root / "clips.csv") << "file,performer\nwave/missing.avi,anna\n";
   StatusOr<std::vector<LabelledClip>> clips = ReadClipFolder(root.string());
@@ -159,7 +154,8 @@ fs::path AnnotatedScene(const fs::path& root, const std::string& name) {
 }
 
 TEST(ReadersTest, AnnotatedFootageGivesOneClipPerSegmentInThePersonsBoxes) {
-  const fs::path root = TempDir("annotated");
+  const testing::TempDir tmp("datasets_annotated");
+  const fs::path root = tmp.path();
   AnnotatedScene(root, "scene-a");
   fs::create_directories(root / "not-a-scene");
   EXPECT_TRUE(IsAnnotatedVideoFolder(root.string()));
@@ -207,7 +203,8 @@ TEST(ReadersTest, AnnotatedFootageGivesOneClipPerSegmentInThePersonsBoxes) {
 }
 
 TEST(ReadersTest, AnnotatedFootageErrorsNameTheFileAndLine) {
-  const fs::path root = TempDir("annotated_bad");
+  const testing::TempDir tmp("datasets_annotated_bad");
+  const fs::path root = tmp.path();
   const fs::path scene = AnnotatedScene(root, "s");
   auto expect_error = [&](Status::Code code, const std::string& needle) {
     auto clips = ReadAnnotatedVideos(root.string());

@@ -66,17 +66,6 @@ StatusOr<std::vector<GaitKind>> ParseGaitLabels(const std::string& labels) {
   return kinds;
 }
 
-LabelledClip ToLabelledClip(MocapClip&& clip) {
-  LabelledClip out;
-  out.label = std::move(clip.label);
-  out.group = std::move(clip.group);
-  out.source = std::move(clip.source);
-  out.fps = clip.fps;
-  out.frames = std::move(clip.frames);
-  out.boxes = std::move(clip.boxes);
-  return out;
-}
-
 StatusOr<std::vector<ProceduralClipSpec>> ListProceduralClips(const DefaultModelOptions& options) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   VIDX_ASSIGN_OR_RETURN(std::vector<GaitKind> kinds, ParseGaitLabels(options.labels));

@@ -109,9 +109,6 @@ struct DefaultModelOptions {
 // unknown label.
 StatusOr<std::vector<GaitKind>> ParseGaitLabels(const std::string& labels);
 
-// A rendered procedural clip as the recognizer's input (frames and boxes moved).
-LabelledClip ToLabelledClip(MocapClip&& clip);
-
 // One training clip of the default model: whose motion, which camera and
 // capture rate (DefaultModelOptions' views).
 struct ProceduralClipSpec {

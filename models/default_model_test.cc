@@ -156,8 +156,8 @@ TEST(DefaultModelTest, ClassifiesHeldOutProceduralPerformers) {
   Counts counts;
   for (const LabelledClip& clip : *clips) Tally(recognizer, clip, &counts);
   ASSERT_EQ(counts.clips, 84);
-  // Measured (2026-12-14, MDA; its class averages blur the 42 views): 75 of
-  // 84 clips (89%), 224 of 252 windows (89%).
+  // MDA (its class averages blur the 42 views) gets 75 of 84 clips (89%)
+  // and 224 of 252 windows (89%).
   EXPECT_GE(counts.clips_ok, 72);
   EXPECT_GE(counts.window_rate(), 0.86) << counts.windows_ok << " of " << counts.windows;
 }
@@ -185,9 +185,8 @@ TEST(DefaultModelTest, ClassifiesRenderedRealWalkAndRunMotion) {
   ASSERT_EQ(walk.clips, 51);
   ASSERT_EQ(run.clips, 36);
   ASSERT_EQ(gestures.clips, 57);
-  // Measured (2026-12-14, MDA with aligned centroids, the multi-view model):
-  // walk 46/51 clips (90%), 90.5% of 1.5-s windows; run 30/36 (83%), 78.6% of
-  // windows (the side-view-only model: walk 98% / 97.5%, run 83% / 78.6%).
+  // MDA with aligned centroids: walk 46/51 clips (90%), 90.5% of 1.5-s
+  // windows; run 30/36 (83%), 78.6% of windows.
   EXPECT_GE(walk.clips_ok, 44);
   EXPECT_GE(walk.window_rate(), 0.87);
   EXPECT_GE(run.clips_ok, 29);

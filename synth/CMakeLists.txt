@@ -2,10 +2,14 @@
 # figure rendered as grayscale video (training clips for recognizer/).
 add_library(vidx_synth
   bvh.cc
+  composite_io.cc
+  composite_people.cc
+  composite_render.cc
+  composite_takes.cc
+  figure_body.cc
   figure_renderer.cc
   mocap_dataset.cc
   procedural_motion.cc
-  composite_scene.cc
 )
 target_link_libraries(vidx_synth PUBLIC vidx_core Eigen3::Eigen ${OpenCV_LIBS}
   PRIVATE nlohmann_json::nlohmann_json)
@@ -22,7 +26,7 @@ target_compile_definitions(vidx_composite_dev PRIVATE
 
 vidx_add_test(synth_test
   SOURCES bvh_test.cc figure_renderer_test.cc mocap_dataset_test.cc procedural_motion_test.cc
-  LIBS vidx_synth
+  LIBS vidx_synth vidx_testing
   LABELS synth)
 
 vidx_add_test(synth_composite_test

@@ -13,6 +13,17 @@
 #include "synth/bvh.h"
 
 namespace vidx {
+
+LabelledClip ToLabelledClip(MocapClip&& clip) {
+  LabelledClip out;
+  out.label = std::move(clip.label);
+  out.group = std::move(clip.group);
+  out.source = std::move(clip.source);
+  out.fps = clip.fps;
+  out.frames = std::move(clip.frames);
+  out.boxes = std::move(clip.boxes);
+  return out;
+}
 namespace {
 
 // Splits one CSV line; fields may be double-quoted ("" inside quotes is a quote).

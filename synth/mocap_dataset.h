@@ -18,6 +18,7 @@
 
 #include "core/status.h"
 #include "core/types.h"
+#include "recognizer/labelled_clip.h"
 #include "synth/figure_renderer.h"
 #include "synth/procedural_motion.h"
 
@@ -154,6 +155,10 @@ struct MocapClip {
   std::string view;             // CameraView::kind.
   FigureAppearance appearance;
 };
+
+// A rendered clip as the recognizer's input (label, group, source, fps; frames
+// and boxes moved).
+LabelledClip ToLabelledClip(MocapClip&& clip);
 
 // Renders one take. `plates` may be empty (then no plate backgrounds); a
 // plate is chosen per sample. Errors name the BVH file.

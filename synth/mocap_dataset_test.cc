@@ -9,19 +9,12 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/temp_dir.h"
+
 namespace vidx {
 namespace {
 
 std::filesystem::path MocapRoot() { return std::filesystem::path(VIDX_SHARED_DATA_DIR) / "mocap-bandai"; }
-
-// A fresh temporary folder per test.
-std::filesystem::path TempDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("vidx_synth_" + name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 TEST(MocapDatasetTest, ReadsTheIndex) {
   if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
@@ -45,7 +38,8 @@ TEST(MocapDatasetTest, ReadsTheIndex) {
 }
 
 TEST(MocapDatasetTest, MissingOrMalformedIndexIsAnError) {
-  const std::filesystem::path dir = TempDir("index");
+  const testing::TempDir tmp("synth_index");
+  const std::filesystem::path dir = tmp.path();
   StatusOr<std::vector<MocapTake>> missing = ReadMocapIndex(dir.string());
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.status().code(), Status::Code::kNotFound);
@@ -59,7 +53,6 @@ TEST(MocapDatasetTest, MissingOrMalformedIndexIsAnError) {
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.status().code(), Status::Code::kCorrupt);
   EXPECT_NE(bad.status().message().find("index.csv:3:"), std::string::npos) << bad.status().message();
-  std::filesystem::remove_all(dir);
 }
 
 TEST(MocapDatasetTest, RendersLabelledClipsOfSelectedTakes) {

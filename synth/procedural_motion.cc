@@ -83,8 +83,6 @@ const GaitSpec& Spec(GaitKind kind) {
   return kSpecs[static_cast<int>(kind)];
 }
 
-double Clamp(double v, double lo, double hi) { return std::max(lo, std::min(hi, v)); }
-
 uint64_t Mix(uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -131,11 +129,11 @@ struct LegAngles {
 LegAngles SolveLeg(const Eigen::Vector3d& v, double toe_down_deg) {
   const double roll = std::atan2(v.x(), -v.y());
   const Eigen::Vector3d vp = Eigen::AngleAxisd(-roll, Eigen::Vector3d::UnitZ()) * v;
-  const double d = Clamp(std::hypot(vp.y(), vp.z()), 20.0, kMaxReachCm);
+  const double d = std::clamp(std::hypot(vp.y(), vp.z()), 20.0, kMaxReachCm);
   const double phi = std::atan2(vp.z(), -vp.y());
-  const double beta = std::acos(Clamp((kThighCm * kThighCm + d * d - kShinCm * kShinCm) / (2 * kThighCm * d), -1, 1));
+  const double beta = std::acos(std::clamp((kThighCm * kThighCm + d * d - kShinCm * kShinCm) / (2 * kThighCm * d), -1.0, 1.0));
   const double kappa =
-      kPi - std::acos(Clamp((kThighCm * kThighCm + kShinCm * kShinCm - d * d) / (2 * kThighCm * kShinCm), -1, 1));
+      kPi - std::acos(std::clamp((kThighCm * kThighCm + kShinCm * kShinCm - d * d) / (2 * kThighCm * kShinCm), -1.0, 1.0));
   const double theta = phi + beta;
   return {roll * kDeg, -theta * kDeg, kappa * kDeg, toe_down_deg - (kappa - theta) * kDeg};
 }
@@ -247,7 +245,7 @@ GaitParameters SampleGaitParameters(GaitKind kind, uint64_t seed, int performer)
   std::mt19937_64 take(Mix(seed ^ Mix(static_cast<uint64_t>(kind) + 101)));
   GaitParameters p = spec.defaults;
   // Cycle within Table 4.1's range: q = 0.5 + 0.35 * performer pace + 0.2 * take jitter.
-  const double q = Clamp(0.5 + 0.35 * pace + 0.2 * unit(take), 0, 1);
+  const double q = std::clamp(0.5 + 0.35 * pace + 0.2 * unit(take), 0.0, 1.0);
   p.cycle_s = spec.cycle_lo_s + q * (spec.cycle_hi_s - spec.cycle_lo_s);
   p.stride_cm *= 1 + 0.12 * stride_bias + 0.06 * unit(take);
   p.lift_cm *= 1 + 0.2 * lift_bias + 0.1 * unit(take);
@@ -262,17 +260,18 @@ GaitParameters SampleGaitParameters(GaitKind kind, uint64_t seed, int performer)
     p.stride_cm *= 1 + kRunVigourStride * vigour;
     p.lift_cm *= 1 + kRunVigourLift * vigour;
     p.flight_cm *= 1 + kRunVigourLift * vigour;
-    p.stride_cm = Clamp(p.stride_cm, kRunStrideMinCm, kRunStrideMaxCm);
-    p.lift_cm = Clamp(p.lift_cm, kRunLiftMinCm, kRunLiftMaxCm);
+    p.stride_cm = std::clamp(p.stride_cm, kRunStrideMinCm, kRunStrideMaxCm);
+    p.lift_cm = std::clamp(p.lift_cm, kRunLiftMinCm, kRunLiftMaxCm);
     // Swing styles from an early to a late forward swing of the foot.
     p.swing_delay += kRunSwingDelaySpread * (0.6 * lift_bias + 0.4 * unit(take));
   }
   return p;
 }
 
-BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double duration_s, double fps) {
-  VIDX_CHECK(duration_s > 0 && fps > 0) << "duration_s " << duration_s << ", fps " << fps;
-  const GaitSpec& spec = Spec(kind);
+namespace {
+
+// The gait parameters with `given`'s positive values and the kind's defaults elsewhere.
+GaitParameters ResolveParameters(GaitKind kind, const GaitParameters& given) {
   const GaitParameters defaults = DefaultGaitParameters(kind);
   auto pick = [](double v, double d) { return v > 0 ? v : d; };
   GaitParameters p;
@@ -284,82 +283,220 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
   p.arm_raise_deg = pick(given.arm_raise_deg, defaults.arm_raise_deg);
   p.lean_deg = given.lean_deg != 0 ? given.lean_deg : defaults.lean_deg;
   p.swing_delay = pick(given.swing_delay, defaults.swing_delay);
+  return p;
+}
 
-  BvhMotion m = MakeSkeleton(fps);
-  const int frames = static_cast<int>(std::floor(duration_s * fps)) + 1;
-  const int cycles = static_cast<int>(std::ceil(duration_s / p.cycle_s)) + 1;
-  const std::vector<Interval> contacts[2] = {Timeline(spec.left, cycles), Timeline(spec.right, cycles)};
-  const std::vector<Interval> any_contact = Union(contacts[0], contacts[1]);
-  const Eigen::Vector3d travel_dir = spec.sideways ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
-  const double speed = p.stride_cm / p.cycle_s;  // cm/s
-  auto hips_ground = [&](double cycle_time) { return Eigen::Vector3d(travel_dir * speed * cycle_time * p.cycle_s); };
-  // Walking hips height: legs nearly straight at double support (ankles a
-  // quarter stride from the hips), bounce of 2 cm, highest at mid-stance.
-  const double quarter = 0.25 * p.stride_cm * (spec.sideways ? 0.5 : 1.0);
-  const double walk_base = kAnkleHeightCm + kHipDropCm + std::sqrt(std::max(0.0, 0.98 * kMaxReachCm * kMaxReachCm - quarter * quarter));
-  const bool run = kind == GaitKind::kRun;
-  // Run: each foot's stance covers stance_travel cm of hips travel; it lands
-  // touchdown_lead cm ahead of the hips. The hips height at touchdown and
-  // take-off is the one at which that landing leg reaches kRunReachCm:
-  //   y_edge = ankle + hip drop + sqrt(R^2 - lead^2 - (hip half width - foot lateral)^2).
-  const double stance_travel = speed * (spec.left.empty() ? 0 : spec.left[0].end - spec.left[0].start) * p.cycle_s;
-  const double touchdown_lead = kRunTouchdownLead * stance_travel;
-  const double lateral_gap = kHipHalfWidthCm - spec.foot_lateral_cm;
-  const double flight_base =
-      run ? kAnkleHeightCm + kHipDropCm +
-                std::sqrt(std::max(0.0, kRunReachCm * kRunReachCm - touchdown_lead * touchdown_lead -
-                                            lateral_gap * lateral_gap))
-          : kAnkleHeightCm + kHipDropCm + 0.95 * kMaxReachCm - 3;
-  const double bounce_cm = 2.0, dip_cm = run ? kRunStanceDipCm : 4.0;
+// The body's trajectory for one gait: the hips, and each ankle from the
+// feet's contact timelines. Time u is in cycles.
+class Gait {
+ public:
+  Gait(GaitKind kind, const GaitParameters& p, double duration_s)
+      : kind_(kind), spec_(Spec(kind)), p_(p), run_(kind == GaitKind::kRun) {
+    const int cycles = static_cast<int>(std::ceil(duration_s / p_.cycle_s)) + 1;
+    contacts_[0] = Timeline(spec_.left, cycles);
+    contacts_[1] = Timeline(spec_.right, cycles);
+    any_contact_ = Union(contacts_[0], contacts_[1]);
+    travel_dir_ = spec_.sideways ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+    speed_ = p_.stride_cm / p_.cycle_s;  // cm/s
+    // Walking hips height: legs nearly straight at double support (ankles a
+    // quarter stride from the hips), bounce of 2 cm, highest at mid-stance.
+    const double quarter = 0.25 * p_.stride_cm * (spec_.sideways ? 0.5 : 1.0);
+    walk_base_ = kAnkleHeightCm + kHipDropCm + std::sqrt(std::max(0.0, 0.98 * kMaxReachCm * kMaxReachCm - quarter * quarter));
+    // Run: each foot's stance covers stance_travel cm of hips travel; it lands
+    // touchdown_lead cm ahead of the hips. The hips height at touchdown and
+    // take-off is the one at which that landing leg reaches kRunReachCm:
+    //   y_edge = ankle + hip drop + sqrt(R^2 - lead^2 - (hip half width - foot lateral)^2).
+    const double stance_travel = speed_ * (spec_.left.empty() ? 0 : spec_.left[0].end - spec_.left[0].start) * p_.cycle_s;
+    touchdown_lead_ = kRunTouchdownLead * stance_travel;
+    const double lateral_gap = kHipHalfWidthCm - spec_.foot_lateral_cm;
+    flight_base_ =
+        run_ ? kAnkleHeightCm + kHipDropCm +
+                   std::sqrt(std::max(0.0, kRunReachCm * kRunReachCm - touchdown_lead_ * touchdown_lead_ -
+                                               lateral_gap * lateral_gap))
+             : kAnkleHeightCm + kHipDropCm + 0.95 * kMaxReachCm - 3;
+    dip_cm_ = run_ ? kRunStanceDipCm : 4.0;
+  }
 
-  // Hips height at time u (cycles): a walking bounce, or for flight gaits a
-  // dip during each contact and an arc of flight_cm in each flight.
-  auto hips_height = [&](double u) {
+  const GaitSpec& spec() const { return spec_; }
+  double flight_base() const { return flight_base_; }
+
+  Eigen::Vector3d HipsGround(double cycle_time) const {
+    return Eigen::Vector3d(travel_dir_ * speed_ * cycle_time * p_.cycle_s);
+  }
+
+  // Hips height at time u: a walking bounce, or for flight gaits a dip
+  // during each contact and an arc of flight_cm in each flight.
+  double HipsHeight(double u) const {
     const double phase = u - std::floor(u);
-    if (!spec.flight) return walk_base + bounce_cm * std::cos(4 * kPi * (phase - 0.3));
-    for (size_t i = 0; i < any_contact.size(); ++i) {
-      const Interval& c = any_contact[i];
-      if (u >= c.start && u < c.end) return flight_base - dip_cm * std::sin(kPi * (u - c.start) / (c.end - c.start));
-      if (i + 1 < any_contact.size() && u >= c.end && u < any_contact[i + 1].start) {
-        return flight_base + p.flight_cm * std::sin(kPi * (u - c.end) / (any_contact[i + 1].start - c.end));
+    if (!spec_.flight) return walk_base_ + kBounceCm * std::cos(4 * kPi * (phase - 0.3));
+    for (size_t i = 0; i < any_contact_.size(); ++i) {
+      const Interval& c = any_contact_[i];
+      if (u >= c.start && u < c.end) return flight_base_ - dip_cm_ * std::sin(kPi * (u - c.start) / (c.end - c.start));
+      if (i + 1 < any_contact_.size() && u >= c.end && u < any_contact_[i + 1].start) {
+        return flight_base_ + p_.flight_cm * std::sin(kPi * (u - c.end) / (any_contact_[i + 1].start - c.end));
       }
     }
-    return flight_base;
-  };
-  auto hip_joint_at = [&](double u, double sx) {
-    Eigen::Vector3d h = hips_ground(u) + Eigen::Vector3d(kHipHalfWidthCm * sx, -kHipDropCm, 0);
-    h.y() += hips_height(u);
-    return h;
-  };
+    return flight_base_;
+  }
 
-  // Run stance: the flat foot's ankle where it landed; its toe joint stays on
-  // the ground while the heel rolls up by pitch q (toes down), the ankle
-  // turning about the toe:  ankle(q) = toe + (0, a cos q + f sin q, a sin q - f cos q),
+  // The ankle of leg `side` (0 left, 1 right; sx = +1 / -1) at time u, with
+  // the foot's pitch `toe_down` (degrees); `rise` lifts a walking swing with
+  // the hips of a flight gait.
+  Eigen::Vector3d Ankle(int side, double u, const Eigen::Vector3d& hip_joint, double rise, double* toe_down) const {
+    const double sx = side == 0 ? 1 : -1;
+    const std::vector<Interval>& cs = contacts_[side];
+    if (cs.empty()) {
+      // The free leg of a hop: held bent, foot behind and up, swinging a little.
+      *toe_down = 30;
+      return hip_joint + Eigen::Vector3d(0, -52, -22 + 6 * std::sin(2 * kPi * (u - std::floor(u))));
+    }
+    return run_ ? RunAnkle(cs, u, sx, toe_down) : WalkAnkle(cs, u, sx, rise, toe_down);
+  }
+
+  // Upper-arm (z, x) and elbow angles of arm `side` at `phase`: swing
+  // opposite to the legs (hop, side gaits: both together), abduction
+  // outwards, elbows a little bent (more on the forward swing); a run keeps
+  // the elbows near a right angle and swings further back.
+  void ArmAngles(int side, double phase, double* raise_z, double* swing_x, double* elbow_x) const {
+    const double sx = side == 0 ? 1 : -1;
+    double swing = 0, raise = p_.arm_raise_deg;
+    if (kind_ == GaitKind::kHop) {
+      swing = p_.arm_swing_deg * std::sin(2 * kPi * phase);
+    } else if (spec_.sideways) {
+      raise += p_.arm_swing_deg * (0.5 - 0.5 * std::cos(2 * kPi * phase));
+    } else {
+      // Left leg forward at phase 0 brings the right arm forward.
+      swing = (side == 0 ? -1 : 1) * p_.arm_swing_deg * std::cos(2 * kPi * phase);
+    }
+    const double forward = std::clamp(swing / std::max(1.0, p_.arm_swing_deg), 0.0, 1.0);
+    const double elbow = run_ ? kRunElbowDeg + kRunElbowSwingDeg * forward : 8 + 17 * forward;
+    if (run_) swing -= kRunArmBackDeg;
+    // Forward swing is Rx(-swing); outward raise is Rz(+raise) on the left, Rz(-raise) on the right.
+    *raise_z = sx * raise;
+    *swing_x = -swing;
+    *elbow_x = -elbow;
+  }
+
+ private:
+  static constexpr double kBounceCm = 2.0;
+
+  Eigen::Vector3d HipJointAt(double u, double sx) const {
+    Eigen::Vector3d h = HipsGround(u) + Eigen::Vector3d(kHipHalfWidthCm * sx, -kHipDropCm, 0);
+    h.y() += HipsHeight(u);
+    return h;
+  }
+
+  // Walking plant: the ankle 4 cm behind the hips' position at mid-contact
+  // (forward gaits), beside the foot's line.
+  Eigen::Vector3d WalkPlant(const Interval& c, double sx) const {
+    const Eigen::Vector3d lateral(spec_.foot_lateral_cm * sx, 0, 0);
+    const Eigen::Vector3d plant_offset = lateral + (spec_.sideways ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0, 0, -4));
+    Eigen::Vector3d a = HipsGround(0.5 * (c.start + c.end)) + plant_offset;
+    a.y() = kAnkleHeightCm;
+    return a;
+  }
+
+  Eigen::Vector3d WalkAnkle(const std::vector<Interval>& cs, double u, double sx, double rise, double* toe_down) const {
+    for (size_t i = 0; i + 1 < cs.size(); ++i) {
+      if (u >= cs[i].start && u < cs[i].end) return WalkPlant(cs[i], sx);
+      if (u >= cs[i].end && u < cs[i + 1].start) {
+        // Swing: s in [0, 1), eased travel to the next plant on a lifted arc.
+        const double gap = cs[i + 1].start - cs[i].end;
+        const double s = (u - cs[i].end) / gap;
+        const double ease = 0.5 - 0.5 * std::cos(kPi * s);
+        const double lift = p_.lift_cm * std::clamp(gap / 0.4, 0.2, 1.0);
+        Eigen::Vector3d ankle = WalkPlant(cs[i], sx) + ease * (WalkPlant(cs[i + 1], sx) - WalkPlant(cs[i], sx));
+        ankle.y() += lift * std::sin(kPi * s) + rise;
+        // High-knee gaits (march, skip) carry the foot forward under a raised
+        // knee: the ankle leads by up to 0.9 lift at mid-swing.
+        if (p_.lift_cm > 20) ankle += (spec_.sideways ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ()) * (0.9 * lift * std::sin(kPi * s));
+        // Toes down at push-off, up before landing (high-knee gaits keep them down).
+        *toe_down = p_.lift_cm > 20 ? 25 * std::sin(kPi * s) : 25 * (1 - s) - 15 * s;
+        return ankle;
+      }
+    }
+    return WalkPlant(cs.front(), sx);
+  }
+
+  // Run: the flat foot's ankle where it lands.
+  Eigen::Vector3d RunPlant(const Interval& c, double sx) const {
+    Eigen::Vector3d a = HipsGround(c.start) + Eigen::Vector3d(spec_.foot_lateral_cm * sx, 0, touchdown_lead_);
+    a.y() = kAnkleHeightCm;
+    return a;
+  }
+
+  // Run stance: the toe joint stays on the ground while the heel rolls up by
+  // pitch q (toes down), the ankle turning about the toe:
+  //   ankle(q) = toe + (0, a cos q + f sin q, a sin q - f cos q),
   // a = ankle height, f = kToeForwardCm. q grows from 0 at kRunHeelOffStart of
   // the stance to kRunPushOffDeg at take-off, and further where the hip is
   // more than kRunReachCm from the ankle (the leg reaches by rolling the foot).
-  auto run_plant = [&](const Interval& c, double sx) {
-    Eigen::Vector3d a = hips_ground(c.start) + Eigen::Vector3d(spec.foot_lateral_cm * sx, 0, touchdown_lead);
-    a.y() = kAnkleHeightCm;
-    return a;
-  };
-  auto run_stance = [&](const Interval& c, double u, double sx, double* pitch_deg) {
-    const Eigen::Vector3d flat = run_plant(c, sx);
+  Eigen::Vector3d RunStance(const Interval& c, double u, double sx, double* pitch_deg) const {
+    const Eigen::Vector3d flat = RunPlant(c, sx);
     const Eigen::Vector3d toe = flat + Eigen::Vector3d(0, -kAnkleHeightCm, kToeForwardCm);
-    const Eigen::Vector3d hip = hip_joint_at(u, sx);
-    const double s = Clamp((u - c.start) / (c.end - c.start), 0, 1);
+    const Eigen::Vector3d hip = HipJointAt(u, sx);
+    const double s = std::clamp((u - c.start) / (c.end - c.start), 0.0, 1.0);
     auto ankle_at = [&](double q_deg) {
       const double q = q_deg / kDeg;
       return Eigen::Vector3d(toe + Eigen::Vector3d(0, kAnkleHeightCm * std::cos(q) + kToeForwardCm * std::sin(q),
                                                    kAnkleHeightCm * std::sin(q) - kToeForwardCm * std::cos(q)));
     };
     constexpr double kMaxPitchDeg = 80, kPitchStepDeg = 0.25;
-    double q = kRunPushOffDeg * Clamp((s - kRunHeelOffStart) / (1 - kRunHeelOffStart), 0, 1);
+    double q = kRunPushOffDeg * std::clamp((s - kRunHeelOffStart) / (1 - kRunHeelOffStart), 0.0, 1.0);
     while (q < kMaxPitchDeg && (ankle_at(q) - hip).norm() > kRunReachCm) q += kPitchStepDeg;
     *pitch_deg = q;
     return ankle_at(q);
-  };
+  }
 
+  Eigen::Vector3d RunAnkle(const std::vector<Interval>& cs, double u, double sx, double* toe_down) const {
+    for (size_t i = 0; i + 1 < cs.size(); ++i) {
+      if (u >= cs[i].start && u < cs[i].end) return RunStance(cs[i], u, sx, toe_down);
+      if (u >= cs[i].end && u < cs[i + 1].start) {
+        // Swing from take-off (toes down) to the next flat landing. The
+        // travel is eased on a delayed clock w = s^d, so the foot stays
+        // behind the body early on and overtakes the hips late (then draws
+        // back a little before landing). The lift rises to lift_cm at
+        // s = peak (the heel high behind the body) and falls off faster:
+        //   lift(s) = sin(pi/2 s/peak) for s < peak, else cos^2(pi/2 (s-peak)/(1-peak)).
+        double takeoff_pitch = 0;
+        const Eigen::Vector3d from = RunStance(cs[i], cs[i].end, sx, &takeoff_pitch);
+        const Eigen::Vector3d to = RunPlant(cs[i + 1], sx);
+        const double s = (u - cs[i].end) / (cs[i + 1].start - cs[i].end);
+        const double ease = 0.5 - 0.5 * std::cos(kPi * std::pow(s, p_.swing_delay));
+        Eigen::Vector3d ankle = from + ease * (to - from);
+        const double fall = std::cos(0.5 * kPi * (s - kRunSwingPeak) / (1 - kRunSwingPeak));
+        ankle.y() += p_.lift_cm * (s < kRunSwingPeak ? std::sin(0.5 * kPi * s / kRunSwingPeak) : fall * fall) +
+                     kRunLandingClearanceCm * std::sin(kPi * s);
+        // Toes down after push-off, the foot level at landing.
+        *toe_down = (1 - s) * (1 - s) * (takeoff_pitch + 2 * kRunPushOffDeg * s);
+        return ankle;
+      }
+    }
+    return RunPlant(cs.front(), sx);
+  }
+
+  GaitKind kind_;
+  const GaitSpec& spec_;
+  GaitParameters p_;
+  bool run_;
+  std::vector<Interval> contacts_[2];
+  std::vector<Interval> any_contact_;
+  Eigen::Vector3d travel_dir_;
+  double speed_ = 0;
+  double walk_base_ = 0;
+  double touchdown_lead_ = 0;
+  double flight_base_ = 0;
+  double dip_cm_ = 0;
+};
+
+}  // namespace
+
+BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double duration_s, double fps) {
+  VIDX_CHECK(duration_s > 0 && fps > 0) << "duration_s " << duration_s << ", fps " << fps;
+  const GaitParameters p = ResolveParameters(kind, given);
+  const Gait gait(kind, p, duration_s);
+  BvhMotion m = MakeSkeleton(fps);
+  const int frames = static_cast<int>(std::floor(duration_s * fps)) + 1;
   const int spine = m.FindJoint("Spine");
   const int leg[2][3] = {{m.FindJoint("UpperLeg_L"), m.FindJoint("LowerLeg_L"), m.FindJoint("Foot_L")},
                          {m.FindJoint("UpperLeg_R"), m.FindJoint("LowerLeg_R"), m.FindJoint("Foot_R")}};
@@ -371,120 +508,34 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
     row[c] = z;
     row[c + 1] = x;
   };
-
   m.frames.assign(static_cast<size_t>(frames), std::vector<double>(static_cast<size_t>(m.channel_count), 0.0));
   for (int f = 0; f < frames; ++f) {
     std::vector<double>& row = m.frames[f];
     const double u = f / fps / p.cycle_s;  // Time in cycles.
     const double phase = u - std::floor(u);
-
-    const double hips_y = hips_height(u);
-    const double rise = std::max(0.0, hips_y - flight_base) * (spec.flight ? 1.0 : 0.0);
-    Eigen::Vector3d hips_pos = hips_ground(u);
+    const double hips_y = gait.HipsHeight(u);
+    const double rise = std::max(0.0, hips_y - gait.flight_base()) * (gait.spec().flight ? 1.0 : 0.0);
+    Eigen::Vector3d hips_pos = gait.HipsGround(u);
     hips_pos.y() = hips_y;
     row[0] = hips_pos.x();
     row[1] = hips_pos.y();
     row[2] = hips_pos.z();
     rot(row, spine, 0, p.lean_deg);
-
-    // Legs.
     for (int side = 0; side < 2; ++side) {
       const double sx = side == 0 ? 1 : -1;
       const Eigen::Vector3d hip_joint = hips_pos + Eigen::Vector3d(kHipHalfWidthCm * sx, -kHipDropCm, 0);
-      const Eigen::Vector3d lateral(spec.foot_lateral_cm * sx, 0, 0);
-      // Ankle behind the foot's centre: the planted ankle sits 4 cm behind the
-      // hips' position at mid-contact (forward gaits).
-      const Eigen::Vector3d plant_offset = lateral + (spec.sideways ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0, 0, -4));
-      auto plant = [&](const Interval& c) {
-        Eigen::Vector3d a = hips_ground(0.5 * (c.start + c.end)) + plant_offset;
-        a.y() = kAnkleHeightCm;
-        return a;
-      };
-      Eigen::Vector3d ankle;
       double toe_down = 0;
-      const std::vector<Interval>& cs = contacts[side];
-      if (cs.empty()) {
-        // The free leg of a hop: held bent, foot behind and up, swinging a little.
-        ankle = hip_joint + Eigen::Vector3d(0, -52, -22 + 6 * std::sin(2 * kPi * phase));
-        toe_down = 30;
-      } else if (run) {
-        bool found = false;
-        for (size_t i = 0; i + 1 < cs.size() && !found; ++i) {
-          if (u >= cs[i].start && u < cs[i].end) {
-            ankle = run_stance(cs[i], u, sx, &toe_down);
-            found = true;
-          } else if (u >= cs[i].end && u < cs[i + 1].start) {
-            // Swing from take-off (toes down) to the next flat landing. The
-            // travel is eased on a delayed clock w = s^d, so the foot stays
-            // behind the body early on and overtakes the hips late (then draws
-            // back a little before landing). The lift rises to lift_cm at
-            // s = peak (the heel high behind the body) and falls off faster:
-            //   lift(s) = sin(pi/2 s/peak) for s < peak, else cos^2(pi/2 (s-peak)/(1-peak)).
-            double takeoff_pitch = 0;
-            const Eigen::Vector3d from = run_stance(cs[i], cs[i].end, sx, &takeoff_pitch);
-            const Eigen::Vector3d to = run_plant(cs[i + 1], sx);
-            const double s = (u - cs[i].end) / (cs[i + 1].start - cs[i].end);
-            const double ease = 0.5 - 0.5 * std::cos(kPi * std::pow(s, p.swing_delay));
-            ankle = from + ease * (to - from);
-            const double fall = std::cos(0.5 * kPi * (s - kRunSwingPeak) / (1 - kRunSwingPeak));
-            ankle.y() += p.lift_cm * (s < kRunSwingPeak ? std::sin(0.5 * kPi * s / kRunSwingPeak) : fall * fall) +
-                         kRunLandingClearanceCm * std::sin(kPi * s);
-            // Toes down after push-off, the foot level at landing.
-            toe_down = (1 - s) * (1 - s) * (takeoff_pitch + 2 * kRunPushOffDeg * s);
-            found = true;
-          }
-        }
-        if (!found) ankle = run_plant(cs.front(), sx);
-      } else {
-        bool found = false;
-        for (size_t i = 0; i + 1 < cs.size() && !found; ++i) {
-          if (u >= cs[i].start && u < cs[i].end) {
-            ankle = plant(cs[i]);
-            found = true;
-          } else if (u >= cs[i].end && u < cs[i + 1].start) {
-            // Swing: s in [0, 1), eased travel to the next plant on a lifted arc.
-            const double gap = cs[i + 1].start - cs[i].end;
-            const double s = (u - cs[i].end) / gap;
-            const double ease = 0.5 - 0.5 * std::cos(kPi * s);
-            const double lift = p.lift_cm * Clamp(gap / 0.4, 0.2, 1.0);
-            ankle = plant(cs[i]) + ease * (plant(cs[i + 1]) - plant(cs[i]));
-            ankle.y() += lift * std::sin(kPi * s) + rise;
-            // High-knee gaits (march, skip) carry the foot forward under a raised
-            // knee: the ankle leads by up to 0.9 lift at mid-swing.
-            if (p.lift_cm > 20) ankle += (spec.sideways ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ()) * (0.9 * lift * std::sin(kPi * s));
-            // Toes down at push-off, up before landing (high-knee gaits keep them down).
-            toe_down = p.lift_cm > 20 ? 25 * std::sin(kPi * s) : 25 * (1 - s) - 15 * s;
-            found = true;
-          }
-        }
-        if (!found) ankle = plant(cs.front());
-      }
+      const Eigen::Vector3d ankle = gait.Ankle(side, u, hip_joint, rise, &toe_down);
       const LegAngles a = SolveLeg(ankle - hip_joint, toe_down);
       rot(row, leg[side][0], a.hip_z, a.hip_x);
       rot(row, leg[side][1], 0, a.knee_x);
       rot(row, leg[side][2], 0, a.ankle_x);
     }
-
-    // Arms: swing opposite to the legs (hop, side gaits: both together),
-    // abduction outwards, elbows a little bent (more on the forward swing);
-    // a run keeps the elbows near a right angle and swings further back.
     for (int side = 0; side < 2; ++side) {
-      const double sx = side == 0 ? 1 : -1;
-      double swing = 0, raise = p.arm_raise_deg;
-      if (kind == GaitKind::kHop) {
-        swing = p.arm_swing_deg * std::sin(2 * kPi * phase);
-      } else if (spec.sideways) {
-        raise += p.arm_swing_deg * (0.5 - 0.5 * std::cos(2 * kPi * phase));
-      } else {
-        // Left leg forward at phase 0 brings the right arm forward.
-        swing = (side == 0 ? -1 : 1) * p.arm_swing_deg * std::cos(2 * kPi * phase);
-      }
-      const double forward = Clamp(swing / std::max(1.0, p.arm_swing_deg), 0, 1);
-      const double elbow = run ? kRunElbowDeg + kRunElbowSwingDeg * forward : 8 + 17 * forward;
-      if (run) swing -= kRunArmBackDeg;
-      // Forward swing is Rx(-swing); outward raise is Rz(+raise) on the left, Rz(-raise) on the right.
-      rot(row, arm[side][0], sx * raise, -swing);
-      rot(row, arm[side][1], 0, -elbow);
+      double raise_z = 0, swing_x = 0, elbow_x = 0;
+      gait.ArmAngles(side, phase, &raise_z, &swing_x, &elbow_x);
+      rot(row, arm[side][0], raise_z, swing_x);
+      rot(row, arm[side][1], 0, elbow_x);
     }
   }
   return m;

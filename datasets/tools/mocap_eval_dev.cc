@@ -89,13 +89,7 @@ int main(int argc, char** argv) {
     double frames = 0;
     vidx::Status failure;
     vidx::Status status = vidx::ForEachMocapClip(mocap, render, plates, [&](vidx::MocapClip&& m) {
-      vidx::LabelledClip clip;
-      clip.label = m.label;
-      clip.group = m.group;
-      clip.source = m.source;
-      clip.fps = m.fps;
-      clip.frames = std::move(m.frames);
-      clip.boxes = std::move(m.boxes);
+      vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(m));
       frames += clip.frames.size();
       if (!dump.empty() && samples.size() % 20 == 0) {
         cv::imwrite(dump + std::to_string(samples.size()) + "_" + clip.label + ".png",
