@@ -46,23 +46,16 @@ for path in sys.argv[1:]:
         files.update(t["bvh"] for t in person["takes"])
 print(",".join(sorted(files)))' $(for s in $scenes; do echo "$work/$s/scene.json"; done))
 model="$work/eval.vidxmodel"
-# Training renderings: two appearances per take, camera 10 degrees above the
-# side view. Measured 2026-12-14: F1 0.710 / 0.600 (seeds 1 / 2, before the
-# tracker's validation gate) against 0.661 / 0.526 with one side-view
-# rendering; 5 azimuths x 2 elevations was worse on seed 2 (0.479).
-# Classifier MAD (thesis §4.2.3.2): over set seeds 1-4 (204 segments,
-# scripts/eval-segments-seeds.sh) F1 0.682 against MDA's 0.639 (2026-12-14).
-# Flow channels beside |M - I| (--recognizer.feature.channels motion+flow,
-# the person scaled to 96 px for the flow, 64 px since session 7, 48 px with
-# one Farneback iteration since session 8): 0.746 against 0.682 (2026-12-14).
-# MAD over each label's 8 nearest references (--recognizer.classifier.mad_nearest
-# 8): 0.766 against 0.746 with all of them (k = 4 / 12 / 16: 0.733 / 0.763 / 0.763).
-# Reference manifolds every second frame (--recognizer.eigenspace.reference_step_frames 2,
-# session 8): recognition costs 1.89x tracks only instead of 2.11x, F1 over
-# 16 sets 0.801 against 0.802 (docs/RESULTS.md).
-# Wave-both-hands clips from the start of their takes, which begin by raising
-# both arms (--mocap.start_window_labels wave-both-hands, session 9): F1 0.844
-# against 0.835 over 16 sets, 0.854 against 0.847 on the fresh sets 17-20.
+# The evaluation recipe (each choice measured in docs/experiments/):
+# - two renderings per take, the camera 10 degrees above the side view (the
+#   PETS09 camera looks down on the people);
+# - classifier MAD (thesis §4.2.3.2) over each label's 8 nearest references:
+#   steadier than MD, more specific than the mean over all references;
+# - optical-flow channels beside |M - I| (--recognizer.feature.channels
+#   motion+flow): the flow keeps the speed and direction of a motion;
+# - reference manifolds of every second frame: half the cost, the same F1;
+# - wave-both-hands clips from the start of their takes, which begin by
+#   raising both arms.
 train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow --recognizer.eigenspace.reference_step_frames 2 --mocap.start_window_labels wave-both-hands}"
 if [ -z "${RESCORE:-}${KEEP_MODEL:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \

@@ -83,19 +83,9 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   }
   ASSERT_EQ(gt, 51);  // 10 + 13 + 14 + 14 ground-truth segments.
   const double f1 = 2.0 * tp / (gt + pred);
-  // 0.900 (45 of 51 found, 49 predicted; unknown segments are not scored) at
-  // the defaults of session 11 (2026-12-15): the tracker's overlaps on the
-  // blobs' smoothed pixels (each found segment paired with the person under
-  // its boxes; 0.900 too with the whole track's person). This set lost one
-  // segment; over all 28 composite sets F1 went from 0.834 to 0.856
-  // (whole tracks paired; docs/RESULTS.md). 0.911 (46 of 51, 50 predicted) in session 10: speed
-  // gate 0.4, segments of at least 1.25 s. 0.876 (54 predicted) in session 9:
-  // the tracker's identity by appearance, slow leftward walkers mirrored,
-  // wave-both-hands clips from the start of their takes. 0.868 in session 8
-  // (MAD over the 8 nearest references, flow at a 48-px person height with one
-  // Farneback iteration, references every second frame, windows cut at
-  // kinematic change points, still spans labelled as a whole); 0.762 without
-  // flow. A regression loses more than 0.03.
+  // The defaults reach 0.900 here (45 of 51 found, 49 predicted; unknown
+  // segments are not scored; the same with either pairing). A regression
+  // loses more than 0.03. The figures over many sets: docs/RESULTS.md.
   EXPECT_GE(f1, 0.870) << "tp " << tp << " of " << gt << " gt, " << pred << " predicted";
   RecordProperty("segment_f1", std::to_string(f1));
   std::printf("composite segment F1 %.3f (tp %lld, gt %lld, predicted %lld)\n", f1, static_cast<long long>(tp),
