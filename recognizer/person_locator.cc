@@ -42,6 +42,83 @@ cv::Mat MedianBackground(const std::vector<cv::Mat>& frames, int max_frames) {
   return median;
 }
 
+namespace {
+
+// The bounding box of the largest foreground blob of `gray` against `scene`
+// (at least min_area px), or an empty rectangle.
+cv::Rect LargestBlob(const cv::Mat& gray, const cv::Mat& scene, const PersonLocatorOptions& options,
+                     const cv::Mat& kernel, double min_area) {
+  cv::Mat mask;
+  cv::absdiff(gray, scene, mask);
+  cv::threshold(mask, mask, options.foreground_threshold_gray, 255, cv::THRESH_BINARY);
+  if (!kernel.empty()) {
+    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
+  }
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8);
+  int best = -1;
+  for (int c = 1; c < count; ++c) {
+    const int area = stats.at<int>(c, cv::CC_STAT_AREA);
+    if (area < min_area) continue;
+    if (best < 0 || area > stats.at<int>(best, cv::CC_STAT_AREA)) best = c;
+  }
+  if (best < 0) return cv::Rect();
+  return cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
+                  stats.at<int>(best, cv::CC_STAT_WIDTH), stats.at<int>(best, cv::CC_STAT_HEIGHT));
+}
+
+// Fills frames without a blob from the nearest earlier (else later) blob.
+void FillMissingBlobs(const std::vector<bool>& found, std::vector<cv::Rect>* blobs) {
+  std::vector<cv::Rect>& b = *blobs;
+  int last = -1;
+  for (size_t i = 0; i < b.size(); ++i) {
+    if (found[i]) last = static_cast<int>(i);
+    else if (last >= 0) b[i] = b[last];
+  }
+  for (int i = static_cast<int>(b.size()) - 1, next = -1; i >= 0; --i) {
+    if (found[i]) next = i;
+    else if (next >= 0 && !(b[i].area() > 0)) b[i] = b[next];
+  }
+}
+
+// Horizontal position by frame-to-frame correlation of the top third of the
+// body (§4.3.2): the template cut at frame i-1 is searched along x in frame
+// i within +-search_radius_h * h around the previous position, at the rows
+// of the current blob's top.
+std::vector<double> CorrelatedCentres(const std::vector<cv::Mat>& grays, const std::vector<cv::Rect>& blobs,
+                                      const cv::Size& size, double h, const PersonLocatorOptions& options) {
+  const int template_h = std::max(3, static_cast<int>(std::lround(options.template_height_fraction * h)));
+  const int radius = std::max(1, static_cast<int>(std::lround(options.search_radius_h * h)));
+  std::vector<double> center_x(grays.size());
+  center_x[0] = blobs[0].x + 0.5 * blobs[0].width;
+  for (size_t i = 1; i < grays.size(); ++i) {
+    const cv::Rect previous = blobs[i - 1];
+    const int tw = std::max(3, previous.width);
+    const int tx = static_cast<int>(std::lround(center_x[i - 1] - 0.5 * tw));
+    const cv::Rect tmpl_rect =
+        cv::Rect(tx, previous.y, tw, std::min(template_h, previous.height)) & cv::Rect(0, 0, size.width, size.height);
+    const double blob_center = blobs[i].x + 0.5 * blobs[i].width;
+    center_x[i] = blob_center;
+    if (tmpl_rect.width < 3 || tmpl_rect.height < 3) continue;
+    const cv::Rect search =
+        cv::Rect(tmpl_rect.x - radius, blobs[i].y, tmpl_rect.width + 2 * radius, tmpl_rect.height) &
+        cv::Rect(0, 0, size.width, size.height);
+    if (search.width < tmpl_rect.width || search.height < tmpl_rect.height) continue;
+    cv::Mat response;
+    cv::matchTemplate(grays[i](search), grays[i - 1](tmpl_rect), response, cv::TM_CCOEFF_NORMED);
+    cv::Point best;
+    double best_score = 0;
+    cv::minMaxLoc(response, nullptr, &best_score, nullptr, &best);
+    const double shift = (search.x + best.x) - tmpl_rect.x;
+    // Trust the correlation when it matches well, else the blob centre.
+    if (best_score > options.min_correlation) center_x[i] = center_x[i - 1] + shift;
+  }
+  return center_x;
+}
+
+}  // namespace
+
 LocatedPerson LocatePerson(const std::vector<cv::Mat>& frames, const PersonLocatorOptions& options,
                            const cv::Mat& background) {
   LocatedPerson result;
@@ -62,75 +139,17 @@ LocatedPerson LocatePerson(const std::vector<cv::Mat>& frames, const PersonLocat
   for (size_t i = 0; i < frames.size(); ++i) {
     grays[i] = ToGray(frames[i]);
     VIDX_CHECK(grays[i].size() == scene.size()) << "frame " << i << " has a different size";
-    cv::Mat mask;
-    cv::absdiff(grays[i], scene, mask);
-    cv::threshold(mask, mask, options.foreground_threshold_gray, 255, cv::THRESH_BINARY);
-    if (!kernel.empty()) {
-      cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
-      cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
-    }
-    cv::Mat labels, stats, centroids;
-    const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8);
-    int best = -1;
-    for (int c = 1; c < count; ++c) {
-      const int area = stats.at<int>(c, cv::CC_STAT_AREA);
-      if (area < min_area) continue;
-      if (best < 0 || area > stats.at<int>(best, cv::CC_STAT_AREA)) best = c;
-    }
-    if (best < 0) continue;
-    blobs[i] = cv::Rect(stats.at<int>(best, cv::CC_STAT_LEFT), stats.at<int>(best, cv::CC_STAT_TOP),
-                        stats.at<int>(best, cv::CC_STAT_WIDTH),
-                        stats.at<int>(best, cv::CC_STAT_HEIGHT));
+    const cv::Rect blob = LargestBlob(grays[i], scene, options, kernel, min_area);
+    if (blob.empty()) continue;
+    blobs[i] = blob;
     found[i] = true;
     ++result.frames_with_blob;
     result.height_px = std::max<double>(result.height_px, blobs[i].height);
   }
   if (result.frames_with_blob == 0) return result;
-
-  // Fill frames without a blob from the nearest earlier (else later) blob.
-  int last = -1;
-  for (size_t i = 0; i < frames.size(); ++i) {
-    if (found[i]) last = static_cast<int>(i);
-    else if (last >= 0) blobs[i] = blobs[last];
-  }
-  for (int i = static_cast<int>(frames.size()) - 1, next = -1; i >= 0; --i) {
-    if (found[i]) next = i;
-    else if (next >= 0 && !(blobs[i].area() > 0)) blobs[i] = blobs[next];
-  }
-
-  // Horizontal position by frame-to-frame correlation of the top third of the
-  // body (§4.3.2): the template cut at frame i-1 is searched along x in frame
-  // i within +-search_radius_h * h around the previous position, at the rows
-  // of the current blob's top.
+  FillMissingBlobs(found, &blobs);
   const double h = result.height_px;
-  const int template_h = std::max(3, static_cast<int>(std::lround(options.template_height_fraction * h)));
-  const int radius = std::max(1, static_cast<int>(std::lround(options.search_radius_h * h)));
-  std::vector<double> center_x(frames.size());
-  center_x[0] = blobs[0].x + 0.5 * blobs[0].width;
-  for (size_t i = 1; i < frames.size(); ++i) {
-    const cv::Rect previous = blobs[i - 1];
-    const int tw = std::max(3, previous.width);
-    const int tx = static_cast<int>(std::lround(center_x[i - 1] - 0.5 * tw));
-    const cv::Rect tmpl_rect =
-        cv::Rect(tx, previous.y, tw, std::min(template_h, previous.height)) &
-        cv::Rect(0, 0, scene.cols, scene.rows);
-    const double blob_center = blobs[i].x + 0.5 * blobs[i].width;
-    center_x[i] = blob_center;
-    if (tmpl_rect.width < 3 || tmpl_rect.height < 3) continue;
-    const cv::Rect search =
-        cv::Rect(tmpl_rect.x - radius, blobs[i].y, tmpl_rect.width + 2 * radius, tmpl_rect.height) &
-        cv::Rect(0, 0, scene.cols, scene.rows);
-    if (search.width < tmpl_rect.width || search.height < tmpl_rect.height) continue;
-    cv::Mat response;
-    cv::matchTemplate(grays[i](search), grays[i - 1](tmpl_rect), response, cv::TM_CCOEFF_NORMED);
-    cv::Point best;
-    double best_score = 0;
-    cv::minMaxLoc(response, nullptr, &best_score, nullptr, &best);
-    const double shift = (search.x + best.x) - tmpl_rect.x;
-    // Trust the correlation when it matches well, else the blob centre.
-    if (best_score > options.min_correlation) center_x[i] = center_x[i - 1] + shift;
-  }
-
+  const std::vector<double> center_x = CorrelatedCentres(grays, blobs, scene.size(), h, options);
   result.boxes.resize(frames.size());
   for (size_t i = 0; i < frames.size(); ++i) {
     BoxPx& box = result.boxes[i];
