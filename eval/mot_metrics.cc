@@ -15,6 +15,7 @@
 
 #include "core/check.h"
 #include "core/linear_assignment.h"
+#include "core/options.h"
 
 namespace vidx {
 namespace {
@@ -36,14 +37,6 @@ constexpr double kLocaFloor = 1e-10;
 
 double SafeDivide(double numerator, double denominator_clamped_to_one) {
   return numerator / std::max(1.0, denominator_clamped_to_one);
-}
-
-template <typename T>
-Status CheckRange(const std::string& name, T value, T lo, T hi) {
-  if (value >= lo && value <= hi) return Status::Ok();
-  std::ostringstream message;
-  message << name << " must be in [" << lo << ", " << hi << "], got " << value;
-  return Status::InvalidArgument(message.str());
 }
 
 // Box IoU with TrackEval's floating-point steps (_calculate_box_ious): the

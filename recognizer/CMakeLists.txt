@@ -28,5 +28,7 @@ vidx_add_test(recognizer_test
     normalization_test.cc
     person_locator_test.cc
     recognizer_test.cc
+    track_kinematics_test.cc
     track_segmenter_test.cc
+    window_segments_test.cc
   LIBS vidx_recognizer)

@@ -108,18 +108,6 @@ StatusOr<std::vector<EvaluationReport>> RunFolds(const std::vector<LabelledFeatu
   return reports;
 }
 
-StatusOr<std::vector<LabelledFeatures>> ComputeFeatures(const std::vector<LabelledClip>& clips,
-                                                        const RecognizerOptions& options) {
-  VIDX_RETURN_IF_ERROR(options.Validate());
-  std::vector<LabelledFeatures> samples;
-  samples.reserve(clips.size());
-  for (const LabelledClip& clip : clips) {
-    VIDX_ASSIGN_OR_RETURN(ActionFeatures features, ExtractActionFeatures(clip, options));
-    samples.push_back({clip.label, clip.group, clip.source, std::move(features)});
-  }
-  return samples;
-}
-
 void AppendRows(const std::string& parameter, const std::string& value,
                 const EvaluationReport& report, std::vector<SweepRow>* rows) {
   for (const ClassifierReport& c : report.classifiers) {

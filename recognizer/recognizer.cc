@@ -212,8 +212,8 @@ StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& sam
   return model;
 }
 
-StatusOr<ActionModel> Train(const std::vector<LabelledClip>& clips,
-                            const RecognizerOptions& options) {
+StatusOr<std::vector<LabelledFeatures>> ComputeFeatures(const std::vector<LabelledClip>& clips,
+                                                        const RecognizerOptions& options) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   std::vector<LabelledFeatures> samples;
   samples.reserve(clips.size());
@@ -221,6 +221,12 @@ StatusOr<ActionModel> Train(const std::vector<LabelledClip>& clips,
     VIDX_ASSIGN_OR_RETURN(ActionFeatures features, ExtractActionFeatures(clip, options));
     samples.push_back({clip.label, clip.group, clip.source, std::move(features)});
   }
+  return samples;
+}
+
+StatusOr<ActionModel> Train(const std::vector<LabelledClip>& clips,
+                            const RecognizerOptions& options) {
+  VIDX_ASSIGN_OR_RETURN(const std::vector<LabelledFeatures> samples, ComputeFeatures(clips, options));
   return TrainFromFeatures(samples, options);
 }
 

@@ -84,6 +84,10 @@ struct LabelledFeatures {
   ActionFeatures features;
 };
 
+// The features of every clip (after validating `options`), in clip order.
+StatusOr<std::vector<LabelledFeatures>> ComputeFeatures(const std::vector<LabelledClip>& clips,
+                                                        const RecognizerOptions& options);
+
 // Trains a model: features of every clip, eigenspace of L evenly spaced
 // feature images per clip (§4.2.2.2), reference manifolds and MDA centroids.
 // Fails on invalid options, no clips, a clip without a label, or a clip

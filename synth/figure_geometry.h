@@ -1,6 +1,6 @@
-// Body geometry of the rendered figure not worth a per-sample option, shared
-// by FigureRenderer (synth/figure_renderer.cc) and the composite scenes
-// (synth/composite_scene.cc) so that both draw the same body: segment tapers
+// Body geometry of the rendered figure not worth a per-sample option, used by
+// the body that FigureRenderer and the composite scenes both draw
+// (synth/figure_body.h): segment tapers
 // (distal radius over proximal radius), the hand and toe-tip extents, where
 // the head's centre sits, and which percentile of head-top height counts as
 // standing height (robust to bows and crouches in part of a take).
