@@ -30,6 +30,81 @@ int Fail(const vidx::Status& status) {
   std::cerr << status.ToString() << "\n";
   return 1;
 }
+// Renders every selected take and keeps its features (with `opts`); the
+// first frame of every 20th clip goes to `dump` when given.
+vidx::StatusOr<std::vector<vidx::LabelledFeatures>> CollectFeatures(const std::string& mocap,
+                                                                   const vidx::MocapDatasetOptions& render,
+                                                                   const std::vector<cv::Mat>& plates,
+                                                                   const std::string& dump,
+                                                                   const vidx::RecognizerOptions& opts, bool verbose) {
+  std::vector<vidx::LabelledFeatures> samples;
+  std::map<std::string, int> counts;
+  auto start = Clock::now();
+  double frames = 0;
+  vidx::Status failure;
+  vidx::Status status = vidx::ForEachMocapClip(mocap, render, plates, [&](vidx::MocapClip&& m) {
+    vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(m));
+    frames += clip.frames.size();
+    if (!dump.empty() && samples.size() % 20 == 0) {
+      cv::imwrite(dump + std::to_string(samples.size()) + "_" + clip.label + ".png",
+                  clip.frames[clip.frames.size() / 2]);
+    }
+    auto features = vidx::ExtractActionFeatures(clip, opts);
+    if (!features.ok()) {
+      failure = features.status();
+      return false;
+    }
+    ++counts[clip.label + " dir " + std::to_string(features->travel_direction)];
+    samples.push_back({clip.label, clip.group, clip.source, std::move(*features)});
+    return true;
+  });
+  VIDX_RETURN_IF_ERROR(status);
+  VIDX_RETURN_IF_ERROR(failure);
+  if (verbose) {
+    std::printf("rendered %zu clips (%.0f frames) and their features in %.1f s\n",
+                samples.size(), frames, Seconds(start));
+    for (const auto& [key, count] : counts) std::printf("  %s: %d\n", key.c_str(), count);
+    std::map<std::string, int> groups;
+    for (const auto& sample : samples) ++groups[sample.group];
+    for (const auto& [g, n] : groups) std::printf("  group %s: %d clips\n", g.c_str(), n);
+  }
+  return samples;
+}
+
+// Prints the sweep rows as CSV and, with `csv`, writes them and their plot.
+void WriteSweep(const std::vector<vidx::SweepRow>& rows, const std::string& csv) {
+  const std::string text = vidx::SweepRowsToCsv(rows);
+  std::printf("%s", text.c_str());
+  if (!csv.empty()) {
+    std::ofstream(csv) << text;
+    cv::imwrite(csv + ".png", vidx::PlotSweep(rows));
+  }
+}
+
+// The resolution sweep: features depend on the resolution, so every value renders again.
+int RunResolutionSweep(const std::string& mocap, const vidx::MocapDatasetOptions& render,
+                       const std::vector<cv::Mat>& plates, const std::string& dump,
+                       const vidx::RecognizerOptions& options, const std::string& csv) {
+  std::vector<vidx::SweepRow> rows;
+  for (const std::string& value : vidx::DefaultSweepValues(vidx::SweepParameter::kResolution)) {
+    vidx::RecognizerOptions changed = options;
+    const size_t x = value.find('x');
+    changed.normalization.width_px = std::stoi(value.substr(0, x));
+    changed.normalization.height_px = std::stoi(value.substr(x + 1));
+    auto samples = CollectFeatures(mocap, render, plates, dump, changed, false);
+    if (!samples.ok()) return Fail(samples.status());
+    auto report = vidx::EvaluateFeatures(*samples, changed, vidx::EvaluationProtocol());
+    if (!report.ok()) return Fail(report.status());
+    for (const vidx::ClassifierReport& c : report->classifiers) {
+      rows.push_back({"resolution", value, vidx::ClassifierName(c.kind), c.accuracy,
+                      c.top2_accuracy, report->eigenvectors, report->variance_share});
+    }
+    std::printf("%s done\n", value.c_str());
+  }
+  WriteSweep(rows, csv);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,70 +155,8 @@ int main(int argc, char** argv) {
     if (!p.ok()) return Fail(p.status());
     plates.push_back(*p);
   }
-  // Renders every selected take and keeps its features (with `opts`).
-  auto collect = [&](const vidx::RecognizerOptions& opts, bool verbose)
-      -> vidx::StatusOr<std::vector<vidx::LabelledFeatures>> {
-    std::vector<vidx::LabelledFeatures> samples;
-    std::map<std::string, int> counts;
-    auto start = Clock::now();
-    double frames = 0;
-    vidx::Status failure;
-    vidx::Status status = vidx::ForEachMocapClip(mocap, render, plates, [&](vidx::MocapClip&& m) {
-      vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(m));
-      frames += clip.frames.size();
-      if (!dump.empty() && samples.size() % 20 == 0) {
-        cv::imwrite(dump + std::to_string(samples.size()) + "_" + clip.label + ".png",
-                    clip.frames[clip.frames.size() / 2]);
-      }
-      auto features = vidx::ExtractActionFeatures(clip, opts);
-      if (!features.ok()) {
-        failure = features.status();
-        return false;
-      }
-      ++counts[clip.label + " dir " + std::to_string(features->travel_direction)];
-      samples.push_back({clip.label, clip.group, clip.source, std::move(*features)});
-      return true;
-    });
-    VIDX_RETURN_IF_ERROR(status);
-    VIDX_RETURN_IF_ERROR(failure);
-    if (verbose) {
-      std::printf("rendered %zu clips (%.0f frames) and their features in %.1f s\n",
-                  samples.size(), frames, Seconds(start));
-      for (const auto& [key, count] : counts) std::printf("  %s: %d\n", key.c_str(), count);
-      std::map<std::string, int> groups;
-      for (const auto& sample : samples) ++groups[sample.group];
-      for (const auto& [g, n] : groups) std::printf("  group %s: %d clips\n", g.c_str(), n);
-    }
-    return samples;
-  };
-
-  if (sweep == "resolution") {
-    // Features depend on the resolution: render again for every value.
-    std::vector<vidx::SweepRow> rows;
-    for (const std::string& value : vidx::DefaultSweepValues(vidx::SweepParameter::kResolution)) {
-      vidx::RecognizerOptions changed = options;
-      const size_t x = value.find('x');
-      changed.normalization.width_px = std::stoi(value.substr(0, x));
-      changed.normalization.height_px = std::stoi(value.substr(x + 1));
-      auto samples = collect(changed, false);
-      if (!samples.ok()) return Fail(samples.status());
-      auto report = vidx::EvaluateFeatures(*samples, changed, vidx::EvaluationProtocol());
-      if (!report.ok()) return Fail(report.status());
-      for (const vidx::ClassifierReport& c : report->classifiers) {
-        rows.push_back({"resolution", value, vidx::ClassifierName(c.kind), c.accuracy,
-                        c.top2_accuracy, report->eigenvectors, report->variance_share});
-      }
-      std::printf("%s done\n", value.c_str());
-    }
-    const std::string text = vidx::SweepRowsToCsv(rows);
-    std::printf("%s", text.c_str());
-    if (!csv.empty()) {
-      std::ofstream(csv) << text;
-      cv::imwrite(csv + ".png", vidx::PlotSweep(rows));
-    }
-    return 0;
-  }
-  auto collected = collect(options, true);
+  if (sweep == "resolution") return RunResolutionSweep(mocap, render, plates, dump, options, csv);
+  auto collected = CollectFeatures(mocap, render, plates, dump, options, true);
   if (!collected.ok()) return Fail(collected.status());
   const std::vector<vidx::LabelledFeatures>& samples = *collected;
   auto start = Clock::now();
@@ -155,12 +168,7 @@ int main(int argc, char** argv) {
     auto rows = vidx::SweepFeatures(samples, options, protocol, *which,
                                     vidx::DefaultSweepValues(*which));
     if (!rows.ok()) return Fail(rows.status());
-    const std::string text = vidx::SweepRowsToCsv(*rows);
-    std::printf("%s", text.c_str());
-    if (!csv.empty()) {
-      std::ofstream(csv) << text;
-      cv::imwrite(csv + ".png", vidx::PlotSweep(*rows));
-    }
+    WriteSweep(*rows, csv);
   } else {
     auto report = vidx::EvaluateFeatures(samples, options, protocol);
     if (!report.ok()) return Fail(report.status());

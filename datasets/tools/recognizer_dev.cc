@@ -43,78 +43,57 @@ int Fail(const vidx::Status& status) {
   return 1;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app("vidx recognizer developer tool");
-  app.require_subcommand(1);
-  std::string weizmann, folder, parameter = "m", csv, video, values;
-  std::vector<std::string> settings;
-  for (CLI::App* sub : {app.add_subcommand("eval", "leave-one-group-out evaluation"),
-                        app.add_subcommand("sweep", "parameter sweep"),
-                        app.add_subcommand("bench", "speed")}) {
-    sub->add_option("--weizmann", weizmann, "weizmann-subset folder");
-    sub->add_option("--folder", folder, "DATASET/LABEL/clip folder");
-    sub->add_option("--set", settings, "option override, dotted.name=value");
-  }
-  app.get_subcommand("sweep")->add_option("--parameter", parameter, "m, L or resolution");
-  app.get_subcommand("sweep")->add_option("--values", values, "comma-separated values");
-  app.get_subcommand("sweep")->add_option("--csv", csv, "CSV output file");
-  app.get_subcommand("bench")->add_option("--video", video, "768x576 video (vtest.avi)");
-  CLI11_PARSE(app, argc, argv);
-
-  vidx::RecognizerOptions options;
-  std::string overrides;
-  for (const std::string& s : settings) overrides += s + "\n";
-  if (vidx::Status s = vidx::OptionsFromText(overrides, &options); !s.ok()) return Fail(s);
-  if (vidx::Status s = options.Validate(); !s.ok()) return Fail(s);
-  vidx::EvaluationProtocol protocol;
-
-  if (app.got_subcommand("eval")) {
-    auto start = Clock::now();
-    auto clips = LoadClips(weizmann, folder);
-    if (!clips.ok()) return Fail(clips.status());
-    std::printf("loaded %zu clips in %.2f s\n", clips->size(), Seconds(start));
-    start = Clock::now();
-    auto report = vidx::Evaluate(*clips, options, protocol);
-    if (!report.ok()) return Fail(report.status());
-    std::printf("%s", vidx::FormatEvaluationReport(*report).c_str());
-    for (const vidx::ClipOutcome& c : report->clips) {
-      if (c.predicted.back() != c.label) {
-        std::printf("MDA wrong: %s (%s) -> %s\n", c.source.c_str(), c.label.c_str(),
-                    c.predicted.back().c_str());
-      }
+// eval: leave-one-group-out evaluation, with the clips MDA gets wrong.
+int RunEval(const std::string& weizmann, const std::string& folder, const vidx::RecognizerOptions& options,
+            const vidx::EvaluationProtocol& protocol) {
+  auto start = Clock::now();
+  auto clips = LoadClips(weizmann, folder);
+  if (!clips.ok()) return Fail(clips.status());
+  std::printf("loaded %zu clips in %.2f s\n", clips->size(), Seconds(start));
+  start = Clock::now();
+  auto report = vidx::Evaluate(*clips, options, protocol);
+  if (!report.ok()) return Fail(report.status());
+  std::printf("%s", vidx::FormatEvaluationReport(*report).c_str());
+  for (const vidx::ClipOutcome& c : report->clips) {
+    if (c.predicted.back() != c.label) {
+      std::printf("MDA wrong: %s (%s) -> %s\n", c.source.c_str(), c.label.c_str(),
+                  c.predicted.back().c_str());
     }
-    std::printf("evaluation took %.2f s\n", Seconds(start));
-    return 0;
   }
-  if (app.got_subcommand("sweep")) {
-    auto clips = LoadClips(weizmann, folder);
-    if (!clips.ok()) return Fail(clips.status());
-    auto which = vidx::ParseSweepParameter(parameter);
-    if (!which.ok()) return Fail(which.status());
-    std::vector<std::string> list = vidx::DefaultSweepValues(*which);
-    if (!values.empty()) {
-      list.clear();
-      std::stringstream stream(values);
-      std::string v;
-      while (std::getline(stream, v, ',')) list.push_back(v);
-    }
-    auto start = Clock::now();
-    auto rows = vidx::Sweep(*clips, options, protocol, *which, list);
-    if (!rows.ok()) return Fail(rows.status());
-    const std::string text = vidx::SweepRowsToCsv(*rows);
-    std::printf("%s", text.c_str());
-    if (!csv.empty()) {
-      std::ofstream(csv) << text;
-      cv::imwrite(csv + ".png", vidx::PlotSweep(*rows));
-    }
-    std::printf("sweep took %.2f s\n", Seconds(start));
-    return 0;
-  }
+  std::printf("evaluation took %.2f s\n", Seconds(start));
+  return 0;
+}
 
-  // bench: feature images per second at 768x576 (person 200 px tall), and
-  // the time to classify one 2-second clip (50 frames at 25 fps).
+// sweep: one parameter over its values, as CSV (and a plot beside --csv).
+int RunSweep(const std::string& weizmann, const std::string& folder, const std::string& parameter,
+             const std::string& values, const std::string& csv, const vidx::RecognizerOptions& options,
+             const vidx::EvaluationProtocol& protocol) {
+  auto clips = LoadClips(weizmann, folder);
+  if (!clips.ok()) return Fail(clips.status());
+  auto which = vidx::ParseSweepParameter(parameter);
+  if (!which.ok()) return Fail(which.status());
+  std::vector<std::string> list = vidx::DefaultSweepValues(*which);
+  if (!values.empty()) {
+    list.clear();
+    std::stringstream stream(values);
+    std::string v;
+    while (std::getline(stream, v, ',')) list.push_back(v);
+  }
+  auto start = Clock::now();
+  auto rows = vidx::Sweep(*clips, options, protocol, *which, list);
+  if (!rows.ok()) return Fail(rows.status());
+  const std::string text = vidx::SweepRowsToCsv(*rows);
+  std::printf("%s", text.c_str());
+  if (!csv.empty()) {
+    std::ofstream(csv) << text;
+    cv::imwrite(csv + ".png", vidx::PlotSweep(*rows));
+  }
+  std::printf("sweep took %.2f s\n", Seconds(start));
+  return 0;
+}
+
+// Frames for the bench: the first 200 of `video`, or a synthetic walker.
+std::vector<cv::Mat> BenchFrames(const std::string& video) {
   std::vector<cv::Mat> frames;
   if (!video.empty()) {
     cv::VideoCapture capture(video);
@@ -132,6 +111,13 @@ int main(int argc, char** argv) {
       frames.push_back(frame);
     }
   }
+  return frames;
+}
+
+// bench: feature images per second at 768x576 (person 200 px tall), and
+// the time to classify one 2-second clip (50 frames at 25 fps).
+int RunBench(const std::string& weizmann, const std::string& video, const vidx::RecognizerOptions& options) {
+  const std::vector<cv::Mat> frames = BenchFrames(video);
   std::printf("frames: %zu of %dx%d\n", frames.size(), frames[0].cols, frames[0].rows);
   std::vector<vidx::BoxPx> boxes;
   for (size_t i = 0; i < frames.size(); ++i) {
@@ -180,4 +166,36 @@ int main(int argc, char** argv) {
                 model->references.size(), 1000 * Seconds(start) / repeats);
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("vidx recognizer developer tool");
+  app.require_subcommand(1);
+  std::string weizmann, folder, parameter = "m", csv, video, values;
+  std::vector<std::string> settings;
+  for (CLI::App* sub : {app.add_subcommand("eval", "leave-one-group-out evaluation"),
+                        app.add_subcommand("sweep", "parameter sweep"),
+                        app.add_subcommand("bench", "speed")}) {
+    sub->add_option("--weizmann", weizmann, "weizmann-subset folder");
+    sub->add_option("--folder", folder, "DATASET/LABEL/clip folder");
+    sub->add_option("--set", settings, "option override, dotted.name=value");
+  }
+  app.get_subcommand("sweep")->add_option("--parameter", parameter, "m, L or resolution");
+  app.get_subcommand("sweep")->add_option("--values", values, "comma-separated values");
+  app.get_subcommand("sweep")->add_option("--csv", csv, "CSV output file");
+  app.get_subcommand("bench")->add_option("--video", video, "768x576 video (vtest.avi)");
+  CLI11_PARSE(app, argc, argv);
+
+  vidx::RecognizerOptions options;
+  std::string overrides;
+  for (const std::string& s : settings) overrides += s + "\n";
+  if (vidx::Status s = vidx::OptionsFromText(overrides, &options); !s.ok()) return Fail(s);
+  if (vidx::Status s = options.Validate(); !s.ok()) return Fail(s);
+  vidx::EvaluationProtocol protocol;
+
+  if (app.got_subcommand("eval")) return RunEval(weizmann, folder, options, protocol);
+  if (app.got_subcommand("sweep")) return RunSweep(weizmann, folder, parameter, values, csv, options, protocol);
+  return RunBench(weizmann, video, options);
 }

@@ -105,6 +105,81 @@ void ClassifyClip(const vidx::ActionRecognizer& recognizer, const vidx::Labelled
   }
 }
 
+// Rejection by a threshold on the primary classifier's best distance:
+// accepted share of real walk/run/dash vs of other actions.
+void PrintRejection(const std::map<std::string, Tally>& whole, const std::map<std::string, Tally>& windows,
+                    const std::vector<double>& thresholds) {
+  for (const auto* set : {&whole, &windows}) {
+    std::vector<double> real, other;
+    for (const char* g : {"mocap walk", "mocap run", "mocap dash"}) {
+      const auto it = set->find(g);
+      if (it != set->end()) real.insert(real.end(), it->second.best.begin(), it->second.best.end());
+    }
+    const auto it = set->find("mocap other");
+    if (it != set->end()) other = it->second.best;
+    if (real.empty() || other.empty()) continue;
+    std::printf("-- best-distance threshold (%s): real walk/run/dash n %zu, other actions n %zu\n",
+                set == &whole ? "whole clips" : "windows", real.size(), other.size());
+    for (double q : {0.5, 0.8, 0.9, 0.95, 1.0}) {
+      const double t = Quantile(real, q);
+      const double kept = std::count_if(other.begin(), other.end(), [&](double d) { return d <= t; });
+      std::printf("threshold %.3f: keeps %5.1f%% of real walk/run, %5.1f%% of other actions\n", t, 100 * q,
+                  100 * kept / other.size());
+    }
+    for (double t : thresholds) {
+      const double kept_real = std::count_if(real.begin(), real.end(), [&](double d) { return d <= t; });
+      const double kept = std::count_if(other.begin(), other.end(), [&](double d) { return d <= t; });
+      std::printf("threshold %.3f: keeps %5.1f%% of real walk/run, %5.1f%% of other actions\n", t,
+                  100 * kept_real / real.size(), 100 * kept / other.size());
+    }
+}
+}
+
+// The model: trained in-process from `options`, or read from `path`.
+vidx::StatusOr<vidx::ActionModel> LoadModel(bool train, const vidx::DefaultModelOptions& options,
+                                            const std::string& path) {
+  if (train) return vidx::MakeDefaultModel(options);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return vidx::Status::IoError("cannot open " + path);
+  return vidx::ParseActionModel(std::string(std::istreambuf_iterator<char>(in), {}));
+}
+
+// Classifies the held-out procedural clips; false (with a message) when they cannot be rendered.
+bool ClassifyProcedural(const vidx::ActionRecognizer& recognizer, const vidx::DefaultModelOptions& heldout,
+                        int window_frames, int window_step, std::map<std::string, Tally>* whole,
+                        std::map<std::string, Tally>* windows) {
+  vidx::StatusOr<std::vector<vidx::LabelledClip>> clips = vidx::RenderProceduralClips(heldout);
+  if (!clips.ok()) {
+    std::fprintf(stderr, "%s\n", clips.status().ToString().c_str());
+    return false;
+  }
+  for (const vidx::LabelledClip& clip : *clips) {
+    ClassifyClip(recognizer, clip, window_frames, window_step, &(*whole)["procedural " + clip.label],
+                 &(*windows)["procedural " + clip.label]);
+  }
+  return true;
+}
+
+// Classifies rendered mocap clips, grouped as walk / run / dash, other
+// actions, the extra labels, and each label on its own.
+void ClassifyMocap(const vidx::ActionRecognizer& recognizer, const std::string& mocap_dir,
+                   const vidx::MocapDatasetOptions& render, const std::string& extra_labels, double fps,
+                   int window_frames, int window_step, bool verbose, std::map<std::string, Tally>* whole,
+                   std::map<std::string, Tally>* windows) {
+  const vidx::Status status = vidx::ForEachMocapClip(mocap_dir, render, {}, [&](vidx::MocapClip&& rendered) {
+    const bool extra = ("," + extra_labels + ",").find("," + rendered.label + ",") != std::string::npos;
+    const std::string group = extra ? "mocap extra" : Expected(rendered.label).empty() ? "mocap other" : "mocap " + rendered.label;
+    const std::string label = rendered.label;
+    vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(rendered));
+    clip.fps = fps;
+    ClassifyClip(recognizer, clip, window_frames, window_step, &(*whole)[group], &(*windows)[group], verbose);
+    ClassifyClip(recognizer, clip, window_frames, window_step, &(*whole)["mocap " + label + " (each)"],
+                 &(*windows)["mocap " + label + " (each)"]);
+    return true;
+  });
+  if (!status.ok()) std::fprintf(stderr, "mocap: %s\n", status.ToString().c_str());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -152,17 +227,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const auto start = std::chrono::steady_clock::now();
-  vidx::StatusOr<vidx::ActionModel> model = vidx::Status::NotFound("no model");
-  if (train) {
-    model = vidx::MakeDefaultModel(options);
-  } else {
-    std::ifstream in(model_path, std::ios::binary);
-    if (!in) {
-      std::fprintf(stderr, "cannot open %s\n", model_path.c_str());
-      return 1;
-    }
-    model = vidx::ParseActionModel(std::string(std::istreambuf_iterator<char>(in), {}));
+  if (!train && !std::ifstream(model_path, std::ios::binary)) {
+    std::fprintf(stderr, "cannot open %s\n", model_path.c_str());
+    return 1;
   }
+  const vidx::StatusOr<vidx::ActionModel> model = LoadModel(train, options, model_path);
   if (!model.ok()) {
     std::fprintf(stderr, "%s\n", model.status().ToString().c_str());
     return 1;
@@ -172,6 +241,7 @@ int main(int argc, char** argv) {
   const vidx::ActionRecognizer recognizer(*model);
   const double fps = model->options.fps > 0 ? model->options.fps : options.clips.fps;
 
+  std::map<std::string, Tally> whole, windows;
   // (1) Held-out procedural clips.
   vidx::DefaultModelOptions heldout = options;
   heldout.first_performer = heldout_first;
@@ -179,65 +249,21 @@ int main(int argc, char** argv) {
   heldout.takes = 1;
   heldout.clips.seed = heldout_seed;
   heldout.clips.fps = fps;
-  vidx::StatusOr<std::vector<vidx::LabelledClip>> clips = vidx::RenderProceduralClips(heldout);
-  if (!clips.ok()) {
-    std::fprintf(stderr, "%s\n", clips.status().ToString().c_str());
-    return 1;
-  }
-  std::map<std::string, Tally> whole, windows;
-  for (const vidx::LabelledClip& clip : *clips) {
-    ClassifyClip(recognizer, clip, window_frames, window_step, &whole["procedural " + clip.label], &windows["procedural " + clip.label]);
-  }
-
+  if (!ClassifyProcedural(recognizer, heldout, window_frames, window_step, &whole, &windows)) return 1;
   // (2) Rendered mocap (side view for travelling takes, front for in-place ones).
   if (!mocap_dir.empty()) {
     render.fps = mocap_capture_fps > 0 ? mocap_capture_fps : fps;
     render.labels = real_labels + "," + other_labels + (extra_labels.empty() ? "" : "," + extra_labels);
     render.procedural_performers = 0;
-    const vidx::Status status = vidx::ForEachMocapClip(mocap_dir, render, {}, [&](vidx::MocapClip&& rendered) {
-      const bool extra = ("," + extra_labels + ",").find("," + rendered.label + ",") != std::string::npos;
-      const std::string group = extra ? "mocap extra" : Expected(rendered.label).empty() ? "mocap other" : "mocap " + rendered.label;
-      const std::string label = rendered.label;
-      vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(rendered));
-      clip.fps = fps;
-      ClassifyClip(recognizer, clip, window_frames, window_step, &whole[group], &windows[group], verbose);
-      ClassifyClip(recognizer, clip, window_frames, window_step, &whole["mocap " + label + " (each)"],
-                   &windows["mocap " + label + " (each)"]);
-      return true;
-    });
-    if (!status.ok()) std::fprintf(stderr, "mocap: %s\n", status.ToString().c_str());
+    ClassifyMocap(recognizer, mocap_dir, render, extra_labels, fps, window_frames, window_step, verbose, &whole,
+                  &windows);
   }
   std::printf("primary classifier: %s\n", model->options.classifier.method.c_str());
   std::printf("-- whole clips (%.0f s at %.0f fps)\n", options.clips.max_seconds, fps);
   for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
   std::printf("-- windows of %d frames every %d\n", window_frames, window_step);
   for (const auto& [name, t] : windows) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
-  // Rejection by a threshold on the primary classifier's best distance:
-  // accepted share of real walk/run/dash vs of other actions.
-  for (const auto* set : {&whole, &windows}) {
-    std::vector<double> real, other;
-    for (const char* g : {"mocap walk", "mocap run", "mocap dash"}) {
-      const auto it = set->find(g);
-      if (it != set->end()) real.insert(real.end(), it->second.best.begin(), it->second.best.end());
-    }
-    const auto it = set->find("mocap other");
-    if (it != set->end()) other = it->second.best;
-    if (real.empty() || other.empty()) continue;
-    std::printf("-- best-distance threshold (%s): real walk/run/dash n %zu, other actions n %zu\n",
-                set == &whole ? "whole clips" : "windows", real.size(), other.size());
-    for (double q : {0.5, 0.8, 0.9, 0.95, 1.0}) {
-      const double t = Quantile(real, q);
-      const double kept = std::count_if(other.begin(), other.end(), [&](double d) { return d <= t; });
-      std::printf("threshold %.3f: keeps %5.1f%% of real walk/run, %5.1f%% of other actions\n", t, 100 * q,
-                  100 * kept / other.size());
-    }
-    for (double t : thresholds) {
-      const double kept_real = std::count_if(real.begin(), real.end(), [&](double d) { return d <= t; });
-      const double kept = std::count_if(other.begin(), other.end(), [&](double d) { return d <= t; });
-      std::printf("threshold %.3f: keeps %5.1f%% of real walk/run, %5.1f%% of other actions\n", t,
-                  100 * kept_real / real.size(), 100 * kept / other.size());
-    }
-  }
+  PrintRejection(whole, windows, thresholds);
   std::printf("total %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
 }

@@ -46,96 +46,58 @@ void WriteSheet(const std::vector<cv::Mat>& frames, const std::vector<vidx::BoxP
   cv::imwrite(path, sheet);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Render motion capture as grayscale video of a solid figure (dev tool)"};
-  std::string bvh_path, dataset_dir, out_prefix = "/tmp/vidx_render/take", plate_video, background = "sample";
-  uint64_t seed = 1;
-  int sheet_columns = 8, sheet_frames = 24;
-  vidx::MocapDatasetOptions dataset_options;
-  vidx::FigureRendererOptions options = vidx::MocapDatasetOptions::DefaultRenderOptions();
-  options.fps = 25;
-  options.duration_s = 3;
-  std::string gait;
-  int performer = 0;
-  app.add_option("--bvh", bvh_path, "one BVH file to render");
-  app.add_option("--gait", gait, "render a procedural action instead: walk|run|march|line-walk|hop|skip|side-walk|side-skip");
-  app.add_option("--performer", performer, "procedural performer (pace, arm use)");
-  app.add_option("--dataset", dataset_dir, "mocap-bandai folder: render the data set (--set.* options)");
-  app.add_option("--out", out_prefix, "output prefix");
-  app.add_option("--seed", seed, "appearance seed (one take)");
-  app.add_option("--plate", plate_video, "static-camera video whose median frame is the background plate");
-  app.add_option("--background", background, "one take: sample|plain|noise|plate");
-  app.add_option("--sheet-frames", sheet_frames, "frames on a contact sheet");
-  app.add_option("--sheet-columns", sheet_columns, "contact sheet columns");
-  vidx::ForEachOption(options, [&](const std::string& name, auto& field, const char* doc) {
-    app.add_option("--" + name, field, doc);
-  });
-  vidx::ForEachOption(dataset_options, [&](const std::string& name, auto& field, const char* doc) {
-    app.add_option("--" + name, field, doc);
-  }, "set.");
-  CLI11_PARSE(app, argc, argv);
-  if ((bvh_path.empty() ? 0 : 1) + (dataset_dir.empty() ? 0 : 1) + (gait.empty() ? 0 : 1) != 1) {
-    std::fprintf(stderr, "give exactly one of --bvh, --gait or --dataset\n");
+// Renders every selected take of the data set and prints per-label figures.
+int RenderDataSet(const std::string& dataset_dir, const vidx::MocapDatasetOptions& dataset_options,
+                  const cv::Mat& plate, const std::string& out_prefix, int sheet_frames, int sheet_columns) {
+  if (vidx::Status s = dataset_options.Validate(); !s.ok()) {
+    std::fprintf(stderr, "%s\n", s.ToString().c_str());
     return 2;
   }
-  cv::Mat plate;
-  if (!plate_video.empty()) {
-    vidx::StatusOr<cv::Mat> p = vidx::MedianBackgroundPlate(plate_video);
-    if (!p.ok()) {
-      std::fprintf(stderr, "%s\n", p.status().ToString().c_str());
-      return 1;
-    }
-    plate = *p;
-  }
-
-  if (!dataset_dir.empty()) {
-    if (vidx::Status s = dataset_options.Validate(); !s.ok()) {
-      std::fprintf(stderr, "%s\n", s.ToString().c_str());
-      return 2;
-    }
-    std::vector<cv::Mat> plates;
-    if (!plate.empty()) plates.push_back(plate);
-    struct Stats {
-      int clips = 0;
-      double frames = 0, box_h = 0, box_n = 0, width = 0;
-      std::map<std::string, int> views;
-    };
-    std::map<std::string, Stats> stats;
-    const auto start = std::chrono::steady_clock::now();
-    double bytes = 0;
-    const vidx::Status status = vidx::ForEachMocapClip(dataset_dir, dataset_options, plates, [&](vidx::MocapClip&& clip) {
-      Stats& s = stats[clip.label];
-      if (s.clips == 0) WriteSheet(clip.frames, clip.boxes, sheet_frames, sheet_columns, out_prefix + "_" + clip.label + ".png");
-      ++s.clips;
-      s.frames += clip.frames.size();
-      s.width += clip.frames[0].cols;
-      ++s.views[clip.view];
-      for (const vidx::BoxPx& b : clip.boxes) {
-        s.box_h += b.h;
-        ++s.box_n;
-      }
-      bytes += static_cast<double>(clip.frames.size()) * clip.frames[0].total();
-      return true;
-    });
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!status.ok()) {
-      std::fprintf(stderr, "%s\n", status.ToString().c_str());
-      return 1;
-    }
+  std::vector<cv::Mat> plates;
+  if (!plate.empty()) plates.push_back(plate);
+  struct Stats {
     int clips = 0;
-    for (const auto& [label, s] : stats) {
-      std::string views;
-      for (const auto& [v, c] : s.views) views += v + ":" + std::to_string(c) + " ";
-      std::printf("%-20s clips %3d  frames/clip %5.1f  width %5.0f px  mean box h %5.1f px  views %s\n", label.c_str(),
-                  s.clips, s.frames / s.clips, s.width / s.clips, s.box_h / std::max(1.0, s.box_n), views.c_str());
-      clips += s.clips;
+    double frames = 0, box_h = 0, box_n = 0, width = 0;
+    std::map<std::string, int> views;
+  };
+  std::map<std::string, Stats> stats;
+  const auto start = std::chrono::steady_clock::now();
+  double bytes = 0;
+  const vidx::Status status = vidx::ForEachMocapClip(dataset_dir, dataset_options, plates, [&](vidx::MocapClip&& clip) {
+    Stats& s = stats[clip.label];
+    if (s.clips == 0) WriteSheet(clip.frames, clip.boxes, sheet_frames, sheet_columns, out_prefix + "_" + clip.label + ".png");
+    ++s.clips;
+    s.frames += clip.frames.size();
+    s.width += clip.frames[0].cols;
+    ++s.views[clip.view];
+    for (const vidx::BoxPx& b : clip.boxes) {
+      s.box_h += b.h;
+      ++s.box_n;
     }
-    std::printf("%d clips, %.0f MB of frames, %.1f s (%.1f clips/s)\n", clips, bytes / 1e6, seconds, clips / seconds);
-    return 0;
+    bytes += static_cast<double>(clip.frames.size()) * clip.frames[0].total();
+    return true;
+  });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!status.ok()) {
+    std::fprintf(stderr, "%s\n", status.ToString().c_str());
+    return 1;
   }
+  int clips = 0;
+  for (const auto& [label, s] : stats) {
+    std::string views;
+    for (const auto& [v, c] : s.views) views += v + ":" + std::to_string(c) + " ";
+    std::printf("%-20s clips %3d  frames/clip %5.1f  width %5.0f px  mean box h %5.1f px  views %s\n", label.c_str(),
+                s.clips, s.frames / s.clips, s.width / s.clips, s.box_h / std::max(1.0, s.box_n), views.c_str());
+    clips += s.clips;
+  }
+  std::printf("%d clips, %.0f MB of frames, %.1f s (%.1f clips/s)\n", clips, bytes / 1e6, seconds, clips / seconds);
+  return 0;
+}
 
+// Renders one take (a BVH file, or a procedural gait when `gait` is given).
+int RenderOneTake(std::string bvh_path, const std::string& gait, int performer, uint64_t seed,
+                  const vidx::FigureRendererOptions& options, const std::string& background, const cv::Mat& plate,
+                  const std::string& out_prefix, int sheet_frames, int sheet_columns) {
   if (vidx::Status s = options.Validate(); !s.ok()) {
     std::fprintf(stderr, "%s\n", s.ToString().c_str());
     return 2;
@@ -184,4 +146,55 @@ int main(int argc, char** argv) {
               clip->view.travel_cm, clip->view.pixels_per_cm, vidx::BackgroundKindName(appearance.background),
               out_prefix.c_str(), out_prefix.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Render motion capture as grayscale video of a solid figure (dev tool)"};
+  std::string bvh_path, dataset_dir, out_prefix = "/tmp/vidx_render/take", plate_video, background = "sample";
+  uint64_t seed = 1;
+  int sheet_columns = 8, sheet_frames = 24;
+  vidx::MocapDatasetOptions dataset_options;
+  vidx::FigureRendererOptions options = vidx::MocapDatasetOptions::DefaultRenderOptions();
+  options.fps = 25;
+  options.duration_s = 3;
+  std::string gait;
+  int performer = 0;
+  app.add_option("--bvh", bvh_path, "one BVH file to render");
+  app.add_option("--gait", gait, "render a procedural action instead: walk|run|march|line-walk|hop|skip|side-walk|side-skip");
+  app.add_option("--performer", performer, "procedural performer (pace, arm use)");
+  app.add_option("--dataset", dataset_dir, "mocap-bandai folder: render the data set (--set.* options)");
+  app.add_option("--out", out_prefix, "output prefix");
+  app.add_option("--seed", seed, "appearance seed (one take)");
+  app.add_option("--plate", plate_video, "static-camera video whose median frame is the background plate");
+  app.add_option("--background", background, "one take: sample|plain|noise|plate");
+  app.add_option("--sheet-frames", sheet_frames, "frames on a contact sheet");
+  app.add_option("--sheet-columns", sheet_columns, "contact sheet columns");
+  vidx::ForEachOption(options, [&](const std::string& name, auto& field, const char* doc) {
+    app.add_option("--" + name, field, doc);
+  });
+  vidx::ForEachOption(dataset_options, [&](const std::string& name, auto& field, const char* doc) {
+    app.add_option("--" + name, field, doc);
+  }, "set.");
+  CLI11_PARSE(app, argc, argv);
+  if ((bvh_path.empty() ? 0 : 1) + (dataset_dir.empty() ? 0 : 1) + (gait.empty() ? 0 : 1) != 1) {
+    std::fprintf(stderr, "give exactly one of --bvh, --gait or --dataset\n");
+    return 2;
+  }
+  cv::Mat plate;
+  if (!plate_video.empty()) {
+    vidx::StatusOr<cv::Mat> p = vidx::MedianBackgroundPlate(plate_video);
+    if (!p.ok()) {
+      std::fprintf(stderr, "%s\n", p.status().ToString().c_str());
+      return 1;
+    }
+    plate = *p;
+  }
+
+  if (!dataset_dir.empty()) {
+    return RenderDataSet(dataset_dir, dataset_options, plate, out_prefix, sheet_frames, sheet_columns);
+  }
+  return RenderOneTake(bvh_path, gait, performer, seed, options, background, plate, out_prefix, sheet_frames,
+                       sheet_columns);
 }
