@@ -16,7 +16,7 @@ struct TracksCommandOptions {
   bool json = false;
 };
 
-nlohmann::json TrackJson(const TrackRecord& t) {
+nlohmann::json TrackJson(const TrackRecord& t, bool estimated) {
   nlohmann::json j = {{"id", t.id},
                       {"video_id", t.video_id},
                       {"video", t.video_path},
@@ -30,7 +30,8 @@ nlohmann::json TrackJson(const TrackRecord& t) {
                       {"points", t.num_points},
                       {"path_length_px", t.path_length_px},
                       {"mean_width_px", t.mean_width_px},
-                      {"mean_height_px", t.mean_height_px}};
+                      {"mean_height_px", t.mean_height_px},
+                      {"metres_estimated", estimated}};
   j["path_length_m"] = t.path_length_m ? nlohmann::json(*t.path_length_m) : nlohmann::json(nullptr);
   j["mean_speed_mps"] = t.mean_speed_mps ? nlohmann::json(*t.mean_speed_mps) : nlohmann::json(nullptr);
   return j;
@@ -45,10 +46,12 @@ int RunTracksCommand(const TracksCommandOptions& o, CliContext& ctx) {
   if (!filter.ok()) return ReportError(ctx, filter.status());
   auto tracks = (*db)->ListTracks(*filter);
   if (!tracks.ok()) return ReportError(ctx, tracks.status());
+  auto estimated = (*db)->VideosWithEstimatedCamera();
+  if (!estimated.ok()) return ReportError(ctx, estimated.status());
 
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
-    for (const TrackRecord& t : *tracks) j.push_back(TrackJson(t));
+    for (const TrackRecord& t : *tracks) j.push_back(TrackJson(t, estimated->count(t.video_id) > 0));
     ctx.out << j.dump(2) << std::endl;
     return kExitOk;
   }
@@ -63,12 +66,17 @@ int RunTracksCommand(const TracksCommandOptions& o, CliContext& ctx) {
     std::string speed = "-";
     if (t.path_length_m) path = FormatFixed(*t.path_length_m, 1) + " m";
     if (t.mean_speed_mps) speed = FormatFixed(*t.mean_speed_mps, 2) + " m/s";
+    if (estimated->count(t.video_id) && t.path_length_m) {
+      path = "~" + path;  // Metres through a camera estimated from the footage.
+      speed = "~" + speed;
+    }
     table.AddRow({BaseName(t.video_path), std::to_string(t.local_id), t.kind, FormatHms(t.start_ms),
                   FormatHms(t.end_ms), FormatDuration(t.DurationMs()), std::to_string(t.num_points),
                   FormatFixed(t.mean_width_px, 0) + "x" + FormatFixed(t.mean_height_px, 0), path, speed});
   }
   table.Print(ctx.out);
   ctx.out << tracks->size() << " track" << (tracks->size() == 1 ? "" : "s") << "\n";
+  if (!estimated->empty()) ctx.out << "~: approximate metres, through a camera estimated from the footage\n";
   return kExitOk;
 }
 

@@ -296,6 +296,21 @@ StatusOr<std::optional<VideoRecord>> IndexDb::FindVideo(const std::string& path)
   return result;
 }
 
+StatusOr<std::set<int64_t>> IndexDb::VideosWithEstimatedCamera() {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached("SELECT v.id FROM videos v JOIN cameras c ON c.id = v.camera_id "
+                                    "WHERE json_valid(c.calibration_json) AND "
+                                    "json_extract(c.calibration_json, '$.provenance.kind') = 'estimated'"));
+  std::set<int64_t> ids;
+  while (true) {
+    VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+    if (!row) break;
+    ids.insert(s->ColumnInt(0));
+  }
+  s->Reset();
+  return ids;
+}
+
 StatusOr<std::vector<VideoRecord>> IndexDb::ListVideos() {
   VIDX_ASSIGN_OR_RETURN(Statement * s,
                         db_->Cached(std::string("SELECT ") + kVideoColumns +

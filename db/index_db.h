@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -188,6 +189,9 @@ class IndexDb {
   // Videos.
   StatusOr<std::optional<VideoRecord>> FindVideo(const std::string& path);
   StatusOr<std::vector<VideoRecord>> ListVideos();
+  // Ids of the videos whose camera was estimated from the footage (their
+  // positions and speeds are approximate metres).
+  StatusOr<std::set<int64_t>> VideosWithEstimatedCamera();
   // Ids of videos whose id equals `query`, whose path equals it, or whose path
   // ends with "/" + query (a file name or a trailing part of the path).
   StatusOr<std::vector<int64_t>> ResolveVideos(const std::string& query);

@@ -198,6 +198,25 @@ TEST(IndexDbTest, StoreAndReadBackRoundTrip) {
   EXPECT_EQ((*runs)[0].options_json, "{\"x\":1}");
 }
 
+TEST(IndexDbTest, VideosWithAnEstimatedCameraAreKnown) {
+  auto db = IndexDb::Open(":memory:");
+  ASSERT_TRUE(db.ok()) << db.status().ToString();
+  auto given = (*db)->UpsertCamera("View_001.xml", "/c/View_001.xml", 768, 576,
+                                   R"({"format": "tsai-xml", "xml": "<Camera/>"})", "fp-given");
+  auto estimated = (*db)->UpsertCamera("estimated: b.avi", "/v/b.avi", 768, 576,
+                                       R"({"format": "vidx-camera", "provenance": {"kind": "estimated"}})",
+                                       "estimate:fp-b");
+  ASSERT_TRUE(given.ok() && estimated.ok());
+  VideoIndexData a = MakeVideo("/v/a.avi", 1), b = MakeVideo("/v/b.avi", 1), c = MakeVideo("/v/c.avi", 1);
+  a.camera_id = *given;
+  b.camera_id = *estimated;
+  auto ia = (*db)->StoreVideo(a), ib = (*db)->StoreVideo(b), ic = (*db)->StoreVideo(c);
+  ASSERT_TRUE(ia.ok() && ib.ok() && ic.ok());
+  auto ids = (*db)->VideosWithEstimatedCamera();
+  ASSERT_TRUE(ids.ok()) << ids.status().ToString();
+  EXPECT_EQ(*ids, std::set<int64_t>({*ib}));
+}
+
 TEST(IndexDbTest, TrackFiltersSelectByVideoDurationAndTime) {
   auto db = IndexDb::Open(":memory:");
   ASSERT_TRUE(db.ok());

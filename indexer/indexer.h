@@ -26,7 +26,7 @@ namespace vidx {
 struct CalibrationOptions {
   bool self_calibrate = true;     // Estimate a camera when none is given.
   double period_s = 120;          // Footage the first pass looks at, s (from the start).
-  double frame_interval_s = 0.2;  // The first pass skips frames closer together than this.
+  double frame_interval_s = 0;    // The first pass skips frames closer together than this (0 = none).
   double person_height_m = 1.7;   // Average height of the people seen, m.
 
   template <typename V>

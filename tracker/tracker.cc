@@ -327,7 +327,8 @@ class Tracker::Impl {
     }
     const double dt_s = dt_ms / 1000.0;
     const BlobGraph graph = ComputeBlobGraph(previous_, blobs, dt_s, options_.blob_graph);
-    UpdateBlobMotion(previous_, graph, dt_s, options_.blob_graph.velocity_beta, blobs);
+    const double beta = 1 - std::pow(0.5, dt_s / options_.blob_graph.velocity_half_life_s);
+    UpdateBlobMotion(previous_, graph, dt_s, beta, blobs);
     RemoveGhosts(blobs, labels);
     summary_["blobs"] += static_cast<double>(blobs.size());
     summary_["graph_components"] += graph.components;

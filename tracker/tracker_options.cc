@@ -53,7 +53,7 @@ Status BlobOptions::Validate() const {
 Status BlobGraphOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(
       CheckRange("blob_graph.min_overlap_fraction", min_overlap_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("blob_graph.velocity_beta", velocity_beta, 0.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("blob_graph.velocity_half_life_s", velocity_half_life_s, 1e-4, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("blob_graph.max_search_nodes", max_search_nodes, 1, 100000000));
   return Status::Ok();
 }

@@ -150,8 +150,10 @@ struct BlobGraphOptions {
   // Locality constraint: boxes are connected if their overlap is at least this
   // fraction of the smaller box (thesis: one half), using the predicted box.
   double min_overlap_fraction = 0.5;
-  // Velocity weight beta of (3.3) (thesis: 0.5, found empirically).
-  double velocity_beta = 0.5;
+  // Velocity weight beta of (3.3) (thesis: 0.5 per frame, found empirically),
+  // as the half-life of the old velocity's weight: beta = 1 - 0.5^(dt / this),
+  // 0.5 at 10 frames/s, so that the smoothing spans the same time at any rate.
+  double velocity_half_life_s = 0.1;
   // Search nodes allowed per connected component when enumerating dense valid
   // graphs; when hit, the component falls back to a greedy graph and the run
   // summary counts it ("graph_bound_hits").
@@ -161,7 +163,8 @@ struct BlobGraphOptions {
   void VisitFields(V& v) {
     v.Field("min_overlap_fraction", min_overlap_fraction,
             "locality: box overlap >= this fraction of the smaller box (§3.2.2, thesis 0.5)");
-    v.Field("velocity_beta", velocity_beta, "beta of the blob velocity update (3.3), thesis 0.5");
+    v.Field("velocity_half_life_s", velocity_half_life_s,
+            "half-life of the old velocity in the blob velocity update (3.3), s; beta = 0.5 at 10 frames/s");
     v.Field("max_search_nodes", max_search_nodes,
             "enumeration bound per graph component; greedy fallback when hit (§3.2.2)");
   }

@@ -30,7 +30,7 @@ TEST(TrackerOptionsTest, VisitsEveryGroup) {
   ForEachOption(options, [&](const std::string& name, auto&, const char*) { names.insert(name); });
   EXPECT_TRUE(names.count("background.training_period_s"));
   EXPECT_TRUE(names.count("blob.min_area_person_area"));
-  EXPECT_TRUE(names.count("blob_graph.velocity_beta"));
+  EXPECT_TRUE(names.count("blob_graph.velocity_half_life_s"));
   EXPECT_TRUE(names.count("min_track_s"));
 }
 
