@@ -3,9 +3,7 @@
 // that `vidx index --camera` reads, with a check picture; optionally compared
 // with a reference calibration on ground-truth foot points.
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -13,6 +11,7 @@
 
 #include "cli/cli.h"
 #include "cli/output.h"
+#include "core/files.h"
 #include "eval/mot_metrics.h"
 #include "indexer/indexer.h"
 
@@ -30,17 +29,9 @@ struct CalibrateOptions {
   bool force = false;  // Replace existing output files.
 };
 
-StatusOr<std::string> ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Status::NotFound("cannot read " + path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Compares the estimate with the reference on the ground-truth foot points.
 StatusOr<CameraComparison> Compare(const CalibrateOptions& o, const Camera& estimate) {
-  VIDX_ASSIGN_OR_RETURN(std::string text, ReadText(o.reference));
+  VIDX_ASSIGN_OR_RETURN(std::string text, ReadTextFile(o.reference, "camera file"));
   VIDX_ASSIGN_OR_RETURN(Camera reference, Camera::FromText(text, o.reference));
   std::vector<Eigen::Vector2d> feet;
   if (!o.gt.empty()) {

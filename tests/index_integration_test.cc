@@ -136,6 +136,28 @@ TEST(IndexIntegrationTest, SyntheticVideoIsIndexedAndExported) {
   EXPECT_EQ(header.rfind("video,track,kind,frame,time_ms,x_px", 0), 0u) << header;
 }
 
+TEST(IndexIntegrationTest, CalibrateEstimatesThePetsCameraFromItsWalkers) {
+  const std::string vtest = SharedData("pets09-s2l1/vtest.avi");
+  const std::string gt = SharedData("pets09-s2l1/gt/gt.txt");
+  const std::string tsai = SharedData("pets09-s2l1/calibration/View_001.xml");
+  if (vtest.empty() || gt.empty() || tsai.empty()) GTEST_SKIP() << "../shared/data/pets09-s2l1 is not here";
+  TempDir dir("calibrate_pets");
+  const std::string camera = dir.File("camera.json");
+  CliResult r = RunVidx({"calibrate", vtest, "-o", camera, "--picture", dir.File("check.png"), "--reference", tsai,
+                         "--gt", gt, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["provenance"]["kind"], "estimated");
+  EXPECT_LT(j["comparison"]["horizon_error_frame_h"].get<double>(), 0.05) << r.out;
+  EXPECT_LT(j["comparison"]["median_distance_error"].get<double>(), 0.25) << r.out;
+  EXPECT_TRUE(fs::exists(dir.File("check.png")));
+  // The estimate is a camera file that `vidx index --camera` reads; an existing output needs --force.
+  CliResult again = RunVidx({"calibrate", vtest, "-o", camera});
+  EXPECT_EQ(again.exit_code, 2) << again.err;
+  CliResult index = RunVidx({"index", vtest, "--db", dir.File("vidx.db"), "--camera", camera, "--model", "none"});
+  EXPECT_EQ(index.exit_code, 0) << index.err;
+}
+
 TEST(IndexIntegrationTest, RealPetsFootageGivesTrajectoriesOfThePeople) {
   const std::string vtest = SharedData("pets09-s2l1/vtest.avi");
   const std::string gt = SharedData("pets09-s2l1/gt/gt.txt");
