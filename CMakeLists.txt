@@ -12,6 +12,7 @@ endif()
 option(VIDX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VIDX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VIDX_BUILD_BENCH "Build the benchmarks" ON)
+option(VIDX_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; instruments everything with ASan and UBSan)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 if(VIDX_SANITIZE)
@@ -19,6 +20,16 @@ if(VIDX_SANITIZE)
   # double out of int range cast to int (a hostile box or coordinate).
   add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow
                       -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+
+if(VIDX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VIDX_FUZZ needs clang (libFuzzer): -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer in every library; the fuzz_* mains link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined,float-cast-overflow
+                      -fno-sanitize-recover=undefined,float-cast-overflow -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined,float-cast-overflow)
 endif()
 
@@ -61,7 +72,7 @@ function(vidx_add_test name)
 endfunction()
 
 # Arrows point down: cli -> indexer -> {tracker, recognizer, db} -> core.
-set(VIDX_FOLDERS core db tracker recognizer synth eval datasets models indexer cli tests)
+set(VIDX_FOLDERS core db tracker recognizer synth eval datasets models indexer cli tests fuzz)
 if(VIDX_BUILD_BENCH)
   list(APPEND VIDX_FOLDERS bench)
 endif()

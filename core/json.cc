@@ -25,6 +25,9 @@ StatusOr<nlohmann::json> ParseJsonText(const std::string& text, const std::strin
   } catch (const nlohmann::json::parse_error& e) {
     return Status::Corrupt(source + ": not valid JSON (at byte " + std::to_string(e.byte) + ": " +
                            Printable(e.what(), 160) + ")");
+  } catch (const nlohmann::json::exception& e) {
+    // Not a syntax error but still bad input, e.g. a number beyond double (1e999).
+    return Status::Corrupt(source + ": not valid JSON (" + Printable(e.what(), 160) + ")");
   }
 }
 

@@ -376,6 +376,10 @@ StatusOr<fs::path> SceneVideo(const fs::path& folder) {
 
 // Memory guard: the longest clip cut from annotated footage, frames.
 constexpr int64_t kMaxAnnotatedClipFrames = 5000;
+// Range guards, checked before any cast to an integer: box coordinates and
+// sizes, px, and frame indices and track ids of gt_segments.csv.
+constexpr double kMaxAnnotatedCoordinatePx = 1e6;
+constexpr double kMaxAnnotatedIndex = 1e12;
 
 // One clip to cut: a person's frames [first, last] of the video.
 struct PendingClip {
@@ -423,6 +427,12 @@ StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
         return Status::Corrupt(tracks_path + ": id " + std::to_string(b.id) + " has an empty box in frame " +
                                std::to_string(b.frame));
       }
+      if (!(std::abs(b.box.x) <= kMaxAnnotatedCoordinatePx && std::abs(b.box.y) <= kMaxAnnotatedCoordinatePx &&
+            b.box.w <= kMaxAnnotatedCoordinatePx && b.box.h <= kMaxAnnotatedCoordinatePx)) {
+        return Status::Corrupt(tracks_path + ": id " + std::to_string(b.id) + " has a box beyond " +
+                               std::to_string(static_cast<int64_t>(kMaxAnnotatedCoordinatePx)) + " px in frame " +
+                               std::to_string(b.frame));
+      }
       boxes[b.id][b.frame - 1] = b.box;
     }
     const std::string segments_path = (scene / "gt_segments.csv").string();
@@ -443,8 +453,9 @@ StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
       const std::string where = segments_path + ":" + std::to_string(table.line_numbers[r]);
       double track = 0, start = 0, end = 0;
       if (!ParseDouble(row["track"], &track) || !ParseDouble(row["start_frame"], &start) ||
-          !ParseDouble(row["end_frame"], &end) || start < 0 || end < start) {
-        return Status::Corrupt(where + ": expected a numeric track and 0 <= start_frame <= end_frame");
+          !ParseDouble(row["end_frame"], &end) || !(std::abs(track) <= kMaxAnnotatedIndex) || !(start >= 0) ||
+          !(end >= start) || !(end <= kMaxAnnotatedIndex)) {
+        return Status::Corrupt(where + ": expected a numeric track and 0 <= start_frame <= end_frame <= 1e12");
       }
       const std::string label = row["label"];
       if (label.empty()) return Status::Corrupt(where + ": empty label");

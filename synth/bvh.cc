@@ -1,5 +1,6 @@
 #include "synth/bvh.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -225,6 +226,11 @@ StatusOr<BvhMotion> ParseBvh(const std::string& text, const std::string& source)
       frames_value != std::floor(frames_value)) {
     return tok.Error("expected a frame count, found '" + std::string(frames_token) + "'");
   }
+  // Checked before the cast; a day of motion capture at 120 Hz is about 1e7 frames.
+  constexpr double kMaxFrames = 1e8;
+  if (frames_value > kMaxFrames) {
+    return tok.Error("frame count " + std::string(frames_token) + " is more than 1e8");
+  }
   const long frame_count = static_cast<long>(frames_value);
   VIDX_RETURN_IF_ERROR(ExpectToken(tok, "Frame"));
   VIDX_RETURN_IF_ERROR(ExpectToken(tok, "Time:"));
@@ -233,7 +239,8 @@ StatusOr<BvhMotion> ParseBvh(const std::string& text, const std::string& source)
     return tok.Error("expected a positive frame time in seconds, found '" + std::string(time_token) + "'");
   }
 
-  motion.frames.reserve(static_cast<size_t>(frame_count));
+  // The count comes from the file: reserve no more than a modest amount up front.
+  motion.frames.reserve(static_cast<size_t>(std::min(frame_count, 100000L)));
   for (long f = 0; f < frame_count; ++f) {
     if (!tok.NextNonEmptyLine()) {
       return tok.Error("'Frames: " + std::to_string(frame_count) + "' but the text ends after " +

@@ -165,7 +165,8 @@ StatusOr<Camera> Camera::FromJson(const std::string& json_text, const std::strin
   } catch (const nlohmann::json::exception& e) {
     return Status::Corrupt(source + ": not valid JSON (" + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", std::string()) != "vidx-camera") {
+  // A "format" of another JSON type is not a camera file either (value() would throw).
+  if (!j.is_object() || !j.contains("format") || j["format"] != "vidx-camera") {
     return Status::Corrupt(source + ": not a vidx camera file (\"format\": \"vidx-camera\" missing)");
   }
   HeightTiltCamera spec;

@@ -1,0 +1,1 @@
+<Camera><Geometry width="-1" height="nan"/><Intrinsic/></Camera>
