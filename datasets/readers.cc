@@ -377,6 +377,10 @@ StatusOr<fs::path> SceneVideo(const fs::path& folder) {
 
 // Memory guard: the longest clip cut from annotated footage, frames.
 constexpr int64_t kMaxAnnotatedClipFrames = 5000;
+// Box coordinates and track or frame numbers beyond these are refused
+// before they are cast to integers.
+constexpr double kMaxAnnotatedCoordinatePx = 1e6;
+constexpr double kMaxAnnotatedIndex = 1e12;
 
 // One clip to cut: a person's frames [first, last] of the video.
 struct PendingClip {
@@ -395,6 +399,12 @@ StatusOr<TrackBoxes> ReadTrackBoxes(const std::string& tracks_path) {
   for (const MotBox& b : mot) {
     if (!(b.box.w > 0 && b.box.h > 0)) {
       return Status::Corrupt(tracks_path + ": id " + std::to_string(b.id) + " has an empty box in frame " +
+                             std::to_string(b.frame));
+    }
+    if (!(std::abs(b.box.x) <= kMaxAnnotatedCoordinatePx && std::abs(b.box.y) <= kMaxAnnotatedCoordinatePx &&
+          b.box.w <= kMaxAnnotatedCoordinatePx && b.box.h <= kMaxAnnotatedCoordinatePx)) {
+      return Status::Corrupt(tracks_path + ": id " + std::to_string(b.id) + " has a box beyond " +
+                             std::to_string(static_cast<int64_t>(kMaxAnnotatedCoordinatePx)) + " px in frame " +
                              std::to_string(b.frame));
     }
     boxes[b.id][b.frame - 1] = b.box;
@@ -446,8 +456,9 @@ StatusOr<std::optional<PendingClip>> PlanClip(std::map<std::string, std::string>
                                               const std::string& scene_name, const std::string& video) {
   double track = 0, start = 0, end = 0;
   if (!ParseDouble(row["track"], &track) || !ParseDouble(row["start_frame"], &start) ||
-      !ParseDouble(row["end_frame"], &end) || start < 0 || end < start) {
-    return Status::Corrupt(where + ": expected a numeric track and 0 <= start_frame <= end_frame");
+      !ParseDouble(row["end_frame"], &end) || !(std::abs(track) <= kMaxAnnotatedIndex) || !(start >= 0) ||
+      !(end >= start) || !(end <= kMaxAnnotatedIndex)) {
+    return Status::Corrupt(where + ": expected a numeric track and 0 <= start_frame <= end_frame <= 1e12");
   }
   const std::string label = row["label"];
   if (label.empty()) return Status::Corrupt(where + ": empty label");
