@@ -119,6 +119,28 @@ StatusOr<CameraEstimate> EstimateCamera(VideoSource* source, const IndexOptions&
   return EstimateCameraFromPeople(result.people, result.working_size, o);
 }
 
+// Without a camera: estimates one from the start of the video into `setup`
+// and `estimate` (or says in `note` why not), then reopens the video for the
+// tracking pass. Aborted when cancelled; another error fails the video.
+Status SelfCalibrate(const std::string& path, const IndexOptions& options, const std::atomic<bool>* cancel,
+                     std::unique_ptr<VideoSource>* source, TrackerSetup* setup,
+                     std::optional<CameraEstimate>* estimate, std::string* note) {
+  try {
+    auto found = EstimateCamera(source->get(), options, *setup, cancel);
+    if (!found.ok() && found.status().code() == Status::Code::kAborted) return found.status();
+    if (found.ok()) {
+      setup->camera = found->ToCamera();
+      *estimate = *found;
+    } else {
+      *note = "camera not estimated (" + found.status().message() + "); tracked without one";
+    }
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("internal error while estimating the camera (please report): ") + e.what());
+  }
+  VIDX_ASSIGN_OR_RETURN(*source, VideoSource::Open(path));
+  return Status::Ok();
+}
+
 JobResult ProcessVideo(const Job& job, const IndexOptions& options, const LoadedSetup& setup, int64_t run_id,
                        IndexListener* listener, const std::atomic<bool>* cancel) {
   const auto start = Clock::now();
@@ -156,24 +178,13 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
   if (listener) listener->OnVideoStart(job.path, announced.frame_count, setup.model.classifier ? 2 : 1);
   std::string calibration_note;
   if (!tracker_setup.camera && options.calibration.self_calibrate) {
-    try {
-      auto estimate = EstimateCamera(source.get(), options, tracker_setup, cancel);
-      if (!estimate.ok() && estimate.status().code() == Status::Code::kAborted) {
-        r.cancelled = true;
-        return r;
-      }
-      if (estimate.ok()) {
-        tracker_setup.camera = estimate->ToCamera();
-        r.estimate = *estimate;
-      } else {
-        calibration_note = "camera not estimated (" + estimate.status().message() + "); tracked without one";
-      }
-    } catch (const std::exception& e) {
-      return fail(std::string("internal error while estimating the camera (please report): ") + e.what());
+    const Status calibrated =
+        SelfCalibrate(job.path, options, cancel, &source, &tracker_setup, &r.estimate, &calibration_note);
+    if (calibrated.code() == Status::Code::kAborted) {
+      r.cancelled = true;
+      return r;
     }
-    auto reopened = VideoSource::Open(job.path);
-    if (!reopened.ok()) return fail(reopened.status().message());
-    source = std::move(reopened).value();
+    if (!calibrated.ok()) return fail(calibrated.message());
   }
 
   try {
