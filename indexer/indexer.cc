@@ -116,7 +116,8 @@ StatusOr<CameraEstimate> EstimateCamera(VideoSource* source, const IndexOptions&
   const TrackingResult result = tracker.Finish();
   SelfCalibrationOptions o;
   o.person_height_m = options.calibration.person_height_m;
-  return EstimateCameraFromPeople(result.people, result.working_size, o);
+  if (cancel && cancel->load()) return Status::Aborted("interrupted");
+  return EstimateCameraFromPeople(result.people, result.working_size, o, cancel);
 }
 
 // Without a camera: estimates one from the start of the video into `setup`
@@ -173,6 +174,7 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
   r.data.info.height = announced.height;
   TrackerSetup tracker_setup = setup.tracker;
   tracker_setup.pixel_aspect = announced.pixel_aspect;
+  tracker_setup.cancel = cancel;
   Status fits = ValidateTrackerSetup(options.tracker, tracker_setup, announced.width, announced.height);
   if (!fits.ok()) return fail(fits.message());
   if (listener) listener->OnVideoStart(job.path, announced.frame_count, setup.model.classifier ? 2 : 1);

@@ -60,7 +60,7 @@ void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
   }
 }
 
-void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr) {
+void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std::atomic<bool>* cancel) {
   VIDX_CHECK(!training_bgr.empty()) << "background training needs at least one frame";
   std::vector<cv::Mat> filtered(training_bgr.size());
   for (size_t t = 0; t < training_bgr.size(); ++t) {
@@ -90,6 +90,7 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr) {
   per_pixel.reserve(static_cast<size_t>(rows) * static_cast<size_t>(cols));
   std::vector<const uchar*> row_ptr(n);
   for (int r = 0; r < rows; ++r) {
+    if (cancel != nullptr && cancel->load()) return;
     for (size_t t = 0; t < n; ++t) row_ptr[t] = filtered[t].ptr<uchar>(r);
     float* out = background_.ptr<float>(r);
     for (int c = 0; c < cols; ++c) {

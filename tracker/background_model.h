@@ -24,6 +24,7 @@
 //  - Not thread-safe.
 #pragma once
 
+#include <atomic>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -39,7 +40,8 @@ class BackgroundModel {
   explicit BackgroundModel(const BackgroundParams& options);
 
   // Learns background and threshold from the training frames (at least one).
-  void Learn(const std::vector<cv::Mat>& training_bgr);
+  // Stops early, leaving the model unlearned, when `cancel` becomes true.
+  void Learn(const std::vector<cv::Mat>& training_bgr, const std::atomic<bool>* cancel = nullptr);
   bool learned() const { return learned_; }
 
   // Difference image of one frame; requires learned(). Updates the background.

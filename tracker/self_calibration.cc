@@ -160,12 +160,13 @@ Fit RefineCamera(const std::vector<Sample>& s, double cy, Fit best, bool wide) {
 // Grid search over focal lengths (log-spaced) and tilts around the ones that
 // put the horizon where the line says, then a finer grid around the best.
 Fit SearchCamera(const std::vector<Sample>& s, double cy, double image_h, double horizon,
-                 const SelfCalibrationOptions& o) {
+                 const SelfCalibrationOptions& o, const std::atomic<bool>* cancel) {
   Fit best;
   best.cost = std::numeric_limits<double>::infinity();
   const int focal_steps = 40, tilt_steps = 48;
   const double lo = std::log(o.min_focal_frame_h * image_h), hi = std::log(o.max_focal_frame_h * image_h);
   for (int i = 0; i < focal_steps; ++i) {
+    if (cancel != nullptr && cancel->load()) return best;
     const double focal = std::exp(lo + (hi - lo) * i / (focal_steps - 1));
     const double tilt0 = std::atan((cy - horizon) / focal);
     for (int j = 0; j < tilt_steps; ++j) {
@@ -258,12 +259,13 @@ Camera CameraOf(const Fit& fit, cv::Size size, double person_height_m) {
 // than the best one, the one under which walking speed is most isotropic.
 // Returns `best` itself when the steps cannot tell (too few either way).
 Fit ChooseFocalBySpeed(const std::vector<Sample>& s, const std::vector<Step>& steps, double cy, cv::Size size,
-                       const Fit& best, const SelfCalibrationOptions& o) {
+                       const Fit& best, const SelfCalibrationOptions& o, const std::atomic<bool>* cancel) {
   const double lo = std::log(o.min_focal_frame_h * size.height), hi = std::log(o.max_focal_frame_h * size.height);
   Fit chosen = best;
   double chosen_anisotropy = SpeedAnisotropy(steps, CameraOf(best, size, o.person_height_m));
   const int focal_steps = 32;
   for (int i = 0; i < focal_steps; ++i) {
+    if (cancel != nullptr && cancel->load()) return chosen;
     Fit f = best;
     f.focal = std::exp(lo + (hi - lo) * i / (focal_steps - 1));
     f.tilt = std::atan(std::tan(best.tilt) * best.focal / f.focal);  // The same horizon.
@@ -295,7 +297,8 @@ Camera CameraEstimate::ToCamera() const {
 }
 
 StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObservation>& observations,
-                                                  cv::Size image_size, const SelfCalibrationOptions& options) {
+                                                  cv::Size image_size, const SelfCalibrationOptions& options,
+                                                  const std::atomic<bool>* cancel) {
   const std::map<int64_t, std::vector<Sample>> by_track = GroupByTrack(observations);
   if (static_cast<int>(by_track.size()) < options.min_tracks) {
     return Status::Unsupported("too few people walking alone to estimate the camera (" +
@@ -324,8 +327,9 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
         "people's image sizes hardly change with their distance: no horizon to estimate (a camera "
         "looking straight down?)");
   }
-  const Fit sizes_fit = SearchCamera(inliers, cy, image_size.height, line.Horizon(), options);
-  const Fit fit = ChooseFocalBySpeed(inliers, WalkingSteps(by_track), cy, image_size, sizes_fit, options);
+  const Fit sizes_fit = SearchCamera(inliers, cy, image_size.height, line.Horizon(), options, cancel);
+  const Fit fit = ChooseFocalBySpeed(inliers, WalkingSteps(by_track), cy, image_size, sizes_fit, options, cancel);
+  if (cancel != nullptr && cancel->load()) return Status::Aborted("interrupted");
   if (!std::isfinite(fit.cost) || !(fit.ratio > 0)) {
     return Status::Unsupported("no camera fits the people's sizes");
   }
@@ -346,6 +350,7 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
   std::uniform_int_distribution<size_t> pick(0, ids.size() - 1);
   std::vector<double> heights, tilts, focals, horizons;
   for (int round = 0; round < options.bootstrap_rounds; ++round) {
+    if (cancel != nullptr && cancel->load()) return Status::Aborted("interrupted");
     std::vector<Sample> resampled;
     std::map<int64_t, std::vector<Sample>> resampled_tracks;
     for (size_t k = 0; k < ids.size(); ++k) {
@@ -357,7 +362,8 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
     }
     if (resampled.size() < 10) continue;
     const Fit local = RefineCamera(resampled, cy, sizes_fit, true);
-    const Fit b = ChooseFocalBySpeed(resampled, WalkingSteps(resampled_tracks), cy, image_size, local, options);
+    const Fit b =
+        ChooseFocalBySpeed(resampled, WalkingSteps(resampled_tracks), cy, image_size, local, options, cancel);
     if (!std::isfinite(b.cost) || !(b.ratio > 0)) continue;
     heights.push_back(options.person_height_m / b.ratio);
     tilts.push_back(b.tilt * 180 / kPi);

@@ -27,6 +27,7 @@
 // a bootstrap over the tracks (people are the independent samples, not frames).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -82,8 +83,10 @@ struct CameraEstimate {
 // Fails (Unsupported, with the reason) when there are too few people,
 // when their sizes do not follow a ground plane seen from the side (e.g. a
 // camera looking straight down), or when the fit does not converge.
+// Aborted when `cancel` becomes true (checked between bootstrap rounds).
 StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObservation>& observations,
-                                                  cv::Size image_size, const SelfCalibrationOptions& options = {});
+                                                  cv::Size image_size, const SelfCalibrationOptions& options = {},
+                                                  const std::atomic<bool>* cancel = nullptr);
 
 // How an estimated camera agrees with a reference calibration of the same
 // view, on points of the ground (e.g. ground-truth foot points, in the

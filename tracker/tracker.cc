@@ -81,6 +81,7 @@ class Tracker::Impl {
     VIDX_CHECK(frame_index > last_input_frame_) << "frames must arrive in increasing order";
     VIDX_CHECK(native_size_.empty() || bgr.size() == native_size_) << "frame size changed";
     if (native_size_.empty()) Start(bgr.size());
+    if (cancelled_) return;
     last_input_frame_ = frame_index;
     summary_["frames"] += 1;
     const cv::Mat& frame = ToWorking(bgr);
@@ -191,7 +192,12 @@ class Tracker::Impl {
     std::vector<cv::Mat> frames;
     frames.reserve(training_.size());
     for (const BufferedFrame& f : training_) frames.push_back(f.bgr);
-    background_->Learn(frames);
+    background_->Learn(frames, setup_.cancel);
+    if (!background_->learned()) {  // Cancelled: the caller abandons the video.
+      cancelled_ = true;
+      training_.clear();
+      return;
+    }
     if (!setup_.camera && options_.camera.height_m > 0) {
       HeightTiltCamera spec;
       spec.height_m = options_.camera.height_m;
@@ -205,7 +211,10 @@ class Tracker::Impl {
         params_.pedestrian, setup_.camera ? &*setup_.camera : nullptr,
         setup_.scene ? &*setup_.scene : nullptr, working_size_);
     if (options_.background.replay_training_frames) {
-      for (const BufferedFrame& f : training_) Step(f.bgr, f.frame_index, f.timestamp_ms);
+      for (const BufferedFrame& f : training_) {
+        if (setup_.cancel != nullptr && setup_.cancel->load()) break;
+        Step(f.bgr, f.frame_index, f.timestamp_ms);
+      }
     }
     training_.clear();
   }
@@ -438,6 +447,7 @@ class Tracker::Impl {
   cv::Mat working_frame_;  // Reused resize buffer.
   int64_t last_input_frame_ = -1;
   bool finished_ = false;
+  bool cancelled_ = false;  // setup_.cancel was seen during the training period.
 
   std::vector<Blob> previous_;
   std::vector<int64_t> previous_blob_ids_;

@@ -22,6 +22,7 @@
 //    parallel threads.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -59,6 +60,9 @@ struct TrackerSetup {
   std::optional<SceneKnowledge> scene;
   double pixel_aspect = 1.0;  // Sample aspect ratio of the video's pixels (width / height).
   bool collect_people = false;  // Fill TrackingResult::people.
+  // When it becomes true the tracker stops learning or replaying its training
+  // period and ignores further frames (the caller is abandoning the video).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // The working frame size for a video of width x height pixels of the given
