@@ -71,8 +71,7 @@ StatusOr<LoadedSetup> LoadSetup(IndexDb* db, const IndexSetupFiles& files) {
   if (!files.camera_path.empty()) {
     VIDX_ASSIGN_OR_RETURN(std::string text, ReadWholeFile(files.camera_path, "camera"));
     VIDX_ASSIGN_OR_RETURN(Camera camera, Camera::FromText(text, files.camera_path));
-    const bool json = text.find_first_not_of(" \t\r\n") != std::string::npos &&
-                      text[text.find_first_not_of(" \t\r\n")] == '{';
+    const bool json = Camera::IsJsonText(text);
     nlohmann::json calibration = {{"format", json ? "vidx-camera" : "tsai-xml"},
                                   {"source", files.camera_path},
                                   {json ? "json" : "xml", text}};

@@ -194,10 +194,13 @@ StatusOr<Camera> Camera::FromJson(const std::string& json_text, const std::strin
   return FromHeightTilt(spec);
 }
 
-StatusOr<Camera> Camera::FromText(const std::string& text, const std::string& source) {
+bool Camera::IsJsonText(const std::string& text) {
   const size_t first = text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && text[first] == '{') return FromJson(text, source);
-  return FromTsaiXml(text, source);
+  return first != std::string::npos && text[first] == '{';
+}
+
+StatusOr<Camera> Camera::FromText(const std::string& text, const std::string& source) {
+  return IsJsonText(text) ? FromJson(text, source) : FromTsaiXml(text, source);
 }
 
 StatusOr<Camera> Camera::FromTsaiXml(const std::string& xml_text, const std::string& source) {

@@ -51,6 +51,8 @@ class Camera {
   static StatusOr<Camera> FromJson(const std::string& json_text, const std::string& source);
   // Either form, told apart by the first non-blank character ('{' = JSON).
   static StatusOr<Camera> FromText(const std::string& text, const std::string& source);
+  // Whether FromText reads `text` as JSON.
+  static bool IsJsonText(const std::string& text);
 
   int width_px() const { return width_px_; }
   int height_px() const { return height_px_; }

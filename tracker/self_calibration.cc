@@ -245,14 +245,18 @@ double SpeedAnisotropy(const std::vector<Step>& steps, const Camera& camera) {
   return std::abs(Median(depth) - Median(across));
 }
 
-Camera CameraOf(const Fit& fit, cv::Size size, double person_height_m) {
+Camera HeightTiltOf(double height_m, double tilt_deg, double focal_px, cv::Size size) {
   HeightTiltCamera spec;
-  spec.height_m = person_height_m / fit.ratio;
-  spec.tilt_deg = fit.tilt * 180 / kPi;
-  spec.focal_px = fit.focal;
+  spec.height_m = height_m;
+  spec.tilt_deg = tilt_deg;
+  spec.focal_px = focal_px;
   spec.width_px = size.width;
   spec.height_px = size.height;
   return Camera::FromHeightTilt(spec);
+}
+
+Camera CameraOf(const Fit& fit, cv::Size size, double person_height_m) {
+  return HeightTiltOf(person_height_m / fit.ratio, fit.tilt * 180 / kPi, fit.focal, size);
 }
 
 // Among the focal lengths whose best fit to the sizes costs at most 25% more
@@ -268,10 +272,10 @@ Fit ChooseFocalBySpeed(const std::vector<Sample>& s, const std::vector<Step>& st
     if (cancel != nullptr && cancel->load()) return chosen;
     Fit f = best;
     f.focal = std::exp(lo + (hi - lo) * i / (focal_steps - 1));
-    f.tilt = std::atan(std::tan(best.tilt) * best.focal / f.focal);  // The same horizon.
     f.cost = std::numeric_limits<double>::infinity();
+    const double same_horizon_tilt = std::atan(std::tan(best.tilt) * best.focal / f.focal);
     for (int j = -10; j <= 10; ++j) {
-      const Fit g = Evaluate(s, cy, f.focal, std::atan(std::tan(best.tilt) * best.focal / f.focal) + j * 0.002);
+      const Fit g = Evaluate(s, cy, f.focal, same_horizon_tilt + j * 0.002);
       if (g.cost < f.cost) f = g;
     }
     if (!(f.cost <= 1.25 * best.cost) || !(f.ratio > 0)) continue;
@@ -287,13 +291,7 @@ Fit ChooseFocalBySpeed(const std::vector<Sample>& s, const std::vector<Step>& st
 }  // namespace
 
 Camera CameraEstimate::ToCamera() const {
-  HeightTiltCamera spec;
-  spec.height_m = height_m;
-  spec.tilt_deg = tilt_deg;
-  spec.focal_px = focal_px;
-  spec.width_px = width_px;
-  spec.height_px = height_px;
-  return Camera::FromHeightTilt(spec);
+  return HeightTiltOf(height_m, tilt_deg, focal_px, {width_px, height_px});
 }
 
 StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObservation>& observations,
