@@ -72,7 +72,7 @@ function(vidx_add_test name)
 endfunction()
 
 # Arrows point down: cli -> indexer -> {tracker, recognizer, db} -> core.
-set(VIDX_FOLDERS core testing db tracker recognizer synth eval datasets models indexer cli tests fuzz)
+set(VIDX_FOLDERS core testing db tracker recognizer synth eval datasets models indexer analytics cli tests fuzz)
 if(VIDX_BUILD_BENCH)
   list(APPEND VIDX_FOLDERS bench)
 endif()

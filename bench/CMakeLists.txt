@@ -6,3 +6,7 @@ target_compile_definitions(bench_index PRIVATE VIDX_SOURCE_DIR="${CMAKE_SOURCE_D
 
 add_executable(bench_search bench_search.cc)
 target_link_libraries(bench_search PRIVATE vidx_db)
+
+add_executable(bench_places bench_places.cc)
+target_link_libraries(bench_places PRIVATE vidx_analytics)
+target_compile_definitions(bench_places PRIVATE VIDX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -39,6 +39,11 @@ constexpr RegisterFn kCommands[] = {
     RegisterReviewCommand,
     RegisterModelsCommand,
     RegisterCalibrateCommand,
+    RegisterZonesCommand,
+    RegisterLinesCommand,
+    RegisterHeatmapCommand,
+    RegisterRenderCommand,
+    RegisterReportCommand,
 };
 
 std::atomic<bool> g_interrupted{false};

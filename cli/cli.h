@@ -124,6 +124,11 @@ CommandFn RegisterRescoreCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterReviewCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterModelsCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterCalibrateCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterZonesCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterLinesCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterHeatmapCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterRenderCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterReportCommand(CLI::App& app, CliContext& ctx);
 // Adds `eval actions` under `eval` (cmd_actions.cc); sets *run to its runner.
 CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run);
 

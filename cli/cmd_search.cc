@@ -2,12 +2,15 @@
 // vidx labels       : the labels in the index with counts and total time.
 #include <limits>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/cli.h"
+#include "analytics/place_query.h"
 #include "cli/output.h"
+#include "cli/place_flags.h"
 #include "db/index_db.h"
 #include "recognizer/track_segmenter.h"
 
@@ -25,6 +28,9 @@ struct SearchOptions {
   int64_t limit = 50;
   bool json = false;
   bool csv = false;
+  std::string zones_file;  // With zone: only segments inside this zone.
+  std::string zone;
+  PlaceEventOptions zone_rules;
 };
 
 // Labels a user may search for: those found in segments and those any stored
@@ -66,6 +72,16 @@ int RunSearch(const SearchOptions& o, CliContext& ctx) {
     return ReportError(ctx, Status::InvalidArgument("--from " + o.from + " is after --to " + o.to));
   }
   if (o.json && o.csv) return ReportError(ctx, Status::InvalidArgument("choose one of --json and --csv"));
+  if (o.zone.empty() != o.zones_file.empty()) {
+    return ReportError(ctx, Status::InvalidArgument("--zone NAME needs --zones FILE, and --zones needs --zone"));
+  }
+  std::optional<PlaceSet> places;
+  if (!o.zone.empty()) {
+    auto read = ReadPlacesFile(o.zones_file);
+    if (!read.ok()) return ReportError(ctx, read.status());
+    places = std::move(*read);
+    f.limit = -1;  // The zone filter comes after the query; the limit after it.
+  }
 
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
@@ -86,6 +102,11 @@ int RunSearch(const SearchOptions& o, CliContext& ctx) {
   }
   auto found = (*db)->SearchSegments(f);
   if (!found.ok()) return ReportError(ctx, found.status());
+  if (places) {
+    found = SegmentsInZone(db->get(), *places, o.zone, *found, o.zone_rules);
+    if (!found.ok()) return ReportError(ctx, found.status());
+    if (o.limit >= 0 && static_cast<int64_t>(found->size()) > o.limit) found->resize(o.limit);
+  }
 
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
@@ -159,7 +180,7 @@ int RunLabels(const LabelsOptions& o, CliContext& ctx) {
 CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<SearchOptions>();
   CLI::App* sub = app.add_subcommand("search", "Find every segment of an action, best first");
-  sub->footer("Examples:\n  vidx search run --min-duration 1 --limit 20\n  vidx search walk --video cam2.mp4 --from 1:00:00 --csv");
+  sub->footer("Examples:\n  vidx search run --min-duration 1 --limit 20\n  vidx search walk --video cam2.mp4 --from 1:00:00 --csv\n  vidx search run --zones site.geojson --zone car-park");
   sub->add_option("label", o->label, "the action, e.g. walk or run (see `vidx labels`)")->required();
   AddDbOption(sub, &o->db_path);
   sub->add_option("--video", o->video, "only this video: its id, path or file name");
@@ -175,6 +196,9 @@ CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("--limit", o->limit, "at most this many segments (-1: all)")
       ->capture_default_str()
       ->check(CLI::Range(int64_t{-1}, std::numeric_limits<int64_t>::max()));
+  sub->add_option("--zones", o->zones_file, "zones file (GeoJSON, as for `vidx zones`)")->check(ReadableFile());
+  sub->add_option("--zone", o->zone, "only segments whose person is inside this zone of --zones meanwhile");
+  AddPlaceEventFlags(sub, &o->zone_rules);
   sub->add_flag("--json", o->json, "print JSON");
   sub->add_flag("--csv", o->csv, "print CSV");
   return [o, &ctx]() { return RunSearch(*o, ctx); };

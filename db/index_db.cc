@@ -14,6 +14,7 @@
 
 #include "core/version.h"
 #include "db/schema.h"
+#include "db/track_paths.h"
 
 namespace vidx {
 namespace {
@@ -94,8 +95,8 @@ const std::set<std::string>& KnownTables() {
   return tables;
 }
 
-// The id list of a filter as a JSON array, bound as one value and expanded
-// by json_each, so the statement text never depends on the list.
+}  // namespace
+
 std::string IdsJson(const std::vector<int64_t>& ids) {
   std::string json = "[";
   for (size_t i = 0; i < ids.size(); ++i) {
@@ -104,8 +105,6 @@ std::string IdsJson(const std::vector<int64_t>& ids) {
   }
   return json + "]";
 }
-
-}  // namespace
 
 std::string UtcNowIso8601() {
   const auto now = std::chrono::system_clock::now();
@@ -404,6 +403,7 @@ StatusOr<int64_t> IndexDb::StoreVideo(const VideoIndexData& data) {
     VIDX_RETURN_IF_ERROR(ins_track->Run().WithContext("storing track " + std::to_string(track.local_id)));
     const int64_t track_id = db_->LastInsertRowId();
     track_ids[track.local_id] = track_id;
+    VIDX_RETURN_IF_ERROR(StoreTrackPath(db_.get(), track_id, track));
     for (const TrackPoint& p : track.points) {
       ins_point->Bind(1, track_id).Bind(2, p.frame_index).Bind(3, p.timestamp_ms);
       ins_point->Bind(4, p.box.x).Bind(5, p.box.y).Bind(6, p.box.w).Bind(7, p.box.h);

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/status.h"
+#include "core/track_path.h"
 #include "core/types.h"
 #include "db/sqlite.h"
 
@@ -82,6 +83,17 @@ struct TrackFilter {
   std::optional<double> to_ms;          // Tracks starting after this are left out.
   std::string kind;                     // Empty: any kind.
   int64_t limit = -1;                   // < 0: no limit.
+};
+
+// A track's simplified path (core/track_path.h) with what a query in places
+// needs of its row.
+struct TrackPathRecord {
+  int64_t track_id = 0;
+  int64_t video_id = 0;
+  int64_t local_id = 0;
+  double start_ms = 0;
+  double end_ms = 0;
+  std::vector<TrackPathPoint> points;  // Never empty.
 };
 
 struct SegmentRecord {
@@ -209,6 +221,15 @@ class IndexDb {
   StatusOr<std::vector<TrackPoint>> LoadTrackPoints(int64_t track_id);
   // The tracks ListTracks selects, with all their points (local ids as stored).
   StatusOr<std::vector<Track>> LoadTracks(const TrackFilter& filter);
+
+  // The simplified paths of the tracks ListTracks selects (filter.limit is
+  // ignored), ordered by video and start time. Stored with the track since
+  // schema version 3; simplified from the points for tracks stored earlier.
+  StatusOr<std::vector<TrackPathRecord>> LoadTrackPaths(const TrackFilter& filter);
+  // The calibration stored for a video's camera (as the indexer wrote it:
+  // {"format", "source", "json"|"xml"} for a given camera, the vidx-camera
+  // JSON itself for an estimated one), or nullopt without a camera.
+  StatusOr<std::optional<std::string>> CameraCalibrationJson(int64_t video_id);
 
   // Action segments.
   StatusOr<std::vector<SegmentRecord>> SearchSegments(const SegmentFilter& filter);

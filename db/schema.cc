@@ -190,12 +190,24 @@ CREATE TRIGGER segments_stats_update AFTER UPDATE OF label, video_id, start_ms, 
 END;
 )sql";
 
+// Version 3: each track's path simplified for questions asked in places
+// (core/track_path.h), so that zones and lines over 1,000 hours read a few
+// points per track instead of every frame's. Tracks stored before this
+// version have no row; readers simplify their points when asked.
+constexpr const char* kSchemaV3 = R"sql(
+CREATE TABLE track_paths (
+  track_id  INTEGER PRIMARY KEY REFERENCES tracks(id) ON DELETE CASCADE,
+  points    BLOB NOT NULL   -- EncodeTrackPath (core/track_path.h)
+);
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& IndexMigrations() {
   static const std::vector<Migration> migrations = {
       {1, kSchemaV1},
       {2, kSchemaV2},
+      {3, kSchemaV3},
   };
   return migrations;
 }

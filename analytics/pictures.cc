@@ -1,0 +1,190 @@
+#include "analytics/pictures.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/track_path.h"
+
+namespace vidx {
+namespace {
+
+void Label(cv::Mat* image, const std::string& text, cv::Point at, double scale, const cv::Scalar& color) {
+  cv::putText(*image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(*image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
+}
+
+// A place's outline in image pixels (ground edges sampled, so that a lens's
+// distortion bends them as it does the ground).
+std::optional<std::vector<cv::Point>> ImageOutline(const Place& place, PlaceUnits units,
+                                                   const std::optional<Camera>& camera) {
+  std::vector<cv::Point> out;
+  if (units == PlaceUnits::kImagePx) {
+    for (const PlacePoint& p : place.points) out.emplace_back(cvRound(p.x), cvRound(p.y));
+    return out;
+  }
+  if (!camera) return std::nullopt;
+  const size_t n = place.points.size();
+  const size_t edges = place.is_line ? n - 1 : n;
+  constexpr int kSteps = 16;
+  for (size_t i = 0; i < edges; ++i) {
+    const PlacePoint& a = place.points[i];
+    const PlacePoint& b = place.points[(i + 1) % n];
+    for (int k = 0; k <= kSteps; ++k) {
+      if (k == kSteps && !(place.is_line && i + 1 == edges)) continue;
+      const double s = 1.0 * k / kSteps;
+      Eigen::Vector2d px;
+      if (camera->WorldToImage({a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), 0}, &px)) {
+        out.emplace_back(cvRound(px.x()), cvRound(px.y()));
+      }
+    }
+  }
+  if (out.size() < 2) return std::nullopt;
+  return out;
+}
+
+}  // namespace
+
+StatusOr<std::optional<Camera>> LoadVideoCamera(IndexDb* db, const VideoRecord& video) {
+  VIDX_ASSIGN_OR_RETURN(std::optional<std::string> stored, db->CameraCalibrationJson(video.id));
+  if (!stored) return std::optional<Camera>();
+  const auto j = nlohmann::json::parse(*stored, nullptr, false);
+  if (!j.is_object()) return Status::Corrupt("the camera stored for " + video.info.path + " is not JSON");
+  std::string text = *stored;  // An estimated camera is stored as its vidx-camera JSON.
+  for (const char* key : {"json", "xml"}) {
+    if (j.contains(key) && j[key].is_string()) text = j[key].get<std::string>();
+  }
+  VIDX_ASSIGN_OR_RETURN(Camera camera, Camera::FromText(text, "the camera stored for " + video.info.path));
+  if (video.info.width > 0 && video.info.height > 0 &&
+      (camera.width_px() != video.info.width || camera.height_px() != video.info.height)) {
+    camera = camera.Scaled(video.info.width, video.info.height);
+  }
+  return std::optional<Camera>(camera);
+}
+
+bool DrawPlaces(const PlaceSet& places, const std::optional<Camera>& camera, cv::Mat* image) {
+  bool all = true;
+  const double scale = std::max(0.4, image->cols / 1600.0);
+  const int thick = std::max(2, image->cols / 400);
+  for (const Place& place : places.places) {
+    auto outline = ImageOutline(place, places.units, camera);
+    if (!outline) {
+      all = false;
+      continue;
+    }
+    const cv::Scalar color = place.is_line ? cv::Scalar(255, 255, 0) : cv::Scalar(80, 255, 80);
+    if (!place.is_line) {
+      cv::Mat fill = image->clone();
+      cv::fillPoly(fill, std::vector<std::vector<cv::Point>>{*outline}, color, cv::LINE_AA);
+      cv::addWeighted(fill, 0.15, *image, 0.85, 0, *image);
+    }
+    cv::polylines(*image, *outline, !place.is_line, color, thick, cv::LINE_AA);
+    if (place.is_line) {
+      // An arrow across the middle of the first edge, towards its right: the first direction.
+      const cv::Point2d a = (*outline)[0], b = (*outline)[1];
+      const cv::Point2d mid = 0.5 * (a + b), d = b - a;
+      const double len = std::max(1.0, std::hypot(d.x, d.y));
+      const cv::Point2d right(-d.y / len, d.x / len);
+      const double arm = std::max(12.0, 0.08 * len);
+      cv::arrowedLine(*image, mid - arm * right, mid + arm * right, color, thick, cv::LINE_AA, 0, 0.3);
+      Label(image, place.forward, mid + (arm + 6) * right, 0.9 * scale, color);
+    }
+    Label(image, place.name, (*outline)[0] + cv::Point(4, -6), scale, color);
+  }
+  return all;
+}
+
+Status HeatmapOptions::Validate() const {
+  if (!(cell_frame_w > 0.001 && cell_frame_w <= 0.5)) return Status::InvalidArgument("--cell must be in (0.001, 0.5] of the frame width");
+  if (!(blur_cells >= 0 && blur_cells <= 20)) return Status::InvalidArgument("--blur must be in [0, 20] cells");
+  if (!(sample_s > 0.001 && sample_s <= 10)) return Status::InvalidArgument("the sampling step must be in (0.001, 10] s");
+  if (!(opacity >= 0 && opacity <= 1)) return Status::InvalidArgument("--opacity must be in [0, 1]");
+  return Status::Ok();
+}
+
+namespace {
+
+// The colour scale: a bar along the right edge with its ends labelled.
+void DrawScale(cv::Mat* canvas, double max_value, const std::string& unit) {
+  const int h = canvas->rows, w = canvas->cols;
+  const int bar_w = std::max(10, w / 60), bar_h = h / 2, x0 = w - bar_w - std::max(60, w / 10), y0 = h / 4;
+  cv::Mat ramp(bar_h, 1, CV_8UC1);
+  for (int i = 0; i < bar_h; ++i) ramp.at<uchar>(i, 0) = static_cast<uchar>(255 - (255 * i) / std::max(1, bar_h - 1));
+  cv::Mat colored;
+  cv::applyColorMap(ramp, colored, cv::COLORMAP_INFERNO);
+  cv::resize(colored, colored, {bar_w, bar_h}, 0, 0, cv::INTER_NEAREST);
+  colored.copyTo((*canvas)(cv::Rect(x0, y0, bar_w, bar_h)));
+  cv::rectangle(*canvas, cv::Rect(x0, y0, bar_w, bar_h), cv::Scalar(255, 255, 255), 1);
+  const double scale = std::max(0.4, w / 1600.0);
+  char top[64];
+  std::snprintf(top, sizeof top, "%.3g", max_value);
+  Label(canvas, top, {x0 + bar_w + 4, y0 + 10}, scale, cv::Scalar(255, 255, 255));
+  Label(canvas, "0", {x0 + bar_w + 4, y0 + bar_h}, scale, cv::Scalar(255, 255, 255));
+  Label(canvas, unit, {x0 - 10, y0 - 10}, scale, cv::Scalar(255, 255, 255));
+}
+
+}  // namespace
+
+cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathRecord>& paths,
+                      const HeatmapOptions& options, const std::string& speed_unit, const std::string& caption) {
+  const double cell = std::max(1.0, options.cell_frame_w * background.cols);
+  const int gw = std::max(1, static_cast<int>(std::ceil(background.cols / cell)));
+  const int gh = std::max(1, static_cast<int>(std::ceil(background.rows / cell)));
+  cv::Mat time_s = cv::Mat::zeros(gh, gw, CV_64F), speed_sum = cv::Mat::zeros(gh, gw, CV_64F);
+  const double step_ms = 1000 * options.sample_s;
+  for (const TrackPathRecord& r : paths) {
+    const double t0 = r.points.front().time_ms, t1 = r.points.back().time_ms;
+    const int64_t n = std::max<int64_t>(1, static_cast<int64_t>(std::ceil((t1 - t0) / step_ms)));
+    for (int64_t k = 0; k <= n; ++k) {
+      const TrackPathPoint p = InterpolatePath(r.points, std::min(t1, t0 + k * step_ms));
+      const int gx = static_cast<int>(std::floor(p.foot_x_px / cell)), gy = static_cast<int>(std::floor(p.foot_y_px / cell));
+      if (gx < 0 || gy < 0 || gx >= gw || gy >= gh) continue;
+      time_s.at<double>(gy, gx) += options.sample_s;
+      speed_sum.at<double>(gy, gx) += options.sample_s * p.speed;
+    }
+  }
+  if (options.blur_cells > 0) {
+    cv::GaussianBlur(time_s, time_s, {0, 0}, options.blur_cells);
+    cv::GaussianBlur(speed_sum, speed_sum, {0, 0}, options.blur_cells);
+  }
+  cv::Mat value;
+  std::string unit;
+  if (options.measure == HeatmapMeasure::kPresence) {
+    value = time_s;
+    unit = "person-s per cell";
+  } else {
+    value = cv::Mat::zeros(gh, gw, CV_64F);
+    const double floor_s = 0.05 * options.sample_s;  // Cells barely touched have no meaningful mean.
+    for (int y = 0; y < gh; ++y) {
+      for (int x = 0; x < gw; ++x) {
+        const double t = time_s.at<double>(y, x);
+        if (t > floor_s) value.at<double>(y, x) = speed_sum.at<double>(y, x) / t;
+      }
+    }
+    unit = "mean " + speed_unit;
+  }
+  double max_value = 0;
+  cv::minMaxLoc(value, nullptr, &max_value);
+  cv::Mat norm8, colored, alpha;
+  value.convertTo(norm8, CV_8U, max_value > 0 ? 255.0 / max_value : 0);
+  cv::resize(norm8, norm8, background.size(), 0, 0, cv::INTER_LINEAR);
+  cv::applyColorMap(norm8, colored, cv::COLORMAP_INFERNO);
+  cv::Mat canvas;
+  if (background.channels() == 1) cv::cvtColor(background, canvas, cv::COLOR_GRAY2BGR); else canvas = background.clone();
+  // Blend: transparent where nobody was, up to `opacity` where the most was.
+  for (int y = 0; y < canvas.rows; ++y) {
+    for (int x = 0; x < canvas.cols; ++x) {
+      const double a = options.opacity * std::sqrt(norm8.at<uchar>(y, x) / 255.0);
+      cv::Vec3b& c = canvas.at<cv::Vec3b>(y, x);
+      const cv::Vec3b h = colored.at<cv::Vec3b>(y, x);
+      for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<uchar>((1 - a) * c[k] + a * h[k]);
+    }
+  }
+  DrawScale(&canvas, max_value, unit);
+  Label(&canvas, caption, {10, 22}, std::max(0.5, canvas.cols / 1300.0), cv::Scalar(255, 255, 255));
+  return canvas;
+}
+
+}  // namespace vidx
