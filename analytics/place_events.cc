@@ -10,7 +10,7 @@ namespace {
 
 // Subdivision of a path segment near the outline: steps of at most this
 // fraction of the margin, and at most this many per segment.
-constexpr double kStepMarginFraction = 0.25;
+constexpr double kStepMarginFraction = 0.5;
 constexpr int kMaxStepsPerSegment = 4096;
 
 struct Position {
@@ -102,7 +102,7 @@ void WalkSides(const PlaceShape& shape, PlaceUnits units, const std::vector<Trac
       const double step = kStepMarginFraction * std::min(a.margin, b.margin);
       const int n = std::clamp(static_cast<int>(std::ceil(len / step)), 1, kMaxStepsPerSegment);
       for (int k = 1; k < n; ++k) {
-        const TrackPathPoint p = InterpolatePath({path[i - 1], path[i]}, t0 + (t1 - t0) * k / n);
+        const TrackPathPoint p = InterpolatePath(path, t0 + (t1 - t0) * k / n);
         feed(p.time_ms, side_at(PositionOf(p, units, o)));
       }
     }

@@ -221,7 +221,7 @@ std::string TopHits(IndexDb* db, const ReportOptions& o, const std::string& db_a
   SegmentFilter f;
   f.video_ids = o.video_ids;
   f.best_first = true;
-  f.limit = -1;
+  f.limit = 50 * static_cast<int64_t>(std::max(1, o.top_hits));  // Room for the skipped labels.
   auto all = db->SearchSegments(f);
   std::ostringstream s;
   s << "<section><h2>Top search hits</h2>\n";

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -134,11 +135,13 @@ int main(int argc, char** argv) {
   vidx::PlaceQuery query;
   query.filter.kind = vidx::kTrackKindPedestrian;
   query.bucket_s = 3600;
-  std::vector<double> ms;
+  std::vector<double> ms, cpu_ms;
   vidx::PlaceReport report;
   for (int r = 0; r < repeat; ++r) {
     const auto start = Clock::now();
+    const std::clock_t cpu_start = std::clock();
     auto answer = vidx::QueryPlaces(db->get(), *places, query);
+    cpu_ms.push_back(1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
     if (!answer.ok()) {
       std::fprintf(stderr, "bench_places: %s\n", answer.status().ToString().c_str());
@@ -147,6 +150,7 @@ int main(int argc, char** argv) {
     report = std::move(*answer);
   }
   std::sort(ms.begin(), ms.end());
+  std::sort(cpu_ms.begin(), cpu_ms.end());
   int64_t entries = 0, crossings = 0;
   for (const auto& z : report.zones) entries += z.entries;
   for (const auto& l : report.lines) crossings += l.forward + l.backward;
@@ -154,7 +158,9 @@ int main(int argc, char** argv) {
               static_cast<long long>(report.tracks), static_cast<long long>(report.path_points),
               report.tracks ? 1.0 * report.path_points / report.tracks : 0.0, places->Zones().size(),
               places->Lines().size());
-  std::printf("query all places, 1 h buckets    median %8.1f ms  worst %8.1f ms  (%lld entries, %lld crossings)\n",
-              ms[ms.size() / 2], ms.back(), static_cast<long long>(entries), static_cast<long long>(crossings));
+  std::printf("query all places, 1 h buckets    median %8.1f ms  worst %8.1f ms  CPU median %8.1f ms  (%lld entries, "
+              "%lld crossings)\n",
+              ms[ms.size() / 2], ms.back(), cpu_ms[cpu_ms.size() / 2], static_cast<long long>(entries),
+              static_cast<long long>(crossings));
   return 0;
 }
