@@ -106,23 +106,46 @@ Status HeatmapOptions::Validate() const {
 
 namespace {
 
-// The colour scale: a bar along the right edge with its ends labelled.
-void DrawScale(cv::Mat* canvas, double max_value, const std::string& unit) {
-  const int h = canvas->rows, w = canvas->cols;
-  const int bar_w = std::max(10, w / 60), bar_h = h / 2, x0 = w - bar_w - std::max(60, w / 10), y0 = h / 4;
+// The colour scale in a panel added to the right of the picture: a bar with
+// its ends labelled and the unit above it.
+cv::Mat AddScalePanel(const cv::Mat& picture, double top_value, const std::string& unit) {
+  const int h = picture.rows, w = picture.cols;
+  const int panel_w = std::max(90, w / 6);
+  cv::Mat out(h, w + panel_w, CV_8UC3, cv::Scalar(40, 40, 40));
+  picture.copyTo(out(cv::Rect(0, 0, w, h)));
+  const int bar_w = std::max(10, w / 60), bar_h = h / 2, x0 = w + panel_w / 6, y0 = h / 4;
   cv::Mat ramp(bar_h, 1, CV_8UC1);
   for (int i = 0; i < bar_h; ++i) ramp.at<uchar>(i, 0) = static_cast<uchar>(255 - (255 * i) / std::max(1, bar_h - 1));
   cv::Mat colored;
   cv::applyColorMap(ramp, colored, cv::COLORMAP_INFERNO);
   cv::resize(colored, colored, {bar_w, bar_h}, 0, 0, cv::INTER_NEAREST);
-  colored.copyTo((*canvas)(cv::Rect(x0, y0, bar_w, bar_h)));
-  cv::rectangle(*canvas, cv::Rect(x0, y0, bar_w, bar_h), cv::Scalar(255, 255, 255), 1);
-  const double scale = std::max(0.4, w / 1600.0);
+  colored.copyTo(out(cv::Rect(x0, y0, bar_w, bar_h)));
+  cv::rectangle(out, cv::Rect(x0, y0, bar_w, bar_h), cv::Scalar(255, 255, 255), 1);
+  const double scale = std::max(0.4, w / 1800.0);
   char top[64];
-  std::snprintf(top, sizeof top, "%.3g", max_value);
-  Label(canvas, top, {x0 + bar_w + 4, y0 + 10}, scale, cv::Scalar(255, 255, 255));
-  Label(canvas, "0", {x0 + bar_w + 4, y0 + bar_h}, scale, cv::Scalar(255, 255, 255));
-  Label(canvas, unit, {x0 - 10, y0 - 10}, scale, cv::Scalar(255, 255, 255));
+  std::snprintf(top, sizeof top, ">= %.3g", top_value);
+  Label(&out, top, {x0 + bar_w + 4, y0 + 10}, scale, cv::Scalar(255, 255, 255));
+  Label(&out, "0", {x0 + bar_w + 4, y0 + bar_h}, scale, cv::Scalar(255, 255, 255));
+  // The unit on two lines if long ("person-s" / "per cell").
+  const size_t cut = unit.find(' ');
+  Label(&out, unit.substr(0, cut), {x0 - 4, y0 - 30}, scale, cv::Scalar(255, 255, 255));
+  if (cut != std::string::npos) Label(&out, unit.substr(cut + 1), {x0 - 4, y0 - 12}, scale, cv::Scalar(255, 255, 255));
+  return out;
+}
+
+// The value the colours saturate at: the 98th percentile of the cells that
+// were visited, so that one person standing still does not wash out the rest.
+double SaturationValue(const cv::Mat& value) {
+  std::vector<double> visited;
+  for (int y = 0; y < value.rows; ++y) {
+    for (int x = 0; x < value.cols; ++x) {
+      if (value.at<double>(y, x) > 0) visited.push_back(value.at<double>(y, x));
+    }
+  }
+  if (visited.empty()) return 0;
+  const size_t k = static_cast<size_t>(0.98 * (visited.size() - 1));
+  std::nth_element(visited.begin(), visited.begin() + k, visited.end());
+  return visited[k];
 }
 
 }  // namespace
@@ -165,9 +188,8 @@ cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathReco
     }
     unit = "mean " + speed_unit;
   }
-  double max_value = 0;
-  cv::minMaxLoc(value, nullptr, &max_value);
-  cv::Mat norm8, colored, alpha;
+  const double max_value = SaturationValue(value);
+  cv::Mat norm8, colored;
   value.convertTo(norm8, CV_8U, max_value > 0 ? 255.0 / max_value : 0);
   cv::resize(norm8, norm8, background.size(), 0, 0, cv::INTER_LINEAR);
   cv::applyColorMap(norm8, colored, cv::COLORMAP_INFERNO);
@@ -176,15 +198,14 @@ cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathReco
   // Blend: transparent where nobody was, up to `opacity` where the most was.
   for (int y = 0; y < canvas.rows; ++y) {
     for (int x = 0; x < canvas.cols; ++x) {
-      const double a = options.opacity * std::sqrt(norm8.at<uchar>(y, x) / 255.0);
+      const double a = options.opacity * std::min(1.0, 0.25 + norm8.at<uchar>(y, x) / 255.0) * (norm8.at<uchar>(y, x) >= 3);
       cv::Vec3b& c = canvas.at<cv::Vec3b>(y, x);
       const cv::Vec3b h = colored.at<cv::Vec3b>(y, x);
       for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<uchar>((1 - a) * c[k] + a * h[k]);
     }
   }
-  DrawScale(&canvas, max_value, unit);
   Label(&canvas, caption, {10, 22}, std::max(0.5, canvas.cols / 1300.0), cv::Scalar(255, 255, 255));
-  return canvas;
+  return AddScalePanel(canvas, max_value, unit);
 }
 
 }  // namespace vidx

@@ -41,8 +41,9 @@ struct HeatmapOptions {
 };
 
 // The foot points of `paths` accumulated over a picture of `background`'s
-// size, coloured (inferno) over it, with a colour scale along the right edge
-// labelled in the measure's unit (`speed_unit` for kMeanSpeed: "m/s" or
+// size, coloured (inferno, saturating at the 98th percentile of the visited
+// cells) over it, with a colour scale in a panel to the right, labelled in
+// the measure's unit (`speed_unit` for kMeanSpeed: "m/s" or
 // "px/s") and a caption. Returns the picture (BGR, 8 bits).
 cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathRecord>& paths,
                       const HeatmapOptions& options, const std::string& speed_unit, const std::string& caption);

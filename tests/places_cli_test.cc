@@ -143,7 +143,8 @@ TEST_F(PlacesCliTest, HeatmapAndRenderWriteSafely) {
   const std::string png = dir_.File("heat.png");
   ASSERT_EQ(RunVidx({"heatmap", "--db", db_, "--zones", zones_, "-o", png}).exit_code, 0);
   const cv::Mat picture = cv::imread(png);
-  ASSERT_EQ(picture.cols, 320);
+  ASSERT_EQ(picture.rows, 240);
+  ASSERT_GT(picture.cols, 320);  // The colour scale is a panel to the right.
   EXPECT_NE(RunVidx({"heatmap", "--db", db_, "-o", png}).exit_code, 0);  // Exists: needs --force.
   EXPECT_EQ(RunVidx({"heatmap", "--db", db_, "--measure", "speed", "-o", png, "--force"}).exit_code, 0);
 
