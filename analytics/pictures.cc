@@ -179,7 +179,9 @@ cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathReco
     unit = "person-s per cell";
   } else {
     value = cv::Mat::zeros(gh, gw, CV_64F);
-    const double floor_s = 0.05 * options.sample_s;  // Cells barely touched have no meaningful mean.
+    // Cells the smoothing barely reaches have no meaningful mean: at least 5%
+    // of the time of a well-visited cell.
+    const double floor_s = std::max(0.05 * options.sample_s, 0.05 * SaturationValue(time_s));
     for (int y = 0; y < gh; ++y) {
       for (int x = 0; x < gw; ++x) {
         const double t = time_s.at<double>(y, x);

@@ -47,15 +47,6 @@ void DrawPerson(const Drawn& d, size_t i, int64_t frame, double trail_ms, cv::Ma
   cv::putText(*image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
 }
 
-int64_t DecodableFrames(const std::string& path) {
-  cv::VideoCapture capture(path, cv::CAP_FFMPEG);
-  if (!capture.isOpened()) return 0;
-  int64_t n = 0;
-  cv::Mat frame;
-  while (capture.read(frame)) ++n;
-  return n;
-}
-
 StatusOr<std::vector<Drawn>> LoadPeople(IndexDb* db, const VideoRecord& video, const RenderOptions& o) {
   TrackFilter filter;
   filter.video_ids = {video.id};
@@ -86,6 +77,15 @@ StatusOr<std::vector<Drawn>> LoadPeople(IndexDb* db, const VideoRecord& video, c
 }
 
 }  // namespace
+
+int64_t DecodableFrames(const std::string& path) {
+  cv::VideoCapture capture(path, cv::CAP_FFMPEG);
+  if (!capture.isOpened()) return 0;
+  int64_t n = 0;
+  cv::Mat frame;
+  while (capture.read(frame)) ++n;
+  return n;
+}
 
 cv::Scalar IdentityColor(int64_t id) {
   cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<double>((id * 47) % 180), 230, 255));

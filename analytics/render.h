@@ -31,6 +31,10 @@ struct RenderOptions {
 StatusOr<int64_t> RenderTracksVideo(IndexDb* db, const VideoRecord& video, const RenderOptions& options,
                                     const std::string& output_path, const std::atomic<bool>* cancel);
 
+// Frames that decode from a written video: encoders report no write errors
+// (a full disk leaves a file without its index), so outputs are read back.
+int64_t DecodableFrames(const std::string& path);
+
 // A colour per identity (evenly spread hues), BGR.
 cv::Scalar IdentityColor(int64_t id);
 

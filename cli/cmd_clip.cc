@@ -7,6 +7,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "analytics/render.h"
 #include "cli/cli.h"
 #include "cli/output.h"
 #include "db/index_db.h"
@@ -23,17 +24,6 @@ struct ClipOptions {
   double margin = 0.25;  // Crop margin, share of the person's box size on each side.
   bool force = false;    // Replace an existing file.
 };
-
-// Frames that decode from a written clip: the encoder reports no write errors
-// (a full disk leaves a file without its index), so the clip is read back.
-int64_t DecodableFrames(const std::string& path) {
-  cv::VideoCapture capture(path, cv::CAP_FFMPEG);
-  if (!capture.isOpened()) return 0;
-  int64_t n = 0;
-  cv::Mat frame;
-  while (capture.read(frame)) ++n;
-  return n;
-}
 
 // Encodes `frames` [start_frame, end_frame] of `source`, cropped, to `target`
 // through a temporary file; returns the frames written.

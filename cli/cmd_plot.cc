@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "analytics/render.h"
 #include "cli/cli.h"
 #include "cli/output.h"
 #include "cli/track_query.h"
@@ -49,15 +50,6 @@ StatusOr<cv::Mat> MedianBackground(const std::string& path, int samples) {
 
 namespace {
 
-cv::Scalar TrackColor(int64_t id) {
-  // Evenly spread hues, full saturation, converted from HSV.
-  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(static_cast<double>((id * 47) % 180), 230, 255));
-  cv::Mat bgr;
-  cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
-  const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
-  return cv::Scalar(c[0], c[1], c[2]);
-}
-
 int RunPlot(const PlotOptions& o, CliContext& ctx) {
   Status valid = ValidateTrackQuery(o.query);
   if (!valid.ok()) return ReportError(ctx, valid);
@@ -97,7 +89,7 @@ int RunPlot(const PlotOptions& o, CliContext& ctx) {
     if (points->empty()) continue;
     std::vector<cv::Point> path;
     for (const TrackPoint& p : *points) path.emplace_back(cvRound(p.box.CenterX()), cvRound(p.box.Bottom()));
-    const cv::Scalar color = TrackColor(t.local_id);
+    const cv::Scalar color = IdentityColor(t.local_id);
     cv::polylines(canvas, path, false, color, 2, cv::LINE_AA);
     cv::circle(canvas, path.front(), 4, color, cv::FILLED, cv::LINE_AA);
     const TrackPoint& last = points->back();

@@ -12,6 +12,7 @@ PACKAGES=(
   nlohmann-json3-dev     # JSON
   libgtest-dev libgmock-dev  # GoogleTest
   python3                # the evaluation scripts (scripts/eval-*.sh) format their tables with it
+  chromium               # headless browser: the test that opens `vidx report` pages (skipped without it)
 )
 
 missing=()
