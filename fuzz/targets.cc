@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "analytics/place_events.h"
 #include "datasets/readers.h"
 #include "eval/mot_metrics.h"
 #include "recognizer/action_model.h"
@@ -108,6 +109,20 @@ void FuzzSceneJson(const uint8_t* data, size_t size) {
   (void)scene->AllowsEntryAt(10, 10);
 }
 
+void FuzzZonesGeojson(const uint8_t* data, size_t size) {
+  auto places = ParsePlacesGeoJson(Text(data, size), "fuzz.geojson");
+  if (!places.ok()) return;
+  std::vector<TrackPathPoint> path;
+  for (int i = 0; i <= 20; ++i) {
+    path.push_back({100.0 * i, 40.0 * i - 100, 20.0 * i, 50, 1, 0.5 * i - 2, 0.25 * i});
+  }
+  for (const Place& p : places->places) {
+    const PlaceShape shape(p);
+    if (p.is_line) (void)LineCrossings(shape, places->units, path, {});
+    else (void)ZoneVisits(shape, places->units, path, {});
+  }
+}
+
 void FuzzActionModel(const uint8_t* data, size_t size) {
   std::string bytes = Text(data, size);
   (void)ParseActionModel(bytes);
@@ -151,7 +166,7 @@ FuzzTarget FuzzTargetByName(const std::string& name) {
   static const std::map<std::string, FuzzTarget> kTargets = {
       {"camera_xml", FuzzCameraXml},   {"camera_json", FuzzCameraJson}, {"scene_json", FuzzSceneJson},
       {"action_model", FuzzActionModel}, {"bvh", FuzzBvh},             {"mot_text", FuzzMotText},
-      {"segment_csv", FuzzSegmentCsv}, {"annotated", FuzzAnnotated},
+      {"segment_csv", FuzzSegmentCsv}, {"annotated", FuzzAnnotated},   {"zones_geojson", FuzzZonesGeojson},
   };
   auto it = kTargets.find(name);
   return it == kTargets.end() ? nullptr : it->second;

@@ -17,6 +17,9 @@ void FuzzCameraXml(const uint8_t* data, size_t size);
 void FuzzCameraJson(const uint8_t* data, size_t size);
 // Scene knowledge JSON: ParseSceneJson, then the mask and entry test of what parsed.
 void FuzzSceneJson(const uint8_t* data, size_t size);
+// Zones files (GeoJSON): ParsePlacesGeoJson, then visits and crossings of a
+// fixed path through every place that parsed.
+void FuzzZonesGeojson(const uint8_t* data, size_t size);
 // Action model file: ParseActionModel on the bytes as given, and again with
 // the header's payload size and CRC-32 recomputed so that the payload parser
 // is reached by mutated payloads.
