@@ -65,6 +65,7 @@ void PrintEstimate(const CalibrateOptions& o, const CameraEstimate& e, const Cam
   Table t({"", "estimate", "±"});
   t.AddRow({"camera height, m", FormatFixed(e.height_m, 2), FormatFixed(e.height_sigma_m, 2)});
   t.AddRow({"tilt, degrees", FormatFixed(e.tilt_deg, 1), FormatFixed(e.tilt_sigma_deg, 1)});
+  t.AddRow({"roll, degrees", FormatFixed(e.roll_deg, 1), FormatFixed(e.roll_sigma_deg, 1)});
   t.AddRow({"focal length, px", FormatFixed(e.focal_px, 0), FormatFixed(e.focal_sigma_px, 0)});
   t.AddRow({"horizon row, px", FormatFixed(e.horizon_row_px, 1), FormatFixed(e.horizon_sigma_px, 1)});
   t.AddRow({"people / observations", std::to_string(e.tracks) + " / " + std::to_string(e.observations), ""});

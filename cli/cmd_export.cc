@@ -58,23 +58,32 @@ Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out
           << ',' << Num(r.box.h, 2) << ',' << Num(r.conf, 3) << ",-1,-1,-1\n";
     }
   } else if (o.format == "csv") {
+    VIDX_ASSIGN_OR_RETURN(const std::set<int64_t> estimated, db->VideosWithEstimatedCamera());
+    // metres_estimated: 1 where the camera was estimated from the footage (approximate metres).
     WriteCsvRow(out, {"video", "track", "kind", "frame", "time_ms", "x_px", "y_px", "w_px", "h_px", "world_x_m",
-                      "world_y_m", "vx", "vy", "covered"});
+                      "world_y_m", "vx", "vy", "covered", "metres_estimated"});
     for (const TrackRecord& t : tracks) {
       VIDX_ASSIGN_OR_RETURN(auto points, db->LoadTrackPoints(t.id));
+      const std::string approximate = estimated.count(t.video_id) > 0 ? "1" : "0";
       for (const TrackPoint& p : points) {
         WriteCsvRow(out, {t.video_path, std::to_string(t.local_id), t.kind, std::to_string(p.frame_index),
                           Num(p.timestamp_ms, 1), Num(p.box.x, 2), Num(p.box.y, 2), Num(p.box.w, 2), Num(p.box.h, 2),
                           OptNum(p.world_x_m, 3), OptNum(p.world_y_m, 3), Num(p.velocity_x, 3),
-                          Num(p.velocity_y, 3), Num(p.covered_fraction, 3)});
+                          Num(p.velocity_y, 3), Num(p.covered_fraction, 3), approximate});
       }
     }
   } else {
+    VIDX_ASSIGN_OR_RETURN(const std::set<int64_t> estimated, db->VideosWithEstimatedCamera());
     nlohmann::json j = nlohmann::json::array();
     for (const TrackRecord& t : tracks) {
       VIDX_ASSIGN_OR_RETURN(auto points, db->LoadTrackPoints(t.id));
-      nlohmann::json jt = {{"video", t.video_path}, {"track", t.local_id},   {"kind", t.kind},
-                           {"start_ms", t.start_ms}, {"end_ms", t.end_ms}, {"points", nlohmann::json::array()}};
+      nlohmann::json jt = {{"video", t.video_path},
+                           {"track", t.local_id},
+                           {"kind", t.kind},
+                           {"start_ms", t.start_ms},
+                           {"end_ms", t.end_ms},
+                           {"metres_estimated", estimated.count(t.video_id) > 0},
+                           {"points", nlohmann::json::array()}};
       for (const TrackPoint& p : points) {
         nlohmann::json jp = {{"frame", p.frame_index}, {"time_ms", p.timestamp_ms},
                              {"box", {p.box.x, p.box.y, p.box.w, p.box.h}}, {"velocity", {p.velocity_x, p.velocity_y}},

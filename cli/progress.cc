@@ -47,6 +47,13 @@ void IndexProgress::OnFrames(const std::string& path, int64_t frames_done, int p
   DrawLocked(false);
 }
 
+void IndexProgress::OnNote(const std::string& message) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (bar_ && drawn_) err_ << "\r\033[K";
+  drawn_ = false;
+  if (!quiet_) err_ << "note    " << message << std::endl;
+}
+
 void IndexProgress::OnVideoDone(const VideoOutcome& o) {
   std::lock_guard<std::mutex> lock(mutex_);
   ++done_videos_;

@@ -25,6 +25,7 @@ class IndexProgress : public IndexListener {
   void OnVideoStart(const std::string& path, int64_t frames_announced, int passes) override;
   void OnFrames(const std::string& path, int64_t frames_done, int pass) override;
   void OnVideoDone(const VideoOutcome& outcome) override;
+  void OnNote(const std::string& message) override;
   // Removes the bar (before the final summary is printed).
   void Clear();
 

@@ -593,7 +593,8 @@ StatusOr<int64_t> IndexDb::UpsertCamera(const std::string& name, const std::stri
       Statement * s,
       db_->Cached("INSERT INTO cameras (name, source_path, width, height, calibration_json, fingerprint, created_at) "
                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT (fingerprint) DO UPDATE SET "
-                  "name = excluded.name, source_path = excluded.source_path RETURNING id"));
+                  "name = excluded.name, source_path = excluded.source_path, width = excluded.width, "
+                  "height = excluded.height, calibration_json = excluded.calibration_json RETURNING id"));
   s->Bind(1, name).Bind(2, source_path).Bind(3, width_px).Bind(4, height_px).Bind(5, calibration_json);
   s->Bind(6, fingerprint).Bind(7, UtcNowIso8601());
   VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
@@ -601,6 +602,17 @@ StatusOr<int64_t> IndexDb::UpsertCamera(const std::string& name, const std::stri
   const int64_t id = s->ColumnInt(0);
   s->Reset();
   return id;
+}
+
+StatusOr<std::optional<std::pair<int64_t, std::string>>> IndexDb::FindCamera(const std::string& fingerprint) {
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached("SELECT id, calibration_json FROM cameras WHERE fingerprint = ?1"));
+  s->Bind(1, fingerprint);
+  VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
+  std::optional<std::pair<int64_t, std::string>> found;
+  if (row) found = std::make_pair(s->ColumnInt(0), s->ColumnText(1));
+  s->Reset();
+  return found;
 }
 
 StatusOr<std::vector<TrackRecord>> IndexDb::ListTracks(const TrackFilter& filter) {

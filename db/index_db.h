@@ -203,6 +203,8 @@ class IndexDb {
   // returns the camera's id.
   StatusOr<int64_t> UpsertCamera(const std::string& name, const std::string& source_path, int width_px,
                                  int height_px, const std::string& calibration_json, const std::string& fingerprint);
+  // The camera stored under `fingerprint`, if any: its id and calibration JSON.
+  StatusOr<std::optional<std::pair<int64_t, std::string>>> FindCamera(const std::string& fingerprint);
 
   // Tracks.
   StatusOr<std::vector<TrackRecord>> ListTracks(const TrackFilter& filter);

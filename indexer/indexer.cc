@@ -15,7 +15,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/limits.h"
 #include "core/options.h"
+#include "indexer/camera_groups.h"
 #include "indexer/inputs.h"
 #include "indexer/options_json.h"
 #include "indexer/video_source.h"
@@ -35,6 +37,7 @@ struct Job {
   std::string path;
   FileStat stat;
   std::string fingerprint;
+  const GroupCamera* group_camera = nullptr;  // The camera its group shares, if any.
 };
 
 struct JobResult {
@@ -141,6 +144,24 @@ Status SelfCalibrate(const std::string& path, const IndexOptions& options, const
   return Status::Ok();
 }
 
+// The group's shared camera for this video, unless it does not fit the
+// video's size (then the video is self-calibrated alone, and `note` says why).
+void UseGroupCamera(const GroupCamera& group, const IndexOptions& options, const VideoInfo& info,
+                    TrackerSetup* setup, std::optional<int64_t>* camera_id, std::string* note) {
+  auto camera = Camera::FromJson(group.calibration_json, "camera group");
+  TrackerSetup with = *setup;
+  if (camera.ok()) with.camera = std::move(camera).value();
+  const Status fits = camera.ok() ? ValidateTrackerSetup(options.tracker, with, info.width, info.height)
+                                  : camera.status();
+  if (!fits.ok()) {
+    *note = group.note + " not used: " + fits.message();
+    return;
+  }
+  *setup = std::move(with);
+  *camera_id = group.camera_id;
+  *note = group.note;
+}
+
 JobResult ProcessVideo(const Job& job, const IndexOptions& options, const LoadedSetup& setup, int64_t run_id,
                        IndexListener* listener, const std::atomic<bool>* cancel) {
   const auto start = Clock::now();
@@ -178,6 +199,9 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
   if (!fits.ok()) return fail(fits.message());
   if (listener) listener->OnVideoStart(job.path, announced.frame_count, setup.model.classifier ? 2 : 1);
   std::string calibration_note;
+  if (!tracker_setup.camera && job.group_camera != nullptr) {
+    UseGroupCamera(*job.group_camera, options, announced, &tracker_setup, &r.data.camera_id, &calibration_note);
+  }
   if (!tracker_setup.camera && options.calibration.self_calibrate) {
     const Status calibrated =
         SelfCalibrate(job.path, options, cancel, &source, &tracker_setup, &r.estimate, &calibration_note);
@@ -289,6 +313,8 @@ const char* VideoOutcomeName(VideoOutcomeKind kind) {
 Status CalibrationOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("calibration.period_s", period_s, 1.0, 1e6));
   VIDX_RETURN_IF_ERROR(CheckRange("calibration.frame_interval_s", frame_interval_s, 0.0, 10.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("calibration.group_attempts", group_attempts, 1, 1000));
+  if (!group.empty()) VIDX_RETURN_IF_ERROR(CheckLabel(group, "calibration.group"));
   return CheckRange("calibration.person_height_m", person_height_m, 0.5, 3.0);
 }
 
@@ -399,6 +425,22 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
     }
     report.videos.push_back(skip);
     if (listener) listener->OnVideoDone(skip);
+  }
+
+  std::map<std::string, GroupCamera> group_cameras;
+  if (!setup.tracker.camera && options.calibration.self_calibrate) {
+    std::vector<std::string> paths;
+    for (const Job& j : jobs) paths.push_back(j.path);
+    std::vector<std::string> notes;
+    auto groups = ResolveGroupCameras(db, paths, options, cancel, &notes);
+    if (!groups.ok() && groups.status().code() != Status::Code::kAborted) return groups.status();
+    if (groups.ok()) group_cameras = std::move(groups).value();
+    if (!groups.ok()) jobs.clear();  // Interrupted: the run ends as such below.
+    for (Job& j : jobs) {
+      auto it = group_cameras.find(CameraGroupOf(j.path, options.calibration));
+      if (it != group_cameras.end()) j.group_camera = &it->second;
+    }
+    if (listener) for (const std::string& n : notes) listener->OnNote(n);
   }
 
   // Workers decode and track; this thread is the single writer.

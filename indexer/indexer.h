@@ -28,6 +28,10 @@ struct CalibrationOptions {
   double period_s = 120;          // Footage the first pass looks at, s (from the start).
   double frame_interval_s = 0;    // The first pass skips frames closer together than this (0 = none).
   double person_height_m = 1.7;   // Average height of the people seen, m.
+  std::string group;              // Camera group of every video of the run (indexer/camera_groups.h).
+  bool group_by_folder = false;   // Videos in one folder are one camera group.
+  int group_attempts = 3;         // Videos of a group tried in turn for its estimate.
+  bool refresh_groups = false;    // Estimate stored group cameras again.
 
   template <typename V>
   void VisitFields(V& v) {
@@ -37,6 +41,12 @@ struct CalibrationOptions {
     v.Field("frame_interval_s", frame_interval_s,
             "the self-calibration pass skips frames closer together than this, s");
     v.Field("person_height_m", person_height_m, "average height of the people seen, m (self-calibration)");
+    v.Field("group", group,
+            "camera group of every video given: they share one estimated camera, made once and kept in the index");
+    v.Field("group_by_folder", group_by_folder, "the videos of one folder share one estimated camera");
+    v.Field("group_attempts", group_attempts,
+            "videos of a camera group tried in turn until one gives the group's estimate");
+    v.Field("refresh_groups", refresh_groups, "estimate the cameras of the groups again instead of reusing them");
   }
   Status Validate() const;
 };
@@ -111,6 +121,8 @@ class IndexListener {
   virtual void OnFrames(const std::string& path, int64_t frames_done, int pass) {}
   // A video is finished (stored, skipped or failed).
   virtual void OnVideoDone(const VideoOutcome& outcome) {}
+  // Something the user should know that concerns the batch, not one video.
+  virtual void OnNote(const std::string& message) {}
 };
 
 // Indexes `inputs` (files, folders, globs) and the paths listed in

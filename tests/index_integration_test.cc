@@ -4,10 +4,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "tests/cli_runner.h"
 #include "tests/support/synthetic_scene.h"
@@ -156,6 +158,50 @@ TEST(IndexIntegrationTest, CalibrateEstimatesThePetsCameraFromItsWalkers) {
   EXPECT_EQ(again.exit_code, 2) << again.err;
   CliResult index = RunVidx({"index", vtest, "--db", dir.File("vidx.db"), "--camera", camera, "--model", "none"});
   EXPECT_EQ(index.exit_code, 0) << index.err;
+}
+
+// Frames [first, last) of `source` as an MJPG file.
+void WriteClip(const std::string& source, int first, int last, const std::string& path) {
+  cv::VideoCapture in(source);
+  ASSERT_TRUE(in.isOpened());
+  cv::VideoWriter out;
+  cv::Mat frame;
+  for (int i = 0; i < last && in.read(frame); ++i) {
+    if (i < first) continue;
+    if (!out.isOpened()) out.open(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, frame.size());
+    out.write(frame);
+  }
+  ASSERT_TRUE(out.isOpened());
+}
+
+TEST(IndexIntegrationTest, VideosOfOneCameraGroupShareOneEstimate) {
+  const std::string vtest = SharedData("pets09-s2l1/vtest.avi");
+  if (vtest.empty()) GTEST_SKIP() << "../shared/data/pets09-s2l1 is not here";
+  TempDir dir("camera_group");
+  fs::create_directories(dir.File("cam1"));
+  WriteClip(vtest, 0, 400, dir.File("cam1/a.avi"));
+  WriteClip(vtest, 400, 795, dir.File("cam1/b.avi"));
+  const std::string db = dir.File("vidx.db");
+  CliResult r = RunVidx({"index", dir.File("cam1"), "--db", db, "--model", "none", "--calibration.group_by_folder", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("camera of group"), std::string::npos) << r.out << r.err;
+  auto camera_ids = [&]() {
+    CliResult v = RunVidx({"videos", "--db", db, "--json"});
+    std::set<int64_t> ids;
+    for (const auto& video : nlohmann::json::parse(v.out)) ids.insert(video["camera_id"].get<int64_t>());
+    return ids;
+  };
+  EXPECT_EQ(camera_ids().size(), 1u) << "one camera for the two videos of the folder";
+  // A later video of the group reuses the stored estimate, and its metres are marked approximate.
+  WriteClip(vtest, 200, 600, dir.File("cam1/c.avi"));
+  CliResult later = RunVidx({"index", dir.File("cam1/c.avi"), "--db", db, "--model", "none", "--calibration.group_by_folder", "1"});
+  ASSERT_EQ(later.exit_code, 0) << later.out << later.err;
+  EXPECT_NE(later.out.find("(stored)"), std::string::npos) << later.out << later.err;
+  EXPECT_EQ(camera_ids().size(), 1u);
+  CliResult csv = RunVidx({"export", "tracks", "--db", db, "--video", "c.avi", "--format", "csv"});
+  ASSERT_EQ(csv.exit_code, 0) << csv.err;
+  EXPECT_NE(csv.out.find("metres_estimated"), std::string::npos);
+  EXPECT_NE(csv.out.find(",1\n"), std::string::npos) << "rows flagged as estimated metres";
 }
 
 TEST(IndexIntegrationTest, RealPetsFootageGivesTrajectoriesOfThePeople) {

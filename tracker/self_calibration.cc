@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include <Eigen/Cholesky>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -46,6 +47,7 @@ struct Fit {
   double tilt = 0;   // Radians.
   double ratio = 0;  // Person height / camera height.
   double cost = 0;
+  double roll = 0;   // Radians, as HeightTiltCamera::roll_deg.
 };
 
 double Huber(double e) {
@@ -109,6 +111,38 @@ std::vector<Sample> RansacInliers(const std::vector<Sample>& samples, const std:
   }
   *best_line = best;
   return inliers;
+}
+
+// The camera's roll from the inliers: with roll the horizon is a sloping line,
+// so a person's height depends on the column as well as the row. Weighted
+// least squares of h = a v + b x + c; the horizon's slope is -b / a.
+double EstimateRoll(const std::vector<Sample>& s) {
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+  for (const Sample& p : s) {
+    const Eigen::Vector3d row(p.foot, p.x, 1.0);
+    const double w = 1.0 / (p.height * p.height);
+    normal += w * row * row.transpose();
+    rhs += w * p.height * row;
+  }
+  const Eigen::Vector3d abc = normal.ldlt().solve(rhs);
+  if (!abc.allFinite() || !(abc[0] > 0)) return 0;
+  return std::atan(-abc[1] / abc[0]);
+}
+
+// The samples in the image rotated by -roll about (cx, cy), where the horizon
+// is level and the no-roll model of the size fit applies.
+std::vector<Sample> Unrolled(const std::vector<Sample>& s, double roll, double cx, double cy) {
+  if (roll == 0) return s;
+  const double c = std::cos(roll), sn = std::sin(roll);
+  std::vector<Sample> out = s;
+  for (Sample& p : out) {
+    const double dx = p.x - cx;
+    p.foot = cy + c * (p.foot - cy) - sn * dx;
+    p.head = cy + c * (p.head - cy) - sn * dx;
+    p.height = p.foot - p.head;
+  }
+  return out;
 }
 
 // Robust cost of a camera (focal, tilt) with the best person/camera height
@@ -245,10 +279,11 @@ double SpeedAnisotropy(const std::vector<Step>& steps, const Camera& camera) {
   return std::abs(Median(depth) - Median(across));
 }
 
-Camera HeightTiltOf(double height_m, double tilt_deg, double focal_px, cv::Size size) {
+Camera HeightTiltOf(double height_m, double tilt_deg, double roll_deg, double focal_px, cv::Size size) {
   HeightTiltCamera spec;
   spec.height_m = height_m;
   spec.tilt_deg = tilt_deg;
+  spec.roll_deg = roll_deg;
   spec.focal_px = focal_px;
   spec.width_px = size.width;
   spec.height_px = size.height;
@@ -256,7 +291,7 @@ Camera HeightTiltOf(double height_m, double tilt_deg, double focal_px, cv::Size 
 }
 
 Camera CameraOf(const Fit& fit, cv::Size size, double person_height_m) {
-  return HeightTiltOf(person_height_m / fit.ratio, fit.tilt * 180 / kPi, fit.focal, size);
+  return HeightTiltOf(person_height_m / fit.ratio, fit.tilt * 180 / kPi, fit.roll * 180 / kPi, fit.focal, size);
 }
 
 // Among the focal lengths whose best fit to the sizes costs at most 25% more
@@ -278,6 +313,7 @@ Fit ChooseFocalBySpeed(const std::vector<Sample>& s, const std::vector<Step>& st
       const Fit g = Evaluate(s, cy, f.focal, same_horizon_tilt + j * 0.002);
       if (g.cost < f.cost) f = g;
     }
+    f.roll = best.roll;
     if (!(f.cost <= 1.25 * best.cost) || !(f.ratio > 0)) continue;
     const double a = SpeedAnisotropy(steps, CameraOf(f, size, o.person_height_m));
     if (std::isfinite(a) && (!std::isfinite(chosen_anisotropy) || a < chosen_anisotropy)) {
@@ -291,7 +327,7 @@ Fit ChooseFocalBySpeed(const std::vector<Sample>& s, const std::vector<Step>& st
 }  // namespace
 
 Camera CameraEstimate::ToCamera() const {
-  return HeightTiltOf(height_m, tilt_deg, focal_px, {width_px, height_px});
+  return HeightTiltOf(height_m, tilt_deg, roll_deg, focal_px, {width_px, height_px});
 }
 
 StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObservation>& observations,
@@ -325,8 +361,12 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
         "people's image sizes hardly change with their distance: no horizon to estimate (a camera "
         "looking straight down?)");
   }
-  const Fit sizes_fit = SearchCamera(inliers, cy, image_size.height, line.Horizon(), options, cancel);
-  const Fit fit = ChooseFocalBySpeed(inliers, WalkingSteps(by_track), cy, image_size, sizes_fit, options, cancel);
+  const double cx = 0.5 * image_size.width;
+  const double roll = EstimateRoll(inliers);
+  const std::vector<Sample> level = Unrolled(inliers, roll, cx, cy);
+  Fit sizes_fit = SearchCamera(level, cy, image_size.height, line.Horizon(), options, cancel);
+  sizes_fit.roll = roll;
+  const Fit fit = ChooseFocalBySpeed(level, WalkingSteps(by_track), cy, image_size, sizes_fit, options, cancel);
   if (cancel != nullptr && cancel->load()) return Status::Aborted("interrupted");
   if (!std::isfinite(fit.cost) || !(fit.ratio > 0)) {
     return Status::Unsupported("no camera fits the people's sizes");
@@ -336,6 +376,7 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
   e.height_px = image_size.height;
   e.focal_px = fit.focal;
   e.tilt_deg = fit.tilt * 180 / kPi;
+  e.roll_deg = fit.roll * 180 / kPi;
   e.height_m = options.person_height_m / fit.ratio;
   e.horizon_row_px = cy - fit.focal * std::tan(fit.tilt);
   e.tracks = static_cast<int>(by_track.size());
@@ -346,7 +387,7 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
   std::vector<int64_t> ids;
   for (const auto& [track, s] : by_track) ids.push_back(track);
   std::uniform_int_distribution<size_t> pick(0, ids.size() - 1);
-  std::vector<double> heights, tilts, focals, horizons;
+  std::vector<double> heights, tilts, rolls, focals, horizons;
   for (int round = 0; round < options.bootstrap_rounds; ++round) {
     if (cancel != nullptr && cancel->load()) return Status::Aborted("interrupted");
     std::vector<Sample> resampled;
@@ -359,17 +400,22 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
       }
     }
     if (resampled.size() < 10) continue;
-    const Fit local = RefineCamera(resampled, cy, sizes_fit, true);
+    const double round_roll = EstimateRoll(resampled);
+    const std::vector<Sample> round_level = Unrolled(resampled, round_roll, cx, cy);
+    Fit local = RefineCamera(round_level, cy, sizes_fit, true);
+    local.roll = round_roll;
     const Fit b =
-        ChooseFocalBySpeed(resampled, WalkingSteps(resampled_tracks), cy, image_size, local, options, cancel);
+        ChooseFocalBySpeed(round_level, WalkingSteps(resampled_tracks), cy, image_size, local, options, cancel);
     if (!std::isfinite(b.cost) || !(b.ratio > 0)) continue;
     heights.push_back(options.person_height_m / b.ratio);
     tilts.push_back(b.tilt * 180 / kPi);
+    rolls.push_back(b.roll * 180 / kPi);
     focals.push_back(b.focal);
     horizons.push_back(cy - b.focal * std::tan(b.tilt));
   }
   e.height_sigma_m = StdDev(heights);
   e.tilt_sigma_deg = StdDev(tilts);
+  e.roll_sigma_deg = StdDev(rolls);
   e.focal_sigma_px = StdDev(focals);
   e.horizon_sigma_px = StdDev(horizons);
   return e;
@@ -416,13 +462,13 @@ std::string CameraEstimateToJson(const CameraEstimate& e, const std::string& sou
       {"image_height", e.height_px},
       {"height_m", e.height_m},
       {"tilt_deg", e.tilt_deg},
-      {"roll_deg", 0.0},
+      {"roll_deg", e.roll_deg},
       {"focal_px", e.focal_px},
       {"principal_point_px", {0.5 * e.width_px, 0.5 * e.height_px}},
       {"provenance", {{"kind", "estimated"}, {"source", source}, {"people", e.tracks},
                       {"observations", e.observations}, {"rejected", e.rejected}}},
       {"horizon_row_px", e.horizon_row_px},
-      {"uncertainty", {{"height_m", e.height_sigma_m}, {"tilt_deg", e.tilt_sigma_deg},
+      {"uncertainty", {{"height_m", e.height_sigma_m}, {"tilt_deg", e.tilt_sigma_deg}, {"roll_deg", e.roll_sigma_deg},
                        {"focal_px", e.focal_sigma_px}, {"horizon_row_px", e.horizon_sigma_px}}},
   };
   return j.dump(2) + "\n";

@@ -9,8 +9,10 @@
 // curvature of that relation, its focal length.
 //
 // Model: a pinhole camera of focal length f (px) with its principal point at
-// the image centre, square pixels, no roll, tilted down by theta, at height H
-// above a flat ground. A foot point on row v lies at depression angle
+// the image centre, square pixels, tilted down by theta, rolled by rho, at
+// height H above a flat ground. The roll comes first, from how people's sizes
+// change along a row (a sloping horizon); the boxes are then turned level and
+// fitted without roll. A foot point on row v lies at depression angle
 // phi = theta + atan((v - c_y) / f), at ground distance H / tan(phi); the head
 // of a person of height P there is at depression atan((1 - P/H) tan(phi)).
 //
@@ -65,11 +67,13 @@ struct CameraEstimate {
   int height_px = 0;
   double height_m = 0;
   double tilt_deg = 0;
+  double roll_deg = 0;  // As HeightTiltCamera::roll_deg.
   double focal_px = 0;
   double horizon_row_px = 0;   // Row of the horizon (may be above the image: negative).
   // Bootstrap standard deviations.
   double height_sigma_m = 0;
   double tilt_sigma_deg = 0;
+  double roll_sigma_deg = 0;
   double focal_sigma_px = 0;
   double horizon_sigma_px = 0;
   int tracks = 0;        // Distinct people used.

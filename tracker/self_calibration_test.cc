@@ -97,6 +97,18 @@ TEST(SelfCalibrationTest, RecoversLowWideCamera) {
   ExpectRecovers(s);
 }
 
+TEST(SelfCalibrationTest, RecoversRolledCameras) {
+  for (double roll_deg : {-3.0, 2.0}) {
+    Scene s;
+    s.camera = {7.0, 17.0, roll_deg, 1190.0, 768, 576};
+    ExpectRecovers(s);
+    auto e = EstimateCameraFromPeople(Observe(s), {768, 576});
+    ASSERT_TRUE(e.ok());
+    EXPECT_NEAR(e->roll_deg, roll_deg, 0.75);
+    EXPECT_GT(e->roll_sigma_deg, 0);
+  }
+}
+
 TEST(SelfCalibrationTest, NoiseAndOutliersInTheBoxes) {
   Scene s;
   s.camera = {8.0, 25.0, 0.0, 700.0, 768, 576};
