@@ -397,6 +397,18 @@ std::vector<std::string> SweepArgs(const std::string& weizmann, const std::strin
   return args;
 }
 
+// Waits until the child has written to `err` (it is past its start-up and has
+// its signal handlers), at least 800 ms and at most 10 s.
+void WaitUntilStarted(const std::string& err) {
+  const auto start = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  std::error_code ec;
+  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(10)) {
+    if (std::filesystem::file_size(err, ec) > 0 && !ec) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
 TEST_F(HostileInputTest, SigtermEndsALongCommandOutsideTheFrameLoop) {
   const std::string weizmann = testing::SharedData("weizmann-subset");
   if (weizmann.empty()) GTEST_SKIP() << "../shared/data/weizmann-subset is not here";
@@ -406,7 +418,7 @@ TEST_F(HostileInputTest, SigtermEndsALongCommandOutsideTheFrameLoop) {
     const auto start = std::chrono::steady_clock::now();
     ChildResult r = RunChild(SweepArgs(weizmann, dir_.File("sweep")),
                              dir_.File("sweep.err"), {}, [&](pid_t pid) {
-                               std::this_thread::sleep_for(std::chrono::milliseconds(800));
+                               WaitUntilStarted(dir_.File("sweep.err"));
                                signalled_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                                kill(pid, sig);
                              });
@@ -419,7 +431,7 @@ TEST_F(HostileInputTest, SigtermEndsALongCommandOutsideTheFrameLoop) {
   const auto start = std::chrono::steady_clock::now();
   ChildResult r = RunChild(SweepArgs(weizmann, dir_.File("sweep")),
                            dir_.File("sweep2.err"), {}, [&](pid_t pid) {
-                             std::this_thread::sleep_for(std::chrono::milliseconds(800));
+                             WaitUntilStarted(dir_.File("sweep2.err"));
                              kill(pid, SIGINT);
                              std::this_thread::sleep_for(std::chrono::milliseconds(100));
                              second_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
