@@ -38,6 +38,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(pugixml REQUIRED)
 find_package(Threads REQUIRED)
 
 # Where the real data lives (read-only, never committed); tests skip when absent.
@@ -71,8 +72,8 @@ function(vidx_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
-# Arrows point down: cli -> indexer -> {tracker, recognizer, db} -> core.
-set(VIDX_FOLDERS core testing db tracker recognizer synth eval datasets models indexer cli tests fuzz)
+# Arrows point down: cli -> indexer -> {tracker, recognizer, db} -> core; cli -> formats -> core.
+set(VIDX_FOLDERS core testing formats db tracker recognizer synth eval datasets models indexer cli tests fuzz)
 if(VIDX_BUILD_BENCH)
   list(APPEND VIDX_FOLDERS bench)
 endif()

@@ -1,5 +1,6 @@
 #include "core/strings.h"
 
+#include <charconv>
 #include <sstream>
 
 namespace vidx {
@@ -14,6 +15,14 @@ std::vector<std::string> SplitList(const std::string& text, char separator) {
     items.push_back(item.substr(begin, item.find_last_not_of(" \t") - begin + 1));
   }
   return items;
+}
+
+std::string FormatShortestDouble(double x) {
+  // to_chars without a format is the shortest text that reads back exactly,
+  // fixed or scientific whichever is shorter (20 -> "20", 1e-07 -> "1e-07").
+  char buffer[64];
+  const std::to_chars_result r = std::to_chars(buffer, buffer + sizeof(buffer), x);
+  return std::string(buffer, r.ptr);
 }
 
 StatusOr<std::vector<double>> ParseNumberList(const std::string& field, const std::string& text, double lo, double hi) {

@@ -16,6 +16,7 @@
 #include "core/check.h"
 #include "core/linear_assignment.h"
 #include "core/options.h"
+#include "core/strings.h"
 
 namespace vidx {
 namespace {
@@ -405,15 +406,7 @@ void ComputeRatios(MotMetrics& m) {
   }
 }
 
-// Shortest "%.{p}g" form of x that strtod reads back as x.
-std::string FormatDouble(double x) {
-  char buffer[64];
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buffer, sizeof(buffer), "%.*g", precision, x);
-    if (std::strtod(buffer, nullptr) == x) break;
-  }
-  return buffer;
-}
+std::string FormatDouble(double x) { return FormatShortestDouble(x); }
 
 std::string Trim(const std::string& s) {
   const char* space = " \t\r\n\v\f";

@@ -10,6 +10,7 @@ PACKAGES=(
   libsqlite3-dev sqlite3 # SQLite 3.40 (the index) and its shell, for users who want to look inside
   libcli11-dev           # CLI11 argument parsing
   nlohmann-json3-dev     # JSON
+  libpugixml-dev         # XML: CVAT and ELAN annotation files
   libgtest-dev libgmock-dev  # GoogleTest
   python3                # the evaluation scripts (scripts/eval-*.sh) format their tables with it
 )
