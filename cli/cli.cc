@@ -12,6 +12,7 @@
 #include <memory>
 #include <thread>
 
+#include "cli/config_file.h"
 #include "core/check.h"
 #include "core/files.h"
 #include "core/limits.h"
@@ -182,7 +183,9 @@ int RunCli(const std::vector<std::string>& args, CliContext& ctx) {
   app.name("vidx");
   app.set_version_flag("--version", std::string("vidx ") + kVersion);
   app.require_subcommand(1);
-  app.footer("Run `vidx COMMAND --help` for a command's options. Exit codes: 0 ok, 1 failure, 2 usage error.");
+  app.footer("Run `vidx COMMAND --help` for a command's options. Exit codes: 0 ok, 1 failure, 2 usage error.\n"
+             "Every command reads --config vidx.toml (see `vidx index --print-config`).");
+  AddConfigFileOption(&app);
 
   std::vector<std::pair<CLI::App*, CommandFn>> commands;
   for (RegisterFn reg : kCommands) {

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/annotation_io.h"
 #include "cli/cli.h"
 #include "cli/output.h"
 #include "core/options.h"
@@ -57,10 +58,10 @@ StatusOr<std::vector<MotBox>> HypothesisFromIndex(const EvalTracksOptions& o, Cl
 int RunEvalTracks(EvalTracksOptions o, CliContext& ctx) {
   Status valid = o.mot.Validate();
   if (!valid.ok()) return ReportError(ctx, Status::InvalidArgument("--" + valid.message()));
-  auto gt = ReadMotFile(o.gt_path);
+  auto gt = ReadEvalBoxes(o.gt_path);
   if (!gt.ok()) return ReportError(ctx, gt.status());
   int64_t num_frames = 0;
-  StatusOr<std::vector<MotBox>> hyp = o.hyp_path.empty() ? HypothesisFromIndex(o, ctx, &num_frames) : ReadMotFile(o.hyp_path);
+  StatusOr<std::vector<MotBox>> hyp = o.hyp_path.empty() ? HypothesisFromIndex(o, ctx, &num_frames) : ReadEvalBoxes(o.hyp_path);
   if (!hyp.ok()) return ReportError(ctx, hyp.status());
   if (o.mot.num_frames == 0) o.mot.num_frames = num_frames;
   const MotMetrics m = EvaluateMot(*gt, *hyp, o.mot);
@@ -152,11 +153,9 @@ StatusOr<std::vector<ActionSegment>> ReadSegmentCsv(const std::string& path) {
 int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
   Status valid = o.segments.Validate();
   if (!valid.ok()) return ReportError(ctx, Status::InvalidArgument("--" + valid.message()));
-  auto gt = ReadSegmentCsv(o.gt_path);
-  if (!gt.ok()) return ReportError(ctx, gt.status());
   std::vector<MotBox> gt_boxes;
   if (!o.gt_tracks_path.empty()) {
-    auto boxes = ReadMotFile(o.gt_tracks_path);
+    auto boxes = ReadEvalBoxes(o.gt_tracks_path);
     if (!boxes.ok()) return ReportError(ctx, boxes.status());
     gt_boxes = std::move(boxes).value();
   }
@@ -179,6 +178,11 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
     }
     ids = {(*videos)[0].id};
   }
+  // An annotation file (CVAT XML, GeoJSON, ELAN with the video's frame
+  // rate) gives the segments, and the people's boxes unless --gt-tracks does.
+  auto gt = IsAnnotationFile(o.gt_path) ? ReadEvalSegments(db->get(), ids[0], o.gt_path, &gt_boxes)
+                                        : ReadSegmentCsv(o.gt_path);
+  if (!gt.ok()) return ReportError(ctx, gt.status());
   SegmentFilter f;
   f.video_ids = ids;
   f.best_first = false;
@@ -299,9 +303,10 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   tracks->footer(
       "Matching: IoU >= --iou_threshold, MOTChallenge/TrackEval conventions; HOTA averaged over alpha 0.05..0.95.\n"
       "Example:\n  vidx eval tracks --gt ../shared/data/pets09-s2l1/gt/gt.txt --video vtest.avi");
-  tracks->add_option("--gt", o->gt_path, "ground truth in MOTChallenge format (frame,id,left,top,w,h,...)")
+  tracks->add_option("--gt", o->gt_path,
+                     "ground truth: MOTChallenge text (frame,id,left,top,w,h,...), CVAT XML, KW18 or GeoJSON")
       ->required();
-  tracks->add_option("--hyp", o->hyp_path, "evaluate this MOT file instead of the index");
+  tracks->add_option("--hyp", o->hyp_path, "evaluate this file (MOT, CVAT XML, KW18, GeoJSON) instead of the index");
   tracks->add_option("--video", o->video, "the indexed video the ground truth belongs to (id, path or file name)");
   tracks->add_option("--kind", o->kind, "only tracks of this kind (blob, pedestrian, vehicle)");
   AddDbOption(tracks, &o->db_path);
@@ -315,8 +320,12 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
       "(--pairing segment), or during the whole track (--pairing track) (--gt-tracks).\n"
       "Segments labelled unknown (the recognizer's rejections) are no claim and are not scored unless --score-unknown.\n"
       "Example:\n  vidx eval segments --gt scene/gt_segments.csv --gt-tracks scene/gt_tracks.txt");
-  segments->add_option("--gt", so->gt_path, "ground truth: track,label,start_frame,end_frame,start_ms,end_ms")->required();
-  segments->add_option("--gt-tracks", so->gt_tracks_path, "the ground-truth people's boxes (MOT text)");
+  segments->add_option("--gt", so->gt_path,
+                       "ground truth: CSV track,label,start_frame,end_frame,start_ms,end_ms, or CVAT XML, GeoJSON, "
+                       "ELAN .eaf")
+      ->required();
+  segments->add_option("--gt-tracks", so->gt_tracks_path,
+                       "the ground-truth people's boxes (MOT text, CVAT XML, KW18, GeoJSON; default: those of --gt)");
   segments->add_option("--video", so->video, "the indexed video (id, path or file name)");
   AddDbOption(segments, &so->db_path);
   segments->add_flag("--json", so->json, "print JSON");

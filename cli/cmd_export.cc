@@ -1,6 +1,8 @@
-// vidx export tracks   : trajectories as CSV, MOTChallenge text or JSON.
-// vidx export segments : action segments as CSV, JSON, or WebVTT/SRT subtitles
-//                        a video player shows over the footage.
+// vidx export tracks   : trajectories as CSV, MOTChallenge text or JSON, or
+//                        for other tools: CVAT for video XML (with the
+//                        segments), KW18, GeoJSON (ground metres with a camera).
+// vidx export segments : action segments as CSV, JSON, WebVTT/SRT subtitles
+//                        a video player shows over the footage, or ELAN tiers.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/annotation_io.h"
 #include "cli/cli.h"
 #include "cli/output.h"
 #include "cli/track_query.h"
@@ -29,8 +32,22 @@ struct ExportTracksOptions {
 std::string Num(double v, int decimals) { return FormatFixed(v, decimals); }
 std::string OptNum(const std::optional<double>& v, int decimals) { return v ? FormatFixed(*v, decimals) : ""; }
 
+AnnotationFormat AnnotationFormatByName(const std::string& name) {
+  if (name == "cvat") return AnnotationFormat::kCvatXml;
+  if (name == "kw18") return AnnotationFormat::kKw18;
+  if (name == "geojson") return AnnotationFormat::kGeoJson;
+  if (name == "eaf") return AnnotationFormat::kElan;
+  return AnnotationFormat::kNone;
+}
+
 Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out) {
   VIDX_ASSIGN_OR_RETURN(TrackFilter filter, BuildTrackFilter(db, o.query));
+  if (const AnnotationFormat format = AnnotationFormatByName(o.format); format != AnnotationFormat::kNone) {
+    VIDX_ASSIGN_OR_RETURN(const VideoAnnotation annotation, AnnotationFromIndex(db, filter));
+    VIDX_ASSIGN_OR_RETURN(const std::string text, FormatAnnotation(annotation, format));
+    out << text;
+    return Status::Ok();
+  }
   VIDX_ASSIGN_OR_RETURN(std::vector<TrackRecord> tracks, db->ListTracks(filter));
   if (o.format == "mot") {
     std::set<int64_t> videos;
@@ -177,8 +194,15 @@ int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
     return s.ok() ? kExitOk : ReportError(ctx, s);
   }
 
-  // Subtitles: one file per video.
+  // Subtitles and ELAN: one file per video.
   const bool srt = o.format == "srt";
+  const bool eaf = o.format == "eaf";
+  std::map<std::string, double> fps_of;
+  if (eaf) {
+    auto videos = (*db)->ListVideos();
+    if (!videos.ok()) return ReportError(ctx, videos.status());
+    for (const VideoRecord& v : *videos) fps_of[v.info.path] = v.info.fps;
+  }
   std::map<std::string, std::vector<SegmentRecord>> by_video;
   for (const SegmentRecord& r : *found) by_video[r.video_path].push_back(r);
   namespace fs = std::filesystem;
@@ -190,14 +214,14 @@ int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
                                 "choose one with --video, or give an existing folder as -o to get a file per video"));
   }
   if (by_video.empty()) {
-    ctx.err << "No segments match; writing an empty subtitle file.\n";
+    ctx.err << "No segments match; writing an empty " << (eaf ? "ELAN" : "subtitle") << " file.\n";
     by_video[""];
   }
   // Every file is checked before any is written.
   std::vector<std::pair<std::string, OutputTarget>> targets;
   for (const auto& entry : by_video) {
     const std::string path =
-        to_folder ? (fs::path(o.output) / (fs::path(entry.first).stem().string() + (srt ? ".srt" : ".vtt"))).string()
+        to_folder ? (fs::path(o.output) / (fs::path(entry.first).stem().string() + (eaf ? ".eaf" : srt ? ".srt" : ".vtt"))).string()
                   : o.output;
     OutputTarget target;
     if (!ToStdout(path)) {
@@ -210,7 +234,16 @@ int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
   size_t next = 0;
   for (const auto& [video, segments] : by_video) {
     const auto& [path, target] = targets[next++];
-    Status s = WriteOutput(path, target, ctx, [&](std::ostream& out) {
+    Status s = WriteOutput(path, target, ctx, [&, &video = video, &segments = segments](std::ostream& out) {
+      if (eaf) {
+        VideoAnnotation a;
+        a.video = video;
+        a.fps = video.empty() ? 1.0 : fps_of[video];  // No video: no segments, any rate will do.
+        a.segments = ToActionSegments(segments);
+        VIDX_ASSIGN_OR_RETURN(const std::string text, FormatAnnotation(a, AnnotationFormat::kElan));
+        out << text;
+        return Status::Ok();
+      }
       WriteSubtitles(segments, srt, out);
       return Status::Ok();
     });
@@ -240,33 +273,40 @@ CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx) {
   CLI::App* sub = app.add_subcommand("export", "Export tracks or action segments for other tools");
   sub->require_subcommand(1);
   auto o = std::make_shared<ExportTracksOptions>();
-  CLI::App* tracks = sub->add_subcommand("tracks", "Export track points as CSV, MOTChallenge text or JSON");
+  CLI::App* tracks = sub->add_subcommand(
+      "tracks", "Export track points as CSV, MOTChallenge text, JSON, CVAT for video XML, KW18 or GeoJSON");
   tracks->footer(
       "MOT columns: frame (1-based), id, left, top, width, height, confidence (covered fraction), -1, -1, -1.\n"
-      "Example:\n  vidx export tracks --video vtest.avi --format mot -o vtest.mot.txt");
+      "cvat: CVAT for video 1.1 XML, the segments as the boxes' mutable attribute 'action' (correct them in CVAT,\n"
+      "  then `vidx samples add --cvat` or `vidx eval tracks|segments --gt FILE.xml`). kw18: KWIVER/VIAME tracks.\n"
+      "geojson: one LineString per track, in metres on the ground when the video has a camera (marked\n"
+      "  \"estimated\" when vidx estimated it), else image pixels; boxes and segments in the properties.\n"
+      "Examples:\n  vidx export tracks --video vtest.avi --format mot -o vtest.mot.txt\n"
+      "  vidx export tracks --video vtest.avi --format cvat -o vtest.xml");
   AddDbOption(tracks, &o->db_path);
   AddTrackQueryOptions(tracks, &o->query);
-  tracks->add_option("--format", o->format, "csv, mot or json")
-      ->check(CLI::IsMember({"csv", "mot", "json"}))
+  tracks->add_option("--format", o->format, "csv, mot, json, cvat, kw18 or geojson")
+      ->check(CLI::IsMember({"csv", "mot", "json", "cvat", "kw18", "geojson"}))
       ->capture_default_str();
   tracks->add_option("-o,--output", o->output, "write to this file instead of standard output");
   AddForceFlag(tracks, &o->force);
   auto so = std::make_shared<ExportSegmentsOptions>();
-  CLI::App* segments = sub->add_subcommand("segments", "Export action segments as CSV, JSON, WebVTT or SRT");
+  CLI::App* segments = sub->add_subcommand("segments", "Export action segments as CSV, JSON, WebVTT, SRT or ELAN");
   segments->footer(
       "WebVTT/SRT put the labels over the footage in a video player (one file per video).\n"
+      "eaf: an ELAN document, one tier per person ('person N'), for behavioural annotation (one file per video).\n"
       "Examples:\n  vidx export segments --video vtest.avi --format vtt -o vtest.vtt\n"
       "  vidx export segments --format srt -o subtitles/      # a file per video into an existing folder");
   AddDbOption(segments, &so->db_path);
-  segments->add_option("--format", so->format, "csv, json, vtt or srt")
-      ->check(CLI::IsMember({"csv", "json", "vtt", "srt"}))
+  segments->add_option("--format", so->format, "csv, json, vtt, srt or eaf")
+      ->check(CLI::IsMember({"csv", "json", "vtt", "srt", "eaf"}))
       ->capture_default_str();
   segments->add_option("--video", so->video, "only this video: its id, path or file name");
   segments->add_option("--label", so->label, "only this label");
   segments->add_option("--min-score", so->min_score, "only segments scoring at least this")
       ->check(FiniteNumber())
       ->check(CLI::Range(0.0, 1.0));
-  segments->add_option("-o,--output", so->output, "file (or, for vtt/srt, an existing folder); default stdout");
+  segments->add_option("-o,--output", so->output, "file (or, for vtt/srt/eaf, an existing folder); default stdout");
   AddForceFlag(segments, &so->force);
   return [o, so, tracks, segments, &ctx]() {
     if (tracks->parsed()) return RunExportTracks(*o, ctx);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli.h"
+#include "cli/config_file.h"
 #include "cli/model_spec.h"
 #include "cli/output.h"
 #include "cli/progress.h"
@@ -154,7 +155,17 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
   AddOptionFlags(sub, o->index.tracker, "tracker.", "Tracker options");
   AddOptionFlags(sub, o->index.calibration, "calibration.", "Self-calibration options (no --camera)");
   AddOptionFlags(sub, o->index.actions, "actions.", "Action recognition options");
-  return [o, &ctx]() { return RunIndexCommand(*o, ctx); };
+  auto print_config = std::make_shared<bool>(false);
+  sub->add_flag("--print-config", *print_config,
+                "print the options in effect (defaults, --config file, flags) as a config file, and index nothing")
+      ->configurable(false);
+  return [o, sub, print_config, &ctx]() {
+    if (*print_config) {
+      ctx.out << EffectiveConfig(*sub);
+      return kExitOk;
+    }
+    return RunIndexCommand(*o, ctx);
+  };
 }
 
 }  // namespace vidx

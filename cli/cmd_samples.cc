@@ -1,17 +1,21 @@
 // vidx samples add|list|remove : the training set, kept in the index.
 // A sample is a labelled stretch of footage: a found segment (confirmed or
-// relabelled) or a clip the user gives. `vidx train --from-samples` learns
+// relabelled), a clip the user gives, or each action segment of a CVAT
+// annotation (an export corrected in CVAT). `vidx train --from-samples` learns
 // from them.
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/cli.h"
 #include "cli/output.h"
+#include "core/files.h"
 #include "core/limits.h"
 #include "db/index_db.h"
+#include "formats/annotation.h"
 #include "indexer/video_source.h"
 
 namespace vidx {
@@ -26,6 +30,8 @@ struct SamplesAddOptions {
   std::string from;
   std::string to;
   std::vector<double> box;
+  std::string cvat;   // A CVAT for video XML file: one sample per action segment.
+  std::string video;  // The video the CVAT file annotates; default: its <source> beside the file.
 };
 
 StatusOr<SampleRecord> SampleFromSegment(IndexDb* db, const SamplesAddOptions& o) {
@@ -81,9 +87,102 @@ StatusOr<SampleRecord> SampleFromClip(const SamplesAddOptions& o) {
   return r;
 }
 
+// The boxes of track `track` over frames [start, end] as stored sample boxes
+// "[[frame, x, y, w, h], ...]", each checked against the frame size.
+StatusOr<std::string> TrackBoxesJson(const Track& track, const ActionSegment& s, const VideoInfo& info) {
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const TrackPoint& p : track.points) {
+    if (p.frame_index < s.start_frame || p.frame_index > s.end_frame) continue;
+    VIDX_RETURN_IF_ERROR(CheckBoxInFrame(p.box, info.width, info.height,
+                                         "the box of track " + std::to_string(track.local_id) + " at frame " +
+                                             std::to_string(p.frame_index)));
+    boxes.push_back({p.frame_index, p.box.x, p.box.y, p.box.w, p.box.h});
+  }
+  return boxes.dump();
+}
+
+// One sample per action segment of a CVAT file (of --label only, if given):
+// the stretch of the video the segment covers, with its person's boxes.
+StatusOr<std::vector<SampleRecord>> SamplesFromCvat(const SamplesAddOptions& o, std::ostream& warn) {
+  if (AnnotationFormatOf(o.cvat) != AnnotationFormat::kCvatXml) {
+    return Status::InvalidArgument("--cvat needs a CVAT for video XML file (.xml)");
+  }
+  VIDX_ASSIGN_OR_RETURN(const VideoAnnotation a, ReadAnnotationFile(o.cvat));
+  namespace fs = std::filesystem;
+  std::string video = o.video;
+  if (video.empty()) {
+    if (a.video.empty()) return Status::InvalidArgument(o.cvat + " names no video; give it with --video");
+    video = (fs::path(o.cvat).parent_path() / fs::path(a.video).filename()).string();
+  }
+  VIDX_RETURN_IF_ERROR(CheckReadableFile(video, "video"));
+  auto source = VideoSource::Open(video);
+  if (!source.ok()) return source.status().WithContext(video);
+  const VideoInfo info = (*source)->info();
+  if (!(info.fps > 0)) return Status::InvalidArgument(video + ": the video states no frame rate");
+  if (a.width > 0 && (a.width != info.width || a.height != info.height)) {
+    return Status::InvalidArgument(o.cvat + " annotates a " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                                   " video and " + video + " is " + std::to_string(info.width) + "x" +
+                                   std::to_string(info.height) + "; give the right one with --video");
+  }
+  std::map<int64_t, const Track*> tracks;
+  for (const Track& t : a.tracks) tracks[t.local_id] = &t;
+  std::vector<SampleRecord> out;
+  for (const ActionSegment& s : a.segments) {
+    if (!o.label.empty() && s.label != o.label) continue;
+    SampleRecord r;
+    r.label = s.label;
+    r.performer = o.performer;
+    r.source_kind = "clip";
+    r.source_path = fs::absolute(video).lexically_normal().string();
+    r.track_local_id = s.track_local_id;
+    r.start_ms = static_cast<double>(s.start_frame) * 1000.0 / info.fps;
+    r.end_ms = static_cast<double>(s.end_frame) * 1000.0 / info.fps;
+    VIDX_ASSIGN_OR_RETURN(r.boxes_json, TrackBoxesJson(*tracks.at(s.track_local_id), s, info));
+    if (r.boxes_json == "[]") {
+      warn << "vidx: skipping the " << s.label << " segment of track " << s.track_local_id << " at frame "
+           << s.start_frame << ": the person is outside the frame throughout\n";
+      continue;
+    }
+    out.push_back(std::move(r));
+  }
+  if (out.empty()) {
+    return Status::NotFound("no action segments" + (o.label.empty() ? std::string() : " labelled " + o.label) +
+                            " in " + o.cvat + " (the boxes' 'action' attribute)");
+  }
+  return out;
+}
+
+int RunSamplesAddCvat(const SamplesAddOptions& o, CliContext& ctx) {
+  auto samples = SamplesFromCvat(o, ctx.err);
+  if (!samples.ok()) return ReportError(ctx, samples.status());
+  auto db = IndexDb::Open(o.db_path, IndexDb::Mode::kReadWrite);
+  if (!db.ok()) return ReportError(ctx, db.status());
+  auto ids = (*db)->AddSamples(*samples);
+  if (!ids.ok()) return ReportError(ctx, ids.status());
+  std::map<std::string, int> per_label;
+  for (const SampleRecord& r : *samples) ++per_label[r.label];
+  ctx.out << "Added " << ids->size() << " samples from " << BaseName(o.cvat) << " (" << ids->front() << "-"
+          << ids->back() << "):";
+  for (const auto& [label, n] : per_label) ctx.out << " " << label << " " << n;
+  ctx.out << "\n";
+  return kExitOk;
+}
+
 int RunSamplesAdd(const SamplesAddOptions& o, CliContext& ctx) {
-  if ((o.segment_id > 0) == !o.clip.empty()) {
-    return ReportError(ctx, Status::InvalidArgument("give either --segment ID or --clip FILE"));
+  if ((o.segment_id > 0) + !o.clip.empty() + !o.cvat.empty() != 1) {
+    return ReportError(ctx, Status::InvalidArgument("give one of --segment ID, --clip FILE or --cvat FILE"));
+  }
+  if (!o.video.empty() && o.cvat.empty()) return ReportError(ctx, Status::InvalidArgument("--video goes with --cvat"));
+  if (!o.label.empty()) {
+    Status label = CheckLabel(o.label, "--label");
+    if (!label.ok()) return ReportError(ctx, label);
+  }
+  if (!o.cvat.empty()) {
+    if (!o.performer.empty()) {
+      Status performer = CheckLabel(o.performer, "--performer");
+      if (!performer.ok()) return ReportError(ctx, performer);
+    }
+    return RunSamplesAddCvat(o, ctx);
   }
   if (!o.label.empty() || !o.clip.empty()) {
     Status label = CheckLabel(o.label, "--label");
@@ -181,7 +280,8 @@ CommandFn RegisterSamplesCommand(CLI::App& app, CliContext& ctx) {
   CLI::App* a = sub->add_subcommand("add", "Add a training sample from a found segment or a clip");
   a->footer("Examples:\n  vidx samples add --segment 42                 # confirm what vidx found\n"
             "  vidx samples add --segment 43 --label run     # correct it\n"
-            "  vidx samples add --clip jog.mp4 --label run --performer ana --from 0:02 --to 0:05");
+            "  vidx samples add --clip jog.mp4 --label run --performer ana --from 0:02 --to 0:05\n"
+            "  vidx samples add --cvat corrected.xml --video vtest.avi   # every segment of a CVAT annotation");
   AddDbOption(a, &add->db_path);
   a->add_option("--segment", add->segment_id, "a segment id from `vidx search`");
   a->add_option("--clip", add->clip, "a video file holding one person")->check(ReadableFile());
@@ -190,6 +290,11 @@ CommandFn RegisterSamplesCommand(CLI::App& app, CliContext& ctx) {
   a->add_option("--from", add->from, "start within the clip (s, MM:SS or HH:MM:SS.mmm)");
   a->add_option("--to", add->to, "end within the clip");
   a->add_option("--box", add->box, "the person's box x,y,w,h (px) in every frame of the clip")->delimiter(',');
+  a->add_option("--cvat", add->cvat, "a CVAT for video XML file (`vidx export tracks --format cvat`, corrected): "
+                "one sample per action segment, with its boxes (--label: only that label)")
+      ->check(ReadableFile());
+  a->add_option("--video", add->video, "the video the --cvat file annotates (default: its source beside the file)")
+      ->check(ReadableFile());
 
   auto list = std::make_shared<SamplesListOptions>();
   CLI::App* l = sub->add_subcommand("list", "List the training samples");

@@ -813,6 +813,17 @@ StatusOr<int64_t> IndexDb::AddSample(const SampleRecord& r) {
   return db_->LastInsertRowId();
 }
 
+StatusOr<std::vector<int64_t>> IndexDb::AddSamples(const std::vector<SampleRecord>& samples) {
+  VIDX_ASSIGN_OR_RETURN(auto txn, Transaction::Begin(db_.get()));
+  std::vector<int64_t> ids;
+  for (const SampleRecord& r : samples) {
+    VIDX_ASSIGN_OR_RETURN(int64_t id, AddSample(r));
+    ids.push_back(id);
+  }
+  VIDX_RETURN_IF_ERROR(txn->Commit());
+  return ids;
+}
+
 StatusOr<std::vector<SampleRecord>> IndexDb::ListSamples(const std::string& label) {
   std::string sql =
       "SELECT id, label, coalesce(performer, ''), source_kind, source_path, video_id, segment_id, track_local_id, "

@@ -246,6 +246,8 @@ class IndexDb {
 
   // Training samples.
   StatusOr<int64_t> AddSample(const SampleRecord& sample);
+  // Adds every sample in one transaction (all or none); returns their ids.
+  StatusOr<std::vector<int64_t>> AddSamples(const std::vector<SampleRecord>& samples);
   StatusOr<std::vector<SampleRecord>> ListSamples(const std::string& label = "");
   // Returns false when there is no such sample.
   StatusOr<bool> RemoveSample(int64_t sample_id);

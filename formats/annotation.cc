@@ -107,6 +107,17 @@ const char* AnnotationFormatName(AnnotationFormat format) {
   return "unknown";
 }
 
+StatusOr<std::string> FormatAnnotation(const VideoAnnotation& annotation, AnnotationFormat format) {
+  switch (format) {
+    case AnnotationFormat::kCvatXml: return FormatCvatXml(annotation);
+    case AnnotationFormat::kKw18: return FormatKw18(annotation);
+    case AnnotationFormat::kGeoJson: return FormatGeoJsonTrajectories(annotation);
+    case AnnotationFormat::kElan: return FormatElan(annotation, annotation.fps);
+    case AnnotationFormat::kNone: break;
+  }
+  return Status::InvalidArgument("no annotation format given");
+}
+
 StatusOr<VideoAnnotation> ReadAnnotationFile(const std::string& path, double fps) {
   const AnnotationFormat format = AnnotationFormatOf(path);
   if (format == AnnotationFormat::kNone) {

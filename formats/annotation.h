@@ -56,6 +56,10 @@ enum class AnnotationFormat { kNone, kCvatXml, kKw18, kGeoJson, kElan };
 AnnotationFormat AnnotationFormatOf(const std::string& path);
 const char* AnnotationFormatName(AnnotationFormat format);
 
+// The text of `annotation` in `format` (cvat_xml.h, kw18.h, geojson.h,
+// elan.h; ELAN with annotation.fps), or the writer's error.
+StatusOr<std::string> FormatAnnotation(const VideoAnnotation& annotation, AnnotationFormat format);
+
 // Reads an annotation file in the format its extension names, through
 // ReadTextFile (regular files of at most kMaxTextFileBytes). `fps` (> 0) gives
 // frame times where the file has none, and turns ELAN's times into frames

@@ -152,6 +152,8 @@ FuzzTarget FuzzTargetByName(const std::string& name) {
       {"camera_xml", FuzzCameraXml},   {"camera_json", FuzzCameraJson}, {"scene_json", FuzzSceneJson},
       {"action_model", FuzzActionModel}, {"bvh", FuzzBvh},             {"mot_text", FuzzMotText},
       {"segment_csv", FuzzSegmentCsv}, {"annotated", FuzzAnnotated},
+      {"cvat_xml", FuzzCvatXml},       {"kw18", FuzzKw18},             {"geojson", FuzzGeoJson},
+      {"elan", FuzzElan},              {"config", FuzzConfig},
   };
   auto it = kTargets.find(name);
   return it == kTargets.end() ? nullptr : it->second;

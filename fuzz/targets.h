@@ -31,6 +31,14 @@ void FuzzSegmentCsv(const uint8_t* data, size_t size);
 // Annotated footage folder (ReadAnnotatedVideos): the bytes up to the first
 // line "---" are gt_tracks.txt, the rest gt_segments.csv, next to a tiny video.
 void FuzzAnnotated(const uint8_t* data, size_t size);
+// Annotation formats (formats/): each reader on the bytes, and what it
+// accepts written and read again (abort if that fails).
+void FuzzCvatXml(const uint8_t* data, size_t size);  // ParseCvatXml
+void FuzzKw18(const uint8_t* data, size_t size);     // ParseKw18
+void FuzzGeoJson(const uint8_t* data, size_t size);  // ParseGeoJsonTrajectories
+void FuzzElan(const uint8_t* data, size_t size);     // ParseElan at 25 fps
+// The config file: `vidx index --config FILE --print-config` with the bytes as FILE.
+void FuzzConfig(const uint8_t* data, size_t size);
 
 // Target name (the fuzz/corpus/ folder name) -> body; nullptr if unknown.
 using FuzzTarget = void (*)(const uint8_t* data, size_t size);

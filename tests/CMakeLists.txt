@@ -36,3 +36,7 @@ vidx_add_test(rescore_cli_test SOURCES rescore_cli_test.cc
 # Hostile input: output safety, limits, refusals, signals, read-only indexes.
 vidx_add_test(hostile_input_test SOURCES hostile_input_test.cc
   LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json)
+
+# Annotation formats (CVAT XML, KW18, GeoJSON, ELAN) and --config files through the commands.
+vidx_add_test(formats_cli_test SOURCES formats_cli_test.cc
+  LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json ${OpenCV_LIBS})

@@ -1,0 +1,1 @@
+<annotations><track id='0'><box frame='1' xtl='0' ytl='0' xbr='10'

@@ -1,0 +1,7 @@
+// libFuzzer entry point for the config target (body in fuzz/format_targets.cc).
+#include "fuzz/targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  vidx::FuzzConfig(data, size);
+  return 0;
+}
