@@ -23,8 +23,11 @@ const CLI::App* CommandAt(const CLI::App& root, const std::vector<std::string>& 
   return app;
 }
 
+// An option by its long name, or a positional by its name (as CLI11 looks
+// config keys up).
 bool HasOption(const CLI::App& app, const std::string& name) {
   const CLI::Option* option = app.get_option_no_throw("--" + name);
+  if (option == nullptr) option = app.get_option_no_throw(name);
   return option != nullptr && option->get_configurable();
 }
 
@@ -123,7 +126,22 @@ std::string EffectiveConfig(const CLI::App& command) {
   std::ostringstream out;
   out << "# The options of `vidx " << Joined(CommandPath(command), 0)
       << "` in effect; use with --config FILE.\n[" << Joined(CommandPath(command), 0) << "]\n";
-  out << CLI::ConfigTOML().to_config(&command, /*default_also=*/true, /*write_description=*/true, "");
+  // Options without a value or default (an empty list of paths, no camera)
+  // print as key="", which would read back as one empty value: left out.
+  std::istringstream blocks(CLI::ConfigTOML().to_config(&command, /*default_also=*/true, /*write_description=*/true, ""));
+  std::string line, block, key;
+  auto flush = [&]() {
+    const std::string empty = "=\"\"";
+    if (key.size() < empty.size() || key.compare(key.size() - empty.size(), empty.size(), empty) != 0) out << block;
+    block.clear();
+    key.clear();
+  };
+  while (std::getline(blocks, line)) {
+    block += line + "\n";
+    if (!line.empty() && line[0] != '#' && line[0] != '[') key = line;
+    if (line.empty()) flush();
+  }
+  flush();
   return out.str();
 }
 

@@ -62,7 +62,7 @@ StatusOr<std::string> FormatGeoJsonTrajectories(const VideoAnnotation& a) {
         {"coordinates", "per feature: ground_m (metres on the camera's ground plane, x and y) or image_px "
                         "(video pixels, x right, y down: the boxes' bottom centres)"}}},
       {"features", features}};
-  return collection.dump(1) + "\n";
+  return collection.dump() + "\n";
 }
 
 namespace {
