@@ -83,7 +83,18 @@ class CommandConfig : public CLI::ConfigTOML {
  public:
   explicit CommandConfig(const CLI::App* root) : root_(root) {}
   std::vector<CLI::ConfigItem> from_config(std::istream& input) const override {
-    return RouteConfigText(*root_, input);
+    try {
+      return RouteConfigText(*root_, input);
+    } catch (const CLI::ConfigError& e) {
+      // Name the file: "config file vidx.toml: [x] is not a vidx command".
+      const std::string prefix = "config file";
+      std::string message = e.what();
+      const CLI::Option* config = root_->get_config_ptr();
+      if (config != nullptr && config->count() > 0 && message.rfind(prefix, 0) == 0) {
+        message = prefix + " " + config->as<std::string>() + message.substr(prefix.size());
+      }
+      throw CLI::ConfigError(message);
+    }
   }
 
  private:
