@@ -39,4 +39,8 @@ vidx_add_test(hostile_input_test SOURCES hostile_input_test.cc
 
 # After indexing: zones, lines, heatmap, render and the HTML report (opened in headless chromium).
 vidx_add_test(places_cli_test SOURCES places_cli_test.cc
+    LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+
+# Annotation formats (CVAT XML, KW18, GeoJSON, ELAN) and --config files through the commands.
+vidx_add_test(formats_cli_test SOURCES formats_cli_test.cc
   LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json ${OpenCV_LIBS})
