@@ -36,10 +36,20 @@ sanitize: deps
 	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j$(JOBS) -LE real_data
 
+# make bench [VIDEO=...] [LONG=5,20,45]: the stages on one core (taskset), then
+# pipelined on every core with --jobs 2 against --jobs 1, the 1440x1080 copy
+# against the original (wall time, peak memory) and, with LONG, the video
+# concatenated that many times (peak memory against length; 45 is an hour).
 PETS = ../shared/data/pets09-s2l1
+BENCH_VIDEO = $(if $(VIDEO),$(VIDEO),$(PETS)/vtest.avi)
+BENCH_CAMERA = $(if $(wildcard $(PETS)/calibration/View_001.xml),--camera $(PETS)/calibration/View_001.xml)
 bench: build
-	@$(BUILD)/bench/bench_index $(if $(VIDEO),$(VIDEO),$(PETS)/vtest.avi) --repeat 3 \
-	  $(if $(wildcard $(PETS)/calibration/View_001.xml),--camera $(PETS)/calibration/View_001.xml)
+	@scripts/make-variants.sh $(BUILD)/variants $(PETS) 1440x1080 >/dev/null
+	@echo "== one core (taskset -c 0)"
+	@taskset -c 0 $(BUILD)/bench/bench_index $(BENCH_VIDEO) --repeat 3 $(BENCH_CAMERA) --jobs-videos 0
+	@echo "== every core"
+	@$(BUILD)/bench/bench_index $(BENCH_VIDEO) --repeat 3 $(BENCH_CAMERA) --jobs-videos 4 \
+	  --large $(BUILD)/variants/1440x1080.mp4 $(if $(LONG),--long $(LONG))
 	@$(BUILD)/bench/bench_search --segments 1000000
 
 clean:

@@ -1,7 +1,7 @@
 add_library(vidx_indexer indexer.cc inputs.cc recognition.cc video_source.cc)
 target_link_libraries(vidx_indexer PUBLIC vidx_tracker vidx_recognizer vidx_db vidx_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json Threads::Threads)
 
-vidx_add_test(indexer_test SOURCES inputs_test.cc LIBS vidx_indexer)
+vidx_add_test(indexer_test SOURCES inputs_test.cc video_source_test.cc LIBS vidx_indexer vidx_testing)
 
 # Development tool: the sliding windows of every track of an indexed video.
 add_executable(vidx_segment_dev tools/segment_dev.cc)

@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -14,6 +15,7 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "core/options.h"
 #include "indexer/inputs.h"
@@ -137,7 +139,7 @@ Status SelfCalibrate(const std::string& path, const IndexOptions& options, const
   } catch (const std::exception& e) {
     return Status::Internal(std::string("internal error while estimating the camera (please report): ") + e.what());
   }
-  VIDX_ASSIGN_OR_RETURN(*source, VideoSource::Open(path));
+  VIDX_ASSIGN_OR_RETURN(*source, VideoSource::Open(path, {kPipelineDecodeAheadFrames}));
   return Status::Ok();
 }
 
@@ -164,7 +166,7 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
     return r;
   };
 
-  auto source_or = VideoSource::Open(job.path);
+  auto source_or = VideoSource::Open(job.path, {kPipelineDecodeAheadFrames});
   if (!source_or.ok()) return fail(source_or.status().message());
   std::unique_ptr<VideoSource> source = std::move(source_or).value();
   const VideoInfo announced = source->info();
@@ -401,7 +403,24 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
     if (listener) listener->OnVideoDone(skip);
   }
 
-  // Workers decode and track; this thread is the single writer.
+  // Several at once: the longest first (by file size), so that a long video
+  // does not run alone at the end while the other cores idle.
+  if (options.jobs > 1) {
+    std::stable_sort(jobs.begin(), jobs.end(),
+                     [](const Job& a, const Job& b) { return a.stat.size_bytes > b.stat.size_bytes; });
+  }
+  // Each video single-threaded inside OpenCV when several run at once (no
+  // more threads than cores); OpenCV's setting is restored at the end.
+  struct OpenCvThreads {
+    int saved = cv::getNumThreads();
+    explicit OpenCvThreads(int jobs) {
+      if (jobs > 1) cv::setNumThreads(1);
+    }
+    ~OpenCvThreads() { cv::setNumThreads(saved); }
+  } opencv_threads(std::min<int>(options.jobs, static_cast<int>(jobs.size())));
+
+  // Workers decode and track; this thread is the single writer. Results wait
+  // in a queue, so a worker never waits for the writer.
   std::mutex mutex;
   std::condition_variable results_ready;
   std::deque<JobResult> results;

@@ -16,7 +16,7 @@ StatusOr<RecognitionResult> RecognizeVideoActions(const std::string& path, const
     if (t.kind == kTrackKindPedestrian && !t.points.empty()) pedestrians.push_back(t);
   }
   if (pedestrians.empty()) return result;
-  VIDX_ASSIGN_OR_RETURN(std::unique_ptr<VideoSource> source, VideoSource::Open(path));
+  VIDX_ASSIGN_OR_RETURN(std::unique_ptr<VideoSource> source, VideoSource::Open(path, {kPipelineDecodeAheadFrames}));
   const double fps = source->info().fps > 0 ? source->info().fps : 25.0;
   TrackSegmenter segmenter(classifier, options, pedestrians, fps);
   DecodedFrame frame;

@@ -20,7 +20,7 @@ bool HasVideoExtension(const std::string& path) {
   return std::find(kExtensions.begin(), kExtensions.end(), ext) != kExtensions.end();
 }
 
-StatusOr<std::unique_ptr<VideoSource>> VideoSource::Open(const std::string& path) {
+StatusOr<std::unique_ptr<VideoSource>> VideoSource::Open(const std::string& path, const VideoSourceOptions& options) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) return Status::NotFound("no such file");
@@ -48,13 +48,56 @@ StatusOr<std::unique_ptr<VideoSource>> VideoSource::Open(const std::string& path
     info.pixel_aspect = sar_num / sar_den;
   }
 
-  if (!source->Read(&source->first_)) {
+  if (!source->Decode(&source->first_)) {
     return Status::Corrupt("no decodable frame (damaged file or unsupported codec)");
   }
   info.width = source->first_.bgr.cols;
   info.height = source->first_.bgr.rows;
   source->has_first_ = true;
+  if (options.decode_ahead_frames > 0) {
+    source->capacity_ = static_cast<size_t>(options.decode_ahead_frames);
+    source->decoder_ = std::thread(&VideoSource::DecodeLoop, source.get());
+  }
   return source;
+}
+
+VideoSource::~VideoSource() {
+  if (decoder_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    decoder_.join();
+  }
+}
+
+void VideoSource::DecodeLoop() {
+  while (true) {
+    DecodedFrame frame;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return stop_ || ahead_.size() < capacity_; });
+      if (stop_) return;
+      if (!spare_.empty()) {
+        frame.bgr = std::move(spare_.front());
+        spare_.pop_front();
+      }
+    }
+    bool decoded = false;
+    try {
+      decoded = Decode(&frame);
+    } catch (const std::exception&) {
+      decoded = false;  // As a damaged stream: the frames before it stand.
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (decoded) ahead_.push_back(std::move(frame));
+      else ended_ = true;
+    }
+    changed_.notify_all();
+    if (!decoded) return;
+  }
 }
 
 bool VideoSource::Read(DecodedFrame* frame) {
@@ -64,7 +107,28 @@ bool VideoSource::Read(DecodedFrame* frame) {
     first_ = DecodedFrame();
     return true;
   }
+  if (!decoder_.joinable()) return Decode(frame);
+  std::unique_lock<std::mutex> lock(mutex_);
+  // The caller's previous buffer, when nothing else holds it, is decoded into again.
+  if (frame->bgr.u != nullptr && frame->bgr.u->refcount == 1 && spare_.size() <= capacity_) {
+    spare_.push_back(std::move(frame->bgr));
+  }
+  frame->bgr = cv::Mat();
+  changed_.wait(lock, [&] { return !ahead_.empty() || ended_; });
+  if (ahead_.empty()) return false;
+  *frame = std::move(ahead_.front());
+  ahead_.pop_front();
+  lock.unlock();
+  changed_.notify_all();
+  return true;
+}
+
+bool VideoSource::Decode(DecodedFrame* frame) {
+  // Decoded into the frame's own buffer when nothing else holds it (no
+  // allocation per frame); a buffer the caller shares is left alone.
   cv::Mat image;
+  if (frame->bgr.u != nullptr && frame->bgr.u->refcount == 1) image = std::move(frame->bgr);
+  frame->bgr = cv::Mat();
   if (!capture_.read(image) || image.empty()) return false;
   if (image.type() != CV_8UC3) {
     if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);

@@ -19,12 +19,36 @@ size_t QuantileRank(size_t n, double q) {
   return std::min(n - 1, static_cast<size_t>(std::max(0.0, rank)));
 }
 
-template <typename T>
-T Quantile(std::vector<T>& values, double q) {
-  VIDX_CHECK(!values.empty());
-  const auto k = static_cast<std::ptrdiff_t>(QuantileRank(values.size(), q));
-  std::nth_element(values.begin(), values.begin() + k, values.end());
-  return values[static_cast<size_t>(k)];
+// The rank-th smallest (0-based) of samples[t][e] over t < n, for every
+// element e < width, into out[e]: a binary search on the 8 bits of the value,
+// counting the samples below each candidate. Loops over whole rows of 8-bit
+// values, which the compiler vectorises; the counts fit in Count (n < its range).
+template <typename Count>
+void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t rank, std::vector<Count>& counts,
+                    uchar* out) {
+  counts.resize(static_cast<size_t>(width));
+  std::fill(out, out + width, uchar{0});
+  for (int bit = 128; bit > 0; bit >>= 1) {
+    std::fill(counts.begin(), counts.end(), Count{0});
+    Count* count = counts.data();
+    for (const uchar* row : samples) {
+      for (int e = 0; e < width; ++e) count[e] += row[e] < (out[e] | bit) ? 1 : 0;
+    }
+    // The largest value with at most `rank` samples below it is the rank-th smallest.
+    for (int e = 0; e < width; ++e) {
+      if (count[e] <= rank) out[e] = static_cast<uchar>(out[e] | bit);
+    }
+  }
+}
+
+void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t rank, uchar* out) {
+  if (samples.size() < 255) {
+    std::vector<uchar> counts;
+    RankPerElement(samples, width, rank, counts, out);
+  } else {
+    std::vector<uint32_t> counts;
+    RankPerElement(samples, width, rank, counts, out);
+  }
 }
 
 }  // namespace
@@ -79,35 +103,50 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   const int rows = filtered.front().rows;
   const int cols = filtered.front().cols;
   const size_t n = filtered.size();
+  const int width = cols * channels;
 
   // Background B = per-pixel, per-channel temporal median of the training
   // period (robust to people passing); fluctuation of a pixel = temporal
-  // quantile of max_channel |I_t - B| (quantile 1: the maximum of §3.1).
+  // quantile of max_channel |I_t - B| (quantile 1: the maximum of §3.1);
+  // the threshold comes from a spatial quantile of the fluctuations.
   background_.create(rows, cols, CV_MAKETYPE(CV_32F, channels));
-  std::vector<uchar> samples(n);
-  std::vector<int> deviation(n);
-  std::vector<int> per_pixel;
-  per_pixel.reserve(static_cast<size_t>(rows) * static_cast<size_t>(cols));
   std::vector<const uchar*> row_ptr(n);
+  std::vector<const uchar*> deviation_ptr(n);
+  std::vector<uchar> median(static_cast<size_t>(width));
+  std::vector<uchar> deviation(n * static_cast<size_t>(cols));
+  std::vector<uchar> fluctuation_row(static_cast<size_t>(cols));
+  std::vector<int64_t> histogram(256, 0);  // Of the per-pixel fluctuations.
+  const size_t median_rank = QuantileRank(n, 0.5);
+  const size_t temporal_rank = QuantileRank(n, options_.fluctuation_temporal_quantile);
   for (int r = 0; r < rows; ++r) {
     if (cancel != nullptr && cancel->load()) return;
     for (size_t t = 0; t < n; ++t) row_ptr[t] = filtered[t].ptr<uchar>(r);
+    RankPerElement(row_ptr, width, median_rank, median.data());
     float* out = background_.ptr<float>(r);
-    for (int c = 0; c < cols; ++c) {
-      std::fill(deviation.begin(), deviation.end(), 0);
-      for (int k = 0; k < channels; ++k) {
-        const int offset = c * channels + k;
-        for (size_t t = 0; t < n; ++t) samples[t] = row_ptr[t][offset];
-        const int median = Quantile(samples, 0.5);
-        out[offset] = static_cast<float>(median);
-        for (size_t t = 0; t < n; ++t) {
-          deviation[t] = std::max(deviation[t], std::abs(static_cast<int>(row_ptr[t][offset]) - median));
+    for (int e = 0; e < width; ++e) out[e] = static_cast<float>(median[static_cast<size_t>(e)]);
+    for (size_t t = 0; t < n; ++t) {
+      uchar* d = deviation.data() + t * static_cast<size_t>(cols);
+      const uchar* frame = row_ptr[t];
+      for (int c = 0; c < cols; ++c) {
+        int m = 0;
+        for (int k = 0; k < channels; ++k) {
+          const int e = c * channels + k;
+          m = std::max(m, std::abs(static_cast<int>(frame[e]) - static_cast<int>(median[static_cast<size_t>(e)])));
         }
+        d[c] = static_cast<uchar>(m);
       }
-      per_pixel.push_back(Quantile(deviation, options_.fluctuation_temporal_quantile));
+      deviation_ptr[t] = d;
     }
+    RankPerElement(deviation_ptr, cols, temporal_rank, fluctuation_row.data());
+    for (uchar f : fluctuation_row) ++histogram[f];
   }
-  const double fluctuation = Quantile(per_pixel, options_.fluctuation_spatial_quantile);
+  const size_t spatial_rank =
+      QuantileRank(static_cast<size_t>(rows) * static_cast<size_t>(cols), options_.fluctuation_spatial_quantile);
+  int fluctuation = 0;
+  for (int64_t below = 0; fluctuation < 255; ++fluctuation) {
+    below += histogram[static_cast<size_t>(fluctuation)];
+    if (below > static_cast<int64_t>(spatial_rank)) break;
+  }
   // "The threshold is set to be slightly above that value" (§3.1).
   threshold_gray_ = std::clamp(options_.threshold_scale * fluctuation + options_.threshold_margin_gray,
                                options_.min_threshold_gray, options_.max_threshold_gray);

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 namespace vidx {
 namespace {
 
@@ -36,6 +40,46 @@ TEST(BackgroundModelTest, ThresholdFromEmptyTrainingPeriodIsMaxFluctuationPlusMa
   // Median background is 100 everywhere; max |I - B| = 7; threshold = 7 + 2.
   EXPECT_DOUBLE_EQ(model.threshold_gray(), 9.0);
   EXPECT_FLOAT_EQ(model.background().at<float>(10, 10), 100.0f);
+}
+
+// The per-pixel quantiles against a plain sort of every pixel's samples, on
+// random frames (colour), for a short and a long training period.
+TEST(BackgroundModelTest, LearnedMedianAndThresholdMatchSortedSamples) {
+  for (int n : {7, 300}) {
+    cv::RNG rng(n);
+    std::vector<cv::Mat> frames(static_cast<size_t>(n));
+    for (cv::Mat& f : frames) {
+      f.create(9, 11, CV_8UC3);
+      rng.fill(f, cv::RNG::UNIFORM, 0, 256);
+    }
+    BackgroundParams o = ThesisOptions();
+    o.use_color = true;
+    o.fluctuation_temporal_quantile = 0.7;
+    o.fluctuation_spatial_quantile = 0.9;
+    o.max_threshold_gray = 1000;  // No clamping.
+    BackgroundModel model(o);
+    model.Learn(frames);
+    auto kth = [](std::vector<int> v, double q) {
+      const size_t k = q <= 0 ? 0 : std::min(v.size() - 1, static_cast<size_t>(std::max(0.0, std::ceil(q * v.size()) - 1)));
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+      return v[k];
+    };
+    std::vector<int> fluctuations;
+    for (int r = 0; r < 9; ++r) {
+      for (int c = 0; c < 11; ++c) {
+        std::vector<int> deviation(static_cast<size_t>(n), 0);
+        for (int k = 0; k < 3; ++k) {
+          std::vector<int> samples;
+          for (const cv::Mat& f : frames) samples.push_back(f.at<cv::Vec3b>(r, c)[k]);
+          const int median = kth(samples, 0.5);
+          ASSERT_EQ(model.background().at<cv::Vec3f>(r, c)[k], static_cast<float>(median)) << r << "," << c;
+          for (int t = 0; t < n; ++t) deviation[t] = std::max(deviation[t], std::abs(samples[t] - median));
+        }
+        fluctuations.push_back(kth(deviation, 0.7));
+      }
+    }
+    EXPECT_DOUBLE_EQ(model.threshold_gray(), kth(fluctuations, 0.9) + 2.0) << n << " frames";
+  }
 }
 
 TEST(BackgroundModelTest, MedianIgnoresAPersonPassingDuringTraining) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include <opencv2/imgproc.hpp>
 
@@ -24,9 +26,20 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
     double sum_x = 0, sum_y = 0;
   };
   std::vector<Stats> stats(static_cast<size_t>(n));
+  // Foreground pixels are few: runs of eight background pixels of the mask
+  // are skipped at once (the labels are non-zero exactly where the mask is).
   for (int r = 0; r < component.rows; ++r) {
     const int* row = component.ptr<int>(r);
+    const uchar* foreground = mask.ptr<uchar>(r);
     for (int c = 0; c < component.cols; ++c) {
+      if (c + 8 <= component.cols && (c & 7) == 0) {
+        uint64_t eight;
+        std::memcpy(&eight, foreground + c, sizeof(eight));
+        if (eight == 0) {
+          c += 7;
+          continue;
+        }
+      }
       const int label = row[c];
       if (label == 0) continue;
       Stats& s = stats[static_cast<size_t>(label)];

@@ -148,8 +148,10 @@ double PedestrianTracker::SharedOverlap(const BoxPx& box, const Blob& blob, cons
   if (IntersectionArea(box, blob.box) <= 0) return 0;
   // Cells of the arrangement of all boxes inside BB(blob); each cell is covered
   // by a fixed set of pedestrian boxes.
-  std::vector<double> xs = {blob.box.x, blob.box.Right()};
-  std::vector<double> ys = {blob.box.y, blob.box.Bottom()};
+  // Reused from call to call (the relaxation makes thousands per frame).
+  thread_local std::vector<double> xs, ys;
+  xs.assign({blob.box.x, blob.box.Right()});
+  ys.assign({blob.box.y, blob.box.Bottom()});
   auto add = [&](const BoxPx& b) {
     xs.push_back(std::clamp(b.x, blob.box.x, blob.box.Right()));
     xs.push_back(std::clamp(b.Right(), blob.box.x, blob.box.Right()));
@@ -183,18 +185,24 @@ double PedestrianTracker::Overlap(const BoxPx& box, const Blob& blob) const {
   return blob.AreaIn(box, !options_.pixel_overlap);
 }
 
-double PedestrianTracker::Score(size_t i, const Eigen::Vector2d& foot,
-                                const std::vector<Eigen::Vector2d>& feet,
+std::vector<BoxPx> PedestrianTracker::BoxesAtFeet(const std::vector<Eigen::Vector2d>& feet) const {
+  std::vector<BoxPx> boxes;
+  boxes.reserve(feet.size());
+  for (size_t j = 0; j < feet.size(); ++j) boxes.push_back(BoxAtFoot(feet[j], pedestrians_[j].size_scale));
+  return boxes;
+}
+
+double PedestrianTracker::Score(size_t i, const Eigen::Vector2d& foot, const std::vector<BoxPx>& boxes,
                                 const std::vector<Blob>& blobs) const {
   const BoxPx box = BoxAtFoot(foot, pedestrians_[i].size_scale);
   double total = 0;
-  std::vector<BoxPx> others;
+  thread_local std::vector<BoxPx> others;
   for (int b : pedestrians_[i].blobs) {
     others.clear();
     for (size_t j = 0; j < pedestrians_.size(); ++j) {
       if (j == i) continue;
       const auto& jb = pedestrians_[j].blobs;
-      if (std::find(jb.begin(), jb.end(), b) != jb.end()) others.push_back(BoxAtFoot(feet[j], pedestrians_[j].size_scale));
+      if (std::find(jb.begin(), jb.end(), b) != jb.end()) others.push_back(boxes[j]);
     }
     total += SharedOverlap(box, blobs[static_cast<size_t>(b)], others, !options_.pixel_overlap);
   }
@@ -210,15 +218,16 @@ void PedestrianTracker::Relax(const std::vector<Blob>& blobs, const std::vector<
   for (int step = options_.relaxation_start_step_px; step >= options_.relaxation_end_step_px;
        step /= 2) {
     std::vector<Eigen::Vector2d> next = feet;
+    const std::vector<BoxPx> boxes = BoxesAtFeet(feet);  // The others stay put during a step.
     for (size_t i : active) {
       Eigen::Vector2d best = feet[i];
-      double best_score = Score(i, best, feet, blobs);
+      double best_score = Score(i, best, boxes, blobs);
       double best_distance = (best - predicted[i]).norm();
       for (int dx = -1; dx <= 1; ++dx) {
         for (int dy = -1; dy <= 1; ++dy) {
           if (dx == 0 && dy == 0) continue;
           const Eigen::Vector2d candidate = feet[i] + Eigen::Vector2d(dx, dy) * step;
-          const double score = Score(i, candidate, feet, blobs);
+          const double score = Score(i, candidate, boxes, blobs);
           const double distance = (candidate - predicted[i]).norm();
           if (score > best_score + kEps ||
               (score > best_score - kEps && distance < best_distance - kEps)) {
@@ -347,7 +356,7 @@ void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& 
       continue;
     }
     const double area = BoxAtFoot(feet[i], p.size_scale).Area();
-    const double cover = area > 0 ? Score(i, feet[i], feet, blobs) / area : 0;
+    const double cover = area > 0 ? Score(i, feet[i], BoxesAtFeet(feet), blobs) / area : 0;
     Estimate(p, feet[i], cover);
   }
   for (Pedestrian& p : pedestrians_) {
@@ -364,10 +373,11 @@ void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& 
   // Covered fraction and absence, with the final boxes.
   std::vector<Eigen::Vector2d> final_feet;
   for (const Pedestrian& p : pedestrians_) final_feet.push_back(p.foot_px);
+  const std::vector<BoxPx> final_boxes = BoxesAtFeet(final_feet);
   for (size_t i = 0; i < pedestrians_.size(); ++i) {
     Pedestrian& p = pedestrians_[i];
     const double area = p.box.Area();
-    p.covered_fraction = area > 0 ? std::min(1.0, Score(i, p.foot_px, final_feet, blobs) / area) : 0;
+    p.covered_fraction = area > 0 ? std::min(1.0, Score(i, p.foot_px, final_boxes, blobs) / area) : 0;
     if (p.blobs.empty()) {
       p.absent_ms += dt_s * 1000.0;
     } else {

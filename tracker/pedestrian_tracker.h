@@ -118,8 +118,11 @@ class PedestrianTracker {
   // Unshared overlap of §3.3.2.3, X(box, BB(b)) x D(b), or with pixel_overlap
   // the blob's smoothed pixels inside `box`.
   double Overlap(const BoxPx& box, const Blob& blob) const;
-  // Overlap of pedestrian i placed at `foot` with its blobs, sharing with the others at `feet`.
-  double Score(size_t i, const Eigen::Vector2d& foot, const std::vector<Eigen::Vector2d>& feet,
+  // The box of every pedestrian j at feet[j].
+  std::vector<BoxPx> BoxesAtFeet(const std::vector<Eigen::Vector2d>& feet) const;
+  // Overlap of pedestrian i placed at `foot` with its blobs, sharing with the
+  // others in their `boxes` (BoxesAtFeet).
+  double Score(size_t i, const Eigen::Vector2d& foot, const std::vector<BoxPx>& boxes,
                const std::vector<Blob>& blobs) const;
   void Relax(const std::vector<Blob>& blobs, const std::vector<size_t>& active,
              const std::vector<Eigen::Vector2d>& predicted, std::vector<Eigen::Vector2d>& feet) const;
