@@ -137,6 +137,12 @@ StatusOr<std::unique_ptr<IndexDb>> OpenQueryIndex(const std::string& db_path, Cl
   return db;
 }
 
+StatusOr<std::vector<int64_t>> ResolveVideoQuery(IndexDb* db, const std::string& query) {
+  VIDX_ASSIGN_OR_RETURN(std::vector<int64_t> ids, db->ResolveVideos(query));
+  if (ids.empty()) return Status::NotFound("no indexed video matches '" + query + "'");
+  return ids;
+}
+
 const CLI::Validator& ReadableFile() {
   static const CLI::Validator validator(
       [](std::string& path) -> std::string {

@@ -55,6 +55,10 @@ void AddDbOption(CLI::App* sub, std::string* db_path);
 // when it is read-only (opened immutable).
 StatusOr<std::unique_ptr<IndexDb>> OpenQueryIndex(const std::string& db_path, CliContext& ctx);
 
+// The ids of the indexed videos matching `query` (an id, a path or a file
+// name: IndexDb::ResolveVideos); kNotFound naming the query when none does.
+StatusOr<std::vector<int64_t>> ResolveVideoQuery(IndexDb* db, const std::string& query);
+
 // Adds --force (replace an existing output file, write through a symbolic
 // link or to a device) to a subcommand with an -o option.
 void AddForceFlag(CLI::App* sub, bool* force);
@@ -124,7 +128,7 @@ CommandFn RegisterRescoreCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterReviewCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterModelsCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterCalibrateCommand(CLI::App& app, CliContext& ctx);
-// Adds `eval actions` under `eval` (cmd_actions.cc); sets *run to its runner.
+// Adds `eval actions` under `eval` (cmd_eval_actions.cc); sets *run to its runner.
 CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run);
 
 }  // namespace vidx

@@ -1,9 +1,10 @@
-// vidx eval tracks : tracking accuracy against MOTChallenge ground truth
-// (CLEAR MOT, identity metrics and HOTA, computed by eval/).
-#include <fstream>
+// vidx eval tracks   : tracking accuracy against MOTChallenge ground truth
+//                      (CLEAR MOT, identity metrics and HOTA, computed by eval/).
+// vidx eval segments : action segment precision, recall and F1 against
+//                      ground-truth segments (eval/segment_metrics.h).
+// vidx eval actions is in cmd_eval_actions.cc.
 #include <map>
 #include <memory>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -12,7 +13,9 @@
 #include "core/options.h"
 #include "db/index_db.h"
 #include "eval/mot_metrics.h"
+#include "eval/segment_csv.h"
 #include "eval/segment_metrics.h"
+#include "eval/segment_pairing.h"
 #include "recognizer/track_segmenter.h"
 
 namespace vidx {
@@ -101,173 +104,84 @@ struct EvalSegmentsOptions {
   std::string video;
   SegmentEvalOptions segments;
   bool score_unknown = false;  // Count `unknown` segments (rejections) as predictions too.
-  // How a found segment gets its ground-truth person: "segment", the person
-  // its track's boxes overlap most during the segment's own frames (as
-  // spatio-temporal action detection matches tubes), or "track", the person
-  // the whole track overlaps most, so that a segment after an identity switch
-  // is charged to the track's first person.
-  std::string pairing = "segment";
+  // How a found segment gets its ground-truth person (eval/segment_pairing.h).
+  std::string pairing = SegmentPairingName(SegmentPairing::kSegment);
   bool json = false;
 };
 
-// Reads ground-truth segments: a CSV with the header
-// track,label,start_frame,end_frame[,start_ms,end_ms]; frames are 0-based, inclusive.
-StatusOr<std::vector<ActionSegment>> ReadSegmentCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Status::NotFound("cannot read " + path);
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("track,label,start_frame,end_frame", 0) != 0) {
-    return Status::Corrupt(path + ":1: expected the header track,label,start_frame,end_frame[,start_ms,end_ms]");
+// The one video `vidx eval segments` scores: --video, or the index's only one.
+StatusOr<int64_t> SegmentsVideo(IndexDb* db, const std::string& video) {
+  if (!video.empty()) {
+    VIDX_ASSIGN_OR_RETURN(const std::vector<int64_t> ids, db->ResolveVideos(video));
+    if (ids.size() != 1) return Status::NotFound("'" + video + "' must match exactly one indexed video");
+    return ids[0];
   }
-  std::vector<ActionSegment> out;
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty() || line == "\r") continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    ActionSegment seg;
-    try {
-      if (cells.size() < 4) throw std::invalid_argument("fields");
-      seg.track_local_id = std::stoll(cells[0]);
-      seg.label = cells[1];
-      seg.start_frame = std::stoll(cells[2]);
-      seg.end_frame = std::stoll(cells[3]);
-      if (cells.size() >= 6) {
-        seg.start_ms = std::stod(cells[4]);
-        seg.end_ms = std::stod(cells[5]);
-      }
-    } catch (const std::exception&) {
-      return Status::Corrupt(path + ":" + std::to_string(n) + ": expected track,label,start_frame,end_frame,...");
-    }
-    if (seg.label.empty() || seg.end_frame < seg.start_frame) {
-      return Status::Corrupt(path + ":" + std::to_string(n) + ": empty label or end_frame before start_frame");
-    }
-    out.push_back(seg);
+  VIDX_ASSIGN_OR_RETURN(const std::vector<VideoRecord> videos, db->ListVideos());
+  if (videos.size() != 1) {
+    return Status::InvalidArgument("the index holds " + std::to_string(videos.size()) + " videos; choose one with --video");
   }
-  return out;
+  return videos[0].id;
 }
 
-int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
-  Status valid = o.segments.Validate();
-  if (!valid.ok()) return ReportError(ctx, Status::InvalidArgument("--" + valid.message()));
-  auto gt = ReadSegmentCsv(o.gt_path);
-  if (!gt.ok()) return ReportError(ctx, gt.status());
-  std::vector<MotBox> gt_boxes;
-  if (!o.gt_tracks_path.empty()) {
-    auto boxes = ReadMotFile(o.gt_tracks_path);
-    if (!boxes.ok()) return ReportError(ctx, boxes.status());
-    gt_boxes = std::move(boxes).value();
-  }
-  auto db = OpenQueryIndex(o.db_path, ctx);
-  if (!db.ok()) return ReportError(ctx, db.status());
-  std::vector<int64_t> ids;
-  if (!o.video.empty()) {
-    auto resolved = (*db)->ResolveVideos(o.video);
-    if (!resolved.ok()) return ReportError(ctx, resolved.status());
-    if (resolved->size() != 1) {
-      return ReportError(ctx, Status::NotFound("'" + o.video + "' must match exactly one indexed video"));
-    }
-    ids = *resolved;
-  } else {
-    auto videos = (*db)->ListVideos();
-    if (!videos.ok()) return ReportError(ctx, videos.status());
-    if (videos->size() != 1) {
-      return ReportError(ctx, Status::InvalidArgument("the index holds " + std::to_string(videos->size()) +
-                                                      " videos; choose one with --video"));
-    }
-    ids = {(*videos)[0].id};
-  }
-  SegmentFilter f;
-  f.video_ids = ids;
-  f.best_first = false;
-  auto found = (*db)->SearchSegments(f);
-  if (!found.ok()) return ReportError(ctx, found.status());
-
-  // Pair each index track with the ground-truth person it overlaps most
-  // (frames with box IoU >= 0.5); several fragments may pair with one person.
-  // With --pairing segment the votes are also kept per frame, so that each
-  // segment is paired on its own frames.
-  std::map<int64_t, int64_t> person_of_track;
-  std::map<int64_t, std::map<int64_t, std::map<int64_t, double>>> votes_by_frame;  // track -> frame -> person -> IoU
-  SegmentEvalOptions options = o.segments;
-  if (!gt_boxes.empty()) {
-    std::multimap<int64_t, const MotBox*> gt_by_frame;  // 0-based frame -> box
-    for (const MotBox& b : gt_boxes) gt_by_frame.emplace(b.frame - 1, &b);
-    TrackFilter tf;
-    tf.video_ids = ids;
-    auto tracks = (*db)->ListTracks(tf);
-    if (!tracks.ok()) return ReportError(ctx, tracks.status());
-    for (const TrackRecord& t : *tracks) {
-      auto points = (*db)->LoadTrackPoints(t.id);
-      if (!points.ok()) return ReportError(ctx, points.status());
-      std::map<int64_t, double> votes;  // person -> sum of IoU over shared frames
-      for (const TrackPoint& p : *points) {
-        auto range = gt_by_frame.equal_range(p.frame_index);
-        for (auto it = range.first; it != range.second; ++it) {
-          const double iou = IoU(p.box, it->second->box);
-          if (iou < 0.5) continue;
-          votes[it->second->id] += iou;
-          if (o.pairing == "segment") votes_by_frame[t.local_id][p.frame_index][it->second->id] = iou;
-        }
-      }
-      double best = 0;
-      for (const auto& [person, n] : votes) {
-        if (n > best) {
-          best = n;
-          person_of_track[t.local_id] = person;
-        }
-      }
-    }
-  } else {
-    options.match_track_ids = false;  // Without the people's boxes, tracks cannot be paired.
-  }
-  // An `unknown` segment is the recognizer declining to name an action
-  // (rejection, §4.4.3): no claim, so not a prediction, as detection
-  // benchmarks score only detections of their classes. Counted apart.
+// What `vidx eval segments` scores: the found segments, each with its
+// ground-truth person, and how many `unknown` ones were left out.
+struct ScoredSegments {
   std::vector<ActionSegment> pred;
   int64_t unknown = 0;
-  for (const SegmentRecord& r : *found) {
+  size_t tracks_paired = 0;
+  bool paired = false;  // The people's boxes were given, so tracks are paired with them.
+};
+
+// `gt_boxes`: the people's boxes (--gt-tracks), or none.
+StatusOr<ScoredSegments> FoundSegments(const EvalSegmentsOptions& o, IndexDb* db, const std::vector<MotBox>& gt_boxes,
+                                       SegmentPairing pairing) {
+  VIDX_ASSIGN_OR_RETURN(const int64_t video_id, SegmentsVideo(db, o.video));
+  SegmentFilter f;
+  f.video_ids = {video_id};
+  f.best_first = false;
+  VIDX_ASSIGN_OR_RETURN(const std::vector<SegmentRecord> found, db->SearchSegments(f));
+  std::vector<Track> tracks;
+  if (!gt_boxes.empty()) {
+    TrackFilter tf;
+    tf.video_ids = {video_id};
+    VIDX_ASSIGN_OR_RETURN(tracks, db->LoadTracks(tf));
+  }
+  const TrackPersonPairing people(tracks, gt_boxes, pairing);
+  ScoredSegments out;
+  out.paired = !gt_boxes.empty();
+  out.tracks_paired = people.NumPairedTracks();
+  for (const SegmentRecord& r : found) {
+    // An `unknown` segment is the recognizer declining to name an action
+    // (rejection, §4.4.3): no claim, so not a prediction, as detection
+    // benchmarks score only detections of their classes. Counted apart.
     if (r.label == kUnknownLabel && !o.score_unknown) {
-      ++unknown;
+      ++out.unknown;
       continue;
     }
     ActionSegment s;
-    auto it = person_of_track.find(r.track_local_id);
-    s.track_local_id = it != person_of_track.end() ? it->second : -r.track_local_id;  // unpaired: never matches
-    if (auto frames = votes_by_frame.find(r.track_local_id); frames != votes_by_frame.end()) {
-      std::map<int64_t, double> votes;
-      for (auto f = frames->second.lower_bound(r.start_frame);
-           f != frames->second.end() && f->first <= r.end_frame; ++f) {
-        for (const auto& [person, iou] : f->second) votes[person] += iou;
-      }
-      double best = 0;
-      for (const auto& [person, v] : votes) {
-        if (v > best) {
-          best = v;
-          s.track_local_id = person;
-        }
-      }
-    }
+    s.track_local_id = people.PersonOf(r.track_local_id, r.start_frame, r.end_frame);
     s.label = r.label;
     s.start_frame = r.start_frame;
     s.end_frame = r.end_frame;
     s.start_ms = r.start_ms;
     s.end_ms = r.end_ms;
     s.score = r.score;
-    pred.push_back(s);
+    out.pred.push_back(s);
   }
-  const SegmentMetrics m = EvaluateSegments(*gt, pred, options);
+  return out;
+}
+
+void PrintSegmentMetrics(const EvalSegmentsOptions& o, const SegmentEvalOptions& options, const ScoredSegments& scored,
+                         const SegmentMetrics& m, CliContext& ctx) {
   if (o.json) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [name, value] : SegmentMetricsFields(m)) j[name] = value;
     j["gt"] = o.gt_path;
-    j["tracks_paired"] = person_of_track.size();
+    j["tracks_paired"] = scored.tracks_paired;
     j["pairing"] = options.match_track_ids ? o.pairing : "none";
-    j["unknown_segments_not_scored"] = unknown;
+    j["unknown_segments_not_scored"] = scored.unknown;
     ctx.out << j.dump(2) << std::endl;
-    return kExitOk;
+    return;
   }
   ctx.out << "Ground truth " << o.gt_path << ": " << m.total.num_gt << " segments; index: " << m.total.num_pred
           << " segments (temporal IoU >= " << FormatFixed(options.tiou_threshold, 2)
@@ -275,7 +189,9 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
               : o.pairing == "segment" ? ", same person under the segment's boxes"
                                        : ", same person as the whole track")
           << ")";
-  if (unknown > 0) ctx.out << "; " << unknown << " unknown segments not scored (--score-unknown scores them)";
+  if (scored.unknown > 0) {
+    ctx.out << "; " << scored.unknown << " unknown segments not scored (--score-unknown scores them)";
+  }
   ctx.out << "\n\n";
   Table t({"LABEL", "GT", "FOUND", "TP", "PRECISION", "RECALL", "F1", "MEAN tIoU"});
   for (size_t c = 1; c < 8; ++c) t.RightAlign(c);
@@ -286,6 +202,26 @@ int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
   for (const SegmentCounts& c : m.per_label) row(c, c.label);
   row(m.total, "all");
   t.Print(ctx.out);
+}
+
+int RunEvalSegments(const EvalSegmentsOptions& o, CliContext& ctx) {
+  Status valid = o.segments.Validate();
+  if (!valid.ok()) return ReportError(ctx, Status::InvalidArgument("--" + valid.message()));
+  auto pairing = ParseSegmentPairing(o.pairing);
+  if (!pairing.ok()) return ReportError(ctx, pairing.status());
+  auto gt = ReadSegmentCsv(o.gt_path);
+  if (!gt.ok()) return ReportError(ctx, gt.status());
+  StatusOr<std::vector<MotBox>> gt_boxes = std::vector<MotBox>();
+  if (!o.gt_tracks_path.empty()) gt_boxes = ReadMotFile(o.gt_tracks_path);
+  if (!gt_boxes.ok()) return ReportError(ctx, gt_boxes.status());
+  auto db = OpenQueryIndex(o.db_path, ctx);
+  if (!db.ok()) return ReportError(ctx, db.status());
+  auto scored = FoundSegments(o, db->get(), *gt_boxes, *pairing);
+  if (!scored.ok()) return ReportError(ctx, scored.status());
+  SegmentEvalOptions options = o.segments;
+  if (!scored->paired) options.match_track_ids = false;  // Without the people's boxes, tracks cannot be paired.
+  const SegmentMetrics m = EvaluateSegments(*gt, scored->pred, options);
+  PrintSegmentMetrics(o, options, *scored, m, ctx);
   return kExitOk;
 }
 

@@ -130,6 +130,75 @@ void WriteSubtitles(const std::vector<SegmentRecord>& segments, bool srt, std::o
   }
 }
 
+// --format csv or json: one file (or standard output) for every segment.
+Status WriteSegmentTable(const ExportSegmentsOptions& o, const std::vector<SegmentRecord>& found, CliContext& ctx) {
+  OutputTarget target;
+  if (!ToStdout(o.output)) {
+    VIDX_ASSIGN_OR_RETURN(target, CheckOutputForIndex(o.output, o.db_path, o.force));
+  }
+  return WriteOutput(o.output, target, ctx, [&](std::ostream& out) {
+    if (o.format == "csv") {
+      WriteCsvRow(out, {"segment", "video", "track", "label", "start_frame", "end_frame", "start_ms", "end_ms",
+                        "score", "margin", "model_id"});
+      for (const SegmentRecord& r : found) {
+        WriteCsvRow(out, {std::to_string(r.id), r.video_path, std::to_string(r.track_local_id), r.label,
+                          std::to_string(r.start_frame), std::to_string(r.end_frame), FormatFixed(r.start_ms, 1),
+                          FormatFixed(r.end_ms, 1), FormatFixed(r.score, 4), FormatFixed(r.margin, 4),
+                          r.model_id ? std::to_string(*r.model_id) : ""});
+      }
+    } else {
+      nlohmann::json j = nlohmann::json::array();
+      for (const SegmentRecord& r : found) {
+        j.push_back({{"segment", r.id}, {"video", r.video_path}, {"track", r.track_local_id}, {"label", r.label},
+                     {"start_frame", r.start_frame}, {"end_frame", r.end_frame}, {"start_ms", r.start_ms},
+                     {"end_ms", r.end_ms}, {"score", r.score}, {"margin", r.margin}});
+      }
+      out << j.dump(1) << "\n";
+    }
+    return Status::Ok();
+  });
+}
+
+// --format vtt or srt: one subtitle file per video, into -o when it is an
+// existing folder. Every file is checked before any is written.
+Status WriteSubtitleFiles(const ExportSegmentsOptions& o, const std::vector<SegmentRecord>& found, CliContext& ctx) {
+  namespace fs = std::filesystem;
+  const bool srt = o.format == "srt";
+  std::map<std::string, std::vector<SegmentRecord>> by_video;
+  for (const SegmentRecord& r : found) by_video[r.video_path].push_back(r);
+  std::error_code ec;
+  const bool to_folder = !o.output.empty() && o.output != "-" && fs::is_directory(o.output, ec);
+  if (!to_folder && by_video.size() > 1) {
+    return Status::InvalidArgument(std::to_string(by_video.size()) +
+                                   " videos have segments; a subtitle file holds one: choose one with --video, or "
+                                   "give an existing folder as -o to get a file per video");
+  }
+  if (by_video.empty()) {
+    ctx.err << "No segments match; writing an empty subtitle file.\n";
+    by_video[""];
+  }
+  std::vector<std::pair<std::string, OutputTarget>> targets;
+  for (const auto& entry : by_video) {
+    const std::string path =
+        to_folder ? (fs::path(o.output) / (fs::path(entry.first).stem().string() + (srt ? ".srt" : ".vtt"))).string()
+                  : o.output;
+    OutputTarget target;
+    if (!ToStdout(path)) {
+      VIDX_ASSIGN_OR_RETURN(target, CheckOutputForIndex(path, o.db_path, o.force));
+    }
+    targets.emplace_back(path, target);
+  }
+  size_t next = 0;
+  for (const auto& [video, segments] : by_video) {
+    const auto& [path, target] = targets[next++];
+    VIDX_RETURN_IF_ERROR(WriteOutput(path, target, ctx, [&](std::ostream& out) {
+      WriteSubtitles(segments, srt, out);
+      return Status::Ok();
+    }));
+  }
+  return Status::Ok();
+}
+
 int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
@@ -138,85 +207,15 @@ int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
   f.min_score = o.min_score;
   f.best_first = false;
   if (!o.video.empty()) {
-    auto ids = (*db)->ResolveVideos(o.video);
+    auto ids = ResolveVideoQuery(db->get(), o.video);
     if (!ids.ok()) return ReportError(ctx, ids.status());
-    if (ids->empty()) return ReportError(ctx, Status::NotFound("no indexed video matches '" + o.video + "'"));
     f.video_ids = *ids;
   }
   auto found = (*db)->SearchSegments(f);
   if (!found.ok()) return ReportError(ctx, found.status());
-
-  if (o.format == "csv" || o.format == "json") {
-    OutputTarget target;
-    if (!ToStdout(o.output)) {
-      auto checked = CheckOutputForIndex(o.output, o.db_path, o.force);
-      if (!checked.ok()) return ReportError(ctx, checked.status());
-      target = *checked;
-    }
-    Status s = WriteOutput(o.output, target, ctx, [&](std::ostream& out) {
-      if (o.format == "csv") {
-        WriteCsvRow(out, {"segment", "video", "track", "label", "start_frame", "end_frame", "start_ms", "end_ms",
-                          "score", "margin", "model_id"});
-        for (const SegmentRecord& r : *found) {
-          WriteCsvRow(out, {std::to_string(r.id), r.video_path, std::to_string(r.track_local_id), r.label,
-                            std::to_string(r.start_frame), std::to_string(r.end_frame), FormatFixed(r.start_ms, 1),
-                            FormatFixed(r.end_ms, 1), FormatFixed(r.score, 4), FormatFixed(r.margin, 4),
-                            r.model_id ? std::to_string(*r.model_id) : ""});
-        }
-      } else {
-        nlohmann::json j = nlohmann::json::array();
-        for (const SegmentRecord& r : *found) {
-          j.push_back({{"segment", r.id}, {"video", r.video_path}, {"track", r.track_local_id}, {"label", r.label},
-                       {"start_frame", r.start_frame}, {"end_frame", r.end_frame}, {"start_ms", r.start_ms},
-                       {"end_ms", r.end_ms}, {"score", r.score}, {"margin", r.margin}});
-        }
-        out << j.dump(1) << "\n";
-      }
-      return Status::Ok();
-    });
-    return s.ok() ? kExitOk : ReportError(ctx, s);
-  }
-
-  // Subtitles: one file per video.
-  const bool srt = o.format == "srt";
-  std::map<std::string, std::vector<SegmentRecord>> by_video;
-  for (const SegmentRecord& r : *found) by_video[r.video_path].push_back(r);
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const bool to_folder = !o.output.empty() && o.output != "-" && fs::is_directory(o.output, ec);
-  if (!to_folder && by_video.size() > 1) {
-    return ReportError(ctx, Status::InvalidArgument(
-                                std::to_string(by_video.size()) + " videos have segments; a subtitle file holds one: "
-                                "choose one with --video, or give an existing folder as -o to get a file per video"));
-  }
-  if (by_video.empty()) {
-    ctx.err << "No segments match; writing an empty subtitle file.\n";
-    by_video[""];
-  }
-  // Every file is checked before any is written.
-  std::vector<std::pair<std::string, OutputTarget>> targets;
-  for (const auto& entry : by_video) {
-    const std::string path =
-        to_folder ? (fs::path(o.output) / (fs::path(entry.first).stem().string() + (srt ? ".srt" : ".vtt"))).string()
-                  : o.output;
-    OutputTarget target;
-    if (!ToStdout(path)) {
-      auto checked = CheckOutputForIndex(path, o.db_path, o.force);
-      if (!checked.ok()) return ReportError(ctx, checked.status());
-      target = *checked;
-    }
-    targets.emplace_back(path, target);
-  }
-  size_t next = 0;
-  for (const auto& [video, segments] : by_video) {
-    const auto& [path, target] = targets[next++];
-    Status s = WriteOutput(path, target, ctx, [&](std::ostream& out) {
-      WriteSubtitles(segments, srt, out);
-      return Status::Ok();
-    });
-    if (!s.ok()) return ReportError(ctx, s);
-  }
-  return kExitOk;
+  const Status written = o.format == "csv" || o.format == "json" ? WriteSegmentTable(o, *found, ctx)
+                                                                 : WriteSubtitleFiles(o, *found, ctx);
+  return written.ok() ? kExitOk : ReportError(ctx, written);
 }
 
 int RunExportTracks(const ExportTracksOptions& o, CliContext& ctx) {

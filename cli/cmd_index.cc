@@ -28,6 +28,73 @@ struct IndexCommandOptions {
   bool no_progress = false;
 };
 
+// Resolves --model: the setup to recognise with, or tracking only when no
+// model was asked for and the default one is missing (with a warning).
+StatusOr<ActionModelSetup> IndexModel(IndexDb* db, const IndexCommandOptions& o, CliContext& ctx) {
+  auto model = ResolveActionModel(db, o.model);
+  if (!model.ok()) {
+    if (!o.model.empty() || model.status().code() != Status::Code::kNotFound) return model.status();
+    ctx.err << "vidx: warning: " << model.status().message() << "\nvidx: indexing tracks only\n";
+    return ActionModelSetup();
+  }
+  if (!o.quiet && !o.json && model->classifier) {
+    ctx.err << "Actions: " << model->description << ", labels";
+    for (const std::string& l : model->classifier->model().labels) ctx.err << " " << l;
+    ctx.err << " (+ standing, unknown)\n";
+  }
+  return model;
+}
+
+void PrintIndexReport(const IndexCommandOptions& o, const IndexReport& report, const ActionModelSetup& model,
+                      CliContext& ctx) {
+  const int64_t indexed = report.Count(VideoOutcomeKind::kIndexed);
+  const int64_t partial = report.Count(VideoOutcomeKind::kPartial);
+  const int64_t skipped = report.Count(VideoOutcomeKind::kSkipped);
+  const int64_t failed = report.Count(VideoOutcomeKind::kFailed);
+  int64_t tracks = 0, segments = 0;
+  for (const VideoOutcome& v : report.videos) {
+    tracks += v.tracks;
+    segments += v.segments;
+  }
+  if (o.json) {
+    nlohmann::json j;
+    j["run_id"] = report.run_id;
+    j["db"] = o.db_path;
+    j["interrupted"] = report.interrupted;
+    j["indexed"] = indexed;
+    j["partial"] = partial;
+    j["skipped"] = skipped;
+    j["failed"] = failed;
+    j["frames"] = report.TotalFrames();
+    j["tracks"] = tracks;
+    j["segments"] = segments;
+    j["model"] = model.classifier ? nlohmann::json(model.description) : nlohmann::json(nullptr);
+    j["wall_seconds"] = report.wall_seconds;
+    j["videos"] = nlohmann::json::array();
+    for (const VideoOutcome& v : report.videos) {
+      j["videos"].push_back({{"path", v.path}, {"status", VideoOutcomeName(v.kind)}, {"message", v.message},
+                             {"frames", v.frames}, {"tracks", v.tracks}, {"segments", v.segments}, {"seconds", v.seconds}});
+    }
+    ctx.out << j.dump(2) << std::endl;
+    return;
+  }
+  const double fps = report.wall_seconds > 0 ? report.TotalFrames() / report.wall_seconds : 0;
+  ctx.out << "\n" << (report.interrupted ? "Interrupted: " : "Done: ") << indexed << " indexed";
+  if (partial) ctx.out << ", " << partial << " partial";
+  ctx.out << ", " << skipped << " skipped, " << failed << " failed";
+  ctx.out << " — " << report.TotalFrames() << " frames, " << tracks << " tracks";
+  if (model.classifier) ctx.out << ", " << segments << " action segments";
+  ctx.out << " in " << FormatFixed(report.wall_seconds, 1) << " s (" << FormatFixed(fps, 0) << " frames/s) into "
+          << o.db_path << "\n";
+  if (report.interrupted) ctx.out << "Videos in progress were not written; run the same command again to finish.\n";
+  if (failed) {
+    ctx.err << "Failed:\n";
+    for (const VideoOutcome& v : report.videos) {
+      if (v.kind == VideoOutcomeKind::kFailed) ctx.err << "  " << v.path << ": " << v.message << "\n";
+    }
+  }
+}
+
 int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   if (o.paths.empty() && o.manifests.empty()) {
     ctx.err << "vidx: nothing to index: give video files, folders, globs or --manifest FILE\n";
@@ -43,18 +110,9 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   auto db = IndexDb::Open(o.db_path);
   if (!db.ok()) return ReportError(ctx, db.status());
   IndexSetupFiles setup = o.setup;
-  auto model = ResolveActionModel(db->get(), o.model);
-  if (!model.ok()) {
-    if (!o.model.empty() || model.status().code() != Status::Code::kNotFound) return ReportError(ctx, model.status());
-    ctx.err << "vidx: warning: " << model.status().message() << "\nvidx: indexing tracks only\n";
-  } else {
-    setup.model = *model;
-    if (!o.quiet && !o.json && setup.model.classifier) {
-      ctx.err << "Actions: " << setup.model.description << ", labels";
-      for (const std::string& l : setup.model.classifier->model().labels) ctx.err << " " << l;
-      ctx.err << " (+ standing, unknown)\n";
-    }
-  }
+  auto model = IndexModel(db->get(), o, ctx);
+  if (!model.ok()) return ReportError(ctx, model.status());
+  setup.model = *model;
 
   IndexProgress progress(ctx.out, ctx.err, ctx.err_is_terminal && !o.no_progress && !o.json, o.quiet || o.json);
   StatusOr<IndexReport> report = Status::Internal("not run");
@@ -64,59 +122,9 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   }
   progress.Clear();
   if (!report.ok()) return ReportError(ctx, report.status());
-
-  const int64_t indexed = report->Count(VideoOutcomeKind::kIndexed);
-  const int64_t partial = report->Count(VideoOutcomeKind::kPartial);
-  const int64_t skipped = report->Count(VideoOutcomeKind::kSkipped);
-  const int64_t failed = report->Count(VideoOutcomeKind::kFailed);
-  int64_t tracks = 0, segments = 0;
-  for (const VideoOutcome& v : report->videos) {
-    tracks += v.tracks;
-    segments += v.segments;
-  }
-  const double fps = report->wall_seconds > 0 ? report->TotalFrames() / report->wall_seconds : 0;
-
-  if (o.json) {
-    nlohmann::json j;
-    j["run_id"] = report->run_id;
-    j["db"] = o.db_path;
-    j["interrupted"] = report->interrupted;
-    j["indexed"] = indexed;
-    j["partial"] = partial;
-    j["skipped"] = skipped;
-    j["failed"] = failed;
-    j["frames"] = report->TotalFrames();
-    j["tracks"] = tracks;
-    j["segments"] = segments;
-    j["model"] = setup.model.classifier ? nlohmann::json(setup.model.description) : nlohmann::json(nullptr);
-    j["wall_seconds"] = report->wall_seconds;
-    j["videos"] = nlohmann::json::array();
-    for (const VideoOutcome& v : report->videos) {
-      j["videos"].push_back({{"path", v.path}, {"status", VideoOutcomeName(v.kind)}, {"message", v.message},
-                             {"frames", v.frames}, {"tracks", v.tracks}, {"segments", v.segments}, {"seconds", v.seconds}});
-    }
-    ctx.out << j.dump(2) << std::endl;
-  } else {
-    ctx.out << "\n" << (report->interrupted ? "Interrupted: " : "Done: ") << indexed << " indexed";
-    if (partial) ctx.out << ", " << partial << " partial";
-    ctx.out << ", " << skipped << " skipped, " << failed << " failed";
-    ctx.out << " — " << report->TotalFrames() << " frames, " << tracks << " tracks";
-    if (setup.model.classifier) ctx.out << ", " << segments << " action segments";
-    ctx.out << " in "
-            << FormatFixed(report->wall_seconds, 1) << " s (" << FormatFixed(fps, 0) << " frames/s) into "
-            << o.db_path << "\n";
-    if (report->interrupted) {
-      ctx.out << "Videos in progress were not written; run the same command again to finish.\n";
-    }
-    if (failed) {
-      ctx.err << "Failed:\n";
-      for (const VideoOutcome& v : report->videos) {
-        if (v.kind == VideoOutcomeKind::kFailed) ctx.err << "  " << v.path << ": " << v.message << "\n";
-      }
-    }
-  }
+  PrintIndexReport(o, *report, setup.model, ctx);
   if (report->interrupted) return kExitInterrupted;
-  return failed ? kExitFailure : kExitOk;
+  return report->Count(VideoOutcomeKind::kFailed) ? kExitFailure : kExitOk;
 }
 
 }  // namespace

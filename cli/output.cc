@@ -154,6 +154,13 @@ Status WriteFileAtomically(const OutputTarget& target, const std::function<Statu
   return target.in_place ? Status::Ok() : ReplaceWithTemp(tmp, path);
 }
 
+Status WriteFileAtomically(const OutputTarget& target, std::string_view bytes) {
+  return WriteFileAtomically(target, [bytes](std::ostream& out) {
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    return Status::Ok();
+  });
+}
+
 void WriteCsvRow(std::ostream& out, const std::vector<std::string>& cells) {
   for (size_t i = 0; i < cells.size(); ++i) {
     if (i) out << ',';

@@ -8,6 +8,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/status.h"
@@ -64,6 +65,8 @@ Status ReplaceWithTemp(const std::string& tmp, const std::string& target);
 // an existing file is never left half-written and a failed write (including
 // the final flush and close) leaves nothing behind; in place for a device.
 Status WriteFileAtomically(const OutputTarget& target, const std::function<Status(std::ostream&)>& write);
+// The same with `bytes` as the content.
+Status WriteFileAtomically(const OutputTarget& target, std::string_view bytes);
 
 // Writes one CSV record (RFC 4180 quoting) and a line end.
 void WriteCsvRow(std::ostream& out, const std::vector<std::string>& cells);

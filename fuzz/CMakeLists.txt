@@ -9,7 +9,8 @@ vidx_add_test(vidx_fuzz_corpus_replay_test SOURCES corpus_replay_test.cc LIBS vi
 
 # libFuzzer mains, one per parser (-DVIDX_FUZZ=ON, clang only; see fuzz/README.md).
 if(VIDX_FUZZ)
-  set(VIDX_FUZZ_TARGETS camera_xml camera_json scene_json action_model bvh mot_text segment_csv annotated)
+  set(VIDX_FUZZ_TARGETS camera_xml camera_json scene_json action_model bvh mot_text segment_csv annotated
+      eval_segment_csv)
   foreach(target IN LISTS VIDX_FUZZ_TARGETS)
     add_executable(fuzz_${target} fuzz_${target}.cc)
     target_link_libraries(fuzz_${target} PRIVATE vidx_fuzz_targets)

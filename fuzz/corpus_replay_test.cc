@@ -29,7 +29,7 @@ std::vector<fs::path> Sorted(const fs::path& dir, bool directories) {
 
 TEST(FuzzCorpusReplay, EveryTargetHasACorpus) {
   for (const char* name : {"camera_xml", "camera_json", "scene_json", "action_model", "bvh", "mot_text",
-                           "segment_csv", "annotated"}) {
+                           "segment_csv", "annotated", "eval_segment_csv"}) {
     const fs::path dir = kCorpus / name;
     ASSERT_TRUE(fs::is_directory(dir)) << dir;
     EXPECT_FALSE(Sorted(dir, false).empty()) << dir << " holds no seed";

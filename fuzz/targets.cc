@@ -13,6 +13,8 @@
 
 #include "datasets/readers.h"
 #include "eval/mot_metrics.h"
+#include "eval/segment_csv.h"
+#include "eval/segment_metrics.h"
 #include "recognizer/action_model.h"
 #include "synth/bvh.h"
 #include "tracker/camera.h"
@@ -127,6 +129,16 @@ void FuzzMotText(const uint8_t* data, size_t size) {
   (void)ParseMotText(Text(data, size), "fuzz.txt");
 }
 
+void FuzzEvalSegmentCsv(const uint8_t* data, size_t size) {
+  auto segments = ParseSegmentCsv(Text(data, size), "fuzz.csv");
+  if (!segments.ok()) return;
+  // What parsed must be scorable: against itself and, across tracks, against nothing.
+  (void)EvaluateSegments(*segments, *segments);
+  SegmentEvalOptions any_track;
+  any_track.match_track_ids = false;
+  (void)EvaluateSegments(*segments, {}, any_track);
+}
+
 void FuzzSegmentCsv(const uint8_t* data, size_t size) {
   // Person 1 in every frame of the tiny video (MOT frames are 1-based).
   static const std::string tracks = [] {
@@ -151,7 +163,7 @@ FuzzTarget FuzzTargetByName(const std::string& name) {
   static const std::map<std::string, FuzzTarget> kTargets = {
       {"camera_xml", FuzzCameraXml},   {"camera_json", FuzzCameraJson}, {"scene_json", FuzzSceneJson},
       {"action_model", FuzzActionModel}, {"bvh", FuzzBvh},             {"mot_text", FuzzMotText},
-      {"segment_csv", FuzzSegmentCsv}, {"annotated", FuzzAnnotated},
+      {"segment_csv", FuzzSegmentCsv}, {"annotated", FuzzAnnotated}, {"eval_segment_csv", FuzzEvalSegmentCsv},
   };
   auto it = kTargets.find(name);
   return it == kTargets.end() ? nullptr : it->second;

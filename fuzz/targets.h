@@ -28,6 +28,9 @@ void FuzzMotText(const uint8_t* data, size_t size);
 // Ground-truth segments (gt_segments.csv) of annotated footage, read by
 // ReadAnnotatedVideos next to a fixed valid gt_tracks.txt and a tiny video.
 void FuzzSegmentCsv(const uint8_t* data, size_t size);
+// Ground-truth segments of `vidx eval segments --gt`: ParseSegmentCsv
+// (eval/segment_csv.h), then what parsed scored against itself.
+void FuzzEvalSegmentCsv(const uint8_t* data, size_t size);
 // Annotated footage folder (ReadAnnotatedVideos): the bytes up to the first
 // line "---" are gt_tracks.txt, the rest gt_segments.csv, next to a tiny video.
 void FuzzAnnotated(const uint8_t* data, size_t size);
