@@ -1,6 +1,6 @@
 # Benchmarks: not tests. Run with `make bench` (see docs/RESULTS.md).
 add_executable(bench_index bench_index.cc)
-target_link_libraries(bench_index PRIVATE vidx_indexer vidx_db vidx_tracker nlohmann_json::nlohmann_json)
+target_link_libraries(bench_index PRIVATE vidx_indexer vidx_db vidx_tracker vidx_testing nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_index PRIVATE VIDX_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   VIDX_DEFAULT_MODEL_PATH="${CMAKE_BINARY_DIR}/models/default.vidxmodel")
 

@@ -14,7 +14,6 @@
 // time and in CPU time (user + system, all threads: OpenCV's own threads
 // included), which a busy machine disturbs less.
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -33,6 +32,7 @@
 #include "indexer/indexer.h"
 #include "indexer/video_source.h"
 #include "recognizer/action_model.h"
+#include "testing/temp_dir.h"
 #include "tracker/tracker.h"
 
 namespace {
@@ -70,7 +70,8 @@ void DecodeAndTrack(const std::string& path) {
 vidx::ActionModelSetup g_model;
 
 void IndexIntoFreshDb(const std::string& path, bool recognize, int64_t* segments = nullptr) {
-  const std::string db_path = std::filesystem::temp_directory_path() / ("vidx_bench_" + std::to_string(getpid()) + ".db");
+  static const vidx::testing::TempDir dir("bench_index");
+  const std::string db_path = dir.File("index.db");
   std::filesystem::remove(db_path);
   auto db = vidx::IndexDb::Open(db_path);
   vidx::IndexOptions options;

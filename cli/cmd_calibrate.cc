@@ -78,14 +78,6 @@ void PrintEstimate(const CalibrateOptions& o, const CameraEstimate& e, const Cam
   }
 }
 
-// Writes bytes to a checked output.
-Status WriteBytes(const OutputTarget& target, const std::string& bytes) {
-  return WriteFileAtomically(target, [&bytes](std::ostream& out) {
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    return Status::Ok();
-  });
-}
-
 int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
   OutputPolicy policy;
   policy.force = o.force;
@@ -111,7 +103,7 @@ int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
     if (!c.ok()) return ReportError(ctx, c.status());
     comparison = *c;
   }
-  Status written = WriteBytes(*json_target, CameraEstimateToJson(*estimate, o.video));
+  Status written = WriteFileAtomically(*json_target, CameraEstimateToJson(*estimate, o.video));
   if (!written.ok()) return ReportError(ctx, written);
   if (picture_target) {
     auto background = MedianBackground(o.video, 25);
@@ -120,7 +112,7 @@ int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
     std::vector<uchar> encoded;
     const std::string extension = std::filesystem::path(o.picture).extension().string();
     if (!cv::imencode(extension, check, encoded)) return ReportError(ctx, Status::Internal("cannot encode the picture"));
-    written = WriteBytes(*picture_target, std::string(encoded.begin(), encoded.end()));
+    written = WriteFileAtomically(*picture_target, std::string(encoded.begin(), encoded.end()));
     if (!written.ok()) return ReportError(ctx, written);
   }
   PrintEstimate(o, *estimate, comparison ? &*comparison : nullptr, ctx);

@@ -114,10 +114,8 @@ int RunPlot(const PlotOptions& o, CliContext& ctx) {
   cv::putText(canvas, caption, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   std::vector<uchar> encoded;
   if (!cv::imencode(extension, canvas, encoded)) return ReportError(ctx, Status::Internal("cannot encode the picture"));
-  Status written = WriteFileAtomically(*target, [&encoded](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(encoded.size()));
-    return Status::Ok();
-  });
+  Status written =
+      WriteFileAtomically(*target, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
   if (!written.ok()) return ReportError(ctx, written);
   ctx.err << "wrote " << o.output << " (" << tracks->size() << " tracks)\n";
   return kExitOk;

@@ -9,26 +9,14 @@
 #include <gtest/gtest.h>
 
 #include "db/schema.h"
+#include "testing/temp_dir.h"
 
 namespace vidx {
 namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() / ("vidx_db_test_" + std::to_string(getpid()) + "_" +
-                                         std::to_string(counter_++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string File(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
+using testing::TempDir;
 
 Track MakeTrack(int64_t local_id, int64_t first_frame, int n, double fps = 10) {
   Track t;
@@ -66,7 +54,7 @@ VideoIndexData MakeVideo(const std::string& path, int num_tracks) {
 }
 
 TEST(IndexDbTest, FreshIndexIsMigratedToLatest) {
-  TempDir dir;
+  TempDir dir("db");
   auto db = IndexDb::Open(dir.File("a.db"));
   ASSERT_TRUE(db.ok()) << db.status().ToString();
   EXPECT_EQ((*db)->schema_version(), LatestSchemaVersion());
@@ -85,7 +73,7 @@ TEST(IndexDbTest, FreshIndexIsMigratedToLatest) {
 }
 
 TEST(IndexDbTest, NewerSchemaIsRefusedWithClearMessage) {
-  TempDir dir;
+  TempDir dir("db");
   { ASSERT_TRUE(IndexDb::Open(dir.File("a.db")).ok()); }
   {
     auto raw = Database::Open(dir.File("a.db"), Database::Mode::kReadWrite);
@@ -99,7 +87,7 @@ TEST(IndexDbTest, NewerSchemaIsRefusedWithClearMessage) {
 }
 
 TEST(IndexDbTest, FileThatIsNotSqliteIsRefusedAndKept) {
-  TempDir dir;
+  TempDir dir("db");
   const std::string path = dir.File("notes.db");
   { std::ofstream(path) << "these are my notes, not a database\n" << std::string(5000, 'x'); }
   auto db = IndexDb::Open(path);
@@ -113,7 +101,7 @@ TEST(IndexDbTest, FileThatIsNotSqliteIsRefusedAndKept) {
 }
 
 TEST(IndexDbTest, OtherApplicationsSqliteIsRefused) {
-  TempDir dir;
+  TempDir dir("db");
   const std::string path = dir.File("other.sqlite");
   {
     auto raw = Database::Open(path, Database::Mode::kReadWrite);
@@ -125,7 +113,7 @@ TEST(IndexDbTest, OtherApplicationsSqliteIsRefused) {
 }
 
 TEST(IndexDbTest, UnwritableOrMissingLocationsGiveClearMessages) {
-  TempDir dir;
+  TempDir dir("db");
   auto missing_folder = IndexDb::Open(dir.File("no/such/folder/x.db"));
   ASSERT_FALSE(missing_folder.ok());
   EXPECT_NE(missing_folder.status().message().find("does not exist"), std::string::npos);
@@ -277,7 +265,7 @@ TEST(IndexDbTest, FailedStoreRollsBackAndKeepsOldRows) {
 }
 
 TEST(IndexDbTest, ReindexReplacesRowsAndKeepsVideoId) {
-  TempDir dir;
+  TempDir dir("db");
   const std::string path = dir.File("a.db");
   auto db = IndexDb::Open(path);
   ASSERT_TRUE(db.ok());
@@ -370,7 +358,7 @@ TEST(IndexDbTest, SegmentSearchFiltersAndRanks) {
 }
 
 TEST(IndexDbTest, ModelsAreVersionedAndFoundByContent) {
-  TempDir dir;
+  TempDir dir("db");
   auto db = IndexDb::Open(dir.File("i.db"));
   ASSERT_TRUE(db.ok());
   ModelRecord a;
@@ -404,7 +392,7 @@ TEST(IndexDbTest, ModelsAreVersionedAndFoundByContent) {
 }
 
 TEST(IndexDbTest, ReplaceSegmentsIsAtomicPerVideo) {
-  TempDir dir;
+  TempDir dir("db");
   auto db = IndexDb::Open(dir.File("i.db"));
   ASSERT_TRUE(db.ok());
   VideoIndexData data = MakeVideo("/v/a.avi", 2);
@@ -439,7 +427,7 @@ TEST(IndexDbTest, ReplaceSegmentsIsAtomicPerVideo) {
 // An index made by a version-1 vidx, with segments, is migrated in place and
 // its label totals are right before and after the segments change.
 TEST(IndexDbTest, VersionOneIndexMigratesWithLabelTotals) {
-  TempDir dir;
+  TempDir dir("db");
   const std::string path = dir.File("v1.db");
   {
     auto raw = Database::Open(path, Database::Mode::kReadWrite);

@@ -1,14 +1,13 @@
 #include "indexer/inputs.h"
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
-#include "indexer/options_json.h"
+#include "core/options_json.h"
 #include "indexer/indexer.h"
+#include "testing/temp_dir.h"
 
 namespace vidx {
 namespace {
@@ -18,8 +17,6 @@ namespace fs = std::filesystem;
 class InputsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() / ("vidx_inputs_" + std::to_string(getpid()));
-    fs::remove_all(root_);
     fs::create_directories(root_ / "cam1" / "day2");
     Touch("cam1/a.avi", "a");
     Touch("cam1/day2/b.MP4", "b");
@@ -27,11 +24,11 @@ class InputsTest : public ::testing::Test {
     Touch("c.mkv", "c");
     Touch("100% [x].avi", "d");
   }
-  void TearDown() override { fs::remove_all(root_); }
   void Touch(const std::string& rel, const std::string& content) { std::ofstream(root_ / rel) << content; }
   std::string P(const std::string& rel) const { return (root_ / rel).lexically_normal().string(); }
 
-  fs::path root_;
+  testing::TempDir dir_{"inputs"};
+  const fs::path root_{dir_.path()};
 };
 
 TEST_F(InputsTest, FoldersRecurseByExtensionAndFilesAreKeptAsGiven) {

@@ -32,16 +32,7 @@ TEST(ClipCliTest, WritesTheSegmentsFramesCroppedToThePerson) {
   data.info.path = avi;
   data.info.fingerprint = "x";
   data.info.fps = video.fps;
-  Track track;
-  track.local_id = 1;
-  for (const SyntheticTruth& t : video.truth) {
-    TrackPoint p;
-    p.frame_index = t.frame_index;
-    p.timestamp_ms = video.TimestampMs(t.frame_index);
-    p.box = t.box;
-    track.points.push_back(p);
-  }
-  data.tracks = {track};
+  data.tracks = {SyntheticTruthTrack(video, 1, kTrackKindBlob)};
   ActionSegment seg;
   seg.track_local_id = 1;
   seg.label = "walk";

@@ -113,17 +113,7 @@ class HostileInputTest : public ::testing::Test {
     data.info.fingerprint = "x";
     data.info.fps = video.fps;
     data.info.duration_ms = video.TimestampMs(39);
-    Track track;
-    track.local_id = 1;
-    track.kind = kTrackKindPedestrian;
-    for (const SyntheticTruth& t : video.truth) {
-      TrackPoint p;
-      p.frame_index = t.frame_index;
-      p.timestamp_ms = video.TimestampMs(t.frame_index);
-      p.box = t.box;
-      track.points.push_back(p);
-    }
-    data.tracks = {track};
+    data.tracks = {SyntheticTruthTrack(video, 1, kTrackKindPedestrian)};
     ActionSegment seg;
     seg.track_local_id = 1;
     seg.label = "walk";

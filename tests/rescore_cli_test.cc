@@ -41,17 +41,7 @@ struct Fixture {
     VideoIndexData data;
     data.info = (*stored)->info;
     data.info.fps = video.fps;
-    Track track;
-    track.local_id = 1;
-    track.kind = kTrackKindPedestrian;
-    for (const SyntheticTruth& t : video.truth) {
-      TrackPoint p;
-      p.frame_index = t.frame_index;
-      p.timestamp_ms = video.TimestampMs(t.frame_index);
-      p.box = t.box;
-      track.points.push_back(p);
-    }
-    data.tracks = {track};
+    data.tracks = {SyntheticTruthTrack(video, 1, kTrackKindPedestrian)};
     ActionSegment old;
     old.track_local_id = 1;
     old.label = "old-label";

@@ -3,4 +3,4 @@
 add_library(vidx_test_support synthetic_scene.cc)
 target_link_libraries(vidx_test_support PUBLIC vidx_core ${OpenCV_LIBS})
 
-vidx_add_test(test_support_test SOURCES synthetic_scene_test.cc LIBS vidx_test_support)
+vidx_add_test(test_support_test SOURCES synthetic_scene_test.cc LIBS vidx_test_support vidx_testing)

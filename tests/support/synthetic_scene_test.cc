@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/videoio.hpp>
 
+#include "testing/temp_dir.h"
+
 namespace vidx {
 namespace {
 
@@ -93,10 +95,8 @@ TEST(SyntheticSceneTest, CalibratedSceneCarriesGroundTruthPositions) {
 
 TEST(SyntheticSceneTest, WritesReadableAvi) {
   const SyntheticVideo video = RenderSyntheticScene(OneWalker());
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("vidx_synthetic_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "walker.avi").string();
+  const testing::TempDir dir("synthetic");
+  const std::string path = dir.File("walker.avi");
   ASSERT_TRUE(WriteSyntheticAvi(video, path).ok());
   cv::VideoCapture capture(path);
   ASSERT_TRUE(capture.isOpened());
@@ -104,7 +104,6 @@ TEST(SyntheticSceneTest, WritesReadableAvi) {
   cv::Mat frame;
   while (capture.read(frame)) ++frames;
   EXPECT_EQ(frames, 11);
-  std::filesystem::remove_all(dir);
   EXPECT_FALSE(WriteSyntheticAvi(video, "/nonexistent-dir/x.avi").ok());
 }
 
