@@ -19,18 +19,11 @@ add_custom_command(
   VERBATIM)
 add_custom_target(vidx_default_model ALL DEPENDS ${VIDX_DEFAULT_MODEL} ${VIDX_DEFAULT_MODEL_PROVENANCE})
 
-# Measurements for models/README.md (held-out procedural and rendered mocap clips).
-add_executable(vidx_default_model_dev tools/default_model_dev.cc)
-target_link_libraries(vidx_default_model_dev PRIVATE vidx_models CLI11::CLI11)
-target_compile_definitions(vidx_default_model_dev PRIVATE
-  VIDX_DEFAULT_MODEL_PATH="${VIDX_DEFAULT_MODEL}"
-  VIDX_DEFAULT_MOCAP_DIR="${VIDX_SHARED_DATA_DIR}/mocap-bandai")
-
 vidx_add_test(models_test
   SOURCES default_model_test.cc
   LIBS vidx_models nlohmann_json::nlohmann_json
   LABELS models)
-if(TARGET models_test)
+if(VIDX_BUILD_TESTS)
   add_dependencies(models_test vidx_default_model)
   target_compile_definitions(models_test PRIVATE VIDX_DEFAULT_MODEL_PATH="${VIDX_DEFAULT_MODEL}")
 endif()

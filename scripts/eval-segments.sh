@@ -10,7 +10,8 @@
 # Usage: scripts/eval-segments.sh [WORK] [-- extra options for vidx index]
 #   WORK         work folder (default ./data/composite); scenes are re-rendered
 #                unless WORK/composite-4/scene.json exists and RERENDER is unset
-#   VIDX_BUILD   build folder with cli/vidx and synth/vidx_composite_dev (default ./build)
+#   VIDX_BUILD   build folder with cli/vidx and tools/vidx_composite_dev (default ./build; the tool
+#                is built here with -DVIDX_BUILD_DEV_TOOLS=ON when it is missing)
 #   VIDX_DATA    shared data folder (default ../shared/data)
 #   RESCORE=1    keep WORK/index.db's tracks and only re-run recognition (vidx rescore)
 #   KEEP_MODEL=1 reuse WORK/eval.vidxmodel when it exists, but track again (tracker options)
@@ -24,12 +25,17 @@ shift || true
 build="${VIDX_BUILD:-build}"
 data="${VIDX_DATA:-../shared/data}"
 vidx="$build/cli/vidx"
-dev="$build/synth/vidx_composite_dev"
+dev="$build/tools/vidx_composite_dev"
 mocap="$data/mocap-bandai"
 camera="$data/pets09-s2l1/calibration/View_001.xml"
 labels="walk,run,wave-right-hand,wave-both-hands,bow,raise-up-both-hands,walk-back"
 scenes="composite-1 composite-2 composite-3 composite-4"
 mkdir -p "$work"
+if [ ! -x "$dev" ]; then
+  echo "eval-segments: building the scene renderer (-DVIDX_BUILD_DEV_TOOLS=ON in $build)" >&2
+  cmake -S . -B "$build" -DVIDX_BUILD_DEV_TOOLS=ON >/dev/null
+  cmake --build "$build" -j2 --target vidx_composite_dev >/dev/null
+fi
 
 t0=$(date +%s.%N)
 if [ -n "${RERENDER:-}" ] || [ ! -f "$work/composite-4/scene.json" ]; then

@@ -12,17 +12,6 @@ add_library(vidx_tracker
 target_link_libraries(vidx_tracker PUBLIC vidx_core ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)
 
-# Development tool: decodes a video, tracks it, writes MOT text (and metrics when
-# the eval library is available).
-add_executable(vidx_track_dev tools/track_video.cc)
-target_link_libraries(vidx_track_dev PRIVATE vidx_tracker)
-# eval/ is configured after tracker/, so its target is tested at generate time.
-if(EXISTS "${CMAKE_SOURCE_DIR}/eval/mot_metrics.h")
-  target_link_libraries(vidx_track_dev PRIVATE $<$<TARGET_EXISTS:vidx_eval>:vidx_eval>)
-  target_compile_definitions(vidx_track_dev PRIVATE
-    $<$<TARGET_EXISTS:vidx_eval>:VIDX_TRACK_DEV_HAS_EVAL=1>)
-endif()
-
 vidx_add_test(tracker_test
   SOURCES
     tracker_options_test.cc
@@ -39,7 +28,5 @@ vidx_add_test(tracker_test
   LIBS vidx_tracker vidx_test_support)
 
 # PETS 2009 regression (real data; skips when absent). Links the metrics of eval/.
-if(EXISTS "${CMAKE_SOURCE_DIR}/eval/mot_metrics.h")
-  vidx_add_test(tracker_pets_test SOURCES pets_regression_test.cc LIBS vidx_tracker vidx_eval
-    LABELS real_data)
-endif()
+vidx_add_test(tracker_pets_test SOURCES pets_regression_test.cc LIBS vidx_tracker vidx_eval
+  LABELS real_data)

@@ -7,7 +7,7 @@ Usage: scripts/dev/change-points.py THRESHOLD_H_S [WORK...]
 WORK folders are those scripts/eval-segments.sh filled (default: seeds 1-4 as
 scripts/eval-segments-seeds.sh leaves them, data/composite-seeds/seed-N). For every
 scene the change points of the stored tracks come from the segmenter itself
-(build/indexer/vidx_segment_dev --change-points --actions.change_speed_h_s THRESHOLD; VIDX_BUILD
+(build/tools/vidx_segment_dev --change-points --actions.change_speed_h_s THRESHOLD; VIDX_BUILD
 overrides build/). Prints how many boundaries between consecutive ground-truth
 segments of a person have a change point within 12 frames (0.5 s at 25 fps) on any
 track, how many change points there are, and which label pairs are missed most.
@@ -29,7 +29,7 @@ def main():
         sys.exit(__doc__)
     threshold = sys.argv[1]
     works = sys.argv[2:] or [f"data/composite-seeds/seed-{s}" for s in (1, 2, 3, 4)]
-    dev = os.path.join(os.environ.get("VIDX_BUILD", "build"), "indexer", "vidx_segment_dev")
+    dev = os.path.join(os.environ.get("VIDX_BUILD", "build"), "tools", "vidx_segment_dev")
     boundaries = detected = points = 0
     missed = collections.Counter()
     for work in works:

@@ -5,7 +5,7 @@ Usage: scripts/dev/window-labels.py WORK [extra vidx_segment_dev options]
 
 WORK is a folder that scripts/eval-segments.sh filled (index.db, eval.vidxmodel,
 composite-N/gt_tracks.txt and gt_segments.csv). For every scene it runs
-build/indexer/vidx_segment_dev (VIDX_BUILD overrides build/) to get each track's
+build/tools/vidx_segment_dev (VIDX_BUILD overrides build/) to get each track's
 sliding windows with their candidate labels and distances, pairs each track's
 points with the ground-truth person of largest IoU (> 0.3), and gives every
 window the ground-truth label at its centre. It prints the confusion matrix of
@@ -38,7 +38,7 @@ def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     work, extra = sys.argv[1], sys.argv[2:]
-    dev = os.path.join(os.environ.get("VIDX_BUILD", "build"), "indexer", "vidx_segment_dev")
+    dev = os.path.join(os.environ.get("VIDX_BUILD", "build"), "tools", "vidx_segment_dev")
     db = sqlite3.connect(f"{work}/index.db")
     confusion = collections.Counter()
     windows = []

@@ -1,28 +1,22 @@
-// Developer tool for the recognizer (not the user CLI): evaluations and
-// parameter sweeps on a data set, and speed measurements.
+// Developer tool for the recognizer (not the user CLI): its speed. Accuracy
+// and parameter sweeps are `vidx eval actions DATASET [--sweep m|L|resolution]`.
 //
-//   vidx_recognizer_dev eval  --weizmann DIR | --folder DIR  [--set name=value ...]
-//   vidx_recognizer_dev sweep --weizmann DIR --parameter m|L|resolution [--csv FILE]
-//   vidx_recognizer_dev bench [--video vtest.avi] [--weizmann DIR]
+//   vidx_recognizer_dev bench [--video vtest.avi] [--weizmann DIR] [--set name=value ...]
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "datasets/readers.h"
 #include "recognizer/action_model.h"
-#include "recognizer/evaluation.h"
 #include "recognizer/feature_image.h"
 #include "recognizer/normalization.h"
 #include "recognizer/recognizer.h"
-#include "recognizer/sweep_plot.h"
 
 namespace {
 
@@ -32,64 +26,9 @@ double Seconds(Clock::time_point since) {
   return std::chrono::duration<double>(Clock::now() - since).count();
 }
 
-vidx::StatusOr<std::vector<vidx::LabelledClip>> LoadClips(const std::string& weizmann,
-                                                          const std::string& folder) {
-  if (!weizmann.empty()) return vidx::ReadWeizmannSubset(weizmann);
-  return vidx::ReadClipFolder(folder);
-}
-
 int Fail(const vidx::Status& status) {
   std::cerr << status.ToString() << "\n";
   return 1;
-}
-
-// eval: leave-one-group-out evaluation, with the clips MDA gets wrong.
-int RunEval(const std::string& weizmann, const std::string& folder, const vidx::RecognizerOptions& options,
-            const vidx::EvaluationProtocol& protocol) {
-  auto start = Clock::now();
-  auto clips = LoadClips(weizmann, folder);
-  if (!clips.ok()) return Fail(clips.status());
-  std::printf("loaded %zu clips in %.2f s\n", clips->size(), Seconds(start));
-  start = Clock::now();
-  auto report = vidx::Evaluate(*clips, options, protocol);
-  if (!report.ok()) return Fail(report.status());
-  std::printf("%s", vidx::FormatEvaluationReport(*report).c_str());
-  for (const vidx::ClipOutcome& c : report->clips) {
-    if (c.predicted.back() != c.label) {
-      std::printf("MDA wrong: %s (%s) -> %s\n", c.source.c_str(), c.label.c_str(),
-                  c.predicted.back().c_str());
-    }
-  }
-  std::printf("evaluation took %.2f s\n", Seconds(start));
-  return 0;
-}
-
-// sweep: one parameter over its values, as CSV (and a plot beside --csv).
-int RunSweep(const std::string& weizmann, const std::string& folder, const std::string& parameter,
-             const std::string& values, const std::string& csv, const vidx::RecognizerOptions& options,
-             const vidx::EvaluationProtocol& protocol) {
-  auto clips = LoadClips(weizmann, folder);
-  if (!clips.ok()) return Fail(clips.status());
-  auto which = vidx::ParseSweepParameter(parameter);
-  if (!which.ok()) return Fail(which.status());
-  std::vector<std::string> list = vidx::DefaultSweepValues(*which);
-  if (!values.empty()) {
-    list.clear();
-    std::stringstream stream(values);
-    std::string v;
-    while (std::getline(stream, v, ',')) list.push_back(v);
-  }
-  auto start = Clock::now();
-  auto rows = vidx::Sweep(*clips, options, protocol, *which, list);
-  if (!rows.ok()) return Fail(rows.status());
-  const std::string text = vidx::SweepRowsToCsv(*rows);
-  std::printf("%s", text.c_str());
-  if (!csv.empty()) {
-    std::ofstream(csv) << text;
-    cv::imwrite(csv + ".png", vidx::PlotSweep(*rows));
-  }
-  std::printf("sweep took %.2f s\n", Seconds(start));
-  return 0;
 }
 
 // Frames for the bench: the first 200 of `video`, or a synthetic walker.
@@ -173,19 +112,12 @@ int RunBench(const std::string& weizmann, const std::string& video, const vidx::
 int main(int argc, char** argv) {
   CLI::App app("vidx recognizer developer tool");
   app.require_subcommand(1);
-  std::string weizmann, folder, parameter = "m", csv, video, values;
+  std::string weizmann, video;
   std::vector<std::string> settings;
-  for (CLI::App* sub : {app.add_subcommand("eval", "leave-one-group-out evaluation"),
-                        app.add_subcommand("sweep", "parameter sweep"),
-                        app.add_subcommand("bench", "speed")}) {
-    sub->add_option("--weizmann", weizmann, "weizmann-subset folder");
-    sub->add_option("--folder", folder, "DATASET/LABEL/clip folder");
-    sub->add_option("--set", settings, "option override, dotted.name=value");
-  }
-  app.get_subcommand("sweep")->add_option("--parameter", parameter, "m, L or resolution");
-  app.get_subcommand("sweep")->add_option("--values", values, "comma-separated values");
-  app.get_subcommand("sweep")->add_option("--csv", csv, "CSV output file");
-  app.get_subcommand("bench")->add_option("--video", video, "768x576 video (vtest.avi)");
+  CLI::App* bench = app.add_subcommand("bench", "speed");
+  bench->add_option("--weizmann", weizmann, "weizmann-subset folder (adds training and classification times)");
+  bench->add_option("--set", settings, "option override, dotted.name=value");
+  bench->add_option("--video", video, "768x576 video (vtest.avi)");
   CLI11_PARSE(app, argc, argv);
 
   vidx::RecognizerOptions options;
@@ -193,9 +125,5 @@ int main(int argc, char** argv) {
   for (const std::string& s : settings) overrides += s + "\n";
   if (vidx::Status s = vidx::OptionsFromText(overrides, &options); !s.ok()) return Fail(s);
   if (vidx::Status s = options.Validate(); !s.ok()) return Fail(s);
-  vidx::EvaluationProtocol protocol;
-
-  if (app.got_subcommand("eval")) return RunEval(weizmann, folder, options, protocol);
-  if (app.got_subcommand("sweep")) return RunSweep(weizmann, folder, parameter, values, csv, options, protocol);
   return RunBench(weizmann, video, options);
 }
