@@ -1,6 +1,5 @@
 #include "fuzz/targets.h"
 
-#include <array>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/crc32.h"
 #include "datasets/readers.h"
 #include "eval/mot_metrics.h"
 #include "eval/segment_csv.h"
@@ -26,22 +26,6 @@ namespace {
 
 std::string Text(const uint8_t* data, size_t size) {
   return std::string(reinterpret_cast<const char*>(data), size);
-}
-
-// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), as the model header holds.
-uint32_t Crc32(const char* data, size_t size) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t crc = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) crc = table[(crc ^ static_cast<uint8_t>(data[i])) & 0xFF] ^ (crc >> 8);
-  return crc ^ 0xFFFFFFFFu;
 }
 
 void PutLittleEndian(uint64_t value, int bytes, char* out) {

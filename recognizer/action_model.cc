@@ -1,12 +1,12 @@
 #include "recognizer/action_model.h"
 
-#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <map>
 #include <sstream>
 
+#include "core/crc32.h"
 #include "core/limits.h"
 #include "core/options.h"
 
@@ -15,24 +15,6 @@ namespace {
 
 constexpr char kMagic[8] = {'V', 'I', 'D', 'X', 'A', 'C', 'T', 'M'};
 constexpr size_t kHeaderBytes = 8 + 4 + 8 + 4;
-
-// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320).
-uint32_t Crc32(const char* data, size_t size) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t crc = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) {
-    crc = table[(crc ^ static_cast<uint8_t>(data[i])) & 0xFF] ^ (crc >> 8);
-  }
-  return crc ^ 0xFFFFFFFFu;
-}
 
 class Writer {
  public:
