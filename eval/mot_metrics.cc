@@ -260,25 +260,23 @@ void EvaluateIdentity(const Sequence& seq, const MotEvalOptions& options, MotMet
 // shared by the id pair c at that alpha,
 //   AssA = (1/|TP|) sum_c TPA(c)^2 / (|g| + |h| - TPA(c)),
 //   DetA = |TP| / (|TP| + |FN| + |FP|),  HOTA_alpha = sqrt(DetA * AssA).
-void EvaluateHota(const Sequence& seq, MotMetrics& m) {
-  m.hota_by_alpha.assign(kNumAlphas, HotaAtAlpha{});
-  for (int a = 0; a < kNumAlphas; ++a) m.hota_by_alpha[a].alpha = AlphaAt(a);
-  if (seq.num_hyp == 0 || seq.num_gt == 0) {
-    for (HotaAtAlpha& row : m.hota_by_alpha) {
-      row.fn = seq.num_gt;
-      row.fp = seq.num_hyp;
-      row.loca = 1;
-    }
-    return;
-  }
-  const int num_gt_ids = seq.num_gt_ids;
-  const int num_hyp_ids = seq.num_hyp_ids;
-  auto pair_index = [num_hyp_ids](int g, int h) {
+// The global alignment A(g,h) of every id pair, with the frames of each id.
+struct HotaAlignment {
+  int num_hyp_ids = 0;
+  std::vector<double> alignment;  // A(g,h) at g * num_hyp_ids + h.
+  std::vector<double> gt_count;   // |g|
+  std::vector<double> hyp_count;  // |h|
+  size_t Index(int g, int h) const {
     return static_cast<size_t>(g) * static_cast<size_t>(num_hyp_ids) + static_cast<size_t>(h);
-  };
-  std::vector<double> potential(static_cast<size_t>(num_gt_ids) * num_hyp_ids, 0.0);
-  std::vector<double> gt_count(num_gt_ids, 0.0);
-  std::vector<double> hyp_count(num_hyp_ids, 0.0);
+  }
+};
+
+HotaAlignment AlignIds(const Sequence& seq) {
+  HotaAlignment out;
+  out.num_hyp_ids = seq.num_hyp_ids;
+  std::vector<double> potential(static_cast<size_t>(seq.num_gt_ids) * seq.num_hyp_ids, 0.0);
+  out.gt_count.assign(seq.num_gt_ids, 0.0);
+  out.hyp_count.assign(seq.num_hyp_ids, 0.0);
   for (const Frame& frame : seq.frames) {
     const size_t n = frame.gt.size();
     const size_t k = frame.hyp.size();
@@ -293,22 +291,30 @@ void EvaluateHota(const Sequence& seq, MotMetrics& m) {
       for (size_t j = 0; j < k; ++j) {
         const double sim = frame.Iou(i, j);
         const double denominator = row_sum[i] + col_sum[j] - sim;
-        if (denominator > kEps) potential[pair_index(frame.gt[i], frame.hyp[j])] += sim / denominator;
+        if (denominator > kEps) potential[out.Index(frame.gt[i], frame.hyp[j])] += sim / denominator;
       }
     }
-    for (int g : frame.gt) gt_count[g] += 1;
-    for (int h : frame.hyp) hyp_count[h] += 1;
+    for (int g : frame.gt) out.gt_count[g] += 1;
+    for (int h : frame.hyp) out.hyp_count[h] += 1;
   }
-  std::vector<double> alignment(potential.size(), 0.0);
-  for (int g = 0; g < num_gt_ids; ++g) {
-    for (int h = 0; h < num_hyp_ids; ++h) {
-      const double p = potential[pair_index(g, h)];
-      alignment[pair_index(g, h)] = p / (gt_count[g] + hyp_count[h] - p);
+  out.alignment.assign(potential.size(), 0.0);
+  for (int g = 0; g < seq.num_gt_ids; ++g) {
+    for (int h = 0; h < seq.num_hyp_ids; ++h) {
+      const double p = potential[out.Index(g, h)];
+      out.alignment[out.Index(g, h)] = p / (out.gt_count[g] + out.hyp_count[h] - p);
     }
   }
+  return out;
+}
 
-  std::unordered_map<size_t, std::array<int64_t, kNumAlphas>> pair_tps;
-  std::array<double, kNumAlphas> sum_similarity{};
+// TPs per id pair and alpha, from each frame's matching.
+using PairTps = std::unordered_map<size_t, std::array<int64_t, kNumAlphas>>;
+
+// Matches every frame (maximising sum A(g,h) * sim(g,h)) and counts TP, FN
+// and FP per alpha into m.hota_by_alpha; the TPs' similarity sums into
+// *sum_similarity, the TPs of each id pair into *pair_tps.
+void MatchFramesForHota(const Sequence& seq, const HotaAlignment& a, MotMetrics& m,
+                        std::array<double, kNumAlphas>* sum_similarity, PairTps* pair_tps) {
   for (const Frame& frame : seq.frames) {
     const int n = static_cast<int>(frame.gt.size());
     const int k = static_cast<int>(frame.hyp.size());
@@ -321,13 +327,11 @@ void EvaluateHota(const Sequence& seq, MotMetrics& m) {
     }
     CostMatrix cost(n, k);
     for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < k; ++j) {
-        cost(i, j) = -alignment[pair_index(frame.gt[i], frame.hyp[j])] * frame.Iou(i, j);
-      }
+      for (int j = 0; j < k; ++j) cost(i, j) = -a.alignment[a.Index(frame.gt[i], frame.hyp[j])] * frame.Iou(i, j);
     }
     const LinearAssignment assignment = SolveLinearAssignment(cost);
-    for (int a = 0; a < kNumAlphas; ++a) {
-      HotaAtAlpha& row = m.hota_by_alpha[a];
+    for (int alpha = 0; alpha < kNumAlphas; ++alpha) {
+      HotaAtAlpha& row = m.hota_by_alpha[alpha];
       int64_t matches = 0;
       for (int i = 0; i < n; ++i) {
         const int j = assignment.col_of_row[i];
@@ -335,26 +339,43 @@ void EvaluateHota(const Sequence& seq, MotMetrics& m) {
         const double sim = frame.Iou(i, j);
         if (sim < row.alpha - kEps) continue;
         ++matches;
-        sum_similarity[a] += sim;
-        ++pair_tps[pair_index(frame.gt[i], frame.hyp[j])][a];
+        (*sum_similarity)[alpha] += sim;
+        ++(*pair_tps)[a.Index(frame.gt[i], frame.hyp[j])][alpha];
       }
       row.tp += matches;
       row.fn += n - matches;
       row.fp += k - matches;
     }
   }
+}
 
+void EvaluateHota(const Sequence& seq, MotMetrics& m) {
+  m.hota_by_alpha.assign(kNumAlphas, HotaAtAlpha{});
+  for (int a = 0; a < kNumAlphas; ++a) m.hota_by_alpha[a].alpha = AlphaAt(a);
+  if (seq.num_hyp == 0 || seq.num_gt == 0) {
+    for (HotaAtAlpha& row : m.hota_by_alpha) {
+      row.fn = seq.num_gt;
+      row.fp = seq.num_hyp;
+      row.loca = 1;
+    }
+    return;
+  }
+  const HotaAlignment alignment = AlignIds(seq);
+  PairTps pair_tps;
+  std::array<double, kNumAlphas> sum_similarity{};
+  MatchFramesForHota(seq, alignment, m, &sum_similarity, &pair_tps);
+  const size_t num_hyp_ids = static_cast<size_t>(seq.num_hyp_ids);
   for (int a = 0; a < kNumAlphas; ++a) {
     HotaAtAlpha& row = m.hota_by_alpha[a];
     double assa = 0, ass_re = 0, ass_pr = 0;
     for (const auto& [index, tps] : pair_tps) {
       const double c = static_cast<double>(tps[a]);
       if (c == 0) continue;
-      const size_t g = index / static_cast<size_t>(num_hyp_ids);
-      const size_t h = index % static_cast<size_t>(num_hyp_ids);
-      assa += c * SafeDivide(c, gt_count[g] + hyp_count[h] - c);
-      ass_re += c * SafeDivide(c, gt_count[g]);
-      ass_pr += c * SafeDivide(c, hyp_count[h]);
+      const double g_count = alignment.gt_count[index / num_hyp_ids];
+      const double h_count = alignment.hyp_count[index % num_hyp_ids];
+      assa += c * SafeDivide(c, g_count + h_count - c);
+      ass_re += c * SafeDivide(c, g_count);
+      ass_pr += c * SafeDivide(c, h_count);
     }
     const double tp = static_cast<double>(row.tp);
     row.assa = SafeDivide(assa, tp);

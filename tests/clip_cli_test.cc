@@ -6,6 +6,7 @@
 #include "db/index_db.h"
 #include "tests/cli_runner.h"
 #include "tests/support/synthetic_scene.h"
+#include "tests/support/truth_track.h"
 
 namespace vidx {
 namespace {

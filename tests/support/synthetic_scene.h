@@ -127,8 +127,4 @@ Status WriteSyntheticAvi(const SyntheticVideo& video, const std::string& path);
 // Ground truth as MOTChallenge text: frame (1-based), id, left, top, w, h, 1, -1, -1, -1.
 std::string SyntheticTruthToMot(const std::vector<SyntheticTruth>& truth);
 
-// The ground truth of figure `figure_id` as a track to store in an index
-// (local id = figure_id): its boxes and timestamps, no world positions.
-Track SyntheticTruthTrack(const SyntheticVideo& video, int64_t figure_id, const std::string& kind);
-
 }  // namespace vidx
