@@ -17,6 +17,67 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+namespace {
+
+using namespace vidx;
+
+// The frame's crop and feature image of `track` at `frame`, one above the other.
+void AddTiles(const Track& track, const DecodedFrame& frame, FeatureImageExtractor& extractor,
+              const FeatureImageOptions& feature, std::vector<cv::Mat>* tiles) {
+  for (const TrackPoint& p : track.points) {
+    if (p.frame_index != frame.index) continue;
+    cv::Mat f = extractor.Extract(p.box, p.box.h);
+    if (f.empty()) break;
+    cv::Mat g, crop;
+    cv::resize(f, g, cv::Size(50, 62), 0, 0, cv::INTER_AREA);
+    g.convertTo(g, CV_8U, 255);
+    const BoxPx fb = FeatureBox(p.box, feature, p.box.h);
+    cv::Rect r(cv::Point(std::max(0, (int)fb.x), std::max(0, (int)fb.y)),
+               cv::Point(std::min(frame.bgr.cols, (int)(fb.x + fb.w)), std::min(frame.bgr.rows, (int)(fb.y + fb.h))));
+    cv::cvtColor(frame.bgr(r), crop, cv::COLOR_BGR2GRAY);
+    cv::resize(crop, crop, cv::Size(50, 62));
+    cv::Mat pair;
+    cv::vconcat(crop, g, pair);
+    tiles->push_back(pair);
+  }
+}
+
+// Up to 6 rows of 20 tiles as one PNG.
+void WriteMosaic(const std::vector<cv::Mat>& tiles, const std::string& path) {
+  const int cols = 20;
+  std::vector<cv::Mat> rows;
+  for (size_t i = 0; i < tiles.size(); i += cols) {
+    std::vector<cv::Mat> row(tiles.begin() + i, tiles.begin() + std::min(tiles.size(), i + cols));
+    while (row.size() < static_cast<size_t>(cols)) row.push_back(cv::Mat::zeros(tiles[0].size(), CV_8U));
+    cv::Mat r;
+    cv::hconcat(row, r);
+    rows.push_back(r);
+    if (rows.size() >= 6) break;
+  }
+  cv::Mat mosaic;
+  cv::vconcat(rows, mosaic);
+  cv::imwrite(path, mosaic);
+}
+
+void PrintWindows(const TrackSegmenter& segmenter, bool csv) {
+  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s,peak_energy,travel_h,mirrored,candidates\n" : "");
+  for (const auto& [track, windows] : segmenter.windows()) {
+    for (const WindowResult& w : windows) {
+      std::cout << track << (csv ? "," : " ") << w.first_frame << (csv ? "," : "-") << w.last_frame << (csv ? "," : " ")
+                << w.label << (csv ? "," : " ") << w.nearest << (csv ? "," : " d=") << w.distance << (csv ? "," : " m=")
+                << w.margin << (csv ? "," : " s=") << w.score << (csv ? "," : " e=") << w.energy << (csv ? "," : " v=")
+                << w.speed_h_s << (csv ? "," : " p=") << w.peak_energy;
+      if (csv) {
+        std::cout << "," << w.travel_h << "," << w.mirrored << ",";
+        for (const RankedLabel& r : w.candidates) std::cout << r.label << ":" << r.distance << ";";
+      }
+      std::cout << "\n";
+    }
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace vidx;
   std::string db_path, model_path;
@@ -80,53 +141,11 @@ int main(int argc, char** argv) {
     segmenter.AddFrame(frame.bgr, frame.index);
     if (dump.empty() || dumped == nullptr) continue;
     extractor.Update(frame.bgr);
-    for (const TrackPoint& p : dumped->points) {
-      if (p.frame_index != frame.index) continue;
-      cv::Mat f = extractor.Extract(p.box, p.box.h);
-      if (f.empty()) break;
-      cv::Mat g, crop;
-      cv::resize(f, g, cv::Size(50, 62), 0, 0, cv::INTER_AREA);
-      g.convertTo(g, CV_8U, 255);
-      const BoxPx fb = FeatureBox(p.box, model->options.feature, p.box.h);
-      cv::Rect r(cv::Point(std::max(0, (int)fb.x), std::max(0, (int)fb.y)),
-                 cv::Point(std::min(frame.bgr.cols, (int)(fb.x + fb.w)), std::min(frame.bgr.rows, (int)(fb.y + fb.h))));
-      cv::cvtColor(frame.bgr(r), crop, cv::COLOR_BGR2GRAY);
-      cv::resize(crop, crop, cv::Size(50, 62));
-      cv::Mat pair;
-      cv::vconcat(crop, g, pair);
-      tiles.push_back(pair);
-    }
+    AddTiles(*dumped, frame, extractor, model->options.feature, &tiles);
   }
-  if (!tiles.empty()) {
-    const int cols = 20;
-    std::vector<cv::Mat> rows;
-    for (size_t i = 0; i < tiles.size(); i += cols) {
-      std::vector<cv::Mat> row(tiles.begin() + i, tiles.begin() + std::min(tiles.size(), i + cols));
-      while (row.size() < static_cast<size_t>(cols)) row.push_back(cv::Mat::zeros(tiles[0].size(), CV_8U));
-      cv::Mat r;
-      cv::hconcat(row, r);
-      rows.push_back(r);
-      if (rows.size() >= 6) break;
-    }
-    cv::Mat mosaic;
-    cv::vconcat(rows, mosaic);
-    cv::imwrite(dump, mosaic);
-  }
+  if (!tiles.empty()) WriteMosaic(tiles, dump);
   const auto segments = segmenter.Finish();
-  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s,peak_energy,travel_h,mirrored,candidates\n" : "");
-  for (const auto& [track, windows] : segmenter.windows()) {
-    for (const WindowResult& w : windows) {
-      std::cout << track << (csv ? "," : " ") << w.first_frame << (csv ? "," : "-") << w.last_frame << (csv ? "," : " ")
-                << w.label << (csv ? "," : " ") << w.nearest << (csv ? "," : " d=") << w.distance << (csv ? "," : " m=")
-                << w.margin << (csv ? "," : " s=") << w.score << (csv ? "," : " e=") << w.energy << (csv ? "," : " v=")
-                << w.speed_h_s << (csv ? "," : " p=") << w.peak_energy;
-      if (csv) {
-        std::cout << "," << w.travel_h << "," << w.mirrored << ",";
-        for (const RankedLabel& r : w.candidates) std::cout << r.label << ":" << r.distance << ";";
-      }
-      std::cout << "\n";
-    }
-  }
+  PrintWindows(segmenter, csv);
   std::cerr << segments.size() << " segments\n";
   return 0;
 }
