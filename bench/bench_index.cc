@@ -26,7 +26,6 @@
 // included), which a busy machine disturbs less.
 #include <sched.h>
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -45,6 +44,7 @@
 #include "indexer/indexer.h"
 #include "indexer/video_source.h"
 #include "recognizer/action_model.h"
+#include "testing/temp_dir.h"
 #include "tracker/tracker.h"
 #include "bench/child_process.h"
 
@@ -83,7 +83,8 @@ void DecodeAndTrack(const std::string& path) {
 vidx::ActionModelSetup g_model;
 
 void IndexIntoFreshDb(const std::string& path, bool recognize, int64_t* segments = nullptr) {
-  const std::string db_path = std::filesystem::temp_directory_path() / ("vidx_bench_" + std::to_string(getpid()) + ".db");
+  static const vidx::testing::TempDir dir("bench_index");
+  const std::string db_path = dir.File("index.db");
   std::filesystem::remove(db_path);
   auto db = vidx::IndexDb::Open(db_path);
   vidx::IndexOptions options;

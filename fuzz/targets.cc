@@ -1,6 +1,5 @@
 #include "fuzz/targets.h"
 
-#include <array>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -12,8 +11,11 @@
 #include <opencv2/videoio.hpp>
 
 #include "analytics/place_events.h"
+#include "core/crc32.h"
 #include "datasets/readers.h"
 #include "eval/mot_metrics.h"
+#include "eval/segment_csv.h"
+#include "eval/segment_metrics.h"
 #include "recognizer/action_model.h"
 #include "synth/bvh.h"
 #include "tracker/camera.h"
@@ -25,22 +27,6 @@ namespace {
 
 std::string Text(const uint8_t* data, size_t size) {
   return std::string(reinterpret_cast<const char*>(data), size);
-}
-
-// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), as the model header holds.
-uint32_t Crc32(const char* data, size_t size) {
-  static const std::array<uint32_t, 256> table = [] {
-    std::array<uint32_t, 256> t{};
-    for (uint32_t i = 0; i < 256; ++i) {
-      uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  uint32_t crc = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) crc = table[(crc ^ static_cast<uint8_t>(data[i])) & 0xFF] ^ (crc >> 8);
-  return crc ^ 0xFFFFFFFFu;
 }
 
 void PutLittleEndian(uint64_t value, int bytes, char* out) {
@@ -142,6 +128,16 @@ void FuzzMotText(const uint8_t* data, size_t size) {
   (void)ParseMotText(Text(data, size), "fuzz.txt");
 }
 
+void FuzzEvalSegmentCsv(const uint8_t* data, size_t size) {
+  auto segments = ParseSegmentCsv(Text(data, size), "fuzz.csv");
+  if (!segments.ok()) return;
+  // What parsed must be scorable: against itself and, across tracks, against nothing.
+  (void)EvaluateSegments(*segments, *segments);
+  SegmentEvalOptions any_track;
+  any_track.match_track_ids = false;
+  (void)EvaluateSegments(*segments, {}, any_track);
+}
+
 void FuzzSegmentCsv(const uint8_t* data, size_t size) {
   // Person 1 in every frame of the tiny video (MOT frames are 1-based).
   static const std::string tracks = [] {
@@ -169,6 +165,7 @@ FuzzTarget FuzzTargetByName(const std::string& name) {
       {"segment_csv", FuzzSegmentCsv}, {"annotated", FuzzAnnotated},   {"zones_geojson", FuzzZonesGeojson},
       {"cvat_xml", FuzzCvatXml},       {"kw18", FuzzKw18},             {"geojson", FuzzGeoJson},
       {"elan", FuzzElan},              {"config", FuzzConfig},
+      {"eval_segment_csv", FuzzEvalSegmentCsv},
   };
   auto it = kTargets.find(name);
   return it == kTargets.end() ? nullptr : it->second;
