@@ -41,6 +41,7 @@ bench: build
 	@$(BUILD)/bench/bench_index $(if $(VIDEO),$(VIDEO),$(PETS)/vtest.avi) --repeat 3 \
 	  $(if $(wildcard $(PETS)/calibration/View_001.xml),--camera $(PETS)/calibration/View_001.xml)
 	@$(BUILD)/bench/bench_search --segments 1000000
+	@$(BUILD)/bench/bench_merge --shards 100 --segments 1000000
 
 clean:
 	rm -rf $(BUILD)

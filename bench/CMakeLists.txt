@@ -6,3 +6,6 @@ target_compile_definitions(bench_index PRIVATE VIDX_SOURCE_DIR="${CMAKE_SOURCE_D
 
 add_executable(bench_search bench_search.cc)
 target_link_libraries(bench_search PRIVATE vidx_db)
+
+add_executable(bench_merge bench_merge.cc)
+target_link_libraries(bench_merge PRIVATE vidx_db vidx_testing_index)

@@ -39,6 +39,7 @@ constexpr RegisterFn kCommands[] = {
     RegisterReviewCommand,
     RegisterModelsCommand,
     RegisterCalibrateCommand,
+    RegisterMergeCommand,
 };
 
 std::atomic<bool> g_interrupted{false};

@@ -124,6 +124,7 @@ CommandFn RegisterRescoreCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterReviewCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterModelsCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterCalibrateCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterMergeCommand(CLI::App& app, CliContext& ctx);
 // Adds `eval actions` under `eval` (cmd_actions.cc); sets *run to its runner.
 CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run);
 

@@ -23,6 +23,7 @@ struct IndexCommandOptions {
   IndexOptions index;
   IndexSetupFiles setup;
   std::string model;
+  std::string shard;  // "K/N", empty: the whole list.
   bool json = false;
   bool quiet = false;
   bool no_progress = false;
@@ -33,7 +34,13 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
     ctx.err << "vidx: nothing to index: give video files, folders, globs or --manifest FILE\n";
     return kExitUsage;
   }
-  Status valid = o.index.Validate();
+  IndexOptions options = o.index;
+  if (!o.shard.empty()) {
+    auto shard = ParseShard(o.shard);
+    if (!shard.ok()) return ReportError(ctx, shard.status());
+    options.shard = *shard;
+  }
+  Status valid = options.Validate();
   if (!valid.ok()) return ReportError(ctx, valid);
   for (const auto& [path, what] : {std::pair{o.setup.camera_path, "camera file"}, std::pair{o.setup.scene_path, "scene file"}}) {
     if (path.empty()) continue;
@@ -60,7 +67,7 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   StatusOr<IndexReport> report = Status::Internal("not run");
   {
     InterruptScope interrupt;
-    report = RunIndex(db->get(), o.paths, o.manifests, o.index, &progress, interrupt.flag(), setup);
+    report = RunIndex(db->get(), o.paths, o.manifests, options, &progress, interrupt.flag(), setup);
   }
   progress.Clear();
   if (!report.ok()) return ReportError(ctx, report.status());
@@ -130,6 +137,7 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
       "Examples:\n  vidx index footage/              # a folder, recursively\n"
       "  vidx index 'cam*/2026-*.mp4' --jobs 2\n  vidx index --manifest archive.txt --db archive.db\n"
       "  vidx index footage/ --model mine.vidxmodel --actions.window_s 2\n"
+      "  vidx index footage/ --shard 3/8 --db shard-3.db   # one of 8 parts, then `vidx merge`\n"
       "Actions are recognised along every pedestrian track with a sliding window (thesis ch. 4);\n"
       "find them with `vidx search LABEL`, re-run them with another model with `vidx rescore`.");
   sub->add_option("paths", o->paths, "video files, folders (recursive) or glob patterns");
@@ -144,6 +152,10 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("--scene", o->setup.scene_path, "scene knowledge JSON: entry zones and ignore masks (§3.4)")
       ->check(ReadableFile());
   sub->add_option("-j,--jobs", o->index.jobs, "videos decoded and tracked at once")->capture_default_str();
+  sub->add_option("--shard", o->shard,
+                  "index only part K of N of the expanded inputs (K from 0; the same K/N always gives the same "
+                  "videos, balanced by file size), into its own --db; fold the parts with `vidx merge`")
+      ->type_name("K/N");
   sub->add_flag("--reindex", o->index.reindex, "index again videos that are already indexed and unchanged");
   sub->add_flag("--json", o->json, "print the report as JSON");
   sub->add_flag("-q,--quiet", o->quiet, "no line per video, only the summary");

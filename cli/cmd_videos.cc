@@ -37,7 +37,10 @@ int RunVideosCommand(const VideosCommandOptions& o, CliContext& ctx) {
                    {"frames", v.info.frame_count}, {"fps", v.info.fps}, {"width", v.info.width},
                    {"height", v.info.height}, {"duration_ms", v.info.duration_ms},
                    {"size_bytes", v.info.size_bytes}, {"fingerprint", v.info.fingerprint},
-                   {"tracks", v.num_tracks}, {"indexed_at", v.indexed_at}, {"run_id", v.run_id}});
+                   {"tracks", v.num_tracks}, {"indexed_at", v.indexed_at}, {"run_id", v.run_id},
+                   {"shard", v.shard.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.shard)},
+                   {"shard_db", v.source_db.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.source_db)},
+                   {"shard_run_id", v.source_run_id > 0 ? nlohmann::json(v.source_run_id) : nlohmann::json(nullptr)}});
     }
     ctx.out << j.dump(2) << std::endl;
     return kExitOk;

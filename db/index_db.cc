@@ -312,16 +312,24 @@ StatusOr<std::set<int64_t>> IndexDb::VideosWithEstimatedCamera() {
 }
 
 StatusOr<std::vector<VideoRecord>> IndexDb::ListVideos() {
-  VIDX_ASSIGN_OR_RETURN(Statement * s,
-                        db_->Cached(std::string("SELECT ") + kVideoColumns +
-                                    ", (SELECT count(*) FROM tracks t WHERE t.video_id = v.id) "
-                                    "FROM videos v ORDER BY v.path"));
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * s,
+      db_->Cached(std::string("SELECT ") + kVideoColumns +
+                  ", (SELECT count(*) FROM tracks t WHERE t.video_id = v.id), "
+                  "CASE WHEN json_valid(r.options_json) AND json_extract(r.options_json, '$.shard.count') > 1 "
+                  "THEN json_extract(r.options_json, '$.shard.index') || '/' || "
+                  "json_extract(r.options_json, '$.shard.count') ELSE '' END, "
+                  "coalesce(r.source_db, ''), coalesce(r.source_run_id, 0) "
+                  "FROM videos v LEFT JOIN runs r ON r.id = v.run_id ORDER BY v.path"));
   std::vector<VideoRecord> videos;
   while (true) {
     VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
     if (!row) break;
     VideoRecord v = ReadVideoRow(*s);
     v.num_tracks = s->ColumnInt(15);
+    v.shard = s->ColumnText(16);
+    v.source_db = s->ColumnText(17);
+    v.source_run_id = s->ColumnInt(18);
     videos.push_back(std::move(v));
   }
   s->Reset();

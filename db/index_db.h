@@ -40,6 +40,12 @@ struct VideoRecord {
   int64_t run_id = 0;
   std::optional<int64_t> camera_id;
   int64_t num_tracks = 0;  // Filled by ListVideos.
+  // Filled by ListVideos from the video's run: the part "K/N" it was indexed
+  // in (`vidx index --shard`, empty otherwise), and for a video folded in by
+  // `vidx merge` the shard index it came from and the run's id there.
+  std::string shard;
+  std::string source_db;
+  int64_t source_run_id = 0;
 };
 
 // Everything produced for one video, written atomically by StoreVideo.

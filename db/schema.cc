@@ -190,12 +190,26 @@ CREATE TRIGGER segments_stats_update AFTER UPDATE OF label, video_id, start_ms, 
 END;
 )sql";
 
+// Version 3: provenance of runs folded in from other indexes by `vidx merge`
+// (db/merge.h). A merged run keeps a key that names it in every index it
+// reaches (the host, process, start time and id where it ran), the file it
+// was merged from and its id there; the videos, tracks and segments it made
+// point to it as before. Local runs leave these NULL.
+constexpr const char* kSchemaV3 = R"sql(
+ALTER TABLE runs ADD COLUMN origin TEXT;
+ALTER TABLE runs ADD COLUMN source_db TEXT;
+ALTER TABLE runs ADD COLUMN source_run_id INTEGER;
+ALTER TABLE runs ADD COLUMN merged_at TEXT;
+CREATE UNIQUE INDEX runs_by_origin ON runs(origin);
+)sql";
+
 }  // namespace
 
 const std::vector<Migration>& IndexMigrations() {
   static const std::vector<Migration> migrations = {
       {1, kSchemaV1},
       {2, kSchemaV2},
+      {3, kSchemaV3},
   };
   return migrations;
 }

@@ -187,6 +187,13 @@ StatusOr<std::unique_ptr<Transaction>> Transaction::Begin(Database* db) {
   return std::unique_ptr<Transaction>(new Transaction(db));
 }
 
+StatusOr<std::unique_ptr<Transaction>> Transaction::BeginWritingMain(Database* db, const std::string& first_write) {
+  VIDX_RETURN_IF_ERROR(db->Exec("BEGIN DEFERRED"));
+  std::unique_ptr<Transaction> txn(new Transaction(db));
+  VIDX_RETURN_IF_ERROR(db->Exec(first_write));
+  return txn;
+}
+
 Transaction::~Transaction() {
   if (!done_) db_->Exec("ROLLBACK");
 }

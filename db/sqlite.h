@@ -49,6 +49,7 @@ class Statement {
   // Resets the statement and clears its bindings so it can be reused.
   void Reset();
 
+  int ColumnCount() const { return sqlite3_column_count(stmt_); }
   int64_t ColumnInt(int col) const { return sqlite3_column_int64(stmt_, col); }
   double ColumnDouble(int col) const { return sqlite3_column_double(stmt_, col); }
   bool ColumnIsNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
@@ -105,6 +106,10 @@ class Database {
 class Transaction {
  public:
   static StatusOr<std::unique_ptr<Transaction>> Begin(Database* db);
+  // BEGIN DEFERRED, then `first_write` (a statement that writes the main
+  // database, taking its write lock at once). Unlike BEGIN IMMEDIATE this
+  // takes no write lock on ATTACHed databases, which are only read.
+  static StatusOr<std::unique_ptr<Transaction>> BeginWritingMain(Database* db, const std::string& first_write);
   ~Transaction();
   Status Commit();
 

@@ -305,6 +305,7 @@ StatusOr<CameraEstimate> EstimateVideoCamera(const std::string& path, const Inde
 
 Status IndexOptions::Validate() const {
   if (jobs < 1 || jobs > 64) return Status::InvalidArgument("jobs must be in 1..64, got " + std::to_string(jobs));
+  VIDX_RETURN_IF_ERROR(shard.Validate());
   const Status c = calibration.Validate();
   if (!c.ok()) return c;
   const Status a = actions.Validate();
@@ -343,7 +344,8 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
   VIDX_RETURN_IF_ERROR(options.Validate());
   VIDX_ASSIGN_OR_RETURN(const LoadedSetup setup, LoadSetup(db, setup_files));
   const auto start = Clock::now();
-  VIDX_ASSIGN_OR_RETURN(std::vector<InputFile> files, ExpandInputs(inputs, manifests));
+  VIDX_ASSIGN_OR_RETURN(std::vector<InputFile> all_files, ExpandInputs(inputs, manifests));
+  const std::vector<InputFile> files = SelectShard(all_files, options.shard);
   VIDX_RETURN_IF_ERROR(MarkAbandonedRuns(db).status());
   nlohmann::json run_options = OptionsToJson(options);
   run_options["camera_file"] = setup_files.camera_path;

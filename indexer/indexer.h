@@ -12,6 +12,7 @@
 
 #include "core/status.h"
 #include "db/index_db.h"
+#include "indexer/inputs.h"
 #include "indexer/recognition.h"
 #include "recognizer/track_segmenter.h"
 #include "tracker/self_calibration.h"
@@ -48,6 +49,7 @@ struct IndexOptions {
   int jobs = 1;            // Videos decoded and tracked at once (one writer regardless).
   bool reindex = false;    // Re-index videos that are indexed and unchanged.
   bool retry_failed = true;  // Try again videos whose last attempt failed, even if unchanged.
+  ShardSpec shard;           // Index only this part of the expanded inputs (indexer/inputs.h).
 
   template <typename V>
   void VisitFields(V& v) {
@@ -57,6 +59,7 @@ struct IndexOptions {
     v.Field("jobs", jobs, "videos decoded and tracked at once, 1..64");
     v.Field("reindex", reindex, "re-index videos that are indexed and unchanged");
     v.Field("retry_failed", retry_failed, "retry unchanged videos whose last attempt failed");
+    v.Group("shard", shard);
   }
   Status Validate() const;
 };

@@ -5,12 +5,15 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 
+#include "core/check.h"
 #include "core/files.h"
+#include "core/options.h"
 #include "indexer/video_source.h"
 
 namespace vidx {
@@ -105,6 +108,92 @@ StatusOr<std::vector<InputFile>> ExpandInputs(const std::vector<std::string>& ar
     if (!f.error.empty() || seen.insert(f.path).second) unique.push_back(std::move(f));
   }
   return unique;
+}
+
+namespace {
+
+uint64_t HashPath(const std::string& text) {
+  uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+bool ParseInt(const std::string& text, int* value) {
+  if (text.empty()) return false;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return ec == std::errc() && end == text.data() + text.size();
+}
+
+}  // namespace
+
+Status ShardSpec::Validate() const {
+  VIDX_RETURN_IF_ERROR(CheckRange("shard.count", count, 1, kMaxShards));
+  return CheckRange("shard.index", index, 0, count - 1);
+}
+
+StatusOr<ShardSpec> ParseShard(const std::string& text) {
+  const size_t slash = text.find('/');
+  ShardSpec shard;
+  if (slash == std::string::npos || !ParseInt(text.substr(0, slash), &shard.index) ||
+      !ParseInt(text.substr(slash + 1), &shard.count)) {
+    return Status::InvalidArgument("--shard must be K/N (part K of N, 0 <= K < N), got '" + text + "'");
+  }
+  if (shard.count < 1 || shard.count > kMaxShards || shard.index < 0 || shard.index >= shard.count) {
+    return Status::InvalidArgument("--shard K/N needs 0 <= K < N <= " + std::to_string(kMaxShards) + ", got '" +
+                                   text + "'");
+  }
+  return shard;
+}
+
+std::vector<int> AssignShards(const std::vector<InputFile>& files, const std::vector<std::optional<int64_t>>& sizes,
+                              int count) {
+  VIDX_CHECK(sizes.size() == files.size()) << "one size per file";
+  VIDX_CHECK(count >= 1) << "at least one shard";
+  std::vector<int> part(files.size(), 0);
+  std::vector<uint64_t> hash(files.size());
+  std::vector<size_t> sized;
+  for (size_t i = 0; i < files.size(); ++i) {
+    hash[i] = HashPath(files[i].path.empty() ? files[i].given : files[i].path);
+    if (sizes[i]) {
+      sized.push_back(i);
+    } else {
+      part[i] = static_cast<int>(hash[i] % static_cast<uint64_t>(count));
+    }
+  }
+  // Largest first to the least loaded part (LPT): within 4/3 of the best
+  // balance, and deterministic given the list and the sizes.
+  std::sort(sized.begin(), sized.end(), [&](size_t a, size_t b) {
+    if (*sizes[a] != *sizes[b]) return *sizes[a] > *sizes[b];
+    if (hash[a] != hash[b]) return hash[a] < hash[b];
+    return files[a].path < files[b].path;
+  });
+  std::vector<int64_t> load(count, 0);
+  for (size_t i : sized) {
+    const int least = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
+    part[i] = least;
+    load[least] += std::max<int64_t>(*sizes[i], 1);
+  }
+  return part;
+}
+
+std::vector<InputFile> SelectShard(const std::vector<InputFile>& files, const ShardSpec& shard) {
+  if (!shard.active()) return files;
+  std::vector<std::optional<int64_t>> sizes(files.size());
+  for (size_t i = 0; i < files.size(); ++i) {
+    struct stat st {};
+    if (files[i].error.empty() && stat(files[i].path.c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+      sizes[i] = static_cast<int64_t>(st.st_size);
+    }
+  }
+  const std::vector<int> part = AssignShards(files, sizes, shard.count);
+  std::vector<InputFile> mine;
+  for (size_t i = 0; i < files.size(); ++i) {
+    if (part[i] == shard.index) mine.push_back(files[i]);
+  }
+  return mine;
 }
 
 StatusOr<FileStat> StatFile(const std::string& path) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,42 @@ struct InputFile {
 // removed, first occurrence wins. An unreadable manifest is an error.
 StatusOr<std::vector<InputFile>> ExpandInputs(const std::vector<std::string>& args,
                                               const std::vector<std::string>& manifests);
+
+// One of `count` parts of the expanded input list (`vidx index --shard K/N`),
+// so that N machines or processes index one archive into N shard indexes
+// that `vidx merge` folds into one.
+struct ShardSpec {
+  int index = 0;  // K: which part, 0-based (0..count-1), as Kubernetes' JOB_COMPLETION_INDEX.
+  int count = 1;  // N: how many parts; 1 = the whole list.
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("index", index, "which part of the expanded input list this run indexes, 0-based (--shard K/N)");
+    v.Field("count", count, "into how many parts the input list is cut (--shard K/N)");
+  }
+  Status Validate() const;
+  bool active() const { return count > 1; }
+};
+
+// Parses "K/N" (0 <= K < N <= kMaxShards).
+StatusOr<ShardSpec> ParseShard(const std::string& text);
+inline constexpr int kMaxShards = 100000;
+
+// The part (0..count-1) of each entry of `files`, a pure function of the
+// list and the sizes so that every shard, and a retry of one, computes the
+// same partition. Entries whose size is known (`sizes[i]`) are balanced by
+// bytes: largest first, each to the part with the fewest bytes so far (ties:
+// the lower part), equal sizes ordered by a hash of the path. Entries of
+// unknown size (an input error, a file that cannot be read) go by a 64-bit
+// FNV-1a hash of the path (of what the user typed for an input error) modulo
+// count, so exactly one part reports each of them.
+std::vector<int> AssignShards(const std::vector<InputFile>& files, const std::vector<std::optional<int64_t>>& sizes,
+                              int count);
+
+// The entries of `files` in part `shard.index`, in their original order.
+// Sizes are read with stat(); every shard must see the same files at the
+// same paths with the same sizes (a file still being copied can move).
+std::vector<InputFile> SelectShard(const std::vector<InputFile>& files, const ShardSpec& shard);
 
 // Content fingerprint of a file: 64-bit FNV-1a over its size and three
 // 256 KiB samples (start, middle, end), as 16 hex digits. Cheap enough to run

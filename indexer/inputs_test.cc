@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -110,6 +112,90 @@ TEST(IndexOptionsTest, JsonRoundTripAndValidation) {
   EXPECT_NE(s.message().find("tracker.min_track_s"), std::string::npos);
   options.jobs = 0;
   EXPECT_FALSE(options.Validate().ok());
+}
+
+TEST(ShardTest, ParseShardTakesKOfNFromZero) {
+  auto s = ParseShard("3/8");
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->index, 3);
+  EXPECT_EQ(s->count, 8);
+  for (const char* bad : {"8/8", "-1/4", "1/0", "a/b", "2", "1/2/3", "1/ 2", ""}) {
+    EXPECT_FALSE(ParseShard(bad).ok()) << bad;
+  }
+}
+
+std::vector<InputFile> Files(int n) {
+  std::vector<InputFile> files;
+  for (int i = 0; i < n; ++i) files.push_back({"/archive/cam" + std::to_string(i % 7) + "/" + std::to_string(i) + ".mp4", "", ""});
+  return files;
+}
+
+TEST(ShardTest, EveryFileIsInExactlyOnePartWhateverTheListOrder) {
+  std::vector<InputFile> files = Files(60);
+  std::vector<std::optional<int64_t>> sizes;
+  for (int i = 0; i < 60; ++i) sizes.push_back(i % 5 == 0 ? std::nullopt : std::optional<int64_t>(1000 + (i * 7919) % 5000));
+  const std::vector<int> part = AssignShards(files, sizes, 4);
+  std::map<std::string, int> by_path;
+  for (size_t i = 0; i < files.size(); ++i) {
+    ASSERT_GE(part[i], 0);
+    ASSERT_LT(part[i], 4);
+    by_path[files[i].path] = part[i];
+  }
+  // The same list in another order: every file keeps its part.
+  std::vector<size_t> order(files.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = (i * 37) % order.size();
+  std::vector<InputFile> shuffled;
+  std::vector<std::optional<int64_t>> shuffled_sizes;
+  for (size_t i : order) {
+    shuffled.push_back(files[i]);
+    shuffled_sizes.push_back(sizes[i]);
+  }
+  const std::vector<int> again = AssignShards(shuffled, shuffled_sizes, 4);
+  for (size_t i = 0; i < shuffled.size(); ++i) EXPECT_EQ(again[i], by_path[shuffled[i].path]) << shuffled[i].path;
+}
+
+TEST(ShardTest, KnownSizesAreBalancedByBytes) {
+  std::vector<InputFile> files = Files(41);
+  std::vector<std::optional<int64_t>> sizes;
+  int64_t total = 0, largest = 0;
+  for (int i = 0; i < 41; ++i) {
+    const int64_t size = i == 0 ? 50000 : 100 + (i * 104729) % 9000;  // One long video and many short ones.
+    sizes.push_back(size);
+    total += size;
+    largest = std::max(largest, size);
+  }
+  const std::vector<int> part = AssignShards(files, sizes, 4);
+  std::vector<int64_t> load(4, 0);
+  for (size_t i = 0; i < files.size(); ++i) load[part[i]] += *sizes[i];
+  const int64_t heaviest = *std::max_element(load.begin(), load.end());
+  const int64_t lightest = *std::min_element(load.begin(), load.end());
+  // Largest first to the lightest part: every part within one short file of the even share.
+  ASSERT_LT(largest, total / 4);
+  EXPECT_LE(heaviest, total / 4 + 9100);
+  EXPECT_GE(lightest, total / 4 - 9100);
+  // Without sizes the parts come from the path's hash: all four are used.
+  const std::vector<int> hashed = AssignShards(files, std::vector<std::optional<int64_t>>(41), 4);
+  EXPECT_EQ(std::set<int>(hashed.begin(), hashed.end()).size(), 4u);
+}
+
+TEST_F(InputsTest, SelectShardSplitsTheExpandedList) {
+  auto files = ExpandInputs({root_.string()}, {});
+  ASSERT_TRUE(files.ok());
+  ASSERT_EQ(files->size(), 4u);
+  std::multiset<std::string> seen;
+  for (int k = 0; k < 3; ++k) {
+    for (const InputFile& f : SelectShard(*files, ShardSpec{k, 3})) seen.insert(f.path);
+  }
+  std::multiset<std::string> all;
+  for (const InputFile& f : *files) all.insert(f.path);
+  EXPECT_EQ(seen, all);
+  EXPECT_EQ(SelectShard(*files, ShardSpec{}).size(), 4u);
+  IndexOptions options;
+  options.shard = {3, 3};
+  EXPECT_FALSE(options.Validate().ok());
+  options.shard = {2, 3};
+  EXPECT_TRUE(options.Validate().ok());
+  EXPECT_EQ(OptionsToJson(options)["shard"]["count"], 3);
 }
 
 }  // namespace

@@ -12,6 +12,9 @@ PACKAGES=(
   nlohmann-json3-dev     # JSON
   libgtest-dev libgmock-dev  # GoogleTest
   python3                # the evaluation scripts (scripts/eval-*.sh) format their tables with it
+  python3-yaml           # the test of the Kubernetes manifest (samples/cluster/vidx-job.yaml)
+  parallel               # GNU parallel: samples/cluster/parallel.sh and its test
+  slurmctld slurmd slurm-client munge  # a single-node Slurm for the test of samples/cluster/vidx-array.sbatch
 )
 
 missing=()

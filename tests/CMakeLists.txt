@@ -36,3 +36,19 @@ vidx_add_test(rescore_cli_test SOURCES rescore_cli_test.cc
 # Hostile input: output safety, limits, refusals, signals, read-only indexes.
 vidx_add_test(hostile_input_test SOURCES hostile_input_test.cc
   LIBS vidx_cli_runner vidx_test_support vidx_db nlohmann_json::nlohmann_json)
+
+# The cluster recipes of samples/cluster run here: GNU parallel (4 local
+# shards) and a single-node Slurm (skips with the reason where it cannot start).
+vidx_add_test(cluster_test SOURCES cluster_test.cc
+  LIBS vidx_cli_runner vidx_test_support vidx_testing_index nlohmann_json::nlohmann_json)
+
+# The Kubernetes Indexed Job manifest's structure (it is not run on a cluster here).
+if(VIDX_BUILD_TESTS)
+  add_test(NAME k8s_job_manifest
+    COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/cluster/check_job_manifest.py
+      ${CMAKE_SOURCE_DIR}/samples/cluster/vidx-job.yaml ${CMAKE_SOURCE_DIR}/samples/cluster/Containerfile)
+endif()
+
+# A merge killed with SIGKILL, then run again: the index is intact, nothing lost or doubled.
+vidx_add_test(merge_kill_test SOURCES merge_kill_test.cc
+  LIBS vidx_cli_runner vidx_db vidx_testing_index)
