@@ -126,7 +126,8 @@ Status MapModels(Database* db, ShardMergeReport* report) {
 }
 
 // Cameras by fingerprint; runs by their key (a run merged again gets the
-// shard's latest status and summary, nothing else changes).
+// shard's latest status and summary, nothing else changes). Only the runs
+// that made rows are provenance: a re-run that skipped every video is not.
 Status MapCamerasAndRuns(Database* db, const std::string& shard_path, ShardMergeReport* report) {
   VIDX_RETURN_IF_ERROR(db->Exec(
       "INSERT INTO main.cameras (name, source_path, width, height, calibration_json, fingerprint, created_at) "
@@ -142,7 +143,8 @@ Status MapCamerasAndRuns(Database* db, const std::string& shard_path, ShardMerge
                   "SELECT r.command, r.software_version, r.options_json, mm.new_id, r.started_at, r.finished_at, "
                   "r.status, r.pid, r.host, r.summary_json, " + RunKey("r") + ", coalesce(r.source_db, ?1), "
                   "coalesce(r.source_run_id, r.id), ?2 FROM shard.runs r "
-                  "LEFT JOIN temp.merge_models mm ON mm.old_id = r.model_id WHERE true "
+                  "LEFT JOIN temp.merge_models mm ON mm.old_id = r.model_id WHERE r.id IN (SELECT run_id FROM "
+                  "shard.videos UNION SELECT run_id FROM shard.tracks UNION SELECT run_id FROM shard.segments) "
                   "ON CONFLICT (origin) DO UPDATE SET finished_at = excluded.finished_at, status = excluded.status, "
                   "summary_json = excluded.summary_json WHERE finished_at IS NOT excluded.finished_at OR "
                   "status IS NOT excluded.status OR summary_json IS NOT excluded.summary_json"));

@@ -7,9 +7,10 @@
 // (row ids are offset past OUT's; videos keep OUT's id when OUT has the
 // path). A crash or a cancellation leaves OUT as it was before that shard.
 //
-// - Runs keep their provenance: the file they were merged from, their id
-//   there and a key unique across indexes (schema version 3), so that
-//   `vidx videos --json` says which shard and run each video came from.
+// - Runs that made videos, tracks or segments keep their provenance: the
+//   file they were merged from, their id there and a key unique across
+//   indexes (schema version 3), so that `vidx videos --json` says which
+//   shard and run each video came from.
 // - Models are deduplicated by content (their bytes); cameras by their
 //   fingerprint; samples by what they are (label, source, times, creation).
 // - Idempotent: a video whose run and indexing time OUT already holds is

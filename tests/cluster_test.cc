@@ -23,9 +23,11 @@ using testing::RunVidx;
 using testing::TempDir;
 using testing::VideoContent;
 
-// The walkers' size for the 2-D shape model (no camera): 44-50 px of 240.
+// The walkers' size for the 2-D shape model (no camera): 44-50 px of 240;
+// tracked in the videos' own size (small and quick).
 const std::vector<std::string> kSizeArgs = {"--tracker.pedestrian.person_height_frame_h", "0.19583",
-                                            "--tracker.pedestrian.person_width_ratio", "0.404"};
+                                            "--tracker.pedestrian.person_width_ratio", "0.404",
+                                            "--tracker.working_height", "0"};
 
 // `count` short videos of two walkers each, of different lengths and paths.
 std::vector<std::string> MakeVideos(const TempDir& dir, int count) {

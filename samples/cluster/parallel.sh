@@ -65,6 +65,7 @@ mkdir -p "$work"
 # One quoted word per argument, for the command line parallel runs (through a
 # shell, possibly remote).
 quote() { printf '%q ' "$@"; }
+q() { printf '%q' "$1"; }
 args="$(quote "${inputs[@]}") --no-progress -q $(quote "${extra[@]+"${extra[@]}"}")"
 
 SECONDS=0
@@ -72,13 +73,13 @@ status=0
 if [ -z "$sshlogin" ]; then
   seq 0 $((shards - 1)) | parallel --will-cite --line-buffer -j "${jobs:-$shards}" --retries "$retries" \
     --joblog "$work/joblog.txt" \
-    "$(quote "$VIDX") index $args --shard {}/$shards --db $(quote "$work")/shard-{}.db" || status=$?
+    "$(q "$VIDX") index $args --shard {}/$shards --db $(q "$work")/shard-{}.db" || status=$?
 else
   # The shard index is written on the remote machine's local disk and brought
   # back (--return) into $work when the shard ends; --cleanup removes it there.
   (cd "$work" && seq 0 $((shards - 1)) | parallel --will-cite --line-buffer -S "$sshlogin" ${jobs:+-j "$jobs"} \
     --retries "$retries" --joblog joblog.txt --workdir "$remote_work" --return shard-{}.db --cleanup \
-    "$(quote "$VIDX") index $args --shard {}/$shards --db shard-{}.db") || status=$?
+    "$(q "$VIDX") index $args --shard {}/$shards --db shard-{}.db") || status=$?
 fi
 echo "parallel.sh: $shards shards indexed in ${SECONDS} s (parallel exit status $status)" >&2
 
