@@ -345,9 +345,11 @@ StatusOr<ShardMergeReport> MergeShard(IndexDb* out, const std::string& shard_pat
   const std::string path = fs::absolute(shard_path, ec).lexically_normal().string();
   VIDX_RETURN_IF_ERROR(CheckShard(out, path));
   Database* db = out->database();
-  // Index pages of the segments' secondary indexes are touched at random:
-  // a larger page cache keeps them in memory (64 MiB, this connection only).
-  VIDX_RETURN_IF_ERROR(db->Exec("PRAGMA cache_size = -65536"));
+  // Index pages of the segments' secondary indexes are touched at random,
+  // by every shard: a larger page cache keeps them in memory, and a WAL
+  // checkpointed every 64 MiB rather than every 4 MiB writes a page that
+  // several shards change into the index once (this connection only).
+  VIDX_RETURN_IF_ERROR(db->Exec("PRAGMA cache_size = -65536; PRAGMA wal_autocheckpoint = 16384"));
   VIDX_ASSIGN_OR_RETURN(auto attached, AttachedShard::Attach(db, path, cancel));
   ShardMergeReport report;
   report.shard_path = path;
