@@ -32,7 +32,7 @@ measure() {
   t1=$(date +%s.%N)
   c1=$(awk '{print $14 + $15 + $16 + $17}' /proc/$me/stat)
   awk -v t0="$t0" -v t1="$t1" -v c0="$c0" -v c1="$c1" -v hz="$(getconf CLK_TCK)" \
-    'BEGIN { printf "%.1f %.1f", t1 - t0, (c1 - c0) / hz }'
+    'BEGIN { printf "%.1f %.1f\n", t1 - t0, (c1 - c0) / hz }'
 }
 
 echo "| run | processes | wall s | CPU s | merge s | load before → after |"
