@@ -52,6 +52,7 @@ bench: build
 	  --large $(BUILD)/variants/1440x1080.mp4 $(if $(LONG),--long $(LONG))
 	@$(BUILD)/bench/bench_search --segments 1000000
 	@$(BUILD)/bench/bench_places --hours 1000
+	@$(BUILD)/bench/bench_merge --shards 100 --segments 1000000
 
 clean:
 	rm -rf $(BUILD)

@@ -45,6 +45,7 @@ constexpr RegisterFn kCommands[] = {
     RegisterHeatmapCommand,
     RegisterRenderCommand,
     RegisterReportCommand,
+    RegisterMergeCommand,
 };
 
 std::atomic<bool> g_interrupted{false};

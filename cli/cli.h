@@ -133,6 +133,7 @@ CommandFn RegisterLinesCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterHeatmapCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterRenderCommand(CLI::App& app, CliContext& ctx);
 CommandFn RegisterReportCommand(CLI::App& app, CliContext& ctx);
+CommandFn RegisterMergeCommand(CLI::App& app, CliContext& ctx);
 // Adds `eval actions` under `eval` (cmd_eval_actions.cc); sets *run to its runner.
 CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run);
 

@@ -38,6 +38,9 @@ int RunVideosCommand(const VideosCommandOptions& o, CliContext& ctx) {
                    {"height", v.info.height}, {"duration_ms", v.info.duration_ms},
                    {"size_bytes", v.info.size_bytes}, {"fingerprint", v.info.fingerprint},
                    {"tracks", v.num_tracks}, {"indexed_at", v.indexed_at}, {"run_id", v.run_id},
+                   {"shard", v.shard.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.shard)},
+                   {"shard_db", v.source_db.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.source_db)},
+                   {"shard_run_id", v.source_run_id > 0 ? nlohmann::json(v.source_run_id) : nlohmann::json(nullptr)},
                    {"camera_id", v.camera_id ? nlohmann::json(*v.camera_id) : nlohmann::json(nullptr)}});
     }
     ctx.out << j.dump(2) << std::endl;
