@@ -465,6 +465,12 @@ CommandFn RegisterClassifyCommand(CLI::App& app, CliContext& ctx) {
 
 CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, std::function<int()>* run) {
   auto o = std::make_shared<EvalActionsOptions>();
+  // mocap-bandai's labels defined by motion: walk-left/right are walks in
+  // other directions, dash is a run (7 labels; bye/byebye left out).
+  // `--mocap.label_map ''` scores the takes' own labels.
+  o->dataset.mocap.labels =
+      "walk,walk-left,walk-right,run,dash,walk-back,wave-right-hand,wave-both-hands,raise-up-both-hands,bow";
+  o->dataset.mocap.label_map = "walk-left=walk,walk-right=walk,dash=run";
   CLI::App* sub = eval->add_subcommand("actions", "Recognition accuracy by leave-one-performer-out, or a parameter sweep");
   sub->footer("Examples:\n  vidx eval actions ../shared/data/weizmann-subset\n"
               "  vidx eval actions ../shared/data/weizmann-subset --sweep m --out sweeps/\n"

@@ -59,10 +59,12 @@ struct DefaultModelOptions {
   // Recognizer options the model is trained with; fps is set to clips.fps.
   RecognizerOptions recognizer = DefaultRecognizerOptions();
   // Recorded in the model as its recommended window rejection distance
-  // (ActionModel::reject_distance): at 2.25, 94% of 1.5-s windows of rendered
-  // real walk/run/dash (side view; 92% oblique) are kept and 3-5% of other
-  // actions' windows; vtest.avi windows: 44% walk, 6% run (models/README.md).
-  double reject_distance = 2.25;
+  // (ActionModel::reject_distance). With the travel gate (recognizer.
+  // travel_gate) ruling walk and run out for windows that barely travel,
+  // rejection no longer has to keep in-place actions out; vtest.avi's
+  // oblique, slow-capture walkers sit at window distances 2.0-2.4
+  // (models/README.md).
+  double reject_distance = 2.6;
 
   // 10-fps, 3-s clips of an 80-px figure (MocapDatasetOptions' camera),
   // frames made taller where an elevated camera sees travel in depth.
@@ -83,6 +85,7 @@ struct DefaultModelOptions {
   static RecognizerOptions DefaultRecognizerOptions() {
     RecognizerOptions o;
     o.classifier.mda_centroid = "aligned";
+    o.travel_gate = 0.5;
     return o;
   }
 

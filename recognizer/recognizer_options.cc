@@ -94,6 +94,7 @@ Status RecognizerOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(
       Prefixed(prefix, CheckRange("box_smoothing_frames", box_smoothing_frames, 0, 1000)));
   VIDX_RETURN_IF_ERROR(Prefixed(prefix, CheckRange("fps", fps, 0.0, 1000.0)));
+  VIDX_RETURN_IF_ERROR(Prefixed(prefix, CheckRange("travel_gate", travel_gate, 0.0, 1.0)));
   return Status::Ok();
 }
 

@@ -179,6 +179,13 @@ struct RecognizerOptions {
   // trail (4.1) and the frames per action cycle depend on it, so the indexer
   // samples faster footage down towards it (recognizer/track_segmenter.h).
   double fps = 0;
+  // Recommended to the sliding-window segmenter (SegmenterOptions::
+  // travel_gate; an addition to the thesis): a window travelling slower than
+  // this times a label's fast (90th percentile) training speed cannot have
+  // that label. Renderings seen end-on travel little in the image, so the
+  // slow (10th percentile) speed of a many-view model is near zero and rules
+  // nothing out; the fast one is the label's side-view pace. 0 = off.
+  double travel_gate = 0;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -192,6 +199,7 @@ struct RecognizerOptions {
     v.Field("refine_mid_lines", refine_mid_lines, "refine given boxes' mid lines by frame-to-frame correlation of the top third of the person (§4.3.2)");
     v.Field("box_smoothing_frames", box_smoothing_frames, "half-width of a moving average of the boxes' mid and base lines, frames, 0 = off");
     v.Field("fps", fps, "frame rate of the training clips, Hz, 0 = unknown; faster footage is sampled down to it when indexing");
+    v.Field("travel_gate", travel_gate, "recommended to the indexer: a window travelling slower than this times a label's fast (90th percentile) training speed cannot have it, [0, 1]; 0 = off");
   }
   // Values per stacked feature image: width_px * height_px * channels.
   int FeatureDimension() const {

@@ -23,6 +23,8 @@ Status SegmenterOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(CheckRange("max_fps_ratio", max_fps_ratio, 1.0, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("speed_gate", speed_gate, 0.0, 10.0));
   VIDX_RETURN_IF_ERROR(CheckRange("fast_speed_gate", fast_speed_gate, 0.0, 100.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("travel_gate", travel_gate, -1.0, 1.0));
+  VIDX_RETURN_IF_ERROR(CheckRange("person_height_m", person_height_m, 0.1, 10.0));
   VIDX_RETURN_IF_ERROR(CheckRange("fast_speed_floor_h_s", fast_speed_floor_h_s, 0.0, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("change_speed_h_s", change_speed_h_s, 0.0, 100.0));
   VIDX_RETURN_IF_ERROR(CheckRange("change_window_s", change_window_s, 0.04, 60.0));

@@ -47,6 +47,14 @@ struct SegmenterOptions {
   // heights per s) stays a walk rather than a walk-back, high enough that a
   // stroll is not a run (sweeps: docs/experiments/).
   double speed_gate = 0.4;
+  // A window travelling slower than travel_gate times a label's fast (90th
+  // percentile) training speed cannot be it; < 0 = the model's recommendation
+  // (RecognizerOptions::travel_gate), 0 = off. The travel speed is the larger
+  // of the box speed and, when the track has ground positions, the ground
+  // speed in person heights of person_height_m: the image understates travel
+  // in depth.
+  double travel_gate = -1;
+  double person_height_m = 1.7;    // Height of a person, m: ground speeds in person heights per s.
   double fast_speed_gate = 2.0;    // A window faster than this times a label's fast training speed ...
   double fast_speed_floor_h_s = 0.2;  // ... and faster than this (person heights per s) cannot be it.
   // Kinematic change points: where the box velocity over the next change_window_s
@@ -95,6 +103,8 @@ struct SegmenterOptions {
     v.Field("height_window_s", height_window_s, "the feature box height is the median box height over this centred window, s");
     v.Field("max_fps_ratio", max_fps_ratio, "footage faster than this times the model's training fps is sampled down to it");
     v.Field("speed_gate", speed_gate, "a window moving slower than this times a label's slow (10th percentile) training speed cannot have that label; 0 = off");
+    v.Field("travel_gate", travel_gate, "a window travelling (box or ground speed) slower than this times a label's fast (90th percentile) training speed cannot have that label, [0, 1]; < 0 = the model's recommendation, 0 = off");
+    v.Field("person_height_m", person_height_m, "a person's height, m: ground speeds of calibrated tracks in person heights per s");
     v.Field("fast_speed_gate", fast_speed_gate, "a window moving faster than this times a label's fast (90th percentile) training speed, and faster than fast_speed_floor_h_s, cannot have that label (a walker is not bowing); 0 = off");
     v.Field("fast_speed_floor_h_s", fast_speed_floor_h_s, "speed in person heights per s below which the fast speed gate never rules a label out");
     v.Field("change_speed_h_s", change_speed_h_s, "a change of box velocity (person heights per s) between the change_window_s before and after a point above which the point is a kinematic change point; windows are cut at change points; 0 = off");

@@ -80,16 +80,39 @@ double BoxSpeedHS(const std::vector<TrackPoint>& points, const FeatureRing& ring
   return dt_s > 0 ? travel_px / height / dt_s : 0.0;
 }
 
+// The ground speed between ring entries i and j in person heights
+// (`person_height_m`) per s; 0 without ground positions or time.
+double GroundSpeedHS(const std::vector<TrackPoint>& points, const FeatureRing& ring, int i, int j,
+                     double person_height_m) {
+  const TrackPoint& a = points[ring[i].point];
+  const TrackPoint& b = points[ring[j].point];
+  const double dt_s = (b.timestamp_ms - a.timestamp_ms) / 1000.0;
+  if (!a.world_x_m || !a.world_y_m || !b.world_x_m || !b.world_y_m || !(dt_s > 0)) return 0.0;
+  const double travel_m = std::hypot(*b.world_x_m - *a.world_x_m, *b.world_y_m - *a.world_y_m);
+  return std::isfinite(travel_m) ? travel_m / person_height_m / dt_s : 0.0;
+}
+
+// The travel gate: the window travels slower than travel_gate times the
+// label's fast (90th percentile) training speed.
+bool TravelGated(const WindowClassifier& classifier, double travel_gate, const WindowResult& w,
+                 const RankedLabel& r) {
+  const double fast = classifier.FastSpeed(r.label);
+  return travel_gate > 0 && fast > 0 && w.travel_h_s < travel_gate * fast;
+}
+
 // Kinematic gates: a label whose training samples all moved much faster than
 // the window (e.g. run for a stroll) is not a candidate, nor one whose
 // samples all moved much slower (e.g. bow for a walker):
-//   out if  v < speed_gate * v_10(label)  or  v > max(floor, fast_speed_gate * v_90(label)).
-void ApplySpeedGates(const WindowClassifier& classifier, const SegmenterOptions& options, double speed_h_s,
-                     std::vector<RankedLabel>* ranked) {
+//   out if  v < speed_gate * v_10(label)  or  v > max(floor, fast_speed_gate * v_90(label)),
+// and, with a travel gate g, if the window's travel speed t < g * v_90(label).
+void ApplySpeedGates(const WindowClassifier& classifier, const SegmenterOptions& options, double travel_gate,
+                     const WindowResult& w, std::vector<RankedLabel>* ranked) {
+  const double speed_h_s = w.speed_h_s;
   auto gated = [&](const RankedLabel& r) {
     const double slow = classifier.SlowSpeed(r.label);
     const double fast = classifier.FastSpeed(r.label);
     if (options.speed_gate > 0 && slow > 0 && speed_h_s < options.speed_gate * slow) return true;
+    if (TravelGated(classifier, travel_gate, w, r)) return true;
     return options.fast_speed_gate > 0 && fast >= 0 &&
            speed_h_s > std::max(options.fast_speed_floor_h_s, options.fast_speed_gate * fast);
   };
@@ -128,6 +151,7 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
   reject_distance_ = options_.reject_distance > 0 ? options_.reject_distance
                      : recommended > 0            ? recommended
                                                   : kDefaultRejectDistance;
+  travel_gate_ = options_.travel_gate >= 0 ? options_.travel_gate : classifier_.model().options.travel_gate;
   window_frames_ = std::max(2, static_cast<int>(std::lround(options_.window_s * sampled_fps_)));
   stride_frames_ = std::max(1, static_cast<int>(std::lround(options_.stride_s * sampled_fps_)));
   const int height_half = static_cast<int>(std::lround(0.5 * options_.height_window_s * video_fps));
@@ -243,6 +267,7 @@ WindowResult TrackSegmenter::MeasureWindow(const TrackState& t, int first, int s
   w.last_frame = points[w.last_point].frame_index;
   w.energy = energy;
   w.speed_h_s = BoxSpeedHS(points, t.ring, from, to, height);
+  w.travel_h_s = std::max(w.speed_h_s, GroundSpeedHS(points, t.ring, from, to, options_.person_height_m));
   // Standing is judged on the window's centre (the frames the window owns
   // in SegmentsFromWindows), not on its whole length: a 2-s halt between
   // walks has few windows that are still from end to end.
@@ -270,7 +295,15 @@ WindowResult TrackSegmenter::MeasureWindow(const TrackState& t, int first, int s
 
 void TrackSegmenter::LabelWindow(std::vector<RankedLabel> ranked, double centre_energy, WindowResult* w) const {
   w->nearest = ranked.front().label;
-  ApplySpeedGates(classifier_, options_, w->speed_h_s, &ranked);
+  // Too slow for every label the model knows (a walk/run model, a person
+  // who stands and shifts or talks): standing, whatever the motion energy.
+  double slowest_gate_h_s = 0;  // The least travel speed that would pass the travel gate of some label.
+  const bool too_slow_for_all = travel_gate_ > 0 && std::all_of(ranked.begin(), ranked.end(), [&](const RankedLabel& r) {
+    slowest_gate_h_s = slowest_gate_h_s > 0 ? std::min(slowest_gate_h_s, travel_gate_ * classifier_.FastSpeed(r.label))
+                                            : travel_gate_ * classifier_.FastSpeed(r.label);
+    return TravelGated(classifier_, travel_gate_, *w, r);
+  });
+  ApplySpeedGates(classifier_, options_, travel_gate_, *w, &ranked);
   if (!ranked.empty()) {
     const double d1 = ranked.front().distance;
     const double d2 = ranked.size() > 1 ? ranked[1].distance : reject_distance_;
@@ -279,10 +312,13 @@ void TrackSegmenter::LabelWindow(std::vector<RankedLabel> ranked, double centre_
     w->score = d2 > 0 ? std::clamp((d2 - d1) / d2, 0.0, 1.0) : 0.0;
   }
   w->candidates = ranked;
-  if (w->centre_speed_h_s < options_.standing_speed_h_s && centre_energy < options_.standing_energy &&
-      w->peak_energy < options_.standing_peak_energy) {
+  if (too_slow_for_all || (w->centre_speed_h_s < options_.standing_speed_h_s &&
+                           centre_energy < options_.standing_energy &&
+                           w->peak_energy < options_.standing_peak_energy)) {
     w->label = kStandingLabel;
-    w->score = options_.standing_peak_energy > 0 ? 1.0 - w->peak_energy / options_.standing_peak_energy : 1.0;
+    w->score = too_slow_for_all ? 1.0 - w->travel_h_s / slowest_gate_h_s
+               : options_.standing_peak_energy > 0 ? 1.0 - w->peak_energy / options_.standing_peak_energy
+                                                   : 1.0;
   } else if (ranked.empty() || w->distance > reject_distance_ || w->score < options_.min_margin) {
     w->label = kUnknownLabel;
   } else {

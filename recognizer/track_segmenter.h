@@ -90,6 +90,7 @@ class TrackSegmenter {
   FeatureImageExtractor extractor_;
   int step_ = 1;
   double reject_distance_ = 0;  // options_.reject_distance, or the model's, or kDefaultRejectDistance.
+  double travel_gate_ = 0;  // options_.travel_gate, or the model's when that is < 0.
   double sampled_fps_ = 0;
   int window_frames_ = 0;
   int stride_frames_ = 0;

@@ -1,5 +1,6 @@
 #include "recognizer/track_segmenter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -333,6 +334,48 @@ TEST(TrackSegmenterTest, SlowWalkerToTheLeftIsMirrored) {
   Draw(Motion::kWave, 0, 100, 80, 12, &wave);
   for (const WindowResult& w : WindowsOf(classifier, options, {TrackOf(wave, 25, 5)}, wave, 25, 5)) {
     EXPECT_FALSE(w.mirrored);
+  }
+}
+
+// The travel gate: a march on an 8.3-fps clock travels a third as fast as
+// the training marches, too slow for march under a gate of 0.9 of their fast
+// (90th percentile) speed, whether the gate is the option or the model's
+// recommendation. The same track with ground positions that travel 1 m per
+// frame (person height 1.7 m: far faster in depth than in the image) passes.
+TEST(TrackSegmenterTest, TravelGateRulesOutLabelsTooFastForTheWindow) {
+  ActionModel model = TrainModel("mda");
+  Scene scene;
+  Draw(Motion::kMarch, 1, 150, 20, 13, &scene);
+  const double fps = 25.0 / 3;
+  std::vector<Track> tracks = {TrackOf(scene, fps, 6)};
+  SegmenterOptions options;
+  options.reject_distance = 4;
+  auto has_march = [](const WindowResult& w) {
+    return std::any_of(w.candidates.begin(), w.candidates.end(), [](const RankedLabel& r) { return r.label == "march"; });
+  };
+  {
+    const WindowClassifier classifier(model);
+    const std::vector<WindowResult> open = WindowsOf(classifier, options, tracks, scene, fps, 6);
+    ASSERT_GE(open.size(), 5u);
+    for (const WindowResult& w : open) {
+      EXPECT_TRUE(has_march(w));
+      EXPECT_LT(w.travel_h_s, 0.9 * classifier.FastSpeed("march"));
+      EXPECT_EQ(w.travel_h_s, w.speed_h_s);  // No ground positions.
+    }
+    options.travel_gate = 0.9;
+    for (const WindowResult& w : WindowsOf(classifier, options, tracks, scene, fps, 6)) EXPECT_FALSE(has_march(w));
+  }
+  model.options.travel_gate = 0.9;
+  options.travel_gate = -1;
+  const WindowClassifier classifier(model);
+  for (const WindowResult& w : WindowsOf(classifier, options, tracks, scene, fps, 6)) EXPECT_FALSE(has_march(w));
+  for (size_t i = 0; i < tracks[0].points.size(); ++i) {
+    tracks[0].points[i].world_x_m = 0.0;
+    tracks[0].points[i].world_y_m = static_cast<double>(i);
+  }
+  for (const WindowResult& w : WindowsOf(classifier, options, tracks, scene, fps, 6)) {
+    EXPECT_TRUE(has_march(w));
+    EXPECT_GT(w.travel_h_s, w.speed_h_s);
   }
 }
 

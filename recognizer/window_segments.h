@@ -29,6 +29,7 @@ struct WindowResult {
   double peak_energy = 0;    // Over the central standing_window_s: mean of each feature image's largest standing_peak_share values.
   double centre_speed_h_s = 0;  // Box speed over the central standing_window_s, person heights per s.
   double speed_h_s = 0;      // Box speed, person heights per s.
+  double travel_h_s = 0;     // The larger of speed_h_s and the ground speed (calibrated tracks), person heights per s.
   double travel_h = 0;       // Net horizontal travel over the window, person heights (+ = right).
   bool mirrored = false;     // The window was mirrored (travel to the left).
   std::vector<RankedLabel> candidates;  // Model labels that pass the kinematic gates, nearest first.

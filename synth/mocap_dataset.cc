@@ -85,7 +85,21 @@ Status MocapDatasetOptions::Validate() const {
   if (procedural_takes < 0 || procedural_takes > 1000) return Status::InvalidArgument("procedural_takes must be in [0, 1000]");
   VIDX_RETURN_IF_ERROR(render.Validate().WithContext("render"));
   VIDX_RETURN_IF_ERROR(appearance.Validate().WithContext("appearance"));
+  for (const std::string& pair : SplitList(label_map)) {
+    const size_t eq = pair.find('=');
+    if (eq == 0 || eq == std::string::npos || eq + 1 == pair.size() || pair.find('=', eq + 1) != std::string::npos) {
+      return Status::InvalidArgument("label_map: '" + pair + "' is not FROM=TO");
+    }
+  }
   return Cameras().status();
+}
+
+std::string MocapDatasetOptions::MappedLabel(const std::string& content) const {
+  for (const std::string& pair : SplitList(label_map)) {
+    const size_t eq = pair.find('=');
+    if (pair.compare(0, eq, content) == 0 && eq == content.size()) return pair.substr(eq + 1);
+  }
+  return content;
 }
 
 StatusOr<std::vector<std::pair<double, double>>> MocapDatasetOptions::Cameras() const {
@@ -184,7 +198,7 @@ StatusOr<MocapClip> RenderMocapTake(const MocapTake& take, const MocapDatasetOpt
   StatusOr<RenderedFigureClip> rendered = renderer.Render(motion, appearance, plate);
   if (!rendered.ok()) return rendered.status().WithContext(take.path);
   MocapClip clip;
-  clip.label = take.content;
+  clip.label = options.MappedLabel(take.content);
   clip.group = take.recording_group;
   clip.style = take.style;
   clip.source = take.file + "#" + std::to_string(variant);

@@ -91,6 +91,12 @@ struct MocapDatasetOptions {
   // names the same two labels). Seen from the automatic view they look like
   // `walk`, hence the default.
   std::string world_view_labels = "walk-left,walk-right";
+  // Comma-separated FROM=TO pairs: a rendered take whose content is FROM is
+  // labelled TO (after the view rules above, which see FROM). Labels defined
+  // by motion: "walk-left=walk,walk-right=walk,dash=run" (mocap-bandai's
+  // walk-left/right are walks in other directions, dash is a run). Empty =
+  // the takes' own labels.
+  std::string label_map;
   // Labels that name a procedural action (skip, hop, march, line-walk,
   // side-walk, side-skip) and have no mocap take are rendered procedurally:
   // this many synthetic performers (groups "performer-<n>") x takes each.
@@ -128,6 +134,7 @@ struct MocapDatasetOptions {
             "comma-separated camera elevations, degrees (empty = render.view_elevation_deg)");
     v.Field("left_view_labels", left_view_labels, "comma-separated labels seen from the person's left side");
     v.Field("world_view_labels", world_view_labels, "comma-separated labels rendered by the world-fixed camera (render.world_view_azimuth_deg)");
+    v.Field("label_map", label_map, "comma-separated FROM=TO pairs: takes of content FROM are labelled TO (e.g. walk-left=walk,dash=run); empty = the takes' labels");
     v.Field("procedural_performers", procedural_performers, "synthetic performers of each procedural action");
     v.Field("procedural_takes", procedural_takes, "takes of each procedural action per performer");
     v.Field("seed", seed, "seed of every appearance");
@@ -135,6 +142,10 @@ struct MocapDatasetOptions {
     v.Group("appearance", appearance);
   }
   Status Validate() const;
+
+  // The label a take of `content` gets under label_map (content itself when
+  // unmapped). Precondition: Validate() is ok.
+  std::string MappedLabel(const std::string& content) const;
 
   // The cameras as (azimuth, elevation) pairs, elevation-major; one pair
   // (the render options') when both lists are empty.

@@ -237,6 +237,33 @@ TEST(MocapDatasetTest, UnknownLabelAndBadOptionsAreErrors) {
   EXPECT_NE(bad.message().find("render: figure_height_px"), std::string::npos) << bad.message();
 }
 
+TEST(MocapDatasetTest, LabelMapRenamesTakesDefinedByTheSameMotion) {
+  MocapDatasetOptions options;
+  options.label_map = "walk-left=walk, walk-right=walk,dash=run";
+  ASSERT_TRUE(options.Validate().ok()) << options.Validate().ToString();
+  EXPECT_EQ(options.MappedLabel("walk-left"), "walk");
+  EXPECT_EQ(options.MappedLabel("walk-right"), "walk");
+  EXPECT_EQ(options.MappedLabel("dash"), "run");
+  EXPECT_EQ(options.MappedLabel("walk"), "walk");
+  EXPECT_EQ(options.MappedLabel("walk-lef"), "walk-lef");
+  for (const char* bad : {"walk-left", "=walk", "dash=", "a=b=c"}) {
+    options.label_map = bad;
+    const Status status = options.Validate();
+    EXPECT_FALSE(status.ok()) << bad;
+    EXPECT_NE(status.message().find("label_map"), std::string::npos) << status.message();
+  }
+  if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
+  options = MocapDatasetOptions();
+  options.labels = "dash";
+  options.label_map = "dash=run";
+  options.max_seconds = 0.5;
+  options.fps = 5;
+  StatusOr<std::vector<MocapClip>> clips = LoadMocapClips(MocapRoot().string(), options);
+  ASSERT_TRUE(clips.ok()) << clips.status().ToString();
+  ASSERT_EQ(clips->size(), 15u);
+  for (const MocapClip& clip : *clips) EXPECT_EQ(clip.label, "run") << clip.source;
+}
+
 TEST(MocapDatasetTest, MedianPlateRemovesThePedestrians) {
   const std::filesystem::path video = std::filesystem::path(VIDX_SHARED_DATA_DIR) / "pets09-s2l1" / "vtest.avi";
   if (!std::filesystem::exists(video)) GTEST_SKIP() << "vtest.avi not found at " << video;
