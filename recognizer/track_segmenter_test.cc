@@ -350,6 +350,7 @@ TEST(TrackSegmenterTest, TravelGateRulesOutLabelsTooFastForTheWindow) {
   std::vector<Track> tracks = {TrackOf(scene, fps, 6)};
   SegmenterOptions options;
   options.reject_distance = 4;
+  options.speed_gate = 0;  // The slow (10th percentile) gate would rule march out too.
   auto has_march = [](const WindowResult& w) {
     return std::any_of(w.candidates.begin(), w.candidates.end(), [](const RankedLabel& r) { return r.label == "march"; });
   };
