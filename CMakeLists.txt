@@ -74,11 +74,8 @@ function(vidx_add_test name)
 endfunction()
 
 # Arrows point down: cli -> indexer -> {tracker, recognizer, db} -> core; cli -> {analytics, formats} -> core.
-set(VIDX_FOLDERS core testing formats db tracker recognizer synth eval datasets models indexer analytics cli tests fuzz)
-if(VIDX_BUILD_BENCH)
-  list(APPEND VIDX_FOLDERS bench)
-endif()
-foreach(folder IN LISTS VIDX_FOLDERS)
+foreach(folder IN ITEMS core testing formats db tracker recognizer synth eval datasets models indexer analytics cli tests
+                        fuzz)
   add_subdirectory(${folder})
 endforeach()
 if(VIDX_BUILD_BENCH)
