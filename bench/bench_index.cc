@@ -26,6 +26,7 @@
 // included), which a busy machine disturbs less.
 #include <sched.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
