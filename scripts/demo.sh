@@ -38,6 +38,9 @@ Open tracks.png to see where people walked. Try next:
   $vidx export segments --format vtt -o .            # vtest.vtt: the labels as subtitles
   $vidx clip SEGMENT -o seg.mp4 --crop               # the footage of one found segment
   $vidx tracks --json | head -40                     # the same, for scripts
+  $vidx zones samples/pets-places.geojson            # entries, exits and dwell per zone (lines: crossings)
+  $vidx report -o report.html                        # one HTML page: videos, counts, heatmap, timelines
+  $vidx export tracks --format cvat -o vtest.xml     # CVAT for video XML, to correct and import back
   $vidx export tracks --format mot -o vtest.mot.txt  # MOTChallenge boxes
   $vidx export tracks --format csv | head            # every track point as CSV
   $vidx index --help                                 # all options, the tracker's too
