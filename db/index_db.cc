@@ -629,18 +629,10 @@ StatusOr<std::vector<TrackRecord>> IndexDb::ListTracks(const TrackFilter& filter
       "SELECT t.id, t.video_id, v.path, t.local_id, t.kind, t.first_frame, t.last_frame, t.start_ms, "
       "t.end_ms, t.num_points, t.path_length_px, t.path_length_m, t.mean_speed_mps, t.mean_width_px, "
       "t.mean_height_px FROM tracks t JOIN videos v ON v.id = t.video_id WHERE 1";
-  if (!filter.video_ids.empty()) sql += " AND t.video_id IN (SELECT value FROM json_each(?1))";
-  if (filter.min_duration_ms > 0) sql += " AND (t.end_ms - t.start_ms) >= ?2";
-  if (filter.from_ms) sql += " AND t.end_ms >= ?3";
-  if (filter.to_ms) sql += " AND t.start_ms <= ?4";
-  if (!filter.kind.empty()) sql += " AND t.kind = ?5";
+  AppendTrackFilterSql(filter, &sql);
   sql += " ORDER BY v.path, t.start_ms, t.local_id LIMIT ?6";
   VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(sql));
-  if (!filter.video_ids.empty()) s->Bind(1, IdsJson(filter.video_ids));
-  if (filter.min_duration_ms > 0) s->Bind(2, filter.min_duration_ms);
-  if (filter.from_ms) s->Bind(3, *filter.from_ms);
-  if (filter.to_ms) s->Bind(4, *filter.to_ms);
-  if (!filter.kind.empty()) s->Bind(5, filter.kind);
+  BindTrackFilter(filter, s);
   s->Bind(6, filter.limit);
   std::vector<TrackRecord> tracks;
   while (true) {

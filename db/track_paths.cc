@@ -6,6 +6,22 @@
 
 namespace vidx {
 
+void AppendTrackFilterSql(const TrackFilter& filter, std::string* sql) {
+  if (!filter.video_ids.empty()) *sql += " AND t.video_id IN (SELECT value FROM json_each(?1))";
+  if (filter.min_duration_ms > 0) *sql += " AND (t.end_ms - t.start_ms) >= ?2";
+  if (filter.from_ms) *sql += " AND t.end_ms >= ?3";
+  if (filter.to_ms) *sql += " AND t.start_ms <= ?4";
+  if (!filter.kind.empty()) *sql += " AND t.kind = ?5";
+}
+
+void BindTrackFilter(const TrackFilter& filter, Statement* s) {
+  if (!filter.video_ids.empty()) s->Bind(1, IdsJson(filter.video_ids));
+  if (filter.min_duration_ms > 0) s->Bind(2, filter.min_duration_ms);
+  if (filter.from_ms) s->Bind(3, *filter.from_ms);
+  if (filter.to_ms) s->Bind(4, *filter.to_ms);
+  if (!filter.kind.empty()) s->Bind(5, filter.kind);
+}
+
 Status StoreTrackPath(Database* db, int64_t track_id, const Track& track) {
   VIDX_ASSIGN_OR_RETURN(Statement * s, db->Cached("INSERT INTO track_paths (track_id, points) VALUES (?1, ?2)"));
   s->Bind(1, track_id).BindBlob(2, EncodeTrackPath(SimplifyTrackPath(track)));
@@ -18,18 +34,10 @@ StatusOr<std::vector<TrackPathRecord>> IndexDb::LoadTrackPaths(const TrackFilter
   std::string sql = "SELECT t.id, t.video_id, t.local_id, t.start_ms, t.end_ms, ";
   sql += stored ? "p.points FROM tracks t LEFT JOIN track_paths p ON p.track_id = t.id WHERE 1"
                 : "NULL FROM tracks t WHERE 1";
-  if (!filter.video_ids.empty()) sql += " AND t.video_id IN (SELECT value FROM json_each(?1))";
-  if (filter.min_duration_ms > 0) sql += " AND (t.end_ms - t.start_ms) >= ?2";
-  if (filter.from_ms) sql += " AND t.end_ms >= ?3";
-  if (filter.to_ms) sql += " AND t.start_ms <= ?4";
-  if (!filter.kind.empty()) sql += " AND t.kind = ?5";
+  AppendTrackFilterSql(filter, &sql);
   sql += " ORDER BY t.video_id, t.start_ms, t.local_id";
   VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(sql));
-  if (!filter.video_ids.empty()) s->Bind(1, IdsJson(filter.video_ids));
-  if (filter.min_duration_ms > 0) s->Bind(2, filter.min_duration_ms);
-  if (filter.from_ms) s->Bind(3, *filter.from_ms);
-  if (filter.to_ms) s->Bind(4, *filter.to_ms);
-  if (!filter.kind.empty()) s->Bind(5, filter.kind);
+  BindTrackFilter(filter, s);
   std::vector<TrackPathRecord> out;
   std::vector<size_t> missing;  // Tracks stored without a path.
   while (true) {

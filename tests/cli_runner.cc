@@ -1,5 +1,8 @@
 #include "tests/cli_runner.h"
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -37,6 +40,22 @@ void CopyPrefix(const std::string& from, const std::string& to, long long bytes)
     out.write(buffer.data(), in.gcount());
     bytes -= in.gcount();
   }
+}
+
+int SpawnVidx(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string binary = VidxBinary();
+    argv.push_back(binary.data());
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    // Keep the child's output out of the test log.
+    if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(126);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
 }
 
 }  // namespace vidx::testing

@@ -21,6 +21,10 @@ CliResult RunVidx(const std::vector<std::string>& args);
 // The vidx executable of this build.
 std::string VidxBinary();
 
+// Starts `vidx ARGS...` as a child process with its output discarded;
+// returns its pid (waitpid it).
+int SpawnVidx(const std::vector<std::string>& args);
+
 // Path of a file under ../shared/data, or "" if it is not there.
 std::string SharedData(const std::string& relative);
 

@@ -19,6 +19,7 @@ namespace vidx {
 namespace {
 
 using testing::RunVidx;
+using testing::SpawnVidx;
 using testing::TempDir;
 
 SyntheticScene Walker(int width, int height, int frames) {
@@ -32,23 +33,6 @@ SyntheticScene Walker(int width, int height, int frames) {
   f.path = {{3, width * 0.1, height * 0.5}, {frames - 1, width * 0.9, height * 0.55}};
   scene.figures = {f};
   return scene;
-}
-
-pid_t Spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    std::string binary = testing::VidxBinary();
-    argv.push_back(binary.data());
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    // Keep the child's output out of the test log.
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execv(binary.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
 }
 
 int64_t CountOrZero(const std::string& db_path, const std::string& table) {
@@ -79,7 +63,7 @@ TEST_P(InterruptTest, NoHalfWrittenVideoAndTheRerunCompletes) {
                                          "--tracker.pedestrian.person_width_ratio", "0.417"};  // 20 x 48 px.
   std::vector<std::string> args = {"index", first, second, "--db", db, "--jobs", "1"};
   args.insert(args.end(), size.begin(), size.end());
-  const pid_t child = Spawn(args);
+  const pid_t child = SpawnVidx(args);
   ASSERT_GT(child, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (CountOrZero(db, "videos") < 1 && std::chrono::steady_clock::now() < deadline) {

@@ -18,23 +18,8 @@ namespace vidx {
 namespace {
 
 using testing::RunVidx;
+using testing::SpawnVidx;
 using testing::TempDir;
-
-pid_t Spawn(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    std::string binary = testing::VidxBinary();
-    argv.push_back(binary.data());
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    freopen("/dev/null", "w", stdout);
-    freopen("/dev/null", "w", stderr);
-    execv(binary.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
 
 // Rows committed to `db` so far (0 while it does not exist yet).
 int64_t Committed(const std::string& db, const char* table) {
@@ -66,7 +51,7 @@ TEST_P(MergeKillTest, AnInterruptedMergeRerunLosesAndDoublesNothing) {
   ASSERT_EQ(expected.size(), static_cast<size_t>(kShards * kVideosPerShard));
 
   // Signalled once some shards are in and before the last one is.
-  const pid_t pid = Spawn(args);
+  const pid_t pid = SpawnVidx(args);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline) {
     if (Committed(dir.File("out.db"), "videos") >= 2 * kVideosPerShard) break;
