@@ -300,6 +300,74 @@ std::string ThisHost() {
   return buffer;
 }
 
+// Decides what needs work: the jobs, in input order. Everything else (input
+// errors, unreadable files, videos indexed and unchanged) is reported at once.
+StatusOr<std::deque<Job>> PlanJobs(IndexDb* db, const std::vector<InputFile>& files, const IndexOptions& options,
+                                   int64_t run_id, IndexListener* listener, IndexReport* report) {
+  std::deque<Job> jobs;
+  for (const InputFile& f : files) {
+    VideoOutcome skip;
+    skip.path = f.path.empty() ? f.given : f.path;
+    if (!f.error.empty()) {
+      skip.kind = VideoOutcomeKind::kFailed;
+      skip.message = f.error;
+    } else {
+      auto st = StatFile(f.path);
+      auto fp = st.ok() ? FingerprintFile(f.path) : StatusOr<std::string>(st.status());
+      if (!fp.ok()) {
+        skip.kind = VideoOutcomeKind::kFailed;
+        skip.message = fp.status().message();
+        // An unreadable file (permission, a link loop, a FIFO) is recorded
+        // as failed with the reason, as a video that does not decode is.
+        VideoIndexData failed;
+        failed.run_id = run_id;
+        failed.info.path = f.path;
+        failed.status = kVideoFailed;
+        failed.error = skip.message;
+        VIDX_RETURN_IF_ERROR(db->StoreVideo(failed).status());
+      } else {
+        VIDX_ASSIGN_OR_RETURN(auto existing, db->FindVideo(f.path));
+        const bool unchanged = existing && existing->info.size_bytes == st->size_bytes &&
+                               existing->info.mtime_ns == st->mtime_ns && existing->info.fingerprint == *fp;
+        const bool done_before = existing && existing->status != kVideoFailed;
+        if (unchanged && !options.reindex && (done_before || !options.retry_failed)) {
+          skip.kind = VideoOutcomeKind::kSkipped;
+          skip.message = "already indexed and unchanged (use --reindex to index again)";
+          skip.frames = 0;
+        } else {
+          jobs.push_back(Job{f.path, *st, *fp});
+          continue;
+        }
+      }
+    }
+    report->videos.push_back(skip);
+    if (listener) listener->OnVideoDone(skip);
+  }
+
+  return jobs;
+}
+
+// Without a camera: the shared camera of each job's camera group
+// (indexer/camera_groups.h) into `cameras`, and each job pointing at its own.
+// Interrupted: no jobs left.
+Status AssignGroupCameras(IndexDb* db, const IndexOptions& options, const std::atomic<bool>* cancel,
+                          IndexListener* listener, std::deque<Job>* jobs,
+                          std::map<std::string, GroupCamera>* cameras) {
+  std::vector<std::string> paths;
+  for (const Job& j : *jobs) paths.push_back(j.path);
+  std::vector<std::string> notes;
+  auto groups = ResolveGroupCameras(db, paths, options, cancel, &notes);
+  if (!groups.ok() && groups.status().code() != Status::Code::kAborted) return groups.status();
+  if (groups.ok()) *cameras = std::move(groups).value();
+  if (!groups.ok()) jobs->clear();  // Interrupted: nothing to do; the run is recorded as interrupted.
+  for (Job& j : *jobs) {
+    auto it = cameras->find(CameraGroupOf(j.path, options.calibration));
+    if (it != cameras->end()) j.group_camera = &it->second;
+  }
+  if (listener) for (const std::string& n : notes) listener->OnNote(n);
+  return Status::Ok();
+}
+
 }  // namespace
 
 const char* VideoOutcomeName(VideoOutcomeKind kind) {
@@ -390,61 +458,10 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
   report.run_id = run_id;
   if (listener) listener->OnBatchStart(static_cast<int64_t>(files.size()));
 
-  // Decide what needs work; everything else is reported at once.
-  std::deque<Job> jobs;
-  for (const InputFile& f : files) {
-    VideoOutcome skip;
-    skip.path = f.path.empty() ? f.given : f.path;
-    if (!f.error.empty()) {
-      skip.kind = VideoOutcomeKind::kFailed;
-      skip.message = f.error;
-    } else {
-      auto st = StatFile(f.path);
-      auto fp = st.ok() ? FingerprintFile(f.path) : StatusOr<std::string>(st.status());
-      if (!fp.ok()) {
-        skip.kind = VideoOutcomeKind::kFailed;
-        skip.message = fp.status().message();
-        // An unreadable file (permission, a link loop, a FIFO) is recorded
-        // as failed with the reason, as a video that does not decode is.
-        VideoIndexData failed;
-        failed.run_id = run_id;
-        failed.info.path = f.path;
-        failed.status = kVideoFailed;
-        failed.error = skip.message;
-        VIDX_RETURN_IF_ERROR(db->StoreVideo(failed).status());
-      } else {
-        VIDX_ASSIGN_OR_RETURN(auto existing, db->FindVideo(f.path));
-        const bool unchanged = existing && existing->info.size_bytes == st->size_bytes &&
-                               existing->info.mtime_ns == st->mtime_ns && existing->info.fingerprint == *fp;
-        const bool done_before = existing && existing->status != kVideoFailed;
-        if (unchanged && !options.reindex && (done_before || !options.retry_failed)) {
-          skip.kind = VideoOutcomeKind::kSkipped;
-          skip.message = "already indexed and unchanged (use --reindex to index again)";
-          skip.frames = 0;
-        } else {
-          jobs.push_back(Job{f.path, *st, *fp});
-          continue;
-        }
-      }
-    }
-    report.videos.push_back(skip);
-    if (listener) listener->OnVideoDone(skip);
-  }
-
+  VIDX_ASSIGN_OR_RETURN(std::deque<Job> jobs, PlanJobs(db, files, options, run_id, listener, &report));
   std::map<std::string, GroupCamera> group_cameras;
   if (!setup.tracker.camera && options.calibration.self_calibrate) {
-    std::vector<std::string> paths;
-    for (const Job& j : jobs) paths.push_back(j.path);
-    std::vector<std::string> notes;
-    auto groups = ResolveGroupCameras(db, paths, options, cancel, &notes);
-    if (!groups.ok() && groups.status().code() != Status::Code::kAborted) return groups.status();
-    if (groups.ok()) group_cameras = std::move(groups).value();
-    if (!groups.ok()) jobs.clear();  // Interrupted: the run ends as such below.
-    for (Job& j : jobs) {
-      auto it = group_cameras.find(CameraGroupOf(j.path, options.calibration));
-      if (it != group_cameras.end()) j.group_camera = &it->second;
-    }
-    if (listener) for (const std::string& n : notes) listener->OnNote(n);
+    VIDX_RETURN_IF_ERROR(AssignGroupCameras(db, options, cancel, listener, &jobs, &group_cameras));
   }
 
   // Several at once: the longest first (by file size), so that a long video

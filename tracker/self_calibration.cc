@@ -324,6 +324,49 @@ Fit ChooseFocalBySpeed(const std::vector<Sample>& s, const std::vector<Step>& st
   return chosen;
 }
 
+// The estimate's standard deviations by a bootstrap over people: tracks
+// resampled with replacement, their inliers of `line` refitted from `sizes_fit`.
+Status BootstrapSigmas(const std::map<int64_t, std::vector<Sample>>& by_track, const Line& line, const Fit& sizes_fit,
+                       cv::Size image_size, const SelfCalibrationOptions& options, std::mt19937_64& rng,
+                       const std::atomic<bool>* cancel, CameraEstimate* e) {
+  const double cy = 0.5 * image_size.height;
+  std::vector<int64_t> ids;
+  for (const auto& [track, s] : by_track) ids.push_back(track);
+  std::uniform_int_distribution<size_t> pick(0, ids.size() - 1);
+  std::vector<double> heights, tilts, rolls, focals, horizons;
+  for (int round = 0; round < options.bootstrap_rounds; ++round) {
+    if (cancel != nullptr && cancel->load()) return Status::Aborted("interrupted");
+    std::vector<Sample> resampled;
+    std::map<int64_t, std::vector<Sample>> resampled_tracks;
+    for (size_t k = 0; k < ids.size(); ++k) {
+      const std::vector<Sample>& track = by_track.at(ids[pick(rng)]);
+      resampled_tracks[static_cast<int64_t>(k)] = track;
+      for (const Sample& p : track) {
+        if (Inlier(line, p, options.inlier_relative_error)) resampled.push_back(p);
+      }
+    }
+    if (resampled.size() < 10) continue;
+    const double round_roll = EstimateRoll(resampled);
+    const std::vector<Sample> round_level = Unrolled(resampled, round_roll, 0.5 * image_size.width, cy);
+    Fit local = RefineCamera(round_level, cy, sizes_fit, true);
+    local.roll = round_roll;
+    const Fit b =
+        ChooseFocalBySpeed(round_level, WalkingSteps(resampled_tracks), cy, image_size, local, options, cancel);
+    if (!std::isfinite(b.cost) || !(b.ratio > 0)) continue;
+    heights.push_back(options.person_height_m / b.ratio);
+    tilts.push_back(b.tilt * 180 / kPi);
+    rolls.push_back(b.roll * 180 / kPi);
+    focals.push_back(b.focal);
+    horizons.push_back(cy - b.focal * std::tan(b.tilt));
+  }
+  e->height_sigma_m = StdDev(heights);
+  e->tilt_sigma_deg = StdDev(tilts);
+  e->roll_sigma_deg = StdDev(rolls);
+  e->focal_sigma_px = StdDev(focals);
+  e->horizon_sigma_px = StdDev(horizons);
+  return Status::Ok();
+}
+
 }  // namespace
 
 Camera CameraEstimate::ToCamera() const {
@@ -383,41 +426,7 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
   e.observations = static_cast<int>(inliers.size());
   e.rejected = static_cast<int>(samples.size() - inliers.size());
 
-  // Bootstrap over people: resample tracks with replacement, refit.
-  std::vector<int64_t> ids;
-  for (const auto& [track, s] : by_track) ids.push_back(track);
-  std::uniform_int_distribution<size_t> pick(0, ids.size() - 1);
-  std::vector<double> heights, tilts, rolls, focals, horizons;
-  for (int round = 0; round < options.bootstrap_rounds; ++round) {
-    if (cancel != nullptr && cancel->load()) return Status::Aborted("interrupted");
-    std::vector<Sample> resampled;
-    std::map<int64_t, std::vector<Sample>> resampled_tracks;
-    for (size_t k = 0; k < ids.size(); ++k) {
-      const std::vector<Sample>& track = by_track.at(ids[pick(rng)]);
-      resampled_tracks[static_cast<int64_t>(k)] = track;
-      for (const Sample& p : track) {
-        if (Inlier(line, p, options.inlier_relative_error)) resampled.push_back(p);
-      }
-    }
-    if (resampled.size() < 10) continue;
-    const double round_roll = EstimateRoll(resampled);
-    const std::vector<Sample> round_level = Unrolled(resampled, round_roll, cx, cy);
-    Fit local = RefineCamera(round_level, cy, sizes_fit, true);
-    local.roll = round_roll;
-    const Fit b =
-        ChooseFocalBySpeed(round_level, WalkingSteps(resampled_tracks), cy, image_size, local, options, cancel);
-    if (!std::isfinite(b.cost) || !(b.ratio > 0)) continue;
-    heights.push_back(options.person_height_m / b.ratio);
-    tilts.push_back(b.tilt * 180 / kPi);
-    rolls.push_back(b.roll * 180 / kPi);
-    focals.push_back(b.focal);
-    horizons.push_back(cy - b.focal * std::tan(b.tilt));
-  }
-  e.height_sigma_m = StdDev(heights);
-  e.tilt_sigma_deg = StdDev(tilts);
-  e.roll_sigma_deg = StdDev(rolls);
-  e.focal_sigma_px = StdDev(focals);
-  e.horizon_sigma_px = StdDev(horizons);
+  VIDX_RETURN_IF_ERROR(BootstrapSigmas(by_track, line, sizes_fit, image_size, options, rng, cancel, &e));
   return e;
 }
 
