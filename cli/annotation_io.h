@@ -21,6 +21,8 @@ namespace vidx {
 StatusOr<VideoAnnotation> AnnotationFromIndex(IndexDb* db, const TrackFilter& filter);
 
 // Segments found in the index as annotation segments.
+// One stored segment as the evaluation and the formats see it.
+ActionSegment ToActionSegment(const SegmentRecord& record);
 std::vector<ActionSegment> ToActionSegments(const std::vector<SegmentRecord>& records);
 
 // True when `path` names an annotation file by its extension (formats/annotation.h).

@@ -158,14 +158,8 @@ StatusOr<ScoredSegments> FoundSegments(const EvalSegmentsOptions& o, IndexDb* db
       ++out.unknown;
       continue;
     }
-    ActionSegment s;
+    ActionSegment s = ToActionSegment(r);
     s.track_local_id = people.PersonOf(r.track_local_id, r.start_frame, r.end_frame);
-    s.label = r.label;
-    s.start_frame = r.start_frame;
-    s.end_frame = r.end_frame;
-    s.start_ms = r.start_ms;
-    s.end_ms = r.end_ms;
-    s.score = r.score;
     out.pred.push_back(s);
   }
   return out;
