@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "cli/config_file.h"
@@ -101,6 +102,13 @@ const std::atomic<bool>* InterruptScope::flag() const { return &g_interrupted; }
 
 void AddDbOption(CLI::App* sub, std::string* db_path) {
   sub->add_option("--db", *db_path, "the index file (SQLite)")->capture_default_str();
+}
+
+std::string OptionHelp(const char* doc, const Range* range) {
+  if (range == nullptr) return doc;
+  std::ostringstream help;
+  help << doc << " [" << range->lo << ", " << range->hi << "]";
+  return help.str();
 }
 
 const CLI::Validator& FiniteNumber() {

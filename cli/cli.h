@@ -95,6 +95,9 @@ const CLI::Validator& LabelValue();
 // devices are refused before anything opens them, with the reason.
 const CLI::Validator& ReadableFile();
 
+// An option's help: its doc, and its range when it has one ("... [0, 1]").
+std::string OptionHelp(const char* doc, const Range* range);
+
 // Adds every field of an options struct (core/options.h) as a flag
 // --<prefix><dotted.name> with its doc and default, shown under `group` in
 // --help (e.g. --tracker.background.training_period_s).
@@ -102,8 +105,10 @@ template <typename S>
 void AddOptionFlags(CLI::App* app, S& options, const std::string& prefix, const std::string& group) {
   ForEachOption(
       options,
-      [app, &group](const std::string& name, auto& value, const char* doc) {
-        CLI::Option* option = app->add_option("--" + name, value, doc)->capture_default_str()->group(group);
+      [app, &group](const std::string& name, auto& value, const char* doc, const Range* range) {
+        CLI::Option* option = app->add_option("--" + name, value, OptionHelp(doc, range))
+                                  ->capture_default_str()
+                                  ->group(group);
         using T = std::decay_t<decltype(value)>;
         if constexpr (std::is_floating_point_v<T>) option->check(FiniteNumber());
       },

@@ -20,6 +20,10 @@ class ToJsonVisitor {
   void Field(const char* name, T& value, const char* /*doc*/) {
     (*out_)[name] = value;
   }
+  template <typename T>
+  void Field(const char* name, T& value, const char* doc, const Range&) {
+    Field(name, value, doc);
+  }
   template <typename S>
   void Group(const char* name, S& sub) {
     nlohmann::json inner = nlohmann::json::object();
@@ -44,6 +48,10 @@ class FromJsonVisitor {
     } catch (const nlohmann::json::exception&) {
       *status_ = Status::InvalidArgument("option " + prefix_ + name + " has the wrong type: " + in_.at(name).dump());
     }
+  }
+  template <typename T>
+  void Field(const char* name, T& value, const char* doc, const Range&) {
+    Field(name, value, doc);
   }
   template <typename S>
   void Group(const char* name, S& sub) {

@@ -348,12 +348,10 @@ StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
 }
 
 Status AnnotatedVideoOptions::Validate() const {
-  if (!(max_seconds >= 0 && max_seconds <= 600)) return Status::InvalidArgument("annotated.max_seconds must be in [0, 600]");
-  if (!(min_seconds >= 0 && min_seconds <= 600)) return Status::InvalidArgument("annotated.min_seconds must be in [0, 600]");
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "annotated."));
   if (max_seconds > 0 && min_seconds > max_seconds) {
     return Status::InvalidArgument("annotated.min_seconds must not exceed annotated.max_seconds");
   }
-  if (!(margin_h >= 0 && margin_h <= 10)) return Status::InvalidArgument("annotated.margin_h must be in [0, 10]");
   return Status::Ok();
 }
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/options.h"
 #include "core/status.h"
 #include "core/types.h"
 #include "datasets/labelled_clip.h"
@@ -89,9 +90,9 @@ struct AnnotatedVideoOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("labels", labels, "comma-separated labels of annotated footage to train on; empty = all");
-    v.Field("max_seconds", max_seconds, "longest clip from an annotated segment (its centre), s; 0 = whole segment");
-    v.Field("min_seconds", min_seconds, "annotated segments shorter than this are skipped, s");
-    v.Field("margin_h", margin_h, "crop margin around the person's boxes, person heights");
+    v.Field("max_seconds", max_seconds, "longest clip from an annotated segment (its centre), s; 0 = whole segment", Range(0, 600));
+    v.Field("min_seconds", min_seconds, "annotated segments shorter than this are skipped, s", Range(0, 600));
+    v.Field("margin_h", margin_h, "crop margin around the person's boxes, person heights", Range(0, 10));
   }
   Status Validate() const;
 };

@@ -478,10 +478,7 @@ Status MotEvalOptions::Validate() const {
   }
   VIDX_RETURN_IF_ERROR(
       CheckRange<int64_t>("num_frames", num_frames, 0, std::numeric_limits<int64_t>::max()));
-  VIDX_RETURN_IF_ERROR(CheckRange("mostly_tracked_ratio", mostly_tracked_ratio, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("mostly_lost_ratio", mostly_lost_ratio, 0.0, mostly_tracked_ratio));
-  return Status::Ok();
+  return ValidateRanges(*this, "");
 }
 
 MotMetrics EvaluateMot(const std::vector<MotBox>& gt, const std::vector<MotBox>& hyp,

@@ -21,6 +21,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/options.h"
 #include "core/status.h"
 #include "core/types.h"
 
@@ -50,9 +51,9 @@ struct MotEvalOptions {
     v.Field("num_frames", num_frames,
             "sequence length in frames for the frame count; 0 = last frame in either input");
     v.Field("mostly_tracked_ratio", mostly_tracked_ratio,
-            "share of its frames above which a GT id is mostly tracked, [0, 1] (CLEAR: 0.8)");
+            "share of its frames above which a GT id is mostly tracked (CLEAR: 0.8)", Range(0.0, 1.0));
     v.Field("mostly_lost_ratio", mostly_lost_ratio,
-            "share of its frames below which a GT id is mostly lost, [0, mostly_tracked] (0.2)");
+            "share of its frames below which a GT id is mostly lost, at most mostly_tracked_ratio (0.2)", Range(0.0, mostly_tracked_ratio));
   }
   // InvalidArgument naming the field when iou_threshold is outside (0, 1],
   // num_frames < 0, or the ratios are not 0 <= mostly_lost <= mostly_tracked <= 1.

@@ -381,11 +381,9 @@ const char* VideoOutcomeName(VideoOutcomeKind kind) {
 }
 
 Status CalibrationOptions::Validate() const {
-  VIDX_RETURN_IF_ERROR(CheckRange("calibration.period_s", period_s, 1.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("calibration.frame_interval_s", frame_interval_s, 0.0, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("calibration.group_attempts", group_attempts, 1, 1000));
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "calibration."));
   if (!group.empty()) VIDX_RETURN_IF_ERROR(CheckLabel(group, "calibration.group"));
-  return CheckRange("calibration.person_height_m", person_height_m, 0.5, 3.0);
+  return Status::Ok();
 }
 
 StatusOr<CameraEstimate> EstimateVideoCamera(const std::string& path, const IndexOptions& options,

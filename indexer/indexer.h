@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/options.h"
 #include "core/status.h"
 #include "db/index_db.h"
 #include "indexer/inputs.h"
@@ -38,15 +39,15 @@ struct CalibrationOptions {
   void VisitFields(V& v) {
     v.Field("self_calibrate", self_calibrate,
             "without --camera, estimate the camera from the people walking through the view first");
-    v.Field("period_s", period_s, "footage the self-calibration pass looks at, s from the start");
+    v.Field("period_s", period_s, "footage the self-calibration pass looks at, s from the start", Range(1.0, 1e6));
     v.Field("frame_interval_s", frame_interval_s,
-            "the self-calibration pass skips frames closer together than this, s");
-    v.Field("person_height_m", person_height_m, "average height of the people seen, m (self-calibration)");
+            "the self-calibration pass skips frames closer together than this, s", Range(0.0, 10.0));
+    v.Field("person_height_m", person_height_m, "average height of the people seen, m (self-calibration)", Range(0.5, 3.0));
     v.Field("group", group,
             "camera group of every video given: they share one estimated camera, made once and kept in the index");
     v.Field("group_by_folder", group_by_folder, "the videos of one folder share one estimated camera");
     v.Field("group_attempts", group_attempts,
-            "videos of a camera group tried in turn until one gives the group's estimate");
+            "videos of a camera group tried in turn until one gives the group's estimate", Range(1, 1000));
     v.Field("refresh_groups", refresh_groups, "estimate the cameras of the groups again instead of reusing them");
   }
   Status Validate() const;

@@ -130,8 +130,7 @@ bool ParseInt(const std::string& text, int* value) {
 }  // namespace
 
 Status ShardSpec::Validate() const {
-  VIDX_RETURN_IF_ERROR(CheckRange("shard.count", count, 1, kMaxShards));
-  return CheckRange("shard.index", index, 0, count - 1);
+  return ValidateRanges(*this, "shard.");
 }
 
 StatusOr<ShardSpec> ParseShard(const std::string& text) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/options.h"
 #include "core/status.h"
 
 namespace vidx {
@@ -26,6 +27,9 @@ struct InputFile {
 StatusOr<std::vector<InputFile>> ExpandInputs(const std::vector<std::string>& args,
                                               const std::vector<std::string>& manifests);
 
+// The most parts an input list can be cut into.
+inline constexpr int kMaxShards = 100000;
+
 // One of `count` parts of the expanded input list (`vidx index --shard K/N`),
 // so that N machines or processes index one archive into N shard indexes
 // that `vidx merge` folds into one.
@@ -35,8 +39,8 @@ struct ShardSpec {
 
   template <typename V>
   void VisitFields(V& v) {
-    v.Field("index", index, "which part of the expanded input list this run indexes, 0-based (--shard K/N)");
-    v.Field("count", count, "into how many parts the input list is cut (--shard K/N)");
+    v.Field("count", count, "into how many parts the input list is cut (--shard K/N)", Range(1, kMaxShards));
+    v.Field("index", index, "which part of the expanded input list this run indexes, 0-based (--shard K/N)", Range(0, count - 1));
   }
   Status Validate() const;
   bool active() const { return count > 1; }
@@ -44,7 +48,6 @@ struct ShardSpec {
 
 // Parses "K/N" (0 <= K < N <= kMaxShards).
 StatusOr<ShardSpec> ParseShard(const std::string& text);
-inline constexpr int kMaxShards = 100000;
 
 // The part (0..count-1) of each entry of `files`, a pure function of the
 // list and the sizes so that every shard, and a retry of one, computes the

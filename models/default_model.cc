@@ -39,11 +39,7 @@ std::string Number(double value) {
 Status DefaultModelOptions::Validate() const {
   VIDX_ASSIGN_OR_RETURN(std::vector<GaitKind> kinds, ParseGaitLabels(labels));
   if (kinds.empty()) return Status::InvalidArgument("labels must name at least one procedural action");
-  VIDX_RETURN_IF_ERROR(CheckRange("first_performer", first_performer, 0, 1000000));
-  VIDX_RETURN_IF_ERROR(CheckRange("performers", performers, 1, 1000));
-  VIDX_RETURN_IF_ERROR(CheckRange("takes", takes, 1, 1000));
-  VIDX_RETURN_IF_ERROR(CheckRange("renderings_per_take", renderings_per_take, 1, 100));
-  VIDX_RETURN_IF_ERROR(CheckRange("reject_distance", reject_distance, 0.01, 4.0));
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, ""));
   VIDX_RETURN_IF_ERROR(ParseNumberList("view_azimuths_deg", view_azimuths_deg, -180, 180).status());
   VIDX_RETURN_IF_ERROR(ParseNumberList("view_elevations_deg", view_elevations_deg, 0, 80).status());
   VIDX_RETURN_IF_ERROR(ParseNumberList("capture_fps", capture_fps, 1, std::max(1.0, clips.fps)).status());

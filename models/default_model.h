@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/options.h"
 #include "core/status.h"
 #include "recognizer/action_model.h"
 #include "recognizer/labelled_clip.h"
@@ -92,16 +93,16 @@ struct DefaultModelOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("labels", labels, "comma-separated procedural actions to learn (synth/procedural_motion.h names)");
-    v.Field("first_performer", first_performer, "first synthetic performer id (held-out sets use other ids)");
-    v.Field("performers", performers, "synthetic performers per label");
-    v.Field("takes", takes, "takes per performer and label");
+    v.Field("first_performer", first_performer, "first synthetic performer id (held-out sets use other ids)", Range(0, 1000000));
+    v.Field("performers", performers, "synthetic performers per label", Range(1, 1000));
+    v.Field("takes", takes, "takes per performer and label", Range(1, 1000));
     v.Field("view_azimuths_deg", view_azimuths_deg,
             "comma-separated camera azimuths from the side view, degrees (thesis §5.3.3 views)");
     v.Field("view_elevations_deg", view_elevations_deg, "comma-separated camera elevations, degrees (looking down)");
     v.Field("capture_fps", capture_fps,
             "comma-separated rates the motion is sampled at, Hz, each played at clips.fps (slow-capture footage)");
-    v.Field("renderings_per_take", renderings_per_take, "renderings (cameras / rates) of each performer's take");
-    v.Field("reject_distance", reject_distance, "window rejection distance (4.10) recorded in the model as its recommendation, (0, 4]");
+    v.Field("renderings_per_take", renderings_per_take, "renderings (cameras / rates) of each performer's take", Range(1, 100));
+    v.Field("reject_distance", reject_distance, "window rejection distance (4.10) recorded in the model as its recommendation, (0, 4]", Range(0.01, 4.0));
     v.Group("clips", clips);
     v.Group("recognizer", recognizer);
   }

@@ -131,33 +131,16 @@ std::vector<Eigen::Vector3d> Smooth(const std::vector<Eigen::Vector3d>& points, 
 }  // namespace
 
 Status FigureRendererOptions::Validate() const {
-  if (image_width_px < 16 || image_width_px > 8192) return Status::InvalidArgument("image_width_px must be in [16, 8192]");
-  if (image_height_px < 16 || image_height_px > 8192) return Status::InvalidArgument("image_height_px must be in [16, 8192]");
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, ""));
   if (!(figure_height_px >= 8 && figure_height_px <= image_height_px * 4.0)) {
     return Status::InvalidArgument("figure_height_px must be in [8, 4 * image_height_px]");
   }
   if (!(ground_margin_px >= 0 && ground_margin_px < image_height_px)) {
     return Status::InvalidArgument("ground_margin_px must be in [0, image_height_px)");
   }
-  if (!(camera_height_cm >= 0 && camera_height_cm <= 1000)) return Status::InvalidArgument("camera_height_cm must be in [0, 1000]");
-  if (!(camera_distance_m >= 1 && camera_distance_m <= 1000)) return Status::InvalidArgument("camera_distance_m must be in [1, 1000]");
-  if (!(follow_smoothing_s >= 0 && follow_smoothing_s <= 10)) return Status::InvalidArgument("follow_smoothing_s must be in [0, 10]");
-  if (!(std::abs(view_azimuth_offset_deg) <= 360)) return Status::InvalidArgument("view_azimuth_offset_deg must be in [-360, 360]");
-  if (!(std::abs(world_view_azimuth_deg) <= 360)) return Status::InvalidArgument("world_view_azimuth_deg must be in [-360, 360]");
-  if (!(std::abs(view_elevation_deg) <= 80)) return Status::InvalidArgument("view_elevation_deg must be in [-80, 80]");
   if (!(in_place_max_displacement_cm >= 0)) return Status::InvalidArgument("in_place_max_displacement_cm must be >= 0");
-  if (!(side_step_angle_deg >= 0 && side_step_angle_deg <= 90)) return Status::InvalidArgument("side_step_angle_deg must be in [0, 90]");
-  if (!(fps >= 0 && fps <= 1000)) return Status::InvalidArgument("fps must be in [0, 1000] (0 = the motion's)");
   if (!(start_s >= 0)) return Status::InvalidArgument("start_s must be >= 0");
   if (!(duration_s >= 0)) return Status::InvalidArgument("duration_s must be >= 0 (0 = to the end)");
-  if (!(far_limb_delta_gray >= 0 && far_limb_delta_gray <= 128)) return Status::InvalidArgument("far_limb_delta_gray must be in [0, 128]");
-  if (max_image_width_px < image_width_px || max_image_width_px > 8192) {
-    return Status::InvalidArgument("max_image_width_px must be in [image_width_px, 8192]");
-  }
-  if (max_image_height_px < image_height_px || max_image_height_px > 8192) {
-    return Status::InvalidArgument("max_image_height_px must be in [image_height_px, 8192]");
-  }
-  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 20)) return Status::InvalidArgument("blur_sigma_px must be in [0, 20]");
   return Status::Ok();
 }
 
@@ -171,12 +154,9 @@ Status AppearanceRanges::Validate() const {
   if (!(height_scale_min > 0 && height_scale_min <= height_scale_max && height_scale_max <= 3)) {
     return Status::InvalidArgument("height_scale_min/max must satisfy 0 < min <= max <= 3");
   }
-  if (!(min_contrast_gray >= 0 && min_contrast_gray <= 120)) return Status::InvalidArgument("min_contrast_gray must be in [0, 120]");
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, ""));
   if (!(plain_probability >= 0 && noise_probability >= 0 && plain_probability + noise_probability <= 1)) {
     return Status::InvalidArgument("plain_probability and noise_probability must be >= 0 and sum to <= 1");
-  }
-  if (!(texture_contrast_max_gray >= 0 && texture_contrast_max_gray <= 100)) {
-    return Status::InvalidArgument("texture_contrast_max_gray must be in [0, 100]");
   }
   if (!(noise_sigma_min_gray >= 0 && noise_sigma_min_gray <= noise_sigma_max_gray && noise_sigma_max_gray <= 50)) {
     return Status::InvalidArgument("noise_sigma_min_gray/max must satisfy 0 <= min <= max <= 50");

@@ -34,6 +34,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
 #include "core/status.h"
 #include "core/types.h"
 #include "synth/bvh.h"
@@ -93,38 +94,38 @@ struct FigureRendererOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v.Field("image_width_px", image_width_px, "output frame width, px");
-    v.Field("image_height_px", image_height_px, "output frame height, px");
+    v.Field("image_width_px", image_width_px, "output frame width, px", Range(16, 8192));
+    v.Field("image_height_px", image_height_px, "output frame height, px", Range(16, 8192));
     v.Field("figure_height_px", figure_height_px, "standing height of the figure, px (the h of thesis §4.1)");
     v.Field("fit_width_to_path", fit_width_to_path, "fixed camera: widen frames so the whole path is in view");
-    v.Field("max_image_width_px", max_image_width_px, "largest frame width when fitting the path, px");
+    v.Field("max_image_width_px", max_image_width_px, "largest frame width when fitting the path, px", Range(image_width_px, 8192));
     v.Field("fit_height_to_path", fit_height_to_path,
             "fixed camera: make frames taller so the whole path is in view (elevated views of travel in depth)");
-    v.Field("max_image_height_px", max_image_height_px, "largest frame height when fitting the path, px");
+    v.Field("max_image_height_px", max_image_height_px, "largest frame height when fitting the path, px", Range(image_height_px, 8192));
     v.Field("ground_margin_px", ground_margin_px, "rows between the ground line and the bottom edge, px");
-    v.Field("camera_height_cm", camera_height_cm, "height of the camera's look-at point above the ground, cm");
+    v.Field("camera_height_cm", camera_height_cm, "height of the camera's look-at point above the ground, cm", Range(0, 1000));
     v.Field("perspective", perspective, "pinhole camera instead of orthographic");
-    v.Field("camera_distance_m", camera_distance_m, "camera distance to the look-at point, m");
+    v.Field("camera_distance_m", camera_distance_m, "camera distance to the look-at point, m", Range(1, 1000));
     v.Field("follow", follow, "camera pans with the person (false: fixed, the person crosses, thesis §4.3.2)");
-    v.Field("follow_smoothing_s", follow_smoothing_s, "moving-average window of the follow pan, s");
+    v.Field("follow_smoothing_s", follow_smoothing_s, "moving-average window of the follow pan, s", Range(0, 10));
     v.Field("view_azimuth_offset_deg", view_azimuth_offset_deg,
-            "camera rotation about the vertical from the automatic view, degrees (thesis §5.3.3 views)");
-    v.Field("view_elevation_deg", view_elevation_deg, "camera elevation above horizontal, degrees");
+            "camera rotation about the vertical from the automatic view, degrees (thesis §5.3.3 views)", Range(-360, 360));
+    v.Field("view_elevation_deg", view_elevation_deg, "camera elevation above horizontal, degrees", Range(-80, 80));
     v.Field("world_view", world_view, "world-fixed camera: the same view direction for every take (not the automatic one)");
     v.Field("world_view_azimuth_deg", world_view_azimuth_deg,
-            "world-fixed camera's direction from the look-at point, degrees from +Z towards +X");
+            "world-fixed camera's direction from the look-at point, degrees from +Z towards +X", Range(-360, 360));
     v.Field("side_view_from_right", side_view_from_right, "side views from the person's right side");
     v.Field("in_place_side_view", in_place_side_view, "in-place motions from the side instead of the front");
     v.Field("in_place_max_displacement_cm", in_place_max_displacement_cm,
             "hips displacement below which a take is in place, cm");
     v.Field("side_step_angle_deg", side_step_angle_deg,
-            "travel this far off the facing axis is side-stepping (front view), degrees");
+            "travel this far off the facing axis is side-stepping (front view), degrees", Range(0, 90));
     v.Field("mirror", mirror, "flip frames and boxes left-right");
-    v.Field("fps", fps, "output frame rate, Hz; 0 = the motion's");
+    v.Field("fps", fps, "output frame rate, Hz; 0 = the motion's", Range(0, 1000));
     v.Field("start_s", start_s, "start of the rendered window, s");
     v.Field("duration_s", duration_s, "length of the rendered window, s; 0 = to the end");
-    v.Field("far_limb_delta_gray", far_limb_delta_gray, "intensity step of limbs behind the torso, gray levels");
-    v.Field("blur_sigma_px", blur_sigma_px, "Gaussian blur of each frame, px; 0 = none");
+    v.Field("far_limb_delta_gray", far_limb_delta_gray, "intensity step of limbs behind the torso, gray levels", Range(0, 128));
+    v.Field("blur_sigma_px", blur_sigma_px, "Gaussian blur of each frame, px; 0 = none", Range(0, 20));
   }
   Status Validate() const;
 };
@@ -178,10 +179,10 @@ struct AppearanceRanges {
     v.Field("torso_scale_max", torso_scale_max, "largest torso width scale");
     v.Field("height_scale_min", height_scale_min, "smallest figure size scale");
     v.Field("height_scale_max", height_scale_max, "largest figure size scale");
-    v.Field("min_contrast_gray", min_contrast_gray, "least clothing/background contrast, gray levels");
+    v.Field("min_contrast_gray", min_contrast_gray, "least clothing/background contrast, gray levels", Range(0, 120));
     v.Field("plain_probability", plain_probability, "probability of a plain background");
     v.Field("noise_probability", noise_probability, "probability of a noise-texture background");
-    v.Field("texture_contrast_max_gray", texture_contrast_max_gray, "largest texture standard deviation, gray levels");
+    v.Field("texture_contrast_max_gray", texture_contrast_max_gray, "largest texture standard deviation, gray levels", Range(0, 100));
     v.Field("noise_sigma_min_gray", noise_sigma_min_gray, "least camera noise, gray levels");
     v.Field("noise_sigma_max_gray", noise_sigma_max_gray, "most camera noise, gray levels");
   }

@@ -76,13 +76,7 @@ uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ULL) {
 Status MocapDatasetOptions::Validate() const {
   if (!(fps > 0 && fps <= 240)) return Status::InvalidArgument("fps must be in (0, 240]");
   if (!(max_seconds >= 0)) return Status::InvalidArgument("max_seconds must be >= 0 (0 = whole take)");
-  if (variants_per_take < 1 || variants_per_take > 1000) {
-    return Status::InvalidArgument("variants_per_take must be in [1, 1000]");
-  }
-  if (procedural_performers < 0 || procedural_performers > 1000) {
-    return Status::InvalidArgument("procedural_performers must be in [0, 1000]");
-  }
-  if (procedural_takes < 0 || procedural_takes > 1000) return Status::InvalidArgument("procedural_takes must be in [0, 1000]");
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, ""));
   VIDX_RETURN_IF_ERROR(render.Validate().WithContext("render"));
   VIDX_RETURN_IF_ERROR(appearance.Validate().WithContext("appearance"));
   for (const std::string& pair : SplitList(label_map)) {

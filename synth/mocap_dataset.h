@@ -16,6 +16,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "core/options.h"
 #include "core/status.h"
 #include "core/types.h"
 #include "recognizer/labelled_clip.h"
@@ -127,7 +128,7 @@ struct MocapDatasetOptions {
     v.Field("max_seconds", max_seconds, "longest clip, s; 0 = whole take");
     v.Field("centre_window", centre_window, "take a shorter window from the middle of the take");
     v.Field("start_window_labels", start_window_labels, "comma-separated labels whose shorter window is the take's start (actions that begin from a neutral pose)");
-    v.Field("variants_per_take", variants_per_take, "renderings of each take with different appearances");
+    v.Field("variants_per_take", variants_per_take, "renderings of each take with different appearances", Range(1, 1000));
     v.Field("view_azimuths_deg", view_azimuths_deg,
             "comma-separated camera azimuths from the automatic view, degrees; with view_elevations_deg, cameras cycled over each take's renderings (empty = render.view_azimuth_offset_deg)");
     v.Field("view_elevations_deg", view_elevations_deg,
@@ -135,8 +136,8 @@ struct MocapDatasetOptions {
     v.Field("left_view_labels", left_view_labels, "comma-separated labels seen from the person's left side");
     v.Field("world_view_labels", world_view_labels, "comma-separated labels rendered by the world-fixed camera (render.world_view_azimuth_deg)");
     v.Field("label_map", label_map, "comma-separated FROM=TO pairs: takes of content FROM are labelled TO (e.g. walk-left=walk,dash=run); empty = the takes' labels");
-    v.Field("procedural_performers", procedural_performers, "synthetic performers of each procedural action");
-    v.Field("procedural_takes", procedural_takes, "takes of each procedural action per performer");
+    v.Field("procedural_performers", procedural_performers, "synthetic performers of each procedural action", Range(0, 1000));
+    v.Field("procedural_takes", procedural_takes, "takes of each procedural action per performer", Range(0, 1000));
     v.Field("seed", seed, "seed of every appearance");
     v.Group("render", render);
     v.Group("appearance", appearance);

@@ -12,118 +12,34 @@ Status BackgroundOptions::Validate() const {
   if (method != "thesis" && method != "mog2" && method != "knn") {
     return Status::InvalidArgument("background.method must be thesis, mog2 or knn, got '" + method + "'");
   }
-  VIDX_RETURN_IF_ERROR(CheckRange("background.mog2_history_s", mog2_history_s, 0.01, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.mog2_var_threshold", mog2_var_threshold, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.knn_dist2_threshold", knn_dist2_threshold, 0.0, 1e9));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.training_period_s", training_period_s, 0.01, 3600.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.blur_sigma_person_h", blur_sigma_person_h, 0.0, 0.5));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.fluctuation_temporal_quantile",
-                                  fluctuation_temporal_quantile, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.fluctuation_spatial_quantile",
-                                  fluctuation_spatial_quantile, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.threshold_scale", threshold_scale, 0.0, 100.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("background.threshold_margin_gray", threshold_margin_gray, 0.0, 255.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.min_threshold_gray", min_threshold_gray, 0.0, 255.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("background.max_threshold_gray", max_threshold_gray, min_threshold_gray, 255.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("background.morphology_kernel_person_h", morphology_kernel_person_h, 0.0, 0.5));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.update_time_s", update_time_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("background.foreground_update_time_s", foreground_update_time_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_min_age_s", ghost_min_age_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("background.ghost_max_speed_person_h_s", ghost_max_speed_person_h_s, 0.0, 1e3));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.ghost_edge_ratio", ghost_edge_ratio, 0.0, 100.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("background.gain_tolerance", gain_tolerance, 0.0, 1.0));
-  return Status::Ok();
+  return ValidateRanges(*this, "background.");
 }
 
 Status BlobOptions::Validate() const {
-  VIDX_RETURN_IF_ERROR(CheckRange("blob.min_area_person_area", min_area_person_area, 0.0, 10.0));
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "blob."));
   if (connectivity != 4 && connectivity != 8) {
     return Status::InvalidArgument("blob.connectivity must be 4 or 8, got " +
                                    std::to_string(connectivity));
   }
-  VIDX_RETURN_IF_ERROR(CheckRange("blob.pixel_blur_fraction", pixel_blur_fraction, 0.0, 4.0));
   return Status::Ok();
 }
 
 Status BlobGraphOptions::Validate() const {
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("blob_graph.min_overlap_fraction", min_overlap_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("blob_graph.velocity_half_life_s", velocity_half_life_s, 1e-4, 100.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("blob_graph.max_search_nodes", max_search_nodes, 1, 100000000));
-  return Status::Ok();
+  return ValidateRanges(*this, "blob_graph.");
 }
 
 Status CameraOptions::Validate() const {
-  VIDX_RETURN_IF_ERROR(CheckRange("camera.height_m", height_m, 0.0, 10000.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("camera.tilt_deg", tilt_deg, 0.5, 90.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("camera.focal_frame_h", focal_frame_h, 0.01, 1000.0));
-  return Status::Ok();
+  return ValidateRanges(*this, "camera.");
 }
 
 namespace {
 
 Status ValidatePedestrianSizes(const PedestrianOptions& o) {
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.object_height_m", o.object_height_m, 0.01, 100.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.object_width_m", o.object_width_m, 0.01, 100.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.person_height_frame_h", o.person_height_frame_h, 0.005, 2.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.person_width_ratio", o.person_width_ratio, 0.05, 20.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.acceleration_variance_person_h", o.acceleration_variance_person_h, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.acceleration_variance_m", o.acceleration_variance_m, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.measurement_sigma_person_h", o.measurement_sigma_person_h, 1e-5, 100.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_cover_for_sigma", o.min_cover_for_sigma, 1e-4, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.relaxation_start_step_person_h",
-                                  o.relaxation_start_step_person_h, 1e-4, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.relaxation_end_step_person_h", o.relaxation_end_step_person_h,
-                                  1e-4, o.relaxation_start_step_person_h));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.reacquire_growth_person_h_s", o.reacquire_growth_person_h_s, 0.0, 100.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_max_speed_person_h_s", o.duplicate_max_speed_person_h_s,
-                                  0.0, 1e4));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.initial_position_sigma_person_h",
-                                  o.initial_position_sigma_person_h, 1e-6, 1e4));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.initial_velocity_sigma_person_h_s",
-                                  o.initial_velocity_sigma_person_h_s, 1e-6, 1e4));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.initial_position_sigma_m", o.initial_position_sigma_m, 1e-6, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.initial_velocity_sigma_m", o.initial_velocity_sigma_m, 1e-6, 1e6));
-  return Status::Ok();
+  return ValidateRanges(o, "pedestrian.");
 }
 
 Status ValidatePedestrianRules(const PedestrianOptions& o) {
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.release_fraction", o.release_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.acquire_fraction", o.acquire_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_blob_age_s", o.min_blob_age_s, 0.0, 1e4));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.create_cover_fraction", o.create_cover_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.group_cover_fraction", o.group_cover_fraction, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_iou", o.duplicate_iou, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_s", o.duplicate_s, 0.0, 1e4));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_gate_sq_3d", o.measurement_gate_sq_3d, 0.0, 1e9));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.measurement_gate_sq_2d", o.measurement_gate_sq_2d, 0.0, 1e9));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_max_overlap", o.appearance_max_overlap, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_time_s", o.appearance_time_s, 1e-3, 1e4));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_min_s", o.appearance_min_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.duplicate_min_appearance_distance",
-                                  o.duplicate_min_appearance_distance, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_swap_margin", o.appearance_swap_margin, 0.0, 2.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.appearance_change_distance", o.appearance_change_distance, 0.0, 1.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.appearance_change_s", o.appearance_change_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_height_ratio", o.snap_min_height_ratio, 0.0, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_max_height_ratio", o.snap_max_height_ratio,
-                                  o.snap_min_height_ratio, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.snap_min_width_ratio", o.snap_min_width_ratio, 0.0, 10.0));
-  VIDX_RETURN_IF_ERROR(
-      CheckRange("pedestrian.snap_max_width_ratio", o.snap_max_width_ratio, o.snap_min_width_ratio, 10.0));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.size_adaptation_time_s", o.size_adaptation_time_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.max_absence_s", o.max_absence_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("pedestrian.min_inside_fraction", o.min_inside_fraction, 0.0, 1.0));
-  return Status::Ok();
+  return ValidateRanges(o, "pedestrian.");
 }
 
 // Update weight per frame of a recursive average with this time constant.
@@ -237,14 +153,11 @@ Status TrackerOptions::Validate() const {
   if (output != "pedestrian" && output != "blob") {
     return Status::InvalidArgument("tracker.output must be pedestrian or blob, got '" + output + "'");
   }
-  VIDX_RETURN_IF_ERROR(CheckRange("tracker.working_height", working_height, 0, 8640));
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "tracker."));
   if (working_height != 0 && working_height < 64) {
     return Status::InvalidArgument("tracker.working_height must be 0 (native) or at least 64 lines, got " +
                                    std::to_string(working_height));
   }
-  VIDX_RETURN_IF_ERROR(CheckRange("tracker.min_track_s", min_track_s, 0.0, 1e6));
-  VIDX_RETURN_IF_ERROR(CheckRange("tracker.fallback_frame_interval_ms", fallback_frame_interval_ms,
-                                  1e-3, 1e6));
   return Status::Ok();
 }
 

@@ -17,6 +17,7 @@
 
 #include <string>
 
+#include "core/options.h"
 #include "core/status.h"
 
 namespace vidx {
@@ -83,39 +84,39 @@ struct BackgroundOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("method", method, "background model: thesis (§3.1), mog2 or knn (OpenCV)");
-    v.Field("mog2_history_s", mog2_history_s, "MOG2/KNN history, s");
-    v.Field("mog2_var_threshold", mog2_var_threshold, "MOG2 variance threshold");
-    v.Field("knn_dist2_threshold", knn_dist2_threshold, "KNN squared distance threshold");
+    v.Field("mog2_history_s", mog2_history_s, "MOG2/KNN history, s", Range(0.01, 1e6));
+    v.Field("mog2_var_threshold", mog2_var_threshold, "MOG2 variance threshold", Range(0.0, 1e6));
+    v.Field("knn_dist2_threshold", knn_dist2_threshold, "KNN squared distance threshold", Range(0.0, 1e9));
     v.Field("detect_shadows", detect_shadows, "MOG2/KNN: detect shadows and drop them");
-    v.Field("training_period_s", training_period_s, "length of the background training period, s (§3.1)");
+    v.Field("training_period_s", training_period_s, "length of the background training period, s (§3.1)", Range(0.01, 3600.0));
     v.Field("replay_training_frames", replay_training_frames,
             "buffer the training frames, learn, then replay them so they get output too (§3.1)");
     v.Field("blur_sigma_person_h", blur_sigma_person_h,
-            "Gaussian low-pass filter sigma, person heights; 0 = off (§3.1)");
+            "Gaussian low-pass filter sigma, person heights; 0 = off (§3.1)", Range(0.0, 0.5));
     v.Field("use_color", use_color, "colour difference (max over B,G,R) instead of grey (§3.1)");
     v.Field("fluctuation_temporal_quantile", fluctuation_temporal_quantile,
-            "per-pixel temporal quantile of the training deviation; 1 = thesis maximum (§3.1)");
+            "per-pixel temporal quantile of the training deviation; 1 = thesis maximum (§3.1)", Range(0.0, 1.0));
     v.Field("fluctuation_spatial_quantile", fluctuation_spatial_quantile,
-            "quantile over pixels giving the fixed threshold; 1 = maximum (§3.1)");
+            "quantile over pixels giving the fixed threshold; 1 = maximum (§3.1)", Range(0.0, 1.0));
     v.Field("threshold_scale", threshold_scale,
-            "threshold = scale * fluctuation + margin (§3.1 'slightly above': 1)");
+            "threshold = scale * fluctuation + margin (§3.1 'slightly above': 1)", Range(0.0, 100.0));
     v.Field("threshold_margin_gray", threshold_margin_gray,
-            "threshold = scale * fluctuation + this margin, grey levels (§3.1)");
-    v.Field("min_threshold_gray", min_threshold_gray, "lower bound of the threshold, grey levels");
-    v.Field("max_threshold_gray", max_threshold_gray, "upper bound of the threshold, grey levels");
+            "threshold = scale * fluctuation + this margin, grey levels (§3.1)", Range(0.0, 255.0));
+    v.Field("min_threshold_gray", min_threshold_gray, "lower bound of the threshold, grey levels", Range(0.0, 255.0));
+    v.Field("max_threshold_gray", max_threshold_gray, "upper bound of the threshold, grey levels", Range(min_threshold_gray, 255.0));
     v.Field("morphology_kernel_person_h", morphology_kernel_person_h,
-            "square kernel side of the one erosion and one dilation, person heights (§3.1)");
+            "square kernel side of the one erosion and one dilation, person heights (§3.1)", Range(0.0, 0.5));
     v.Field("update_time_s", update_time_s,
-            "time constant of the recursive background update at background pixels, s (§3.1)");
+            "time constant of the recursive background update at background pixels, s (§3.1)", Range(0.0, 1e6));
     v.Field("foreground_update_time_s", foreground_update_time_s,
-            "the same at foreground pixels (dissolves training ghosts), s; 0 = none (thesis)");
+            "the same at foreground pixels (dissolves training ghosts), s; 0 = none (thesis)", Range(0.0, 1e6));
     v.Field("ghost_min_age_s", ghost_min_age_s,
-            "age before a still blob is tested for being a training ghost, s; 0 = off");
+            "age before a still blob is tested for being a training ghost, s; 0 = off", Range(0.0, 1e6));
     v.Field("ghost_max_speed_person_h_s", ghost_max_speed_person_h_s,
-            "only blobs slower than this, person heights/s");
-    v.Field("ghost_edge_ratio", ghost_edge_ratio, "ghost if frame/background boundary edge ratio is below this");
+            "only blobs slower than this, person heights/s", Range(0.0, 1e3));
+    v.Field("ghost_edge_ratio", ghost_edge_ratio, "ghost if frame/background boundary edge ratio is below this", Range(0.0, 100.0));
     v.Field("gain_tolerance", gain_tolerance,
-            "compensate global light changes whose gain differs from 1 by more than this; 1 = off (not in thesis)");
+            "compensate global light changes whose gain differs from 1 by more than this; 1 = off (not in thesis)", Range(0.0, 1.0));
   }
   Status Validate() const;
 };
@@ -136,11 +137,11 @@ struct BlobOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("min_area_person_area", min_area_person_area,
-            "smallest blob kept, fraction of a person's box area; smaller clusters removed (§3.1)");
+            "smallest blob kept, fraction of a person's box area; smaller clusters removed (§3.1)", Range(0.0, 10.0));
     v.Field("connectivity", connectivity, "pixel connectivity of blobs, 4 or 8 (§3.2.1)");
     v.Field("pixel_blur_fraction", pixel_blur_fraction,
             "side of the box filter smoothing a blob's pixels for pixel overlaps, as a fraction of the blob box's "
-            "smaller side; 0 = none (not in thesis)");
+            "smaller side; 0 = none (not in thesis)", Range(0.0, 4.0));
   }
   Status Validate() const;
 };
@@ -162,11 +163,11 @@ struct BlobGraphOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("min_overlap_fraction", min_overlap_fraction,
-            "locality: box overlap >= this fraction of the smaller box (§3.2.2, thesis 0.5)");
+            "locality: box overlap >= this fraction of the smaller box (§3.2.2, thesis 0.5)", Range(0.0, 1.0));
     v.Field("velocity_half_life_s", velocity_half_life_s,
-            "half-life of the old velocity in the blob velocity update (3.3), s; beta = 0.5 at 10 frames/s");
+            "half-life of the old velocity in the blob velocity update (3.3), s; beta = 0.5 at 10 frames/s", Range(1e-4, 100.0));
     v.Field("max_search_nodes", max_search_nodes,
-            "enumeration bound per graph component; greedy fallback when hit (§3.2.2)");
+            "enumeration bound per graph component; greedy fallback when hit (§3.2.2)", Range(1, 100000000));
   }
   Status Validate() const;
 };
@@ -180,9 +181,9 @@ struct CameraOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v.Field("height_m", height_m, "camera height above the ground, m; 0 = no camera (§1.5)");
-    v.Field("tilt_deg", tilt_deg, "camera tilt below the horizon, degrees (§1.5)");
-    v.Field("focal_frame_h", focal_frame_h, "focal length, frame heights (§1.5)");
+    v.Field("height_m", height_m, "camera height above the ground, m; 0 = no camera (§1.5)", Range(0.0, 10000.0));
+    v.Field("tilt_deg", tilt_deg, "camera tilt below the horizon, degrees (§1.5)", Range(0.5, 90.0));
+    v.Field("focal_frame_h", focal_frame_h, "focal length, frame heights (§1.5)", Range(0.01, 1000.0));
   }
   Status Validate() const;
 };
@@ -297,69 +298,69 @@ struct PedestrianOptions {
   void VisitFields(V& v) {
     v.Field("model", model, "pedestrian model: 2d2d, 2d3d or 3d3d (§3.3.1)");
     v.Field("kind", kind, "object kind on the tracks: pedestrian or vehicle (§3.4.1)");
-    v.Field("object_height_m", object_height_m, "average object height, m (§3.3.1)");
-    v.Field("object_width_m", object_width_m, "average object width, m (§3.3.1)");
+    v.Field("object_height_m", object_height_m, "average object height, m (§3.3.1)", Range(0.01, 100.0));
+    v.Field("object_width_m", object_width_m, "average object width, m (§3.3.1)", Range(0.01, 100.0));
     v.Field("person_height_frame_h", person_height_frame_h,
-            "expected image height of a person, frame heights: the 2-D patch and the unit of _person_h options");
-    v.Field("person_width_ratio", person_width_ratio, "2-D patch width / height");
+            "expected image height of a person, frame heights: the 2-D patch and the unit of _person_h options", Range(0.005, 2.0));
+    v.Field("person_width_ratio", person_width_ratio, "2-D patch width / height", Range(0.05, 20.0));
     v.Field("acceleration_variance_person_h", acceleration_variance_person_h,
-            "q of Q for 2-D dynamics, (person heights/s^2)^2 (§3.3.1)");
-    v.Field("acceleration_variance_m", acceleration_variance_m, "q of Q for 3-D dynamics, (m/s^2)^2 (§3.3.1)");
+            "q of Q for 2-D dynamics, (person heights/s^2)^2 (§3.3.1)", Range(0.0, 1e6));
+    v.Field("acceleration_variance_m", acceleration_variance_m, "q of Q for 3-D dynamics, (m/s^2)^2 (§3.3.1)", Range(0.0, 1e6));
     v.Field("measurement_sigma_person_h", measurement_sigma_person_h,
-            "measurement sigma at full cover, person heights; divided by the covered fraction (§3.3.2.3)");
-    v.Field("min_cover_for_sigma", min_cover_for_sigma, "floor of the covered fraction in sigma");
+            "measurement sigma at full cover, person heights; divided by the covered fraction (§3.3.2.3)", Range(1e-5, 100.0));
+    v.Field("min_cover_for_sigma", min_cover_for_sigma, "floor of the covered fraction in sigma", Range(1e-4, 1.0));
     v.Field("measurement_gate_sq_3d", measurement_gate_sq_3d,
             "3-D dynamics: squared Mahalanobis distance above which a measurement is not used; 0 = no gate (not "
-            "in thesis)");
-    v.Field("measurement_gate_sq_2d", measurement_gate_sq_2d, "the same for the 2-D dynamics models");
+            "in thesis)", Range(0.0, 1e9));
+    v.Field("measurement_gate_sq_2d", measurement_gate_sq_2d, "the same for the 2-D dynamics models", Range(0.0, 1e9));
     v.Field("pixel_overlap", pixel_overlap,
             "overlaps count the blob's own pixels in a box, not box intersection x blob density (not in thesis)");
     v.Field("relaxation_start_step_person_h", relaxation_start_step_person_h,
-            "first relaxation step, person heights (§3.3.2.3, thesis 64 px)");
+            "first relaxation step, person heights (§3.3.2.3, thesis 64 px)", Range(1e-4, 10.0));
     v.Field("relaxation_end_step_person_h", relaxation_end_step_person_h,
-            "last relaxation step, person heights, at least 1 px (§3.3.2.3, thesis 1 px)");
-    v.Field("release_fraction", release_fraction, "(a) release a blob below this overlap share (§3.3.2.5)");
-    v.Field("acquire_fraction", acquire_fraction, "(b) acquire a free blob above this overlap share");
+            "last relaxation step, person heights, at least 1 px (§3.3.2.3, thesis 1 px)", Range(1e-4, relaxation_start_step_person_h));
+    v.Field("release_fraction", release_fraction, "(a) release a blob below this overlap share (§3.3.2.5)", Range(0.0, 1.0));
+    v.Field("acquire_fraction", acquire_fraction, "(b) acquire a free blob above this overlap share", Range(0.0, 1.0));
     v.Field("reacquire_growth_person_h_s", reacquire_growth_person_h_s,
-            "(b) box growth per second without blobs when re-acquiring, person heights/s (not in thesis)");
-    v.Field("min_blob_age_s", min_blob_age_s, "(c) blob age needed to create a pedestrian, s");
+            "(b) box growth per second without blobs when re-acquiring, person heights/s (not in thesis)", Range(0.0, 100.0));
+    v.Field("min_blob_age_s", min_blob_age_s, "(c) blob age needed to create a pedestrian, s", Range(0.0, 1e4));
     v.Field("create_cover_fraction", create_cover_fraction,
-            "(c, d) cover a new pedestrian needs (§3.3.2.5, thesis 0.3)");
+            "(c, d) cover a new pedestrian needs (§3.3.2.5, thesis 0.3)", Range(0.0, 1.0));
     v.Field("group_split", group_split, "(d) create extra pedestrians in group blobs");
     v.Field("group_cover_fraction", group_cover_fraction,
-            "(d) cover by the free part of a group blob an extra pedestrian needs");
-    v.Field("duplicate_iou", duplicate_iou, "boxes overlapping above this IoU ... (not in thesis)");
-    v.Field("duplicate_s", duplicate_s, "... for this long, s: the younger is deleted");
+            "(d) cover by the free part of a group blob an extra pedestrian needs", Range(0.0, 1.0));
+    v.Field("duplicate_iou", duplicate_iou, "boxes overlapping above this IoU ... (not in thesis)", Range(0.0, 1.0));
+    v.Field("duplicate_s", duplicate_s, "... for this long, s: the younger is deleted", Range(0.0, 1e4));
     v.Field("duplicate_max_speed_person_h_s", duplicate_max_speed_person_h_s,
-            "... if their image velocities differ by less than this, person heights/s");
+            "... if their image velocities differ by less than this, person heights/s", Range(0.0, 1e4));
     v.Field("appearance_max_overlap", appearance_max_overlap,
-            "appearance is learnt while other boxes cover at most this share of the box (not in thesis)");
-    v.Field("appearance_time_s", appearance_time_s, "time constant of the colour histogram's average, s");
-    v.Field("appearance_min_s", appearance_min_s, "learning time before the appearance is used, s");
+            "appearance is learnt while other boxes cover at most this share of the box (not in thesis)", Range(0.0, 1.0));
+    v.Field("appearance_time_s", appearance_time_s, "time constant of the colour histogram's average, s", Range(1e-3, 1e4));
+    v.Field("appearance_min_s", appearance_min_s, "learning time before the appearance is used, s", Range(0.0, 1e6));
     v.Field("duplicate_min_appearance_distance", duplicate_min_appearance_distance,
-            "pedestrians whose appearances differ by more (Bhattacharyya) are never duplicates; 1 = off");
+            "pedestrians whose appearances differ by more (Bhattacharyya) are never duplicates; 1 = off", Range(0.0, 1.0));
     v.Field("appearance_swap_margin", appearance_swap_margin,
             "two pedestrians apart again after their boxes overlapped swap identities when the swapped "
-            "appearance distances are smaller by more than this (sum of two Bhattacharyya distances); 2 = off");
+            "appearance distances are smaller by more than this (sum of two Bhattacharyya distances); 2 = off", Range(0.0, 2.0));
     v.Field("appearance_change_distance", appearance_change_distance,
             "a pedestrian alone whose histogram is further than this from its learnt appearance for "
-            "appearance_change_s gets a new identity (track); 1 = off");
+            "appearance_change_s gets a new identity (track); 1 = off", Range(0.0, 1.0));
     v.Field("appearance_change_s", appearance_change_s,
-            "time in a row of a changed appearance before a pedestrian gets a new identity, s");
+            "time in a row of a changed appearance before a pedestrian gets a new identity, s", Range(0.0, 1e6));
     v.Field("snap_isolated", snap_isolated, "measure a pedestrian alone on person-sized blobs at their box (not in thesis)");
-    v.Field("snap_min_height_ratio", snap_min_height_ratio, "blob/model height ratio, lower bound");
-    v.Field("snap_max_height_ratio", snap_max_height_ratio, "blob/model height ratio, upper bound");
-    v.Field("snap_min_width_ratio", snap_min_width_ratio, "blob/model width ratio, lower bound");
-    v.Field("snap_max_width_ratio", snap_max_width_ratio, "blob/model width ratio, upper bound");
-    v.Field("size_adaptation_time_s", size_adaptation_time_s, "time constant of the size adaptation, s");
-    v.Field("max_absence_s", max_absence_s, "(e) delete after this long without blobs, s");
-    v.Field("min_inside_fraction", min_inside_fraction, "(e) delete when less of the box is in view");
+    v.Field("snap_min_height_ratio", snap_min_height_ratio, "blob/model height ratio, lower bound", Range(0.0, 10.0));
+    v.Field("snap_max_height_ratio", snap_max_height_ratio, "blob/model height ratio, upper bound", Range(snap_min_height_ratio, 10.0));
+    v.Field("snap_min_width_ratio", snap_min_width_ratio, "blob/model width ratio, lower bound", Range(0.0, 10.0));
+    v.Field("snap_max_width_ratio", snap_max_width_ratio, "blob/model width ratio, upper bound", Range(snap_min_width_ratio, 10.0));
+    v.Field("size_adaptation_time_s", size_adaptation_time_s, "time constant of the size adaptation, s", Range(0.0, 1e6));
+    v.Field("max_absence_s", max_absence_s, "(e) delete after this long without blobs, s", Range(0.0, 1e6));
+    v.Field("min_inside_fraction", min_inside_fraction, "(e) delete when less of the box is in view", Range(0.0, 1.0));
     v.Field("initial_position_sigma_person_h", initial_position_sigma_person_h,
-            "initial position sigma (2-D), person heights");
+            "initial position sigma (2-D), person heights", Range(1e-6, 1e4));
     v.Field("initial_velocity_sigma_person_h_s", initial_velocity_sigma_person_h_s,
-            "initial velocity sigma (2-D), person heights/s");
-    v.Field("initial_position_sigma_m", initial_position_sigma_m, "initial position sigma (3-D), m");
-    v.Field("initial_velocity_sigma_m", initial_velocity_sigma_m, "initial velocity sigma (3-D), m/s");
+            "initial velocity sigma (2-D), person heights/s", Range(1e-6, 1e4));
+    v.Field("initial_position_sigma_m", initial_position_sigma_m, "initial position sigma (3-D), m", Range(1e-6, 1e6));
+    v.Field("initial_velocity_sigma_m", initial_velocity_sigma_m, "initial velocity sigma (3-D), m/s", Range(1e-6, 1e6));
   }
   Status Validate() const;
 };
@@ -387,11 +388,11 @@ struct TrackerOptions {
     v.Group("camera", camera);
     v.Group("pedestrian", pedestrian);
     v.Field("working_height", working_height,
-            "lines of the frames the tracker works on (scaled once after decoding); 0 = the video's own");
+            "lines of the frames the tracker works on (scaled once after decoding); 0 = the video's own", Range(0, 8640));
     v.Field("output", output, "tracks to output: pedestrian (§3.3) or blob (§3.2)");
-    v.Field("min_track_s", min_track_s, "tracks seen for less time are dropped, s");
+    v.Field("min_track_s", min_track_s, "tracks seen for less time are dropped, s", Range(0.0, 1e6));
     v.Field("fallback_frame_interval_ms", fallback_frame_interval_ms,
-            "frame interval assumed when timestamps do not increase, ms");
+            "frame interval assumed when timestamps do not increase, ms", Range(1e-3, 1e6));
   }
   Status Validate() const;
 };
