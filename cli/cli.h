@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -95,24 +96,102 @@ const CLI::Validator& LabelValue();
 // devices are refused before anything opens them, with the reason.
 const CLI::Validator& ReadableFile();
 
+// The names of a named enum (core/enum_names.h), in table order.
+template <typename E>
+std::vector<std::string> EnumNameVector() {
+  std::vector<std::string> names;
+  for (const EnumName<E>& entry : EnumNames<E>::kTable) names.push_back(entry.name);
+  return names;
+}
+
 // An option's help: its doc, and its range when it has one ("... [0, 1]").
 std::string OptionHelp(const char* doc, const Range* range);
 
+// Adds one field of an options struct as the flag --name. A named enum is
+// given, shown and written to config files by its names.
+template <typename T>
+CLI::Option* AddOptionFlag(CLI::App* app, const std::string& name, T& value, const std::string& help) {
+  if constexpr (kHasEnumNames<T>) {
+    return app
+        ->add_option_function<std::string>(
+            "--" + name, [&value](const std::string& text) { EnumFromName(text, &value); }, help)
+        ->check(CLI::IsMember(EnumNameVector<T>()))
+        ->default_str(NameOf(value));
+  } else {
+    CLI::Option* option = app->add_option("--" + name, value, help)->capture_default_str();
+    if constexpr (std::is_floating_point_v<T>) option->check(FiniteNumber());
+    return option;
+  }
+}
+
 // Adds every field of an options struct (core/options.h) as a flag
-// --<prefix><dotted.name> with its doc and default, shown under `group` in
-// --help (e.g. --tracker.background.training_period_s).
+// --<prefix><dotted.name> with its doc, range and default, shown under
+// `group` in --help (e.g. --tracker.background.training_period_s).
 template <typename S>
 void AddOptionFlags(CLI::App* app, S& options, const std::string& prefix, const std::string& group) {
   ForEachOption(
       options,
       [app, &group](const std::string& name, auto& value, const char* doc, const Range* range) {
-        CLI::Option* option = app->add_option("--" + name, value, OptionHelp(doc, range))
-                                  ->capture_default_str()
-                                  ->group(group);
-        using T = std::decay_t<decltype(value)>;
-        if constexpr (std::is_floating_point_v<T>) option->check(FiniteNumber());
+        AddOptionFlag(app, name, value, OptionHelp(doc, range))->group(group);
       },
       prefix);
+}
+
+// A field's value as the command line and config files write it.
+template <typename T>
+std::string OptionValueText(const T& value) {
+  if constexpr (kHasEnumNames<T>) {
+    return NameOf(value);
+  } else {
+    return CLI::detail::to_string(value);
+  }
+}
+
+// Makes *options the preset `preset` except for the fields whose flag
+// (--<prefix><dotted.name>) was given on the command line or in a config
+// file: those keep the value given, whatever the order of the flags. The
+// other flags' defaults become the preset's, so that --help and
+// --print-config show the options in effect.
+template <typename S>
+void ApplyPresetKeepingGivenFlags(CLI::App& app, const S& preset, const std::string& prefix, S* options) {
+  S given = *options;
+  *options = preset;
+  ForEachOption(
+      *options,
+      [&](const std::string& name, auto& target, const char*) {
+        CLI::Option* flag = app.get_option_no_throw("--" + name);
+        if (flag == nullptr) return;
+        if (flag->count() == 0) {
+          flag->default_str(OptionValueText(target));
+          return;
+        }
+        ForEachOption(
+            given,
+            [&](const std::string& other, auto& value, const char*) {
+              if constexpr (std::is_same_v<std::decay_t<decltype(value)>, std::decay_t<decltype(target)>>) {
+                if (other == name) target = value;
+              }
+            },
+            prefix);
+      },
+      prefix);
+}
+
+// Adds --preset NAME, NAME one of the named enum P, to `app`; `make(P)` gives
+// the preset's options. The returned function, called after parsing, applies
+// the preset given to *options, keeping the flags given (for
+// --<prefix><dotted.name>); without --preset it does nothing.
+template <typename P, typename S, typename Make>
+std::function<void()> AddPresetFlag(CLI::App* app, S* options, const std::string& prefix, Make make,
+                                    const std::string& help) {
+  auto preset = std::make_shared<std::string>();
+  app->add_option("--preset", *preset, help + ": " + EnumNameList<P>())->check(CLI::IsMember(EnumNameVector<P>()));
+  return [app, options, prefix, make, preset]() {
+    P value{};
+    if (!preset->empty() && EnumFromName(*preset, &value)) {
+      ApplyPresetKeepingGivenFlags(*app, make(value), prefix, options);
+    }
+  };
 }
 
 // The commands (one per cmd_*.cc).

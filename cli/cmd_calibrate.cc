@@ -144,7 +144,12 @@ CommandFn RegisterCalibrateCommand(CLI::App& app, CliContext& ctx) {
   AddForceFlag(sub, &o->force);
   AddOptionFlags(sub, o->index.tracker, "tracker.", "Tracker options");
   AddOptionFlags(sub, o->index.calibration, "calibration.", "Self-calibration options");
-  return [o, &ctx]() { return RunCalibrate(*o, ctx); };
+  auto preset = AddPresetFlag<TrackerPreset>(sub, &o->index.tracker, "tracker.", TrackerPresetOptions,
+                                             "tracker options to start from");
+  return [o, preset, &ctx]() {
+    preset();
+    return RunCalibrate(*o, ctx);
+  };
 }
 
 }  // namespace vidx

@@ -39,10 +39,7 @@ void PrintReport(const EvalActionsOptions& o, const std::string& kind, const Eva
                       {"clips", report.clips.size()}, {"labels", report.labels}, {"groups", report.groups},
                       {"eigenvectors", report.eigenvectors}, {"variance_share", report.variance_share}};
   for (const ClassifierReport& c : report.classifiers) {
-    const char* name = c.kind == ClassifierKind::kMinimumDistance          ? "md"
-                       : c.kind == ClassifierKind::kMinimumAverageDistance ? "mad"
-                                                                            : "mda";
-    j[name] = {{"accuracy", c.accuracy}, {"top2_accuracy", c.top2_accuracy},
+    j[NameOf(c.kind)] = {{"accuracy", c.accuracy}, {"top2_accuracy", c.top2_accuracy},
                {"per_class_recall", c.per_class_recall}, {"confusion", c.confusion}};
   }
   ctx.out << j.dump(2) << std::endl;
@@ -115,7 +112,12 @@ CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run)
   sub->add_option("--out", o->out_dir, "folder for the sweep's CSV and PNG")->capture_default_str();
   sub->add_flag("--json", o->json, "print JSON");
   AddOptionFlags(sub, o->recognizer, "recognizer.", "Recognizer options");
-  *run = [o, &ctx]() { return RunEvalActions(*o, ctx); };
+  auto preset = AddPresetFlag<RecognizerPreset>(sub, &o->recognizer, "recognizer.", RecognizerPresetOptions,
+                                                "recognizer options to start from (--recognizer.* flags still apply)");
+  *run = [o, preset, &ctx]() {
+    preset();
+    return RunEvalActions(*o, ctx);
+  };
   return sub;
 }
 

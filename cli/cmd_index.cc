@@ -175,11 +175,14 @@ CommandFn RegisterIndexCommand(CLI::App& app, CliContext& ctx) {
   AddOptionFlags(sub, o->index.tracker, "tracker.", "Tracker options");
   AddOptionFlags(sub, o->index.calibration, "calibration.", "Self-calibration options (no --camera)");
   AddOptionFlags(sub, o->index.actions, "actions.", "Action recognition options");
+  auto preset = AddPresetFlag<TrackerPreset>(sub, &o->index.tracker, "tracker.", TrackerPresetOptions,
+                                             "tracker options to start from (--tracker.* flags still apply)");
   auto print_config = std::make_shared<bool>(false);
   sub->add_flag("--print-config", *print_config,
                 "print the options in effect (defaults, --config file, flags) as a config file, and index nothing")
       ->configurable(false);
-  return [o, sub, print_config, &ctx]() {
+  return [o, sub, print_config, preset, &ctx]() {
+    preset();
     if (*print_config) {
       ctx.out << EffectiveConfig(*sub);
       return kExitOk;

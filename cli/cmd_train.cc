@@ -171,7 +171,12 @@ CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx) {
   AddDbOption(sub, &o->db_path);
   sub->add_flag("--no-db", o->no_db, "do not store the model in the index");
   AddOptionFlags(sub, o->recognizer, "recognizer.", "Recognizer options");
-  return [o, &ctx]() { return RunTrain(*o, ctx); };
+  auto preset = AddPresetFlag<RecognizerPreset>(sub, &o->recognizer, "recognizer.", RecognizerPresetOptions,
+                                                "recognizer options to start from (--recognizer.* flags still apply)");
+  return [o, preset, &ctx]() {
+    preset();
+    return RunTrain(*o, ctx);
+  };
 }
 
 }  // namespace vidx

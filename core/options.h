@@ -9,7 +9,8 @@
 //     v.Group("background", background);   // a nested options struct
 //   }
 // and a visitor provides `Field(name, T&, doc)`, `Field(name, T&, doc, Range)`
-// and `Group(name, S&)`. The ranges are checked by ValidateRanges(), so a
+// and `Group(name, S&)`. A field may be an enum with a name table
+// (core/enum_names.h): visitors read and write it by name. The ranges are checked by ValidateRanges(), so a
 // struct's Validate() only adds what a range cannot say (names, relations).
 #pragma once
 
@@ -17,6 +18,7 @@
 #include <string>
 #include <type_traits>
 
+#include "core/enum_names.h"
 #include "core/status.h"
 
 namespace vidx {

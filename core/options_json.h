@@ -6,10 +6,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/limits.h"
 #include "core/options.h"
 #include "core/status.h"
 
 namespace vidx {
+
+// One field's value as JSON: an enum by its name.
+template <typename T>
+nlohmann::json OptionValueJson(const T& value) {
+  if constexpr (kHasEnumNames<T>) {
+    return NameOf(value);
+  } else {
+    return value;
+  }
+}
 
 namespace internal {
 
@@ -18,7 +29,7 @@ class ToJsonVisitor {
   explicit ToJsonVisitor(nlohmann::json* out) : out_(out) {}
   template <typename T>
   void Field(const char* name, T& value, const char* /*doc*/) {
-    (*out_)[name] = value;
+    (*out_)[name] = OptionValueJson(value);
   }
   template <typename T>
   void Field(const char* name, T& value, const char* doc, const Range&) {
@@ -44,7 +55,15 @@ class FromJsonVisitor {
   void Field(const char* name, T& value, const char* /*doc*/) {
     if (!status_->ok() || !in_.contains(name)) return;
     try {
-      value = in_.at(name).get<T>();
+      if constexpr (kHasEnumNames<T>) {
+        const std::string text = in_.at(name).get<std::string>();
+        if (!EnumFromName(text, &value)) {
+          *status_ = Status::InvalidArgument("option " + prefix_ + name + " must be " + EnumNameList<T>() +
+                                             ", got '" + Printable(text) + "'");
+        }
+      } else {
+        value = in_.at(name).get<T>();
+      }
     } catch (const nlohmann::json::exception&) {
       *status_ = Status::InvalidArgument("option " + prefix_ + name + " has the wrong type: " + in_.at(name).dump());
     }

@@ -85,7 +85,7 @@ struct DefaultModelOptions {
   // gap between walk/run and other actions).
   static RecognizerOptions DefaultRecognizerOptions() {
     RecognizerOptions o;
-    o.classifier.mda_centroid = "aligned";
+    o.classifier.mda_centroid = CentroidMethod::kAligned;
     o.travel_gate = 0.5;
     return o;
   }

@@ -120,6 +120,10 @@ std::string FormatValue(double v) {
 std::string FormatValue(int v) { return std::to_string(v); }
 std::string FormatValue(bool v) { return v ? "true" : "false"; }
 std::string FormatValue(const std::string& v) { return v; }
+template <typename E, typename = std::enable_if_t<kHasEnumNames<E>>>
+std::string FormatValue(E v) {
+  return NameOf(v);
+}
 
 bool ParseValue(const std::string& text, double* v) {
   std::istringstream s(text);
@@ -141,13 +145,12 @@ bool ParseValue(const std::string& text, std::string* v) {
   *v = text;
   return true;
 }
+template <typename E, typename = std::enable_if_t<kHasEnumNames<E>>>
+bool ParseValue(const std::string& text, E* v) {
+  return EnumFromName(text, v);
+}
 
 }  // namespace
-
-CentroidMethod CentroidMethodOf(const RecognizerOptions& options) {
-  StatusOr<CentroidMethod> method = ParseCentroidMethod(options.classifier.mda_centroid);
-  return method.ok() ? *method : CentroidMethod::kTemporal;
-}
 
 std::string OptionsToText(const RecognizerOptions& options) {
   RecognizerOptions copy = options;
@@ -373,7 +376,7 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
                            " unexpected bytes after the reference manifolds");
   }
   model.centroids = ComputeCentroidManifolds(model.references, static_cast<int>(model.labels.size()),
-                                             CentroidMethodOf(model.options));
+                                             model.options.classifier.mda_centroid);
   return model;
 }
 

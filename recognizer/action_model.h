@@ -45,8 +45,6 @@ struct ActionModel {
   int num_eigenvectors() const { return eigenspace.size(); }
 };
 
-// The MDA centroid method of validated options.
-CentroidMethod CentroidMethodOf(const RecognizerOptions& options);
 
 // Serialises the model into the byte layout above.
 std::string SerializeActionModel(const ActionModel& model);

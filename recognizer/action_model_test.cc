@@ -9,11 +9,11 @@ namespace {
 
 ActionModel MakeModel(const std::string& channels = "motion") {
   ActionModel model;
-  model.options.feature.channels = channels;
+  EXPECT_TRUE(EnumFromName(channels, &model.options.feature.channels)) << channels;
   model.options.normalization.width_px = 4;
   model.options.normalization.height_px = 5;
   model.options.feature.alpha = 0.25;
-  model.options.classifier.method = "mad";
+  model.options.classifier.method = ClassifierKind::kMinimumAverageDistance;
   model.labels = {"bend", "jack"};
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> uniform(-1, 1);
@@ -43,7 +43,7 @@ TEST(ActionModelTest, RoundTrip) {
   ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
   EXPECT_EQ(parsed->labels, model.labels);
   EXPECT_EQ(parsed->options.feature.alpha, 0.25);
-  EXPECT_EQ(parsed->options.classifier.method, "mad");
+  EXPECT_EQ(parsed->options.classifier.method, ClassifierKind::kMinimumAverageDistance);
   EXPECT_EQ(parsed->options.normalization.width_px, 4);
   EXPECT_EQ(parsed->eigenspace.mean, model.eigenspace.mean);
   EXPECT_EQ(parsed->eigenspace.basis, model.eigenspace.basis);
@@ -70,11 +70,11 @@ TEST(ActionModelTest, FlowChannelsRoundTripAndCheckTheDimension) {
   ASSERT_EQ(model.eigenspace.mean.size(), 4 * 5 * 5);
   StatusOr<ActionModel> parsed = ParseActionModel(SerializeActionModel(model));
   ASSERT_TRUE(parsed.ok()) << parsed.status().ToString();
-  EXPECT_EQ(parsed->options.feature.channels, "motion+flow");
+  EXPECT_EQ(parsed->options.feature.channels, FeatureChannels::kMotionFlow);
   EXPECT_EQ(parsed->eigenspace.basis, model.eigenspace.basis);
   // The same eigenspace under motion-only options has the wrong dimension.
   ActionModel mislabelled = model;
-  mislabelled.options.feature.channels = "motion";
+  mislabelled.options.feature.channels = FeatureChannels::kMotion;
   parsed = ParseActionModel(SerializeActionModel(mislabelled));
   ASSERT_FALSE(parsed.ok());
   EXPECT_NE(parsed.status().message().find("eigenspace size"), std::string::npos) << parsed.status().ToString();

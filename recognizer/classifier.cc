@@ -10,38 +10,6 @@
 
 namespace vidx {
 
-const char* ClassifierName(ClassifierKind kind) {
-  switch (kind) {
-    case ClassifierKind::kMinimumDistance: return "md";
-    case ClassifierKind::kMinimumAverageDistance: return "mad";
-    case ClassifierKind::kMinimumDistanceToAverage: return "mda";
-  }
-  return "unknown";
-}
-
-StatusOr<ClassifierKind> ParseClassifierName(const std::string& name) {
-  for (ClassifierKind kind : kAllClassifiers) {
-    if (name == ClassifierName(kind)) return kind;
-  }
-  return Status::InvalidArgument("unknown classifier '" + name + "' (expected md, mad or mda)");
-}
-
-const char* CentroidMethodName(CentroidMethod method) {
-  switch (method) {
-    case CentroidMethod::kTemporal: return "temporal";
-    case CentroidMethod::kAligned: return "aligned";
-  }
-  return "unknown";
-}
-
-StatusOr<CentroidMethod> ParseCentroidMethod(const std::string& name) {
-  for (CentroidMethod method : {CentroidMethod::kTemporal, CentroidMethod::kAligned}) {
-    if (name == CentroidMethodName(method)) return method;
-  }
-  return Status::InvalidArgument("unknown MDA centroid method '" + name +
-                                 "' (expected temporal or aligned)");
-}
-
 namespace {
 
 // kAligned: medoid template; each template point averages the nearest

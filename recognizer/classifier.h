@@ -15,14 +15,11 @@
 #include <Eigen/Dense>
 
 #include "core/status.h"
+#include "recognizer/recognizer_options.h"
 
 namespace vidx {
 
-enum class ClassifierKind { kMinimumDistance, kMinimumAverageDistance, kMinimumDistanceToAverage };
-
-// "md", "mad", "mda".
-const char* ClassifierName(ClassifierKind kind);
-StatusOr<ClassifierKind> ParseClassifierName(const std::string& name);
+// ClassifierKind and CentroidMethod are options (recognizer/recognizer_options.h).
 inline constexpr ClassifierKind kAllClassifiers[] = {ClassifierKind::kMinimumDistance,
                                                     ClassifierKind::kMinimumAverageDistance,
                                                     ClassifierKind::kMinimumDistanceToAverage};
@@ -41,23 +38,6 @@ struct RankedLabel {
   std::string label;
   double distance = 0;
 };
-
-// How MDA centroids are built.
-enum class CentroidMethod {
-  // §4.2.3.2 as written: T-bar points, the k-th averaging the temporally
-  // nearest point (relative time k / (T-bar - 1)) of every reference. Assumes
-  // the training samples of a class are temporally aligned (§4.2.2.2).
-  kTemporal,
-  // For clips that are not aligned (an extension): the class medoid (the
-  // reference with the smallest summed distance (4.10) to the others) is the
-  // template, and each of its points averages, over every reference, the
-  // reference's nearest point in eigenspace (unit-normalised points, as (4.9)
-  // compares them).
-  kAligned,
-};
-// "temporal", "aligned".
-const char* CentroidMethodName(CentroidMethod method);
-StatusOr<CentroidMethod> ParseCentroidMethod(const std::string& name);
 
 // Centroid manifold of every label index in [0, num_labels) (MDA, §4.2.3.2).
 // A label without references gets an empty (m x 0) centroid.

@@ -106,8 +106,11 @@ TEST(ClassifierTest, MadOfTheNearestReferences) {
 }
 
 TEST(ClassifierTest, ParsesNames) {
-  EXPECT_EQ(*ParseClassifierName("mad"), ClassifierKind::kMinimumAverageDistance);
-  EXPECT_FALSE(ParseClassifierName("knn").ok());
+  EXPECT_EQ(*ParseEnum<ClassifierKind>("mad", "classifier.method"), ClassifierKind::kMinimumAverageDistance);
+  EXPECT_STREQ(NameOf(ClassifierKind::kMinimumDistanceToAverage), "mda");
+  const StatusOr<ClassifierKind> bad = ParseEnum<ClassifierKind>("knn", "classifier.method");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message(), "classifier.method must be md, mad or mda, got 'knn'");
 }
 
 }  // namespace

@@ -111,7 +111,7 @@ StatusOr<std::vector<EvaluationReport>> RunFolds(const std::vector<LabelledFeatu
 void AppendRows(const std::string& parameter, const std::string& value,
                 const EvaluationReport& report, std::vector<SweepRow>* rows) {
   for (const ClassifierReport& c : report.classifiers) {
-    rows->push_back({parameter, value, ClassifierName(c.kind), c.accuracy, c.top2_accuracy,
+    rows->push_back({parameter, value, NameOf(c.kind), c.accuracy, c.top2_accuracy,
                      report.eigenvectors, report.variance_share});
   }
 }
@@ -134,7 +134,7 @@ const ClassifierReport& EvaluationReport::For(ClassifierKind kind) const {
   for (const ClassifierReport& c : classifiers) {
     if (c.kind == kind) return c;
   }
-  VIDX_CHECK(false) << "no report for classifier " << ClassifierName(kind);
+  VIDX_CHECK(false) << "no report for classifier " << NameOf(kind);
   return classifiers.front();
 }
 
@@ -163,14 +163,14 @@ std::string FormatEvaluationReport(const EvaluationReport& report) {
       << report.eigenvectors << " (variance share " << report.variance_share << ")\n";
   for (const ClassifierReport& c : report.classifiers) {
     std::snprintf(line, sizeof(line), "%-4s accuracy %6.2f%% (%d/%d)  top-2 %6.2f%%\n",
-                  ClassifierName(c.kind), 100 * c.accuracy, c.correct, c.clips,
+                  NameOf(c.kind), 100 * c.accuracy, c.correct, c.clips,
                   100 * c.top2_accuracy);
     out << line;
   }
   size_t width = 6;
   for (const std::string& label : report.labels) width = std::max(width, label.size() + 1);
   for (const ClassifierReport& c : report.classifiers) {
-    out << "\n" << ClassifierName(c.kind) << " confusion (rows: true, columns: predicted)\n";
+    out << "\n" << NameOf(c.kind) << " confusion (rows: true, columns: predicted)\n";
     out << std::string(width, ' ');
     for (const std::string& label : report.labels) {
       out << std::string(width - label.size(), ' ') << label;

@@ -115,7 +115,7 @@ cv::Mat MovingBlockFeature(int dx_px_per_frame, const FeatureImageOptions& optio
 
 TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
   FeatureImageOptions options;
-  options.channels = "motion+flow";
+  options.channels = FeatureChannels::kMotionFlow;
   options.flow_height_px = 40;  // Flow at the frame's own scale.
   // Three Farneback iterations measure the speed; one (the default) at least
   // the direction.
@@ -154,7 +154,7 @@ TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
   EXPECT_EQ(extractor.Feed(frame, BoxPx{40, 20, 20, 40}).channels(), kFlowFeatureChannels);
   // The motion channel is the thesis's feature image.
   FeatureImageOptions motion_only = options;
-  motion_only.channels = "motion";
+  motion_only.channels = FeatureChannels::kMotion;
   const cv::Mat plain = MovingBlockFeature(2, motion_only);
   std::vector<cv::Mat> planes;
   cv::split(MovingBlockFeature(2, options), planes);
@@ -167,7 +167,7 @@ TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
 // channels (resampled from the flow's own scale) nearly so.
 TEST(FeatureImageTest, NormalisedOutputMatchesResizedFeature) {
   FeatureImageOptions options;
-  options.channels = "motion+flow";
+  options.channels = FeatureChannels::kMotionFlow;
   options.flow_height_px = 24;  // The flow at a smaller scale than the 40-px person.
   const cv::Size size(9, 11);
   cv::Mat texture(20, 20, CV_8UC1);

@@ -208,7 +208,7 @@ StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& sam
     model.references.push_back(std::move(reference));
   }
   model.centroids = ComputeCentroidManifolds(
-      model.references, static_cast<int>(model.labels.size()), CentroidMethodOf(model.options));
+      model.references, static_cast<int>(model.labels.size()), model.options.classifier.mda_centroid);
   return model;
 }
 
@@ -240,10 +240,7 @@ const std::vector<RankedLabel>& Classification::Ranked(ClassifierKind kind) cons
 }
 
 namespace {
-ClassifierKind PrimaryOf(const ActionModel& model) {
-  StatusOr<ClassifierKind> kind = ParseClassifierName(model.options.classifier.method);
-  return kind.ok() ? *kind : ClassifierKind::kMinimumDistanceToAverage;
-}
+ClassifierKind PrimaryOf(const ActionModel& model) { return model.options.classifier.method; }
 }  // namespace
 
 ActionRecognizer::ActionRecognizer(ActionModel model, int dimensions)

@@ -22,10 +22,6 @@ Status FeatureImageOptions::Validate() const {
     return Status::InvalidArgument(message.str());
   }
   VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "feature."));
-  if (channels != "motion" && channels != "motion+flow") {
-    return Status::InvalidArgument("feature.channels must be motion or motion+flow, got '" +
-                                   channels + "'");
-  }
   return Status::Ok();
 }
 
@@ -44,14 +40,6 @@ Status EigenspaceOptions::Validate() const {
 }
 
 Status ClassifierOptions::Validate() const {
-  if (method != "md" && method != "mad" && method != "mda") {
-    return Status::InvalidArgument("classifier.method must be one of md, mad, mda, got '" +
-                                   method + "'");
-  }
-  if (mda_centroid != "temporal" && mda_centroid != "aligned") {
-    return Status::InvalidArgument(
-        "classifier.mda_centroid must be temporal or aligned, got '" + mda_centroid + "'");
-  }
   return ValidateRanges(*this, "classifier.");
 }
 
@@ -66,6 +54,17 @@ Status RecognizerOptions::Validate() const {
     VIDX_RETURN_IF_ERROR(Prefixed(prefix, status));
   }
   return Prefixed(prefix, ValidateRanges(*this));
+}
+
+RecognizerOptions RecognizerPresetOptions(RecognizerPreset preset) {
+  RecognizerOptions options;
+  if (preset == RecognizerPreset::kGestures) {
+    options.feature.channels = FeatureChannels::kMotionFlow;
+    options.classifier.method = ClassifierKind::kMinimumAverageDistance;
+    options.classifier.mad_nearest = 8;
+    options.eigenspace.reference_step_frames = 2;
+  }
+  return options;
 }
 
 }  // namespace vidx

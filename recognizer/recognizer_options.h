@@ -17,6 +17,44 @@ namespace vidx {
 // +y and -y (recognizer/feature_image.h).
 constexpr int kFlowFeatureChannels = 5;
 
+// Channels of a feature image (§4.1; motion+flow is an extension).
+enum class FeatureChannels { kMotion, kMotionFlow };
+template <>
+struct EnumNames<FeatureChannels> {
+  static constexpr EnumName<FeatureChannels> kTable[] = {{FeatureChannels::kMotion, "motion"},
+                                                         {FeatureChannels::kMotionFlow, "motion+flow"}};
+};
+
+// The classifiers of §4.2.3.2: minimum distance (md), minimum average
+// distance (mad), minimum distance to average (mda).
+enum class ClassifierKind { kMinimumDistance, kMinimumAverageDistance, kMinimumDistanceToAverage };
+template <>
+struct EnumNames<ClassifierKind> {
+  static constexpr EnumName<ClassifierKind> kTable[] = {{ClassifierKind::kMinimumDistance, "md"},
+                                                        {ClassifierKind::kMinimumAverageDistance, "mad"},
+                                                        {ClassifierKind::kMinimumDistanceToAverage, "mda"}};
+};
+
+// How MDA centroids are built.
+enum class CentroidMethod {
+  // §4.2.3.2 as written: T-bar points, the k-th averaging the temporally
+  // nearest point (relative time k / (T-bar - 1)) of every reference. Assumes
+  // the training samples of a class are temporally aligned (§4.2.2.2).
+  kTemporal,
+  // For clips that are not aligned (an extension): the class medoid (the
+  // reference with the smallest summed distance (4.10) to the others) is the
+  // template, and each of its points averages, over every reference, the
+  // reference's nearest point in eigenspace (unit-normalised points, as (4.9)
+  // compares them).
+  kAligned,
+};
+
+template <>
+struct EnumNames<CentroidMethod> {
+  static constexpr EnumName<CentroidMethod> kTable[] = {{CentroidMethod::kTemporal, "temporal"},
+                                                        {CentroidMethod::kAligned, "aligned"}};
+};
+
 // Motion feature images, thesis §4.1.
 struct FeatureImageOptions {
   double alpha = 0.3;            // IIR weight of the previous frame in (4.1); Figure 4.3 uses 0.3.
@@ -32,7 +70,7 @@ struct FeatureImageOptions {
   // descriptor of Efros et al., "Recognizing action at a distance", 2003):
   // |M - I| keeps neither the speed nor the direction of a motion, flow does
   // (a sideways wave from a raise, a run from a walk).
-  std::string channels = "motion";
+  FeatureChannels channels = FeatureChannels::kMotion;
   double flow_gain = 10;         // Channel value of a flow of 1 person height per frame.
   // The person's height the frames are scaled to for the flow, px, and
   // Farneback's iterations: 48 px and 1 iteration segment as well as larger
@@ -56,7 +94,7 @@ struct FeatureImageOptions {
     v.Field("flow_iterations", flow_iterations, "flow channels: Farneback iterations per pyramid level", Range(1, 10));
   }
   // Channels per feature image: 1 (motion) or 5 (motion+flow).
-  int ChannelCount() const { return channels == "motion+flow" ? kFlowFeatureChannels : 1; }
+  int ChannelCount() const { return channels == FeatureChannels::kMotionFlow ? kFlowFeatureChannels : 1; }
   Status Validate() const;
 };
 
@@ -119,8 +157,8 @@ struct EigenspaceOptions {
 
 // Classification, thesis §4.2.3.2.
 struct ClassifierOptions {
-  std::string method = "mda";  // Primary classifier: "md", "mad" or "mda" (§4.2.3.2).
-  std::string mda_centroid = "temporal";  // MDA centroids: "temporal" (§4.2.3.2) or "aligned".
+  ClassifierKind method = ClassifierKind::kMinimumDistanceToAverage;  // Primary classifier (§4.2.3.2).
+  CentroidMethod mda_centroid = CentroidMethod::kTemporal;  // How MDA centroids are built.
   // MAD averages the distances to a label's this many nearest reference
   // manifolds; 0 = all of them (the thesis's MAD; 1 would be MD).
   int mad_nearest = 0;
@@ -208,5 +246,21 @@ struct RecognizerOptions {
   }
   Status Validate() const;
 };
+
+// Named sets of recognizer options (`vidx train --preset NAME`).
+enum class RecognizerPreset {
+  kThesis,  // The defaults: the thesis's motion image and MDA.
+  // Flow channels, MAD over each label's 8 nearest references, reference
+  // manifolds keeping every second frame: for footage with arm gestures
+  // (the composite scenes' recipe, docs/RESULTS.md); indexing with such a
+  // model costs about 1.7 times indexing tracks only.
+  kGestures,
+};
+template <>
+struct EnumNames<RecognizerPreset> {
+  static constexpr EnumName<RecognizerPreset> kTable[] = {{RecognizerPreset::kThesis, "thesis"},
+                                                          {RecognizerPreset::kGestures, "gestures"}};
+};
+RecognizerOptions RecognizerPresetOptions(RecognizerPreset preset);
 
 }  // namespace vidx

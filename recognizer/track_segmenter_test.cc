@@ -82,10 +82,10 @@ ActionModel TrainModel(const std::string& method, const std::string& directional
   }
   RecognizerOptions options;
   options.eigenspace.eigenvectors = 10;
-  options.classifier.method = method;
+  EXPECT_TRUE(EnumFromName(method, &options.classifier.method)) << method;
   options.classifier.mad_nearest = mad_nearest;
   options.direction.directional_labels = directional;
-  options.feature.channels = channels;
+  EXPECT_TRUE(EnumFromName(channels, &options.feature.channels)) << channels;
   options.feature.flow_height_px = 40;
   auto model = Train(clips, options);
   EXPECT_TRUE(model.ok()) << model.status().ToString();

@@ -13,10 +13,7 @@ namespace vidx {
 
 namespace {
 
-ClassifierKind KindOf(const ActionModel& model) {
-  auto kind = ParseClassifierName(model.options.classifier.method);
-  return kind.ok() ? *kind : ClassifierKind::kMinimumDistanceToAverage;
-}
+ClassifierKind KindOf(const ActionModel& model) { return model.options.classifier.method; }
 
 }  // namespace
 

@@ -20,7 +20,7 @@ run() {
   done
 }
 run 3d3d --camera "$camera"
-run 3d3d-causal --camera "$camera" --tracker.background.replay_training_frames 0 --tracker.min_track_s 0
+run 3d3d-causal --camera "$camera" --preset causal
 run 2d3d --camera "$camera" --tracker.pedestrian.model 2d3d
 run 2d2d --camera "$camera" --tracker.pedestrian.model 2d2d
 run 3d3d-knn --camera "$camera" --tracker.background.method knn

@@ -55,14 +55,14 @@ model="$work/eval.vidxmodel"
 # The evaluation recipe (each choice measured in docs/experiments/):
 # - two renderings per take, the camera 10 degrees above the side view (the
 #   PETS09 camera looks down on the people);
-# - classifier MAD (thesis §4.2.3.2) over each label's 8 nearest references:
-#   steadier than MD, more specific than the mean over all references;
-# - optical-flow channels beside |M - I| (--recognizer.feature.channels
-#   motion+flow): the flow keeps the speed and direction of a motion;
-# - reference manifolds of every second frame: half the cost, the same F1;
+# - --preset gestures: classifier MAD (thesis §4.2.3.2) over each label's 8
+#   nearest references (steadier than MD, more specific than the mean over
+#   all references), optical-flow channels beside |M - I| (the flow keeps the
+#   speed and direction of a motion), reference manifolds of every second
+#   frame (half the cost, the same F1);
 # - wave-both-hands clips from the start of their takes, which begin by
 #   raising both arms.
-train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --recognizer.classifier.method mad --recognizer.classifier.mad_nearest 8 --recognizer.feature.channels motion+flow --recognizer.eigenspace.reference_step_frames 2 --mocap.start_window_labels wave-both-hands}"
+train_args="${TRAIN_ARGS---mocap.variants_per_take 2 --mocap.view_elevations_deg 10 --preset gestures --mocap.start_window_labels wave-both-hands}"
 if [ -z "${RESCORE:-}${KEEP_MODEL:-}" ] || [ ! -f "$model" ]; then
   "$vidx" train "$mocap" --mocap.labels "$labels" --mocap.fps 25 --mocap.exclude_files "$exclude" \
     $train_args -o "$model" --force --no-db >"$work/train.log" 2>&1

@@ -54,13 +54,13 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
 
   const std::string model = dir.File("eval.vidxmodel");
   // The training of scripts/eval-segments.sh: two appearances per take,
-  // camera 10 degrees above the side view, classifier MAD over each label's 8
-  // nearest references, flow channels, reference manifolds every second frame,
-  // wave-both-hands clips from the start of their takes.
+  // camera 10 degrees above the side view, the gestures preset (flow
+  // channels, MAD over each label's 8 nearest references, reference
+  // manifolds every second frame), wave-both-hands clips from the start of
+  // their takes.
   CliResult r = RunVidx({"train", mocap, "--mocap.labels", kLabels, "--mocap.fps", "25", "--mocap.exclude_files",
                          exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10",
-                         "--recognizer.classifier.method", "mad", "--recognizer.classifier.mad_nearest", "8",
-                         "--recognizer.feature.channels", "motion+flow", "--recognizer.eigenspace.reference_step_frames", "2",
+                         "--preset", "gestures",
                          "--mocap.start_window_labels", "wave-both-hands", "-o", model, "--no-db"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string db = dir.File("index.db");

@@ -166,6 +166,34 @@ TEST_F(FormatsCliTest, AConfigFileSetsEveryCommandsOptions) {
   EXPECT_EQ(again.out, r.out);
 }
 
+TEST_F(FormatsCliTest, PresetsStartFromNamedOptionsAndGivenFlagsStillApply) {
+  // The flag before --preset and the one after it both win over the preset.
+  CliResult r = RunVidx({"index", "--tracker.pedestrian.object_width_m", "2.5", "--preset", "vehicle",
+                         "--tracker.background.method", "knn", "--print-config"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("tracker.pedestrian.kind=\"vehicle\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tracker.pedestrian.object_height_m=1.5\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tracker.pedestrian.object_width_m=2.5\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tracker.background.method=\"knn\""), std::string::npos) << r.out;
+  // Printed, it reads back to the same options.
+  const std::string printed = dir_.File("preset.toml");
+  std::ofstream(printed) << r.out;
+  CliResult again = RunVidx({"index", "--config", printed, "--print-config"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(again.out, r.out);
+  r = RunVidx({"index", "--preset", "causal", "--print-config"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("tracker.background.replay_training_frames=0\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tracker.min_track_s=0\n"), std::string::npos) << r.out;
+  // Unknown presets and enum names are usage errors that list the names.
+  r = RunVidx({"index", "--preset", "fast", "--print-config"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("default"), std::string::npos) << r.err;
+  r = RunVidx({"index", "--tracker.pedestrian.model", "4d4d", "--print-config"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("3d3d"), std::string::npos) << r.err;
+}
+
 TEST_F(FormatsCliTest, BadConfigFilesGetClearMessages) {
   struct Case {
     std::string text, expect;

@@ -55,7 +55,7 @@ void Add(const vidx::Classification& c, const std::string& truth, Tally* t) {
   const std::string expected = Expected(truth);
   for (vidx::ClassifierKind kind : {vidx::ClassifierKind::kMinimumDistance, vidx::ClassifierKind::kMinimumAverageDistance,
                                     vidx::ClassifierKind::kMinimumDistanceToAverage}) {
-    if (!c.Ranked(kind).empty() && c.Ranked(kind).front().label == expected) ++t->correct[vidx::ClassifierName(kind)];
+    if (!c.Ranked(kind).empty() && c.Ranked(kind).front().label == expected) ++t->correct[vidx::NameOf(kind)];
   }
   const auto& r = c.Ranked();
   t->best.push_back(r.front().distance);
@@ -258,7 +258,7 @@ int main(int argc, char** argv) {
     ClassifyMocap(recognizer, mocap_dir, render, extra_labels, fps, window_frames, window_step, verbose, &whole,
                   &windows);
   }
-  std::printf("primary classifier: %s\n", model->options.classifier.method.c_str());
+  std::printf("primary classifier: %s\n", vidx::NameOf(model->options.classifier.method));
   std::printf("-- whole clips (%.0f s at %.0f fps)\n", options.clips.max_seconds, fps);
   for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
   std::printf("-- windows of %d frames every %d\n", window_frames, window_step);

@@ -54,16 +54,14 @@ void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t 
 }  // namespace
 
 BackgroundModel::BackgroundModel(const BackgroundParams& options) : options_(options) {
-  VIDX_CHECK(options_.method == "thesis" || options_.method == "mog2" || options_.method == "knn")
-      << "unknown background method " << options_.method;
   if (options_.morphology_kernel_px > 1) {
     kernel_ = cv::getStructuringElement(
         cv::MORPH_RECT, cv::Size(options_.morphology_kernel_px, options_.morphology_kernel_px));
   }
-  if (options_.method == "mog2") {
+  if (options_.method == BackgroundMethod::kMog2) {
     subtractor_ = cv::createBackgroundSubtractorMOG2(options_.mog2_history_frames,
                                                      options_.mog2_var_threshold, options_.detect_shadows);
-  } else if (options_.method == "knn") {
+  } else if (options_.method == BackgroundMethod::kKnn) {
     subtractor_ = cv::createBackgroundSubtractorKNN(options_.mog2_history_frames,
                                                     options_.knn_dist2_threshold, options_.detect_shadows);
   }

@@ -6,6 +6,11 @@
 #include <cmath>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "core/options_json.h"
+#include "tracker/tracker_options.h"
+
 namespace vidx {
 namespace {
 
@@ -146,7 +151,7 @@ namespace vidx {
 namespace {
 
 TEST(BackgroundModelTest, Mog2AndKnnBehindTheSameInterface) {
-  for (const char* method : {"mog2", "knn"}) {
+  for (BackgroundMethod method : {BackgroundMethod::kMog2, BackgroundMethod::kKnn}) {
     BackgroundParams o;
     o.method = method;
     o.blur_sigma_px = 0;
@@ -156,12 +161,19 @@ TEST(BackgroundModelTest, Mog2AndKnnBehindTheSameInterface) {
     cv::Mat frame(40, 60, CV_8UC3, cv::Scalar(100, 110, 120));
     frame(cv::Rect(10, 10, 12, 15)).setTo(cv::Scalar(20, 200, 30));
     const cv::Mat mask = model.Apply(frame);
-    EXPECT_EQ(cv::countNonZero(mask(cv::Rect(10, 10, 12, 15))), 12 * 15) << method;
-    EXPECT_EQ(cv::countNonZero(mask), 12 * 15) << method;
+    EXPECT_EQ(cv::countNonZero(mask(cv::Rect(10, 10, 12, 15))), 12 * 15) << NameOf(method);
+    EXPECT_EQ(cv::countNonZero(mask), 12 * 15) << NameOf(method);
   }
-  BackgroundOptions bad;
-  bad.method = "median";
-  EXPECT_NE(bad.Validate().message().find("background.method"), std::string::npos);
+}
+
+TEST(BackgroundModelTest, MethodsAreReadByName) {
+  TrackerOptions options;
+  ASSERT_TRUE(OptionsFromJson(nlohmann::json::parse(R"({"background": {"method": "knn"}})"), &options).ok());
+  EXPECT_EQ(options.background.method, BackgroundMethod::kKnn);
+  EXPECT_EQ(OptionsToJson(options)["background"]["method"], "knn");
+  const Status bad = OptionsFromJson(nlohmann::json::parse(R"({"background": {"method": "median"}})"), &options);
+  EXPECT_EQ(bad.message(), "option background.method must be thesis, mog2 or knn, got 'median'");
+  EXPECT_EQ(options.background.method, BackgroundMethod::kKnn);
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ TrackerOptions SceneOptions() {
   TrackerOptions options;
   options.background.training_period_s = 2.0;
   options.working_height = 0;
-  options.pedestrian.model = "2d2d";
+  options.pedestrian.model = PedestrianModel::k2D2D;
   options.pedestrian.person_height_frame_h = 40.0 / 240;  // The figures' 16 x 40 px.
   options.pedestrian.person_width_ratio = 0.4;
   options.min_track_s = 0;
@@ -275,7 +275,7 @@ TEST(PedestrianScenesTest, CalibratedCameraEkfGroundSpeedWithinFivePercent) {
   scene.figures.push_back(f);
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options = SceneOptions();
-  options.pedestrian.model = "3d3d";
+  options.pedestrian.model = PedestrianModel::k3D3D;
   options.pedestrian.object_height_m = 1.75;
   options.pedestrian.object_width_m = 0.6;
   TrackerSetup setup;

@@ -62,8 +62,7 @@ PedestrianTracker::PedestrianTracker(const PedestrianParams& options, const Came
     : options_(options), camera_(camera), scene_(scene), image_size_(image_size) {
   model_ = PedestrianModel::k2D2D;
   if (camera_ != nullptr) {
-    if (options_.model == "2d3d") model_ = PedestrianModel::k2D3D;
-    if (options_.model == "3d3d") model_ = PedestrianModel::k3D3D;
+    model_ = options_.model;
   }
   fixed_width_px_ = options_.fixed_width_px;
   fixed_height_px_ = options_.fixed_height_px;

@@ -55,8 +55,6 @@
 
 namespace vidx {
 
-enum class PedestrianModel { k2D2D, k2D3D, k3D3D };
-
 struct Pedestrian {
   int64_t id = 0;
   KalmanFilter filter{KalmanState::Zero(), KalmanCovariance::Identity()};

@@ -72,7 +72,7 @@ class Tracker::Impl {
   Impl(const TrackerOptions& options, const TrackerSetup& setup) : options_(options), setup_(setup) {
     const Status status = options_.Validate();
     VIDX_CHECK(status.ok()) << status.ToString();
-    output_pedestrians_ = options_.output == "pedestrian";
+    output_pedestrians_ = options_.output == TrackerOutput::kPedestrian;
   }
 
   void ProcessFrame(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms) {
@@ -363,7 +363,7 @@ class Tracker::Impl {
       for (const Pedestrian& p : pedestrians_->pedestrians()) {
         auto it = track_of_pedestrian_.find(p.id);
         const int64_t track_id =
-            it != track_of_pedestrian_.end() ? it->second : NewTrack(options_.pedestrian.kind);
+            it != track_of_pedestrian_.end() ? it->second : NewTrack(NameOf(options_.pedestrian.kind));
         track_of_pedestrian_[p.id] = track_id;
         alive[p.id] = track_id;
         TrackPoint point = NativePoint(frame_index, timestamp_ms, p.box, p.velocity.x(), p.velocity.y(),

@@ -9,9 +9,6 @@
 namespace vidx {
 
 Status BackgroundOptions::Validate() const {
-  if (method != "thesis" && method != "mog2" && method != "knn") {
-    return Status::InvalidArgument("background.method must be thesis, mog2 or knn, got '" + method + "'");
-  }
   return ValidateRanges(*this, "background.");
 }
 
@@ -135,12 +132,6 @@ PedestrianParams ResolvePedestrian(const PedestrianOptions& o, double person_px,
 }  // namespace
 
 Status PedestrianOptions::Validate() const {
-  if (model != "2d2d" && model != "2d3d" && model != "3d3d") {
-    return Status::InvalidArgument("pedestrian.model must be 2d2d, 2d3d or 3d3d, got '" + model + "'");
-  }
-  if (kind != "pedestrian" && kind != "vehicle") {
-    return Status::InvalidArgument("pedestrian.kind must be pedestrian or vehicle, got '" + kind + "'");
-  }
   VIDX_RETURN_IF_ERROR(ValidatePedestrianSizes(*this));
   return ValidatePedestrianRules(*this);
 }
@@ -149,9 +140,6 @@ Status TrackerOptions::Validate() const {
   for (const Status& status : {background.Validate(), blob.Validate(), blob_graph.Validate(),
                                camera.Validate(), pedestrian.Validate()}) {
     if (!status.ok()) return Status::InvalidArgument("tracker." + status.message());
-  }
-  if (output != "pedestrian" && output != "blob") {
-    return Status::InvalidArgument("tracker.output must be pedestrian or blob, got '" + output + "'");
   }
   VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "tracker."));
   if (working_height != 0 && working_height < 64) {
@@ -187,10 +175,26 @@ TrackerParams ResolveTrackerParams(const TrackerOptions& options, const WorkingS
 
 namespace vidx {
 
+TrackerOptions TrackerPresetOptions(TrackerPreset preset) {
+  TrackerOptions options;
+  switch (preset) {
+    case TrackerPreset::kDefault:
+      break;
+    case TrackerPreset::kCausal:
+      options.background.replay_training_frames = false;
+      options.min_track_s = 0;
+      break;
+    case TrackerPreset::kVehicle:
+      options = VehicleTrackerOptions();
+      break;
+  }
+  return options;
+}
+
 TrackerOptions VehicleTrackerOptions() {
   TrackerOptions options;
   PedestrianOptions& p = options.pedestrian;
-  p.kind = "vehicle";
+  p.kind = ObjectKind::kVehicle;
   p.object_height_m = 1.5;   // A car seen from behind or ahead: 1.5 m high,
   p.object_width_m = 1.8;    // 1.8 m wide.
   p.person_height_frame_h = 50.0 / 576;  // The 2-D patch: 60 x 50 px in 576 lines.

@@ -19,16 +19,50 @@
 
 #include "core/options.h"
 #include "core/status.h"
+#include "core/types.h"
 
 namespace vidx {
+
+// The background model of §3.1, or OpenCV's adaptive ones.
+enum class BackgroundMethod { kThesis, kMog2, kKnn };
+template <>
+struct EnumNames<BackgroundMethod> {
+  static constexpr EnumName<BackgroundMethod> kTable[] = {
+      {BackgroundMethod::kThesis, "thesis"}, {BackgroundMethod::kMog2, "mog2"}, {BackgroundMethod::kKnn, "knn"}};
+};
+
+// The pedestrian models of §3.3.1: 2-D or 3-D dynamics, 2-D or 3-D shape.
+enum class PedestrianModel { k2D2D, k2D3D, k3D3D };
+template <>
+struct EnumNames<PedestrianModel> {
+  static constexpr EnumName<PedestrianModel> kTable[] = {
+      {PedestrianModel::k2D2D, "2d2d"}, {PedestrianModel::k2D3D, "2d3d"}, {PedestrianModel::k3D3D, "3d3d"}};
+};
+
+// The kind of object a pedestrian-level track follows (§3.4.1); the names
+// are the track kinds stored in the index (core/types.h).
+enum class ObjectKind { kPedestrian, kVehicle };
+template <>
+struct EnumNames<ObjectKind> {
+  static constexpr EnumName<ObjectKind> kTable[] = {{ObjectKind::kPedestrian, kTrackKindPedestrian},
+                                                    {ObjectKind::kVehicle, kTrackKindVehicle}};
+};
+
+// The tracks a tracker outputs: pedestrians (§3.3) or blobs (§3.2).
+enum class TrackerOutput { kPedestrian, kBlob };
+template <>
+struct EnumNames<TrackerOutput> {
+  static constexpr EnumName<TrackerOutput> kTable[] = {{TrackerOutput::kPedestrian, kTrackKindPedestrian},
+                                                       {TrackerOutput::kBlob, kTrackKindBlob}};
+};
 
 // Image level, thesis §3.1: low-pass filter, subtraction from a learned
 // background, a fixed threshold slightly above the largest fluctuation seen in
 // the training period, one erosion then one dilation, slow recursive update.
 struct BackgroundOptions {
-  // "thesis" (§3.1, below), or OpenCV's adaptive models "mog2" / "knn" behind the
+  // thesis (§3.1, below), or OpenCV's adaptive models mog2 / knn behind the
   // same interface (their own thresholds; shadows are dropped).
-  std::string method = "thesis";
+  BackgroundMethod method = BackgroundMethod::kThesis;
   double mog2_history_s = 50;        // MOG2/KNN history length, s.
   double mog2_var_threshold = 16;    // MOG2 squared Mahalanobis threshold.
   double knn_dist2_threshold = 400;  // KNN squared distance threshold.
@@ -190,12 +224,12 @@ struct CameraOptions {
 
 // Pedestrian level, thesis §3.3.
 struct PedestrianOptions {
-  // Pedestrian model (§3.3.1): "2d2d" = 2-D dynamics + 2-D shape, "2d3d" = 2-D
-  // dynamics + 3-D shape, "3d3d" = 3-D dynamics + 3-D shape (EKF). The 3-D
-  // ones need a camera; without one the tracker runs "2d2d".
-  std::string model = "3d3d";
-  // Object kind written on the tracks ("pedestrian", or "vehicle", §3.4.1).
-  std::string kind = "pedestrian";
+  // Pedestrian model (§3.3.1): 2d2d = 2-D dynamics + 2-D shape, 2d3d = 2-D
+  // dynamics + 3-D shape, 3d3d = 3-D dynamics + 3-D shape (EKF). The 3-D
+  // ones need a camera; without one the tracker runs 2d2d.
+  PedestrianModel model = PedestrianModel::k3D3D;
+  // Object kind written on the tracks (pedestrian, or vehicle, §3.4.1).
+  ObjectKind kind = ObjectKind::kPedestrian;
   double object_height_m = 1.75;  // Average pedestrian height, m (3-D shape).
   double object_width_m = 0.7;    // Average pedestrian box width, m (3-D shape).
   // Expected image height of a person as a fraction of the frame height: the
@@ -374,8 +408,7 @@ struct TrackerOptions {
   // Frames are scaled to this many lines (and square pixels) right after
   // decoding; 0 = the video's own height.
   int working_height = 576;
-  // Output: "pedestrian" tracks (§3.3) or the "blob" tracks of §3.2.
-  std::string output = "pedestrian";
+  TrackerOutput output = TrackerOutput::kPedestrian;
   double min_track_s = 0.5;  // Tracks seen for less time are dropped at Finish().
   // Frame interval used when timestamps do not increase (broken stream times), ms.
   double fallback_frame_interval_ms = 100.0;
@@ -404,5 +437,20 @@ namespace vidx {
 // The vehicle application of thesis §3.4.1: the same tracker with a vehicle's
 // size and dynamics instead of a pedestrian's (tracks of kind "vehicle").
 TrackerOptions VehicleTrackerOptions();
+
+// Named sets of tracker options (`vidx index --preset NAME`).
+enum class TrackerPreset {
+  kDefault,
+  // Each frame's output depends only on the frames up to it: the training
+  // period is not replayed and no track is dropped for being short.
+  kCausal,
+  kVehicle,  // VehicleTrackerOptions().
+};
+template <>
+struct EnumNames<TrackerPreset> {
+  static constexpr EnumName<TrackerPreset> kTable[] = {
+      {TrackerPreset::kDefault, "default"}, {TrackerPreset::kCausal, "causal"}, {TrackerPreset::kVehicle, "vehicle"}};
+};
+TrackerOptions TrackerPresetOptions(TrackerPreset preset);
 
 }  // namespace vidx

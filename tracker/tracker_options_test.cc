@@ -43,7 +43,7 @@ namespace {
 TEST(TrackerOptionsTest, VehicleOptionsAreValidAndOfKindVehicle) {
   const TrackerOptions options = VehicleTrackerOptions();
   EXPECT_TRUE(options.Validate().ok()) << options.Validate().ToString();
-  EXPECT_EQ(options.pedestrian.kind, "vehicle");
+  EXPECT_EQ(options.pedestrian.kind, ObjectKind::kVehicle);
   EXPECT_DOUBLE_EQ(options.pedestrian.object_width_m, 1.8);
 }
 

@@ -14,7 +14,7 @@ namespace vidx {
 
 // Image level, §3.1.
 struct BackgroundParams {
-  std::string method = "thesis";
+  BackgroundMethod method = BackgroundMethod::kThesis;
   int mog2_history_frames = 500;
   double mog2_var_threshold = 16;
   double knn_dist2_threshold = 400;
@@ -45,8 +45,8 @@ struct BlobParams {
 
 // Pedestrian level, §3.3.
 struct PedestrianParams {
-  std::string model = "3d3d";
-  std::string kind = "pedestrian";
+  PedestrianModel model = PedestrianModel::k3D3D;
+  ObjectKind kind = ObjectKind::kPedestrian;
   double object_height_m = 1.75;
   double object_width_m = 0.7;
   double fixed_width_px = 32;

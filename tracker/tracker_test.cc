@@ -25,7 +25,7 @@ TEST(TrackerTest, BlobOutputOneWalkerGivesOneTrackOverAllFrames) {
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options;
   options.background.training_period_s = 2.0;
-  options.output = "blob";
+  options.output = TrackerOutput::kBlob;
   const TrackingResult result = RunTracker(video, options);
   ASSERT_EQ(result.tracks.size(), 1u);
   const Track& track = result.tracks[0];
@@ -51,7 +51,7 @@ TEST(TrackerTest, StrictlyCausalModeHasNoOutputDuringTraining) {
   const SyntheticVideo video = RenderSyntheticScene(scene);
   TrackerOptions options;
   options.background.training_period_s = 2.0;
-  options.output = "blob";
+  options.output = TrackerOutput::kBlob;
   options.background.replay_training_frames = false;
   const TrackingResult result = RunTracker(video, options);
   ASSERT_EQ(result.tracks.size(), 1u);
