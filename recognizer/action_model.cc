@@ -217,6 +217,16 @@ std::string SerializeActionModel(const ActionModel& model) {
     payload.F64(reference.speed_h_s);
   }
   payload.F64(model.reject_distance);
+  const std::vector<Eigen::MatrixXf> computed =
+      model.centroids.empty() ? ComputeCentroidManifolds(model.references, static_cast<int>(model.labels.size()),
+                                                         model.options.classifier.mda_centroid)
+                              : std::vector<Eigen::MatrixXf>();
+  const std::vector<Eigen::MatrixXf>& centroids = model.centroids.empty() ? computed : model.centroids;
+  payload.U32(static_cast<uint32_t>(centroids.size()));
+  for (const Eigen::MatrixXf& centroid : centroids) {
+    payload.U32(static_cast<uint32_t>(centroid.cols()));
+    payload.Floats(centroid.data(), static_cast<size_t>(centroid.size()));
+  }
 
   Writer header;
   header.out().append(kMagic, sizeof(kMagic));
@@ -360,6 +370,28 @@ Status ReadReferences(Reader& in, uint32_t version, ActionModel* model) {
   return Status::Ok();
 }
 
+// The MDA centroids of a version 3 file: one per label, each m x T.
+Status ReadCentroids(Reader& in, ActionModel* model) {
+  const uint32_t m = static_cast<uint32_t>(model->eigenspace.basis.cols());
+  uint32_t count = 0;
+  VIDX_RETURN_IF_ERROR(in.U32("centroid count", &count));
+  if (count != model->labels.size()) {
+    return Status::Corrupt("action model: " + std::to_string(count) + " MDA centroids for " +
+                           std::to_string(model->labels.size()) + " labels");
+  }
+  model->centroids.resize(count);
+  for (Eigen::MatrixXf& centroid : model->centroids) {
+    uint32_t length = 0;
+    VIDX_RETURN_IF_ERROR(in.U32("centroid length", &length));
+    if (static_cast<uint64_t>(length) * m > in.remaining() / 4) {
+      return Status::Corrupt("action model: bad centroid length " + std::to_string(length));
+    }
+    centroid.resize(m, length);
+    VIDX_RETURN_IF_ERROR(in.Floats("centroid manifold", static_cast<size_t>(m) * length, centroid.data()));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
@@ -371,12 +403,16 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
   VIDX_RETURN_IF_ERROR(ReadOptionsAndLabels(in, &model));
   VIDX_RETURN_IF_ERROR(ReadEigenspace(in, &model));
   VIDX_RETURN_IF_ERROR(ReadReferences(in, version, &model));
+  if (version >= 3) {
+    VIDX_RETURN_IF_ERROR(ReadCentroids(in, &model));
+  } else {
+    model.centroids = ComputeCentroidManifolds(model.references, static_cast<int>(model.labels.size()),
+                                               model.options.classifier.mda_centroid);
+  }
   if (!in.AtEnd()) {
     return Status::Corrupt("action model: " + std::to_string(in.remaining()) +
-                           " unexpected bytes after the reference manifolds");
+                           " unexpected bytes after the " + (version >= 3 ? "MDA centroids" : "reference manifolds"));
   }
-  model.centroids = ComputeCentroidManifolds(model.references, static_cast<int>(model.labels.size()),
-                                             model.options.classifier.mda_centroid);
   return model;
 }
 

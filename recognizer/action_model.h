@@ -1,6 +1,6 @@
 // The trained action model (thesis §4.2.2): the options it was trained with,
 // the labels, the eigenspace (mean and eigenvectors) and the reference
-// manifolds, with the MDA centroids derived from them; and its versioned
+// manifolds, with the MDA centroids made from them; and its versioned
 // binary serialisation.
 //
 // Byte layout (all integers little-endian):
@@ -11,7 +11,8 @@
 //   payload: options text ("dotted.name=value" lines), labels, n, m, mean (f32[n]),
 //            basis (f32[n*m], column-major), eigenvalues (f64), reference manifolds
 //            (label index, group, source, T, f32[m*T], f64 speed [v2])), f64 recommended
-//            rejection distance [v2]. Strings are u32 length + bytes.
+//            rejection distance [v2], MDA centroids (u32 count = labels, then per
+//            label u32 T and f32[m*T]) [v3]. Strings are u32 length + bytes.
 #pragma once
 
 #include <cstdint>
@@ -27,16 +28,17 @@
 
 namespace vidx {
 
-// Version 2 adds each reference's travel speed; version 1 files still load
-// (speeds unknown).
-inline constexpr uint32_t kActionModelFormatVersion = 2;
+// Version 2 adds each reference's travel speed; version 3 the MDA centroids,
+// which loading would otherwise recompute (seconds of CPU for a large model).
+// Version 1 and 2 files still load (speeds unknown; centroids computed).
+inline constexpr uint32_t kActionModelFormatVersion = 3;
 
 struct ActionModel {
   RecognizerOptions options;                // As trained; feature extraction must match them.
   std::vector<std::string> labels;          // Class labels, sorted.
   Eigenspace eigenspace;                    // mu, Phi (n x m), eigenvalues.
   std::vector<ReferenceManifold> references;  // One per training sample, m x T each.
-  std::vector<Eigen::MatrixXf> centroids;   // MDA centroid per label (derived, not stored).
+  std::vector<Eigen::MatrixXf> centroids;   // MDA centroid per label (m x T; from the references).
   // The rejection distance (4.10) recommended for sliding windows with this
   // model, measured by whoever made it (recognizer/track_segmenter.h uses it
   // unless --actions.reject_distance is given); 0 = none recorded.

@@ -1,8 +1,11 @@
 #include "recognizer/action_model.h"
 
+#include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
+
+#include "core/crc32.h"
 
 namespace vidx {
 namespace {
@@ -61,6 +64,36 @@ TEST(ActionModelTest, RoundTrip) {
   EXPECT_EQ(parsed->centroids[0], model.centroids[0]);
   // Serialisation is deterministic.
   EXPECT_EQ(SerializeActionModel(*parsed), bytes);
+}
+
+// The centroids are stored (version 3): a file whose stored centroids differ
+// from what the references would give loads the stored ones, and a version 2
+// file (the same bytes without the centroids) computes them.
+TEST(ActionModelTest, CentroidsAreStoredAndVersion2FilesComputeThem) {
+  ActionModel model = MakeModel();
+  const std::string v3 = SerializeActionModel(model);
+  ActionModel marked = model;
+  marked.centroids[1](0, 0) += 1;
+  StatusOr<ActionModel> stored = ParseActionModel(SerializeActionModel(marked));
+  ASSERT_TRUE(stored.ok()) << stored.status().ToString();
+  EXPECT_EQ(stored->centroids[1], marked.centroids[1]);
+
+  size_t centroid_bytes = 4;
+  for (const Eigen::MatrixXf& c : model.centroids) centroid_bytes += 4 + 4 * static_cast<size_t>(c.size());
+  std::string v2 = v3.substr(0, v3.size() - centroid_bytes);
+  const size_t header = 8 + 4 + 8 + 4;
+  const uint64_t payload = v2.size() - header;
+  const uint32_t crc = Crc32(v2.data() + header, payload);
+  const uint32_t version = 2;
+  std::memcpy(&v2[8], &version, 4);
+  std::memcpy(&v2[12], &payload, 8);
+  std::memcpy(&v2[20], &crc, 4);
+  StatusOr<ActionModel> old = ParseActionModel(v2);
+  ASSERT_TRUE(old.ok()) << old.status().ToString();
+  ASSERT_EQ(old->centroids.size(), model.centroids.size());
+  for (size_t i = 0; i < model.centroids.size(); ++i) EXPECT_EQ(old->centroids[i], model.centroids[i]);
+  // Saved again, it is a version 3 file with the same centroids.
+  EXPECT_EQ(SerializeActionModel(*old), v3);
 }
 
 // A model with flow channels has five values per pixel; its eigenspace must
