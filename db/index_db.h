@@ -10,6 +10,10 @@
 // transaction, so a crash leaves either the old rows or the new ones.
 // Thread-safety: one IndexDb per thread. Several processes may read while one
 // writes (WAL).
+//
+// The methods live in index_db.cc (opening, runs, cameras), index_db_store.cc
+// (writing a video), index_db_query.cc (reading videos, tracks, segments) and
+// index_db_training.cc (models and samples).
 #pragma once
 
 #include <cstdint>
