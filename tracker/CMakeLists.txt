@@ -7,6 +7,8 @@ add_library(vidx_tracker
   kalman.cc
   scene.cc
   pedestrian_tracker.cc
+  pedestrian_relaxation.cc
+  pedestrian_appearance.cc
   self_calibration.cc
   tracker.cc)
 target_link_libraries(vidx_tracker PUBLIC vidx_core ${OpenCV_LIBS} Eigen3::Eigen

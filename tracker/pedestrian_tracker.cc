@@ -4,58 +4,13 @@
 #include <cmath>
 
 #include <Eigen/Dense>
-#include <opencv2/imgproc.hpp>
 
-#include "core/check.h"
+#include "tracker/pedestrian_tracker_internal.h"
 
 namespace vidx {
-namespace {
 
-constexpr double kEps = 1e-9;
-
-bool Contains(const BoxPx& b, double x, double y) {
-  return x >= b.x && x < b.Right() && y >= b.y && y < b.Bottom();
-}
-
-// Share of the box inside the image.
-double InsideFraction(const BoxPx& box, cv::Size size) {
-  if (box.Area() <= 0) return 0;
-  const BoxPx image{0, 0, static_cast<double>(size.width), static_cast<double>(size.height)};
-  return IntersectionArea(box, image) / box.Area();
-}
-
-// Bhattacharyya distance in [0, 1] between two normalised histograms.
-double HistogramDistance(const cv::Mat& a, const cv::Mat& b) {
-  return cv::compareHist(a, b, cv::HISTCMP_BHATTACHARYYA);
-}
-
-// Normalised HSV histogram of the foreground in `box`; empty when too little is seen.
-cv::Mat BoxHistogram(const BoxPx& box, const cv::Mat& bgr, const cv::Mat& foreground) {
-  const cv::Rect frame_rect(0, 0, bgr.cols, bgr.rows);
-  const cv::Rect rect = cv::Rect(static_cast<int>(std::floor(box.x)), static_cast<int>(std::floor(box.y)),
-                                 static_cast<int>(std::ceil(box.w)), static_cast<int>(std::ceil(box.h))) &
-                        frame_rect;
-  if (rect.area() < 16) return cv::Mat();
-  const cv::Mat mask = foreground.empty() ? cv::Mat() : foreground(rect);
-  if (!mask.empty() && cv::countNonZero(mask) < 16) return cv::Mat();
-  cv::Mat hsv;
-  cv::cvtColor(bgr(rect), hsv, cv::COLOR_BGR2HSV);
-  // Hue x saturation x value: value keeps dark and light clothes of low
-  // saturation (and gray video) apart.
-  const int channels[] = {0, 1, 2};
-  const int bins[] = {8, 4, 4};
-  const float hue_range[] = {0, 180};
-  const float unit_range[] = {0, 256};
-  const float* ranges[] = {hue_range, unit_range, unit_range};
-  cv::Mat histogram;
-  cv::calcHist(&hsv, 1, channels, mask, histogram, 3, bins, ranges);
-  const double total = cv::sum(histogram)[0];
-  if (total <= 0) return cv::Mat();
-  histogram /= total;
-  return histogram;
-}
-
-}  // namespace
+using pedestrian_internal::Contains;
+using pedestrian_internal::InsideFraction;
 
 PedestrianTracker::PedestrianTracker(const PedestrianParams& options, const Camera* camera,
                                      const SceneKnowledge* scene, cv::Size image_size)
@@ -95,38 +50,6 @@ BoxPx PedestrianTracker::BoxAtFoot(const Eigen::Vector2d& foot, double scale) co
   return {foot.x() - 0.5 * w, foot.y() - h, w, h};
 }
 
-bool PedestrianTracker::MeasureIsolated(Pedestrian& p, size_t i, const std::vector<Blob>& blobs,
-                                        Eigen::Vector2d* foot) {
-  if (!options_.snap_isolated || p.blobs.empty()) return false;
-  for (size_t j = 0; j < pedestrians_.size(); ++j) {
-    if (j == i) continue;
-    for (int b : pedestrians_[j].blobs) {
-      if (std::find(p.blobs.begin(), p.blobs.end(), b) != p.blobs.end()) return false;  // Shared.
-    }
-  }
-  double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
-  for (int b : p.blobs) {
-    const BoxPx& box = blobs[static_cast<size_t>(b)].box;
-    x0 = std::min(x0, box.x);
-    y0 = std::min(y0, box.y);
-    x1 = std::max(x1, box.Right());
-    y1 = std::max(y1, box.Bottom());
-  }
-  const Eigen::Vector2d candidate(0.5 * (x0 + x1), y1);
-  const BoxPx nominal = BoxAtFoot(candidate, 1.0);
-  const double height_ratio = (y1 - y0) / nominal.h;
-  const double width_ratio = (x1 - x0) / nominal.w;
-  if (height_ratio < options_.snap_min_height_ratio || height_ratio > options_.snap_max_height_ratio ||
-      width_ratio < options_.snap_min_width_ratio || width_ratio > options_.snap_max_width_ratio) {
-    return false;
-  }
-  // The blobs look like this one whole person: their box is the measurement,
-  // and their height refines the person's size.
-  *foot = candidate;
-  p.size_scale += options_.size_adaptation_rate * (height_ratio - p.size_scale);
-  return true;
-}
-
 Eigen::Vector2d PedestrianTracker::FootFromState(const KalmanState& x) const {
   if (model_ == PedestrianModel::k3D3D) {
     Eigen::Vector2d pixel;
@@ -141,130 +64,6 @@ Eigen::Vector2d PedestrianTracker::ImageVelocity(const Pedestrian& p) const {
   if (model_ != PedestrianModel::k3D3D) return {x(1), x(3)};
   constexpr double kDt = 0.1;
   return (FootFromState(TransitionMatrix(kDt) * x) - FootFromState(x)) / kDt;
-}
-
-double PedestrianTracker::SharedOverlap(const BoxPx& box, const Blob& blob, const std::vector<BoxPx>& others,
-                                        bool by_density) {
-  if (IntersectionArea(box, blob.box) <= 0) return 0;
-  // Cells of the arrangement of all boxes inside BB(blob); each cell is covered
-  // by a fixed set of pedestrian boxes.
-  // Reused from call to call (the relaxation makes thousands per frame).
-  thread_local std::vector<double> xs, ys;
-  xs.assign({blob.box.x, blob.box.Right()});
-  ys.assign({blob.box.y, blob.box.Bottom()});
-  auto add = [&](const BoxPx& b) {
-    xs.push_back(std::clamp(b.x, blob.box.x, blob.box.Right()));
-    xs.push_back(std::clamp(b.Right(), blob.box.x, blob.box.Right()));
-    ys.push_back(std::clamp(b.y, blob.box.y, blob.box.Bottom()));
-    ys.push_back(std::clamp(b.Bottom(), blob.box.y, blob.box.Bottom()));
-  };
-  add(box);
-  for (const BoxPx& o : others) add(o);
-  std::sort(xs.begin(), xs.end());
-  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
-  std::sort(ys.begin(), ys.end());
-  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
-  double total = 0;
-  for (size_t i = 0; i + 1 < xs.size(); ++i) {
-    const double cx = 0.5 * (xs[i] + xs[i + 1]);
-    if (cx < box.x || cx >= box.Right()) continue;
-    for (size_t j = 0; j + 1 < ys.size(); ++j) {
-      const double cy = 0.5 * (ys[j] + ys[j + 1]);
-      if (cy < box.y || cy >= box.Bottom()) continue;
-      int n = 1;
-      for (const BoxPx& o : others) n += Contains(o, cx, cy) ? 1 : 0;
-      // §3.3.2.3: area x D(b) (or the blob's pixels in the cell), divided by
-      // the number of pedestrians covering it.
-      total += blob.AreaIn(BoxPx{xs[i], ys[j], xs[i + 1] - xs[i], ys[j + 1] - ys[j]}, by_density) / n;
-    }
-  }
-  return total;
-}
-
-double PedestrianTracker::Overlap(const BoxPx& box, const Blob& blob) const {
-  return blob.AreaIn(box, !options_.pixel_overlap);
-}
-
-std::vector<BoxPx> PedestrianTracker::BoxesAtFeet(const std::vector<Eigen::Vector2d>& feet) const {
-  std::vector<BoxPx> boxes;
-  boxes.reserve(feet.size());
-  for (size_t j = 0; j < feet.size(); ++j) boxes.push_back(BoxAtFoot(feet[j], pedestrians_[j].size_scale));
-  return boxes;
-}
-
-double PedestrianTracker::Score(size_t i, const Eigen::Vector2d& foot, const std::vector<BoxPx>& boxes,
-                                const std::vector<Blob>& blobs) const {
-  const BoxPx box = BoxAtFoot(foot, pedestrians_[i].size_scale);
-  double total = 0;
-  thread_local std::vector<BoxPx> others;
-  for (int b : pedestrians_[i].blobs) {
-    others.clear();
-    for (size_t j = 0; j < pedestrians_.size(); ++j) {
-      if (j == i) continue;
-      const auto& jb = pedestrians_[j].blobs;
-      if (std::find(jb.begin(), jb.end(), b) != jb.end()) others.push_back(boxes[j]);
-    }
-    total += SharedOverlap(box, blobs[static_cast<size_t>(b)], others, !options_.pixel_overlap);
-  }
-  return total;
-}
-
-void PedestrianTracker::Relax(const std::vector<Blob>& blobs, const std::vector<size_t>& active,
-                              const std::vector<Eigen::Vector2d>& predicted,
-                              std::vector<Eigen::Vector2d>& feet) const {
-  // §3.3.2.3: move each pedestrian by the step in the 8 directions, keep the
-  // position with the largest overlap (ties: nearest to the prediction), update
-  // all at once, halve the step.
-  for (int step = options_.relaxation_start_step_px; step >= options_.relaxation_end_step_px;
-       step /= 2) {
-    std::vector<Eigen::Vector2d> next = feet;
-    const std::vector<BoxPx> boxes = BoxesAtFeet(feet);  // The others stay put during a step.
-    for (size_t i : active) {
-      Eigen::Vector2d best = feet[i];
-      double best_score = Score(i, best, boxes, blobs);
-      double best_distance = (best - predicted[i]).norm();
-      for (int dx = -1; dx <= 1; ++dx) {
-        for (int dy = -1; dy <= 1; ++dy) {
-          if (dx == 0 && dy == 0) continue;
-          const Eigen::Vector2d candidate = feet[i] + Eigen::Vector2d(dx, dy) * step;
-          const double score = Score(i, candidate, boxes, blobs);
-          const double distance = (candidate - predicted[i]).norm();
-          if (score > best_score + kEps ||
-              (score > best_score - kEps && distance < best_distance - kEps)) {
-            best = candidate;
-            best_score = score;
-            best_distance = distance;
-          }
-        }
-      }
-      next[i] = best;
-    }
-    feet = std::move(next);
-    if (step == 1) break;
-  }
-}
-
-void PedestrianTracker::Estimate(Pedestrian& p, const Eigen::Vector2d& measured_foot, double cover) {
-  // §3.3.2.3: sigma inversely proportional to the covered fraction.
-  const double sigma = options_.measurement_sigma_px / std::max(cover, options_.min_cover_for_sigma);
-  bool applied = false;
-  const double gate_sq =
-      model_ == PedestrianModel::k3D3D ? options_.measurement_gate_sq_3d : options_.measurement_gate_sq_2d;
-  if (model_ == PedestrianModel::k3D3D) {
-    // (3.10): h(x) projects the ground point (x, y) into the image.
-    const Camera* camera = camera_;
-    applied = p.filter.UpdateExtended(
-        measured_foot, sigma,
-        [camera](const KalmanState& x, Eigen::Vector2d* z) {
-          return camera->WorldToImage({x(0), x(2), 0}, z);
-        },
-        1e-3, gate_sq);
-  } else {
-    applied = p.filter.UpdateLinear(measured_foot, sigma, gate_sq);  // (3.9).
-  }
-  if (!applied && gate_sq > 0 && p.filter.last_innovation_sq() > gate_sq) {
-    counters_["measurements_gated"] += 1;
-  }
 }
 
 void PedestrianTracker::SetOutputs(Pedestrian& p) {
@@ -465,91 +264,6 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
     }
   }
   pedestrians_ = std::move(kept);
-}
-
-void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& foreground) {
-  VIDX_CHECK(bgr.type() == CV_8UC3) << "appearance needs a BGR frame";
-  VIDX_CHECK(foreground.empty() || (foreground.type() == CV_8UC1 && foreground.size() == bgr.size()))
-      << "foreground mask must be CV_8UC1 of the frame's size";
-  const size_t n = pedestrians_.size();
-  auto learnt = [&](const Pedestrian& p) { return p.appearance_frames >= options_.appearance_min_frames; };
-  // 1. Who is alone, and the frame's histogram of each pedestrian alone;
-  //    the others note whom they are grouped with.
-  std::vector<cv::Mat> histogram(n);
-  std::vector<bool> alone(n, false);
-  std::vector<bool> in_view(n, false);  // Alone with its box wholly in view: the identity rules apply.
-  for (size_t i = 0; i < n; ++i) {
-    Pedestrian& p = pedestrians_[i];
-    if (p.blobs.empty() || p.box.Area() <= 0) continue;
-    double covered_by_others = 0;
-    for (size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      const double shared = IntersectionArea(p.box, pedestrians_[j].box);
-      covered_by_others += shared;
-      if (shared > 0 && std::find(p.grouped_with.begin(), p.grouped_with.end(), pedestrians_[j].id) ==
-                            p.grouped_with.end()) {
-        p.grouped_with.push_back(pedestrians_[j].id);
-      }
-    }
-    if (covered_by_others > options_.appearance_max_overlap * p.box.Area()) continue;
-    alone[i] = true;
-    histogram[i] = BoxHistogram(p.box, bgr, foreground);
-    in_view[i] = !histogram[i].empty() && InsideFraction(p.box, image_size_) >= 0.999;
-  }
-  // 2. Pedestrians that were grouped and are apart again: swapped identities?
-  for (size_t i = 0; i < n; ++i) {
-    Pedestrian& p = pedestrians_[i];
-    if (!alone[i]) continue;
-    for (int64_t other : p.grouped_with) {
-      size_t j = 0;
-      while (j < n && pedestrians_[j].id != other) ++j;
-      if (j == n || !alone[j] || !in_view[i] || !in_view[j]) continue;
-      Pedestrian& q = pedestrians_[j];
-      q.grouped_with.erase(std::remove(q.grouped_with.begin(), q.grouped_with.end(), p.id), q.grouped_with.end());
-      if (!learnt(p) || !learnt(q)) continue;
-      const double keep = HistogramDistance(p.appearance, histogram[i]) + HistogramDistance(q.appearance, histogram[j]);
-      const double swap = HistogramDistance(p.appearance, histogram[j]) + HistogramDistance(q.appearance, histogram[i]);
-      if (keep - swap <= options_.appearance_swap_margin) continue;
-      std::swap(p.id, q.id);
-      std::swap(p.appearance, q.appearance);
-      std::swap(p.appearance_frames, q.appearance_frames);
-      std::swap(p.age_frames, q.age_frames);
-      std::swap(p.size_scale, q.size_scale);
-      p.appearance_mismatch_frames = q.appearance_mismatch_frames = 0;
-      counters_["identity_swaps"] += 1;
-      break;  // At most one swap per pedestrian and cycle.
-    }
-    p.grouped_with.clear();
-  }
-  // 3. Learning, unless the pedestrian no longer looks like itself.
-  for (size_t i = 0; i < n; ++i) {
-    Pedestrian& p = pedestrians_[i];
-    if (!alone[i] || histogram[i].empty()) continue;
-    if (in_view[i] && learnt(p) && HistogramDistance(p.appearance, histogram[i]) > options_.appearance_change_distance) {
-      if (++p.appearance_mismatch_frames < options_.appearance_change_frames) continue;  // Not learnt meanwhile.
-      p.id = next_id_++;
-      p.age_frames = 0;
-      p.appearance = cv::Mat();
-      p.appearance_frames = 0;
-      counters_["identity_changes"] += 1;
-    }
-    p.appearance_mismatch_frames = 0;
-    if (p.appearance.empty()) {
-      p.appearance = histogram[i];
-    } else {
-      // Running mean over the first cycles, then an exponential average.
-      const double rate = std::max(options_.appearance_rate, 1.0 / (p.appearance_frames + 1));
-      cv::addWeighted(p.appearance, 1.0 - rate, histogram[i], rate, 0.0, p.appearance);
-    }
-    ++p.appearance_frames;
-  }
-}
-
-std::optional<double> PedestrianTracker::AppearanceDistance(const Pedestrian& a, const Pedestrian& b) const {
-  if (a.appearance_frames < options_.appearance_min_frames || b.appearance_frames < options_.appearance_min_frames) {
-    return std::nullopt;
-  }
-  return HistogramDistance(a.appearance, b.appearance);
 }
 
 bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {

@@ -35,6 +35,8 @@
 // [x, x', y, y'] on the ground in m and m/s, measured through the camera.
 //
 // Not thread-safe. Blob indices refer to the vector passed to the last Update().
+// The cycle and rules are in pedestrian_tracker.cc, steps 3-4 in
+// pedestrian_relaxation.cc, the colour appearance in pedestrian_appearance.cc.
 #pragma once
 
 #include <cstdint>
