@@ -158,6 +158,8 @@ MotMetrics EvaluateMot(const std::vector<MotBox>& gt, const std::vector<MotBox>&
 // Precondition (VIDX_CHECK): every element comes from EvaluateMot.
 MotMetrics CombineMot(const std::vector<MotMetrics>& sequences);
 
+// The MOTChallenge text format (mot_text.cc).
+
 // Parses MOTChallenge text: one box a line, `frame,id,left,top,width,height`
 // optionally followed by `conf,x,y,z` (or by conf,class,visibility in MOT16+
 // ground truth); fields may also be separated by whitespace. Empty lines are
