@@ -194,30 +194,32 @@ double BlobGraphCost(const std::vector<Blob>& previous, const std::vector<Blob>&
   return cost;
 }
 
-BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<Blob>& current,
-                           double dt_s, const BlobGraphOptions& options) {
+namespace {
+
+// The locality graph (§3.2.2): the one graph to which no edge can be added
+// without breaking locality, with each edge's overlap fraction.
+void LocalityEdges(const std::vector<Blob>& previous, const std::vector<Blob>& current, double dt_s,
+                   const BlobGraphOptions& options, std::vector<std::pair<int, int>>* edges,
+                   std::vector<double>* overlap) {
   const int np = static_cast<int>(previous.size());
   const int nc = static_cast<int>(current.size());
-  BlobGraph graph;
-  graph.previous_neighbors.assign(previous.size(), {});
-  graph.current_neighbors.assign(current.size(), {});
-
-  // The one graph to which no edge can be added without breaking locality.
-  std::vector<std::pair<int, int>> locality_edges;
-  std::vector<double> locality_overlap;
   for (int u = 0; u < np; ++u) {
     const BoxPx predicted = PredictedBox(previous[static_cast<size_t>(u)], dt_s);
     for (int v = 0; v < nc; ++v) {
       const BoxPx& box = current[static_cast<size_t>(v)].box;
       if (SatisfiesLocality(predicted, box, options.min_overlap_fraction)) {
-        locality_edges.emplace_back(u, v);
-        locality_overlap.push_back(IntersectionArea(predicted, box) /
-                                   std::max(1e-9, std::min(predicted.Area(), box.Area())));
+        edges->emplace_back(u, v);
+        overlap->push_back(IntersectionArea(predicted, box) /
+                           std::max(1e-9, std::min(predicted.Area(), box.Area())));
       }
     }
   }
+}
 
-  // Connected components by union-find over vertices (previous u -> u, current v -> np + v).
+// Connected components of the locality graph by union-find over vertices
+// (previous u -> u, current v -> np + v), keyed by their root.
+std::map<int, Component> ConnectedComponents(int np, int nc, const std::vector<std::pair<int, int>>& edges,
+                                             const std::vector<double>& overlap) {
   std::vector<int> parent(static_cast<size_t>(np + nc));
   for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
   auto find = [&](int x) {
@@ -227,14 +229,14 @@ BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<
     }
     return x;
   };
-  for (const auto& [u, v] : locality_edges) {
+  for (const auto& [u, v] : edges) {
     parent[static_cast<size_t>(find(u))] = find(np + v);
   }
   std::map<int, Component> components;
-  for (size_t e = 0; e < locality_edges.size(); ++e) {
-    Component& c = components[find(locality_edges[e].first)];
-    c.edges.push_back(locality_edges[e]);
-    c.overlap.push_back(locality_overlap[e]);
+  for (size_t e = 0; e < edges.size(); ++e) {
+    Component& c = components[find(edges[e].first)];
+    c.edges.push_back(edges[e]);
+    c.overlap.push_back(overlap[e]);
   }
   for (auto& [root, c] : components) {
     for (const auto& [u, v] : c.edges) {
@@ -246,6 +248,43 @@ BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<
     std::sort(c.current.begin(), c.current.end());
     c.current.erase(std::unique(c.current.begin(), c.current.end()), c.current.end());
   }
+  return components;
+}
+
+// The edges kept in one component: the locality edges when they already
+// satisfy (3.1), else the best dense valid graph, else (search bound hit) the
+// greedy one. Counts the graphs scored and the bound hits into `graph`.
+std::vector<std::pair<int, int>> ChooseComponentEdges(const std::vector<Blob>& previous,
+                                                      const std::vector<Blob>& current, const Component& c,
+                                                      const BlobGraphOptions& options, BlobGraph* graph) {
+  if (SatisfiesParentStructure(c.edges)) {
+    ++graph->enumerated_graphs;
+    return c.edges;  // Already valid and dense: O(1), the common case.
+  }
+  DenseGraphSearch search(previous, current, c, options.max_search_nodes);
+  if (search.Run()) {
+    graph->enumerated_graphs += search.scored();
+    return search.best_edges();
+  }
+  ++graph->bound_hits;
+  ++graph->enumerated_graphs;
+  return GreedyGraph(c);
+}
+
+}  // namespace
+
+BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<Blob>& current,
+                           double dt_s, const BlobGraphOptions& options) {
+  const int np = static_cast<int>(previous.size());
+  const int nc = static_cast<int>(current.size());
+  BlobGraph graph;
+  graph.previous_neighbors.assign(previous.size(), {});
+  graph.current_neighbors.assign(current.size(), {});
+
+  std::vector<std::pair<int, int>> locality_edges;
+  std::vector<double> locality_overlap;
+  LocalityEdges(previous, current, dt_s, options, &locality_edges, &locality_overlap);
+  const std::map<int, Component> components = ConnectedComponents(np, nc, locality_edges, locality_overlap);
 
   // Isolated vertices are parents of degree 0: cost 1 each in (3.2).
   std::vector<bool> touched(static_cast<size_t>(np + nc), false);
@@ -257,21 +296,7 @@ BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<
 
   for (const auto& [root, c] : components) {
     ++graph.components;
-    std::vector<std::pair<int, int>> chosen;
-    if (SatisfiesParentStructure(c.edges)) {
-      chosen = c.edges;  // Already valid and dense: O(1), the common case.
-      ++graph.enumerated_graphs;
-    } else {
-      DenseGraphSearch search(previous, current, c, options.max_search_nodes);
-      if (search.Run()) {
-        chosen = search.best_edges();
-        graph.enumerated_graphs += search.scored();
-      } else {
-        chosen = GreedyGraph(c);
-        ++graph.bound_hits;
-        ++graph.enumerated_graphs;
-      }
-    }
+    const std::vector<std::pair<int, int>> chosen = ChooseComponentEdges(previous, current, c, options, &graph);
     graph.cost += BlobGraphCost(previous, current, chosen);
     // Vertices of the component left without an edge are isolated parents.
     std::map<int, int> pd, cd;
