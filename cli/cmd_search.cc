@@ -55,44 +55,87 @@ StatusOr<std::set<std::string>> KnownLabels(IndexDb* db) {
   return labels;
 }
 
+// The segment filter and the zone's places from the flags; the first bad
+// flag gives InvalidArgument (or the error reading the zones file).
+Status ParseSearchFlags(const SearchOptions& o, SegmentFilter* f, std::optional<PlaceSet>* places) {
+  f->label = o.label;
+  f->min_score = o.min_score;
+  f->min_duration_ms = o.min_duration_s * 1000;
+  f->limit = o.limit;
+  for (auto [text, slot] : {std::pair{o.from, &f->from_ms}, std::pair{o.to, &f->to_ms}}) {
+    if (text.empty()) continue;
+    VIDX_ASSIGN_OR_RETURN(*slot, ParseTimeMs(text));
+  }
+  if (f->from_ms && f->to_ms && *f->from_ms > *f->to_ms) {
+    return Status::InvalidArgument("--from " + o.from + " is after --to " + o.to);
+  }
+  if (o.json && o.csv) return Status::InvalidArgument("choose one of --json and --csv");
+  if (o.zone.empty() != o.zones_file.empty()) {
+    return Status::InvalidArgument("--zone NAME needs --zones FILE, and --zones needs --zone");
+  }
+  if (!o.zone.empty()) {
+    VIDX_ASSIGN_OR_RETURN(*places, ReadPlacesFile(o.zones_file));
+    f->limit = -1;  // The zone filter comes after the query; the limit after it.
+  }
+  return Status::Ok();
+}
+
+// NotFound naming the labels the index knows when `label` is not one of them.
+Status CheckKnownLabel(IndexDb* db, const std::string& label) {
+  VIDX_ASSIGN_OR_RETURN(const std::set<std::string> known, KnownLabels(db));
+  if (known.count(label)) return Status::Ok();
+  std::string list;
+  for (const std::string& l : known) list += (list.empty() ? "" : ", ") + l;
+  return Status::NotFound("unknown label '" + label + "'; " +
+                          (list.empty() ? "the index has no action segments yet" : "labels in this index: " + list));
+}
+
+// The segments as JSON, CSV or a table with a count line.
+void PrintSegments(const SearchOptions& o, const std::vector<SegmentRecord>& found, CliContext& ctx) {
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const SegmentRecord& s : found) {
+      j.push_back({{"segment", s.id}, {"video", s.video_path}, {"track", s.track_local_id}, {"label", s.label},
+                   {"start", FormatHms(s.start_ms)}, {"end", FormatHms(s.end_ms)}, {"start_ms", s.start_ms},
+                   {"end_ms", s.end_ms}, {"start_frame", s.start_frame}, {"end_frame", s.end_frame},
+                   {"duration_ms", s.DurationMs()}, {"score", s.score}, {"margin", s.margin}});
+    }
+    ctx.out << j.dump(2) << std::endl;
+    return;
+  }
+  if (o.csv) {
+    WriteCsvRow(ctx.out, {"segment", "video", "track", "label", "start", "end", "duration_s", "score", "margin"});
+    for (const SegmentRecord& s : found) {
+      WriteCsvRow(ctx.out, {std::to_string(s.id), s.video_path, std::to_string(s.track_local_id), s.label,
+                            FormatHms(s.start_ms), FormatHms(s.end_ms), FormatFixed(s.DurationMs() / 1000, 3),
+                            FormatFixed(s.score, 4), FormatFixed(s.margin, 4)});
+    }
+    return;
+  }
+  if (found.empty()) {
+    ctx.out << "No '" << o.label << "' segments match.\n";
+    return;
+  }
+  Table t({"SEGMENT", "VIDEO", "TRACK", "START", "END", "DURATION", "SCORE"});
+  for (size_t c : {0, 2, 5, 6}) t.RightAlign(c);
+  for (const SegmentRecord& s : found) {
+    t.AddRow({std::to_string(s.id), BaseName(s.video_path), std::to_string(s.track_local_id), FormatHms(s.start_ms),
+              FormatHms(s.end_ms), FormatDuration(s.DurationMs()), FormatFixed(s.score, 2)});
+  }
+  t.Print(ctx.out);
+  ctx.out << found.size() << " segment" << (found.size() == 1 ? "" : "s")
+          << (static_cast<int64_t>(found.size()) == o.limit ? " (limit reached; see --limit)" : "") << "\n";
+}
+
 int RunSearch(const SearchOptions& o, CliContext& ctx) {
   SegmentFilter f;
-  f.label = o.label;
-  f.min_score = o.min_score;
-  f.min_duration_ms = o.min_duration_s * 1000;
-  f.limit = o.limit;
-  for (auto [text, slot] : {std::pair{o.from, &f.from_ms}, std::pair{o.to, &f.to_ms}}) {
-    if (text.empty()) continue;
-    auto ms = ParseTimeMs(text);
-    if (!ms.ok()) return ReportError(ctx, ms.status());
-    *slot = *ms;
-  }
-  if (f.from_ms && f.to_ms && *f.from_ms > *f.to_ms) {
-    return ReportError(ctx, Status::InvalidArgument("--from " + o.from + " is after --to " + o.to));
-  }
-  if (o.json && o.csv) return ReportError(ctx, Status::InvalidArgument("choose one of --json and --csv"));
-  if (o.zone.empty() != o.zones_file.empty()) {
-    return ReportError(ctx, Status::InvalidArgument("--zone NAME needs --zones FILE, and --zones needs --zone"));
-  }
   std::optional<PlaceSet> places;
-  if (!o.zone.empty()) {
-    auto read = ReadPlacesFile(o.zones_file);
-    if (!read.ok()) return ReportError(ctx, read.status());
-    places = std::move(*read);
-    f.limit = -1;  // The zone filter comes after the query; the limit after it.
-  }
-
+  const Status flags = ParseSearchFlags(o, &f, &places);
+  if (!flags.ok()) return ReportError(ctx, flags);
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
-  auto known = KnownLabels(db->get());
-  if (!known.ok()) return ReportError(ctx, known.status());
-  if (!known->count(o.label)) {
-    std::string list;
-    for (const std::string& l : *known) list += (list.empty() ? "" : ", ") + l;
-    return ReportError(ctx, Status::NotFound("unknown label '" + o.label + "'; " +
-                                             (list.empty() ? "the index has no action segments yet"
-                                                           : "labels in this index: " + list)));
-  }
+  const Status label = CheckKnownLabel(db->get(), o.label);
+  if (!label.ok()) return ReportError(ctx, label);
   if (!o.video.empty()) {
     auto ids = ResolveVideoQuery(db->get(), o.video);
     if (!ids.ok()) return ReportError(ctx, ids.status());
@@ -105,40 +148,7 @@ int RunSearch(const SearchOptions& o, CliContext& ctx) {
     if (!found.ok()) return ReportError(ctx, found.status());
     if (o.limit >= 0 && static_cast<int64_t>(found->size()) > o.limit) found->resize(o.limit);
   }
-
-  if (o.json) {
-    nlohmann::json j = nlohmann::json::array();
-    for (const SegmentRecord& s : *found) {
-      j.push_back({{"segment", s.id}, {"video", s.video_path}, {"track", s.track_local_id}, {"label", s.label},
-                   {"start", FormatHms(s.start_ms)}, {"end", FormatHms(s.end_ms)}, {"start_ms", s.start_ms},
-                   {"end_ms", s.end_ms}, {"start_frame", s.start_frame}, {"end_frame", s.end_frame},
-                   {"duration_ms", s.DurationMs()}, {"score", s.score}, {"margin", s.margin}});
-    }
-    ctx.out << j.dump(2) << std::endl;
-    return kExitOk;
-  }
-  if (o.csv) {
-    WriteCsvRow(ctx.out, {"segment", "video", "track", "label", "start", "end", "duration_s", "score", "margin"});
-    for (const SegmentRecord& s : *found) {
-      WriteCsvRow(ctx.out, {std::to_string(s.id), s.video_path, std::to_string(s.track_local_id), s.label,
-                            FormatHms(s.start_ms), FormatHms(s.end_ms), FormatFixed(s.DurationMs() / 1000, 3),
-                            FormatFixed(s.score, 4), FormatFixed(s.margin, 4)});
-    }
-    return kExitOk;
-  }
-  if (found->empty()) {
-    ctx.out << "No '" << o.label << "' segments match.\n";
-    return kExitOk;
-  }
-  Table t({"SEGMENT", "VIDEO", "TRACK", "START", "END", "DURATION", "SCORE"});
-  for (size_t c : {0, 2, 5, 6}) t.RightAlign(c);
-  for (const SegmentRecord& s : *found) {
-    t.AddRow({std::to_string(s.id), BaseName(s.video_path), std::to_string(s.track_local_id), FormatHms(s.start_ms),
-              FormatHms(s.end_ms), FormatDuration(s.DurationMs()), FormatFixed(s.score, 2)});
-  }
-  t.Print(ctx.out);
-  ctx.out << found->size() << " segment" << (found->size() == 1 ? "" : "s")
-          << (static_cast<int64_t>(found->size()) == o.limit ? " (limit reached; see --limit)" : "") << "\n";
+  PrintSegments(o, *found, ctx);
   return kExitOk;
 }
 
