@@ -180,10 +180,8 @@ void ClassifyMocap(const vidx::ActionRecognizer& recognizer, const std::string& 
   if (!status.ok()) std::fprintf(stderr, "mocap: %s\n", status.ToString().c_str());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"Measure vidx's default action model on held-out procedural and rendered mocap clips"};
+// The tool's flags with their defaults.
+struct Flags {
   std::string model_path = VIDX_DEFAULT_MODEL_PATH, mocap_dir = VIDX_DEFAULT_MOCAP_DIR;
   bool train = false, verbose = false;
   int heldout_performers = 10, heldout_first = 1000, window_frames = 15, window_step = 5;
@@ -199,39 +197,61 @@ int main(int argc, char** argv) {
   // --mocap.render.view_elevation_deg 25 --mocap.render.fit_height_to_path 1 for an oblique, elevated camera).
   vidx::MocapDatasetOptions render;
   double mocap_capture_fps = 0;
-  app.add_option("--mocap-capture-fps", mocap_capture_fps,
+};
+
+void AddFlags(CLI::App& app, Flags& f) {
+  app.add_option("--mocap-capture-fps", f.mocap_capture_fps,
                  "sample the mocap at this rate and play it at the model's (slow-capture footage); 0 = the model's");
-  app.add_option("--thresholds", thresholds, "best distances at which to report the accepted shares");
-  app.add_option("--model", model_path, "model file to measure");
-  app.add_flag("--verbose", verbose, "print every mocap clip's ranking");
-  app.add_flag("--train", train, "train the model in-process from the DefaultModelOptions flags instead");
-  app.add_option("--mocap", mocap_dir, "mocap-bandai folder ('' = skip the real-motion part)");
-  app.add_option("--heldout-performers", heldout_performers, "held-out procedural performers per label");
-  app.add_option("--heldout-first", heldout_first, "first held-out performer id");
-  app.add_option("--heldout-seed", heldout_seed, "appearance seed of the held-out clips");
-  app.add_option("--real-labels", real_labels, "mocap labels that should be walk / run (dash counts as run)");
-  app.add_option("--other-labels", other_labels, "mocap labels of other actions (rejection statistics)");
-  app.add_option("--extra-labels", extra_labels, "mocap labels reported on their own only");
-  app.add_option("--window-frames", window_frames, "frames of a short window (1.5 s at 10 fps)");
-  app.add_option("--window-step", window_step, "frames between window starts");
-  vidx::ForEachOption(options, [&](const std::string& name, auto& field, const char* doc) {
+  app.add_option("--thresholds", f.thresholds, "best distances at which to report the accepted shares");
+  app.add_option("--model", f.model_path, "model file to measure");
+  app.add_flag("--verbose", f.verbose, "print every mocap clip's ranking");
+  app.add_flag("--train", f.train, "train the model in-process from the DefaultModelOptions flags instead");
+  app.add_option("--mocap", f.mocap_dir, "mocap-bandai folder ('' = skip the real-motion part)");
+  app.add_option("--heldout-performers", f.heldout_performers, "held-out procedural performers per label");
+  app.add_option("--heldout-first", f.heldout_first, "first held-out performer id");
+  app.add_option("--heldout-seed", f.heldout_seed, "appearance seed of the held-out clips");
+  app.add_option("--real-labels", f.real_labels, "mocap labels that should be walk / run (dash counts as run)");
+  app.add_option("--other-labels", f.other_labels, "mocap labels of other actions (rejection statistics)");
+  app.add_option("--extra-labels", f.extra_labels, "mocap labels reported on their own only");
+  app.add_option("--window-frames", f.window_frames, "frames of a short window (1.5 s at 10 fps)");
+  app.add_option("--window-step", f.window_step, "frames between window starts");
+  vidx::ForEachOption(f.options, [&](const std::string& name, auto& field, const char* doc) {
     app.add_option("--" + name, field, doc);
   });
-  vidx::ForEachOption(render.render, [&](const std::string& name, auto& field, const char* doc) {
+  vidx::ForEachOption(f.render.render, [&](const std::string& name, auto& field, const char* doc) {
     app.add_option("--" + name, field, doc);
   }, "mocap.render.");
-  vidx::ForEachOption(render.appearance, [&](const std::string& name, auto& field, const char* doc) {
+  vidx::ForEachOption(f.render.appearance, [&](const std::string& name, auto& field, const char* doc) {
     app.add_option("--" + name, field, doc);
   }, "mocap.appearance.");
-  app.add_option("--mocap.seed", render.seed, "appearance seed of the mocap renderings");
+  app.add_option("--mocap.seed", f.render.seed, "appearance seed of the mocap renderings");
+}
+
+// Accuracy of whole clips and of windows per group, then the rejection statistics.
+void PrintReport(const Flags& f, const vidx::ActionModel& model, double fps,
+                 const std::map<std::string, Tally>& whole, const std::map<std::string, Tally>& windows) {
+  std::printf("primary classifier: %s\n", model.options.classifier.method.c_str());
+  std::printf("-- whole clips (%.0f s at %.0f fps)\n", f.options.clips.max_seconds, fps);
+  for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
+  std::printf("-- windows of %d frames every %d\n", f.window_frames, f.window_step);
+  for (const auto& [name, t] : windows) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
+  PrintRejection(whole, windows, f.thresholds);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Measure vidx's default action model on held-out procedural and rendered mocap clips"};
+  Flags f;
+  AddFlags(app, f);
   CLI11_PARSE(app, argc, argv);
 
   const auto start = std::chrono::steady_clock::now();
-  if (!train && !std::ifstream(model_path, std::ios::binary)) {
-    std::fprintf(stderr, "cannot open %s\n", model_path.c_str());
+  if (!f.train && !std::ifstream(f.model_path, std::ios::binary)) {
+    std::fprintf(stderr, "cannot open %s\n", f.model_path.c_str());
     return 1;
   }
-  const vidx::StatusOr<vidx::ActionModel> model = LoadModel(train, options, model_path);
+  const vidx::StatusOr<vidx::ActionModel> model = LoadModel(f.train, f.options, f.model_path);
   if (!model.ok()) {
     std::fprintf(stderr, "%s\n", model.status().ToString().c_str());
     return 1;
@@ -239,31 +259,26 @@ int main(int argc, char** argv) {
   std::printf("model: %zu references, %d eigenvectors, fps %.1f (%.1f s)\n", model->references.size(), model->num_eigenvectors(),
               model->options.fps, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   const vidx::ActionRecognizer recognizer(*model);
-  const double fps = model->options.fps > 0 ? model->options.fps : options.clips.fps;
+  const double fps = model->options.fps > 0 ? model->options.fps : f.options.clips.fps;
 
   std::map<std::string, Tally> whole, windows;
   // (1) Held-out procedural clips.
-  vidx::DefaultModelOptions heldout = options;
-  heldout.first_performer = heldout_first;
-  heldout.performers = heldout_performers;
+  vidx::DefaultModelOptions heldout = f.options;
+  heldout.first_performer = f.heldout_first;
+  heldout.performers = f.heldout_performers;
   heldout.takes = 1;
-  heldout.clips.seed = heldout_seed;
+  heldout.clips.seed = f.heldout_seed;
   heldout.clips.fps = fps;
-  if (!ClassifyProcedural(recognizer, heldout, window_frames, window_step, &whole, &windows)) return 1;
+  if (!ClassifyProcedural(recognizer, heldout, f.window_frames, f.window_step, &whole, &windows)) return 1;
   // (2) Rendered mocap (side view for travelling takes, front for in-place ones).
-  if (!mocap_dir.empty()) {
-    render.fps = mocap_capture_fps > 0 ? mocap_capture_fps : fps;
-    render.labels = real_labels + "," + other_labels + (extra_labels.empty() ? "" : "," + extra_labels);
-    render.procedural_performers = 0;
-    ClassifyMocap(recognizer, mocap_dir, render, extra_labels, fps, window_frames, window_step, verbose, &whole,
-                  &windows);
+  if (!f.mocap_dir.empty()) {
+    f.render.fps = f.mocap_capture_fps > 0 ? f.mocap_capture_fps : fps;
+    f.render.labels = f.real_labels + "," + f.other_labels + (f.extra_labels.empty() ? "" : "," + f.extra_labels);
+    f.render.procedural_performers = 0;
+    ClassifyMocap(recognizer, f.mocap_dir, f.render, f.extra_labels, fps, f.window_frames, f.window_step, f.verbose,
+                  &whole, &windows);
   }
-  std::printf("primary classifier: %s\n", model->options.classifier.method.c_str());
-  std::printf("-- whole clips (%.0f s at %.0f fps)\n", options.clips.max_seconds, fps);
-  for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
-  std::printf("-- windows of %d frames every %d\n", window_frames, window_step);
-  for (const auto& [name, t] : windows) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
-  PrintRejection(whole, windows, thresholds);
+  PrintReport(f, *model, fps, whole, windows);
   std::printf("total %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
 }
