@@ -222,10 +222,8 @@ Spread RatioSpread(const std::vector<double>& a, const std::vector<double>& b) {
           *std::max_element(ratios.begin(), ratios.end())};
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+// The benchmark's flags (the camera file goes to g_setup_files).
+struct BenchFlags {
   std::string video = std::string(VIDX_SOURCE_DIR) + "/../shared/data/pets09-s2l1/vtest.avi";
   int repeat = 3;
   bool json = false;
@@ -233,30 +231,36 @@ int main(int argc, char** argv) {
   int jobs_videos = 4;
   std::string large;
   std::vector<int> long_times;
+};
+
+// Parses the command line into `f`; false after --help (printed).
+bool ParseFlags(int argc, char** argv, BenchFlags* f) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--repeat" && i + 1 < argc) repeat = std::max(1, std::atoi(argv[++i]));
+    if (a == "--repeat" && i + 1 < argc) f->repeat = std::max(1, std::atoi(argv[++i]));
     else if (a == "--camera" && i + 1 < argc) g_setup_files.camera_path = argv[++i];
-    else if (a == "--model" && i + 1 < argc) model_path = argv[++i];
-    else if (a == "--json") json = true;
-    else if (a == "--jobs-videos" && i + 1 < argc) jobs_videos = std::max(0, std::atoi(argv[++i]));
-    else if (a == "--large" && i + 1 < argc) large = argv[++i];
+    else if (a == "--model" && i + 1 < argc) f->model_path = argv[++i];
+    else if (a == "--json") f->json = true;
+    else if (a == "--jobs-videos" && i + 1 < argc) f->jobs_videos = std::max(0, std::atoi(argv[++i]));
+    else if (a == "--large" && i + 1 < argc) f->large = argv[++i];
     else if (a == "--long" && i + 1 < argc) {
       std::stringstream list(argv[++i]);
       for (std::string k; std::getline(list, k, ',');) {
-        if (std::atoi(k.c_str()) > 0) long_times.push_back(std::atoi(k.c_str()));
+        if (std::atoi(k.c_str()) > 0) f->long_times.push_back(std::atoi(k.c_str()));
       }
     }
     else if (a == "--help") {
       std::cout << "usage: bench_index [VIDEO] [--camera TSAI.xml] [--model MODEL] [--repeat N] [--json]\n"
                    "                   [--jobs-videos N] [--large VIDEO] [--long K,K,...]\n";
-      return 0;
-    } else video = a;
+      return false;
+    } else f->video = a;
   }
-  if (!std::filesystem::exists(video)) {
-    std::cerr << "bench_index: no video at " << video << " (give one as the first argument)\n";
-    return 1;
-  }
+  return true;
+}
+
+// The camera (when given) into g_setup and the action model into g_model;
+// false with a message when one cannot be loaded.
+bool LoadCameraAndModel(const std::string& model_path) {
   if (!g_setup_files.camera_path.empty()) {
     std::ifstream in(g_setup_files.camera_path);
     std::stringstream xml;
@@ -264,25 +268,29 @@ int main(int argc, char** argv) {
     auto camera = vidx::Camera::FromTsaiXml(xml.str(), g_setup_files.camera_path);
     if (!camera.ok()) {
       std::cerr << "bench_index: " << camera.status().message() << "\n";
-      return 1;
+      return false;
     }
     g_setup.camera = *camera;
   }
-  {
-    std::ifstream in(model_path, std::ios::binary);
-    std::stringstream bytes;
-    bytes << in.rdbuf();
-    auto model = vidx::ParseActionModel(bytes.str());
-    if (!in || !model.ok()) {
-      std::cerr << "bench_index: cannot load the action model " << model_path << " (give one with --model)\n";
-      return 1;
-    }
-    g_model.classifier = std::make_shared<vidx::WindowClassifier>(*model);
-    g_model.description = model_path;
+  std::ifstream in(model_path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  auto model = vidx::ParseActionModel(bytes.str());
+  if (!in || !model.ok()) {
+    std::cerr << "bench_index: cannot load the action model " << model_path << " (give one with --model)\n";
+    return false;
   }
+  g_model.classifier = std::make_shared<vidx::WindowClassifier>(*model);
+  g_model.description = model_path;
+  return true;
+}
+
+// Stages (1)-(4), each timed f.repeat times: the medians, ratios and rates.
+nlohmann::json MeasureStages(const BenchFlags& f) {
+  const std::string& video = f.video;
   int64_t frames = 0, segments = 0;
   std::vector<double> decode, track, index, actions, decode_cpu, track_cpu, index_cpu, actions_cpu;
-  for (int r = 0; r < repeat; ++r) {
+  for (int r = 0; r < f.repeat; ++r) {
     decode.push_back(TimeIt([&] { frames = DecodeOnly(video); }, &decode_cpu));
     track.push_back(TimeIt([&] { DecodeAndTrack(video); }, &track_cpu));
     index.push_back(TimeIt([&] { IndexIntoFreshDb(video, false); }, &index_cpu));
@@ -297,90 +305,126 @@ int main(int argc, char** argv) {
   const double tracker_ms = (t - d) / frames * 1000.0;
   // The same in CPU time, which a busy machine disturbs less.
   const double tracker_cpu_ms = (Median(track_cpu) - Median(decode_cpu)) / frames * 1000.0;
-  nlohmann::json j = {{"video", video},
-                      {"camera", g_setup_files.camera_path},
-                      {"frames", frames},
-                      {"repeat", repeat},
-                      {"hardware_threads", std::thread::hardware_concurrency()},
-                      {"usable_cpus", UsableCpus()},
-                      {"actions_over_decode", a / d},
-                      {"decode_s", d},
-                      {"decode_track_s", t},
-                      {"index_s", x},
-                      {"index_actions_s", a},
-                      {"model", model_path},
-                      {"segments", segments},
-                      {"actions_over_index", wall.median},
-                      {"actions_over_index_min", wall.min},
-                      {"actions_over_index_max", wall.max},
-                      {"actions_over_index_cpu", cpu.median},
-                      {"actions_over_index_cpu_min", cpu.min},
-                      {"actions_over_index_cpu_max", cpu.max},
-                      {"index_cpu_s", Median(index_cpu)},
-                      {"index_actions_cpu_s", Median(actions_cpu)},
-                      {"track_over_decode", t / d},
-                      {"index_over_decode", x / d},
-                      {"decode_fps", frames / d},
-                      {"index_fps", frames / x},
-                      {"tracker_ms_per_frame", tracker_ms},
-                      {"decode_cpu_s", Median(decode_cpu)},
-                      {"decode_track_cpu_s", Median(track_cpu)},
-                      {"tracker_cpu_ms_per_frame", tracker_cpu_ms},
-                      {"actions_over_decode_cpu", Median(actions_cpu) / Median(decode_cpu)}};
-  if (jobs_videos > 0) BenchJobs(video, jobs_videos, &j);
-  if (!large.empty()) {
-    const vidx_bench::ChildRun original = IndexChild(video, model_path);
-    const vidx_bench::ChildRun big = IndexChild(large, model_path);
-    j["large_video"] = large;
-    j["original_index_s"] = original.wall_s;
-    j["original_peak_mb"] = original.peak_mb;
-    j["large_index_s"] = big.wall_s;
-    j["large_peak_mb"] = big.peak_mb;
-    j["large_over_original"] = big.wall_s / original.wall_s;
+  return {{"video", video},
+          {"camera", g_setup_files.camera_path},
+          {"frames", frames},
+          {"repeat", f.repeat},
+          {"hardware_threads", std::thread::hardware_concurrency()},
+          {"usable_cpus", UsableCpus()},
+          {"actions_over_decode", a / d},
+          {"decode_s", d},
+          {"decode_track_s", t},
+          {"index_s", x},
+          {"index_actions_s", a},
+          {"model", f.model_path},
+          {"segments", segments},
+          {"actions_over_index", wall.median},
+          {"actions_over_index_min", wall.min},
+          {"actions_over_index_max", wall.max},
+          {"actions_over_index_cpu", cpu.median},
+          {"actions_over_index_cpu_min", cpu.min},
+          {"actions_over_index_cpu_max", cpu.max},
+          {"index_cpu_s", Median(index_cpu)},
+          {"index_actions_cpu_s", Median(actions_cpu)},
+          {"track_over_decode", t / d},
+          {"index_over_decode", x / d},
+          {"decode_fps", frames / d},
+          {"index_fps", frames / x},
+          {"tracker_ms_per_frame", tracker_ms},
+          {"decode_cpu_s", Median(decode_cpu)},
+          {"decode_track_cpu_s", Median(track_cpu)},
+          {"tracker_cpu_ms_per_frame", tracker_cpu_ms},
+          {"actions_over_decode_cpu", Median(actions_cpu) / Median(decode_cpu)}};
+}
+
+// The scale runs into `j`: --jobs-videos, --large and --long.
+void MeasureScale(const BenchFlags& f, nlohmann::json* j) {
+  if (f.jobs_videos > 0) BenchJobs(f.video, f.jobs_videos, j);
+  if (!f.large.empty()) {
+    const vidx_bench::ChildRun original = IndexChild(f.video, f.model_path);
+    const vidx_bench::ChildRun big = IndexChild(f.large, f.model_path);
+    (*j)["large_video"] = f.large;
+    (*j)["original_index_s"] = original.wall_s;
+    (*j)["original_peak_mb"] = original.peak_mb;
+    (*j)["large_index_s"] = big.wall_s;
+    (*j)["large_peak_mb"] = big.peak_mb;
+    (*j)["large_over_original"] = big.wall_s / original.wall_s;
   }
-  for (int times : long_times) {
-    const std::string path = Concatenated(video, times);
-    const vidx_bench::ChildRun run = IndexChild(path, model_path);
+  for (int times : f.long_times) {
+    const std::string path = Concatenated(f.video, times);
+    const vidx_bench::ChildRun run = IndexChild(path, f.model_path);
     std::filesystem::remove(path);
-    j["long"].push_back({{"times", times}, {"index_s", run.wall_s}, {"peak_mb", run.peak_mb}});
+    (*j)["long"].push_back({{"times", times}, {"index_s", run.wall_s}, {"peak_mb", run.peak_mb}});
   }
-  if (json) {
-    std::cout << j.dump(2) << "\n";
-    return 0;
-  }
-  std::printf("video            %s (%lld frames)\n", video.c_str(), static_cast<long long>(frames));
+}
+
+// The stages, one line each, from MeasureStages' figures.
+void PrintStages(const BenchFlags& f, const nlohmann::json& j) {
+  const int64_t frames = j["frames"].get<int64_t>(), segments = j["segments"].get<int64_t>();
+  const double d = j["decode_s"].get<double>(), t = j["decode_track_s"].get<double>();
+  const double x = j["index_s"].get<double>(), a = j["index_actions_s"].get<double>();
+  const double decode_cpu = j["decode_cpu_s"].get<double>(), track_cpu = j["decode_track_cpu_s"].get<double>();
+  const double index_cpu = j["index_cpu_s"].get<double>(), actions_cpu = j["index_actions_cpu_s"].get<double>();
+  std::printf("video            %s (%lld frames)\n", f.video.c_str(), static_cast<long long>(frames));
   std::printf("camera           %s\n", g_setup_files.camera_path.empty() ? "none (2-D model)" : g_setup_files.camera_path.c_str());
   std::printf("CPUs             %d usable (%s)\n", UsableCpus(),
               UsableCpus() == 1 ? "one core: taskset" : "decoding pipelined in its own thread");
-  std::printf("repetitions      %d (medians below)\n", repeat);
+  std::printf("repetitions      %d (medians below)\n", f.repeat);
   std::printf("decode only      %7.2f s  %7.1f frames/s\n", d, frames / d);
   std::printf("decode + track   %7.2f s  %7.1f frames/s  %.2fx decode\n", t, frames / t, t / d);
   std::printf("vidx index       %7.2f s  %7.1f frames/s  %.2fx decode  (tracks only)\n", x, frames / x, x / d);
   std::printf("  + actions      %7.2f s  %7.1f frames/s  %.2fx decode  (%lld segments; the full index)\n", a,
               frames / a, a / d, static_cast<long long>(segments));
   std::printf("recognition cost %.2fx tracks only in wall time (median of the repetitions' own ratios; %.2f-%.2f)\n",
-              wall.median, wall.min, wall.max);
-  std::printf("                 %.2fx in CPU time (%.2f s against %.2f s; %.2f-%.2f)\n", cpu.median,
-              Median(actions_cpu), Median(index_cpu), cpu.min, cpu.max);
-  std::printf("model            %s\n", model_path.c_str());
-  std::printf("tracker alone    %7.2f ms per frame (excluding decoding); %.2f ms in CPU time\n", tracker_ms,
-              tracker_cpu_ms);
-  std::printf("CPU time         decode %.2f s, decode + track %.2f s, full index %.2f s (%.2fx decode)\n",
-              Median(decode_cpu), Median(track_cpu), Median(actions_cpu), Median(actions_cpu) / Median(decode_cpu));
+              j["actions_over_index"].get<double>(), j["actions_over_index_min"].get<double>(),
+              j["actions_over_index_max"].get<double>());
+  std::printf("                 %.2fx in CPU time (%.2f s against %.2f s; %.2f-%.2f)\n",
+              j["actions_over_index_cpu"].get<double>(), actions_cpu, index_cpu,
+              j["actions_over_index_cpu_min"].get<double>(), j["actions_over_index_cpu_max"].get<double>());
+  std::printf("model            %s\n", f.model_path.c_str());
+  std::printf("tracker alone    %7.2f ms per frame (excluding decoding); %.2f ms in CPU time\n",
+              j["tracker_ms_per_frame"].get<double>(), j["tracker_cpu_ms_per_frame"].get<double>());
+  std::printf("CPU time         decode %.2f s, decode + track %.2f s, full index %.2f s (%.2fx decode)\n", decode_cpu,
+              track_cpu, actions_cpu, actions_cpu / decode_cpu);
+}
+
+// The scale runs' lines, for those that ran.
+void PrintScale(const BenchFlags& f, const nlohmann::json& j) {
   if (j.contains("jobs2_speedup")) {
     std::printf("--jobs 2         %.2fx faster than --jobs 1 over %d copies (%.2f s against %.2f s, with actions)\n",
-                j["jobs2_speedup"].get<double>(), jobs_videos, j["jobs2_s"].get<double>(), j["jobs1_s"].get<double>());
+                j["jobs2_speedup"].get<double>(), f.jobs_videos, j["jobs2_s"].get<double>(), j["jobs1_s"].get<double>());
   }
   if (j.contains("large_video")) {
     std::printf("vidx index       %7.2f s, peak %5.0f MB  %s\n", j["original_index_s"].get<double>(),
-                j["original_peak_mb"].get<double>(), video.c_str());
+                j["original_peak_mb"].get<double>(), f.video.c_str());
     std::printf("                 %7.2f s, peak %5.0f MB  %s: %.2fx the original's wall time\n",
-                j["large_index_s"].get<double>(), j["large_peak_mb"].get<double>(), large.c_str(),
+                j["large_index_s"].get<double>(), j["large_peak_mb"].get<double>(), f.large.c_str(),
                 j["large_over_original"].get<double>());
   }
   for (const auto& run : j.value("long", nlohmann::json::array())) {
     std::printf("%3dx the video   %7.2f s, peak %5.0f MB (vidx index, one process)\n", run["times"].get<int>(),
                 run["index_s"].get<double>(), run["peak_mb"].get<double>());
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);
+  BenchFlags f;
+  if (!ParseFlags(argc, argv, &f)) return 0;
+  if (!std::filesystem::exists(f.video)) {
+    std::cerr << "bench_index: no video at " << f.video << " (give one as the first argument)\n";
+    return 1;
+  }
+  if (!LoadCameraAndModel(f.model_path)) return 1;
+  nlohmann::json j = MeasureStages(f);
+  MeasureScale(f, &j);
+  if (f.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  PrintStages(f, j);
+  PrintScale(f, j);
   return 0;
 }
