@@ -1,6 +1,5 @@
 #include "indexer/index_video.h"
 
-#include <filesystem>
 #include <memory>
 
 #include <opencv2/core.hpp>
