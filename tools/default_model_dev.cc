@@ -55,7 +55,7 @@ void Add(const vidx::Classification& c, const std::string& truth, Tally* t) {
   const std::string expected = Expected(truth);
   for (vidx::ClassifierKind kind : {vidx::ClassifierKind::kMinimumDistance, vidx::ClassifierKind::kMinimumAverageDistance,
                                     vidx::ClassifierKind::kMinimumDistanceToAverage}) {
-    if (!c.Ranked(kind).empty() && c.Ranked(kind).front().label == expected) ++t->correct[vidx::ClassifierName(kind)];
+    if (!c.Ranked(kind).empty() && c.Ranked(kind).front().label == expected) ++t->correct[vidx::NameOf(kind)];
   }
   const auto& r = c.Ranked();
   t->best.push_back(r.front().distance);
@@ -230,7 +230,7 @@ void AddFlags(CLI::App& app, Flags& f) {
 // Accuracy of whole clips and of windows per group, then the rejection statistics.
 void PrintReport(const Flags& f, const vidx::ActionModel& model, double fps,
                  const std::map<std::string, Tally>& whole, const std::map<std::string, Tally>& windows) {
-  std::printf("primary classifier: %s\n", model.options.classifier.method.c_str());
+  std::printf("primary classifier: %s\n", vidx::NameOf(model.options.classifier.method));
   std::printf("-- whole clips (%.0f s at %.0f fps)\n", f.options.clips.max_seconds, fps);
   for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
   std::printf("-- windows of %d frames every %d\n", f.window_frames, f.window_step);
