@@ -36,10 +36,12 @@ StatusOr<int64_t> WriteClip(VideoSource* source, const SegmentRecord& s, const c
     return Status::IoError("cannot write " + target);
   }
   DecodedFrame frame;
+  cv::Mat cropped;  // Continuous: OpenCV's FFmpeg writer reads a frame as one block.
   int64_t written = 0;
   while (source->Read(&frame) && frame.index <= s.end_frame) {
     if (frame.index < s.start_frame) continue;
-    writer.write(frame.bgr(crop));
+    frame.bgr(crop).copyTo(cropped);
+    writer.write(cropped);
     ++written;
   }
   writer.release();

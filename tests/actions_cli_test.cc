@@ -66,7 +66,9 @@ TEST(ActionsCliTest, TrainStoresModelAndClassifyReadsIt) {
   const std::string clip = tmp.File("jack.avi");
   cv::VideoWriter writer(clip, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, cv::Size(64, 64));
   ASSERT_TRUE(writer.isOpened());
-  for (int x = 0; x + 64 <= strip.cols; x += 64) writer.write(strip(cv::Rect(x, 0, 64, 64)));
+  // Frames are written as continuous copies: OpenCV's FFmpeg writer reads a
+  // frame as one block, past the end of a column ROI of the strip.
+  for (int x = 0; x + 64 <= strip.cols; x += 64) writer.write(strip(cv::Rect(x, 0, 64, 64)).clone());
   writer.release();
   // The person's box as the Weizmann reader gives it for training: centred,
   // standing on the bottom row, 64/1.1 px tall, half as wide.
@@ -104,7 +106,7 @@ TEST(ActionsCliTest, TrainStoresModelAndClassifyReadsIt) {
 std::string StripToVideo(const std::string& strip_path, const std::string& out) {
   cv::Mat strip = cv::imread(strip_path);
   cv::VideoWriter writer(out, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, cv::Size(64, 64));
-  for (int x = 0; x + 64 <= strip.cols; x += 64) writer.write(strip(cv::Rect(x, 0, 64, 64)));
+  for (int x = 0; x + 64 <= strip.cols; x += 64) writer.write(strip(cv::Rect(x, 0, 64, 64)).clone());
   return out;
 }
 
