@@ -6,7 +6,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/limits.h"
 #include "core/options.h"
 #include "core/status.h"
 
@@ -56,10 +55,11 @@ class FromJsonVisitor {
     if (!status_->ok() || !in_.contains(name)) return;
     try {
       if constexpr (kHasEnumNames<T>) {
-        const std::string text = in_.at(name).get<std::string>();
-        if (!EnumFromName(text, &value)) {
-          *status_ = Status::InvalidArgument("option " + prefix_ + name + " must be " + EnumNameList<T>() +
-                                             ", got '" + Printable(text) + "'");
+        StatusOr<T> parsed = ParseEnum<T>(in_.at(name).get<std::string>(), "option " + prefix_ + name);
+        if (parsed.ok()) {
+          value = *parsed;
+        } else {
+          *status_ = parsed.status();
         }
       } else {
         value = in_.at(name).get<T>();
