@@ -131,7 +131,7 @@ const Place* PlaceSet::Find(const std::string& name) const {
 }
 
 StatusOr<PlaceSet> ParsePlacesGeoJson(const std::string& text, const std::string& source) {
-  VIDX_ASSIGN_OR_RETURN(nlohmann::json root, ParseJsonText(text, source));
+  VIDX_ASSIGN_OR_RETURN(nlohmann::json root, ParseJsonText(text, source, kPolygonFileLimits));
   if (!root.is_object() || root.value("type", nlohmann::json()) != "FeatureCollection") {
     return Status::Corrupt(source + ": a zones file is a GeoJSON object with \"type\": \"FeatureCollection\"");
   }

@@ -21,8 +21,10 @@ inline constexpr double kMaxCoordinatePx = 1e6;
 // Scene polygons: at most 10000 vertices each, 100 polygons per list.
 inline constexpr size_t kMaxPolygonVertices = 10000;
 inline constexpr size_t kMaxPolygons = 100;
-// Nesting depth of any JSON document vidx reads.
+// Nesting depth of any JSON document vidx reads, and the items of any one
+// array or object in it (a format may set a lower bound, as scene files do).
 inline constexpr int kMaxJsonDepth = 64;
+inline constexpr size_t kMaxJsonItems = 10000000;
 // Labels and performer names: at most 64 bytes.
 inline constexpr size_t kMaxLabelBytes = 64;
 // Text files read whole (calibration, scene, options, manifests): 64 MB.

@@ -71,7 +71,7 @@ cv::Mat SceneKnowledge::IgnoreMask(cv::Size size) const {
 }
 
 StatusOr<SceneKnowledge> ParseSceneJson(const std::string& json_text, const std::string& source) {
-  VIDX_ASSIGN_OR_RETURN(const nlohmann::json root, ParseJsonText(json_text, source));
+  VIDX_ASSIGN_OR_RETURN(const nlohmann::json root, ParseJsonText(json_text, source, kPolygonFileLimits));
   if (!root.is_object()) return Status::Corrupt(source + ": the scene file must be a JSON object");
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (it.key() != "entry_zones" && it.key() != "ignore") {
