@@ -51,6 +51,46 @@ void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t 
   }
 }
 
+// The root of the increasing function f in [lo, hi] where f = target (bisection).
+template <typename F>
+double SolveIncreasing(F f, double target, double lo, double hi) {
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) < target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// P(max over `channels` independent channels of |n| <= z) for standard normal n.
+double MaxDeviationCdf(double z, int channels) { return std::pow(std::erf(z / std::sqrt(2.0)), channels); }
+
+// The quantile q of max over `channels` of |n|, in standard deviations.
+double MaxDeviationQuantile(double q, int channels) {
+  return SolveIncreasing([channels](double z) { return MaxDeviationCdf(z, channels); }, q, 0.0, 40.0);
+}
+
+// threshold_scale is in fluctuations of a colour pixel (the temporal quantile
+// q of the largest of three channels' deviations). A pixel of one channel
+// fluctuates less for the same sensor noise, so the scale that gives the same
+// false-alarm rate under Gaussian noise is larger (6.2 for 3.5 at q = 0.5).
+double ScaleForChannels(double colour_scale, double q, int channels) {
+  if (channels == 3 || q <= 0 || q >= 1) return colour_scale;
+  const double colour_z = colour_scale * MaxDeviationQuantile(q, 3);
+  const double false_alarm = 1 - MaxDeviationCdf(colour_z, 3);
+  const double z = SolveIncreasing([channels](double t) { return MaxDeviationCdf(t, channels); }, 1 - false_alarm, 0.0,
+                                   40.0);
+  return z / MaxDeviationQuantile(q, channels);
+}
+
+// Whether a BGR frame has no colour: its channels differ by less than one
+// grey level on average (grey footage decoded to BGR, a camera in night mode).
+bool IsGreyFrame(const cv::Mat& bgr) {
+  cv::Mat channels[3];
+  cv::split(bgr, channels);
+  const double differences = cv::norm(channels[0], channels[1], cv::NORM_L1) + cv::norm(channels[1], channels[2], cv::NORM_L1);
+  return differences < static_cast<double>(bgr.total());
+}
+
 }  // namespace
 
 BackgroundModel::BackgroundModel(const BackgroundParams& options) : options_(options) {
@@ -98,6 +138,8 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
     return;
   }
   const int channels = filtered.front().channels();
+  // Channels that carry information: one for grey footage, whatever its format.
+  effective_channels_ = channels == 3 && IsGreyFrame(training_bgr.front()) ? 1 : channels;
   const int rows = filtered.front().rows;
   const int cols = filtered.front().cols;
   const size_t n = filtered.size();
@@ -146,8 +188,10 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
     if (below > static_cast<int64_t>(spatial_rank)) break;
   }
   // "The threshold is set to be slightly above that value" (§3.1).
-  threshold_gray_ = std::clamp(options_.threshold_scale * fluctuation + options_.threshold_margin_gray,
-                               options_.min_threshold_gray, options_.max_threshold_gray);
+  const double scale =
+      ScaleForChannels(options_.threshold_scale, options_.fluctuation_temporal_quantile, effective_channels_);
+  threshold_gray_ = std::clamp(scale * fluctuation + options_.threshold_margin_gray, options_.min_threshold_gray,
+                               options_.max_threshold_gray);
   learned_ = true;
 }
 

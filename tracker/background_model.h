@@ -8,7 +8,9 @@
 //    walk through the training period), and one fixed threshold: a spatial
 //    quantile over pixels of each pixel's temporal quantile of |frame - median|,
 //    plus a margin, clamped to [min, max]. With both quantiles at 1 this is the
-//    thesis's "slightly above the maximum fluctuation" exactly.
+//    thesis's "slightly above the maximum fluctuation" exactly. The scale is
+//    for colour pixels; for grey ones it is carried to the same false-alarm
+//    rate under Gaussian noise (ScaleForChannels).
 //  - Not in the thesis: before the difference, the background is scaled by the
 //    frame's global brightness gain (median frame / background ratio over
 //    pixels that were background), when it differs from 1 by more than
@@ -65,6 +67,9 @@ class BackgroundModel {
   double gain() const { return gain_; }
   // The fixed threshold in grey levels (valid after Learn).
   double threshold_gray() const { return threshold_gray_; }
+  // 3 for colour, 1 for grey frames (use_color off, or footage without
+  // colour); valid after Learn.
+  int effective_channels() const { return effective_channels_; }
   // The current background, CV_32FC3 (colour) or CV_32FC1 (grey), filtered.
   const cv::Mat& background() const { return background_; }
 
@@ -77,6 +82,7 @@ class BackgroundModel {
   BackgroundParams options_;
   bool learned_ = false;
   double threshold_gray_ = 0;
+  int effective_channels_ = 3;
   double gain_ = 1.0;
   cv::Mat background_;
   cv::Mat kernel_;

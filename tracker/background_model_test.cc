@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/options_json.h"
 #include "tracker/tracker_options.h"
@@ -45,6 +46,53 @@ TEST(BackgroundModelTest, ThresholdFromEmptyTrainingPeriodIsMaxFluctuationPlusMa
   // Median background is 100 everywhere; max |I - B| = 7; threshold = 7 + 2.
   EXPECT_DOUBLE_EQ(model.threshold_gray(), 9.0);
   EXPECT_FLOAT_EQ(model.background().at<float>(10, 10), 100.0f);
+}
+
+// The fraction of pixels of fresh noise frames that the model learnt on
+// noise frames marks as foreground: Gaussian sensor noise of one sigma, in
+// independent colour channels or in grey footage decoded to BGR.
+double FalseAlarmsOnNoise(bool grey) {
+  cv::RNG rng(7);
+  auto noise_frame = [&rng, grey] {
+    cv::Mat frame(240, 320, CV_8UC3);
+    if (grey) {
+      cv::Mat intensity(frame.size(), CV_8UC1);
+      rng.fill(intensity, cv::RNG::NORMAL, 128, 20);
+      cv::cvtColor(intensity, frame, cv::COLOR_GRAY2BGR);
+    } else {
+      rng.fill(frame, cv::RNG::NORMAL, 128, 20);
+    }
+    return frame;
+  };
+  BackgroundParams o;
+  o.blur_sigma_px = 0;
+  o.fluctuation_spatial_quantile = 0.5;
+  o.threshold_scale = 2.0;
+  o.threshold_margin_gray = 0;
+  o.min_threshold_gray = 0;
+  o.max_threshold_gray = 255;
+  o.morphology_kernel_px = 1;
+  o.update_rate = 0;
+  o.gain_tolerance = 1;
+  BackgroundModel model(o);
+  std::vector<cv::Mat> training(25);
+  for (cv::Mat& f : training) f = noise_frame();
+  model.Learn(training);
+  EXPECT_EQ(model.effective_channels(), grey ? 1 : 3);
+  double fraction = 0;
+  for (int i = 0; i < 5; ++i) fraction += cv::countNonZero(model.Apply(noise_frame())) / 5.0 / (240.0 * 320.0);
+  return fraction;
+}
+
+// Grey pixels fluctuate less than the largest of three colour channels for
+// the same noise; the threshold makes up for it, so grey footage does not
+// get more false foreground than colour footage.
+TEST(BackgroundModelTest, GreyFootageGetsTheFalseAlarmRateOfColour) {
+  const double colour = FalseAlarmsOnNoise(false);
+  const double grey = FalseAlarmsOnNoise(true);
+  EXPECT_GT(colour, 0.01);
+  EXPECT_LT(colour, 0.1);
+  EXPECT_NEAR(grey / colour, 1.0, 0.35) << "colour " << colour << ", grey " << grey;
 }
 
 // The per-pixel quantiles against a plain sort of every pixel's samples, on

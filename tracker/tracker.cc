@@ -119,7 +119,10 @@ class Tracker::Impl {
     }
     result.events = std::move(events_);
     summary_["tracks"] = static_cast<double>(result.tracks.size());
-    if (background_) summary_["background_threshold_gray"] = background_->threshold_gray();
+    if (background_) {
+      summary_["background_threshold_gray"] = background_->threshold_gray();
+      summary_["background_channels"] = background_->effective_channels();
+    }
     if (pedestrians_) {
       for (const auto& [key, value] : pedestrians_->counters()) summary_[key] = value;
       summary_["pedestrian_model_3d_dynamics"] =

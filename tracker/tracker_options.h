@@ -87,7 +87,8 @@ struct BackgroundOptions {
   double fluctuation_spatial_quantile = 0.99;
   // Threshold = scale * fluctuation + margin (thesis: "slightly above" the
   // maximum fluctuation, i.e. scale 1 and a small margin). The median-based
-  // fluctuation is well below the maximum, hence the larger scale.
+  // fluctuation is well below the maximum, hence the larger scale. The scale is
+  // for colour; grey footage gets the one of the same false-alarm rate.
   double threshold_scale = 3.5;
   double threshold_margin_gray = 2.0;
   // Bounds of the learned threshold, grey levels.
@@ -133,7 +134,7 @@ struct BackgroundOptions {
     v.Field("fluctuation_spatial_quantile", fluctuation_spatial_quantile,
             "quantile over pixels giving the fixed threshold; 1 = maximum (§3.1)", Range(0.0, 1.0));
     v.Field("threshold_scale", threshold_scale,
-            "threshold = scale * fluctuation + margin (§3.1 'slightly above': 1)", Range(0.0, 100.0));
+            "threshold = scale * fluctuation + margin, for colour; grey footage gets the same false-alarm rate (§3.1 'slightly above': 1)", Range(0.0, 100.0));
     v.Field("threshold_margin_gray", threshold_margin_gray,
             "threshold = scale * fluctuation + this margin, grey levels (§3.1)", Range(0.0, 255.0));
     v.Field("min_threshold_gray", min_threshold_gray, "lower bound of the threshold, grey levels", Range(0.0, 255.0));
