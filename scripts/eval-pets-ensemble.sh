@@ -23,7 +23,7 @@ for run in "0.0375 0.5" "0.035 0.5" "0.04 0.5" "0.0375 0.45" "0.0375 0.55"; do
   db="$work/run.db"
   rm -f "$db" "$db-wal" "$db-shm"
   "$vidx" index "$data/vtest.avi" --db "$db" -q --no-progress --model none --camera "$data/calibration/View_001.xml" \
-    --tracker.pedestrian.measurement_sigma_person_h "$sigma" --tracker.pedestrian.acceleration_variance_m "$accel" "$@" \
+    --tracker.pedestrian.dynamics.measurement_sigma_person_h "$sigma" --tracker.pedestrian.dynamics.acceleration_variance_m "$accel" "$@" \
     >/dev/null
   "$vidx" eval tracks --db "$db" --gt "$data/gt/gt.txt" --json |
     python3 -c "import json,sys; m=json.load(sys.stdin); print('| $sigma | $accel | %.1f | %.1f | %.1f | %d |' % (100*m['hota'], 100*m['mota'], 100*m['idf1'], m['id_switches']))"

@@ -182,7 +182,7 @@ TEST(PedestrianScenesTest, TwoPeopleStandingTogetherAreNotADuplicate) {
   EXPECT_EQ(a_track, TrackOfPerson(with_appearance, video, 30, 1));
   EXPECT_EQ(b_track, TrackOfPerson(with_appearance, video, 30, 2));
 
-  options.pedestrian.duplicate_min_appearance_distance = 1.0;  // Boxes alone decide.
+  options.pedestrian.appearance.duplicate_min_distance = 1.0;  // Boxes alone decide.
   const TrackingResult boxes_only = RunTracker(video, options);
   EXPECT_EQ(AliveAt(boxes_only, 95), 1);
 }
@@ -214,7 +214,7 @@ TEST(PedestrianScenesTest, PeopleWhoMeetAndTurnBackKeepTheirIdentities) {
 
   // Without the swap the boxes come out on the wrong people (and then the
   // appearance change gives each a new track).
-  options.pedestrian.appearance_swap_margin = 2;
+  options.pedestrian.appearance.swap_margin = 2;
   const TrackingResult no_swap = RunTracker(video, options);
   const int64_t a_no_swap = TrackOfPerson(no_swap, video, 35, 1);
   ASSERT_NE(a_no_swap, 0);
@@ -241,7 +241,7 @@ TEST(PedestrianScenesTest, BoxLeftOnAnotherPersonStartsANewTrack) {
   EXPECT_NE(a_track, b_track);
   EXPECT_EQ(Counter(result, "identity_changes"), 1);
 
-  options.pedestrian.appearance_change_distance = 1;  // Off: one track over both people.
+  options.pedestrian.appearance.change_distance = 1;  // Off: one track over both people.
   const TrackingResult boxes_only = RunTracker(video, options);
   EXPECT_EQ(TrackOfPerson(boxes_only, video, 50, 1), TrackOfPerson(boxes_only, video, 110, 2));
 }

@@ -31,14 +31,6 @@ Status CameraOptions::Validate() const {
 
 namespace {
 
-Status ValidatePedestrianSizes(const PedestrianOptions& o) {
-  return ValidateRanges(o, "pedestrian.");
-}
-
-Status ValidatePedestrianRules(const PedestrianOptions& o) {
-  return ValidateRanges(o, "pedestrian.");
-}
-
 // Update weight per frame of a recursive average with this time constant.
 double RatePerFrame(double time_constant_s, double interval_s) {
   return time_constant_s > 0 ? std::min(1.0, interval_s / time_constant_s) : 0.0;
@@ -78,15 +70,14 @@ BackgroundParams ResolveBackground(const BackgroundOptions& o, double person_px,
 void ResolvePedestrianSizes(const PedestrianOptions& o, double person_px, PedestrianParams* p) {
   p->fixed_height_px = person_px;
   p->fixed_width_px = o.person_width_ratio * person_px;
-  p->acceleration_variance_px = o.acceleration_variance_person_h * person_px * person_px;
-  p->measurement_sigma_px = o.measurement_sigma_person_h * person_px;
-  p->relaxation_start_step_px = StepPx(o.relaxation_start_step_person_h, person_px);
-  p->relaxation_end_step_px =
-      std::min(p->relaxation_start_step_px, StepPx(o.relaxation_end_step_person_h, person_px));
-  p->reacquire_growth_px_per_s = o.reacquire_growth_person_h_s * person_px;
-  p->duplicate_max_speed_px_s = o.duplicate_max_speed_person_h_s * person_px;
-  p->initial_position_sigma_px = o.initial_position_sigma_person_h * person_px;
-  p->initial_velocity_sigma_px = o.initial_velocity_sigma_person_h_s * person_px;
+  p->acceleration_variance_px = o.dynamics.acceleration_variance_person_h * person_px * person_px;
+  p->measurement_sigma_px = o.dynamics.measurement_sigma_person_h * person_px;
+  p->relaxation_start_step_px = StepPx(o.relaxation.start_step_person_h, person_px);
+  p->relaxation_end_step_px = std::min(p->relaxation_start_step_px, StepPx(o.relaxation.end_step_person_h, person_px));
+  p->reacquire_growth_px_per_s = o.refinement.reacquire_growth_person_h_s * person_px;
+  p->duplicate_max_speed_px_s = o.refinement.duplicate_max_speed_person_h_s * person_px;
+  p->initial_position_sigma_px = o.dynamics.initial_position_sigma_person_h * person_px;
+  p->initial_velocity_sigma_px = o.dynamics.initial_velocity_sigma_person_h_s * person_px;
 }
 
 PedestrianParams ResolvePedestrian(const PedestrianOptions& o, double person_px, double interval_s) {
@@ -96,44 +87,51 @@ PedestrianParams ResolvePedestrian(const PedestrianOptions& o, double person_px,
   p.object_height_m = o.object_height_m;
   p.object_width_m = o.object_width_m;
   ResolvePedestrianSizes(o, person_px, &p);
-  p.acceleration_variance_m = o.acceleration_variance_m;
-  p.min_cover_for_sigma = o.min_cover_for_sigma;
-  p.measurement_gate_sq_3d = o.measurement_gate_sq_3d;
-  p.measurement_gate_sq_2d = o.measurement_gate_sq_2d;
-  p.pixel_overlap = o.pixel_overlap;
-  p.release_fraction = o.release_fraction;
-  p.acquire_fraction = o.acquire_fraction;
-  p.min_blob_age_frames = FramesIn(o.min_blob_age_s, interval_s, 0);
-  p.create_cover_fraction = o.create_cover_fraction;
-  p.group_split = o.group_split;
-  p.group_cover_fraction = o.group_cover_fraction;
-  p.duplicate_iou = o.duplicate_iou;
-  p.duplicate_frames = FramesIn(o.duplicate_s, interval_s);
-  p.appearance_max_overlap = o.appearance_max_overlap;
-  p.appearance_rate = RatePerFrame(o.appearance_time_s, interval_s);
-  p.appearance_min_frames = FramesIn(o.appearance_min_s, interval_s);
-  p.duplicate_min_appearance_distance = o.duplicate_min_appearance_distance;
-  p.appearance_swap_margin = o.appearance_swap_margin;
-  p.appearance_change_distance = o.appearance_change_distance;
-  p.appearance_change_frames = FramesIn(o.appearance_change_s, interval_s);
-  p.snap_isolated = o.snap_isolated;
-  p.snap_min_height_ratio = o.snap_min_height_ratio;
-  p.snap_max_height_ratio = o.snap_max_height_ratio;
-  p.snap_min_width_ratio = o.snap_min_width_ratio;
-  p.snap_max_width_ratio = o.snap_max_width_ratio;
-  p.size_adaptation_rate = RatePerFrame(o.size_adaptation_time_s, interval_s);
-  p.max_absence_ms = 1000.0 * o.max_absence_s;
-  p.min_inside_fraction = o.min_inside_fraction;
-  p.initial_position_sigma_m = o.initial_position_sigma_m;
-  p.initial_velocity_sigma_m = o.initial_velocity_sigma_m;
+  const PedestrianDynamicsOptions& d = o.dynamics;
+  p.acceleration_variance_m = d.acceleration_variance_m;
+  p.min_cover_for_sigma = d.min_cover_for_sigma;
+  p.measurement_gate_sq_3d = d.measurement_gate_sq_3d;
+  p.measurement_gate_sq_2d = d.measurement_gate_sq_2d;
+  p.initial_position_sigma_m = d.initial_position_sigma_m;
+  p.initial_velocity_sigma_m = d.initial_velocity_sigma_m;
+  const PedestrianRelaxationOptions& x = o.relaxation;
+  p.pixel_overlap = x.pixel_overlap;
+  p.snap_isolated = x.snap_isolated;
+  p.snap_min_height_ratio = x.snap_min_height_ratio;
+  p.snap_max_height_ratio = x.snap_max_height_ratio;
+  p.snap_min_width_ratio = x.snap_min_width_ratio;
+  p.snap_max_width_ratio = x.snap_max_width_ratio;
+  p.size_adaptation_rate = RatePerFrame(x.size_adaptation_time_s, interval_s);
+  const PedestrianRefinementOptions& r = o.refinement;
+  p.release_fraction = r.release_fraction;
+  p.acquire_fraction = r.acquire_fraction;
+  p.min_blob_age_frames = FramesIn(r.min_blob_age_s, interval_s, 0);
+  p.create_cover_fraction = r.create_cover_fraction;
+  p.group_split = r.group_split;
+  p.group_cover_fraction = r.group_cover_fraction;
+  p.max_absence_ms = 1000.0 * r.max_absence_s;
+  p.min_inside_fraction = r.min_inside_fraction;
+  p.duplicate_iou = r.duplicate_iou;
+  p.duplicate_frames = FramesIn(r.duplicate_s, interval_s);
+  const PedestrianAppearanceOptions& a = o.appearance;
+  p.appearance_max_overlap = a.max_overlap;
+  p.appearance_rate = RatePerFrame(a.time_s, interval_s);
+  p.appearance_min_frames = FramesIn(a.min_s, interval_s);
+  p.duplicate_min_appearance_distance = a.duplicate_min_distance;
+  p.appearance_swap_margin = a.swap_margin;
+  p.appearance_change_distance = a.change_distance;
+  p.appearance_change_frames = FramesIn(a.change_s, interval_s);
   return p;
 }
 
 }  // namespace
 
 Status PedestrianOptions::Validate() const {
-  VIDX_RETURN_IF_ERROR(ValidatePedestrianSizes(*this));
-  return ValidatePedestrianRules(*this);
+  VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "pedestrian."));
+  VIDX_RETURN_IF_ERROR(ValidateRanges(dynamics, "pedestrian.dynamics."));
+  VIDX_RETURN_IF_ERROR(ValidateRanges(relaxation, "pedestrian.relaxation."));
+  VIDX_RETURN_IF_ERROR(ValidateRanges(refinement, "pedestrian.refinement."));
+  return ValidateRanges(appearance, "pedestrian.appearance.");
 }
 
 Status TrackerOptions::Validate() const {
@@ -199,11 +197,11 @@ TrackerOptions VehicleTrackerOptions() {
   p.object_width_m = 1.8;    // 1.8 m wide.
   p.person_height_frame_h = 50.0 / 576;  // The 2-D patch: 60 x 50 px in 576 lines.
   p.person_width_ratio = 1.2;
-  p.acceleration_variance_m = 4.0;             // Cars brake and accelerate harder than walkers.
-  p.acceleration_variance_person_h = 8.0;
-  p.group_split = false;                       // One blob, one vehicle unless it splits.
-  p.snap_max_height_ratio = 1.6;
-  p.snap_max_width_ratio = 2.5;
+  p.dynamics.acceleration_variance_m = 4.0;  // Cars brake and accelerate harder than walkers.
+  p.dynamics.acceleration_variance_person_h = 8.0;
+  p.refinement.group_split = false;  // One blob, one vehicle unless it splits.
+  p.relaxation.snap_max_height_ratio = 1.6;
+  p.relaxation.snap_max_width_ratio = 2.5;
   options.blob.min_area_person_area = 0.05;    // 150 px at 576 lines.
   return options;
 }

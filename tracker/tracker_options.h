@@ -223,20 +223,8 @@ struct CameraOptions {
   Status Validate() const;
 };
 
-// Pedestrian level, thesis §3.3.
-struct PedestrianOptions {
-  // Pedestrian model (§3.3.1): 2d2d = 2-D dynamics + 2-D shape, 2d3d = 2-D
-  // dynamics + 3-D shape, 3d3d = 3-D dynamics + 3-D shape (EKF). The 3-D
-  // ones need a camera; without one the tracker runs 2d2d.
-  PedestrianModel model = PedestrianModel::k3D3D;
-  // Object kind written on the tracks (pedestrian, or vehicle, §3.4.1).
-  ObjectKind kind = ObjectKind::kPedestrian;
-  double object_height_m = 1.75;  // Average pedestrian height, m (3-D shape).
-  double object_width_m = 0.7;    // Average pedestrian box width, m (3-D shape).
-  // Expected image height of a person as a fraction of the frame height: the
-  // 2-D shape's patch without a camera, and the unit of every `_person_h` option.
-  double person_height_frame_h = 5.0 / 36;  // 80 px in 576 lines.
-  double person_width_ratio = 0.4;  // 2-D patch width / height.
+// Pedestrian level, thesis §3.3: the Kalman filter's dynamics and measurements.
+struct PedestrianDynamicsOptions {
   // Acceleration variance q of Q (§3.3.1): (person heights/s^2)^2 for 2-D
   // dynamics, (m/s^2)^2 for 3-D.
   double acceleration_variance_person_h = 0.15625;
@@ -252,6 +240,37 @@ struct PedestrianOptions {
   // nothing from a gate. 0 = no gate.
   double measurement_gate_sq_3d = 30;
   double measurement_gate_sq_2d = 0;
+  // Initial uncertainty of a new pedestrian: position and velocity standard
+  // deviations (2-D dynamics in person heights, 3-D in metres; per second for velocity).
+  double initial_position_sigma_person_h = 0.0625;
+  double initial_velocity_sigma_person_h_s = 0.5;
+  double initial_position_sigma_m = 0.3;
+  double initial_velocity_sigma_m = 1.0;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("acceleration_variance_person_h", acceleration_variance_person_h,
+            "q of Q for 2-D dynamics, (person heights/s^2)^2 (§3.3.1)", Range(0.0, 1e6));
+    v.Field("acceleration_variance_m", acceleration_variance_m, "q of Q for 3-D dynamics, (m/s^2)^2 (§3.3.1)", Range(0.0, 1e6));
+    v.Field("measurement_sigma_person_h", measurement_sigma_person_h,
+            "measurement sigma at full cover, person heights; divided by the covered fraction (§3.3.2.3)", Range(1e-5, 100.0));
+    v.Field("min_cover_for_sigma", min_cover_for_sigma, "floor of the covered fraction in sigma", Range(1e-4, 1.0));
+    v.Field("measurement_gate_sq_3d", measurement_gate_sq_3d,
+            "3-D dynamics: squared Mahalanobis distance above which a measurement is not used; 0 = no gate (not "
+            "in thesis)", Range(0.0, 1e9));
+    v.Field("measurement_gate_sq_2d", measurement_gate_sq_2d, "the same for the 2-D dynamics models", Range(0.0, 1e9));
+    v.Field("initial_position_sigma_person_h", initial_position_sigma_person_h,
+            "initial position sigma (2-D), person heights", Range(1e-6, 1e4));
+    v.Field("initial_velocity_sigma_person_h_s", initial_velocity_sigma_person_h_s,
+            "initial velocity sigma (2-D), person heights/s", Range(1e-6, 1e4));
+    v.Field("initial_position_sigma_m", initial_position_sigma_m, "initial position sigma (3-D), m", Range(1e-6, 1e6));
+    v.Field("initial_velocity_sigma_m", initial_velocity_sigma_m, "initial velocity sigma (3-D), m/s", Range(1e-6, 1e6));
+  }
+};
+
+// Where a pedestrian is measured: the relaxation of §3.3.2.3, or the box of
+// the blobs of a pedestrian alone.
+struct PedestrianRelaxationOptions {
   // Not in the thesis: overlaps (relaxation, cover, rules a-d) count the
   // blob's own foreground pixels inside a box (an integral image per blob)
   // instead of §3.3.2.3's box intersection x blob density, which spreads a
@@ -259,56 +278,10 @@ struct PedestrianOptions {
   // one above the other, a box slid down onto the nearer person grows with
   // perspective and would score more there. false = the thesis's density.
   bool pixel_overlap = true;
-  // Relaxation (§3.3.2.3): start step, halved down to the end step (thesis:
-  // 64 px down to 1 px for people about 80 px tall).
-  double relaxation_start_step_person_h = 0.8;
-  double relaxation_end_step_person_h = 0.0125;
-  // Refinement (§3.3.2.5).
-  double release_fraction = 0.10;   // (a) overlap below this share of both sizes: blob released.
-  double acquire_fraction = 0.10;   // (b) overlap above this share of either: blob acquired.
-  // (b) extension: a pedestrian without blobs for t s tests rule b with its box
-  // grown by this much per second on every side (its prediction grows uncertain).
-  double reacquire_growth_person_h_s = 0.25;
-  double min_blob_age_s = 0.4;          // (c) blobs tracked this long may create pedestrians.
-  double create_cover_fraction = 0.30;  // (c, d) a new pedestrian must be this much covered.
-  bool group_split = true;              // (d) extra pedestrians in a group blob.
-  // (d) cover by the free part of the group blob an extra pedestrian needs.
-  double group_cover_fraction = 0.5;
-  // Not in the thesis: two pedestrians whose boxes overlap with IoU above
-  // duplicate_iou for duplicate_s in a row are one; the younger is deleted.
-  // Only when their image velocities differ by less than
-  // duplicate_max_speed_person_h_s: people who cross each other move apart.
-  double duplicate_iou = 0.5;
-  double duplicate_s = 0.5;
-  double duplicate_max_speed_person_h_s = 1.25;
-  // Not in the thesis: appearance. While a pedestrian's box overlaps no other
-  // pedestrian's by more than appearance_max_overlap of its area, the colour
-  // histogram (HSV, 8x4x4 bins) of the foreground pixels in its box is
-  // averaged with time constant appearance_time_s. Two pedestrians that were
-  // both learnt for at least appearance_min_s and whose histograms are further
-  // apart than duplicate_min_appearance_distance (Bhattacharyya, [0, 1]) are
-  // two people standing together, never a duplicate (1 = appearance unused).
-  // A box half off its person sees other colours too, so the distance is set
-  // above what such boxes differ by.
-  double appearance_max_overlap = 0.05;
-  double appearance_time_s = 1.0;
-  double appearance_min_s = 2.0;
-  double duplicate_min_appearance_distance = 0.65;
-  // Not in the thesis: identity by appearance, for boxes wholly in view.
-  //  - Two pedestrians whose boxes overlapped, and that are both alone again,
-  //    exchange identities (id, appearance, age) when the frame's histograms
-  //    match each other's learnt appearances better than their own, by more
-  //    than appearance_swap_margin (a sum of two Bhattacharyya distances):
-  //    people who crossed and whose boxes came out on the wrong person.
-  //    2 = off.
-  //  - A pedestrian alone whose frame histogram is further than
-  //    appearance_change_distance from its learnt appearance for
-  //    appearance_change_s in a row (not learnt meanwhile) is another person:
-  //    its track ends and a new one begins (a box left on someone else when its
-  //    person walked out of a group or out of view). 1 = off.
-  double appearance_swap_margin = 0.2;
-  double appearance_change_distance = 0.6;
-  double appearance_change_s = 1.0;
+  // Start step, halved down to the end step (thesis: 64 px down to 1 px for
+  // people about 80 px tall).
+  double start_step_person_h = 0.8;
+  double end_step_person_h = 0.0125;
   // Not in the thesis: a pedestrian alone on its blobs whose joint box has a
   // person's size (height and width ratios to the model size within the
   // bounds below) is measured at that box's bottom centre instead of the
@@ -320,40 +293,50 @@ struct PedestrianOptions {
   double snap_min_width_ratio = 0.7;
   double snap_max_width_ratio = 1.6;
   double size_adaptation_time_s = 1.0;
-  double max_absence_s = 2.0;        // (e) deleted after this long without blobs, s.
-  double min_inside_fraction = 0.5;  // (e) deleted when less of its box than this is in view.
-  // Initial uncertainty of a new pedestrian: position and velocity standard
-  // deviations (2-D dynamics in person heights, 3-D in metres; per second for velocity).
-  double initial_position_sigma_person_h = 0.0625;
-  double initial_velocity_sigma_person_h_s = 0.5;
-  double initial_position_sigma_m = 0.3;
-  double initial_velocity_sigma_m = 1.0;
 
   template <typename V>
   void VisitFields(V& v) {
-    v.Field("model", model, "pedestrian model: 2d2d, 2d3d or 3d3d (§3.3.1)");
-    v.Field("kind", kind, "object kind on the tracks: pedestrian or vehicle (§3.4.1)");
-    v.Field("object_height_m", object_height_m, "average object height, m (§3.3.1)", Range(0.01, 100.0));
-    v.Field("object_width_m", object_width_m, "average object width, m (§3.3.1)", Range(0.01, 100.0));
-    v.Field("person_height_frame_h", person_height_frame_h,
-            "expected image height of a person, frame heights: the 2-D patch and the unit of _person_h options", Range(0.005, 2.0));
-    v.Field("person_width_ratio", person_width_ratio, "2-D patch width / height", Range(0.05, 20.0));
-    v.Field("acceleration_variance_person_h", acceleration_variance_person_h,
-            "q of Q for 2-D dynamics, (person heights/s^2)^2 (§3.3.1)", Range(0.0, 1e6));
-    v.Field("acceleration_variance_m", acceleration_variance_m, "q of Q for 3-D dynamics, (m/s^2)^2 (§3.3.1)", Range(0.0, 1e6));
-    v.Field("measurement_sigma_person_h", measurement_sigma_person_h,
-            "measurement sigma at full cover, person heights; divided by the covered fraction (§3.3.2.3)", Range(1e-5, 100.0));
-    v.Field("min_cover_for_sigma", min_cover_for_sigma, "floor of the covered fraction in sigma", Range(1e-4, 1.0));
-    v.Field("measurement_gate_sq_3d", measurement_gate_sq_3d,
-            "3-D dynamics: squared Mahalanobis distance above which a measurement is not used; 0 = no gate (not "
-            "in thesis)", Range(0.0, 1e9));
-    v.Field("measurement_gate_sq_2d", measurement_gate_sq_2d, "the same for the 2-D dynamics models", Range(0.0, 1e9));
     v.Field("pixel_overlap", pixel_overlap,
             "overlaps count the blob's own pixels in a box, not box intersection x blob density (not in thesis)");
-    v.Field("relaxation_start_step_person_h", relaxation_start_step_person_h,
-            "first relaxation step, person heights (§3.3.2.3, thesis 64 px)", Range(1e-4, 10.0));
-    v.Field("relaxation_end_step_person_h", relaxation_end_step_person_h,
-            "last relaxation step, person heights, at least 1 px (§3.3.2.3, thesis 1 px)", Range(1e-4, relaxation_start_step_person_h));
+    v.Field("start_step_person_h", start_step_person_h, "first relaxation step, person heights (§3.3.2.3, thesis 64 px)",
+            Range(1e-4, 10.0));
+    v.Field("end_step_person_h", end_step_person_h,
+            "last relaxation step, person heights, at least 1 px (§3.3.2.3, thesis 1 px)",
+            Range(1e-4, start_step_person_h));
+    v.Field("snap_isolated", snap_isolated, "measure a pedestrian alone on person-sized blobs at their box (not in thesis)");
+    v.Field("snap_min_height_ratio", snap_min_height_ratio, "blob/model height ratio, lower bound", Range(0.0, 10.0));
+    v.Field("snap_max_height_ratio", snap_max_height_ratio, "blob/model height ratio, upper bound", Range(snap_min_height_ratio, 10.0));
+    v.Field("snap_min_width_ratio", snap_min_width_ratio, "blob/model width ratio, lower bound", Range(0.0, 10.0));
+    v.Field("snap_max_width_ratio", snap_max_width_ratio, "blob/model width ratio, upper bound", Range(snap_min_width_ratio, 10.0));
+    v.Field("size_adaptation_time_s", size_adaptation_time_s, "time constant of the size adaptation, s", Range(0.0, 1e6));
+  }
+};
+
+// Refinement (§3.3.2.5): blobs released and acquired (rules a, b),
+// pedestrians created (c, d) and deleted (e), and duplicates merged.
+struct PedestrianRefinementOptions {
+  double release_fraction = 0.10;  // (a) overlap below this share of both sizes: blob released.
+  double acquire_fraction = 0.10;  // (b) overlap above this share of either: blob acquired.
+  // (b) extension: a pedestrian without blobs for t s tests rule b with its box
+  // grown by this much per second on every side (its prediction grows uncertain).
+  double reacquire_growth_person_h_s = 0.25;
+  double min_blob_age_s = 0.4;          // (c) blobs tracked this long may create pedestrians.
+  double create_cover_fraction = 0.30;  // (c, d) a new pedestrian must be this much covered.
+  bool group_split = true;              // (d) extra pedestrians in a group blob.
+  // (d) cover by the free part of the group blob an extra pedestrian needs.
+  double group_cover_fraction = 0.5;
+  double max_absence_s = 2.0;        // (e) deleted after this long without blobs, s.
+  double min_inside_fraction = 0.5;  // (e) deleted when less of its box than this is in view.
+  // Not in the thesis: two pedestrians whose boxes overlap with IoU above
+  // duplicate_iou for duplicate_s in a row are one; the younger is deleted.
+  // Only when their image velocities differ by less than
+  // duplicate_max_speed_person_h_s: people who cross each other move apart.
+  double duplicate_iou = 0.5;
+  double duplicate_s = 0.5;
+  double duplicate_max_speed_person_h_s = 1.25;
+
+  template <typename V>
+  void VisitFields(V& v) {
     v.Field("release_fraction", release_fraction, "(a) release a blob below this overlap share (§3.3.2.5)", Range(0.0, 1.0));
     v.Field("acquire_fraction", acquire_fraction, "(b) acquire a free blob above this overlap share", Range(0.0, 1.0));
     v.Field("reacquire_growth_person_h_s", reacquire_growth_person_h_s,
@@ -364,38 +347,97 @@ struct PedestrianOptions {
     v.Field("group_split", group_split, "(d) create extra pedestrians in group blobs");
     v.Field("group_cover_fraction", group_cover_fraction,
             "(d) cover by the free part of a group blob an extra pedestrian needs", Range(0.0, 1.0));
+    v.Field("max_absence_s", max_absence_s, "(e) delete after this long without blobs, s", Range(0.0, 1e6));
+    v.Field("min_inside_fraction", min_inside_fraction, "(e) delete when less of the box is in view", Range(0.0, 1.0));
     v.Field("duplicate_iou", duplicate_iou, "boxes overlapping above this IoU ... (not in thesis)", Range(0.0, 1.0));
     v.Field("duplicate_s", duplicate_s, "... for this long, s: the younger is deleted", Range(0.0, 1e4));
     v.Field("duplicate_max_speed_person_h_s", duplicate_max_speed_person_h_s,
             "... if their image velocities differ by less than this, person heights/s", Range(0.0, 1e4));
-    v.Field("appearance_max_overlap", appearance_max_overlap,
+  }
+};
+
+// Not in the thesis: appearance. While a pedestrian's box overlaps no other
+// pedestrian's by more than max_overlap of its area, the colour histogram
+// (HSV, 8x4x4 bins) of the foreground pixels in its box is averaged with time
+// constant time_s. Two pedestrians that were both learnt for at least min_s
+// and whose histograms are further apart than duplicate_min_distance
+// (Bhattacharyya, [0, 1]) are two people standing together, never a
+// duplicate (1 = appearance unused). A box half off its person sees other
+// colours too, so the distance is set above what such boxes differ by.
+//
+// Identity by appearance, for boxes wholly in view:
+//  - Two pedestrians whose boxes overlapped, and that are both alone again,
+//    exchange identities (id, appearance, age) when the frame's histograms
+//    match each other's learnt appearances better than their own, by more
+//    than swap_margin (a sum of two Bhattacharyya distances): people who
+//    crossed and whose boxes came out on the wrong person. 2 = off.
+//  - A pedestrian alone whose frame histogram is further than
+//    change_distance from its learnt appearance for change_s in a row (not
+//    learnt meanwhile) is another person: its track ends and a new one begins
+//    (a box left on someone else when its person walked out of a group or out
+//    of view). 1 = off.
+struct PedestrianAppearanceOptions {
+  double max_overlap = 0.05;
+  double time_s = 1.0;
+  double min_s = 2.0;
+  double duplicate_min_distance = 0.65;
+  double swap_margin = 0.2;
+  double change_distance = 0.6;
+  double change_s = 1.0;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("max_overlap", max_overlap,
             "appearance is learnt while other boxes cover at most this share of the box (not in thesis)", Range(0.0, 1.0));
-    v.Field("appearance_time_s", appearance_time_s, "time constant of the colour histogram's average, s", Range(1e-3, 1e4));
-    v.Field("appearance_min_s", appearance_min_s, "learning time before the appearance is used, s", Range(0.0, 1e6));
-    v.Field("duplicate_min_appearance_distance", duplicate_min_appearance_distance,
+    v.Field("time_s", time_s, "time constant of the colour histogram's average, s", Range(1e-3, 1e4));
+    v.Field("min_s", min_s, "learning time before the appearance is used, s", Range(0.0, 1e6));
+    v.Field("duplicate_min_distance", duplicate_min_distance,
             "pedestrians whose appearances differ by more (Bhattacharyya) are never duplicates; 1 = off", Range(0.0, 1.0));
-    v.Field("appearance_swap_margin", appearance_swap_margin,
+    v.Field("swap_margin", swap_margin,
             "two pedestrians apart again after their boxes overlapped swap identities when the swapped "
-            "appearance distances are smaller by more than this (sum of two Bhattacharyya distances); 2 = off", Range(0.0, 2.0));
-    v.Field("appearance_change_distance", appearance_change_distance,
+            "appearance distances are smaller by more than this (sum of two Bhattacharyya distances); 2 = off",
+            Range(0.0, 2.0));
+    v.Field("change_distance", change_distance,
             "a pedestrian alone whose histogram is further than this from its learnt appearance for "
-            "appearance_change_s gets a new identity (track); 1 = off", Range(0.0, 1.0));
-    v.Field("appearance_change_s", appearance_change_s,
-            "time in a row of a changed appearance before a pedestrian gets a new identity, s", Range(0.0, 1e6));
-    v.Field("snap_isolated", snap_isolated, "measure a pedestrian alone on person-sized blobs at their box (not in thesis)");
-    v.Field("snap_min_height_ratio", snap_min_height_ratio, "blob/model height ratio, lower bound", Range(0.0, 10.0));
-    v.Field("snap_max_height_ratio", snap_max_height_ratio, "blob/model height ratio, upper bound", Range(snap_min_height_ratio, 10.0));
-    v.Field("snap_min_width_ratio", snap_min_width_ratio, "blob/model width ratio, lower bound", Range(0.0, 10.0));
-    v.Field("snap_max_width_ratio", snap_max_width_ratio, "blob/model width ratio, upper bound", Range(snap_min_width_ratio, 10.0));
-    v.Field("size_adaptation_time_s", size_adaptation_time_s, "time constant of the size adaptation, s", Range(0.0, 1e6));
-    v.Field("max_absence_s", max_absence_s, "(e) delete after this long without blobs, s", Range(0.0, 1e6));
-    v.Field("min_inside_fraction", min_inside_fraction, "(e) delete when less of the box is in view", Range(0.0, 1.0));
-    v.Field("initial_position_sigma_person_h", initial_position_sigma_person_h,
-            "initial position sigma (2-D), person heights", Range(1e-6, 1e4));
-    v.Field("initial_velocity_sigma_person_h_s", initial_velocity_sigma_person_h_s,
-            "initial velocity sigma (2-D), person heights/s", Range(1e-6, 1e4));
-    v.Field("initial_position_sigma_m", initial_position_sigma_m, "initial position sigma (3-D), m", Range(1e-6, 1e6));
-    v.Field("initial_velocity_sigma_m", initial_velocity_sigma_m, "initial velocity sigma (3-D), m/s", Range(1e-6, 1e6));
+            "change_s gets a new identity (track); 1 = off", Range(0.0, 1.0));
+    v.Field("change_s", change_s, "time in a row of a changed appearance before a pedestrian gets a new identity, s",
+            Range(0.0, 1e6));
+  }
+};
+
+// Pedestrian level, thesis §3.3: the model and the size of the object, and
+// the options of each stage.
+struct PedestrianOptions {
+  // Pedestrian model (§3.3.1): 2d2d = 2-D dynamics + 2-D shape, 2d3d = 2-D
+  // dynamics + 3-D shape, 3d3d = 3-D dynamics + 3-D shape (EKF). The 3-D
+  // ones need a camera; without one the tracker runs 2d2d.
+  PedestrianModel model = PedestrianModel::k3D3D;
+  // Object kind written on the tracks (pedestrian, or vehicle, §3.4.1).
+  ObjectKind kind = ObjectKind::kPedestrian;
+  double object_height_m = 1.75;  // Average pedestrian height, m (3-D shape).
+  double object_width_m = 0.7;    // Average pedestrian box width, m (3-D shape).
+  // Expected image height of a person as a fraction of the frame height: the
+  // 2-D shape's patch without a camera, and the unit of every `_person_h` option.
+  double person_height_frame_h = 5.0 / 36;  // 80 px in 576 lines.
+  double person_width_ratio = 0.4;          // 2-D patch width / height.
+  PedestrianDynamicsOptions dynamics;
+  PedestrianRelaxationOptions relaxation;
+  PedestrianRefinementOptions refinement;
+  PedestrianAppearanceOptions appearance;
+
+  template <typename V>
+  void VisitFields(V& v) {
+    v.Field("model", model, "pedestrian model: 2d2d, 2d3d or 3d3d (§3.3.1)");
+    v.Field("kind", kind, "object kind on the tracks: pedestrian or vehicle (§3.4.1)");
+    v.Field("object_height_m", object_height_m, "average object height, m (§3.3.1)", Range(0.01, 100.0));
+    v.Field("object_width_m", object_width_m, "average object width, m (§3.3.1)", Range(0.01, 100.0));
+    v.Field("person_height_frame_h", person_height_frame_h,
+            "expected image height of a person, frame heights: the 2-D patch and the unit of _person_h options", Range(0.005, 2.0));
+    v.Field("person_width_ratio", person_width_ratio, "2-D patch width / height", Range(0.05, 20.0));
+    v.Group("dynamics", dynamics);
+    v.Group("relaxation", relaxation);
+    v.Group("refinement", refinement);
+    v.Group("appearance", appearance);
   }
   Status Validate() const;
 };

@@ -10,7 +10,7 @@ sliding windows with their candidate labels and distances, pairs each track's
 points with the ground-truth person of largest IoU (> 0.3), and gives every
 window the ground-truth label at its centre. It prints the confusion matrix of
 window labels and writes WORK/windows.json (one object per window) for further
-analysis, e.g. scripts/dev/window-stacking.py.
+analysis.
 """
 import collections
 import csv
