@@ -97,9 +97,11 @@ bool DrawPlaces(const PlaceSet& places, const std::optional<Camera>& camera, cv:
 }
 
 Status HeatmapOptions::Validate() const {
-  if (!(cell_frame_w > 0.001 && cell_frame_w <= 0.5)) return Status::InvalidArgument("--cell must be in (0.001, 0.5] of the frame width");
+  if (!(cell_frame_w > 0.001 && cell_frame_w <= 0.5))
+    return Status::InvalidArgument("--cell must be in (0.001, 0.5] of the frame width");
   if (!(blur_cells >= 0 && blur_cells <= 20)) return Status::InvalidArgument("--blur must be in [0, 20] cells");
-  if (!(sample_s > 0.001 && sample_s <= 10)) return Status::InvalidArgument("the sampling step must be in (0.001, 10] s");
+  if (!(sample_s > 0.001 && sample_s <= 10))
+    return Status::InvalidArgument("the sampling step must be in (0.001, 10] s");
   if (!(opacity >= 0 && opacity <= 1)) return Status::InvalidArgument("--opacity must be in [0, 1]");
   return Status::Ok();
 }
@@ -162,7 +164,8 @@ cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathReco
     const int64_t n = std::max<int64_t>(1, static_cast<int64_t>(std::ceil((t1 - t0) / step_ms)));
     for (int64_t k = 0; k <= n; ++k) {
       const TrackPathPoint p = InterpolatePath(r.points, std::min(t1, t0 + k * step_ms));
-      const int gx = static_cast<int>(std::floor(p.foot_x_px / cell)), gy = static_cast<int>(std::floor(p.foot_y_px / cell));
+      const int gx = static_cast<int>(std::floor(p.foot_x_px / cell)),
+                gy = static_cast<int>(std::floor(p.foot_y_px / cell));
       if (gx < 0 || gy < 0 || gx >= gw || gy >= gh) continue;
       time_s.at<double>(gy, gx) += options.sample_s;
       speed_sum.at<double>(gy, gx) += options.sample_s * p.speed;
@@ -196,11 +199,15 @@ cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathReco
   cv::resize(norm8, norm8, background.size(), 0, 0, cv::INTER_LINEAR);
   cv::applyColorMap(norm8, colored, cv::COLORMAP_INFERNO);
   cv::Mat canvas;
-  if (background.channels() == 1) cv::cvtColor(background, canvas, cv::COLOR_GRAY2BGR); else canvas = background.clone();
+  if (background.channels() == 1)
+    cv::cvtColor(background, canvas, cv::COLOR_GRAY2BGR);
+  else
+    canvas = background.clone();
   // Blend: transparent where nobody was, up to `opacity` where the most was.
   for (int y = 0; y < canvas.rows; ++y) {
     for (int x = 0; x < canvas.cols; ++x) {
-      const double a = options.opacity * std::min(1.0, 0.25 + norm8.at<uchar>(y, x) / 255.0) * (norm8.at<uchar>(y, x) >= 3);
+      const double a =
+          options.opacity * std::min(1.0, 0.25 + norm8.at<uchar>(y, x) / 255.0) * (norm8.at<uchar>(y, x) >= 3);
       cv::Vec3b& c = canvas.at<cv::Vec3b>(y, x);
       const cv::Vec3b h = colored.at<cv::Vec3b>(y, x);
       for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<uchar>((1 - a) * c[k] + a * h[k]);

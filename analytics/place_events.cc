@@ -118,7 +118,8 @@ Status PlaceEventOptions::Validate() const {
     return Status::InvalidArgument("--margin must be in [0, 10] person heights");
   }
   if (!(margin_m >= 0 && margin_m <= 100)) return Status::InvalidArgument("--margin-m must be in [0, 100] metres");
-  if (!(min_time_s >= 0 && min_time_s <= 3600)) return Status::InvalidArgument("--min-time must be in [0, 3600] seconds");
+  if (!(min_time_s >= 0 && min_time_s <= 3600))
+    return Status::InvalidArgument("--min-time must be in [0, 3600] seconds");
   return Status::Ok();
 }
 
@@ -149,8 +150,8 @@ std::vector<ZoneVisit> ZoneVisits(const PlaceShape& shape, PlaceUnits units, con
   return visits;
 }
 
-std::vector<LineCrossing> LineCrossings(const PlaceShape& shape, PlaceUnits units, const std::vector<TrackPathPoint>& path,
-                                        const PlaceEventOptions& options) {
+std::vector<LineCrossing> LineCrossings(const PlaceShape& shape, PlaceUnits units,
+                                        const std::vector<TrackPathPoint>& path, const PlaceEventOptions& options) {
   std::vector<LineCrossing> crossings;
   if (path.empty()) return crossings;
   PlaceEventOptions o = options;

@@ -47,7 +47,7 @@ struct LineCrossing {
 // point count as undecided.
 std::vector<ZoneVisit> ZoneVisits(const PlaceShape& shape, PlaceUnits units, const std::vector<TrackPathPoint>& path,
                                   const PlaceEventOptions& options);
-std::vector<LineCrossing> LineCrossings(const PlaceShape& shape, PlaceUnits units, const std::vector<TrackPathPoint>& path,
-                                        const PlaceEventOptions& options);
+std::vector<LineCrossing> LineCrossings(const PlaceShape& shape, PlaceUnits units,
+                                        const std::vector<TrackPathPoint>& path, const PlaceEventOptions& options);
 
 }  // namespace vidx

@@ -123,8 +123,15 @@ StatusOr<PlaceReport> QueryPlaces(IndexDb* db, const PlaceSet& places, const Pla
       if (place.is_line) {
         std::vector<LineBucketRow> rows(vb.count);
         for (int64_t i = 0; i < vb.count; ++i) {
-          rows[i] = {vb.video->id, vb.video->info.path, place.name, vb.Start(i), vb.End(i), place.forward, place.backward,
-                     0, 0};
+          rows[i] = {vb.video->id,
+                     vb.video->info.path,
+                     place.name,
+                     vb.Start(i),
+                     vb.End(i),
+                     place.forward,
+                     place.backward,
+                     0,
+                     0};
         }
         for (const TrackPathRecord& p : paths) {
           for (const LineCrossing& c : LineCrossings(shape, places.units, p.points, query.events)) {
@@ -147,7 +154,8 @@ StatusOr<PlaceReport> QueryPlaces(IndexDb* db, const PlaceSet& places, const Pla
       }
       for (const TrackPathRecord& p : paths) {
         std::set<int64_t> present;
-        for (const ZoneVisit& v : ZoneVisits(shape, places.units, p.points, query.events)) AddVisit(vb, v, &acc, &present);
+        for (const ZoneVisit& v : ZoneVisits(shape, places.units, p.points, query.events))
+          AddVisit(vb, v, &acc, &present);
         for (int64_t i : present) ++acc.rows[i].present;
       }
       for (int64_t i = 0; i < vb.count; ++i) {
@@ -169,8 +177,8 @@ StatusOr<std::vector<SegmentRecord>> SegmentsInZone(IndexDb* db, const PlaceSet&
   if (!zone || zone->is_line) {
     std::string names;
     for (const Place* z : places.Zones()) names += (names.empty() ? "" : ", ") + z->name;
-    return Status::NotFound("no zone '" + zone_name + "' in " + places.source + " (zones: " +
-                            (names.empty() ? "none" : names) + ")");
+    return Status::NotFound("no zone '" + zone_name + "' in " + places.source +
+                            " (zones: " + (names.empty() ? "none" : names) + ")");
   }
   const PlaceShape shape(*zone);
   std::set<int64_t> video_ids;
@@ -210,12 +218,16 @@ StatusOr<double> ParseDurationSeconds(const std::string& text) {
   }
   const std::string unit = text.substr(end);
   double scale = 0;
-  if (unit.empty() || unit == "s") scale = 1;
-  else if (unit == "min" || unit == "m") scale = 60;
-  else if (unit == "h") scale = 3600;
+  if (unit.empty() || unit == "s")
+    scale = 1;
+  else if (unit == "min" || unit == "m")
+    scale = 60;
+  else if (unit == "h")
+    scale = 3600;
   if (end == 0 || scale == 0 || !std::isfinite(value) || value <= 0 || value > 1e9 ||
       std::isspace(static_cast<unsigned char>(text[0]))) {
-    return Status::InvalidArgument("'" + Printable(text) + "' is not a duration: a positive number of seconds, or "
+    return Status::InvalidArgument("'" + Printable(text) +
+                                   "' is not a duration: a positive number of seconds, or "
                                    "with a unit, e.g. 90s, 15min, 1h");
   }
   return value * scale;

@@ -15,9 +15,9 @@
 namespace vidx {
 
 struct PlaceQuery {
-  TrackFilter filter;          // Which tracks (kind, videos, duration, time).
+  TrackFilter filter;  // Which tracks (kind, videos, duration, time).
   PlaceEventOptions events;
-  double bucket_s = 0;         // Bucket length, s; 0 = one bucket per video.
+  double bucket_s = 0;  // Bucket length, s; 0 = one bucket per video.
 };
 
 struct DwellStats {
@@ -33,11 +33,11 @@ struct ZoneBucketRow {
   std::string zone;
   double start_ms = 0;
   double end_ms = 0;
-  int64_t entries = 0;         // Visits that began in the bucket.
-  int64_t exits = 0;           // Visits that ended in the bucket.
-  int64_t present = 0;         // People inside at some time in the bucket.
-  double mean_inside = 0;      // People inside on average over the bucket.
-  DwellStats dwell;            // Of the visits that began in the bucket.
+  int64_t entries = 0;     // Visits that began in the bucket.
+  int64_t exits = 0;       // Visits that ended in the bucket.
+  int64_t present = 0;     // People inside at some time in the bucket.
+  double mean_inside = 0;  // People inside on average over the bucket.
+  DwellStats dwell;        // Of the visits that began in the bucket.
 };
 
 struct LineBucketRow {
@@ -56,8 +56,8 @@ struct PlaceReport {
   PlaceUnits units = PlaceUnits::kImagePx;
   std::vector<ZoneBucketRow> zones;  // By video, zone (file order), time.
   std::vector<LineBucketRow> lines;
-  int64_t tracks = 0;                // Tracks read.
-  int64_t path_points = 0;           // Their path points.
+  int64_t tracks = 0;       // Tracks read.
+  int64_t path_points = 0;  // Their path points.
 };
 
 // Answers for every zone and line of `places`. Ground-metre places need every

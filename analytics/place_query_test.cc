@@ -123,7 +123,8 @@ TEST(ParseDuration, ReadsUnits) {
   EXPECT_DOUBLE_EQ(*ParseDurationSeconds("15min"), 900);
   EXPECT_DOUBLE_EQ(*ParseDurationSeconds("1h"), 3600);
   EXPECT_DOUBLE_EQ(*ParseDurationSeconds("2.5s"), 2.5);
-  for (const char* bad : {"", "h", "-1", "0", "1 h", "nan", "1d", " 5"}) EXPECT_FALSE(ParseDurationSeconds(bad).ok()) << bad;
+  for (const char* bad : {"", "h", "-1", "0", "1 h", "nan", "1d", " 5"})
+    EXPECT_FALSE(ParseDurationSeconds(bad).ok()) << bad;
 }
 
 }  // namespace

@@ -14,7 +14,7 @@ namespace {
 
 struct Drawn {
   Track track;
-  size_t next = 0;  // First point not yet passed.
+  size_t next = 0;                      // First point not yet passed.
   std::vector<SegmentRecord> segments;  // By start time.
 };
 

@@ -16,10 +16,10 @@
 namespace vidx {
 
 struct RenderOptions {
-  std::optional<double> from_ms;         // First frame shown (video time); empty = the start.
-  std::optional<double> to_ms;           // Last frame shown; empty = the end.
-  std::optional<int64_t> track_local_id; // Only this person.
-  double trail_s = 2.0;                  // Length of the foot-point trail, seconds.
+  std::optional<double> from_ms;          // First frame shown (video time); empty = the start.
+  std::optional<double> to_ms;            // Last frame shown; empty = the end.
+  std::optional<int64_t> track_local_id;  // Only this person.
+  double trail_s = 2.0;                   // Length of the foot-point trail, seconds.
 
   Status Validate() const;
 };

@@ -20,9 +20,11 @@ constexpr int kChartWidth = 720, kChartHeight = 180;
 std::string Clock(double ms) {
   const int64_t s = static_cast<int64_t>(std::floor(std::max(0.0, ms) / 1000));
   char b[32];
-  if (s >= 3600) std::snprintf(b, sizeof b, "%lld:%02lld:%02lld", static_cast<long long>(s / 3600),
-                               static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
-  else std::snprintf(b, sizeof b, "%lld:%02lld", static_cast<long long>(s / 60), static_cast<long long>(s % 60));
+  if (s >= 3600)
+    std::snprintf(b, sizeof b, "%lld:%02lld:%02lld", static_cast<long long>(s / 3600),
+                  static_cast<long long>(s / 60 % 60), static_cast<long long>(s % 60));
+  else
+    std::snprintf(b, sizeof b, "%lld:%02lld", static_cast<long long>(s / 60), static_cast<long long>(s % 60));
   return b;
 }
 
@@ -34,7 +36,8 @@ std::string Fixed(double v, int decimals) {
 
 std::string Hex(const cv::Scalar& bgr) {
   char b[16];
-  std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(bgr[2]), static_cast<int>(bgr[1]), static_cast<int>(bgr[0]));
+  std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(bgr[2]), static_cast<int>(bgr[1]),
+                static_cast<int>(bgr[0]));
   return b;
 }
 
@@ -90,8 +93,8 @@ std::string CountsChart(const VideoRecord& v, const std::vector<TrackRecord>& tr
   const int top = std::max(1, *std::max_element(present.begin(), present.end()));
   const double left = 40, bottom = kChartHeight - 24, plot_w = kChartWidth - left - 10, plot_h = bottom - 10;
   std::ostringstream o;
-  o << "<svg class=\"chart counts\" width=\"" << kChartWidth << "\" height=\"" << kChartHeight
-    << "\" viewBox=\"0 0 " << kChartWidth << " " << kChartHeight << "\" role=\"img\" aria-label=\"people over time\">\n";
+  o << "<svg class=\"chart counts\" width=\"" << kChartWidth << "\" height=\"" << kChartHeight << "\" viewBox=\"0 0 "
+    << kChartWidth << " " << kChartHeight << "\" role=\"img\" aria-label=\"people over time\">\n";
   o << "<line x1=\"" << left << "\" y1=\"" << bottom << "\" x2=\"" << left + plot_w << "\" y2=\"" << bottom
     << "\" class=\"axis\"/><line x1=\"" << left << "\" y1=\"10\" x2=\"" << left << "\" y2=\"" << bottom
     << "\" class=\"axis\"/>\n";
@@ -103,8 +106,8 @@ std::string CountsChart(const VideoRecord& v, const std::vector<TrackRecord>& tr
   }
   o << "<text x=\"" << left - 6 << "\" y=\"16\" text-anchor=\"end\">" << top << "</text><text x=\"" << left - 6
     << "\" y=\"" << bottom << "\" text-anchor=\"end\">0</text>\n";
-  o << "<text x=\"" << left << "\" y=\"" << kChartHeight - 6 << "\">0:00</text><text x=\"" << left + plot_w
-    << "\" y=\"" << kChartHeight - 6 << "\" text-anchor=\"end\">" << Clock(duration) << "</text>\n</svg>\n";
+  o << "<text x=\"" << left << "\" y=\"" << kChartHeight - 6 << "\">0:00</text><text x=\"" << left + plot_w << "\" y=\""
+    << kChartHeight - 6 << "\" text-anchor=\"end\">" << Clock(duration) << "</text>\n</svg>\n";
   o << "<p class=\"note\">People present per " << Fixed(bucket_ms / 1000, 0) << " s (tracks of the kind shown).</p>\n";
   return o.str();
 }
@@ -142,7 +145,8 @@ std::string Timeline(IndexDb* db, const VideoRecord& v, std::vector<TrackRecord>
   const size_t total = tracks.size();
   const size_t shown = std::min<size_t>(total, std::max(0, max_tracks));
   tracks.resize(shown);
-  std::sort(tracks.begin(), tracks.end(), [](const TrackRecord& a, const TrackRecord& b) { return a.start_ms < b.start_ms; });
+  std::sort(tracks.begin(), tracks.end(),
+            [](const TrackRecord& a, const TrackRecord& b) { return a.start_ms < b.start_ms; });
   std::map<int64_t, std::vector<const SegmentRecord*>> by_track;
   std::map<std::string, int> labels;
   for (const SegmentRecord& s : segments) by_track[s.track_id].push_back(&s);
@@ -150,27 +154,32 @@ std::string Timeline(IndexDb* db, const VideoRecord& v, std::vector<TrackRecord>
   const double duration = std::max(1.0, v.info.duration_ms);
   const double w = 600;
   std::ostringstream o;
-  o << "<table class=\"timeline\"><tr><th>person</th><th>track</th><th>actions over " << Clock(duration) << "</th></tr>\n";
+  o << "<table class=\"timeline\"><tr><th>person</th><th>track</th><th>actions over " << Clock(duration)
+    << "</th></tr>\n";
   for (const TrackRecord& t : tracks) {
     const std::string thumb = Thumbnail(&capture, db, t);
-    o << "<tr><td>" << (thumb.empty() ? "" : "<img class=\"thumb\" alt=\"track " + std::to_string(t.local_id) +
-                                                 "\" src=\"" + thumb + "\">")
-      << "</td><td>" << t.local_id << "<br><small>" << Clock(t.start_ms) << "-" << Clock(t.end_ms) << "</small></td><td>"
+    o << "<tr><td>"
+      << (thumb.empty()
+              ? ""
+              : "<img class=\"thumb\" alt=\"track " + std::to_string(t.local_id) + "\" src=\"" + thumb + "\">")
+      << "</td><td>" << t.local_id << "<br><small>" << Clock(t.start_ms) << "-" << Clock(t.end_ms)
+      << "</small></td><td>"
       << "<svg class=\"chart track\" width=\"" << w << "\" height=\"22\" viewBox=\"0 0 " << w << " 22\">"
       << "<rect class=\"life\" x=\"" << Fixed(w * t.start_ms / duration, 1) << "\" y=\"9\" width=\""
       << Fixed(std::max(1.0, w * t.DurationMs() / duration), 1) << "\" height=\"4\"/>";
     for (const SegmentRecord* s : by_track[t.id]) {
       ++labels[s->label];
       o << "<rect class=\"seg\" fill=\"" << LabelColor(s->label) << "\" x=\"" << Fixed(w * s->start_ms / duration, 1)
-        << "\" y=\"3\" width=\"" << Fixed(std::max(1.0, w * s->DurationMs() / duration), 1) << "\" height=\"16\"><title>"
-        << HtmlEscape(s->label) << " " << Clock(s->start_ms) << "-" << Clock(s->end_ms) << " (score "
-        << Fixed(s->score, 2) << ", segment " << s->id << ")</title></rect>";
+        << "\" y=\"3\" width=\"" << Fixed(std::max(1.0, w * s->DurationMs() / duration), 1)
+        << "\" height=\"16\"><title>" << HtmlEscape(s->label) << " " << Clock(s->start_ms) << "-" << Clock(s->end_ms)
+        << " (score " << Fixed(s->score, 2) << ", segment " << s->id << ")</title></rect>";
     }
     o << "</svg></td></tr>\n";
   }
   o << "</table>\n<p class=\"legend\">";
   for (const auto& [label, n] : labels) {
-    o << "<span><i style=\"background:" << LabelColor(label) << "\"></i>" << HtmlEscape(label) << " (" << n << ")</span> ";
+    o << "<span><i style=\"background:" << LabelColor(label) << "\"></i>" << HtmlEscape(label) << " (" << n
+      << ")</span> ";
   }
   o << "</p>\n";
   if (shown < total) o << "<p class=\"note\">The " << shown << " longest of " << total << " tracks.</p>\n";
@@ -206,13 +215,15 @@ StatusOr<std::string> VideoSection(IndexDb* db, const VideoRecord& v, const Repo
     if (places) DrawPlaces(*places, camera, &canvas);
     cv::Mat heat = RenderHeatmap(canvas, paths, o.heatmap, camera ? "m/s" : "px/s", base);
     if (heat.cols > 900) cv::resize(heat, heat, {}, 900.0 / heat.cols, 900.0 / heat.cols, cv::INTER_AREA);
-    s << "<img class=\"heatmap\" alt=\"heatmap of " << HtmlEscape(base) << "\" src=\"" << DataUri(heat, ".png") << "\">\n"
+    s << "<img class=\"heatmap\" alt=\"heatmap of " << HtmlEscape(base) << "\" src=\"" << DataUri(heat, ".png")
+      << "\">\n"
       << Command("vidx heatmap" + db_arg + " --video " + Quote(base) +
                  (o.zones_file.empty() ? "" : " --zones " + Quote(o.zones_file)) + " -o heatmap.png");
   }
-  s << "<h3>Actions per person</h3>\n" << Timeline(db, v, tracks, segments, o.max_timeline_tracks)
-    << Command("vidx tracks" + db_arg + " --video " + Quote(base) + " && vidx render " + Quote(base) + db_arg +
-               " -o " + Quote(base + ".tracks.mp4"));
+  s << "<h3>Actions per person</h3>\n"
+    << Timeline(db, v, tracks, segments, o.max_timeline_tracks)
+    << Command("vidx tracks" + db_arg + " --video " + Quote(base) + " && vidx render " + Quote(base) + db_arg + " -o " +
+               Quote(base + ".tracks.mp4"));
   s << "</section>\n";
   return s.str();
 }
@@ -226,7 +237,8 @@ std::string TopHits(IndexDb* db, const ReportOptions& o, const std::string& db_a
   std::ostringstream s;
   s << "<section><h2>Top search hits</h2>\n";
   if (!all.ok()) return s.str() + "<p class=\"note\">" + HtmlEscape(all.status().message()) + "</p></section>\n";
-  s << "<table id=\"hits\"><tr><th>segment</th><th>label</th><th>video</th><th>person</th><th>time</th><th>score</th></tr>\n";
+  s << "<table "
+       "id=\"hits\"><tr><th>segment</th><th>label</th><th>video</th><th>person</th><th>time</th><th>score</th></tr>\n";
   int n = 0;
   std::string first_label;
   for (const SegmentRecord& r : *all) {
@@ -240,9 +252,11 @@ std::string TopHits(IndexDb* db, const ReportOptions& o, const std::string& db_a
       << Fixed(r.score, 2) << "</td></tr>\n";
   }
   s << "</table>\n";
-  if (n == 0) s << "<p class=\"note\">No action segments.</p>\n";
-  else s << Command("vidx search " + Quote(first_label) + db_arg + " --limit " + std::to_string(o.top_hits) +
-                    " && vidx clip SEGMENT -o clip.mp4" + db_arg);
+  if (n == 0)
+    s << "<p class=\"note\">No action segments.</p>\n";
+  else
+    s << Command("vidx search " + Quote(first_label) + db_arg + " --limit " + std::to_string(o.top_hits) +
+                 " && vidx clip SEGMENT -o clip.mp4" + db_arg);
   return s.str() + "</section>\n";
 }
 
@@ -295,12 +309,23 @@ std::string HtmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -327,7 +352,8 @@ StatusOr<std::string> BuildHtmlReport(IndexDb* db, const ReportOptions& o, const
        "style-src 'unsafe-inline'; script-src 'unsafe-inline'\">"
     << "<title>vidx report: " << HtmlEscape(o.db_path) << "</title><style>" << kStyle << "</style></head><body>\n";
   h << "<h1>vidx report</h1>\n<p>Index <code>" << HtmlEscape(o.db_path) << "</code>, " << videos.size() << " video"
-    << (videos.size() == 1 ? "" : "s") << "; made " << HtmlEscape(UtcNowIso8601()) << " by vidx " << kVersion << ".</p>\n";
+    << (videos.size() == 1 ? "" : "s") << "; made " << HtmlEscape(UtcNowIso8601()) << " by vidx " << kVersion
+    << ".</p>\n";
   h << "<section><h2>Videos</h2>\n" << VideosTable(videos) << Command("vidx videos" + db_arg) << "</section>\n";
   int sections = 0;
   for (const VideoRecord* v : videos) {

@@ -20,14 +20,14 @@
 namespace vidx {
 
 struct ReportOptions {
-  std::vector<int64_t> video_ids;      // Empty: every video of the index.
-  std::string db_path = "vidx.db";     // As the user typed it, for the commands shown.
-  std::string zones_file;              // Drawn on the heatmaps; empty = none.
+  std::vector<int64_t> video_ids;   // Empty: every video of the index.
+  std::string db_path = "vidx.db";  // As the user typed it, for the commands shown.
+  std::string zones_file;           // Drawn on the heatmaps; empty = none.
   std::string track_kind = "pedestrian";
-  double bucket_s = 0;                 // Chart bucket, s; 0 = about 40 buckets per video.
-  int top_hits = 10;                   // Search hits listed.
-  int max_timeline_tracks = 40;        // Longest tracks shown per video.
-  int max_video_sections = 20;         // Videos with a section of their own (heatmap, timeline).
+  double bucket_s = 0;                   // Chart bucket, s; 0 = about 40 buckets per video.
+  int top_hits = 10;                     // Search hits listed.
+  int max_timeline_tracks = 40;          // Longest tracks shown per video.
+  int max_video_sections = 20;           // Videos with a section of their own (heatmap, timeline).
   std::vector<std::string> skip_labels;  // Labels left out of the top hits (e.g. standing).
   HeatmapOptions heatmap;
 };

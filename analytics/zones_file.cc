@@ -61,10 +61,12 @@ Status ParseGeometry(const nlohmann::json& g, const std::string& where, PlaceUni
     return Status::Ok();
   }
   if (type != "Polygon") {
-    return Status::Corrupt(where + ": geometry type '" + Printable(type) + "' is not supported (Polygon or LineString)");
+    return Status::Corrupt(where + ": geometry type '" + Printable(type) +
+                           "' is not supported (Polygon or LineString)");
   }
   if (!c.is_array() || c.empty()) return Status::Corrupt(where + ": a Polygon's coordinates must be a list of rings");
-  if (c.size() > 1) return Status::Corrupt(where + ": polygons with holes are not supported; draw the zone as one ring");
+  if (c.size() > 1)
+    return Status::Corrupt(where + ": polygons with holes are not supported; draw the zone as one ring");
   VIDX_ASSIGN_OR_RETURN(place->points, ParsePositions(c[0], where + " ring", units));
   auto& ring = place->points;
   if (ring.size() >= 2 && ring.front().x == ring.back().x && ring.front().y == ring.back().y) ring.pop_back();

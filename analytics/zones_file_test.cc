@@ -45,8 +45,9 @@ TEST(ZonesFile, RefusesBadFilesWithTheReason) {
   ExpectBad(One(R"({"name": "a"})", R"({"type": "LineString", "coordinates": [[0, 0]]})"), "at least 2");
   ExpectBad(One(R"({"name": "a"})", R"({"type": "Polygon", "coordinates": [[[0, 0], [1, 1], [2, 2], [0, 0]]]})"),
             "no area");
-  ExpectBad(One(R"({"name": "a"})", R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[0,1]], [[0,0],[1,0],[0,1]]]})"),
-            "holes");
+  ExpectBad(
+      One(R"({"name": "a"})", R"({"type": "Polygon", "coordinates": [[[0,0],[1,0],[0,1]], [[0,0],[1,0],[0,1]]]})"),
+      "holes");
   ExpectBad(One(R"({"name": "a"})", R"({"type": "LineString", "coordinates": [[0, 0], [1e9, 1]]})"), "out of range");
   ExpectBad(One(R"({"name": "a"})", R"({"type": "LineString", "coordinates": [[0, 0], ["x", 1]]})"), "position");
   ExpectBad(One(R"({"name": "a", "directions": ["in"]})", line), "directions");
@@ -55,8 +56,10 @@ TEST(ZonesFile, RefusesBadFilesWithTheReason) {
   for (int i = 0; i < 10001; ++i) many += std::string(i ? "," : "") + "[" + std::to_string(i) + ", 0]";
   ExpectBad(One(R"({"name": "a"})", many + "]}"), "more than 10000");
   const std::string two = R"({"type": "FeatureCollection", "features": [
-    {"type": "Feature", "properties": {"name": "a"}, "geometry": )" + line + R"(},
-    {"type": "Feature", "properties": {"name": "a"}, "geometry": )" + line + "}]}";
+    {"type": "Feature", "properties": {"name": "a"}, "geometry": )" +
+                          line + R"(},
+    {"type": "Feature", "properties": {"name": "a"}, "geometry": )" +
+                          line + "}]}";
   ExpectBad(two, "unique");
 }
 

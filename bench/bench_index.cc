@@ -33,21 +33,21 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "bench/child_process.h"
 #include "db/index_db.h"
 #include "indexer/indexer.h"
 #include "indexer/video_source.h"
 #include "recognizer/action_model.h"
 #include "testing/temp_dir.h"
 #include "tracker/tracker.h"
-#include "bench/child_process.h"
 
 namespace {
 
@@ -119,7 +119,6 @@ double TimeIt(Fn fn, std::vector<double>* cpu = nullptr) {
   if (cpu) cpu->push_back(CpuSeconds() - cpu_start);
   return wall;
 }
-
 
 // CPUs this process may run on (taskset).
 int UsableCpus() {
@@ -237,23 +236,29 @@ struct BenchFlags {
 bool ParseFlags(int argc, char** argv, BenchFlags* f) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--repeat" && i + 1 < argc) f->repeat = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--camera" && i + 1 < argc) g_setup_files.camera_path = argv[++i];
-    else if (a == "--model" && i + 1 < argc) f->model_path = argv[++i];
-    else if (a == "--json") f->json = true;
-    else if (a == "--jobs-videos" && i + 1 < argc) f->jobs_videos = std::max(0, std::atoi(argv[++i]));
-    else if (a == "--large" && i + 1 < argc) f->large = argv[++i];
+    if (a == "--repeat" && i + 1 < argc)
+      f->repeat = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--camera" && i + 1 < argc)
+      g_setup_files.camera_path = argv[++i];
+    else if (a == "--model" && i + 1 < argc)
+      f->model_path = argv[++i];
+    else if (a == "--json")
+      f->json = true;
+    else if (a == "--jobs-videos" && i + 1 < argc)
+      f->jobs_videos = std::max(0, std::atoi(argv[++i]));
+    else if (a == "--large" && i + 1 < argc)
+      f->large = argv[++i];
     else if (a == "--long" && i + 1 < argc) {
       std::stringstream list(argv[++i]);
       for (std::string k; std::getline(list, k, ',');) {
         if (std::atoi(k.c_str()) > 0) f->long_times.push_back(std::atoi(k.c_str()));
       }
-    }
-    else if (a == "--help") {
+    } else if (a == "--help") {
       std::cout << "usage: bench_index [VIDEO] [--camera TSAI.xml] [--model MODEL] [--repeat N] [--json]\n"
                    "                   [--jobs-videos N] [--large VIDEO] [--long K,K,...]\n";
       return false;
-    } else f->video = a;
+    } else
+      f->video = a;
   }
   return true;
 }
@@ -366,7 +371,8 @@ void PrintStages(const BenchFlags& f, const nlohmann::json& j) {
   const double decode_cpu = j["decode_cpu_s"].get<double>(), track_cpu = j["decode_track_cpu_s"].get<double>();
   const double index_cpu = j["index_cpu_s"].get<double>(), actions_cpu = j["index_actions_cpu_s"].get<double>();
   std::printf("video            %s (%lld frames)\n", f.video.c_str(), static_cast<long long>(frames));
-  std::printf("camera           %s\n", g_setup_files.camera_path.empty() ? "none (2-D model)" : g_setup_files.camera_path.c_str());
+  std::printf("camera           %s\n",
+              g_setup_files.camera_path.empty() ? "none (2-D model)" : g_setup_files.camera_path.c_str());
   std::printf("CPUs             %d usable (%s)\n", UsableCpus(),
               UsableCpus() == 1 ? "one core: taskset" : "decoding pipelined in its own thread");
   std::printf("repetitions      %d (medians below)\n", f.repeat);
@@ -392,7 +398,8 @@ void PrintStages(const BenchFlags& f, const nlohmann::json& j) {
 void PrintScale(const BenchFlags& f, const nlohmann::json& j) {
   if (j.contains("jobs2_speedup")) {
     std::printf("--jobs 2         %.2fx faster than --jobs 1 over %d copies (%.2f s against %.2f s, with actions)\n",
-                j["jobs2_speedup"].get<double>(), f.jobs_videos, j["jobs2_s"].get<double>(), j["jobs1_s"].get<double>());
+                j["jobs2_speedup"].get<double>(), f.jobs_videos, j["jobs2_s"].get<double>(),
+                j["jobs1_s"].get<double>());
   }
   if (j.contains("large_video")) {
     std::printf("vidx index       %7.2f s, peak %5.0f MB  %s\n", j["original_index_s"].get<double>(),

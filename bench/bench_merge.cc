@@ -91,10 +91,14 @@ int main(int argc, char** argv) {
   std::string dir = fs::temp_directory_path() / "vidx_bench_merge";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--shards") shards = std::atoi(argv[i + 1]);
-    else if (a == "--segments") total = std::atoll(argv[i + 1]);
-    else if (a == "--points-per-track") points = std::atoi(argv[i + 1]);
-    else if (a == "--dir") dir = argv[i + 1];
+    if (a == "--shards")
+      shards = std::atoi(argv[i + 1]);
+    else if (a == "--segments")
+      total = std::atoll(argv[i + 1]);
+    else if (a == "--points-per-track")
+      points = std::atoi(argv[i + 1]);
+    else if (a == "--dir")
+      dir = argv[i + 1];
   }
   if (shards < 1 || total < 2 * shards) {
     std::fprintf(stderr, "bench_merge: need --shards >= 1 and --segments >= 2 per shard\n");
@@ -124,11 +128,12 @@ int main(int argc, char** argv) {
   const double merge_s = Seconds(start);
   (*db)->database()->Exec("PRAGMA optimize");
   db->reset();
-  std::printf("merge %d shards: %lld videos, %lld tracks, %lld points, %lld segments in %.2f s "
-              "(slowest shard %.3f s)\n",
-              shards, static_cast<long long>(Count(out, "videos")), static_cast<long long>(Count(out, "tracks")),
-              static_cast<long long>(Count(out, "track_points")), static_cast<long long>(Count(out, "segments")),
-              merge_s, slowest);
+  std::printf(
+      "merge %d shards: %lld videos, %lld tracks, %lld points, %lld segments in %.2f s "
+      "(slowest shard %.3f s)\n",
+      shards, static_cast<long long>(Count(out, "videos")), static_cast<long long>(Count(out, "tracks")),
+      static_cast<long long>(Count(out, "track_points")), static_cast<long long>(Count(out, "segments")), merge_s,
+      slowest);
   std::printf("search LABEL --limit 50: merged median %.2f ms, single index median %.2f ms\n", SearchMs(out),
               SearchMs(dir + "/single.db"));
   return 0;

@@ -97,10 +97,14 @@ int main(int argc, char** argv) {
   std::string zones = std::string(VIDX_SOURCE_DIR) + "/samples/pets-places.geojson";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--hours") hours = std::atoi(argv[i + 1]);
-    else if (a == "--db") path = argv[i + 1];
-    else if (a == "--zones") zones = argv[i + 1];
-    else if (a == "--repeat") repeat = std::max(1, std::atoi(argv[i + 1]));
+    if (a == "--hours")
+      hours = std::atoi(argv[i + 1]);
+    else if (a == "--db")
+      path = argv[i + 1];
+    else if (a == "--zones")
+      zones = argv[i + 1];
+    else if (a == "--repeat")
+      repeat = std::max(1, std::atoi(argv[i + 1]));
   }
   auto db = vidx::IndexDb::Open(path);
   if (!db.ok() || *(*db)->CountRows("videos") != hours) {
@@ -158,9 +162,10 @@ int main(int argc, char** argv) {
               static_cast<long long>(report.tracks), static_cast<long long>(report.path_points),
               report.tracks ? 1.0 * report.path_points / report.tracks : 0.0, places->Zones().size(),
               places->Lines().size());
-  std::printf("query all places, 1 h buckets    median %8.1f ms  worst %8.1f ms  CPU median %8.1f ms  (%lld entries, "
-              "%lld crossings)\n",
-              ms[ms.size() / 2], ms.back(), cpu_ms[cpu_ms.size() / 2], static_cast<long long>(entries),
-              static_cast<long long>(crossings));
+  std::printf(
+      "query all places, 1 h buckets    median %8.1f ms  worst %8.1f ms  CPU median %8.1f ms  (%lld entries, "
+      "%lld crossings)\n",
+      ms[ms.size() / 2], ms.back(), cpu_ms[cpu_ms.size() / 2], static_cast<long long>(entries),
+      static_cast<long long>(crossings));
   return 0;
 }

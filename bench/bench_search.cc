@@ -85,9 +85,12 @@ int main(int argc, char** argv) {
   std::string path = std::filesystem::temp_directory_path() / "vidx_bench_search.db";
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--segments") total = std::atoll(argv[i + 1]);
-    else if (a == "--db") path = argv[i + 1];
-    else if (a == "--queries") queries = std::atoi(argv[i + 1]);
+    if (a == "--segments")
+      total = std::atoll(argv[i + 1]);
+    else if (a == "--db")
+      path = argv[i + 1];
+    else if (a == "--queries")
+      queries = std::atoi(argv[i + 1]);
   }
   auto db = vidx::IndexDb::Open(path);
   if (!db.ok()) {

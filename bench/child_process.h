@@ -9,9 +9,9 @@
 namespace vidx_bench {
 
 struct ChildRun {
-  int exit_code = -1;    // -1: did not start or was killed.
+  int exit_code = -1;  // -1: did not start or was killed.
   double wall_s = 0;
-  double peak_mb = 0;    // Maximum resident set size, MB (2^20 bytes).
+  double peak_mb = 0;  // Maximum resident set size, MB (2^20 bytes).
 };
 
 // Runs `argv` (argv[0] is the program's path), its output discarded.

@@ -70,7 +70,8 @@ StatusOr<std::vector<MotBox>> ReadEvalBoxes(const std::string& path) {
   if (format == AnnotationFormat::kElan) return Status::InvalidArgument(path + ": an ELAN file holds no boxes");
   VIDX_ASSIGN_OR_RETURN(VideoAnnotation a, ReadAnnotationFile(path));
   if (a.tracks.empty()) {
-    return Status::InvalidArgument(path + ": this " + std::string(AnnotationFormatName(format)) + " file holds no boxes");
+    return Status::InvalidArgument(path + ": this " + std::string(AnnotationFormatName(format)) +
+                                   " file holds no boxes");
   }
   return MotBoxesFromTracks(a.tracks);
 }

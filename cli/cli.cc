@@ -17,36 +17,19 @@
 #include "core/check.h"
 #include "core/files.h"
 #include "core/limits.h"
-#include "db/index_db.h"
 #include "core/version.h"
+#include "db/index_db.h"
 
 namespace vidx {
 namespace {
 
 constexpr RegisterFn kCommands[] = {
-    RegisterIndexCommand,
-    RegisterVideosCommand,
-    RegisterTracksCommand,
-    RegisterCountCommand,
-    RegisterPlotCommand,
-    RegisterTrainCommand,
-    RegisterClassifyCommand,
-    RegisterSamplesCommand,
-    RegisterExportCommand,
-    RegisterEvalCommand,
-    RegisterSearchCommand,
-    RegisterLabelsCommand,
-    RegisterClipCommand,
-    RegisterRescoreCommand,
-    RegisterReviewCommand,
-    RegisterModelsCommand,
-    RegisterCalibrateCommand,
-    RegisterZonesCommand,
-    RegisterLinesCommand,
-    RegisterHeatmapCommand,
-    RegisterRenderCommand,
-    RegisterReportCommand,
-    RegisterMergeCommand,
+    RegisterIndexCommand,     RegisterVideosCommand,  RegisterTracksCommand,   RegisterCountCommand,
+    RegisterPlotCommand,      RegisterTrainCommand,   RegisterClassifyCommand, RegisterSamplesCommand,
+    RegisterExportCommand,    RegisterEvalCommand,    RegisterSearchCommand,   RegisterLabelsCommand,
+    RegisterClipCommand,      RegisterRescoreCommand, RegisterReviewCommand,   RegisterModelsCommand,
+    RegisterCalibrateCommand, RegisterZonesCommand,   RegisterLinesCommand,    RegisterHeatmapCommand,
+    RegisterRenderCommand,    RegisterReportCommand,  RegisterMergeCommand,
 };
 
 std::atomic<bool> g_interrupted{false};
@@ -203,8 +186,9 @@ int RunCli(const std::vector<std::string>& args, CliContext& ctx) {
   app.name("vidx");
   app.set_version_flag("--version", std::string("vidx ") + kVersion);
   app.require_subcommand(1);
-  app.footer("Run `vidx COMMAND --help` for a command's options. Exit codes: 0 ok, 1 failure, 2 usage error.\n"
-             "Every command reads --config vidx.toml (see `vidx index --print-config`).");
+  app.footer(
+      "Run `vidx COMMAND --help` for a command's options. Exit codes: 0 ok, 1 failure, 2 usage error.\n"
+      "Every command reads --config vidx.toml (see `vidx index --print-config`).");
   AddConfigFileOption(&app);
 
   std::vector<std::pair<CLI::App*, CommandFn>> commands;

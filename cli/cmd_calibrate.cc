@@ -3,8 +3,8 @@
 // that `vidx index --camera` reads, with a check picture; optionally compared
 // with a reference calibration on ground-truth foot points.
 #include <filesystem>
-#include <optional>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -21,9 +21,9 @@ namespace {
 struct CalibrateOptions {
   std::string video;
   std::string output = "camera.json";
-  std::string picture;         // Check picture (.png); empty = none.
-  std::string reference;       // Reference calibration to compare with.
-  std::string gt;              // MOTChallenge ground truth: foot points for the comparison.
+  std::string picture;    // Check picture (.png); empty = none.
+  std::string reference;  // Reference calibration to compare with.
+  std::string gt;         // MOTChallenge ground truth: foot points for the comparison.
   IndexOptions index;
   bool json = false;
   bool force = false;  // Replace existing output files.
@@ -40,7 +40,8 @@ StatusOr<CameraComparison> Compare(const CalibrateOptions& o, const Camera& esti
     for (size_t i = 0; i < gt.size(); i += stride) feet.emplace_back(gt[i].box.CenterX(), gt[i].box.Bottom());
   } else {
     for (double fy = 0.5; fy < 1.0; fy += 0.05) {
-      for (double fx = 0.05; fx < 1.0; fx += 0.1) feet.emplace_back(fx * reference.width_px(), fy * reference.height_px());
+      for (double fx = 0.05; fx < 1.0; fx += 0.1)
+        feet.emplace_back(fx * reference.width_px(), fy * reference.height_px());
     }
   }
   return CompareCameras(estimate, reference, feet);
@@ -72,10 +73,11 @@ void PrintEstimate(const CalibrateOptions& o, const CameraEstimate& e, const Cam
   t.Print(ctx.out);
   if (c) {
     ctx.out << "\nagainst " << o.reference << ": horizon " << FormatFixed(c->horizon_row_estimate, 1) << " vs "
-            << FormatFixed(c->horizon_row_reference, 1) << " px (error " << FormatFixed(100 * c->horizon_error_frame_h, 1)
-            << "% of the image height); camera height " << FormatFixed(c->height_estimate_m, 2) << " vs "
-            << FormatFixed(c->height_reference_m, 2) << " m; ground distances: median error "
-            << FormatFixed(100 * c->median_distance_error, 1) << "% over " << c->pairs << " pairs\n";
+            << FormatFixed(c->horizon_row_reference, 1) << " px (error "
+            << FormatFixed(100 * c->horizon_error_frame_h, 1) << "% of the image height); camera height "
+            << FormatFixed(c->height_estimate_m, 2) << " vs " << FormatFixed(c->height_reference_m, 2)
+            << " m; ground distances: median error " << FormatFixed(100 * c->median_distance_error, 1) << "% over "
+            << c->pairs << " pairs\n";
   }
 }
 
@@ -112,7 +114,8 @@ int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
     const cv::Mat check = DrawCameraCheck(*background, camera, o.index.calibration.person_height_m);
     std::vector<uchar> encoded;
     const std::string extension = std::filesystem::path(o.picture).extension().string();
-    if (!cv::imencode(extension, check, encoded)) return ReportError(ctx, Status::Internal("cannot encode the picture"));
+    if (!cv::imencode(extension, check, encoded))
+      return ReportError(ctx, Status::Internal("cannot encode the picture"));
     written = WriteFileAtomically(*picture_target, std::string(encoded.begin(), encoded.end()));
     if (!written.ok()) return ReportError(ctx, written);
   }
@@ -138,7 +141,8 @@ CommandFn RegisterCalibrateCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("video", o->video, "the video")->required();
   sub->add_option("-o,--output", o->output, "camera JSON file to write")->capture_default_str();
   sub->add_option("--picture", o->picture, "check picture to write (.png): horizon, metre grid, person boxes");
-  sub->add_option("--reference", o->reference, "a calibration of the same view (Tsai XML or camera JSON) to compare with");
+  sub->add_option("--reference", o->reference,
+                  "a calibration of the same view (Tsai XML or camera JSON) to compare with");
   sub->add_option("--gt", o->gt, "MOTChallenge ground truth: its foot points are where distances are compared");
   sub->add_flag("--json", o->json, "print the estimate (and comparison) as JSON");
   AddForceFlag(sub, &o->force);

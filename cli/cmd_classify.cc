@@ -115,8 +115,10 @@ CommandFn RegisterClassifyCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("-m,--model", o->model_path, "model file from `vidx train`")->required();
   sub->add_option("--from", o->from, "start of the clip inside each video (s, MM:SS or HH:MM:SS.mmm)");
   sub->add_option("--to", o->to, "end of the clip inside each video");
-  sub->add_option("--box", o->box, "the person's box x,y,w,h (px) in every frame; default: found by background "
-                  "subtraction (§4.3.2)")->delimiter(',');
+  sub->add_option("--box", o->box,
+                  "the person's box x,y,w,h (px) in every frame; default: found by background "
+                  "subtraction (§4.3.2)")
+      ->delimiter(',');
   sub->add_option("--top", o->top, "labels to list per clip")->capture_default_str();
   sub->add_flag("--json", o->json, "print JSON");
   return [o, &ctx]() { return RunClassify(*o, ctx); };

@@ -64,13 +64,15 @@ int RunClip(const ClipOptions& o, CliContext& ctx) {
   auto target = CheckOutputForIndex(o.output, o.db_path, o.force);
   if (!target.ok()) return ReportError(ctx, target.status());
   if (target->in_place) {
-    return ReportError(ctx, Status::InvalidArgument("will not write " + o.output + ": a clip is written to a regular file"));
+    return ReportError(ctx,
+                       Status::InvalidArgument("will not write " + o.output + ": a clip is written to a regular file"));
   }
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto segment = (*db)->GetSegment(o.segment_id);
   if (!segment.ok()) return ReportError(ctx, segment.status());
-  if (!*segment) return ReportError(ctx, Status::NotFound("no segment " + std::to_string(o.segment_id) + " (see `vidx search`)"));
+  if (!*segment)
+    return ReportError(ctx, Status::NotFound("no segment " + std::to_string(o.segment_id) + " (see `vidx search`)"));
   const SegmentRecord& s = **segment;
 
   // The crop: the union of the person's boxes over the segment, widened by
@@ -88,7 +90,8 @@ int RunClip(const ClipOptions& o, CliContext& ctx) {
       y1 = std::max(y1, p.box.Bottom());
       h = std::max(h, p.box.h);
     }
-    if (h <= 0) return ReportError(ctx, Status::NotFound("segment " + std::to_string(s.id) + " has no boxes to crop to"));
+    if (h <= 0)
+      return ReportError(ctx, Status::NotFound("segment " + std::to_string(s.id) + " has no boxes to crop to"));
     const double m = o.margin * h;
     crop = cv::Rect(cv::Point(static_cast<int>(std::floor(x0 - m)), static_cast<int>(std::floor(y0 - m))),
                     cv::Point(static_cast<int>(std::ceil(x1 + m)), static_cast<int>(std::ceil(y1 + m))));
@@ -108,9 +111,9 @@ int RunClip(const ClipOptions& o, CliContext& ctx) {
 
   auto written = WriteClip(source->get(), s, crop, info.fps, target->path);
   if (!written.ok()) return ReportError(ctx, written.status());
-  ctx.out << "Wrote " << o.output << ": segment " << s.id << " (" << s.label << ", person " << s.track_local_id
-          << ", " << FormatHms(s.start_ms) << "-" << FormatHms(s.end_ms) << "), " << *written << " frames, "
-          << crop.width << "x" << crop.height << "\n";
+  ctx.out << "Wrote " << o.output << ": segment " << s.id << " (" << s.label << ", person " << s.track_local_id << ", "
+          << FormatHms(s.start_ms) << "-" << FormatHms(s.end_ms) << "), " << *written << " frames, " << crop.width
+          << "x" << crop.height << "\n";
   return kExitOk;
 }
 

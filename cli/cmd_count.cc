@@ -61,7 +61,8 @@ StatusOr<Counts> CountTracks(const std::vector<VideoRecord>& videos, const std::
   }
   Counts c;
   for (const VideoRecord* v : counted) {
-    const int64_t n = std::max<int64_t>(1, static_cast<int64_t>(std::ceil(std::max(0.0, v->info.duration_ms) / bucket_ms)));
+    const int64_t n =
+        std::max<int64_t>(1, static_cast<int64_t>(std::ceil(std::max(0.0, v->info.duration_ms) / bucket_ms)));
     auto& buckets = c.per_video[v->info.path];
     for (int64_t i = 0; i < n; ++i) {
       buckets.push_back({i * bucket_ms, std::min((i + 1) * bucket_ms, v->info.duration_ms), 0, 0});
@@ -145,8 +146,9 @@ int RunCount(const CountOptions& o, CliContext& ctx) {
 CommandFn RegisterCountCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<CountOptions>();
   CLI::App* sub = app.add_subcommand("count", "Count people per video and per time bucket");
-  sub->footer("A person is a track of --kind (default pedestrian) lasting at least --min-duration.\n"
-              "Example:\n  vidx count --video vtest.avi --bucket 10 --min-duration 2");
+  sub->footer(
+      "A person is a track of --kind (default pedestrian) lasting at least --min-duration.\n"
+      "Example:\n  vidx count --video vtest.avi --bucket 10 --min-duration 2");
   AddDbOption(sub, &o->db_path);
   AddTrackQueryOptions(sub, &o->query);
   sub->add_option("--bucket", o->bucket_s, "bucket length, seconds")->capture_default_str()->check(FiniteNumber());

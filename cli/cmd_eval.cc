@@ -45,7 +45,8 @@ StatusOr<std::vector<MotBox>> HypothesisFromIndex(const EvalTracksOptions& o, Cl
   } else {
     VIDX_ASSIGN_OR_RETURN(ids, db->ResolveVideos(o.video));
     if (ids.empty()) return Status::NotFound("no indexed video matches '" + o.video + "' (see `vidx videos`)");
-    if (ids.size() > 1) return Status::InvalidArgument("'" + o.video + "' matches several videos; give its id or full path");
+    if (ids.size() > 1)
+      return Status::InvalidArgument("'" + o.video + "' matches several videos; give its id or full path");
   }
   VIDX_ASSIGN_OR_RETURN(auto videos, db->ListVideos());
   for (const VideoRecord& v : videos) {
@@ -64,7 +65,8 @@ int RunEvalTracks(EvalTracksOptions o, CliContext& ctx) {
   auto gt = ReadEvalBoxes(o.gt_path);
   if (!gt.ok()) return ReportError(ctx, gt.status());
   int64_t num_frames = 0;
-  StatusOr<std::vector<MotBox>> hyp = o.hyp_path.empty() ? HypothesisFromIndex(o, ctx, &num_frames) : ReadEvalBoxes(o.hyp_path);
+  StatusOr<std::vector<MotBox>> hyp =
+      o.hyp_path.empty() ? HypothesisFromIndex(o, ctx, &num_frames) : ReadEvalBoxes(o.hyp_path);
   if (!hyp.ok()) return ReportError(ctx, hyp.status());
   if (o.mot.num_frames == 0) o.mot.num_frames = num_frames;
   const MotMetrics m = EvaluateMot(*gt, *hyp, o.mot);
@@ -119,7 +121,8 @@ StatusOr<int64_t> SegmentsVideo(IndexDb* db, const std::string& video) {
   }
   VIDX_ASSIGN_OR_RETURN(const std::vector<VideoRecord> videos, db->ListVideos());
   if (videos.size() != 1) {
-    return Status::InvalidArgument("the index holds " + std::to_string(videos.size()) + " videos; choose one with --video");
+    return Status::InvalidArgument("the index holds " + std::to_string(videos.size()) +
+                                   " videos; choose one with --video");
   }
   return videos[0].id;
 }
@@ -191,7 +194,8 @@ void PrintSegmentMetrics(const EvalSegmentsOptions& o, const SegmentEvalOptions&
   for (size_t c = 1; c < 8; ++c) t.RightAlign(c);
   auto row = [&](const SegmentCounts& c, const std::string& name) {
     t.AddRow({name, std::to_string(c.num_gt), std::to_string(c.num_pred), std::to_string(c.tp),
-              FormatFixed(c.precision, 3), FormatFixed(c.recall, 3), FormatFixed(c.f1, 3), FormatFixed(c.mean_tiou, 3)});
+              FormatFixed(c.precision, 3), FormatFixed(c.recall, 3), FormatFixed(c.f1, 3),
+              FormatFixed(c.mean_tiou, 3)});
   };
   for (const SegmentCounts& c : m.per_label) row(c, c.label);
   row(m.total, "all");
@@ -230,12 +234,14 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   CLI::App* sub = app.add_subcommand("eval", "Measure accuracy against ground truth");
   sub->require_subcommand(1);
   auto o = std::make_shared<EvalTracksOptions>();
-  CLI::App* tracks = sub->add_subcommand("tracks", "CLEAR MOT, IDF1 and HOTA of the indexed tracks against MOT ground truth");
+  CLI::App* tracks =
+      sub->add_subcommand("tracks", "CLEAR MOT, IDF1 and HOTA of the indexed tracks against MOT ground truth");
   tracks->footer(
       "Matching: IoU >= --iou_threshold, MOTChallenge/TrackEval conventions; HOTA averaged over alpha 0.05..0.95.\n"
       "Example:\n  vidx eval tracks --gt ../shared/data/pets09-s2l1/gt/gt.txt --video vtest.avi");
-  tracks->add_option("--gt", o->gt_path,
-                     "ground truth: MOTChallenge text (frame,id,left,top,w,h,...), CVAT XML, KW18 or GeoJSON")
+  tracks
+      ->add_option("--gt", o->gt_path,
+                   "ground truth: MOTChallenge text (frame,id,left,top,w,h,...), CVAT XML, KW18 or GeoJSON")
       ->required();
   tracks->add_option("--hyp", o->hyp_path, "evaluate this file (MOT, CVAT XML, KW18, GeoJSON) instead of the index");
   tracks->add_option("--video", o->video, "the indexed video the ground truth belongs to (id, path or file name)");
@@ -244,25 +250,30 @@ CommandFn RegisterEvalCommand(CLI::App& app, CliContext& ctx) {
   tracks->add_flag("--json", o->json, "print JSON");
   AddOptionFlags(tracks, o->mot, "", "Matching options");
   auto so = std::make_shared<EvalSegmentsOptions>();
-  CLI::App* segments = sub->add_subcommand("segments", "Segment precision, recall and F1 of the indexed action segments");
+  CLI::App* segments =
+      sub->add_subcommand("segments", "Segment precision, recall and F1 of the indexed action segments");
   segments->footer(
       "A found segment matches a ground-truth one of the same label, the same person and temporal IoU >= 0.5.\n"
       "A found segment's person is the one its track's boxes overlap most (IoU >= 0.5) during the segment\n"
       "(--pairing segment), or during the whole track (--pairing track) (--gt-tracks).\n"
-      "Segments labelled unknown (the recognizer's rejections) are no claim and are not scored unless --score-unknown.\n"
+      "Segments labelled unknown (the recognizer's rejections) are no claim and are not scored unless "
+      "--score-unknown.\n"
       "Example:\n  vidx eval segments --gt scene/gt_segments.csv --gt-tracks scene/gt_tracks.txt");
-  segments->add_option("--gt", so->gt_path,
-                       "ground truth: CSV track,label,start_frame,end_frame,start_ms,end_ms, or CVAT XML, GeoJSON, "
-                       "ELAN .eaf")->required();
+  segments
+      ->add_option("--gt", so->gt_path,
+                   "ground truth: CSV track,label,start_frame,end_frame,start_ms,end_ms, or CVAT XML, GeoJSON, "
+                   "ELAN .eaf")
+      ->required();
   segments->add_option("--gt-tracks", so->gt_tracks_path,
                        "the ground-truth people's boxes (MOT text, CVAT XML, KW18, GeoJSON; default: those of --gt)");
   segments->add_option("--video", so->video, "the indexed video (id, path or file name)");
   AddDbOption(segments, &so->db_path);
   segments->add_flag("--json", so->json, "print JSON");
   segments->add_flag("--score-unknown", so->score_unknown, "count unknown segments as predictions (false positives)");
-  segments->add_option("--pairing", so->pairing,
-                       "a segment's person: the one under its boxes during the segment (segment) or during its whole "
-                       "track (track)")
+  segments
+      ->add_option("--pairing", so->pairing,
+                   "a segment's person: the one under its boxes during the segment (segment) or during its whole "
+                   "track (track)")
       ->check(CLI::IsMember({"segment", "track"}))
       ->capture_default_str();
   AddOptionFlags(segments, so->segments, "", "Matching options");

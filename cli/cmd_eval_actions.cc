@@ -28,19 +28,27 @@ struct EvalActionsOptions {
   bool json = false;
 };
 
-void PrintReport(const EvalActionsOptions& o, const std::string& kind, const EvaluationReport& report, CliContext& ctx) {
+void PrintReport(const EvalActionsOptions& o, const std::string& kind, const EvaluationReport& report,
+                 CliContext& ctx) {
   if (!o.json) {
     ctx.out << o.dataset.path << " (" << kind << "): " << report.clips.size() << " clips, " << report.labels.size()
             << " labels, " << report.groups.size() << " groups, " << o.protocol << "\n\n";
     ctx.out << FormatEvaluationReport(report);
     return;
   }
-  nlohmann::json j = {{"dataset", o.dataset.path}, {"kind", kind}, {"protocol", o.protocol},
-                      {"clips", report.clips.size()}, {"labels", report.labels}, {"groups", report.groups},
-                      {"eigenvectors", report.eigenvectors}, {"variance_share", report.variance_share}};
+  nlohmann::json j = {{"dataset", o.dataset.path},
+                      {"kind", kind},
+                      {"protocol", o.protocol},
+                      {"clips", report.clips.size()},
+                      {"labels", report.labels},
+                      {"groups", report.groups},
+                      {"eigenvectors", report.eigenvectors},
+                      {"variance_share", report.variance_share}};
   for (const ClassifierReport& c : report.classifiers) {
-    j[NameOf(c.kind)] = {{"accuracy", c.accuracy}, {"top2_accuracy", c.top2_accuracy},
-               {"per_class_recall", c.per_class_recall}, {"confusion", c.confusion}};
+    j[NameOf(c.kind)] = {{"accuracy", c.accuracy},
+                         {"top2_accuracy", c.top2_accuracy},
+                         {"per_class_recall", c.per_class_recall},
+                         {"confusion", c.confusion}};
   }
   ctx.out << j.dump(2) << std::endl;
 }
@@ -72,7 +80,8 @@ int RunEvalActions(const EvalActionsOptions& o, CliContext& ctx) {
   Status valid = o.recognizer.Validate();
   if (!valid.ok()) return ReportError(ctx, valid);
   if (o.protocol != "leave-one-performer-out" && o.protocol != "leave-one-group-out") {
-    return ReportError(ctx, Status::InvalidArgument("--protocol must be leave-one-performer-out or leave-one-group-out"));
+    return ReportError(ctx,
+                       Status::InvalidArgument("--protocol must be leave-one-performer-out or leave-one-group-out"));
   }
   std::optional<SweepParameter> sweep;
   if (!o.sweep.empty()) {
@@ -101,12 +110,15 @@ CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run)
   o->dataset.mocap.labels =
       "walk,walk-left,walk-right,run,dash,walk-back,wave-right-hand,wave-both-hands,raise-up-both-hands,bow";
   o->dataset.mocap.label_map = "walk-left=walk,walk-right=walk,dash=run";
-  CLI::App* sub = eval->add_subcommand("actions", "Recognition accuracy by leave-one-performer-out, or a parameter sweep");
-  sub->footer("Examples:\n  vidx eval actions ../shared/data/weizmann-subset\n"
-              "  vidx eval actions ../shared/data/weizmann-subset --sweep m --out sweeps/\n"
-              "  vidx eval actions ../shared/data/mocap-bandai --mocap.labels walk,run,dash,bow");
+  CLI::App* sub =
+      eval->add_subcommand("actions", "Recognition accuracy by leave-one-performer-out, or a parameter sweep");
+  sub->footer(
+      "Examples:\n  vidx eval actions ../shared/data/weizmann-subset\n"
+      "  vidx eval actions ../shared/data/weizmann-subset --sweep m --out sweeps/\n"
+      "  vidx eval actions ../shared/data/mocap-bandai --mocap.labels walk,run,dash,bow");
   AddDatasetOptions(sub, &o->dataset);
-  sub->add_option("--protocol", o->protocol, "leave-one-performer-out (alias leave-one-group-out)")->capture_default_str();
+  sub->add_option("--protocol", o->protocol, "leave-one-performer-out (alias leave-one-group-out)")
+      ->capture_default_str();
   sub->add_option("--sweep", o->sweep, "repeat for each value of m, L or resolution (thesis Figs. 4.9, 4.14, 4.13)");
   sub->add_option("--values", o->values, "sweep values (default: the thesis's)")->delimiter(',');
   sub->add_option("--out", o->out_dir, "folder for the sweep's CSV and PNG")->capture_default_str();

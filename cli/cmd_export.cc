@@ -67,12 +67,11 @@ Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out
       VIDX_ASSIGN_OR_RETURN(auto points, db->LoadTrackPoints(t.id));
       for (const TrackPoint& p : points) rows.push_back({p.frame_index + 1, t.local_id, p.box, p.covered_fraction});
     }
-    std::sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
-      return a.frame != b.frame ? a.frame < b.frame : a.id < b.id;
-    });
+    std::sort(rows.begin(), rows.end(),
+              [](const Row& a, const Row& b) { return a.frame != b.frame ? a.frame < b.frame : a.id < b.id; });
     for (const Row& r : rows) {
-      out << r.frame << ',' << r.id << ',' << Num(r.box.x, 2) << ',' << Num(r.box.y, 2) << ',' << Num(r.box.w, 2)
-          << ',' << Num(r.box.h, 2) << ',' << Num(r.conf, 3) << ",-1,-1,-1\n";
+      out << r.frame << ',' << r.id << ',' << Num(r.box.x, 2) << ',' << Num(r.box.y, 2) << ',' << Num(r.box.w, 2) << ','
+          << Num(r.box.h, 2) << ',' << Num(r.conf, 3) << ",-1,-1,-1\n";
     }
   } else if (o.format == "csv") {
     VIDX_ASSIGN_OR_RETURN(const std::set<int64_t> estimated, db->VideosWithEstimatedCamera());
@@ -85,8 +84,8 @@ Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out
       for (const TrackPoint& p : points) {
         WriteCsvRow(out, {t.video_path, std::to_string(t.local_id), t.kind, std::to_string(p.frame_index),
                           Num(p.timestamp_ms, 1), Num(p.box.x, 2), Num(p.box.y, 2), Num(p.box.w, 2), Num(p.box.h, 2),
-                          OptNum(p.world_x_m, 3), OptNum(p.world_y_m, 3), Num(p.velocity_x, 3),
-                          Num(p.velocity_y, 3), Num(p.covered_fraction, 3), approximate});
+                          OptNum(p.world_x_m, 3), OptNum(p.world_y_m, 3), Num(p.velocity_x, 3), Num(p.velocity_y, 3),
+                          Num(p.covered_fraction, 3), approximate});
       }
     }
   } else {
@@ -102,8 +101,10 @@ Status ExportTracks(IndexDb* db, const ExportTracksOptions& o, std::ostream& out
                            {"metres_estimated", estimated.count(t.video_id) > 0},
                            {"points", nlohmann::json::array()}};
       for (const TrackPoint& p : points) {
-        nlohmann::json jp = {{"frame", p.frame_index}, {"time_ms", p.timestamp_ms},
-                             {"box", {p.box.x, p.box.y, p.box.w, p.box.h}}, {"velocity", {p.velocity_x, p.velocity_y}},
+        nlohmann::json jp = {{"frame", p.frame_index},
+                             {"time_ms", p.timestamp_ms},
+                             {"box", {p.box.x, p.box.y, p.box.w, p.box.h}},
+                             {"velocity", {p.velocity_x, p.velocity_y}},
                              {"covered", p.covered_fraction}};
         if (p.world_x_m && p.world_y_m) jp["world_m"] = {*p.world_x_m, *p.world_y_m};
         jt["points"].push_back(std::move(jp));
@@ -151,8 +152,9 @@ void WriteSubtitles(const std::vector<SegmentRecord>& segments, bool srt, std::o
   });
   int cue = 1;
   for (const SegmentRecord& s : sorted) {
-    out << cue++ << "\n" << CueTime(s.start_ms, srt) << " --> " << CueTime(std::max(s.end_ms, s.start_ms + 1), srt)
-        << "\nperson " << s.track_local_id << ": " << s.label << " (" << FormatFixed(s.score, 2) << ")\n\n";
+    out << cue++ << "\n"
+        << CueTime(s.start_ms, srt) << " --> " << CueTime(std::max(s.end_ms, s.start_ms + 1), srt) << "\nperson "
+        << s.track_local_id << ": " << s.label << " (" << FormatFixed(s.score, 2) << ")\n\n";
   }
 }
 
@@ -164,8 +166,8 @@ Status WriteSegmentTable(const ExportSegmentsOptions& o, const std::vector<Segme
   }
   return WriteOutput(o.output, target, ctx, [&](std::ostream& out) {
     if (o.format == "csv") {
-      WriteCsvRow(out, {"segment", "video", "track", "label", "start_frame", "end_frame", "start_ms", "end_ms",
-                        "score", "margin", "model_id"});
+      WriteCsvRow(out, {"segment", "video", "track", "label", "start_frame", "end_frame", "start_ms", "end_ms", "score",
+                        "margin", "model_id"});
       for (const SegmentRecord& r : found) {
         WriteCsvRow(out, {std::to_string(r.id), r.video_path, std::to_string(r.track_local_id), r.label,
                           std::to_string(r.start_frame), std::to_string(r.end_frame), FormatFixed(r.start_ms, 1),
@@ -175,9 +177,16 @@ Status WriteSegmentTable(const ExportSegmentsOptions& o, const std::vector<Segme
     } else {
       nlohmann::json j = nlohmann::json::array();
       for (const SegmentRecord& r : found) {
-        j.push_back({{"segment", r.id}, {"video", r.video_path}, {"track", r.track_local_id}, {"label", r.label},
-                     {"start_frame", r.start_frame}, {"end_frame", r.end_frame}, {"start_ms", r.start_ms},
-                     {"end_ms", r.end_ms}, {"score", r.score}, {"margin", r.margin}});
+        j.push_back({{"segment", r.id},
+                     {"video", r.video_path},
+                     {"track", r.track_local_id},
+                     {"label", r.label},
+                     {"start_frame", r.start_frame},
+                     {"end_frame", r.end_frame},
+                     {"start_ms", r.start_ms},
+                     {"end_ms", r.end_ms},
+                     {"score", r.score},
+                     {"margin", r.margin}});
       }
       out << j.dump(1) << "\n";
     }

@@ -28,7 +28,8 @@ struct HeatmapCliOptions {
 StatusOr<VideoRecord> PictureVideo(IndexDb* db, TrackFilter* filter) {
   VIDX_ASSIGN_OR_RETURN(const std::vector<VideoRecord> videos, db->ListVideos());
   if (filter->video_ids.empty() && videos.size() == 1) filter->video_ids = {videos[0].id};
-  if (filter->video_ids.size() != 1) return Status::InvalidArgument("a picture shows one video; choose it with --video");
+  if (filter->video_ids.size() != 1)
+    return Status::InvalidArgument("a picture shows one video; choose it with --video");
   for (const VideoRecord& v : videos) {
     if (v.id == filter->video_ids[0]) return v;
   }
@@ -76,7 +77,8 @@ int RunHeatmap(const HeatmapCliOptions& o, CliContext& ctx) {
                               (h.measure == HeatmapMeasure::kPresence ? "where they were" : "how fast they went");
   cv::Mat picture = RenderHeatmap(canvas, *paths, h, *camera ? "m/s" : "px/s", caption);
   std::vector<uchar> encoded;
-  if (!cv::imencode(extension, picture, encoded)) return ReportError(ctx, Status::Internal("cannot encode the picture"));
+  if (!cv::imencode(extension, picture, encoded))
+    return ReportError(ctx, Status::Internal("cannot encode the picture"));
   Status written = WriteFileAtomically(*target, [&encoded](std::ostream& out) {
     out.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(encoded.size()));
     return Status::Ok();
@@ -90,7 +92,8 @@ int RunHeatmap(const HeatmapCliOptions& o, CliContext& ctx) {
 
 CommandFn RegisterHeatmapCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<HeatmapCliOptions>();
-  CLI::App* sub = app.add_subcommand("heatmap", "Picture where people were (or their mean speed) over the background (PNG)");
+  CLI::App* sub =
+      app.add_subcommand("heatmap", "Picture where people were (or their mean speed) over the background (PNG)");
   sub->footer("Example:\n  vidx heatmap --video vtest.avi --zones samples/pets-places.geojson -o heatmap.png");
   AddDbOption(sub, &o->db_path);
   AddTrackQueryOptions(sub, &o->query);

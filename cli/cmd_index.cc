@@ -74,8 +74,13 @@ void PrintIndexReport(const IndexCommandOptions& o, const IndexReport& report, c
     j["wall_seconds"] = report.wall_seconds;
     j["videos"] = nlohmann::json::array();
     for (const VideoOutcome& v : report.videos) {
-      j["videos"].push_back({{"path", v.path}, {"status", VideoOutcomeName(v.kind)}, {"message", v.message},
-                             {"frames", v.frames}, {"tracks", v.tracks}, {"segments", v.segments}, {"seconds", v.seconds}});
+      j["videos"].push_back({{"path", v.path},
+                             {"status", VideoOutcomeName(v.kind)},
+                             {"message", v.message},
+                             {"frames", v.frames},
+                             {"tracks", v.tracks},
+                             {"segments", v.segments},
+                             {"seconds", v.seconds}});
     }
     ctx.out << j.dump(2) << std::endl;
     return;
@@ -110,7 +115,8 @@ int RunIndexCommand(const IndexCommandOptions& o, CliContext& ctx) {
   }
   Status valid = options.Validate();
   if (!valid.ok()) return ReportError(ctx, valid);
-  for (const auto& [path, what] : {std::pair{o.setup.camera_path, "camera file"}, std::pair{o.setup.scene_path, "scene file"}}) {
+  for (const auto& [path, what] :
+       {std::pair{o.setup.camera_path, "camera file"}, std::pair{o.setup.scene_path, "scene file"}}) {
     if (path.empty()) continue;
     auto text = ReadTextFile(path, what);  // Its size bounded before the indexer reads it.
     if (!text.ok()) return ReportError(ctx, text.status());

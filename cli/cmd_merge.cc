@@ -20,13 +20,20 @@ struct MergeCommandOptions {
 };
 
 nlohmann::json ReportJson(const ShardMergeReport& r) {
-  return {{"shard", r.shard_path},           {"videos_added", r.videos_added},
-          {"videos_replaced", r.videos_replaced}, {"videos_kept", r.videos_kept},
-          {"videos_unchanged", r.videos_unchanged}, {"runs", r.runs},
-          {"tracks", r.tracks},               {"points", r.points},
-          {"segments", r.segments},           {"models_added", r.models_added},
-          {"cameras_added", r.cameras_added}, {"samples_added", r.samples_added},
-          {"notes", r.notes},                 {"seconds", r.seconds}};
+  return {{"shard", r.shard_path},
+          {"videos_added", r.videos_added},
+          {"videos_replaced", r.videos_replaced},
+          {"videos_kept", r.videos_kept},
+          {"videos_unchanged", r.videos_unchanged},
+          {"runs", r.runs},
+          {"tracks", r.tracks},
+          {"points", r.points},
+          {"segments", r.segments},
+          {"models_added", r.models_added},
+          {"cameras_added", r.cameras_added},
+          {"samples_added", r.samples_added},
+          {"notes", r.notes},
+          {"seconds", r.seconds}};
 }
 
 void PrintShardLine(CliContext& ctx, size_t k, size_t n, const ShardMergeReport& r) {
@@ -95,7 +102,8 @@ CommandFn RegisterMergeCommand(CLI::App& app, CliContext& ctx) {
       "Each shard is merged in one transaction: an interrupted merge leaves OUT as it was before that shard,\n"
       "and merging a shard again changes nothing. A video in two indexes keeps the newer run (and says so);\n"
       "if the two were recognised with different models the shard is refused unless --replace.\n"
-      "Example:\n  vidx merge archive.db shard-*.db\n  vidx videos --db archive.db --json   # each video's shard and run");
+      "Example:\n  vidx merge archive.db shard-*.db\n  vidx videos --db archive.db --json   # each video's shard and "
+      "run");
   sub->add_option("out", o->out_path, "the merged index (created if missing)")->required();
   sub->add_option("shards", o->shards, "shard indexes to fold in, in order")->required()->check(ReadableFile());
   sub->add_flag("--replace", o->merge.replace,

@@ -23,7 +23,10 @@ int RunModels(const ModelsOptions& o, CliContext& ctx) {
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (const ModelRecord& m : *models) {
-      j.push_back({{"id", m.id}, {"name", m.name}, {"version", m.version}, {"labels", m.labels},
+      j.push_back({{"id", m.id},
+                   {"name", m.name},
+                   {"version", m.version},
+                   {"labels", m.labels},
                    {"created_at", m.created_at},
                    {"provenance", nlohmann::json::parse(m.provenance_json, nullptr, false)}});
     }

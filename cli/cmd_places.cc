@@ -32,26 +32,46 @@ void PrintZones(const PlaceReport& r, const PlacesOptions& o, CliContext& ctx) {
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (const ZoneBucketRow& z : r.zones) {
-      j.push_back({{"video", z.video}, {"zone", z.zone}, {"start_ms", z.start_ms}, {"end_ms", z.end_ms},
-                   {"entries", z.entries}, {"exits", z.exits}, {"present", z.present}, {"mean_inside", z.mean_inside},
-                   {"dwell", {{"visits", z.dwell.visits}, {"mean_s", z.dwell.mean_s}, {"median_s", z.dwell.median_s},
-                              {"p90_s", z.dwell.p90_s}}}});
+      j.push_back({{"video", z.video},
+                   {"zone", z.zone},
+                   {"start_ms", z.start_ms},
+                   {"end_ms", z.end_ms},
+                   {"entries", z.entries},
+                   {"exits", z.exits},
+                   {"present", z.present},
+                   {"mean_inside", z.mean_inside},
+                   {"dwell",
+                    {{"visits", z.dwell.visits},
+                     {"mean_s", z.dwell.mean_s},
+                     {"median_s", z.dwell.median_s},
+                     {"p90_s", z.dwell.p90_s}}}});
     }
     ctx.out << j.dump(2) << std::endl;
     return;
   }
-  const std::vector<std::string> header = {"zone", "video", "start", "end", "entries", "exits", "present",
-                                           "mean_inside", "dwell_mean_s", "dwell_median_s", "dwell_p90_s"};
+  const std::vector<std::string> header = {"zone",         "video",          "start",      "end",
+                                           "entries",      "exits",          "present",    "mean_inside",
+                                           "dwell_mean_s", "dwell_median_s", "dwell_p90_s"};
   if (o.csv) WriteCsvRow(ctx.out, header);
   Table t({"ZONE", "VIDEO", "FROM", "TO", "ENTRIES", "EXITS", "PRESENT", "MEAN INSIDE", "DWELL MEAN", "MEDIAN", "P90"});
   for (size_t c = 4; c <= 10; ++c) t.RightAlign(c);
   for (const ZoneBucketRow& z : r.zones) {
     const bool dwell = z.dwell.visits > 0;
-    std::vector<std::string> row = {z.zone, o.csv ? z.video : BaseName(z.video), FormatHms(z.start_ms), FormatHms(z.end_ms),
-                                    std::to_string(z.entries), std::to_string(z.exits), std::to_string(z.present),
-                                    FormatFixed(z.mean_inside, 2), dwell ? Seconds(z.dwell.mean_s) : "-",
-                                    dwell ? Seconds(z.dwell.median_s) : "-", dwell ? Seconds(z.dwell.p90_s) : "-"};
-    if (o.csv) WriteCsvRow(ctx.out, row); else t.AddRow(row);
+    std::vector<std::string> row = {z.zone,
+                                    o.csv ? z.video : BaseName(z.video),
+                                    FormatHms(z.start_ms),
+                                    FormatHms(z.end_ms),
+                                    std::to_string(z.entries),
+                                    std::to_string(z.exits),
+                                    std::to_string(z.present),
+                                    FormatFixed(z.mean_inside, 2),
+                                    dwell ? Seconds(z.dwell.mean_s) : "-",
+                                    dwell ? Seconds(z.dwell.median_s) : "-",
+                                    dwell ? Seconds(z.dwell.p90_s) : "-"};
+    if (o.csv)
+      WriteCsvRow(ctx.out, row);
+    else
+      t.AddRow(row);
   }
   if (o.csv) return;
   if (t.size() == 0) {
@@ -66,7 +86,10 @@ void PrintLines(const PlaceReport& r, const PlacesOptions& o, CliContext& ctx) {
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (const LineBucketRow& l : r.lines) {
-      j.push_back({{"video", l.video}, {"line", l.line}, {"start_ms", l.start_ms}, {"end_ms", l.end_ms},
+      j.push_back({{"video", l.video},
+                   {"line", l.line},
+                   {"start_ms", l.start_ms},
+                   {"end_ms", l.end_ms},
                    {"crossings", {{l.forward_name, l.forward}, {l.backward_name, l.backward}}},
                    {"total", l.forward + l.backward}});
     }
@@ -78,9 +101,13 @@ void PrintLines(const PlaceReport& r, const PlacesOptions& o, CliContext& ctx) {
   t.RightAlign(5);
   for (const LineBucketRow& l : r.lines) {
     for (const auto& [name, n] : {std::pair{l.forward_name, l.forward}, std::pair{l.backward_name, l.backward}}) {
-      std::vector<std::string> row = {l.line, o.csv ? l.video : BaseName(l.video), FormatHms(l.start_ms),
-                                      FormatHms(l.end_ms), name, std::to_string(n)};
-      if (o.csv) WriteCsvRow(ctx.out, row); else t.AddRow(row);
+      std::vector<std::string> row = {
+          l.line,           o.csv ? l.video : BaseName(l.video), FormatHms(l.start_ms), FormatHms(l.end_ms), name,
+          std::to_string(n)};
+      if (o.csv)
+        WriteCsvRow(ctx.out, row);
+      else
+        t.AddRow(row);
     }
   }
   if (o.csv) return;
@@ -112,7 +139,8 @@ int RunPlaces(const PlacesOptions& o, CliContext& ctx) {
   }
   // Only the places this command reports.
   auto& list = places->places;
-  list.erase(std::remove_if(list.begin(), list.end(), [&](const Place& p) { return p.is_line != o.lines; }), list.end());
+  list.erase(std::remove_if(list.begin(), list.end(), [&](const Place& p) { return p.is_line != o.lines; }),
+             list.end());
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   TrackQueryOptions query = o.query;
@@ -122,7 +150,10 @@ int RunPlaces(const PlacesOptions& o, CliContext& ctx) {
   q.filter = *filter;
   auto report = QueryPlaces(db->get(), *places, q);
   if (!report.ok()) return ReportError(ctx, report.status());
-  if (o.lines) PrintLines(*report, o, ctx); else PrintZones(*report, o, ctx);
+  if (o.lines)
+    PrintLines(*report, o, ctx);
+  else
+    PrintZones(*report, o, ctx);
   return kExitOk;
 }
 
@@ -135,11 +166,13 @@ CommandFn RegisterPlaces(CLI::App& app, CliContext& ctx, bool lines) {
               (lines ? "LineString features; \"directions\": [\"in\", \"out\"] names the two ways across"
                      : "Polygon features") +
               ", in image pixels or, with \"units\": \"m\" and a camera, ground metres (see samples/).\n"
-              "Example:\n  vidx " + (lines ? "lines" : "zones") + " samples/pets-zones.geojson --video vtest.avi --bucket 1min");
+              "Example:\n  vidx " +
+              (lines ? "lines" : "zones") + " samples/pets-zones.geojson --video vtest.avi --bucket 1min");
   sub->add_option("file", o->file, "zones file (GeoJSON)")->required()->check(ReadableFile());
   AddDbOption(sub, &o->db_path);
   AddTrackQueryOptions(sub, &o->query);
-  sub->add_option("--bucket", o->bucket, "bucket length: seconds, or with a unit (30s, 15min, 1h); default: whole video");
+  sub->add_option("--bucket", o->bucket,
+                  "bucket length: seconds, or with a unit (30s, 15min, 1h); default: whole video");
   AddPlaceEventFlags(sub, &o->events);
   sub->add_flag("--json", o->json, "print JSON");
   sub->add_flag("--csv", o->csv, "print CSV");

@@ -22,7 +22,7 @@ struct PlotOptions {
   std::string db_path = "vidx.db";
   TrackQueryOptions query;
   std::string output = "tracks.png";
-  bool force = false;  // Replace an existing picture.
+  bool force = false;          // Replace an existing picture.
   int background_frames = 25;  // Frames sampled for the median background.
 };
 
@@ -100,8 +100,8 @@ int RunPlot(const PlotOptions& o, CliContext& ctx) {
     cv::putText(canvas, std::to_string(t.local_id), path.back() + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.5,
                 color, 1, cv::LINE_AA);
   }
-  const std::string caption = BaseName(video_path) + ": " + std::to_string(tracks->size()) +
-                              " tracks (dot = first position, box = last)";
+  const std::string caption =
+      BaseName(video_path) + ": " + std::to_string(tracks->size()) + " tracks (dot = first position, box = last)";
   cv::putText(canvas, caption, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(canvas, caption, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   std::vector<uchar> encoded;

@@ -34,15 +34,17 @@ int RunRender(RenderCliOptions o, CliContext& ctx) {
   auto target = CheckOutputForIndex(o.output, o.db_path, o.force);
   if (!target.ok()) return ReportError(ctx, target.status());
   if (target->in_place) {
-    return ReportError(ctx, Status::InvalidArgument("will not write " + o.output + ": a video is written to a regular file"));
+    return ReportError(
+        ctx, Status::InvalidArgument("will not write " + o.output + ": a video is written to a regular file"));
   }
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   auto ids = (*db)->ResolveVideos(o.video);
   if (!ids.ok()) return ReportError(ctx, ids.status());
   if (ids->size() != 1) {
-    return ReportError(ctx, Status::InvalidArgument(ids->empty() ? "no indexed video matches '" + o.video + "'"
-                                                                 : "'" + o.video + "' matches several videos; give more of its path"));
+    return ReportError(
+        ctx, Status::InvalidArgument(ids->empty() ? "no indexed video matches '" + o.video + "'"
+                                                  : "'" + o.video + "' matches several videos; give more of its path"));
   }
   auto videos = (*db)->ListVideos();
   if (!videos.ok()) return ReportError(ctx, videos.status());
@@ -70,8 +72,11 @@ int RunRender(RenderCliOptions o, CliContext& ctx) {
 
 CommandFn RegisterRenderCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<RenderCliOptions>();
-  CLI::App* sub = app.add_subcommand("render", "Write the footage with boxes, identities, trails and actions drawn (.mp4)");
-  sub->footer("Examples:\n  vidx render vtest.avi -o vtest-tracks.mp4\n  vidx render vtest.avi --track 7 --from 0:20 --to 0:45 -o person7.mp4");
+  CLI::App* sub =
+      app.add_subcommand("render", "Write the footage with boxes, identities, trails and actions drawn (.mp4)");
+  sub->footer(
+      "Examples:\n  vidx render vtest.avi -o vtest-tracks.mp4\n  vidx render vtest.avi --track 7 --from 0:20 --to 0:45 "
+      "-o person7.mp4");
   sub->add_option("video", o->video, "the video: its id, path or file name")->required();
   sub->add_option("-o,--output", o->output, "video file to write (.mp4)")->required();
   AddForceFlag(sub, &o->force);

@@ -53,9 +53,10 @@ int RunReport(const ReportCliOptions& o, CliContext& ctx) {
 CommandFn RegisterReportCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<ReportCliOptions>();
   CLI::App* sub = app.add_subcommand("report", "Write one self-contained HTML page about the index or a video");
-  sub->footer("The page has the videos and their status, people over time, the heatmap, each person's actions\n"
-              "with a thumbnail, the top search hits and the command behind each part; no external files.\n"
-              "Example:\n  vidx report --video vtest.avi --zones samples/pets-places.geojson -o report.html");
+  sub->footer(
+      "The page has the videos and their status, people over time, the heatmap, each person's actions\n"
+      "with a thumbnail, the top search hits and the command behind each part; no external files.\n"
+      "Example:\n  vidx report --video vtest.avi --zones samples/pets-places.geojson -o report.html");
   AddDbOption(sub, &o->db_path);
   sub->add_option("--video", o->video, "only this video: its id, path or file name");
   sub->add_option("--zones", o->zones_file, "zones file (GeoJSON) to draw on the heatmaps")->check(ReadableFile());

@@ -27,17 +27,21 @@ struct RescoreCommandOptions {
 void PrintReport(const RescoreReport& r, const std::string& model, bool json, CliContext& ctx) {
   const int64_t rescored = static_cast<int64_t>(r.videos.size()) - r.failed;
   if (json) {
-    nlohmann::json j = {{"run_id", r.run_id},   {"model", model},           {"interrupted", r.interrupted},
+    nlohmann::json j = {{"run_id", r.run_id},       {"model", model},           {"interrupted", r.interrupted},
                         {"segments", r.Segments()}, {"labels", r.label_counts}, {"videos", nlohmann::json::array()}};
     for (const VideoOutcome& v : r.videos) {
-      j["videos"].push_back({{"path", v.path}, {"status", v.kind == VideoOutcomeKind::kFailed ? "failed" : "rescored"},
-                             {"message", v.message}, {"tracks", v.tracks}, {"segments", v.segments}});
+      j["videos"].push_back({{"path", v.path},
+                             {"status", v.kind == VideoOutcomeKind::kFailed ? "failed" : "rescored"},
+                             {"message", v.message},
+                             {"tracks", v.tracks},
+                             {"segments", v.segments}});
     }
     ctx.out << j.dump(2) << std::endl;
     return;
   }
-  ctx.out << "\n" << (r.interrupted ? "Interrupted: " : "Done: ") << rescored << " rescored, " << r.failed
-          << " failed — " << r.Segments() << " segments:";
+  ctx.out << "\n"
+          << (r.interrupted ? "Interrupted: " : "Done: ") << rescored << " rescored, " << r.failed << " failed — "
+          << r.Segments() << " segments:";
   for (const auto& [label, n] : r.label_counts) ctx.out << " " << label << " " << n;
   ctx.out << "\n";
   if (r.interrupted) ctx.out << "The video in progress kept its old segments; run the same command again.\n";

@@ -37,14 +37,22 @@ int RunReview(const ReviewOptions& o, CliContext& ctx) {
   auto queue = (*db)->ReviewQueue(kUnknownLabel, kStandingLabel, o.max_score, video_ids, o.limit);
   if (!queue.ok()) return ReportError(ctx, queue.status());
   auto why = [&](const SegmentRecord& s) {
-    return s.label == kUnknownLabel ? std::string("no class near enough") : "low margin (score " + FormatFixed(s.score, 2) + ")";
+    return s.label == kUnknownLabel ? std::string("no class near enough")
+                                    : "low margin (score " + FormatFixed(s.score, 2) + ")";
   };
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (const SegmentRecord& s : *queue) {
-      j.push_back({{"segment", s.id}, {"video", s.video_path}, {"track", s.track_local_id}, {"label", s.label},
-                   {"start", FormatHms(s.start_ms)}, {"end", FormatHms(s.end_ms)}, {"duration_ms", s.DurationMs()},
-                   {"score", s.score}, {"margin", s.margin}, {"reason", why(s)}});
+      j.push_back({{"segment", s.id},
+                   {"video", s.video_path},
+                   {"track", s.track_local_id},
+                   {"label", s.label},
+                   {"start", FormatHms(s.start_ms)},
+                   {"end", FormatHms(s.end_ms)},
+                   {"duration_ms", s.DurationMs()},
+                   {"score", s.score},
+                   {"margin", s.margin},
+                   {"reason", why(s)}});
     }
     ctx.out << j.dump(2) << std::endl;
     return kExitOk;
@@ -52,9 +60,9 @@ int RunReview(const ReviewOptions& o, CliContext& ctx) {
   if (o.csv) {
     WriteCsvRow(ctx.out, {"segment", "video", "track", "label", "start", "end", "duration_s", "score", "reason"});
     for (const SegmentRecord& s : *queue) {
-      WriteCsvRow(ctx.out, {std::to_string(s.id), s.video_path, std::to_string(s.track_local_id), s.label,
-                            FormatHms(s.start_ms), FormatHms(s.end_ms), FormatFixed(s.DurationMs() / 1000, 3),
-                            FormatFixed(s.score, 4), why(s)});
+      WriteCsvRow(ctx.out,
+                  {std::to_string(s.id), s.video_path, std::to_string(s.track_local_id), s.label, FormatHms(s.start_ms),
+                   FormatHms(s.end_ms), FormatFixed(s.DurationMs() / 1000, 3), FormatFixed(s.score, 4), why(s)});
     }
     return kExitOk;
   }
@@ -82,9 +90,10 @@ int RunReview(const ReviewOptions& o, CliContext& ctx) {
 CommandFn RegisterReviewCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<ReviewOptions>();
   CLI::App* sub = app.add_subcommand("review", "List the segments most worth a person's look (unknown, low margin)");
-  sub->footer("Unknown segments come first (longest first), then labelled ones whose score (relative margin\n"
-              "over the runner-up class) is below --max-score, lowest first.\n"
-              "Examples:\n  vidx review\n  vidx review --video vtest.avi --max-score 0.3 --csv > queue.csv");
+  sub->footer(
+      "Unknown segments come first (longest first), then labelled ones whose score (relative margin\n"
+      "over the runner-up class) is below --max-score, lowest first.\n"
+      "Examples:\n  vidx review\n  vidx review --video vtest.avi --max-score 0.3 --csv > queue.csv");
   AddDbOption(sub, &o->db_path);
   sub->add_option("--video", o->video, "only this video (id, path or file name)");
   sub->add_option("--max-score", o->max_score, "labelled segments below this score are listed")

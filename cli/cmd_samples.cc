@@ -93,9 +93,9 @@ StatusOr<std::string> TrackBoxesJson(const Track& track, const ActionSegment& s,
   nlohmann::json boxes = nlohmann::json::array();
   for (const TrackPoint& p : track.points) {
     if (p.frame_index < s.start_frame || p.frame_index > s.end_frame) continue;
-    VIDX_RETURN_IF_ERROR(CheckBoxInFrame(p.box, info.width, info.height,
-                                         "the box of track " + std::to_string(track.local_id) + " at frame " +
-                                             std::to_string(p.frame_index)));
+    VIDX_RETURN_IF_ERROR(CheckBoxInFrame(
+        p.box, info.width, info.height,
+        "the box of track " + std::to_string(track.local_id) + " at frame " + std::to_string(p.frame_index)));
     boxes.push_back({p.frame_index, p.box.x, p.box.y, p.box.w, p.box.h});
   }
   return boxes.dump();
@@ -146,8 +146,8 @@ StatusOr<std::vector<SampleRecord>> SamplesFromCvat(const SamplesAddOptions& o, 
     out.push_back(std::move(r));
   }
   if (out.empty()) {
-    return Status::NotFound("no action segments" + (o.label.empty() ? std::string() : " labelled " + o.label) +
-                            " in " + o.cvat + " (the boxes' 'action' attribute)");
+    return Status::NotFound("no action segments" + (o.label.empty() ? std::string() : " labelled " + o.label) + " in " +
+                            o.cvat + " (the boxes' 'action' attribute)");
   }
   return out;
 }
@@ -223,11 +223,16 @@ int RunSamplesList(const SamplesListOptions& o, CliContext& ctx) {
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (const SampleRecord& s : *samples) {
-      j.push_back({{"id", s.id}, {"label", s.label}, {"performer", s.performer}, {"source", s.source_kind},
-                   {"path", s.source_path}, {"start_ms", s.start_ms ? nlohmann::json(*s.start_ms) : nlohmann::json()},
+      j.push_back({{"id", s.id},
+                   {"label", s.label},
+                   {"performer", s.performer},
+                   {"source", s.source_kind},
+                   {"path", s.source_path},
+                   {"start_ms", s.start_ms ? nlohmann::json(*s.start_ms) : nlohmann::json()},
                    {"end_ms", s.end_ms ? nlohmann::json(*s.end_ms) : nlohmann::json()},
                    {"segment", s.segment_id ? nlohmann::json(*s.segment_id) : nlohmann::json()},
-                   {"original_label", s.original_label}, {"created_at", s.created_at}});
+                   {"original_label", s.original_label},
+                   {"created_at", s.created_at}});
     }
     ctx.out << j.dump(2) << std::endl;
     return kExitOk;
@@ -243,7 +248,8 @@ int RunSamplesList(const SamplesListOptions& o, CliContext& ctx) {
     if (s.segment_id) from += " " + std::to_string(*s.segment_id);
     if (!s.original_label.empty()) from += " (was " + s.original_label + ")";
     t.AddRow({std::to_string(s.id), s.label, from, s.start_ms ? FormatHms(*s.start_ms) : "start",
-              s.end_ms ? FormatHms(*s.end_ms) : "end", s.performer.empty() ? "-" : s.performer, BaseName(s.source_path)});
+              s.end_ms ? FormatHms(*s.end_ms) : "end", s.performer.empty() ? "-" : s.performer,
+              BaseName(s.source_path)});
   }
   t.Print(ctx.out);
   return kExitOk;
@@ -278,10 +284,11 @@ CommandFn RegisterSamplesCommand(CLI::App& app, CliContext& ctx) {
   sub->require_subcommand(1);
   auto add = std::make_shared<SamplesAddOptions>();
   CLI::App* a = sub->add_subcommand("add", "Add a training sample from a found segment or a clip");
-  a->footer("Examples:\n  vidx samples add --segment 42                 # confirm what vidx found\n"
-            "  vidx samples add --segment 43 --label run     # correct it\n"
-            "  vidx samples add --clip jog.mp4 --label run --performer ana --from 0:02 --to 0:05\n"
-            "  vidx samples add --cvat corrected.xml --video vtest.avi   # every segment of a CVAT annotation");
+  a->footer(
+      "Examples:\n  vidx samples add --segment 42                 # confirm what vidx found\n"
+      "  vidx samples add --segment 43 --label run     # correct it\n"
+      "  vidx samples add --clip jog.mp4 --label run --performer ana --from 0:02 --to 0:05\n"
+      "  vidx samples add --cvat corrected.xml --video vtest.avi   # every segment of a CVAT annotation");
   AddDbOption(a, &add->db_path);
   a->add_option("--segment", add->segment_id, "a segment id from `vidx search`");
   a->add_option("--clip", add->clip, "a video file holding one person")->check(ReadableFile());
@@ -290,7 +297,8 @@ CommandFn RegisterSamplesCommand(CLI::App& app, CliContext& ctx) {
   a->add_option("--from", add->from, "start within the clip (s, MM:SS or HH:MM:SS.mmm)");
   a->add_option("--to", add->to, "end within the clip");
   a->add_option("--box", add->box, "the person's box x,y,w,h (px) in every frame of the clip")->delimiter(',');
-  a->add_option("--cvat", add->cvat, "a CVAT for video XML file (`vidx export tracks --format cvat`, corrected): "
+  a->add_option("--cvat", add->cvat,
+                "a CVAT for video XML file (`vidx export tracks --format cvat`, corrected): "
                 "one sample per action segment, with its boxes (--label: only that label)")
       ->check(ReadableFile());
   a->add_option("--video", add->video, "the video the --cvat file annotates (default: its source beside the file)")

@@ -6,8 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/cli.h"
 #include "analytics/place_query.h"
+#include "cli/cli.h"
 #include "cli/output.h"
 #include "cli/place_flags.h"
 #include "db/index_db.h"
@@ -95,10 +95,19 @@ void PrintSegments(const SearchOptions& o, const std::vector<SegmentRecord>& fou
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (const SegmentRecord& s : found) {
-      j.push_back({{"segment", s.id}, {"video", s.video_path}, {"track", s.track_local_id}, {"label", s.label},
-                   {"start", FormatHms(s.start_ms)}, {"end", FormatHms(s.end_ms)}, {"start_ms", s.start_ms},
-                   {"end_ms", s.end_ms}, {"start_frame", s.start_frame}, {"end_frame", s.end_frame},
-                   {"duration_ms", s.DurationMs()}, {"score", s.score}, {"margin", s.margin}});
+      j.push_back({{"segment", s.id},
+                   {"video", s.video_path},
+                   {"track", s.track_local_id},
+                   {"label", s.label},
+                   {"start", FormatHms(s.start_ms)},
+                   {"end", FormatHms(s.end_ms)},
+                   {"start_ms", s.start_ms},
+                   {"end_ms", s.end_ms},
+                   {"start_frame", s.start_frame},
+                   {"end_frame", s.end_frame},
+                   {"duration_ms", s.DurationMs()},
+                   {"score", s.score},
+                   {"margin", s.margin}});
     }
     ctx.out << j.dump(2) << std::endl;
     return;
@@ -157,7 +166,9 @@ int RunSearch(const SearchOptions& o, CliContext& ctx) {
 CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<SearchOptions>();
   CLI::App* sub = app.add_subcommand("search", "Find every segment of an action, best first");
-  sub->footer("Examples:\n  vidx search run --min-duration 1 --limit 20\n  vidx search walk --video cam2.mp4 --from 1:00:00 --csv\n  vidx search run --zones site.geojson --zone car-park");
+  sub->footer(
+      "Examples:\n  vidx search run --min-duration 1 --limit 20\n  vidx search walk --video cam2.mp4 --from 1:00:00 "
+      "--csv\n  vidx search run --zones site.geojson --zone car-park");
   sub->add_option("label", o->label, "the action, e.g. walk or run (see `vidx labels`)")->required();
   AddDbOption(sub, &o->db_path);
   sub->add_option("--video", o->video, "only this video: its id, path or file name");

@@ -85,7 +85,8 @@ int RunTracksCommand(const TracksCommandOptions& o, CliContext& ctx) {
 CommandFn RegisterTracksCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<TracksCommandOptions>();
   CLI::App* sub = app.add_subcommand("tracks", "List the trajectories in the index");
-  sub->footer("Examples:\n  vidx tracks --video vtest.avi --min-duration 5\n  vidx tracks --from 0:30 --to 1:00 --json");
+  sub->footer(
+      "Examples:\n  vidx tracks --video vtest.avi --min-duration 5\n  vidx tracks --from 0:30 --to 1:00 --json");
   AddDbOption(sub, &o->db_path);
   AddTrackQueryOptions(sub, &o->query);
   sub->add_flag("--json", o->json, "print JSON instead of a table");

@@ -42,14 +42,15 @@ StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, co
   VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(o.db_path));
   std::vector<std::string> also;
   for (const std::string& path : o.also) also.push_back(fs::absolute(path).string());
-  nlohmann::json provenance = {{"dataset", o.from_samples ? "samples:" + o.db_path : fs::absolute(o.dataset.path).string()},
-                               {"also", also},
-                               {"sample_ids", sample_ids},
-                               {"dataset_kind", kind},
-                               {"clips", clips},
-                               {"groups", groups},
-                               {"software_version", kVersion},
-                               {"file", fs::absolute(o.output).string()}};
+  nlohmann::json provenance = {
+      {"dataset", o.from_samples ? "samples:" + o.db_path : fs::absolute(o.dataset.path).string()},
+      {"also", also},
+      {"sample_ids", sample_ids},
+      {"dataset_kind", kind},
+      {"clips", clips},
+      {"groups", groups},
+      {"software_version", kVersion},
+      {"file", fs::absolute(o.output).string()}};
   if (kind.find(DatasetKindName(DatasetKind::kMocap)) != std::string::npos) {
     provenance["mocap"] = OptionsToJson(o.dataset.mocap);
   }
@@ -69,8 +70,9 @@ StatusOr<int64_t> StoreModel(const TrainOptions& o, const ActionModel& model, co
 
 // The training clips: the samples, or DATASET and every --also folder.
 // *kind names what was read ("samples", "clips + annotated footage", ...).
-StatusOr<std::vector<LabelledClip>> ReadTrainingClips(const TrainOptions& o, CliContext& ctx, const std::atomic<bool>* cancel,
-                                                      std::string* kind, std::vector<int64_t>* sample_ids) {
+StatusOr<std::vector<LabelledClip>> ReadTrainingClips(const TrainOptions& o, CliContext& ctx,
+                                                      const std::atomic<bool>* cancel, std::string* kind,
+                                                      std::vector<int64_t>* sample_ids) {
   if (o.from_samples) {
     *kind = "samples";
     auto on_skipped = [&ctx](int64_t id, const std::string& reason) {
@@ -156,11 +158,12 @@ int RunTrain(const TrainOptions& o, CliContext& ctx) {
 CommandFn RegisterTrainCommand(CLI::App& app, CliContext& ctx) {
   auto o = std::make_shared<TrainOptions>();
   CLI::App* sub = app.add_subcommand("train", "Train an action model from a labelled data set (thesis ch. 4)");
-  sub->footer("Each training makes a new model version in the index; earlier ones are kept.\n"
-              "Examples:\n  vidx train ../shared/data/weizmann-subset -o weizmann.vidxmodel\n"
-              "  vidx train ../shared/data/mocap-bandai --mocap.labels walk,run,bow -o mocap.vidxmodel\n"
-              "  vidx train --from-samples -o mine.vidxmodel      # the samples added with `vidx samples add`\n"
-              "  vidx train ../shared/data/mocap-bandai --also scenes/ -o mixed.vidxmodel  # + annotated footage");
+  sub->footer(
+      "Each training makes a new model version in the index; earlier ones are kept.\n"
+      "Examples:\n  vidx train ../shared/data/weizmann-subset -o weizmann.vidxmodel\n"
+      "  vidx train ../shared/data/mocap-bandai --mocap.labels walk,run,bow -o mocap.vidxmodel\n"
+      "  vidx train --from-samples -o mine.vidxmodel      # the samples added with `vidx samples add`\n"
+      "  vidx train ../shared/data/mocap-bandai --also scenes/ -o mixed.vidxmodel  # + annotated footage");
   AddDatasetOptions(sub, &o->dataset, /*required=*/false);
   sub->add_flag("--from-samples", o->from_samples, "train on the index's training samples (`vidx samples`)");
   sub->add_option("--also", o->also, "another data set folder whose clips join DATASET's (repeatable)")

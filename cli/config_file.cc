@@ -33,7 +33,8 @@ bool HasOption(const CLI::App& app, const std::string& name) {
 
 std::vector<std::string> CommandPath(const CLI::App& app) {
   std::vector<std::string> path;
-  for (const CLI::App* a = &app; a->get_parent() != nullptr; a = a->get_parent()) path.insert(path.begin(), a->get_name());
+  for (const CLI::App* a = &app; a->get_parent() != nullptr; a = a->get_parent())
+    path.insert(path.begin(), a->get_name());
   return path;
 }
 
@@ -135,11 +136,12 @@ void AddConfigFileOption(CLI::App* app) {
 
 std::string EffectiveConfig(const CLI::App& command) {
   std::ostringstream out;
-  out << "# The options of `vidx " << Joined(CommandPath(command), 0)
-      << "` in effect; use with --config FILE.\n[" << Joined(CommandPath(command), 0) << "]\n";
+  out << "# The options of `vidx " << Joined(CommandPath(command), 0) << "` in effect; use with --config FILE.\n["
+      << Joined(CommandPath(command), 0) << "]\n";
   // Options without a value or default (an empty list of paths, no camera)
   // print as key="", which would read back as one empty value: left out.
-  std::istringstream blocks(CLI::ConfigTOML().to_config(&command, /*default_also=*/true, /*write_description=*/true, ""));
+  std::istringstream blocks(
+      CLI::ConfigTOML().to_config(&command, /*default_also=*/true, /*write_description=*/true, ""));
   std::string line, block, key;
   auto flush = [&]() {
     const std::string empty = "=\"\"";

@@ -33,9 +33,7 @@ StatusOr<std::string> ReadModelFile(const std::string& path) {
   return ReadTextFile(path, "model file", kMaxModelFileBytes);
 }
 
-bool AllDigits(const std::string& s) {
-  return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos;
-}
+bool AllDigits(const std::string& s) { return !s.empty() && s.find_first_not_of("0123456789") == std::string::npos; }
 
 StatusOr<ActionModelSetup> SetupFromBytes(const std::string& bytes, int64_t id, const std::string& description) {
   auto model = ParseActionModel(bytes);
@@ -116,9 +114,9 @@ StatusOr<ActionModelSetup> ResolveActionModel(IndexDb* db, const std::string& sp
   VIDX_ASSIGN_OR_RETURN(auto latest, db->LatestModel(spec));
   if (latest) {
     VIDX_ASSIGN_OR_RETURN(auto record, db->GetModel(*latest));
-    return SetupFromBytes(record->data, *latest,
-                          record->name + " v" + std::to_string(record->version) + " (model " +
-                              std::to_string(*latest) + ")");
+    return SetupFromBytes(
+        record->data, *latest,
+        record->name + " v" + std::to_string(record->version) + " (model " + std::to_string(*latest) + ")");
   }
   return Status::NotFound("'" + spec + "' is neither a model file, nor a model id or name in " + db->path() +
                           " (see `vidx models`)");

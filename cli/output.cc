@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <filesystem>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -96,8 +96,9 @@ StatusOr<OutputTarget> CheckOutputPath(const std::string& path, const OutputPoli
   if (!reason.empty()) return Status::InvalidArgument(refuse + reason + "; choose another name");
   if (!S_ISREG(st.st_mode)) {
     if (!policy.force) {
-      return Status::InvalidArgument(refuse + "it is a device or FIFO, not a regular file; pass --force to "
-                                              "write to it");
+      return Status::InvalidArgument(refuse +
+                                     "it is a device or FIFO, not a regular file; pass --force to "
+                                     "write to it");
     }
     return OutputTarget{resolved, true};
   }
@@ -200,8 +201,7 @@ std::string FormatDuration(double ms) {
   } else if (s < 3600) {
     std::snprintf(buffer, sizeof(buffer), "%d min %02d s", static_cast<int>(s / 60), static_cast<int>(s) % 60);
   } else {
-    std::snprintf(buffer, sizeof(buffer), "%d h %02d min", static_cast<int>(s / 3600),
-                  (static_cast<int>(s) / 60) % 60);
+    std::snprintf(buffer, sizeof(buffer), "%d h %02d min", static_cast<int>(s / 3600), (static_cast<int>(s) / 60) % 60);
   }
   return buffer;
 }

@@ -3,8 +3,8 @@
 // video above it; otherwise one plain line per video.
 #pragma once
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <map>
 #include <mutex>
 #include <ostream>
@@ -41,7 +41,7 @@ class IndexProgress : public IndexListener {
   std::chrono::steady_clock::time_point last_draw_;
   int64_t total_videos_ = 0;
   int64_t done_videos_ = 0;
-  int64_t processed_videos_ = 0;  // Done and actually decoded (for the frames-per-video estimate).
+  int64_t processed_videos_ = 0;   // Done and actually decoded (for the frames-per-video estimate).
   int64_t frames_done_total_ = 0;  // Frames decoded for finished videos (all passes).
   // A video being decoded: `passes` decodings of `announced` frames (until
   // the first pass ends and tells the real count).

@@ -14,7 +14,8 @@ void AddTrackQueryOptions(CLI::App* sub, TrackQueryOptions* o) {
   sub->add_option("--to", o->to, "only tracks present at or before this time")->check(TimeValue());
   sub->add_option("--kind", o->kind, "only tracks of this kind: blob, pedestrian, vehicle")
       ->check(CLI::IsMember({kTrackKindBlob, kTrackKindPedestrian, kTrackKindVehicle}));
-  sub->add_option("--limit", o->limit, "at most this many tracks")->check(CLI::Range(int64_t{0}, int64_t{1000000000000}));
+  sub->add_option("--limit", o->limit, "at most this many tracks")
+      ->check(CLI::Range(int64_t{0}, int64_t{1000000000000}));
 }
 
 Status ValidateTrackQuery(const TrackQueryOptions& o) {

@@ -11,9 +11,9 @@
 namespace vidx {
 
 struct TrackQueryOptions {
-  std::string video;       // Video id, path or file name; empty = all.
+  std::string video;  // Video id, path or file name; empty = all.
   double min_duration_s = 0;
-  std::string from;        // Time the user typed; empty = open.
+  std::string from;  // Time the user typed; empty = open.
   std::string to;
   std::string kind;
   int64_t limit = -1;

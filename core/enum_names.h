@@ -78,7 +78,8 @@ template <typename E>
 StatusOr<E> ParseEnum(std::string_view name, const std::string& what) {
   E value{};
   if (EnumFromName(name, &value)) return value;
-  return Status::InvalidArgument(what + " must be " + EnumNameList<E>() + ", got '" + Printable(std::string(name)) + "'");
+  return Status::InvalidArgument(what + " must be " + EnumNameList<E>() + ", got '" + Printable(std::string(name)) +
+                                 "'");
 }
 
 }  // namespace vidx

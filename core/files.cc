@@ -24,11 +24,16 @@ const char* FileKind(mode_t mode) {
 
 std::string ErrnoText(int error) {
   switch (error) {
-    case ENOENT: return "no such file";
-    case ELOOP: return "a loop of symbolic links";
-    case EACCES: return "permission denied";
-    case ENOTDIR: return "a part of the path is not a folder";
-    case ENAMETOOLONG: return "the name is too long";
+    case ENOENT:
+      return "no such file";
+    case ELOOP:
+      return "a loop of symbolic links";
+    case EACCES:
+      return "permission denied";
+    case ENOTDIR:
+      return "a part of the path is not a folder";
+    case ENAMETOOLONG:
+      return "the name is too long";
     default: {
       std::string text = std::strerror(error);
       if (!text.empty()) text[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(text[0])));
@@ -45,8 +50,7 @@ Status CheckReadableFile(const std::string& path, const std::string& what) {
     if (error == ENOENT) {
       struct stat link {};
       const bool dangling = lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode);
-      return Status::NotFound(dangling ? "cannot read " + what + " " + path + ": a symbolic link to nothing"
-                                       : message);
+      return Status::NotFound(dangling ? "cannot read " + what + " " + path + ": a symbolic link to nothing" : message);
     }
     return Status::IoError(message);
   }

@@ -40,8 +40,7 @@ class ItemCounter {
 
 }  // namespace
 
-StatusOr<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source,
-                                       const JsonLimits& limits) {
+StatusOr<nlohmann::json> ParseJsonText(const std::string& text, const std::string& source, const JsonLimits& limits) {
   // Throwing from the callback stops the parser at once, before the rest of
   // the document is read or built.
   ItemCounter counter(limits);

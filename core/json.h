@@ -22,7 +22,8 @@ struct JsonLimits {
 
 // Files of polygons (scene files, zones): no list is longer than a polygon's
 // vertices, so a huge polygon is refused before it is read whole.
-inline constexpr JsonLimits kPolygonFileLimits{kMaxJsonDepth, kMaxPolygonVertices > kMaxPolygons ? kMaxPolygonVertices : kMaxPolygons};
+inline constexpr JsonLimits kPolygonFileLimits{kMaxJsonDepth,
+                                               kMaxPolygonVertices > kMaxPolygons ? kMaxPolygonVertices : kMaxPolygons};
 
 // The document in `text`, or Corrupt naming `source`, the position and what
 // was wrong (input bytes in the message escaped with Printable).

@@ -31,9 +31,9 @@ TEST(JsonTest, CountsTheItemsOfEachArrayAndObjectOnItsOwn) {
   const JsonLimits three{kMaxJsonDepth, 3};
   EXPECT_TRUE(ParseJsonText(ArrayOf(3, ArrayOf(3, "1")), "s", three).ok());
   EXPECT_TRUE(ParseJsonText(R"({"a": [1, 2, 3], "b": {"x": 1, "y": [1], "z": {}}})", "s", three).ok());
-  for (const std::string& bad : {ArrayOf(4, "1"), ArrayOf(2, ArrayOf(4, "[]")), ArrayOf(1, ArrayOf(4, "{}")),
-                                 std::string(R"({"a": 1, "b": 2, "c": 3, "d": 4})"),
-                                 std::string(R"([{"a": [1, 2, 3, 4]}])")}) {
+  for (const std::string& bad :
+       {ArrayOf(4, "1"), ArrayOf(2, ArrayOf(4, "[]")), ArrayOf(1, ArrayOf(4, "{}")),
+        std::string(R"({"a": 1, "b": 2, "c": 3, "d": 4})"), std::string(R"([{"a": [1, 2, 3, 4]}])")}) {
     auto j = ParseJsonText(bad, "s.json", three);
     ASSERT_FALSE(j.ok()) << bad;
     EXPECT_NE(j.status().message().find("s.json: a JSON array or object holds more than 3 items"), std::string::npos)

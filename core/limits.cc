@@ -40,8 +40,7 @@ Status CheckLabel(const std::string& text, const std::string& what) {
   }
   for (unsigned char c : text) {
     if (c < 0x20 || c == 0x7f) {
-      return Status::InvalidArgument(what + " '" + Printable(text) +
-                                     "' holds a control character (tab, newline, ...)");
+      return Status::InvalidArgument(what + " '" + Printable(text) + "' holds a control character (tab, newline, ...)");
     }
   }
   if (text.front() == ' ' || text.back() == ' ') {

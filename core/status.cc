@@ -4,14 +4,22 @@ namespace vidx {
 
 const char* StatusCodeName(Status::Code code) {
   switch (code) {
-    case Status::Code::kOk: return "ok";
-    case Status::Code::kInvalidArgument: return "invalid argument";
-    case Status::Code::kNotFound: return "not found";
-    case Status::Code::kIoError: return "I/O error";
-    case Status::Code::kCorrupt: return "corrupt";
-    case Status::Code::kUnsupported: return "unsupported";
-    case Status::Code::kAborted: return "aborted";
-    case Status::Code::kInternal: return "internal error";
+    case Status::Code::kOk:
+      return "ok";
+    case Status::Code::kInvalidArgument:
+      return "invalid argument";
+    case Status::Code::kNotFound:
+      return "not found";
+    case Status::Code::kIoError:
+      return "I/O error";
+    case Status::Code::kCorrupt:
+      return "corrupt";
+    case Status::Code::kUnsupported:
+      return "unsupported";
+    case Status::Code::kAborted:
+      return "aborted";
+    case Status::Code::kInternal:
+      return "internal error";
   }
   return "unknown";
 }

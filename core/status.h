@@ -97,8 +97,7 @@ class StatusOr {
   } while (0)
 
 // `VIDX_ASSIGN_OR_RETURN(auto x, F());` declares x from a StatusOr or returns its error.
-#define VIDX_ASSIGN_OR_RETURN(lhs, expr) \
-  VIDX_ASSIGN_OR_RETURN_IMPL(VIDX_CONCAT(vidx_statusor_, __LINE__), lhs, expr)
+#define VIDX_ASSIGN_OR_RETURN(lhs, expr) VIDX_ASSIGN_OR_RETURN_IMPL(VIDX_CONCAT(vidx_statusor_, __LINE__), lhs, expr)
 #define VIDX_ASSIGN_OR_RETURN_IMPL(tmp, lhs, expr) \
   auto tmp = (expr);                               \
   if (!tmp.ok()) return tmp.status();              \

@@ -135,7 +135,8 @@ std::string EncodeTrackPath(const std::vector<TrackPathPoint>& points) {
 
 StatusOr<std::vector<TrackPathPoint>> DecodeTrackPath(const std::string& bytes) {
   if (bytes.size() < sizeof(double) || (bytes.size() - sizeof(double)) % kPointBytes != 0) {
-    return Status::Corrupt("stored track path has " + std::to_string(bytes.size()) + " bytes, not a whole number of points");
+    return Status::Corrupt("stored track path has " + std::to_string(bytes.size()) +
+                           " bytes, not a whole number of points");
   }
   double start;
   std::memcpy(&start, bytes.data(), sizeof start);
@@ -147,7 +148,8 @@ StatusOr<std::vector<TrackPathPoint>> DecodeTrackPath(const std::string& bytes) 
     float v[kFloatsPerPoint];
     for (size_t k = 0; k < kFloatsPerPoint; ++k) v[k] = GetFloat(p + k * sizeof(float));
     for (size_t k = 0; k < 5; ++k) {
-      if (!std::isfinite(v[k])) return Status::Corrupt("stored track path has a non-finite value at point " + std::to_string(i));
+      if (!std::isfinite(v[k]))
+        return Status::Corrupt("stored track path has a non-finite value at point " + std::to_string(i));
     }
     TrackPathPoint& q = points[i];
     q.time_ms = start + v[0];
@@ -159,7 +161,8 @@ StatusOr<std::vector<TrackPathPoint>> DecodeTrackPath(const std::string& bytes) 
       q.world_x_m = v[5];
       q.world_y_m = v[6];
     }
-    if (i > 0 && q.time_ms < points[i - 1].time_ms) return Status::Corrupt("stored track path goes back in time at point " + std::to_string(i));
+    if (i > 0 && q.time_ms < points[i - 1].time_ms)
+      return Status::Corrupt("stored track path goes back in time at point " + std::to_string(i));
   }
   return points;
 }

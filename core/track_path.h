@@ -18,11 +18,11 @@
 namespace vidx {
 
 struct TrackPathPoint {
-  double time_ms = 0;       // Presentation time of the frame.
-  double foot_x_px = 0;     // Bottom centre of the box, image px.
+  double time_ms = 0;    // Presentation time of the frame.
+  double foot_x_px = 0;  // Bottom centre of the box, image px.
   double foot_y_px = 0;
-  double height_px = 0;     // Box height, image px.
-  double speed = 0;         // m/s when the track has ground positions, else px/s.
+  double height_px = 0;             // Box height, image px.
+  double speed = 0;                 // m/s when the track has ground positions, else px/s.
   std::optional<double> world_x_m;  // Ground position (calibrated or estimated camera).
   std::optional<double> world_y_m;
 };

@@ -18,10 +18,14 @@ double IoU(const BoxPx& a, const BoxPx& b) {
 
 const char* BlobEventKindName(BlobEventKind kind) {
   switch (kind) {
-    case BlobEventKind::kAppear: return "appear";
-    case BlobEventKind::kVanish: return "vanish";
-    case BlobEventKind::kSplit: return "split";
-    case BlobEventKind::kMerge: return "merge";
+    case BlobEventKind::kAppear:
+      return "appear";
+    case BlobEventKind::kVanish:
+      return "vanish";
+    case BlobEventKind::kSplit:
+      return "split";
+    case BlobEventKind::kMerge:
+      return "merge";
   }
   return "unknown";
 }

@@ -33,12 +33,12 @@ double IoU(const BoxPx& a, const BoxPx& b);
 
 // One observation of a tracked object in one frame.
 struct TrackPoint {
-  int64_t frame_index = 0;    // 0-based index of the decoded frame.
-  double timestamp_ms = 0;    // Presentation time of the frame from the stream.
-  BoxPx box;                  // Image box of the whole object.
+  int64_t frame_index = 0;          // 0-based index of the decoded frame.
+  double timestamp_ms = 0;          // Presentation time of the frame from the stream.
+  BoxPx box;                        // Image box of the whole object.
   std::optional<double> world_x_m;  // Ground position (calibrated camera only).
   std::optional<double> world_y_m;
-  double velocity_x = 0;      // Image px/s, or m/s on the ground when world_* is set.
+  double velocity_x = 0;  // Image px/s, or m/s on the ground when world_* is set.
   double velocity_y = 0;
   double covered_fraction = 1;  // Share of the object's box covered by its blobs, [0, 1].
 };
@@ -51,15 +51,13 @@ inline constexpr const char* kTrackKindVehicle = "vehicle";
 // A trajectory of one object within one video. Points are ordered by frame,
 // at most one per frame.
 struct Track {
-  int64_t local_id = 0;              // 1-based id, unique within the video.
+  int64_t local_id = 0;  // 1-based id, unique within the video.
   std::string kind = kTrackKindBlob;
   std::vector<TrackPoint> points;
 
   int64_t FirstFrame() const { return points.empty() ? -1 : points.front().frame_index; }
   int64_t LastFrame() const { return points.empty() ? -1 : points.back().frame_index; }
-  double DurationMs() const {
-    return points.empty() ? 0 : points.back().timestamp_ms - points.front().timestamp_ms;
-  }
+  double DurationMs() const { return points.empty() ? 0 : points.back().timestamp_ms - points.front().timestamp_ms; }
 };
 
 // A change in the blob graph between two frames (thesis §3.2.2).
@@ -70,8 +68,8 @@ struct BlobEvent {
   int64_t frame_index = 0;  // The frame in which the new blob set is seen.
   double timestamp_ms = 0;
   BlobEventKind kind = BlobEventKind::kAppear;
-  BoxPx box;                // Box of the blob that appeared/vanished/split/was formed by the merge.
-  int parts = 1;            // Number of blobs on the other side (children of a split, parents of a merge).
+  BoxPx box;                   // Box of the blob that appeared/vanished/split/was formed by the merge.
+  int parts = 1;               // Number of blobs on the other side (children of a split, parents of a merge).
   int64_t track_local_id = 0;  // Track the blob belongs to, 0 if none.
 };
 
@@ -83,18 +81,18 @@ struct ActionSegment {
   int64_t end_frame = 0;    // Inclusive.
   double start_ms = 0;
   double end_ms = 0;
-  double score = 0;         // Higher is better, [0, 1].
-  double margin = 0;        // Distance margin over the runner-up class.
+  double score = 0;   // Higher is better, [0, 1].
+  double margin = 0;  // Distance margin over the runner-up class.
 };
 
 // Facts about a video file and its stream.
 struct VideoInfo {
-  std::string path;           // Absolute, normalised path.
+  std::string path;  // Absolute, normalised path.
   int64_t size_bytes = 0;
-  int64_t mtime_ns = 0;       // Modification time, ns since the Unix epoch.
-  std::string fingerprint;    // Content fingerprint (hex), see indexer/fingerprint.h.
-  double fps = 0;             // As the container announces it.
-  int64_t frame_count = 0;    // Frames decoded (or announced, before decoding).
+  int64_t mtime_ns = 0;     // Modification time, ns since the Unix epoch.
+  std::string fingerprint;  // Content fingerprint (hex), see indexer/fingerprint.h.
+  double fps = 0;           // As the container announces it.
+  int64_t frame_count = 0;  // Frames decoded (or announced, before decoding).
   int width = 0;
   int height = 0;
   double pixel_aspect = 1.0;  // Sample aspect ratio: a pixel's width / its height.

@@ -60,9 +60,8 @@ StatusOr<CsvTable> ReadCsv(const std::string& path) {
       continue;
     }
     if (cells.size() != table.header.size()) {
-      return Status::Corrupt(path + ":" + std::to_string(number) + ": " +
-                             std::to_string(cells.size()) + " columns, header has " +
-                             std::to_string(table.header.size()));
+      return Status::Corrupt(path + ":" + std::to_string(number) + ": " + std::to_string(cells.size()) +
+                             " columns, header has " + std::to_string(table.header.size()));
     }
     std::map<std::string, std::string> row;
     for (size_t i = 0; i < cells.size(); ++i) row[table.header[i]] = cells[i];
@@ -85,22 +84,24 @@ std::string Lower(std::string s) {
 }
 
 bool IsVideo(const fs::path& path) {
-  static const std::set<std::string> kExtensions = {".avi", ".mp4", ".mov", ".mkv", ".webm",
+  static const std::set<std::string> kExtensions = {".avi", ".mp4",  ".mov", ".mkv", ".webm",
                                                     ".mpg", ".mpeg", ".m4v", ".wmv"};
   return kExtensions.count(Lower(path.extension().string())) > 0;
 }
 
 bool IsImage(const fs::path& path) {
-  static const std::set<std::string> kExtensions = {".jpg", ".jpeg", ".png", ".bmp",
-                                                    ".pgm", ".ppm", ".tif", ".tiff"};
+  static const std::set<std::string> kExtensions = {".jpg", ".jpeg", ".png", ".bmp", ".pgm", ".ppm", ".tif", ".tiff"};
   return kExtensions.count(Lower(path.extension().string())) > 0;
 }
 
 cv::Mat ToGray(const cv::Mat& image) {
   cv::Mat gray;
-  if (image.channels() == 1) gray = image;
-  else if (image.channels() == 4) cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
-  else cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  if (image.channels() == 1)
+    gray = image;
+  else if (image.channels() == 4)
+    cv::cvtColor(image, gray, cv::COLOR_BGRA2GRAY);
+  else
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
   if (gray.depth() != CV_8U) {
     cv::Mat converted;
     gray.convertTo(converted, CV_8U, gray.depth() == CV_16U ? 1.0 / 256 : 1.0);
@@ -116,8 +117,8 @@ StatusOr<cv::Mat> ReadImage(const std::string& path) {
 }
 
 // Reads one clip file or frame folder into `clip` (frames, fps).
-Status ReadClipFrames(const fs::path& path, const ClipFolderOptions& options, double start_s,
-                      double end_s, LabelledClip* clip) {
+Status ReadClipFrames(const fs::path& path, const ClipFolderOptions& options, double start_s, double end_s,
+                      LabelledClip* clip) {
   if (fs::is_directory(path)) {
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(path)) {
@@ -139,9 +140,8 @@ Status ReadClipFrames(const fs::path& path, const ClipFolderOptions& options, do
     return Status::Ok();
   }
   if (IsVideo(path)) {
-    VIDX_ASSIGN_OR_RETURN(LabelledClip video, ReadVideoClip(path.string(), start_s, end_s,
-                                                            clip->label, clip->group,
-                                                            options.max_frames));
+    VIDX_ASSIGN_OR_RETURN(LabelledClip video,
+                          ReadVideoClip(path.string(), start_s, end_s, clip->label, clip->group, options.max_frames));
     clip->frames = std::move(video.frames);
     clip->fps = video.fps;
     return Status::Ok();
@@ -176,12 +176,10 @@ Status ClipFolderOptions::Validate() const {
   return Status::Ok();
 }
 
-StatusOr<std::vector<cv::Mat>> SplitStrip(const cv::Mat& strip, int frame_width_px,
-                                          const std::string& source) {
+StatusOr<std::vector<cv::Mat>> SplitStrip(const cv::Mat& strip, int frame_width_px, const std::string& source) {
   if (frame_width_px < 1 || strip.cols < frame_width_px || strip.cols % frame_width_px != 0) {
     return Status::Corrupt(source + ": strip width " + std::to_string(strip.cols) +
-                           " is not a multiple of the frame width " +
-                           std::to_string(frame_width_px));
+                           " is not a multiple of the frame width " + std::to_string(frame_width_px));
   }
   const cv::Mat gray = ToGray(strip);
   std::vector<cv::Mat> frames;
@@ -191,8 +189,7 @@ StatusOr<std::vector<cv::Mat>> SplitStrip(const cv::Mat& strip, int frame_width_
   return frames;
 }
 
-StatusOr<std::vector<LabelledClip>> ReadWeizmannSubset(const std::string& dir,
-                                                       const WeizmannOptions& options) {
+StatusOr<std::vector<LabelledClip>> ReadWeizmannSubset(const std::string& dir, const WeizmannOptions& options) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   const std::string index_path = (fs::path(dir) / "index.csv").string();
   if (!fs::exists(index_path)) return Status::NotFound(index_path + ": no such file");
@@ -212,11 +209,9 @@ StatusOr<std::vector<LabelledClip>> ReadWeizmannSubset(const std::string& dir,
     clip.fps = options.fps;
     VIDX_ASSIGN_OR_RETURN(cv::Mat strip, ReadImage(clip.source));
     VIDX_ASSIGN_OR_RETURN(clip.frames, SplitStrip(strip, options.frame_width_px, clip.source));
-    if (row.count("frames") && !row["frames"].empty() &&
-        row["frames"] != std::to_string(clip.frames.size())) {
-      return Status::Corrupt(index_path + ":" + std::to_string(table.line_numbers[r]) + ": " +
-                             row["file"] + " has " + std::to_string(clip.frames.size()) +
-                             " frames, index says " + row["frames"]);
+    if (row.count("frames") && !row["frames"].empty() && row["frames"] != std::to_string(clip.frames.size())) {
+      return Status::Corrupt(index_path + ":" + std::to_string(table.line_numbers[r]) + ": " + row["file"] + " has " +
+                             std::to_string(clip.frames.size()) + " frames, index says " + row["frames"]);
     }
     const double w = options.frame_width_px, h = strip.rows;
     BoxPx box;
@@ -230,9 +225,8 @@ StatusOr<std::vector<LabelledClip>> ReadWeizmannSubset(const std::string& dir,
   return clips;
 }
 
-StatusOr<LabelledClip> ReadVideoClip(const std::string& path, double start_s, double end_s,
-                                     const std::string& label, const std::string& group,
-                                     int max_frames) {
+StatusOr<LabelledClip> ReadVideoClip(const std::string& path, double start_s, double end_s, const std::string& label,
+                                     const std::string& group, int max_frames) {
   VIDX_RETURN_IF_ERROR(CheckReadableFile(path, "video"));
   cv::VideoCapture capture(path);
   if (!capture.isOpened()) return Status::IoError(path + ": cannot open the video");
@@ -266,8 +260,7 @@ StatusOr<LabelledClip> ReadVideoClip(const std::string& path, double start_s, do
   return clip;
 }
 
-StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
-                                                   const ClipFolderOptions& options) {
+StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir, const ClipFolderOptions& options) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   const fs::path root(dir);
   if (!fs::is_directory(root)) return Status::NotFound(dir + ": not a folder");
@@ -283,8 +276,8 @@ StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
     for (size_t r = 0; r < table.rows.size(); ++r) {
       const std::string file = table.rows[r]["file"];
       if (!fs::exists(root / file)) {
-        return Status::NotFound(csv_path.string() + ":" + std::to_string(table.line_numbers[r]) +
-                                ": " + (root / file).string() + " does not exist");
+        return Status::NotFound(csv_path.string() + ":" + std::to_string(table.line_numbers[r]) + ": " +
+                                (root / file).string() + " does not exist");
       }
       listed[fs::path(file).lexically_normal().generic_string()] = table.rows[r];
     }
@@ -318,17 +311,14 @@ StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
       auto& row = it->second;
       if (!row["performer"].empty()) clip.group = row["performer"];
       if (!row["start_s"].empty() && !ParseDouble(row["start_s"], &start_s)) {
-        return Status::Corrupt(csv_path.string() + ": " + relative + ": bad start_s '" +
-                               row["start_s"] + "'");
+        return Status::Corrupt(csv_path.string() + ": " + relative + ": bad start_s '" + row["start_s"] + "'");
       }
       if (!row["end_s"].empty() && !ParseDouble(row["end_s"], &end_s)) {
-        return Status::Corrupt(csv_path.string() + ": " + relative + ": bad end_s '" +
-                               row["end_s"] + "'");
+        return Status::Corrupt(csv_path.string() + ": " + relative + ": bad end_s '" + row["end_s"] + "'");
       }
       if (!row["x"].empty() || !row["y"].empty() || !row["w"].empty() || !row["h"].empty()) {
-        if (!ParseDouble(row["x"], &box.x) || !ParseDouble(row["y"], &box.y) ||
-            !ParseDouble(row["w"], &box.w) || !ParseDouble(row["h"], &box.h) || box.w <= 0 ||
-            box.h <= 0) {
+        if (!ParseDouble(row["x"], &box.x) || !ParseDouble(row["y"], &box.y) || !ParseDouble(row["w"], &box.w) ||
+            !ParseDouble(row["h"], &box.h) || box.w <= 0 || box.h <= 0) {
           return Status::Corrupt(csv_path.string() + ": " + relative +
                                  ": the box needs numeric x, y and positive w, h");
         }
@@ -370,7 +360,8 @@ StatusOr<fs::path> SceneVideo(const fs::path& folder) {
     videos.push_back(entry.path());
   }
   if (videos.size() == 1) return videos.front();
-  return Status::NotFound(folder.string() + ": " + (videos.empty() ? "no video file" : "several videos and none named video.*"));
+  return Status::NotFound(folder.string() + ": " +
+                          (videos.empty() ? "no video file" : "several videos and none named video.*"));
 }
 
 // Memory guard: the longest clip cut from annotated footage, frames.
@@ -428,8 +419,10 @@ void PersonBoxesAndCrop(const std::map<int64_t, BoxPx>& person, double margin_h,
   std::vector<double> heights;
   for (int64_t k = p->first; k <= p->last; ++k) {
     auto it = person.lower_bound(k);
-    if (it == person.end()) it = std::prev(it);
-    else if (it->first != k && it != person.begin() && k - std::prev(it)->first < it->first - k) it = std::prev(it);
+    if (it == person.end())
+      it = std::prev(it);
+    else if (it->first != k && it != person.begin() && k - std::prev(it)->first < it->first - k)
+      it = std::prev(it);
     p->boxes.push_back(it->second);
     heights.push_back(it->second.h);
   }
@@ -449,9 +442,9 @@ void PersonBoxesAndCrop(const std::map<int64_t, BoxPx>& person, double margin_h,
 // The clip one row of gt_segments.csv asks for, or none when its label is
 // not kept or it is shorter than min_seconds (centred and cut to max_seconds).
 StatusOr<std::optional<PendingClip>> PlanClip(std::map<std::string, std::string>& row, const std::string& where,
-                                              const std::set<std::string>& labels, const TrackBoxes& boxes,
-                                              double fps, const AnnotatedVideoOptions& options,
-                                              const std::string& scene_name, const std::string& video) {
+                                              const std::set<std::string>& labels, const TrackBoxes& boxes, double fps,
+                                              const AnnotatedVideoOptions& options, const std::string& scene_name,
+                                              const std::string& video) {
   double track = 0, start = 0, end = 0;
   if (!ParseDouble(row["track"], &track) || !ParseDouble(row["start_frame"], &start) ||
       !ParseDouble(row["end_frame"], &end) || !(std::abs(track) <= kMaxAnnotatedIndex) || !(start >= 0) ||
@@ -501,8 +494,8 @@ Status CutClips(cv::VideoCapture& capture, const std::string& video, const std::
       if (gray.empty()) gray = ToGray(frame);
       if (p.clip.frames.empty()) p.crop &= cv::Rect(0, 0, gray.cols, gray.rows);
       if (p.crop.area() <= 0) {
-        return Status::Corrupt(p.clip.source + ": the person's boxes lie outside the " +
-                               std::to_string(gray.cols) + "x" + std::to_string(gray.rows) + " frame");
+        return Status::Corrupt(p.clip.source + ": the person's boxes lie outside the " + std::to_string(gray.cols) +
+                               "x" + std::to_string(gray.rows) + " frame");
       }
       p.clip.frames.push_back(gray(p.crop).clone());
       BoxPx b = p.boxes[static_cast<size_t>(index - p.first)];
@@ -529,8 +522,7 @@ bool IsAnnotatedVideoFolder(const std::string& dir) {
   return false;
 }
 
-StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
-                                                        const AnnotatedVideoOptions& options) {
+StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir, const AnnotatedVideoOptions& options) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   const std::vector<std::string> kept = SplitList(options.labels);
   const std::set<std::string> labels(kept.begin(), kept.end());
@@ -556,9 +548,8 @@ StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
     std::vector<PendingClip> pending;
     for (size_t r = 0; r < table.rows.size(); ++r) {
       const std::string where = segments_path + ":" + std::to_string(table.line_numbers[r]);
-      VIDX_ASSIGN_OR_RETURN(std::optional<PendingClip> p,
-                            PlanClip(table.rows[r], where, labels, boxes, fps, options, scene.filename().string(),
-                                     video.string()));
+      VIDX_ASSIGN_OR_RETURN(std::optional<PendingClip> p, PlanClip(table.rows[r], where, labels, boxes, fps, options,
+                                                                   scene.filename().string(), video.string()));
       if (p) pending.push_back(std::move(*p));
     }
     if (pending.empty()) continue;
@@ -569,8 +560,7 @@ StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
   return clips;
 }
 
-StatusOr<std::vector<LabelledClip>> ReadDataset(const std::string& dir,
-                                                const ClipFolderOptions& options) {
+StatusOr<std::vector<LabelledClip>> ReadDataset(const std::string& dir, const ClipFolderOptions& options) {
   const fs::path index = fs::path(dir) / "index.csv";
   if (fs::exists(index)) {
     VIDX_ASSIGN_OR_RETURN(CsvTable table, ReadCsv(index.string()));

@@ -26,7 +26,7 @@ struct WeizmannOptions {
   // height is this fraction of the frame height (1/1.1 makes the 1.1h feature
   // box of §4.1 exactly the frame).
   double person_height_fraction = 1.0 / 1.1;
-  double fps = 25;          // Capture rate of the Weizmann set.
+  double fps = 25;  // Capture rate of the Weizmann set.
 
   template <typename V>
   void VisitFields(V& v) {
@@ -38,19 +38,17 @@ struct WeizmannOptions {
 };
 
 // Reads DIR/index.csv and every strip it lists. label = action, group = actor.
-StatusOr<std::vector<LabelledClip>> ReadWeizmannSubset(const std::string& dir,
-                                                       const WeizmannOptions& options = {});
+StatusOr<std::vector<LabelledClip>> ReadWeizmannSubset(const std::string& dir, const WeizmannOptions& options = {});
 
 // Splits a strip image (frames side by side, each frame_width_px wide) into
 // gray frames. Fails when the width is not a multiple of frame_width_px.
-StatusOr<std::vector<cv::Mat>> SplitStrip(const cv::Mat& strip, int frame_width_px,
-                                          const std::string& source);
+StatusOr<std::vector<cv::Mat>> SplitStrip(const cv::Mat& strip, int frame_width_px, const std::string& source);
 
 struct ClipFolderOptions {
   // Width of one frame of an image strip, px; 0 = square frames (the strip's height).
   int strip_frame_width_px = 0;
-  double image_fps = 25;      // Frames per second of strips and frame folders.
-  int max_frames = 5000;      // A clip longer than this fails (memory guard).
+  double image_fps = 25;  // Frames per second of strips and frame folders.
+  int max_frames = 5000;  // A clip longer than this fails (memory guard).
 
   template <typename V>
   void VisitFields(V& v) {
@@ -70,8 +68,7 @@ struct ClipFolderOptions {
 // person box in px; default: located, §4.3.2) and `start_s,end_s` (a time
 // range of a video). A listed file that does not exist is an error; clips
 // are returned sorted by label and file.
-StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
-                                                   const ClipFolderOptions& options = {});
+StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir, const ClipFolderOptions& options = {});
 
 // Annotated footage: every subfolder DIR/NAME that holds gt_segments.csv
 // (columns track,label,start_frame,end_frame: 0-based decoded frame indices,
@@ -82,15 +79,16 @@ StatusOr<std::vector<LabelledClip>> ReadClipFolder(const std::string& dir,
 // that person: the video's frames cropped around the person's boxes, with
 // the boxes. Group (the leave-one-out unit) = "NAME#track".
 struct AnnotatedVideoOptions {
-  std::string labels;         // Comma-separated labels kept; empty = all.
-  double max_seconds = 3;     // A longer segment gives its central max_seconds, s; 0 = all of it.
-  double min_seconds = 0.5;   // Shorter segments are skipped, s.
-  double margin_h = 0.75;     // Crop margin around the union of a clip's boxes, person heights.
+  std::string labels;        // Comma-separated labels kept; empty = all.
+  double max_seconds = 3;    // A longer segment gives its central max_seconds, s; 0 = all of it.
+  double min_seconds = 0.5;  // Shorter segments are skipped, s.
+  double margin_h = 0.75;    // Crop margin around the union of a clip's boxes, person heights.
 
   template <typename V>
   void VisitFields(V& v) {
     v.Field("labels", labels, "comma-separated labels of annotated footage to train on; empty = all");
-    v.Field("max_seconds", max_seconds, "longest clip from an annotated segment (its centre), s; 0 = whole segment", Range(0, 600));
+    v.Field("max_seconds", max_seconds, "longest clip from an annotated segment (its centre), s; 0 = whole segment",
+            Range(0, 600));
     v.Field("min_seconds", min_seconds, "annotated segments shorter than this are skipped, s", Range(0, 600));
     v.Field("margin_h", margin_h, "crop margin around the person's boxes, person heights", Range(0, 10));
   }
@@ -110,14 +108,12 @@ StatusOr<std::vector<LabelledClip>> ReadAnnotatedVideos(const std::string& dir,
 // Reads any data set folder: a Weizmann-style folder (index.csv with file,
 // action and actor columns) by ReadWeizmannSubset, anything else by
 // ReadClipFolder.
-StatusOr<std::vector<LabelledClip>> ReadDataset(const std::string& dir,
-                                                const ClipFolderOptions& options = {});
+StatusOr<std::vector<LabelledClip>> ReadDataset(const std::string& dir, const ClipFolderOptions& options = {});
 
 // Decodes the frames of `path` with presentation time in [start_s, end_s)
 // (end_s <= 0: to the end; time = frame index / fps). Fails when the video
 // does not open or the range holds no frame.
-StatusOr<LabelledClip> ReadVideoClip(const std::string& path, double start_s, double end_s,
-                                     const std::string& label, const std::string& group,
-                                     int max_frames = 5000);
+StatusOr<LabelledClip> ReadVideoClip(const std::string& path, double start_s, double end_s, const std::string& label,
+                                     const std::string& group, int max_frames = 5000);
 
 }  // namespace vidx

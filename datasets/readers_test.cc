@@ -44,8 +44,8 @@ TEST(ReadersTest, ClipFolderWithStripsFramesVideoAndCsv) {
                             cv::Mat(12, 20, CV_8UC1, cv::Scalar(50 * i))));
   }
   {
-    cv::VideoWriter writer((root / "walk" / "bob1.avi").string(),
-                           cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(32, 24));
+    cv::VideoWriter writer((root / "walk" / "bob1.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10,
+                           cv::Size(32, 24));
     ASSERT_TRUE(writer.isOpened());
     for (int i = 0; i < 20; ++i) writer.write(cv::Mat(24, 32, CV_8UC3, cv::Scalar::all(10 * i)));
   }
@@ -164,7 +164,7 @@ TEST(ReadersTest, AnnotatedFootageGivesOneClipPerSegmentInThePersonsBoxes) {
   AnnotatedVideoOptions o;
   o.max_seconds = 1.0;  // 20 frames: the central 20 of the walk's 30.
   o.min_seconds = 0.25;
-  o.margin_h = 0.5;     // 10 px around the boxes.
+  o.margin_h = 0.5;  // 10 px around the boxes.
   auto clips = ReadAnnotatedVideos(root.string(), o);
   ASSERT_TRUE(clips.ok()) << clips.status().ToString();
   ASSERT_EQ(clips->size(), 2u);

@@ -25,9 +25,8 @@ std::string HostName() {
 }
 
 const std::set<std::string>& KnownTables() {
-  static const std::set<std::string> tables = {"runs",        "cameras",  "videos", "tracks",
-                                               "track_points", "blob_events", "models", "segments",
-                                               "samples", "label_stats"};
+  static const std::set<std::string> tables = {"runs",        "cameras", "videos",   "tracks",  "track_points",
+                                               "blob_events", "models",  "segments", "samples", "label_stats"};
   return tables;
 }
 
@@ -49,8 +48,8 @@ std::string UtcNowIso8601() {
   std::tm tm{};
   gmtime_r(&seconds, &tm);
   char buffer[64];
-  std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
-                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
+  std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
   return buffer;
 }
 
@@ -180,7 +179,10 @@ StatusOr<int64_t> IndexDb::BeginRun(const std::string& command, const std::strin
                         db_->Cached("INSERT INTO runs (command, software_version, options_json, model_id, "
                                     "started_at, status, pid, host) VALUES (?1, ?2, ?3, ?4, ?5, 'running', ?6, ?7)"));
   s->Bind(1, command).Bind(2, std::string(kVersion)).Bind(3, options_json);
-  if (model_id) s->Bind(4, *model_id); else s->BindNull(4);
+  if (model_id)
+    s->Bind(4, *model_id);
+  else
+    s->BindNull(4);
   s->Bind(5, UtcNowIso8601()).Bind(6, static_cast<int64_t>(getpid())).Bind(7, HostName());
   VIDX_RETURN_IF_ERROR(s->Run());
   return db_->LastInsertRowId();
@@ -239,8 +241,7 @@ StatusOr<int64_t> IndexDb::UpsertCamera(const std::string& name, const std::stri
 }
 
 StatusOr<std::optional<std::pair<int64_t, std::string>>> IndexDb::FindCamera(const std::string& fingerprint) {
-  VIDX_ASSIGN_OR_RETURN(Statement * s,
-                        db_->Cached("SELECT id, calibration_json FROM cameras WHERE fingerprint = ?1"));
+  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached("SELECT id, calibration_json FROM cameras WHERE fingerprint = ?1"));
   s->Bind(1, fingerprint);
   VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
   std::optional<std::pair<int64_t, std::string>> found;

@@ -33,8 +33,9 @@ namespace vidx {
 
 // Status of a video in the index.
 inline constexpr const char* kVideoIndexed = "indexed";  // Decoded to the end.
-inline constexpr const char* kVideoPartial = "partial";  // Decoding stopped early (e.g. truncated file); what decoded is stored.
-inline constexpr const char* kVideoFailed = "failed";    // Nothing usable; `error` says why.
+inline constexpr const char* kVideoPartial =
+    "partial";  // Decoding stopped early (e.g. truncated file); what decoded is stored.
+inline constexpr const char* kVideoFailed = "failed";  // Nothing usable; `error` says why.
 
 struct VideoRecord {
   int64_t id = 0;
@@ -87,12 +88,12 @@ struct TrackRecord {
 };
 
 struct TrackFilter {
-  std::vector<int64_t> video_ids;       // Empty: all videos.
-  double min_duration_ms = 0;           // Tracks shorter than this are left out.
-  std::optional<double> from_ms;        // Tracks ending before this are left out.
-  std::optional<double> to_ms;          // Tracks starting after this are left out.
-  std::string kind;                     // Empty: any kind.
-  int64_t limit = -1;                   // < 0: no limit.
+  std::vector<int64_t> video_ids;  // Empty: all videos.
+  double min_duration_ms = 0;      // Tracks shorter than this are left out.
+  std::optional<double> from_ms;   // Tracks ending before this are left out.
+  std::optional<double> to_ms;     // Tracks starting after this are left out.
+  std::string kind;                // Empty: any kind.
+  int64_t limit = -1;              // < 0: no limit.
 };
 
 // A track's simplified path (core/track_path.h) with what a query in places
@@ -125,14 +126,14 @@ struct SegmentRecord {
 };
 
 struct SegmentFilter {
-  std::string label;                    // Empty: any label.
-  std::vector<int64_t> video_ids;       // Empty: all videos.
+  std::string label;               // Empty: any label.
+  std::vector<int64_t> video_ids;  // Empty: all videos.
   double min_score = 0;
   double min_duration_ms = 0;
-  std::optional<double> from_ms;        // Segments ending before this are left out.
-  std::optional<double> to_ms;          // Segments starting after this are left out.
-  int64_t limit = -1;                   // < 0: no limit.
-  bool best_first = true;               // Order by score (else by video and time).
+  std::optional<double> from_ms;  // Segments ending before this are left out.
+  std::optional<double> to_ms;    // Segments starting after this are left out.
+  int64_t limit = -1;             // < 0: no limit.
+  bool best_first = true;         // Order by score (else by video and time).
 };
 
 struct LabelSummary {
@@ -147,16 +148,16 @@ struct LabelSummary {
 struct SampleRecord {
   int64_t id = 0;
   std::string label;
-  std::string performer;              // Group for leave-one-out; may be empty.
-  std::string source_kind;            // "segment", "clip" or "dataset".
-  std::string source_path;            // The video or clip file.
+  std::string performer;    // Group for leave-one-out; may be empty.
+  std::string source_kind;  // "segment", "clip" or "dataset".
+  std::string source_path;  // The video or clip file.
   std::optional<int64_t> video_id;
   std::optional<int64_t> segment_id;
   std::optional<int64_t> track_local_id;
-  std::optional<double> start_ms;     // Within source_path; empty = from the start / to the end.
+  std::optional<double> start_ms;  // Within source_path; empty = from the start / to the end.
   std::optional<double> end_ms;
-  std::string boxes_json;             // [[frame, x, y, w, h], ...] when the person's boxes are known.
-  std::string original_label;         // What the model said, when the user relabelled it.
+  std::string boxes_json;      // [[frame, x, y, w, h], ...] when the person's boxes are known.
+  std::string original_label;  // What the model said, when the user relabelled it.
   std::string created_at;
 };
 
@@ -164,11 +165,11 @@ struct SampleRecord {
 struct ModelRecord {
   int64_t id = 0;
   std::string name;
-  int64_t version = 0;                // 1, 2, ... per name; assigned by AddModel.
+  int64_t version = 0;  // 1, 2, ... per name; assigned by AddModel.
   std::vector<std::string> labels;
   std::string options_json;
-  std::string provenance_json;        // How it was made: data, sample ids, software version.
-  std::string data;                   // The serialised model (empty unless loaded with data).
+  std::string provenance_json;  // How it was made: data, sample ids, software version.
+  std::string data;             // The serialised model (empty unless loaded with data).
   std::string created_at;
 };
 
@@ -223,8 +224,8 @@ class IndexDb {
 
   // Cameras: stored once per distinct calibration (keyed by its fingerprint);
   // returns the camera's id.
-  StatusOr<int64_t> UpsertCamera(const std::string& name, const std::string& source_path, int width_px,
-                                 int height_px, const std::string& calibration_json, const std::string& fingerprint);
+  StatusOr<int64_t> UpsertCamera(const std::string& name, const std::string& source_path, int width_px, int height_px,
+                                 const std::string& calibration_json, const std::string& fingerprint);
   // The camera stored under `fingerprint`, if any: its id and calibration JSON.
   StatusOr<std::optional<std::pair<int64_t, std::string>>> FindCamera(const std::string& fingerprint);
 
@@ -261,8 +262,8 @@ class IndexDb {
   // (`vidx rescore`). Segment track ids are the video's local track ids.
   // Samples made from the old segments keep their frames (segment_id is
   // cleared). kNotFound for an unknown video.
-  Status ReplaceSegments(int64_t video_id, const std::vector<ActionSegment>& segments,
-                         std::optional<int64_t> model_id, int64_t run_id);
+  Status ReplaceSegments(int64_t video_id, const std::vector<ActionSegment>& segments, std::optional<int64_t> model_id,
+                         int64_t run_id);
 
   // Action models. AddModel stores a new version of `model.name` (one more
   // than the highest so far) and returns its id, setting model->version.

@@ -250,11 +250,12 @@ StatusOr<std::vector<Track>> IndexDb::LoadTracks(const TrackFilter& filter) {
 StatusOr<std::vector<SegmentRecord>> IndexDb::ReviewQueue(const std::string& unknown_label,
                                                           const std::string& skip_label, double max_score,
                                                           const std::vector<int64_t>& video_ids, int64_t limit) {
-  std::string sql = std::string("SELECT ") + kSegmentColumns +
-                    " WHERE (s.label = ?1 OR (s.label <> ?2 AND s.score < ?3))";
+  std::string sql =
+      std::string("SELECT ") + kSegmentColumns + " WHERE (s.label = ?1 OR (s.label <> ?2 AND s.score < ?3))";
   if (!video_ids.empty()) sql += " AND s.video_id IN (SELECT value FROM json_each(?4))";
-  sql += " ORDER BY CASE WHEN s.label = ?1 THEN 0 ELSE 1 END, "
-         "CASE WHEN s.label = ?1 THEN s.start_ms - s.end_ms ELSE s.score END, s.id LIMIT ?5";
+  sql +=
+      " ORDER BY CASE WHEN s.label = ?1 THEN 0 ELSE 1 END, "
+      "CASE WHEN s.label = ?1 THEN s.start_ms - s.end_ms ELSE s.score END, s.id LIMIT ?5";
   VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(sql));
   s->Bind(1, unknown_label).Bind(2, skip_label).Bind(3, max_score);
   if (!video_ids.empty()) s->Bind(4, IdsJson(video_ids));

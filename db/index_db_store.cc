@@ -63,10 +63,19 @@ StatusOr<int64_t> UpsertVideoRow(Database* db, const VideoIndexData& data) {
   upsert->Bind(1, info.path).Bind(2, info.size_bytes).Bind(3, info.mtime_ns).Bind(4, info.fingerprint);
   upsert->Bind(5, info.fps).Bind(6, info.frame_count).Bind(7, info.width).Bind(8, info.height);
   upsert->Bind(9, info.duration_ms).Bind(10, data.status);
-  if (data.error.empty()) upsert->BindNull(11); else upsert->Bind(11, data.error);
+  if (data.error.empty())
+    upsert->BindNull(11);
+  else
+    upsert->Bind(11, data.error);
   upsert->Bind(12, UtcNowIso8601());
-  if (data.run_id > 0) upsert->Bind(13, data.run_id); else upsert->BindNull(13);
-  if (data.camera_id) upsert->Bind(14, *data.camera_id); else upsert->BindNull(14);
+  if (data.run_id > 0)
+    upsert->Bind(13, data.run_id);
+  else
+    upsert->BindNull(13);
+  if (data.camera_id)
+    upsert->Bind(14, *data.camera_id);
+  else
+    upsert->BindNull(14);
   VIDX_ASSIGN_OR_RETURN(bool row, upsert->Step());
   if (!row) return Status::Internal("upsert of video returned no id");
   const int64_t video_id = upsert->ColumnInt(0);
@@ -98,7 +107,8 @@ StatusOr<std::map<int64_t, int64_t>> InsertTracks(Database* db, int64_t video_id
                  "world_y_m, vx, vy, covered) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)"));
   std::map<int64_t, int64_t> track_ids;  // local id -> row id
   for (const Track& track : data.tracks) {
-    if (track.points.empty()) return Status::InvalidArgument("track " + std::to_string(track.local_id) + " has no points");
+    if (track.points.empty())
+      return Status::InvalidArgument("track " + std::to_string(track.local_id) + " has no points");
     const TrackFigures f = ComputeFigures(track);
     ins_track->Bind(1, video_id).Bind(2, track.local_id).Bind(3, track.kind);
     ins_track->Bind(4, track.FirstFrame()).Bind(5, track.LastFrame());
@@ -106,7 +116,10 @@ StatusOr<std::map<int64_t, int64_t>> InsertTracks(Database* db, int64_t video_id
     ins_track->Bind(8, static_cast<int64_t>(track.points.size())).Bind(9, f.path_length_px);
     ins_track->Bind(10, f.path_length_m).Bind(11, f.mean_speed_mps);
     ins_track->Bind(12, f.mean_width_px).Bind(13, f.mean_height_px);
-    if (data.run_id > 0) ins_track->Bind(14, data.run_id); else ins_track->BindNull(14);
+    if (data.run_id > 0)
+      ins_track->Bind(14, data.run_id);
+    else
+      ins_track->BindNull(14);
     VIDX_RETURN_IF_ERROR(ins_track->Run().WithContext("storing track " + std::to_string(track.local_id)));
     const int64_t track_id = db->LastInsertRowId();
     track_ids[track.local_id] = track_id;
@@ -134,7 +147,10 @@ Status InsertBlobEvents(Database* db, int64_t video_id, const std::vector<BlobEv
     ins_event->Bind(4, std::string(BlobEventKindName(e.kind)));
     ins_event->Bind(5, e.box.x).Bind(6, e.box.y).Bind(7, e.box.w).Bind(8, e.box.h).Bind(9, e.parts);
     auto it = track_ids.find(e.track_local_id);
-    if (it != track_ids.end()) ins_event->Bind(10, it->second); else ins_event->BindNull(10);
+    if (it != track_ids.end())
+      ins_event->Bind(10, it->second);
+    else
+      ins_event->BindNull(10);
     VIDX_RETURN_IF_ERROR(ins_event->Run());
   }
   return Status::Ok();
@@ -143,8 +159,8 @@ Status InsertBlobEvents(Database* db, int64_t video_id, const std::vector<BlobEv
 // Inserts action segments of one video; each must name one of its tracks
 // (track_ids: local id -> row id). `video_name` says which video in the error.
 Status InsertSegments(Database* db, int64_t video_id, const std::vector<ActionSegment>& segments,
-                      const std::map<int64_t, int64_t>& track_ids, std::optional<int64_t> model_id,
-                      int64_t run_id, const std::string& video_name) {
+                      const std::map<int64_t, int64_t>& track_ids, std::optional<int64_t> model_id, int64_t run_id,
+                      const std::string& video_name) {
   VIDX_ASSIGN_OR_RETURN(
       Statement * ins,
       db->Cached("INSERT INTO segments (video_id, track_id, label, start_frame, end_frame, start_ms, end_ms, "
@@ -158,8 +174,14 @@ Status InsertSegments(Database* db, int64_t video_id, const std::vector<ActionSe
     ins->Bind(1, video_id).Bind(2, it->second).Bind(3, seg.label);
     ins->Bind(4, seg.start_frame).Bind(5, seg.end_frame).Bind(6, seg.start_ms).Bind(7, seg.end_ms);
     ins->Bind(8, seg.score).Bind(9, seg.margin);
-    if (model_id) ins->Bind(10, *model_id); else ins->BindNull(10);
-    if (run_id > 0) ins->Bind(11, run_id); else ins->BindNull(11);
+    if (model_id)
+      ins->Bind(10, *model_id);
+    else
+      ins->BindNull(10);
+    if (run_id > 0)
+      ins->Bind(11, run_id);
+    else
+      ins->BindNull(11);
     VIDX_RETURN_IF_ERROR(ins->Run());
   }
   return Status::Ok();

@@ -61,8 +61,8 @@ TEST(IndexDbTest, FreshIndexIsMigratedToLatest) {
   EXPECT_EQ(*(*db)->database()->QueryInt("PRAGMA user_version"), LatestSchemaVersion());
   EXPECT_EQ(*(*db)->database()->QueryInt("PRAGMA foreign_keys"), 1);
   EXPECT_EQ(*(*db)->database()->QueryInt("PRAGMA application_id"), kVidxApplicationId);
-  for (const char* table : {"videos", "runs", "cameras", "tracks", "track_points", "blob_events", "segments",
-                            "models", "samples"}) {
+  for (const char* table :
+       {"videos", "runs", "cameras", "tracks", "track_points", "blob_events", "segments", "models", "samples"}) {
     EXPECT_EQ(*(*db)->CountRows(table), 0) << table;
   }
   // Re-opening an up-to-date index runs no migration and keeps the version.
@@ -191,9 +191,9 @@ TEST(IndexDbTest, VideosWithAnEstimatedCameraAreKnown) {
   ASSERT_TRUE(db.ok()) << db.status().ToString();
   auto given = (*db)->UpsertCamera("View_001.xml", "/c/View_001.xml", 768, 576,
                                    R"({"format": "tsai-xml", "xml": "<Camera/>"})", "fp-given");
-  auto estimated = (*db)->UpsertCamera("estimated: b.avi", "/v/b.avi", 768, 576,
-                                       R"({"format": "vidx-camera", "provenance": {"kind": "estimated"}})",
-                                       "estimate:fp-b");
+  auto estimated =
+      (*db)->UpsertCamera("estimated: b.avi", "/v/b.avi", 768, 576,
+                          R"({"format": "vidx-camera", "provenance": {"kind": "estimated"}})", "estimate:fp-b");
   ASSERT_TRUE(given.ok() && estimated.ok());
   VideoIndexData a = MakeVideo("/v/a.avi", 1), b = MakeVideo("/v/b.avi", 1), c = MakeVideo("/v/c.avi", 1);
   a.camera_id = *given;
@@ -435,14 +435,20 @@ TEST(IndexDbTest, VersionOneIndexMigratesWithLabelTotals) {
     ASSERT_TRUE((*raw)->Exec(IndexMigrations()[0].sql).ok());
     ASSERT_TRUE((*raw)->Exec("PRAGMA application_id = " + std::to_string(kVidxApplicationId)).ok());
     ASSERT_TRUE((*raw)->Exec("PRAGMA user_version = 1").ok());
-    ASSERT_TRUE((*raw)->Exec(
-        "INSERT INTO videos (id, path, size_bytes, mtime_ns, fingerprint, fps, frame_count, width, height, "
-        "duration_ms, status, indexed_at) VALUES (1, '/v/a.avi', 1, 1, 'f', 10, 100, 8, 8, 10000, 'indexed', 'now');"
-        "INSERT INTO tracks (id, video_id, local_id, kind, first_frame, last_frame, start_ms, end_ms, num_points, "
-        "path_length_px, mean_width_px, mean_height_px) VALUES (1, 1, 1, 'pedestrian', 0, 99, 0, 9900, 100, 0, 1, 1);"
-        "INSERT INTO segments (video_id, track_id, label, start_frame, end_frame, start_ms, end_ms, score, margin) "
-        "VALUES (1, 1, 'walk', 0, 9, 0, 900, 1, 1), (1, 1, 'walk', 10, 29, 1000, 2900, 1, 1), "
-        "(1, 1, 'run', 30, 39, 3000, 3900, 1, 1);").ok());
+    ASSERT_TRUE(
+        (*raw)
+            ->Exec("INSERT INTO videos (id, path, size_bytes, mtime_ns, fingerprint, fps, frame_count, width, height, "
+                   "duration_ms, status, indexed_at) VALUES (1, '/v/a.avi', 1, 1, 'f', 10, 100, 8, 8, 10000, "
+                   "'indexed', 'now');"
+                   "INSERT INTO tracks (id, video_id, local_id, kind, first_frame, last_frame, start_ms, end_ms, "
+                   "num_points, "
+                   "path_length_px, mean_width_px, mean_height_px) VALUES (1, 1, 1, 'pedestrian', 0, 99, 0, 9900, 100, "
+                   "0, 1, 1);"
+                   "INSERT INTO segments (video_id, track_id, label, start_frame, end_frame, start_ms, end_ms, score, "
+                   "margin) "
+                   "VALUES (1, 1, 'walk', 0, 9, 0, 900, 1, 1), (1, 1, 'walk', 10, 29, 1000, 2900, 1, 1), "
+                   "(1, 1, 'run', 30, 39, 3000, 3900, 1, 1);")
+            .ok());
   }
   auto db = IndexDb::Open(path);
   ASSERT_TRUE(db.ok()) << db.status().ToString();
@@ -468,7 +474,8 @@ TEST(IndexDbTest, VersionOneIndexMigratesWithLabelTotals) {
   EXPECT_EQ((*labels)[0].label, "bow");
   EXPECT_EQ((*labels)[0].segments, 2);
   EXPECT_NEAR((*labels)[0].total_ms, 1000, 1e-9);
-  ASSERT_TRUE((*db)->database()->Exec("UPDATE segments SET label = 'wave' WHERE id = (SELECT min(id) FROM segments)").ok());
+  ASSERT_TRUE(
+      (*db)->database()->Exec("UPDATE segments SET label = 'wave' WHERE id = (SELECT min(id) FROM segments)").ok());
   labels = (*db)->ListLabels();
   ASSERT_EQ(labels->size(), 2u);
   EXPECT_EQ((*labels)[0].segments + (*labels)[1].segments, 2);

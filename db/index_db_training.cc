@@ -24,8 +24,7 @@ ModelRecord ReadModelRow(const Statement& s, bool with_data) {
   return m;
 }
 
-constexpr const char* kModelColumns =
-    "id, name, version, labels_json, options_json, provenance_json, created_at";
+constexpr const char* kModelColumns = "id, name, version, labels_json, options_json, provenance_json, created_at";
 
 }  // namespace
 
@@ -51,9 +50,9 @@ StatusOr<int64_t> IndexDb::AddModel(ModelRecord* model) {
 }
 
 StatusOr<int64_t> IndexDb::FindOrAddModel(ModelRecord* model) {
-  VIDX_ASSIGN_OR_RETURN(Statement * s,
-                        db_->Cached("SELECT id, version FROM models WHERE name = ?1 AND length(data) = ?2 AND data = ?3 "
-                                    "ORDER BY version DESC LIMIT 1"));
+  VIDX_ASSIGN_OR_RETURN(
+      Statement * s, db_->Cached("SELECT id, version FROM models WHERE name = ?1 AND length(data) = ?2 AND data = ?3 "
+                                 "ORDER BY version DESC LIMIT 1"));
   s->Bind(1, model->name).Bind(2, static_cast<int64_t>(model->data.size())).BindBlob(3, model->data);
   VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
   if (row) {
@@ -67,8 +66,8 @@ StatusOr<int64_t> IndexDb::FindOrAddModel(ModelRecord* model) {
 }
 
 StatusOr<std::optional<ModelRecord>> IndexDb::GetModel(int64_t model_id, bool with_data) {
-  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(std::string("SELECT ") + kModelColumns +
-                                                   ", data FROM models WHERE id = ?1"));
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached(std::string("SELECT ") + kModelColumns + ", data FROM models WHERE id = ?1"));
   s->Bind(1, model_id);
   VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
   std::optional<ModelRecord> m;
@@ -78,8 +77,8 @@ StatusOr<std::optional<ModelRecord>> IndexDb::GetModel(int64_t model_id, bool wi
 }
 
 StatusOr<std::vector<ModelRecord>> IndexDb::ListModels() {
-  VIDX_ASSIGN_OR_RETURN(Statement * s, db_->Cached(std::string("SELECT ") + kModelColumns +
-                                                   " FROM models ORDER BY id DESC"));
+  VIDX_ASSIGN_OR_RETURN(Statement * s,
+                        db_->Cached(std::string("SELECT ") + kModelColumns + " FROM models ORDER BY id DESC"));
   std::vector<ModelRecord> out;
   while (true) {
     VIDX_ASSIGN_OR_RETURN(bool row, s->Step());
@@ -108,14 +107,32 @@ StatusOr<int64_t> IndexDb::AddSample(const SampleRecord& r) {
                   "track_local_id, start_ms, end_ms, boxes_json, original_label, created_at) "
                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)"));
   s->Bind(1, r.label);
-  if (r.performer.empty()) s->BindNull(2); else s->Bind(2, r.performer);
+  if (r.performer.empty())
+    s->BindNull(2);
+  else
+    s->Bind(2, r.performer);
   s->Bind(3, r.source_kind).Bind(4, r.source_path);
-  if (r.video_id) s->Bind(5, *r.video_id); else s->BindNull(5);
-  if (r.segment_id) s->Bind(6, *r.segment_id); else s->BindNull(6);
-  if (r.track_local_id) s->Bind(7, *r.track_local_id); else s->BindNull(7);
+  if (r.video_id)
+    s->Bind(5, *r.video_id);
+  else
+    s->BindNull(5);
+  if (r.segment_id)
+    s->Bind(6, *r.segment_id);
+  else
+    s->BindNull(6);
+  if (r.track_local_id)
+    s->Bind(7, *r.track_local_id);
+  else
+    s->BindNull(7);
   s->Bind(8, r.start_ms).Bind(9, r.end_ms);
-  if (r.boxes_json.empty()) s->BindNull(10); else s->Bind(10, r.boxes_json);
-  if (r.original_label.empty()) s->BindNull(11); else s->Bind(11, r.original_label);
+  if (r.boxes_json.empty())
+    s->BindNull(10);
+  else
+    s->Bind(10, r.boxes_json);
+  if (r.original_label.empty())
+    s->BindNull(11);
+  else
+    s->Bind(11, r.original_label);
   s->Bind(12, UtcNowIso8601());
   VIDX_RETURN_IF_ERROR(s->Run());
   return db_->LastInsertRowId();

@@ -96,8 +96,9 @@ Status MapModels(Database* db, ShardMergeReport* report) {
   VIDX_ASSIGN_OR_RETURN(auto version, db->Prepare("SELECT CASE WHEN EXISTS (SELECT 1 FROM main.models WHERE name = ?1 "
                                                   "AND version = ?2) THEN (SELECT max(version) + 1 FROM main.models "
                                                   "WHERE name = ?1) ELSE ?2 END"));
-  VIDX_ASSIGN_OR_RETURN(auto insert, db->Prepare("INSERT INTO main.models (name, version, labels_json, options_json, "
-                                                 "provenance_json, data, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
+  VIDX_ASSIGN_OR_RETURN(auto insert,
+                        db->Prepare("INSERT INTO main.models (name, version, labels_json, options_json, "
+                                    "provenance_json, data, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7)"));
   VIDX_ASSIGN_OR_RETURN(auto map, db->Prepare("INSERT INTO temp.merge_models VALUES (?1, ?2)"));
   while (true) {
     VIDX_ASSIGN_OR_RETURN(bool row, models->Step());
@@ -129,19 +130,22 @@ Status MapModels(Database* db, ShardMergeReport* report) {
 // shard's latest status and summary, nothing else changes). Only the runs
 // that made rows are provenance: a re-run that skipped every video is not.
 Status MapCamerasAndRuns(Database* db, const std::string& shard_path, ShardMergeReport* report) {
-  VIDX_RETURN_IF_ERROR(db->Exec(
-      "INSERT INTO main.cameras (name, source_path, width, height, calibration_json, fingerprint, created_at) "
-      "SELECT name, source_path, width, height, calibration_json, fingerprint, created_at FROM shard.cameras "
-      "WHERE true ON CONFLICT (fingerprint) DO NOTHING"));
+  VIDX_RETURN_IF_ERROR(
+      db->Exec("INSERT INTO main.cameras (name, source_path, width, height, calibration_json, fingerprint, created_at) "
+               "SELECT name, source_path, width, height, calibration_json, fingerprint, created_at FROM shard.cameras "
+               "WHERE true ON CONFLICT (fingerprint) DO NOTHING"));
   report->cameras_added = Changes(db);
-  VIDX_RETURN_IF_ERROR(db->Exec("INSERT INTO temp.merge_cameras SELECT c.id, m.id FROM shard.cameras c "
-                                "JOIN main.cameras m ON m.fingerprint = c.fingerprint"));
+  VIDX_RETURN_IF_ERROR(
+      db->Exec("INSERT INTO temp.merge_cameras SELECT c.id, m.id FROM shard.cameras c "
+               "JOIN main.cameras m ON m.fingerprint = c.fingerprint"));
   VIDX_ASSIGN_OR_RETURN(
       auto runs,
       db->Prepare("INSERT INTO main.runs (command, software_version, options_json, model_id, started_at, "
                   "finished_at, status, pid, host, summary_json, origin, source_db, source_run_id, merged_at) "
                   "SELECT r.command, r.software_version, r.options_json, mm.new_id, r.started_at, r.finished_at, "
-                  "r.status, r.pid, r.host, r.summary_json, " + RunKey("r") + ", coalesce(r.source_db, ?1), "
+                  "r.status, r.pid, r.host, r.summary_json, " +
+                  RunKey("r") +
+                  ", coalesce(r.source_db, ?1), "
                   "coalesce(r.source_run_id, r.id), ?2 FROM shard.runs r "
                   "LEFT JOIN temp.merge_models mm ON mm.old_id = r.model_id WHERE r.id IN (SELECT run_id FROM "
                   "shard.videos UNION SELECT run_id FROM shard.tracks UNION SELECT run_id FROM shard.segments) "
@@ -150,8 +154,10 @@ Status MapCamerasAndRuns(Database* db, const std::string& shard_path, ShardMerge
                   "status IS NOT excluded.status OR summary_json IS NOT excluded.summary_json"));
   runs->Bind(1, shard_path).Bind(2, UtcNowIso8601());
   VIDX_RETURN_IF_ERROR(runs->Run());
-  VIDX_RETURN_IF_ERROR(db->Exec("INSERT INTO temp.merge_runs SELECT r.id, m.id FROM shard.runs r "
-                                "JOIN main.runs m ON m.origin = " + RunKey("r")));
+  VIDX_RETURN_IF_ERROR(
+      db->Exec("INSERT INTO temp.merge_runs SELECT r.id, m.id FROM shard.runs r "
+               "JOIN main.runs m ON m.origin = " +
+               RunKey("r")));
   VIDX_ASSIGN_OR_RETURN(report->runs, db->QueryInt("SELECT count(*) FROM temp.merge_runs"));
   return Status::Ok();
 }
@@ -223,16 +229,17 @@ StatusOr<std::string> Decide(Database* db, const std::string& path, const VideoS
 Status PlanVideos(Database* db, const MergeOptions& options, ShardMergeReport* report) {
   VIDX_ASSIGN_OR_RETURN(
       auto shard,
-      db->Prepare("SELECT v.path, v.id, v.status, v.indexed_at, " + RunKey("r") + ", coalesce("
+      db->Prepare("SELECT v.path, v.id, v.status, v.indexed_at, " + RunKey("r") +
+                  ", coalesce("
                   "(SELECT mm.new_id FROM shard.segments s JOIN temp.merge_models mm ON mm.old_id = s.model_id "
                   "WHERE s.video_id = v.id LIMIT 1), (SELECT mm.new_id FROM temp.merge_models mm "
                   "WHERE mm.old_id = r.model_id)) FROM shard.videos v LEFT JOIN shard.runs r ON r.id = v.run_id "
                   "ORDER BY v.id"));
-  VIDX_ASSIGN_OR_RETURN(
-      auto out,
-      db->Prepare("SELECT v.id, v.status, v.indexed_at, " + RunKey("r") + ", coalesce((SELECT s.model_id FROM "
-                  "main.segments s WHERE s.video_id = v.id LIMIT 1), r.model_id) FROM main.videos v "
-                  "LEFT JOIN main.runs r ON r.id = v.run_id WHERE v.path = ?1"));
+  VIDX_ASSIGN_OR_RETURN(auto out,
+                        db->Prepare("SELECT v.id, v.status, v.indexed_at, " + RunKey("r") +
+                                    ", coalesce((SELECT s.model_id FROM "
+                                    "main.segments s WHERE s.video_id = v.id LIMIT 1), r.model_id) FROM main.videos v "
+                                    "LEFT JOIN main.runs r ON r.id = v.run_id WHERE v.path = ?1"));
   VIDX_ASSIGN_OR_RETURN(auto plan, db->Prepare("INSERT INTO temp.merge_videos VALUES (?1, ?2, ?3)"));
   VIDX_ASSIGN_OR_RETURN(const int64_t offset, db->QueryInt("SELECT coalesce(max(id), 0) FROM main.videos"));
   while (true) {
@@ -268,13 +275,15 @@ constexpr const char* kVideoValues =
 // shard's values under their OUT id; added ones get their offset id.
 Status WriteVideos(Database* db) {
   for (const char* table : {"segments", "blob_events", "tracks"}) {
-    VIDX_RETURN_IF_ERROR(db->Exec(std::string("DELETE FROM main.") + table +
-                                  " WHERE video_id IN (SELECT new_id FROM temp.merge_videos WHERE action = 'replace')"));
+    VIDX_RETURN_IF_ERROR(
+        db->Exec(std::string("DELETE FROM main.") + table +
+                 " WHERE video_id IN (SELECT new_id FROM temp.merge_videos WHERE action = 'replace')"));
   }
   VIDX_RETURN_IF_ERROR(db->Exec(
       std::string("UPDATE main.videos AS tv SET (size_bytes, mtime_ns, fingerprint, fps, frame_count, width, height, "
                   "duration_ms, status, error, indexed_at, run_id, camera_id) = (SELECT ") +
-      kVideoValues + " WHERE m.new_id = tv.id) WHERE tv.id IN (SELECT new_id FROM temp.merge_videos "
+      kVideoValues +
+      " WHERE m.new_id = tv.id) WHERE tv.id IN (SELECT new_id FROM temp.merge_videos "
       "WHERE action = 'replace')"));
   return db->Exec(std::string("INSERT INTO main.videos (id, path, size_bytes, mtime_ns, fingerprint, fps, frame_count, "
                               "width, height, duration_ms, status, error, indexed_at, run_id, camera_id) "
@@ -293,29 +302,42 @@ Status CopyDerivedRows(Database* db, ShardMergeReport* report) {
   const std::string run = "LEFT JOIN temp.merge_runs rm ON rm.old_id = x.run_id ";
   VIDX_RETURN_IF_ERROR(db->Exec(
       "INSERT INTO main.tracks (id, video_id, local_id, kind, first_frame, last_frame, start_ms, end_ms, num_points, "
-      "path_length_px, path_length_m, mean_speed_mps, mean_width_px, mean_height_px, run_id) SELECT x.id + " + toff +
+      "path_length_px, path_length_m, mean_speed_mps, mean_width_px, mean_height_px, run_id) SELECT x.id + " +
+      toff +
       ", m.new_id, x.local_id, x.kind, x.first_frame, x.last_frame, x.start_ms, x.end_ms, x.num_points, "
       "x.path_length_px, x.path_length_m, x.mean_speed_mps, x.mean_width_px, x.mean_height_px, rm.new_id "
-      "FROM shard.tracks x " + copied + run + "ORDER BY x.id"));
+      "FROM shard.tracks x " +
+      copied + run + "ORDER BY x.id"));
   report->tracks = Changes(db);
   VIDX_RETURN_IF_ERROR(db->Exec(
       "INSERT INTO main.track_points (track_id, frame_index, time_ms, x_px, y_px, w_px, h_px, world_x_m, world_y_m, "
-      "vx, vy, covered) SELECT p.track_id + " + toff + ", p.frame_index, p.time_ms, p.x_px, p.y_px, p.w_px, p.h_px, "
+      "vx, vy, covered) SELECT p.track_id + " +
+      toff +
+      ", p.frame_index, p.time_ms, p.x_px, p.y_px, p.w_px, p.h_px, "
       "p.world_x_m, p.world_y_m, p.vx, p.vy, p.covered FROM shard.track_points p WHERE p.track_id IN "
-      "(SELECT x.id FROM shard.tracks x " + copied + ") ORDER BY p.track_id, p.frame_index"));
+      "(SELECT x.id FROM shard.tracks x " +
+      copied + ") ORDER BY p.track_id, p.frame_index"));
   report->points = Changes(db);
-  VIDX_RETURN_IF_ERROR(db->Exec(
-      "INSERT INTO main.track_paths (track_id, points) SELECT p.track_id + " + toff + ", p.points "
-      "FROM shard.track_paths p WHERE p.track_id IN (SELECT x.id FROM shard.tracks x " + copied + ")"));
-  VIDX_RETURN_IF_ERROR(db->Exec(
-      "INSERT INTO main.blob_events (id, video_id, frame_index, time_ms, kind, x_px, y_px, w_px, h_px, parts, "
-      "track_id) SELECT x.id + " + eoff + ", m.new_id, x.frame_index, x.time_ms, x.kind, x.x_px, x.y_px, x.w_px, "
-      "x.h_px, x.parts, x.track_id + " + toff + " FROM shard.blob_events x " + copied + "ORDER BY x.id"));
+  VIDX_RETURN_IF_ERROR(db->Exec("INSERT INTO main.track_paths (track_id, points) SELECT p.track_id + " + toff +
+                                ", p.points "
+                                "FROM shard.track_paths p WHERE p.track_id IN (SELECT x.id FROM shard.tracks x " +
+                                copied + ")"));
+  VIDX_RETURN_IF_ERROR(
+      db->Exec("INSERT INTO main.blob_events (id, video_id, frame_index, time_ms, kind, x_px, y_px, w_px, h_px, parts, "
+               "track_id) SELECT x.id + " +
+               eoff +
+               ", m.new_id, x.frame_index, x.time_ms, x.kind, x.x_px, x.y_px, x.w_px, "
+               "x.h_px, x.parts, x.track_id + " +
+               toff + " FROM shard.blob_events x " + copied + "ORDER BY x.id"));
   VIDX_RETURN_IF_ERROR(db->Exec(
       "INSERT INTO main.segments (id, video_id, track_id, label, start_frame, end_frame, start_ms, end_ms, score, "
-      "margin, model_id, run_id) SELECT x.id + " + soff + ", m.new_id, x.track_id + " + toff + ", x.label, "
+      "margin, model_id, run_id) SELECT x.id + " +
+      soff + ", m.new_id, x.track_id + " + toff +
+      ", x.label, "
       "x.start_frame, x.end_frame, x.start_ms, x.end_ms, x.score, x.margin, mm.new_id, rm.new_id "
-      "FROM shard.segments x " + copied + run + "LEFT JOIN temp.merge_models mm ON mm.old_id = x.model_id "
+      "FROM shard.segments x " +
+      copied + run +
+      "LEFT JOIN temp.merge_models mm ON mm.old_id = x.model_id "
       "ORDER BY x.id"));
   report->segments = Changes(db);
   return Status::Ok();

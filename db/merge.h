@@ -57,9 +57,7 @@ struct ShardMergeReport {
   std::vector<std::string> notes;  // One line per video in both, saying which run was kept.
   double seconds = 0;
 
-  bool changed() const {
-    return videos_added + videos_replaced + models_added + cameras_added + samples_added > 0;
-  }
+  bool changed() const { return videos_added + videos_replaced + models_added + cameras_added + samples_added > 0; }
 };
 
 // Folds the index at `shard_path` into `out` in one transaction. Refusals

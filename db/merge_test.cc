@@ -69,8 +69,8 @@ void WriteShard(const std::string& path, const std::vector<std::pair<std::string
     model_id = *id;
   }
   const size_t slash = shard.find('/');
-  const std::string options = "{\"shard\": {\"index\": " + shard.substr(0, slash) +
-                              ", \"count\": " + shard.substr(slash + 1) + "}}";
+  const std::string options =
+      "{\"shard\": {\"index\": " + shard.substr(0, slash) + ", \"count\": " + shard.substr(slash + 1) + "}}";
   auto run = (*db)->BeginRun("index", options, model_id);
   ASSERT_TRUE(run.ok());
   auto camera = (*db)->UpsertCamera("cam", "/cam.xml", 320, 240, "{}", "camera-fp");
@@ -158,7 +158,8 @@ TEST(MergeTest, AVideoInTwoShardsKeepsTheNewerRunAndSaysSo) {
   std::this_thread::sleep_for(std::chrono::milliseconds(5));
   WriteShard(dir.File("new.db"), {{"/v/a.avi", 99}}, "model-1");
   const auto newer = VideoContent(dir.File("new.db")).at("/v/a.avi");
-  for (const auto& order : {std::vector<std::string>{"old.db", "new.db"}, std::vector<std::string>{"new.db", "old.db"}}) {
+  for (const auto& order :
+       {std::vector<std::string>{"old.db", "new.db"}, std::vector<std::string>{"new.db", "old.db"}}) {
     const std::string out = dir.File("out-" + order[0]);
     std::vector<ShardMergeReport> reports;
     for (const std::string& s : order) {
@@ -223,9 +224,11 @@ TEST(MergeTest, AnOlderShardIsMigratedFirst) {
     // What version 2 had: no track paths, no provenance columns on runs.
     auto raw = Database::Open(dir.File("s0.db"), Database::Mode::kReadWrite);
     ASSERT_TRUE(raw.ok());
-    ASSERT_TRUE((*raw)->Exec("DROP TABLE track_paths; DROP INDEX runs_by_origin; ALTER TABLE runs DROP COLUMN origin; "
-                             "ALTER TABLE runs DROP COLUMN source_db; ALTER TABLE runs DROP COLUMN source_run_id; "
-                             "ALTER TABLE runs DROP COLUMN merged_at; PRAGMA user_version = 2").ok());
+    ASSERT_TRUE((*raw)
+                    ->Exec("DROP TABLE track_paths; DROP INDEX runs_by_origin; ALTER TABLE runs DROP COLUMN origin; "
+                           "ALTER TABLE runs DROP COLUMN source_db; ALTER TABLE runs DROP COLUMN source_run_id; "
+                           "ALTER TABLE runs DROP COLUMN merged_at; PRAGMA user_version = 2")
+                    .ok());
   }
   const std::string out = dir.File("out.db");
   auto r = Merge(out, dir.File("s0.db"));

@@ -45,16 +45,15 @@ Statement& Statement::Bind(int index, double value) {
 Statement& Statement::Bind(int index, const std::string& value) {
   if (pending_.ok()) {
     pending_ = SqliteStatus(
-        sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT),
-        db_, "bind");
+        sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT), db_, "bind");
   }
   return *this;
 }
 
 Statement& Statement::BindBlob(int index, const std::string& bytes) {
   if (pending_.ok()) {
-    pending_ = SqliteStatus(
-        sqlite3_bind_blob64(stmt_, index, bytes.data(), bytes.size(), SQLITE_TRANSIENT), db_, "bind");
+    pending_ =
+        SqliteStatus(sqlite3_bind_blob64(stmt_, index, bytes.data(), bytes.size(), SQLITE_TRANSIENT), db_, "bind");
   }
   return *this;
 }

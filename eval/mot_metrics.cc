@@ -44,8 +44,8 @@ double SafeDivide(double numerator, double denominator_clamped_to_one) {
 double TrackEvalIoU(const BoxPx& a, const BoxPx& b) {
   const double ax1 = a.x + a.w, ay1 = a.y + a.h;
   const double bx1 = b.x + b.w, by1 = b.y + b.h;
-  const double inter = std::max(std::min(ax1, bx1) - std::max(a.x, b.x), 0.0) *
-                       std::max(std::min(ay1, by1) - std::max(a.y, b.y), 0.0);
+  const double inter =
+      std::max(std::min(ax1, bx1) - std::max(a.x, b.x), 0.0) * std::max(std::min(ay1, by1) - std::max(a.y, b.y), 0.0);
   const double area_a = (ax1 - a.x) * (ay1 - a.y);
   const double area_b = (bx1 - b.x) * (by1 - b.y);
   const double uni = area_a + area_b - inter;
@@ -76,12 +76,10 @@ struct Sequence {
 void CheckBoxes(const std::vector<MotBox>& boxes, const char* what) {
   std::set<std::pair<int64_t, int64_t>> seen;
   for (const MotBox& b : boxes) {
-    VIDX_CHECK(b.frame >= 1) << what << " box of id " << b.id << " has frame " << b.frame
-                             << " (frames are 1-based)";
+    VIDX_CHECK(b.frame >= 1) << what << " box of id " << b.id << " has frame " << b.frame << " (frames are 1-based)";
     VIDX_CHECK(b.box.w >= 0 && b.box.h >= 0)
         << what << " box of id " << b.id << " in frame " << b.frame << " has negative size";
-    VIDX_CHECK(seen.insert({b.frame, b.id}).second)
-        << what << " id " << b.id << " occurs twice in frame " << b.frame;
+    VIDX_CHECK(seen.insert({b.frame, b.id}).second) << what << " id " << b.id << " occurs twice in frame " << b.frame;
   }
 }
 
@@ -93,8 +91,7 @@ std::map<int64_t, int> DenseIds(const std::vector<const MotBox*>& boxes) {
   return ids;
 }
 
-Sequence Prepare(const std::vector<MotBox>& gt_in, const std::vector<MotBox>& hyp_in,
-                 const MotEvalOptions& options) {
+Sequence Prepare(const std::vector<MotBox>& gt_in, const std::vector<MotBox>& hyp_in, const MotEvalOptions& options) {
   CheckBoxes(gt_in, "ground-truth");
   CheckBoxes(hyp_in, "hypothesis");
   std::vector<const MotBox*> gt;
@@ -417,8 +414,7 @@ void ComputeRatios(MotMetrics& m) {
     m.ass_pr += row.ass_pr;
   }
   const double rows = static_cast<double>(std::max<size_t>(1, m.hota_by_alpha.size()));
-  for (double* mean : {&m.hota, &m.deta, &m.assa, &m.loca, &m.det_re, &m.det_pr, &m.ass_re,
-                       &m.ass_pr}) {
+  for (double* mean : {&m.hota, &m.deta, &m.assa, &m.loca, &m.det_re, &m.det_pr, &m.ass_re, &m.ass_pr}) {
     *mean /= rows;
   }
 }
@@ -431,13 +427,11 @@ Status MotEvalOptions::Validate() const {
     message << "iou_threshold must be in (0, 1], got " << iou_threshold;
     return Status::InvalidArgument(message.str());
   }
-  VIDX_RETURN_IF_ERROR(
-      CheckRange<int64_t>("num_frames", num_frames, 0, std::numeric_limits<int64_t>::max()));
+  VIDX_RETURN_IF_ERROR(CheckRange<int64_t>("num_frames", num_frames, 0, std::numeric_limits<int64_t>::max()));
   return ValidateRanges(*this, "");
 }
 
-MotMetrics EvaluateMot(const std::vector<MotBox>& gt, const std::vector<MotBox>& hyp,
-                       const MotEvalOptions& options) {
+MotMetrics EvaluateMot(const std::vector<MotBox>& gt, const std::vector<MotBox>& hyp, const MotEvalOptions& options) {
   const Status valid = options.Validate();
   VIDX_CHECK(valid.ok()) << valid.ToString();
   const Sequence seq = Prepare(gt, hyp, options);
@@ -459,8 +453,7 @@ MotMetrics CombineMot(const std::vector<MotMetrics>& sequences) {
   std::array<double, kNumAlphas> assa{}, ass_re{}, ass_pr{}, loca{};
   for (const MotMetrics& s : sequences) {
     VIDX_CHECK(s.hota_by_alpha.size() == static_cast<size_t>(kNumAlphas))
-        << "CombineMot needs results of EvaluateMot (19 HOTA rows), got "
-        << s.hota_by_alpha.size();
+        << "CombineMot needs results of EvaluateMot (19 HOTA rows), got " << s.hota_by_alpha.size();
     total.tp += s.tp;
     total.fp += s.fp;
     total.fn += s.fn;

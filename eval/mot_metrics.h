@@ -36,24 +36,23 @@ struct MotBox {
 };
 
 struct MotEvalOptions {
-  double iou_threshold = 0.5;        // Least IoU of a match for CLEAR and identity metrics (TrackEval 0.5).
+  double iou_threshold = 0.5;         // Least IoU of a match for CLEAR and identity metrics (TrackEval 0.5).
   bool ignore_zero_marked_gt = true;  // Drop ground-truth boxes with confidence 0 (MOTChallenge flag).
-  int64_t num_frames = 0;            // Sequence length in frames (seqinfo seqLength); 0 = last frame seen.
+  int64_t num_frames = 0;             // Sequence length in frames (seqinfo seqLength); 0 = last frame seen.
   double mostly_tracked_ratio = 0.8;  // A GT id matched in more than this share of its frames is MT.
   double mostly_lost_ratio = 0.2;     // A GT id matched in less than this share is ML; else PT.
 
   template <typename V>
   void VisitFields(V& v) {
-    v.Field("iou_threshold", iou_threshold,
-            "least box IoU of a match for CLEAR MOT and IDF1, (0, 1] (TrackEval: 0.5)");
+    v.Field("iou_threshold", iou_threshold, "least box IoU of a match for CLEAR MOT and IDF1, (0, 1] (TrackEval: 0.5)");
     v.Field("ignore_zero_marked_gt", ignore_zero_marked_gt,
             "ignore ground-truth boxes whose confidence column is 0 (MOTChallenge convention)");
-    v.Field("num_frames", num_frames,
-            "sequence length in frames for the frame count; 0 = last frame in either input");
+    v.Field("num_frames", num_frames, "sequence length in frames for the frame count; 0 = last frame in either input");
     v.Field("mostly_tracked_ratio", mostly_tracked_ratio,
             "share of its frames above which a GT id is mostly tracked (CLEAR: 0.8)", Range(0.0, 1.0));
     v.Field("mostly_lost_ratio", mostly_lost_ratio,
-            "share of its frames below which a GT id is mostly lost, at most mostly_tracked_ratio (0.2)", Range(0.0, mostly_tracked_ratio));
+            "share of its frames below which a GT id is mostly lost, at most mostly_tracked_ratio (0.2)",
+            Range(0.0, mostly_tracked_ratio));
   }
   // InvalidArgument naming the field when iou_threshold is outside (0, 1],
   // num_frames < 0, or the ratios are not 0 <= mostly_lost <= mostly_tracked <= 1.
@@ -62,8 +61,8 @@ struct MotEvalOptions {
 
 // HOTA at one localisation threshold alpha (Luiten et al. 2020, §4-5).
 struct HotaAtAlpha {
-  double alpha = 0;   // 0.05, 0.10, ..., 0.95.
-  int64_t tp = 0;     // Matched detections with IoU >= alpha.
+  double alpha = 0;  // 0.05, 0.10, ..., 0.95.
+  int64_t tp = 0;    // Matched detections with IoU >= alpha.
   int64_t fn = 0;
   int64_t fp = 0;
   double hota = 0;    // sqrt(DetA * AssA).
@@ -81,15 +80,15 @@ struct HotaAtAlpha {
 // MOTP is 0 without matches, and MOTA is -FP when there is no ground truth.
 struct MotMetrics {
   // Summary ratios.
-  double mota = 0;  // 1 - (FN + FP + IDSW) / num_gt.
-  double motp = 0;  // Mean IoU of the CLEAR matches (TrackEval's MOTP, higher is better).
-  double idf1 = 0;  // IDTP / (IDTP + (IDFP + IDFN) / 2).
-  double idp = 0;   // IDTP / (IDTP + IDFP).
-  double idr = 0;   // IDTP / (IDTP + IDFN).
-  double hota = 0;  // Mean over the 19 alphas of HotaAtAlpha::hota.
-  double deta = 0;  // Mean over the alphas of DetA.
-  double assa = 0;  // Mean over the alphas of AssA.
-  double loca = 0;  // Mean over the alphas of LocA.
+  double mota = 0;       // 1 - (FN + FP + IDSW) / num_gt.
+  double motp = 0;       // Mean IoU of the CLEAR matches (TrackEval's MOTP, higher is better).
+  double idf1 = 0;       // IDTP / (IDTP + (IDFP + IDFN) / 2).
+  double idp = 0;        // IDTP / (IDTP + IDFP).
+  double idr = 0;        // IDTP / (IDTP + IDFN).
+  double hota = 0;       // Mean over the 19 alphas of HotaAtAlpha::hota.
+  double deta = 0;       // Mean over the alphas of DetA.
+  double assa = 0;       // Mean over the alphas of AssA.
+  double loca = 0;       // Mean over the alphas of LocA.
   double recall = 0;     // CLEAR TP / num_gt.
   double precision = 0;  // CLEAR TP / num_hyp.
   // Counts (CLEAR unless noted).
@@ -108,8 +107,8 @@ struct MotMetrics {
   int64_t num_frames = 0;
   // Added to the required fields: the parts of the ratios above, kept so that
   // sequences can be combined exactly (CombineMot).
-  double moda = 0;            // 1 - (FN + FP) / num_gt.
-  double sum_match_iou = 0;   // Sum of IoU over CLEAR matches (MOTP numerator).
+  double moda = 0;           // 1 - (FN + FP) / num_gt.
+  double sum_match_iou = 0;  // Sum of IoU over CLEAR matches (MOTP numerator).
   int64_t idtp = 0;
   int64_t idfp = 0;
   int64_t idfn = 0;

@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -17,9 +17,7 @@ constexpr double kTol = 1e-12;
 // A 10x10 box at column `x_px`: boxes of one x have IoU 1, boxes 50 px apart
 // have IoU 0, so every hand-worked case below has IoU 1 for every match and
 // all 19 HOTA alphas agree.
-MotBox At(int64_t frame, int64_t id, double x_px) {
-  return MotBox{frame, id, BoxPx{x_px, 0, 10, 10}, 1.0};
-}
+MotBox At(int64_t frame, int64_t id, double x_px) { return MotBox{frame, id, BoxPx{x_px, 0, 10, 10}, 1.0}; }
 
 // Boxes for `id` at x_px in every frame of [first, last].
 void AddRun(std::vector<MotBox>& boxes, int64_t id, double x_px, int64_t first, int64_t last) {
@@ -403,8 +401,7 @@ TEST(MotMetricsTest, FieldsListEveryScalarOnce) {
   std::set<std::string> names;
   for (const auto& [name, value] : fields) EXPECT_TRUE(names.insert(name).second) << name;
   EXPECT_EQ(fields.front().first, "hota");
-  EXPECT_TRUE(names.count("mota") && names.count("idf1") && names.count("id_switches") &&
-              names.count("num_frames"));
+  EXPECT_TRUE(names.count("mota") && names.count("idf1") && names.count("id_switches") && names.count("num_frames"));
 }
 
 TEST(MotMetricsTest, PreconditionsAndOptions) {
@@ -469,8 +466,7 @@ TEST(MotTextTest, MalformedLinesNameSourceAndLine) {
     const StatusOr<std::vector<MotBox>> parsed = ParseMotText(c.text, "gt.txt");
     ASSERT_FALSE(parsed.ok()) << c.text;
     EXPECT_EQ(parsed.status().code(), Status::Code::kCorrupt);
-    EXPECT_EQ(parsed.status().message().rfind(c.expected, 0), 0u)
-        << parsed.status().message() << " vs " << c.expected;
+    EXPECT_EQ(parsed.status().message().rfind(c.expected, 0), 0u) << parsed.status().message() << " vs " << c.expected;
   }
   EXPECT_TRUE(ParseMotText("", "empty.txt").ok());
   EXPECT_EQ(ReadMotFile("/nonexistent/gt.txt").status().code(), Status::Code::kIoError);
@@ -568,8 +564,8 @@ TEST(MotPetsTest, GroundTruthAgainstItselfIsPerfect) {
   EXPECT_EQ(m.id_switches, 0);
   EXPECT_EQ(m.fragmentations, 0);
   EXPECT_EQ(m.mostly_tracked, 19);
-  for (const char* name : {"hota", "deta", "assa", "loca", "mota", "motp", "idf1", "idp", "idr",
-                           "recall", "precision"}) {
+  for (const char* name :
+       {"hota", "deta", "assa", "loca", "mota", "motp", "idf1", "idp", "idr", "recall", "precision"}) {
     for (const auto& [field, value] : MotMetricsFields(m)) {
       if (field == name) {
         EXPECT_NEAR(value, 1.0, 1e-12) << name;

@@ -71,8 +71,7 @@ StatusOr<std::vector<MotBox>> ParseMotText(const std::string& text, const std::s
     };
     const std::vector<std::string> fields = SplitFields(line);
     if (fields.size() < 6) {
-      return error("expected at least 6 fields frame,id,left,top,width,height, got " +
-                   std::to_string(fields.size()));
+      return error("expected at least 6 fields frame,id,left,top,width,height, got " + std::to_string(fields.size()));
     }
     MotBox box;
     if (!ParseInteger(fields[0], box.frame)) return error("frame '" + fields[0] + "' is not an integer");
@@ -114,9 +113,9 @@ StatusOr<std::vector<MotBox>> ReadMotFile(const std::string& path) {
 std::string FormatMotText(const std::vector<MotBox>& boxes) {
   std::string out;
   for (const MotBox& b : boxes) {
-    out += std::to_string(b.frame) + "," + std::to_string(b.id) + "," + FormatDouble(b.box.x) +
-           "," + FormatDouble(b.box.y) + "," + FormatDouble(b.box.w) + "," +
-           FormatDouble(b.box.h) + "," + FormatDouble(b.confidence) + ",-1,-1,-1\n";
+    out += std::to_string(b.frame) + "," + std::to_string(b.id) + "," + FormatDouble(b.box.x) + "," +
+           FormatDouble(b.box.y) + "," + FormatDouble(b.box.w) + "," + FormatDouble(b.box.h) + "," +
+           FormatDouble(b.confidence) + ",-1,-1,-1\n";
   }
   return out;
 }

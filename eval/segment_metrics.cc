@@ -24,8 +24,7 @@ void Finish(SegmentCounts& c, double sum_tiou) {
   c.mean_tiou = SafeDivide(sum_tiou, tp);
 }
 
-void AppendCounts(const SegmentCounts& c, const std::string& prefix,
-                  std::vector<std::pair<std::string, double>>& out) {
+void AppendCounts(const SegmentCounts& c, const std::string& prefix, std::vector<std::pair<std::string, double>>& out) {
   out.emplace_back(prefix + "precision", c.precision);
   out.emplace_back(prefix + "recall", c.recall);
   out.emplace_back(prefix + "f1", c.f1);
@@ -50,8 +49,8 @@ Status SegmentEvalOptions::Validate() const {
 
 double TemporalIoU(const ActionSegment& a, const ActionSegment& b) {
   VIDX_CHECK(a.end_frame >= a.start_frame && b.end_frame >= b.start_frame)
-      << "segments [" << a.start_frame << ", " << a.end_frame << "] and [" << b.start_frame
-      << ", " << b.end_frame << "] must have end_frame >= start_frame";
+      << "segments [" << a.start_frame << ", " << a.end_frame << "] and [" << b.start_frame << ", " << b.end_frame
+      << "] must have end_frame >= start_frame";
   // Inclusive ranges: |[s, e]| = e - s + 1.
   const int64_t inter =
       std::max<int64_t>(0, std::min(a.end_frame, b.end_frame) - std::max(a.start_frame, b.start_frame) + 1);
@@ -59,27 +58,22 @@ double TemporalIoU(const ActionSegment& a, const ActionSegment& b) {
   return static_cast<double>(inter) / static_cast<double>(uni);
 }
 
-SegmentMetrics EvaluateSegments(const std::vector<ActionSegment>& gt,
-                                const std::vector<ActionSegment>& pred,
+SegmentMetrics EvaluateSegments(const std::vector<ActionSegment>& gt, const std::vector<ActionSegment>& pred,
                                 const SegmentEvalOptions& options) {
   const Status valid = options.Validate();
   VIDX_CHECK(valid.ok()) << valid.ToString();
 
   for (const std::vector<ActionSegment>* segments : {&gt, &pred}) {
     for (const ActionSegment& s : *segments) {
-      VIDX_CHECK(s.end_frame >= s.start_frame) << "segment '" << s.label << "' of track "
-                                               << s.track_local_id << " ends at " << s.end_frame
-                                               << " before its start " << s.start_frame;
+      VIDX_CHECK(s.end_frame >= s.start_frame) << "segment '" << s.label << "' of track " << s.track_local_id
+                                               << " ends at " << s.end_frame << " before its start " << s.start_frame;
     }
   }
 
   // Groups of segments that may match: (label, track or 0).
   using Key = std::pair<std::string, int64_t>;
-  std::map<Key, std::pair<std::vector<const ActionSegment*>, std::vector<const ActionSegment*>>>
-      groups;
-  auto key_of = [&](const ActionSegment& s) {
-    return Key(s.label, options.match_track_ids ? s.track_local_id : 0);
-  };
+  std::map<Key, std::pair<std::vector<const ActionSegment*>, std::vector<const ActionSegment*>>> groups;
+  auto key_of = [&](const ActionSegment& s) { return Key(s.label, options.match_track_ids ? s.track_local_id : 0); };
   for (const ActionSegment& s : gt) groups[key_of(s)].first.push_back(&s);
   for (const ActionSegment& s : pred) groups[key_of(s)].second.push_back(&s);
 

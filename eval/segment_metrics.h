@@ -48,9 +48,9 @@ struct SegmentCounts {
 };
 
 struct SegmentMetrics {
-  SegmentCounts total;                  // Over all labels (micro average).
+  SegmentCounts total;                   // Over all labels (micro average).
   std::vector<SegmentCounts> per_label;  // Every label of gt or predictions, sorted by label.
-  double macro_f1 = 0;                  // Mean of per_label F1 (0 without labels).
+  double macro_f1 = 0;                   // Mean of per_label F1 (0 without labels).
 };
 
 // Temporal IoU of the inclusive frame ranges of a and b:
@@ -66,8 +66,7 @@ double TemporalIoU(const ActionSegment& a, const ActionSegment& b);
 // time but the wrong label is thus one FP and one FN.
 // Preconditions (VIDX_CHECK): options.Validate() is ok and every segment has
 // end_frame >= start_frame.
-SegmentMetrics EvaluateSegments(const std::vector<ActionSegment>& gt,
-                                const std::vector<ActionSegment>& pred,
+SegmentMetrics EvaluateSegments(const std::vector<ActionSegment>& gt, const std::vector<ActionSegment>& pred,
                                 const SegmentEvalOptions& options = {});
 
 // Scalar fields as (name, value) pairs for tables and JSON: the totals

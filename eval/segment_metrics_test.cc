@@ -48,10 +48,9 @@ TEST(SegmentMetricsTest, HandWorkedMixOfHitsMissesAndWrongLabels) {
   // F1 = 1 / (1 + (3 + 2)/2) = 2/7; mean tIoU 0.9.
   // Per label: walk gt 2 pred 2 TP 1 -> P = R = F1 = 0.5; wave TP 0 -> 0;
   // run (no gt) -> 0. Macro F1 = (0.5 + 0 + 0)/3 = 1/6.
-  const std::vector<ActionSegment> gt = {Seg(1, "walk", 0, 99), Seg(1, "wave", 100, 149),
-                                         Seg(2, "walk", 0, 49)};
-  const std::vector<ActionSegment> pred = {Seg(1, "walk", 10, 99), Seg(1, "wave", 130, 179),
-                                           Seg(2, "run", 0, 49), Seg(3, "walk", 0, 49)};
+  const std::vector<ActionSegment> gt = {Seg(1, "walk", 0, 99), Seg(1, "wave", 100, 149), Seg(2, "walk", 0, 49)};
+  const std::vector<ActionSegment> pred = {Seg(1, "walk", 10, 99), Seg(1, "wave", 130, 179), Seg(2, "run", 0, 49),
+                                           Seg(3, "walk", 0, 49)};
   const SegmentMetrics m = EvaluateSegments(gt, pred);
   EXPECT_EQ(m.total.num_gt, 3);
   EXPECT_EQ(m.total.num_pred, 4);
@@ -86,8 +85,7 @@ TEST(SegmentMetricsTest, HandWorkedMixOfHitsMissesAndWrongLabels) {
 TEST(SegmentMetricsTest, MatchingIsOneToOneAndOptimal) {
   // One ground truth [0,99], two predictions [0,99] (tIoU 1) and [0,89]
   // (0.9): only one can match; the better one is taken. TP 1, FP 1.
-  const SegmentMetrics dup = EvaluateSegments(
-      {Seg(1, "bend", 0, 99)}, {Seg(1, "bend", 0, 89), Seg(1, "bend", 0, 99)});
+  const SegmentMetrics dup = EvaluateSegments({Seg(1, "bend", 0, 99)}, {Seg(1, "bend", 0, 89), Seg(1, "bend", 0, 99)});
   EXPECT_EQ(dup.total.tp, 1);
   EXPECT_EQ(dup.total.fp, 1);
   EXPECT_NEAR(dup.total.mean_tiou, 1.0, kTol);
@@ -97,8 +95,8 @@ TEST(SegmentMetricsTest, MatchingIsOneToOneAndOptimal) {
   // 6/10 = 0.6, tIoU(B,P2) = 4/(9+6-4) = 4/11 < 0.5. Greedy by best tIoU
   // would pair A-P1 and leave B and P2 alone; the optimal matching is
   // A-P2 + B-P1: TP 2, mean tIoU (0.6 + 7/11)/2.
-  const SegmentMetrics opt = EvaluateSegments({Seg(1, "jack", 0, 9), Seg(1, "jack", 2, 10)},
-                                              {Seg(1, "jack", 0, 8), Seg(1, "jack", 0, 5)});
+  const SegmentMetrics opt =
+      EvaluateSegments({Seg(1, "jack", 0, 9), Seg(1, "jack", 2, 10)}, {Seg(1, "jack", 0, 8), Seg(1, "jack", 0, 5)});
   EXPECT_EQ(opt.total.tp, 2);
   EXPECT_NEAR(opt.total.mean_tiou, (0.6 + 7.0 / 11.0) / 2.0, kTol);
 }

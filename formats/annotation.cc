@@ -98,22 +98,32 @@ AnnotationFormat AnnotationFormatOf(const std::string& path) {
 
 const char* AnnotationFormatName(AnnotationFormat format) {
   switch (format) {
-    case AnnotationFormat::kCvatXml: return "CVAT XML";
-    case AnnotationFormat::kKw18: return "KW18";
-    case AnnotationFormat::kGeoJson: return "GeoJSON";
-    case AnnotationFormat::kElan: return "ELAN";
-    case AnnotationFormat::kNone: break;
+    case AnnotationFormat::kCvatXml:
+      return "CVAT XML";
+    case AnnotationFormat::kKw18:
+      return "KW18";
+    case AnnotationFormat::kGeoJson:
+      return "GeoJSON";
+    case AnnotationFormat::kElan:
+      return "ELAN";
+    case AnnotationFormat::kNone:
+      break;
   }
   return "unknown";
 }
 
 StatusOr<std::string> FormatAnnotation(const VideoAnnotation& annotation, AnnotationFormat format) {
   switch (format) {
-    case AnnotationFormat::kCvatXml: return FormatCvatXml(annotation);
-    case AnnotationFormat::kKw18: return FormatKw18(annotation);
-    case AnnotationFormat::kGeoJson: return FormatGeoJsonTrajectories(annotation);
-    case AnnotationFormat::kElan: return FormatElan(annotation, annotation.fps);
-    case AnnotationFormat::kNone: break;
+    case AnnotationFormat::kCvatXml:
+      return FormatCvatXml(annotation);
+    case AnnotationFormat::kKw18:
+      return FormatKw18(annotation);
+    case AnnotationFormat::kGeoJson:
+      return FormatGeoJsonTrajectories(annotation);
+    case AnnotationFormat::kElan:
+      return FormatElan(annotation, annotation.fps);
+    case AnnotationFormat::kNone:
+      break;
   }
   return Status::InvalidArgument("no annotation format given");
 }
@@ -129,11 +139,20 @@ StatusOr<VideoAnnotation> ReadAnnotationFile(const std::string& path, double fps
   VIDX_ASSIGN_OR_RETURN(const std::string text, ReadTextFile(path, "annotation file"));
   StatusOr<VideoAnnotation> read = Status::Internal("unreachable");
   switch (format) {
-    case AnnotationFormat::kCvatXml: read = ParseCvatXml(text, path); break;
-    case AnnotationFormat::kKw18: read = ParseKw18(text, path); break;
-    case AnnotationFormat::kGeoJson: read = ParseGeoJsonTrajectories(text, path); break;
-    case AnnotationFormat::kElan: read = ParseElan(text, fps, path); break;
-    case AnnotationFormat::kNone: break;
+    case AnnotationFormat::kCvatXml:
+      read = ParseCvatXml(text, path);
+      break;
+    case AnnotationFormat::kKw18:
+      read = ParseKw18(text, path);
+      break;
+    case AnnotationFormat::kGeoJson:
+      read = ParseGeoJsonTrajectories(text, path);
+      break;
+    case AnnotationFormat::kElan:
+      read = ParseElan(text, fps, path);
+      break;
+    case AnnotationFormat::kNone:
+      break;
   }
   if (!read.ok()) return read.status();
   if (read->fps <= 0) read->fps = fps;

@@ -18,8 +18,8 @@
 namespace vidx {
 
 struct VideoAnnotation {
-  std::string video;        // The video's path or file name as the file gives it; may be empty.
-  int width = 0;            // Frame size, px; 0 when the file does not say.
+  std::string video;  // The video's path or file name as the file gives it; may be empty.
+  int width = 0;      // Frame size, px; 0 when the file does not say.
   int height = 0;
   int64_t frame_count = 0;  // Frames of the video; 0 when the file does not say.
   double fps = 0;           // Frames per second; 0 when the file does not say.

@@ -5,8 +5,8 @@
 #include <map>
 #include <set>
 
-#include "core/strings.h"
 #include "core/limits.h"
+#include "core/strings.h"
 #include "formats/xml.h"
 
 namespace vidx {
@@ -204,8 +204,8 @@ StatusOr<TaskFrames> ReadMeta(const pugi::xml_node& root, const std::string& tex
 
 StatusOr<CvatBox> ReadBox(const pugi::xml_node& node, const std::string& where) {
   CvatBox b;
-  VIDX_ASSIGN_OR_RETURN(b.frame, ParseXmlInteger(node.attribute("frame").value(), 0, kMaxAnnotationFrame - 1,
-                                                 where + ": box frame"));
+  VIDX_ASSIGN_OR_RETURN(
+      b.frame, ParseXmlInteger(node.attribute("frame").value(), 0, kMaxAnnotationFrame - 1, where + ": box frame"));
   const std::string outside = node.attribute("outside").value();
   b.outside = outside == "1" || outside == "true" || outside == "True";
   double c[4];
@@ -311,8 +311,8 @@ StatusOr<VideoAnnotation> ParseCvatXml(const std::string& text, const std::strin
     t.local_id = id + 1;
     t.kind = node.attribute("label").value();
     const size_t segments_before = a.segments.size();
-    VIDX_RETURN_IF_ERROR(ExpandTrack(&t, std::move(boxes), frames, where + ": track " + std::to_string(id),
-                                     &total_boxes, &a));
+    VIDX_RETURN_IF_ERROR(
+        ExpandTrack(&t, std::move(boxes), frames, where + ": track " + std::to_string(id), &total_boxes, &a));
     if (t.points.empty()) {
       a.segments.resize(segments_before);  // Only outside keyframes: the object is never seen.
     } else {

@@ -123,7 +123,7 @@ TEST(CvatXml, InterpolatesBetweenKeyframesAsCvatDoes) {
   ASSERT_TRUE(a.ok()) << a.status().message();
   ASSERT_EQ(a->tracks.size(), 1u);
   const Track& t = a->tracks[0];
-  ASSERT_EQ(t.points.size(), 7u);  // 0..5 and 9.
+  ASSERT_EQ(t.points.size(), 7u);           // 0..5 and 9.
   EXPECT_DOUBLE_EQ(t.points[2].box.x, 4);   // Halfway from 0 to 8.
   EXPECT_DOUBLE_EQ(t.points[2].box.w, 12);  // Halfway from 10 to 14.
   EXPECT_DOUBLE_EQ(t.points[5].box.x, 8);   // Kept until the outside keyframe.
@@ -152,14 +152,17 @@ TEST(CvatXml, RefusesBrokenFilesWithTheLine) {
   for (const Case& c : std::vector<Case>{
            {"<annotations><track id='0'><box frame='1' xtl='0' ytl='0' xbr='10'", ":1: not well-formed XML"},
            {"<Camera><Geometry/></Camera>", "not a CVAT XML file"},
-           {"<annotations>\n<track id='0' label='p'>\n<box frame='1' xtl='0' ytl='0' xbr='x' ybr='5'/></track></annotations>",
+           {"<annotations>\n<track id='0' label='p'>\n<box frame='1' xtl='0' ytl='0' xbr='x' "
+            "ybr='5'/></track></annotations>",
             ":3: box xbr"},
-           {"<annotations><track id='0' label='p'><box frame='1' xtl='9' ytl='0' xbr='5' ybr='5'/></track></annotations>",
+           {"<annotations><track id='0' label='p'><box frame='1' xtl='9' ytl='0' xbr='5' "
+            "ybr='5'/></track></annotations>",
             "xbr > xtl"},
            {"<annotations><track id='0' label='p'><box frame='1' xtl='0' ytl='0' xbr='5' ybr='5'/>"
             "<box frame='1' xtl='0' ytl='0' xbr='5' ybr='5'/></track></annotations>",
             "two boxes at frame 1"},
-           {"<annotations><track id='-1' label='p'><box frame='1' xtl='0' ytl='0' xbr='5' ybr='5'/></track></annotations>",
+           {"<annotations><track id='-1' label='p'><box frame='1' xtl='0' ytl='0' xbr='5' "
+            "ybr='5'/></track></annotations>",
             "track id"},
            {"<annotations><track id='0' label='p'><box frame='99999999999' xtl='0' ytl='0' xbr='5' ybr='5'/></track>"
             "</annotations>",
@@ -202,13 +205,13 @@ TEST(CvatXml, WritesCvatsStructure) {
   a.segments = {s};
   auto xml = FormatCvatXml(a);
   ASSERT_TRUE(xml.ok()) << xml.status().message();
-  for (const char* part : {"<version>1.1</version>", "<mode>interpolation</mode>", "<stop_frame>9</stop_frame>",
-                           "<original_size>", "<width>768</width>", "<source>vtest.avi</source>",
-                           "<track id=\"2\" label=\"pedestrian\" source=\"auto\">",
-                           "<box frame=\"2\" keyframe=\"1\" outside=\"0\" occluded=\"0\" xtl=\"12\" ytl=\"20\" "
-                           "xbr=\"42\" ybr=\"100\" z_order=\"0\">",
-                           "<attribute name=\"action\">walk</attribute>", "<box frame=\"5\" keyframe=\"1\" outside=\"1\"",
-                           "<mutable>True</mutable>", "<input_type>select</input_type>"}) {
+  for (const char* part :
+       {"<version>1.1</version>", "<mode>interpolation</mode>", "<stop_frame>9</stop_frame>", "<original_size>",
+        "<width>768</width>", "<source>vtest.avi</source>", "<track id=\"2\" label=\"pedestrian\" source=\"auto\">",
+        "<box frame=\"2\" keyframe=\"1\" outside=\"0\" occluded=\"0\" xtl=\"12\" ytl=\"20\" "
+        "xbr=\"42\" ybr=\"100\" z_order=\"0\">",
+        "<attribute name=\"action\">walk</attribute>", "<box frame=\"5\" keyframe=\"1\" outside=\"1\"",
+        "<mutable>True</mutable>", "<input_type>select</input_type>"}) {
     EXPECT_NE(xml->find(part), std::string::npos) << part << "\n" << *xml;
   }
 }

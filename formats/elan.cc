@@ -108,12 +108,14 @@ StatusOr<VideoAnnotation> ParseElan(const std::string& text, double fps, const s
   }
   std::map<std::string, std::optional<double>> slots;
   for (pugi::xml_node ts : root.child("TIME_ORDER").children("TIME_SLOT")) {
-    if (static_cast<int64_t>(slots.size()) >= 2 * kMaxAnnotationBoxes) return Status::Corrupt(source + ": too many time slots");
+    if (static_cast<int64_t>(slots.size()) >= 2 * kMaxAnnotationBoxes)
+      return Status::Corrupt(source + ": too many time slots");
     const std::string where = source + ":" + std::to_string(XmlLine(text, ts));
     std::optional<double> ms;
     if (ts.attribute("TIME_VALUE")) {
       VIDX_ASSIGN_OR_RETURN(ms, ParseXmlNumber(ts.attribute("TIME_VALUE").value(), where + ": TIME_VALUE"));
-      if (*ms < 0 || *ms > 1000.0 * kMaxAnnotationFrame / fps) return Status::Corrupt(where + ": TIME_VALUE out of range");
+      if (*ms < 0 || *ms > 1000.0 * kMaxAnnotationFrame / fps)
+        return Status::Corrupt(where + ": TIME_VALUE out of range");
     }
     slots[ts.attribute("TIME_SLOT_ID").value()] = ms;
   }
@@ -130,9 +132,11 @@ StatusOr<VideoAnnotation> ParseElan(const std::string& text, double fps, const s
       const std::string at = source + ":" + std::to_string(XmlLine(text, aa));
       auto t1 = slots.find(aa.attribute("TIME_SLOT_REF1").value());
       auto t2 = slots.find(aa.attribute("TIME_SLOT_REF2").value());
-      if (t1 == slots.end() || t2 == slots.end()) return Status::Corrupt(at + ": refers to a time slot that does not exist");
+      if (t1 == slots.end() || t2 == slots.end())
+        return Status::Corrupt(at + ": refers to a time slot that does not exist");
       if (!t1->second || !t2->second) continue;
-      if (static_cast<int64_t>(a.segments.size()) >= kMaxAnnotationBoxes) return Status::Corrupt(at + ": too many annotations");
+      if (static_cast<int64_t>(a.segments.size()) >= kMaxAnnotationBoxes)
+        return Status::Corrupt(at + ": too many annotations");
       ActionSegment s;
       s.track_local_id = track;
       s.label = label;

@@ -46,7 +46,8 @@ VideoAnnotation Sample() {
   Track t1;
   t1.local_id = 1;
   t1.kind = kTrackKindPedestrian;
-  for (int64_t f = 10; f < 20; ++f) t1.points.push_back(Point(f, 100.1 + f * 1.37, 200.0 / 3 + f, 31.7, 80.25 + 0.01 * f));
+  for (int64_t f = 10; f < 20; ++f)
+    t1.points.push_back(Point(f, 100.1 + f * 1.37, 200.0 / 3 + f, 31.7, 80.25 + 0.01 * f));
   for (int64_t f = 25; f < 30; ++f) t1.points.push_back(Point(f, 140 + f * 0.1, 90 + std::sqrt(2.0) * f, 33, 81));
   Track t4;
   t4.local_id = 4;
@@ -194,20 +195,22 @@ TEST(Formats, Kw18ReadsForeignFilesAndRefusesBadLines) {
   EXPECT_DOUBLE_EQ(read->tracks[0].points[1].box.x, 11);
   EXPECT_DOUBLE_EQ(read->tracks[0].points[1].box.w, 20);
   EXPECT_DOUBLE_EQ(read->tracks[0].points[1].timestamp_ms, 240);
-  for (const std::string bad : {"1 1 5 0 0 0 0 0 0 10 20\n", "1 1 5 0 0 0 0 0 0 10 20 5 60 0 0 0 0 0\n",
-                                "1 1 x 0 0 0 0 0 0 10 20 30 60 0 0 0 0 0\n", "1 1 5 0 0 0 0 0 0 nan 20 30 60 0 0 0 0 0\n",
-                                "1 1 5 0 0 0 0 0 0 10 20 30 60 0 0 0 0 0\n1 1 5 0 0 0 0 0 0 10 20 30 60 0 0 0 0 0\n"}) {
+  for (const std::string bad :
+       {"1 1 5 0 0 0 0 0 0 10 20\n", "1 1 5 0 0 0 0 0 0 10 20 5 60 0 0 0 0 0\n",
+        "1 1 x 0 0 0 0 0 0 10 20 30 60 0 0 0 0 0\n", "1 1 5 0 0 0 0 0 0 nan 20 30 60 0 0 0 0 0\n",
+        "1 1 5 0 0 0 0 0 0 10 20 30 60 0 0 0 0 0\n1 1 5 0 0 0 0 0 0 10 20 30 60 0 0 0 0 0\n"}) {
     auto r = ParseKw18(bad, "bad.kw18");
     EXPECT_EQ(r.status().code(), Status::Code::kCorrupt) << bad;
   }
 }
 
 TEST(Formats, GeoJsonRefusesWhatIsNotATrajectoryCollection) {
-  for (const std::string bad :
-       {"[]", R"({"type":"Feature"})", R"({"type":"FeatureCollection","features":[{"properties":{"track":1}}]})",
-        R"({"type":"FeatureCollection","features":[{"properties":{"track":1,"frames":[1,2],"boxes":[[1,2,3,4]]}}]})",
-        R"({"type":"FeatureCollection","features":[{"properties":{"track":1,"frames":[1],"boxes":[[1,2,-3,4]]}}]})",
-        R"({"type":"FeatureCollection","features":[{"properties":{"track":1,"frames":[1e300],"boxes":[[1,2,3,4]]}}]})"}) {
+  for (
+      const std::string bad :
+      {"[]", R"({"type":"Feature"})", R"({"type":"FeatureCollection","features":[{"properties":{"track":1}}]})",
+       R"({"type":"FeatureCollection","features":[{"properties":{"track":1,"frames":[1,2],"boxes":[[1,2,3,4]]}}]})",
+       R"({"type":"FeatureCollection","features":[{"properties":{"track":1,"frames":[1],"boxes":[[1,2,-3,4]]}}]})",
+       R"({"type":"FeatureCollection","features":[{"properties":{"track":1,"frames":[1e300],"boxes":[[1,2,3,4]]}}]})"}) {
     auto r = ParseGeoJsonTrajectories(bad, "bad.geojson");
     EXPECT_EQ(r.status().code(), Status::Code::kCorrupt) << bad;
   }

@@ -31,8 +31,12 @@ json Feature(const Track& t, const std::vector<const ActionSegment*>& segments, 
   }
   json segs = json::array();
   for (const ActionSegment* s : segments) {
-    segs.push_back({{"label", s->label}, {"start_frame", s->start_frame}, {"end_frame", s->end_frame},
-                    {"start_ms", s->start_ms}, {"end_ms", s->end_ms}, {"score", s->score}});
+    segs.push_back({{"label", s->label},
+                    {"start_frame", s->start_frame},
+                    {"end_frame", s->end_frame},
+                    {"start_ms", s->start_ms},
+                    {"end_ms", s->end_ms},
+                    {"score", s->score}});
   }
   json geometry = t.points.size() == 1 ? json{{"type", "Point"}, {"coordinates", coordinates[0]}}
                                        : json{{"type", "LineString"}, {"coordinates", coordinates}};
@@ -40,9 +44,15 @@ json Feature(const Track& t, const std::vector<const ActionSegment*>& segments, 
           {"id", t.local_id},
           {"geometry", geometry},
           {"properties",
-           {{"track", t.local_id}, {"kind", t.kind}, {"coordinates", ground ? "ground_m" : "image_px"},
-            {"camera", ground ? camera : "none"}, {"frames", frames}, {"times_ms", times}, {"boxes", boxes},
-            {"velocity", velocity}, {"segments", segs}}}};
+           {{"track", t.local_id},
+            {"kind", t.kind},
+            {"coordinates", ground ? "ground_m" : "image_px"},
+            {"camera", ground ? camera : "none"},
+            {"frames", frames},
+            {"times_ms", times},
+            {"boxes", boxes},
+            {"velocity", velocity},
+            {"segments", segs}}}};
 }
 
 }  // namespace
@@ -54,14 +64,18 @@ StatusOr<std::string> FormatGeoJsonTrajectories(const VideoAnnotation& a) {
   const std::string camera = a.camera.empty() ? "none" : a.camera;
   json features = json::array();
   for (const Track& t : a.tracks) features.push_back(Feature(t, by_track[t.local_id], camera));
-  json collection = {
-      {"type", "FeatureCollection"},
-      {"vidx",
-       {{"video", a.video}, {"width", a.width}, {"height", a.height}, {"fps", a.fps}, {"frame_count", a.frame_count},
-        {"camera", camera},
-        {"coordinates", "per feature: ground_m (metres on the camera's ground plane, x and y) or image_px "
+  json collection = {{"type", "FeatureCollection"},
+                     {"vidx",
+                      {{"video", a.video},
+                       {"width", a.width},
+                       {"height", a.height},
+                       {"fps", a.fps},
+                       {"frame_count", a.frame_count},
+                       {"camera", camera},
+                       {"coordinates",
+                        "per feature: ground_m (metres on the camera's ground plane, x and y) or image_px "
                         "(video pixels, x right, y down: the boxes' bottom centres)"}}},
-      {"features", features}};
+                     {"features", features}};
   return collection.dump() + "\n";
 }
 
@@ -89,7 +103,8 @@ const json& Member(const json& j, const char* name) {
 }
 
 StatusOr<std::vector<double>> NumberList(const json& j, size_t n, const std::string& where) {
-  if (!j.is_array() || j.size() != n) return Status::Corrupt(where + " must be a list of " + std::to_string(n) + " numbers");
+  if (!j.is_array() || j.size() != n)
+    return Status::Corrupt(where + " must be a list of " + std::to_string(n) + " numbers");
   std::vector<double> out;
   for (size_t i = 0; i < n; ++i) {
     VIDX_ASSIGN_OR_RETURN(double v, Number(j[i], where));
@@ -107,8 +122,10 @@ Status ReadSegments(const json& segs, int64_t track, const std::string& where, V
     const json& label = Member(s, "label");
     if (!label.is_string()) return Status::Corrupt(where + ": a segment needs a label");
     seg.label = label.get<std::string>();
-    VIDX_ASSIGN_OR_RETURN(seg.start_frame, Integer(Member(s, "start_frame"), 0, kMaxAnnotationFrame, where + ": start_frame"));
-    VIDX_ASSIGN_OR_RETURN(seg.end_frame, Integer(Member(s, "end_frame"), 0, kMaxAnnotationFrame, where + ": end_frame"));
+    VIDX_ASSIGN_OR_RETURN(seg.start_frame,
+                          Integer(Member(s, "start_frame"), 0, kMaxAnnotationFrame, where + ": start_frame"));
+    VIDX_ASSIGN_OR_RETURN(seg.end_frame,
+                          Integer(Member(s, "end_frame"), 0, kMaxAnnotationFrame, where + ": end_frame"));
     if (!Member(s, "start_ms").is_null()) {
       VIDX_ASSIGN_OR_RETURN(seg.start_ms, Number(Member(s, "start_ms"), where + ": start_ms"));
     }
@@ -194,7 +211,8 @@ StatusOr<VideoAnnotation> ParseGeoJsonTrajectories(const std::string& text, cons
     VIDX_ASSIGN_OR_RETURN(a.fps, Number(Member(meta, "fps"), source + ": fps"));
   }
   if (!Member(meta, "frame_count").is_null()) {
-    VIDX_ASSIGN_OR_RETURN(a.frame_count, Integer(Member(meta, "frame_count"), 0, kMaxAnnotationFrame, source + ": frame_count"));
+    VIDX_ASSIGN_OR_RETURN(a.frame_count,
+                          Integer(Member(meta, "frame_count"), 0, kMaxAnnotationFrame, source + ": frame_count"));
   }
   const json& features = Member(doc, "features");
   if (static_cast<int64_t>(features.size()) > kMaxAnnotationTracks) {
@@ -202,8 +220,8 @@ StatusOr<VideoAnnotation> ParseGeoJsonTrajectories(const std::string& text, cons
   }
   int64_t total_boxes = 0;
   for (size_t i = 0; i < features.size(); ++i) {
-    VIDX_ASSIGN_OR_RETURN(Track t, ReadFeature(features[i], source + ": feature " + std::to_string(i + 1),
-                                               &total_boxes, &a));
+    VIDX_ASSIGN_OR_RETURN(Track t,
+                          ReadFeature(features[i], source + ": feature " + std::to_string(i + 1), &total_boxes, &a));
     a.tracks.push_back(std::move(t));
   }
   VIDX_RETURN_IF_ERROR(ValidateAnnotation(a, source));

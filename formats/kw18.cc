@@ -20,13 +20,12 @@ StatusOr<std::string> FormatKw18(const VideoAnnotation& a) {
     for (const TrackPoint& p : t.points) {
       const bool world = p.world_x_m && p.world_y_m;
       const double foot_x = p.box.CenterX(), foot_y = p.box.Bottom();
-      out << t.local_id << ' ' << t.points.size() << ' ' << p.frame_index << ' '
-          << num(world ? *p.world_x_m : foot_x) << ' ' << num(world ? *p.world_y_m : foot_y) << ' '
-          << num(p.velocity_x) << ' ' << num(p.velocity_y) << ' ' << num(foot_x) << ' ' << num(foot_y) << ' '
-          << num(p.box.x) << ' ' << num(p.box.y) << ' ' << num(p.box.x + p.box.w) << ' ' << num(p.box.y + p.box.h)
-          << ' ' << num(p.box.Area()) << ' ' << (world ? num(*p.world_x_m) : "0") << ' '
-          << (world ? num(*p.world_y_m) : "0") << " 0 " << num(p.timestamp_ms / 1000.0) << ' '
-          << num(p.covered_fraction) << '\n';
+      out << t.local_id << ' ' << t.points.size() << ' ' << p.frame_index << ' ' << num(world ? *p.world_x_m : foot_x)
+          << ' ' << num(world ? *p.world_y_m : foot_y) << ' ' << num(p.velocity_x) << ' ' << num(p.velocity_y) << ' '
+          << num(foot_x) << ' ' << num(foot_y) << ' ' << num(p.box.x) << ' ' << num(p.box.y) << ' '
+          << num(p.box.x + p.box.w) << ' ' << num(p.box.y + p.box.h) << ' ' << num(p.box.Area()) << ' '
+          << (world ? num(*p.world_x_m) : "0") << ' ' << (world ? num(*p.world_y_m) : "0") << " 0 "
+          << num(p.timestamp_ms / 1000.0) << ' ' << num(p.covered_fraction) << '\n';
     }
   }
   return out.str();

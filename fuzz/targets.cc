@@ -25,9 +25,7 @@ namespace vidx {
 namespace fs = std::filesystem;
 namespace {
 
-std::string Text(const uint8_t* data, size_t size) {
-  return std::string(reinterpret_cast<const char*>(data), size);
-}
+std::string Text(const uint8_t* data, size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
 
 void PutLittleEndian(uint64_t value, int bytes, char* out) {
   for (int i = 0; i < bytes; ++i) out[i] = static_cast<char>((value >> (8 * i)) & 0xFF);
@@ -80,13 +78,9 @@ void ReadAnnotated(const std::string& tracks, const std::string& segments) {
 
 }  // namespace
 
-void FuzzCameraXml(const uint8_t* data, size_t size) {
-  (void)Camera::FromTsaiXml(Text(data, size), "fuzz.xml");
-}
+void FuzzCameraXml(const uint8_t* data, size_t size) { (void)Camera::FromTsaiXml(Text(data, size), "fuzz.xml"); }
 
-void FuzzCameraJson(const uint8_t* data, size_t size) {
-  (void)Camera::FromJson(Text(data, size), "fuzz.json");
-}
+void FuzzCameraJson(const uint8_t* data, size_t size) { (void)Camera::FromJson(Text(data, size), "fuzz.json"); }
 
 void FuzzSceneJson(const uint8_t* data, size_t size) {
   auto scene = ParseSceneJson(Text(data, size), "fuzz.json");
@@ -104,8 +98,10 @@ void FuzzZonesGeojson(const uint8_t* data, size_t size) {
   }
   for (const Place& p : places->places) {
     const PlaceShape shape(p);
-    if (p.is_line) (void)LineCrossings(shape, places->units, path, {});
-    else (void)ZoneVisits(shape, places->units, path, {});
+    if (p.is_line)
+      (void)LineCrossings(shape, places->units, path, {});
+    else
+      (void)ZoneVisits(shape, places->units, path, {});
   }
 }
 
@@ -120,13 +116,9 @@ void FuzzActionModel(const uint8_t* data, size_t size) {
   (void)ParseActionModel(bytes);
 }
 
-void FuzzBvh(const uint8_t* data, size_t size) {
-  (void)ParseBvh(Text(data, size), "fuzz.bvh");
-}
+void FuzzBvh(const uint8_t* data, size_t size) { (void)ParseBvh(Text(data, size), "fuzz.bvh"); }
 
-void FuzzMotText(const uint8_t* data, size_t size) {
-  (void)ParseMotText(Text(data, size), "fuzz.txt");
-}
+void FuzzMotText(const uint8_t* data, size_t size) { (void)ParseMotText(Text(data, size), "fuzz.txt"); }
 
 void FuzzEvalSegmentCsv(const uint8_t* data, size_t size) {
   auto segments = ParseSegmentCsv(Text(data, size), "fuzz.csv");
@@ -160,11 +152,20 @@ void FuzzAnnotated(const uint8_t* data, size_t size) {
 
 FuzzTarget FuzzTargetByName(const std::string& name) {
   static const std::map<std::string, FuzzTarget> kTargets = {
-      {"camera_xml", FuzzCameraXml},   {"camera_json", FuzzCameraJson}, {"scene_json", FuzzSceneJson},
-      {"action_model", FuzzActionModel}, {"bvh", FuzzBvh},             {"mot_text", FuzzMotText},
-      {"segment_csv", FuzzSegmentCsv}, {"annotated", FuzzAnnotated},   {"zones_geojson", FuzzZonesGeojson},
-      {"cvat_xml", FuzzCvatXml},       {"kw18", FuzzKw18},             {"geojson", FuzzGeoJson},
-      {"elan", FuzzElan},              {"config", FuzzConfig},
+      {"camera_xml", FuzzCameraXml},
+      {"camera_json", FuzzCameraJson},
+      {"scene_json", FuzzSceneJson},
+      {"action_model", FuzzActionModel},
+      {"bvh", FuzzBvh},
+      {"mot_text", FuzzMotText},
+      {"segment_csv", FuzzSegmentCsv},
+      {"annotated", FuzzAnnotated},
+      {"zones_geojson", FuzzZonesGeojson},
+      {"cvat_xml", FuzzCvatXml},
+      {"kw18", FuzzKw18},
+      {"geojson", FuzzGeoJson},
+      {"elan", FuzzElan},
+      {"config", FuzzConfig},
       {"eval_segment_csv", FuzzEvalSegmentCsv},
   };
   auto it = kTargets.find(name);

@@ -13,8 +13,7 @@ std::string GroupFingerprint(const std::string& group) { return "camera-group:" 
 // and stores it; nullopt (with the reasons in `notes`) when none does.
 StatusOr<std::optional<GroupCamera>> EstimateGroupCamera(IndexDb* db, const std::string& group,
                                                          const std::vector<std::string>& videos,
-                                                         const IndexOptions& options,
-                                                         const std::atomic<bool>* cancel,
+                                                         const IndexOptions& options, const std::atomic<bool>* cancel,
                                                          std::vector<std::string>* notes) {
   const size_t attempts = std::min<size_t>(videos.size(), static_cast<size_t>(options.calibration.group_attempts));
   for (size_t i = 0; i < attempts; ++i) {
@@ -26,9 +25,9 @@ StatusOr<std::optional<GroupCamera>> EstimateGroupCamera(IndexDb* db, const std:
     }
     GroupCamera g;
     g.calibration_json = CameraEstimateToJson(*estimate, videos[i]);
-    VIDX_ASSIGN_OR_RETURN(g.camera_id, db->UpsertCamera("estimated for camera group " + group, videos[i],
-                                                        estimate->width_px, estimate->height_px,
-                                                        g.calibration_json, GroupFingerprint(group)));
+    VIDX_ASSIGN_OR_RETURN(g.camera_id,
+                          db->UpsertCamera("estimated for camera group " + group, videos[i], estimate->width_px,
+                                           estimate->height_px, g.calibration_json, GroupFingerprint(group)));
     g.note = "camera of group '" + group + "', estimated from " + std::filesystem::path(videos[i]).filename().string();
     return std::optional<GroupCamera>(std::move(g));
   }

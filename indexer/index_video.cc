@@ -48,8 +48,8 @@ StatusOr<CameraEstimate> EstimateCamera(VideoSource* source, const IndexOptions&
 // and `estimate` (or says in `note` why not), then reopens the video for the
 // tracking pass. Aborted when cancelled; another error fails the video.
 Status SelfCalibrate(const std::string& path, const IndexOptions& options, const std::atomic<bool>* cancel,
-                     std::unique_ptr<VideoSource>* source, TrackerSetup* setup,
-                     std::optional<CameraEstimate>* estimate, std::string* note) {
+                     std::unique_ptr<VideoSource>* source, TrackerSetup* setup, std::optional<CameraEstimate>* estimate,
+                     std::string* note) {
   try {
     auto found = EstimateCamera(source->get(), options, *setup, cancel);
     if (!found.ok() && found.status().code() == Status::Code::kAborted) return found.status();
@@ -68,13 +68,13 @@ Status SelfCalibrate(const std::string& path, const IndexOptions& options, const
 
 // The group's shared camera for this video, unless it does not fit the
 // video's size (then the video is self-calibrated alone, and `note` says why).
-void UseGroupCamera(const GroupCamera& group, const IndexOptions& options, const VideoInfo& info,
-                    TrackerSetup* setup, std::optional<int64_t>* camera_id, std::string* note) {
+void UseGroupCamera(const GroupCamera& group, const IndexOptions& options, const VideoInfo& info, TrackerSetup* setup,
+                    std::optional<int64_t>* camera_id, std::string* note) {
   auto camera = Camera::FromJson(group.calibration_json, "camera group");
   TrackerSetup with = *setup;
   if (camera.ok()) with.camera = std::move(camera).value();
-  const Status fits = camera.ok() ? ValidateTrackerSetup(options.tracker, with, info.width, info.height)
-                                  : camera.status();
+  const Status fits =
+      camera.ok() ? ValidateTrackerSetup(options.tracker, with, info.width, info.height) : camera.status();
   if (!fits.ok()) {
     *note = group.note + " not used: " + fits.message();
     return;
@@ -180,10 +180,10 @@ bool TrackFrames(const Job& job, const IndexOptions& options, const TrackerSetup
 // and says so in the outcome. False when cancelled.
 bool RecognizeActions(const Job& job, const IndexOptions& options, const ActionModelSetup& model,
                       IndexListener* listener, const std::atomic<bool>* cancel, JobResult* r) {
-  auto recognized = RecognizeVideoActions(job.path, r->data.tracks, *model.classifier, options.actions, cancel,
-                                          [&](int64_t decoded) {
-                                            if (listener) listener->OnFrames(job.path, decoded, 2);
-                                          });
+  auto recognized =
+      RecognizeVideoActions(job.path, r->data.tracks, *model.classifier, options.actions, cancel, [&](int64_t decoded) {
+        if (listener) listener->OnFrames(job.path, decoded, 2);
+      });
   if (!recognized.ok() && recognized.status().code() == Status::Code::kAborted) return false;
   std::string warning;
   if (!recognized.ok()) {
@@ -251,8 +251,7 @@ StatusOr<CameraEstimate> EstimateVideoCamera(const std::string& path, const Inde
   VIDX_ASSIGN_OR_RETURN(std::unique_ptr<VideoSource> source, VideoSource::Open(path));
   TrackerSetup setup;
   setup.pixel_aspect = source->info().pixel_aspect;
-  VIDX_RETURN_IF_ERROR(
-      ValidateTrackerSetup(options.tracker, setup, source->info().width, source->info().height));
+  VIDX_RETURN_IF_ERROR(ValidateTrackerSetup(options.tracker, setup, source->info().width, source->info().height));
   return EstimateCamera(source.get(), options, setup, cancel);
 }
 

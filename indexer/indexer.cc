@@ -48,14 +48,13 @@ StatusOr<LoadedSetup> LoadSetup(IndexDb* db, const IndexSetupFiles& files) {
     VIDX_ASSIGN_OR_RETURN(std::string text, ReadWholeFile(files.camera_path, "camera"));
     VIDX_ASSIGN_OR_RETURN(Camera camera, Camera::FromText(text, files.camera_path));
     const bool json = Camera::IsJsonText(text);
-    nlohmann::json calibration = {{"format", json ? "vidx-camera" : "tsai-xml"},
-                                  {"source", files.camera_path},
-                                  {json ? "json" : "xml", text}};
+    nlohmann::json calibration = {
+        {"format", json ? "vidx-camera" : "tsai-xml"}, {"source", files.camera_path}, {json ? "json" : "xml", text}};
     VIDX_ASSIGN_OR_RETURN(std::string fingerprint, FingerprintFile(files.camera_path));
-    VIDX_ASSIGN_OR_RETURN(int64_t id, db->UpsertCamera(std::filesystem::path(files.camera_path).filename().string(),
-                                                       std::filesystem::absolute(files.camera_path).string(),
-                                                       camera.width_px(), camera.height_px(), calibration.dump(),
-                                                       fingerprint));
+    VIDX_ASSIGN_OR_RETURN(int64_t id,
+                          db->UpsertCamera(std::filesystem::path(files.camera_path).filename().string(),
+                                           std::filesystem::absolute(files.camera_path).string(), camera.width_px(),
+                                           camera.height_px(), calibration.dump(), fingerprint));
     setup.camera_id = id;
     setup.tracker.camera = std::move(camera);
   }
@@ -129,8 +128,7 @@ StatusOr<std::deque<Job>> PlanJobs(IndexDb* db, const std::vector<InputFile>& fi
 // (indexer/camera_groups.h) into `cameras`, and each job pointing at its own.
 // Interrupted: no jobs left.
 Status AssignGroupCameras(IndexDb* db, const IndexOptions& options, const std::atomic<bool>* cancel,
-                          IndexListener* listener, std::deque<Job>* jobs,
-                          std::map<std::string, GroupCamera>* cameras) {
+                          IndexListener* listener, std::deque<Job>* jobs, std::map<std::string, GroupCamera>* cameras) {
   std::vector<std::string> paths;
   for (const Job& j : *jobs) paths.push_back(j.path);
   std::vector<std::string> notes;
@@ -142,7 +140,8 @@ Status AssignGroupCameras(IndexDb* db, const IndexOptions& options, const std::a
     auto it = cameras->find(CameraGroupOf(j.path, options.calibration));
     if (it != cameras->end()) j.group_camera = &it->second;
   }
-  if (listener) for (const std::string& n : notes) listener->OnNote(n);
+  if (listener)
+    for (const std::string& n : notes) listener->OnNote(n);
   return Status::Ok();
 }
 
@@ -169,9 +168,9 @@ void StoreResult(IndexDb* db, JobResult r, IndexListener* listener, IndexReport*
                  Status* write_error) {
   if (r.estimate) {
     const std::string json = CameraEstimateToJson(*r.estimate, r.data.info.path);
-    auto camera_id = db->UpsertCamera("estimated: " + std::filesystem::path(r.data.info.path).filename().string(),
-                                      r.data.info.path, r.estimate->width_px, r.estimate->height_px, json,
-                                      "estimate:" + r.data.info.fingerprint);
+    auto camera_id =
+        db->UpsertCamera("estimated: " + std::filesystem::path(r.data.info.path).filename().string(), r.data.info.path,
+                         r.estimate->width_px, r.estimate->height_px, json, "estimate:" + r.data.info.fingerprint);
     if (camera_id.ok()) r.data.camera_id = *camera_id;
   }
   auto stored = db->StoreVideo(r.data);
@@ -188,9 +187,8 @@ void StoreResult(IndexDb* db, JobResult r, IndexListener* listener, IndexReport*
 // Decodes and tracks the jobs on up to options.jobs worker threads while this
 // thread, the single writer, stores each result as it comes. Returns the first
 // write error (ok when every write succeeded).
-Status RunJobs(IndexDb* db, std::deque<Job> jobs, const IndexOptions& options, const LoadedSetup& setup,
-               int64_t run_id, IndexListener* listener, const std::atomic<bool>* cancel, IndexReport* report,
-               Summary* totals) {
+Status RunJobs(IndexDb* db, std::deque<Job> jobs, const IndexOptions& options, const LoadedSetup& setup, int64_t run_id,
+               IndexListener* listener, const std::atomic<bool>* cancel, IndexReport* report, Summary* totals) {
   // Several at once: the longest first (by file size), so that a long video
   // does not run alone at the end while the other cores idle.
   if (options.jobs > 1) {
@@ -257,10 +255,14 @@ Status RunJobs(IndexDb* db, std::deque<Job> jobs, const IndexOptions& options, c
 
 const char* VideoOutcomeName(VideoOutcomeKind kind) {
   switch (kind) {
-    case VideoOutcomeKind::kIndexed: return "indexed";
-    case VideoOutcomeKind::kPartial: return "partial";
-    case VideoOutcomeKind::kSkipped: return "skipped";
-    case VideoOutcomeKind::kFailed: return "failed";
+    case VideoOutcomeKind::kIndexed:
+      return "indexed";
+    case VideoOutcomeKind::kPartial:
+      return "partial";
+    case VideoOutcomeKind::kSkipped:
+      return "skipped";
+    case VideoOutcomeKind::kFailed:
+      return "failed";
   }
   return "unknown";
 }
@@ -315,8 +317,8 @@ StatusOr<IndexReport> RunIndex(IndexDb* db, const std::vector<std::string>& inpu
   VIDX_ASSIGN_OR_RETURN(std::vector<InputFile> all_files, ExpandInputs(inputs, manifests));
   const std::vector<InputFile> files = SelectShard(all_files, options.shard);
   VIDX_RETURN_IF_ERROR(MarkAbandonedRuns(db).status());
-  VIDX_ASSIGN_OR_RETURN(const int64_t run_id,
-                        db->BeginRun("index", RunOptionsJson(options, setup_files, setup).dump(), setup.model.model_id));
+  VIDX_ASSIGN_OR_RETURN(const int64_t run_id, db->BeginRun("index", RunOptionsJson(options, setup_files, setup).dump(),
+                                                           setup.model.model_id));
 
   IndexReport report;
   report.run_id = run_id;

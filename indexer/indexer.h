@@ -26,23 +26,24 @@ namespace vidx {
 // walk alone, the camera is estimated from them, and the video is tracked
 // with it (3-D shape and dynamics, positions in approximate metres).
 struct CalibrationOptions {
-  bool self_calibrate = true;     // Estimate a camera when none is given.
-  double period_s = 120;          // Footage the first pass looks at, s (from the start).
-  double frame_interval_s = 0;    // The first pass skips frames closer together than this (0 = none).
-  double person_height_m = 1.7;   // Average height of the people seen, m.
-  std::string group;              // Camera group of every video of the run (indexer/camera_groups.h).
-  bool group_by_folder = false;   // Videos in one folder are one camera group.
-  int group_attempts = 3;         // Videos of a group tried in turn for its estimate.
-  bool refresh_groups = false;    // Estimate stored group cameras again.
+  bool self_calibrate = true;    // Estimate a camera when none is given.
+  double period_s = 120;         // Footage the first pass looks at, s (from the start).
+  double frame_interval_s = 0;   // The first pass skips frames closer together than this (0 = none).
+  double person_height_m = 1.7;  // Average height of the people seen, m.
+  std::string group;             // Camera group of every video of the run (indexer/camera_groups.h).
+  bool group_by_folder = false;  // Videos in one folder are one camera group.
+  int group_attempts = 3;        // Videos of a group tried in turn for its estimate.
+  bool refresh_groups = false;   // Estimate stored group cameras again.
 
   template <typename V>
   void VisitFields(V& v) {
     v.Field("self_calibrate", self_calibrate,
             "without --camera, estimate the camera from the people walking through the view first");
     v.Field("period_s", period_s, "footage the self-calibration pass looks at, s from the start", Range(1.0, 1e6));
-    v.Field("frame_interval_s", frame_interval_s,
-            "the self-calibration pass skips frames closer together than this, s", Range(0.0, 10.0));
-    v.Field("person_height_m", person_height_m, "average height of the people seen, m (self-calibration)", Range(0.5, 3.0));
+    v.Field("frame_interval_s", frame_interval_s, "the self-calibration pass skips frames closer together than this, s",
+            Range(0.0, 10.0));
+    v.Field("person_height_m", person_height_m, "average height of the people seen, m (self-calibration)",
+            Range(0.5, 3.0));
     v.Field("group", group,
             "camera group of every video given: they share one estimated camera, made once and kept in the index");
     v.Field("group_by_folder", group_by_folder, "the videos of one folder share one estimated camera");
@@ -57,8 +58,8 @@ struct IndexOptions {
   TrackerOptions tracker;
   CalibrationOptions calibration;
   SegmenterOptions actions;  // Sliding-window recognition along each track (when a model is given).
-  int jobs = 1;            // Videos decoded and tracked at once (one writer regardless).
-  bool reindex = false;    // Re-index videos that are indexed and unchanged.
+  int jobs = 1;              // Videos decoded and tracked at once (one writer regardless).
+  bool reindex = false;      // Re-index videos that are indexed and unchanged.
   bool retry_failed = true;  // Try again videos whose last attempt failed, even if unchanged.
   ShardSpec shard;           // Index only this part of the expanded inputs (indexer/inputs.h).
 
@@ -89,14 +90,14 @@ enum class VideoOutcomeKind { kIndexed, kPartial, kSkipped, kFailed };
 const char* VideoOutcomeName(VideoOutcomeKind kind);
 
 struct VideoOutcome {
-  std::string path;          // As indexed (absolute), or as given when it never resolved.
+  std::string path;  // As indexed (absolute), or as given when it never resolved.
   VideoOutcomeKind kind = VideoOutcomeKind::kFailed;
-  std::string message;       // Why it failed / was partial / was skipped.
-  int64_t frames = 0;        // Frames decoded.
-  int64_t tracks = 0;        // Tracks stored.
-  int64_t segments = 0;      // Action segments stored.
-  double seconds = 0;        // Wall time spent on this video.
-  double video_ms = 0;       // Duration of the decoded footage.
+  std::string message;   // Why it failed / was partial / was skipped.
+  int64_t frames = 0;    // Frames decoded.
+  int64_t tracks = 0;    // Tracks stored.
+  int64_t segments = 0;  // Action segments stored.
+  double seconds = 0;    // Wall time spent on this video.
+  double video_ms = 0;   // Duration of the decoded footage.
 };
 
 struct IndexReport {

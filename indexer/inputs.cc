@@ -129,9 +129,7 @@ bool ParseInt(const std::string& text, int* value) {
 
 }  // namespace
 
-Status ShardSpec::Validate() const {
-  return ValidateRanges(*this, "shard.");
-}
+Status ShardSpec::Validate() const { return ValidateRanges(*this, "shard."); }
 
 StatusOr<ShardSpec> ParseShard(const std::string& text) {
   const size_t slash = text.find('/');
@@ -141,8 +139,8 @@ StatusOr<ShardSpec> ParseShard(const std::string& text) {
     return Status::InvalidArgument("--shard must be K/N (part K of N, 0 <= K < N), got '" + text + "'");
   }
   if (shard.count < 1 || shard.count > kMaxShards || shard.index < 0 || shard.index >= shard.count) {
-    return Status::InvalidArgument("--shard K/N needs 0 <= K < N <= " + std::to_string(kMaxShards) + ", got '" +
-                                   text + "'");
+    return Status::InvalidArgument("--shard K/N needs 0 <= K < N <= " + std::to_string(kMaxShards) + ", got '" + text +
+                                   "'");
   }
   return shard;
 }

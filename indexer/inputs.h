@@ -40,7 +40,8 @@ struct ShardSpec {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("count", count, "into how many parts the input list is cut (--shard K/N)", Range(1, kMaxShards));
-    v.Field("index", index, "which part of the expanded input list this run indexes, 0-based (--shard K/N)", Range(0, count - 1));
+    v.Field("index", index, "which part of the expanded input list this run indexes, 0-based (--shard K/N)",
+            Range(0, count - 1));
   }
   Status Validate() const;
   bool active() const { return count > 1; }

@@ -123,14 +123,16 @@ TEST(ShardTest, ParseShardTakesKOfNFromZero) {
 
 std::vector<InputFile> Files(int n) {
   std::vector<InputFile> files;
-  for (int i = 0; i < n; ++i) files.push_back({"/archive/cam" + std::to_string(i % 7) + "/" + std::to_string(i) + ".mp4", "", ""});
+  for (int i = 0; i < n; ++i)
+    files.push_back({"/archive/cam" + std::to_string(i % 7) + "/" + std::to_string(i) + ".mp4", "", ""});
   return files;
 }
 
 TEST(ShardTest, EveryFileIsInExactlyOnePartWhateverTheListOrder) {
   std::vector<InputFile> files = Files(60);
   std::vector<std::optional<int64_t>> sizes;
-  for (int i = 0; i < 60; ++i) sizes.push_back(i % 5 == 0 ? std::nullopt : std::optional<int64_t>(1000 + (i * 7919) % 5000));
+  for (int i = 0; i < 60; ++i)
+    sizes.push_back(i % 5 == 0 ? std::nullopt : std::optional<int64_t>(1000 + (i * 7919) % 5000));
   const std::vector<int> part = AssignShards(files, sizes, 4);
   std::map<std::string, int> by_path;
   for (size_t i = 0; i < files.size(); ++i) {

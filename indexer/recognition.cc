@@ -5,8 +5,7 @@
 namespace vidx {
 
 StatusOr<RecognitionResult> RecognizeVideoActions(const std::string& path, const std::vector<Track>& tracks,
-                                                  const WindowClassifier& classifier,
-                                                  const SegmenterOptions& options,
+                                                  const WindowClassifier& classifier, const SegmenterOptions& options,
                                                   const std::atomic<bool>* cancel,
                                                   const std::function<void(int64_t)>& progress) {
   VIDX_RETURN_IF_ERROR(options.Validate());

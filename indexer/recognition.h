@@ -37,8 +37,7 @@ struct RecognitionResult {
 // the video cannot be opened; a video that stops decoding early gives the
 // segments of what decoded, with a warning. kAborted when `cancel` is set.
 StatusOr<RecognitionResult> RecognizeVideoActions(const std::string& path, const std::vector<Track>& tracks,
-                                                  const WindowClassifier& classifier,
-                                                  const SegmenterOptions& options,
+                                                  const WindowClassifier& classifier, const SegmenterOptions& options,
                                                   const std::atomic<bool>* cancel = nullptr,
                                                   const std::function<void(int64_t)>& progress = {});
 

@@ -42,7 +42,8 @@ bool RescoreVideo(IndexDb* db, const VideoRecord& v, const ActionModelSetup& mod
     ++report->failed;
   };
   const std::string changed = ChangedSinceIndexing(v);
-  auto tracks = changed.empty() ? LoadPedestrianTracks(db, v.id) : StatusOr<std::vector<Track>>(Status::NotFound(changed));
+  auto tracks =
+      changed.empty() ? LoadPedestrianTracks(db, v.id) : StatusOr<std::vector<Track>>(Status::NotFound(changed));
   if (!tracks.ok()) {
     fail(tracks.status().message());
     return true;
@@ -134,8 +135,8 @@ StatusOr<RescoreReport> RescoreVideos(IndexDb* db, const std::vector<VideoRecord
     report.videos.push_back(out);
     progress.OnVideoDone(out);
   }
-  const nlohmann::json summary = {{"videos", report.videos.size()}, {"failed", report.failed},
-                                  {"labels", report.label_counts}};
+  const nlohmann::json summary = {
+      {"videos", report.videos.size()}, {"failed", report.failed}, {"labels", report.label_counts}};
   const Status finished = db->FinishRun(
       report.run_id, report.interrupted ? "interrupted" : (report.failed ? "failed" : "finished"), summary.dump());
   if (!finished.ok()) report.warning = "could not record the run: " + finished.message();

@@ -18,12 +18,14 @@ Status ApplySampleBoxes(const SampleRecord& s, double start_s, LabelledClip* cli
   const int height = clip->frames.empty() ? 0 : clip->frames[0].rows;
   std::map<int64_t, BoxPx> by_frame;
   for (const auto& b : boxes) {
-    if (!b.is_array() || b.size() != 5 || !b[0].is_number_integer()) return Status::Corrupt("a box is not [frame, x, y, w, h]");
+    if (!b.is_array() || b.size() != 5 || !b[0].is_number_integer())
+      return Status::Corrupt("a box is not [frame, x, y, w, h]");
     for (size_t i = 1; i < 5; ++i) {
       if (!b[i].is_number()) return Status::Corrupt("a box holds a value that is not a number");
     }
     const BoxPx box{b[1].get<double>(), b[2].get<double>(), b[3].get<double>(), b[4].get<double>()};
-    VIDX_RETURN_IF_ERROR(CheckBoxInFrame(box, width, height, "its box for frame " + std::to_string(b[0].get<int64_t>())));
+    VIDX_RETURN_IF_ERROR(
+        CheckBoxInFrame(box, width, height, "its box for frame " + std::to_string(b[0].get<int64_t>())));
     by_frame[b[0].get<int64_t>()] = box;
   }
   // Clip frame k is video frame first + k (ReadVideoClip: time = index / fps).
@@ -31,8 +33,10 @@ Status ApplySampleBoxes(const SampleRecord& s, double start_s, LabelledClip* cli
   clip->boxes.clear();
   for (size_t k = 0; k < clip->frames.size(); ++k) {
     auto it = by_frame.lower_bound(first + static_cast<int64_t>(k));
-    if (by_frame.begin()->first == -1) it = by_frame.begin();  // one box for all frames
-    else if (it == by_frame.end()) it = std::prev(by_frame.end());
+    if (by_frame.begin()->first == -1)
+      it = by_frame.begin();  // one box for all frames
+    else if (it == by_frame.end())
+      it = std::prev(by_frame.end());
     clip->boxes.push_back(it->second);
   }
   return Status::Ok();
@@ -42,7 +46,8 @@ StatusOr<SampleClips> LoadSampleClips(const std::string& db_path, const SkippedS
                                       const std::atomic<bool>* cancel) {
   VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(db_path, IndexDb::Mode::kReadOnly));
   VIDX_ASSIGN_OR_RETURN(auto samples, db->ListSamples());
-  if (samples.empty()) return Status::NotFound("no training samples in " + db_path + " (add some with `vidx samples add`)");
+  if (samples.empty())
+    return Status::NotFound("no training samples in " + db_path + " (add some with `vidx samples add`)");
   SampleClips out;
   for (const SampleRecord& s : samples) {
     if (cancel && cancel->load()) return Status::Aborted("interrupted");

@@ -12,9 +12,9 @@
 namespace vidx {
 
 bool HasVideoExtension(const std::string& path) {
-  static const std::array<const char*, 16> kExtensions = {".avi", ".mp4", ".mkv", ".mov", ".m4v", ".mpg",
-                                                          ".mpeg", ".ts", ".mts", ".m2ts", ".webm", ".wmv",
-                                                          ".flv", ".3gp", ".ogv", ".mjpeg"};
+  static const std::array<const char*, 16> kExtensions = {".avi",  ".mp4", ".mkv", ".mov",  ".m4v",  ".mpg",
+                                                          ".mpeg", ".ts",  ".mts", ".m2ts", ".webm", ".wmv",
+                                                          ".flv",  ".3gp", ".ogv", ".mjpeg"};
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return std::find(kExtensions.begin(), kExtensions.end(), ext) != kExtensions.end();
@@ -92,8 +92,10 @@ void VideoSource::DecodeLoop() {
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (decoded) ahead_.push_back(std::move(frame));
-      else ended_ = true;
+      if (decoded)
+        ahead_.push_back(std::move(frame));
+      else
+        ended_ = true;
     }
     changed_.notify_all();
     if (!decoded) return;
@@ -131,9 +133,12 @@ bool VideoSource::Decode(DecodedFrame* frame) {
   frame->bgr = cv::Mat();
   if (!capture_.read(image) || image.empty()) return false;
   if (image.type() != CV_8UC3) {
-    if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
-    else if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
-    else return false;
+    if (image.channels() == 1)
+      cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
+    else if (image.channels() == 4)
+      cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
+    else
+      return false;
   }
   frame->bgr = image;
   frame->index = next_index_++;

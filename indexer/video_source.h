@@ -21,9 +21,9 @@
 namespace vidx {
 
 struct DecodedFrame {
-  cv::Mat bgr;               // CV_8UC3.
-  int64_t index = 0;         // 0-based.
-  double timestamp_ms = 0;   // Stream time; index * 1000 / fps when the stream has none.
+  cv::Mat bgr;              // CV_8UC3.
+  int64_t index = 0;        // 0-based.
+  double timestamp_ms = 0;  // Stream time; index * 1000 / fps when the stream has none.
 };
 
 struct VideoSourceOptions {

@@ -65,10 +65,12 @@ StatusOr<std::vector<GaitKind>> ParseGaitLabels(const std::string& labels) {
 StatusOr<std::vector<ProceduralClipSpec>> ListProceduralClips(const DefaultModelOptions& options) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   VIDX_ASSIGN_OR_RETURN(std::vector<GaitKind> kinds, ParseGaitLabels(options.labels));
-  VIDX_ASSIGN_OR_RETURN(std::vector<double> azimuths, ParseNumberList("view_azimuths_deg", options.view_azimuths_deg, -180, 180));
+  VIDX_ASSIGN_OR_RETURN(std::vector<double> azimuths,
+                        ParseNumberList("view_azimuths_deg", options.view_azimuths_deg, -180, 180));
   VIDX_ASSIGN_OR_RETURN(std::vector<double> elevations,
                         ParseNumberList("view_elevations_deg", options.view_elevations_deg, 0, 80));
-  VIDX_ASSIGN_OR_RETURN(std::vector<double> rates, ParseNumberList("capture_fps", options.capture_fps, 1, options.clips.fps));
+  VIDX_ASSIGN_OR_RETURN(std::vector<double> rates,
+                        ParseNumberList("capture_fps", options.capture_fps, 1, options.clips.fps));
   // Cameras: every (azimuth, elevation) pair, elevation-major.
   std::vector<std::pair<double, double>> cameras;
   for (double elevation : elevations) {
@@ -109,7 +111,8 @@ StatusOr<LabelledClip> RenderProceduralClip(const DefaultModelOptions& options, 
   VIDX_ASSIGN_OR_RETURN(MocapClip rendered, RenderProceduralClip(spec.kind, spec.performer, spec.take, render));
   LabelledClip clip = ToLabelledClip(std::move(rendered));
   clip.fps = options.clips.fps;
-  clip.source += "/az" + Number(spec.azimuth_deg) + "-el" + Number(spec.elevation_deg) + "-" + Number(spec.capture_fps) + "fps";
+  clip.source +=
+      "/az" + Number(spec.azimuth_deg) + "-el" + Number(spec.elevation_deg) + "-" + Number(spec.capture_fps) + "fps";
   if (spec.rendering > 0) clip.source += "-r" + std::to_string(spec.rendering);
   return clip;
 }

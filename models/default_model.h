@@ -93,7 +93,8 @@ struct DefaultModelOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("labels", labels, "comma-separated procedural actions to learn (synth/procedural_motion.h names)");
-    v.Field("first_performer", first_performer, "first synthetic performer id (held-out sets use other ids)", Range(0, 1000000));
+    v.Field("first_performer", first_performer, "first synthetic performer id (held-out sets use other ids)",
+            Range(0, 1000000));
     v.Field("performers", performers, "synthetic performers per label", Range(1, 1000));
     v.Field("takes", takes, "takes per performer and label", Range(1, 1000));
     v.Field("view_azimuths_deg", view_azimuths_deg,
@@ -101,8 +102,10 @@ struct DefaultModelOptions {
     v.Field("view_elevations_deg", view_elevations_deg, "comma-separated camera elevations, degrees (looking down)");
     v.Field("capture_fps", capture_fps,
             "comma-separated rates the motion is sampled at, Hz, each played at clips.fps (slow-capture footage)");
-    v.Field("renderings_per_take", renderings_per_take, "renderings (cameras / rates) of each performer's take", Range(1, 100));
-    v.Field("reject_distance", reject_distance, "window rejection distance (4.10) recorded in the model as its recommendation, (0, 4]", Range(0.01, 4.0));
+    v.Field("renderings_per_take", renderings_per_take, "renderings (cameras / rates) of each performer's take",
+            Range(1, 100));
+    v.Field("reject_distance", reject_distance,
+            "window rejection distance (4.10) recorded in the model as its recommendation, (0, 4]", Range(0.01, 4.0));
     v.Group("clips", clips);
     v.Group("recognizer", recognizer);
   }
@@ -119,10 +122,10 @@ struct ProceduralClipSpec {
   GaitKind kind = GaitKind::kWalk;
   int performer = 0;
   int take = 0;
-  int rendering = 0;            // 0 .. renderings_per_take - 1.
-  double azimuth_deg = 0;       // FigureRendererOptions::view_azimuth_offset_deg.
-  double elevation_deg = 0;     // FigureRendererOptions::view_elevation_deg.
-  double capture_fps = 10;      // Motion sampling rate, Hz (the clip is played at clips.fps).
+  int rendering = 0;         // 0 .. renderings_per_take - 1.
+  double azimuth_deg = 0;    // FigureRendererOptions::view_azimuth_offset_deg.
+  double elevation_deg = 0;  // FigureRendererOptions::view_elevation_deg.
+  double capture_fps = 10;   // Motion sampling rate, Hz (the clip is played at clips.fps).
 };
 
 // Every clip the options make, label-major, then performer, take, rendering.

@@ -70,7 +70,8 @@ TEST(DefaultModelTest, ParsesWithWalkAndRunAtTenFps) {
 
   const std::string provenance_path =
       (std::filesystem::path(VIDX_DEFAULT_MODEL_PATH).parent_path() / "default.provenance.json").string();
-  const nlohmann::json provenance = nlohmann::json::parse(ReadAll(provenance_path), nullptr, /*allow_exceptions=*/false);
+  const nlohmann::json provenance =
+      nlohmann::json::parse(ReadAll(provenance_path), nullptr, /*allow_exceptions=*/false);
   ASSERT_FALSE(provenance.is_discarded()) << provenance_path << " is not JSON";
   EXPECT_EQ(provenance["generator"], "vidx_make_default_model");
   EXPECT_EQ(provenance["labels"], nlohmann::json({"run", "walk"}));
@@ -90,7 +91,8 @@ TEST(DefaultModelTest, ListsEveryCameraAndRateForEachLabel) {
   ASSERT_TRUE(specs.ok()) << specs.status().ToString();
   ASSERT_EQ(specs->size(), 84u);
   std::map<std::tuple<int, double, double, double>, int> seen;
-  for (const ProceduralClipSpec& s : *specs) ++seen[{static_cast<int>(s.kind), s.azimuth_deg, s.elevation_deg, s.capture_fps}];
+  for (const ProceduralClipSpec& s : *specs)
+    ++seen[{static_cast<int>(s.kind), s.azimuth_deg, s.elevation_deg, s.capture_fps}];
   EXPECT_EQ(seen.size(), 84u);
   EXPECT_EQ(seen.count({static_cast<int>(GaitKind::kRun), -90.0, 30.0, 7.0}), 1u);
 
@@ -149,8 +151,8 @@ TEST(DefaultModelTest, ClassifiesHeldOutProceduralPerformers) {
   DefaultModelOptions heldout;
   heldout.first_performer = 1000;  // Training uses 0 .. performers - 1.
   heldout.performers = 7;
-  heldout.takes = 1;               // 7 x 6 renderings: every camera and rate once per label.
-  heldout.clips.seed = 99;         // Other appearances than training.
+  heldout.takes = 1;        // 7 x 6 renderings: every camera and rate once per label.
+  heldout.clips.seed = 99;  // Other appearances than training.
   StatusOr<std::vector<LabelledClip>> clips = RenderProceduralClips(heldout);
   ASSERT_TRUE(clips.ok()) << clips.status().ToString();
   Counts counts;

@@ -20,10 +20,10 @@ int main(int argc, char** argv) {
   std::string out_path = "default.vidxmodel", provenance_path;
   vidx::DefaultModelOptions options;
   app.add_option("--out", out_path, "model file to write");
-  app.add_option("--provenance", provenance_path, "provenance JSON to write (default: default.provenance.json beside --out)");
-  vidx::ForEachOption(options, [&](const std::string& name, auto& field, const char* doc) {
-    app.add_option("--" + name, field, doc);
-  });
+  app.add_option("--provenance", provenance_path,
+                 "provenance JSON to write (default: default.provenance.json beside --out)");
+  vidx::ForEachOption(
+      options, [&](const std::string& name, auto& field, const char* doc) { app.add_option("--" + name, field, doc); });
   CLI11_PARSE(app, argc, argv);
   if (vidx::Status s = options.Validate(); !s.ok()) {
     std::fprintf(stderr, "vidx_make_default_model: %s\n", s.ToString().c_str());
@@ -39,8 +39,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::string bytes = vidx::SerializeActionModel(*model);
-  for (const auto& [path, content] : {std::make_pair(out_path, bytes),
-                                      std::make_pair(provenance_path, vidx::DefaultModelProvenanceJson(options, *model))}) {
+  for (const auto& [path, content] :
+       {std::make_pair(out_path, bytes),
+        std::make_pair(provenance_path, vidx::DefaultModelProvenanceJson(options, *model))}) {
     if (vidx::Status s = vidx::WriteFileAtomically(path, content); !s.ok()) {
       std::fprintf(stderr, "vidx_make_default_model: %s\n", s.ToString().c_str());
       return 1;
@@ -49,7 +50,8 @@ int main(int argc, char** argv) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::string labels;
   for (const std::string& l : model->labels) labels += (labels.empty() ? "" : ",") + l;
-  std::printf("default model: labels %s, %zu reference clips, %d eigenvectors, %.1f kB -> %s (%.1f s)\n", labels.c_str(),
-              model->references.size(), model->num_eigenvectors(), bytes.size() / 1024.0, out_path.c_str(), seconds);
+  std::printf("default model: labels %s, %zu reference clips, %d eigenvectors, %.1f kB -> %s (%.1f s)\n",
+              labels.c_str(), model->references.size(), model->num_eigenvectors(), bytes.size() / 1024.0,
+              out_path.c_str(), seconds);
   return 0;
 }

@@ -90,12 +90,8 @@ class Reader {
   size_t remaining() const { return size_ - pos_; }
 
  private:
-  Status Need(const char* what, size_t count) {
-    return count <= size_ - pos_ ? Status::Ok() : Short(what);
-  }
-  Status Short(const char* what) {
-    return Status::Corrupt(std::string("action model: content ends inside ") + what);
-  }
+  Status Need(const char* what, size_t count) { return count <= size_ - pos_ ? Status::Ok() : Short(what); }
+  Status Short(const char* what) { return Status::Corrupt(std::string("action model: content ends inside ") + what); }
   Status Bytes(const char* what, int count, uint64_t* v) {
     VIDX_RETURN_IF_ERROR(Need(what, count));
     uint64_t x = 0;
@@ -136,9 +132,12 @@ bool ParseValue(const std::string& text, int* v) {
   return !s.fail() && s.eof();
 }
 bool ParseValue(const std::string& text, bool* v) {
-  if (text == "true") *v = true;
-  else if (text == "false") *v = false;
-  else return false;
+  if (text == "true")
+    *v = true;
+  else if (text == "false")
+    *v = false;
+  else
+    return false;
   return true;
 }
 bool ParseValue(const std::string& text, std::string* v) {
@@ -179,8 +178,7 @@ Status OptionsFromText(const std::string& text, RecognizerOptions* options) {
     auto it = values.find(name);
     if (it == values.end()) return;
     if (status.ok() && !ParseValue(it->second, &value)) {
-      status = Status::Corrupt("action model: option " + name + " has bad value '" + Printable(it->second) +
-                               "'");
+      status = Status::Corrupt("action model: option " + name + " has bad value '" + Printable(it->second) + "'");
     }
     values.erase(it);
   });
@@ -241,19 +239,16 @@ namespace {
 // Checks the header (magic, version, payload size, checksum) and returns the
 // format version; `payload` gets the bytes after the header.
 StatusOr<uint32_t> CheckHeader(const std::string& bytes, const char** payload, size_t* payload_bytes) {
-  if (bytes.size() < sizeof(kMagic) && !bytes.empty() &&
-      std::memcmp(bytes.data(), kMagic, bytes.size()) == 0) {
-    return Status::Corrupt("action model is truncated: " + std::to_string(bytes.size()) +
-                           " bytes, shorter than its " + std::to_string(kHeaderBytes) +
-                           "-byte header");
+  if (bytes.size() < sizeof(kMagic) && !bytes.empty() && std::memcmp(bytes.data(), kMagic, bytes.size()) == 0) {
+    return Status::Corrupt("action model is truncated: " + std::to_string(bytes.size()) + " bytes, shorter than its " +
+                           std::to_string(kHeaderBytes) + "-byte header");
   }
   if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     return Status::Corrupt("not a vidx action model (the file does not start with VIDXACTM)");
   }
   if (bytes.size() < kHeaderBytes) {
-    return Status::Corrupt("action model is truncated: " + std::to_string(bytes.size()) +
-                           " bytes, shorter than its " + std::to_string(kHeaderBytes) +
-                           "-byte header");
+    return Status::Corrupt("action model is truncated: " + std::to_string(bytes.size()) + " bytes, shorter than its " +
+                           std::to_string(kHeaderBytes) + "-byte header");
   }
   Reader header(bytes.data() + sizeof(kMagic), kHeaderBytes - sizeof(kMagic));
   uint32_t version = 0, crc = 0;
@@ -269,10 +264,9 @@ StatusOr<uint32_t> CheckHeader(const std::string& bytes, const char** payload, s
   }
   const size_t available = bytes.size() - kHeaderBytes;
   if (payload_size != available) {
-    return Status::Corrupt("action model is " +
-                           std::string(payload_size > available ? "truncated" : "corrupt") +
-                           ": header announces " + std::to_string(payload_size) +
-                           " payload bytes, found " + std::to_string(available));
+    return Status::Corrupt("action model is " + std::string(payload_size > available ? "truncated" : "corrupt") +
+                           ": header announces " + std::to_string(payload_size) + " payload bytes, found " +
+                           std::to_string(available));
   }
   const char* data = bytes.data() + kHeaderBytes;
   if (Crc32(data, available) != crc) {
@@ -309,10 +303,8 @@ Status ReadEigenspace(Reader& in, ActionModel* model) {
   VIDX_RETURN_IF_ERROR(in.U32("feature dimension", &n));
   VIDX_RETURN_IF_ERROR(in.U32("eigenvector count", &m));
   const uint64_t expected_n = static_cast<uint64_t>(model->options.FeatureDimension());
-  if (n != expected_n || m == 0 || m > n ||
-      static_cast<uint64_t>(n) * (m + 1) > in.remaining() / 4) {
-    return Status::Corrupt("action model: bad eigenspace size n=" + std::to_string(n) +
-                           ", m=" + std::to_string(m));
+  if (n != expected_n || m == 0 || m > n || static_cast<uint64_t>(n) * (m + 1) > in.remaining() / 4) {
+    return Status::Corrupt("action model: bad eigenspace size n=" + std::to_string(n) + ", m=" + std::to_string(m));
   }
   Eigenspace& space = model->eigenspace;
   space.mean.resize(n);
@@ -346,8 +338,7 @@ Status ReadReferences(Reader& in, uint32_t version, ActionModel* model) {
     uint32_t label = 0, length = 0;
     VIDX_RETURN_IF_ERROR(in.U32("reference label", &label));
     if (label >= num_labels) {
-      return Status::Corrupt("action model: reference label index " + std::to_string(label) +
-                             " out of range");
+      return Status::Corrupt("action model: reference label index " + std::to_string(label) + " out of range");
     }
     reference.label_index = static_cast<int>(label);
     VIDX_RETURN_IF_ERROR(in.String("reference group", &reference.group));
@@ -357,8 +348,7 @@ Status ReadReferences(Reader& in, uint32_t version, ActionModel* model) {
       return Status::Corrupt("action model: bad reference length " + std::to_string(length));
     }
     reference.points.resize(m, length);
-    VIDX_RETURN_IF_ERROR(in.Floats("reference manifold", static_cast<size_t>(m) * length,
-                                   reference.points.data()));
+    VIDX_RETURN_IF_ERROR(in.Floats("reference manifold", static_cast<size_t>(m) * length, reference.points.data()));
     if (version >= 2) VIDX_RETURN_IF_ERROR(in.F64("reference speed", &reference.speed_h_s));
   }
   if (version >= 2) {
@@ -410,8 +400,8 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
                                                model.options.classifier.mda_centroid);
   }
   if (!in.AtEnd()) {
-    return Status::Corrupt("action model: " + std::to_string(in.remaining()) +
-                           " unexpected bytes after the " + (version >= 3 ? "MDA centroids" : "reference manifolds"));
+    return Status::Corrupt("action model: " + std::to_string(in.remaining()) + " unexpected bytes after the " +
+                           (version >= 3 ? "MDA centroids" : "reference manifolds"));
   }
   return model;
 }

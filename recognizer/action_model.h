@@ -34,11 +34,11 @@ namespace vidx {
 inline constexpr uint32_t kActionModelFormatVersion = 3;
 
 struct ActionModel {
-  RecognizerOptions options;                // As trained; feature extraction must match them.
-  std::vector<std::string> labels;          // Class labels, sorted.
-  Eigenspace eigenspace;                    // mu, Phi (n x m), eigenvalues.
+  RecognizerOptions options;                  // As trained; feature extraction must match them.
+  std::vector<std::string> labels;            // Class labels, sorted.
+  Eigenspace eigenspace;                      // mu, Phi (n x m), eigenvalues.
   std::vector<ReferenceManifold> references;  // One per training sample, m x T each.
-  std::vector<Eigen::MatrixXf> centroids;   // MDA centroid per label (m x T; from the references).
+  std::vector<Eigen::MatrixXf> centroids;     // MDA centroid per label (m x T; from the references).
   // The rejection distance (4.10) recommended for sliding windows with this
   // model, measured by whoever made it (recognizer/track_segmenter.h uses it
   // unless --actions.reject_distance is given); 0 = none recorded.
@@ -46,7 +46,6 @@ struct ActionModel {
 
   int num_eigenvectors() const { return eigenspace.size(); }
 };
-
 
 // Serialises the model into the byte layout above.
 std::string SerializeActionModel(const ActionModel& model);

@@ -115,8 +115,7 @@ TEST(ActionModelTest, FlowChannelsRoundTripAndCheckTheDimension) {
 
 TEST(ActionModelTest, RejectsTruncatedBuffers) {
   const std::string bytes = SerializeActionModel(MakeModel());
-  for (size_t size : {size_t{0}, size_t{5}, size_t{12}, size_t{23}, size_t{24}, size_t{100},
-                      bytes.size() - 1}) {
+  for (size_t size : {size_t{0}, size_t{5}, size_t{12}, size_t{23}, size_t{24}, size_t{100}, bytes.size() - 1}) {
     StatusOr<ActionModel> parsed = ParseActionModel(bytes.substr(0, size));
     ASSERT_FALSE(parsed.ok()) << "size " << size;
     EXPECT_EQ(parsed.status().code(), Status::Code::kCorrupt) << parsed.status().ToString();
@@ -144,7 +143,8 @@ TEST(ActionModelTest, RejectsCorruptAndIncompatibleBuffers) {
   parsed = ParseActionModel(version);
   ASSERT_FALSE(parsed.ok());
   EXPECT_EQ(parsed.status().code(), Status::Code::kUnsupported);
-  EXPECT_NE(parsed.status().message().find("format version " + std::to_string(kActionModelFormatVersion + 1)), std::string::npos);
+  EXPECT_NE(parsed.status().message().find("format version " + std::to_string(kActionModelFormatVersion + 1)),
+            std::string::npos);
 
   parsed = ParseActionModel(bytes + "extra");
   ASSERT_FALSE(parsed.ok());

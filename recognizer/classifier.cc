@@ -46,8 +46,8 @@ Eigen::MatrixXf AlignedCentroid(const std::vector<const Eigen::MatrixXf*>& membe
 
 }  // namespace
 
-std::vector<Eigen::MatrixXf> ComputeCentroidManifolds(
-    const std::vector<ReferenceManifold>& references, int num_labels, CentroidMethod method) {
+std::vector<Eigen::MatrixXf> ComputeCentroidManifolds(const std::vector<ReferenceManifold>& references, int num_labels,
+                                                      CentroidMethod method) {
   const Eigen::Index m = references.empty() ? 0 : references.front().points.rows();
   std::vector<std::vector<const Eigen::MatrixXf*>> members(num_labels);
   for (const ReferenceManifold& reference : references) {
@@ -89,29 +89,25 @@ std::vector<Eigen::MatrixXf> ComputeCentroidManifolds(
 
 ManifoldClassifier::ManifoldClassifier(const std::vector<std::string>& labels,
                                        const std::vector<ReferenceManifold>& references,
-                                       const std::vector<Eigen::MatrixXf>& centroids,
-                                       int dimensions, const std::vector<bool>& directional,
-                                       int mad_nearest)
+                                       const std::vector<Eigen::MatrixXf>& centroids, int dimensions,
+                                       const std::vector<bool>& directional, int mad_nearest)
     : labels_(labels), directional_(directional), mad_nearest_(mad_nearest) {
   if (directional_.empty()) directional_.assign(labels.size(), false);
   VIDX_CHECK(directional_.size() == labels.size())
       << directional_.size() << " directional flags for " << labels.size() << " labels";
   VIDX_CHECK(!references.empty()) << "no reference manifolds";
-  VIDX_CHECK(centroids.size() == labels.size())
-      << centroids.size() << " centroids for " << labels.size() << " labels";
+  VIDX_CHECK(centroids.size() == labels.size()) << centroids.size() << " centroids for " << labels.size() << " labels";
   const int m = static_cast<int>(references.front().points.rows());
   dimensions_ = dimensions <= 0 ? m : std::min(dimensions, m);
   for (const ReferenceManifold& reference : references) {
-    VIDX_CHECK(reference.label_index >= 0 &&
-               reference.label_index < static_cast<int>(labels.size()))
+    VIDX_CHECK(reference.label_index >= 0 && reference.label_index < static_cast<int>(labels.size()))
         << "label index " << reference.label_index;
     reference_labels_.push_back(reference.label_index);
     references_unit_.push_back(NormalizeColumns(reference.points.topRows(dimensions_)));
   }
   for (const Eigen::MatrixXf& centroid : centroids) {
-    centroids_unit_.push_back(centroid.cols() == 0
-                                  ? Eigen::MatrixXf(dimensions_, 0)
-                                  : NormalizeColumns(centroid.topRows(dimensions_)));
+    centroids_unit_.push_back(centroid.cols() == 0 ? Eigen::MatrixXf(dimensions_, 0)
+                                                   : NormalizeColumns(centroid.topRows(dimensions_)));
   }
 }
 
@@ -125,25 +121,23 @@ double MeanOfNearest(std::vector<double>* distances, int k) {
   return sum / count;
 }
 
-std::vector<RankedLabel> ManifoldClassifier::Rank(const Eigen::MatrixXf& test,
-                                                  ClassifierKind kind,
+std::vector<RankedLabel> ManifoldClassifier::Rank(const Eigen::MatrixXf& test, ClassifierKind kind,
                                                   const Eigen::MatrixXf* unmirrored) const {
   const bool centroid = kind == ClassifierKind::kMinimumDistanceToAverage;
   std::vector<std::vector<RankedLabel>> all = RankKinds(test, unmirrored, !centroid, centroid);
   return std::move(all[static_cast<int>(kind)]);
 }
 
-std::vector<std::vector<RankedLabel>> ManifoldClassifier::RankAll(
-    const Eigen::MatrixXf& test, const Eigen::MatrixXf* unmirrored) const {
+std::vector<std::vector<RankedLabel>> ManifoldClassifier::RankAll(const Eigen::MatrixXf& test,
+                                                                  const Eigen::MatrixXf* unmirrored) const {
   return RankKinds(test, unmirrored, true, true);
 }
 
-std::vector<std::vector<RankedLabel>> ManifoldClassifier::RankKinds(
-    const Eigen::MatrixXf& test, const Eigen::MatrixXf* unmirrored, bool references,
-    bool centroids) const {
+std::vector<std::vector<RankedLabel>> ManifoldClassifier::RankKinds(const Eigen::MatrixXf& test,
+                                                                    const Eigen::MatrixXf* unmirrored, bool references,
+                                                                    bool centroids) const {
   VIDX_CHECK(test.rows() >= dimensions_ && test.cols() > 0)
-      << "test manifold is " << test.rows() << "x" << test.cols() << ", need " << dimensions_
-      << " rows";
+      << "test manifold is " << test.rows() << "x" << test.cols() << ", need " << dimensions_ << " rows";
   const Eigen::MatrixXf canonical_unit = NormalizeColumns(test.topRows(dimensions_));
   Eigen::MatrixXf unmirrored_unit;
   if (unmirrored != nullptr) {
@@ -162,8 +156,7 @@ std::vector<std::vector<RankedLabel>> ManifoldClassifier::RankKinds(
   if (centroids) {
     for (size_t label = 0; label < num_labels; ++label) {
       if (centroids_unit_[label].cols() == 0) continue;
-      distance[2][label] =
-          ManifoldDistanceNormalized(test_for(static_cast<int>(label)), centroids_unit_[label]);
+      distance[2][label] = ManifoldDistanceNormalized(test_for(static_cast<int>(label)), centroids_unit_[label]);
     }
   }
   if (references) {
@@ -182,9 +175,8 @@ std::vector<std::vector<RankedLabel>> ManifoldClassifier::RankKinds(
   for (int kind = 0; kind < 3; ++kind) {
     std::vector<size_t> order(num_labels);
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-      return distance[kind][a] < distance[kind][b];
-    });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](size_t a, size_t b) { return distance[kind][a] < distance[kind][b]; });
     for (size_t label : order) {
       if (distance[kind][label] == inf) continue;
       ranked[kind].push_back({labels_[label], distance[kind][label]});

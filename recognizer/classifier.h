@@ -21,16 +21,16 @@ namespace vidx {
 
 // ClassifierKind and CentroidMethod are options (recognizer/recognizer_options.h).
 inline constexpr ClassifierKind kAllClassifiers[] = {ClassifierKind::kMinimumDistance,
-                                                    ClassifierKind::kMinimumAverageDistance,
-                                                    ClassifierKind::kMinimumDistanceToAverage};
+                                                     ClassifierKind::kMinimumAverageDistance,
+                                                     ClassifierKind::kMinimumDistanceToAverage};
 
 // The manifold of one training sample (4.8).
 struct ReferenceManifold {
-  int label_index = 0;      // Index into the model's labels.
-  std::string group;        // Performer or recording group.
-  std::string source;       // Where the sample came from (file, clip name).
-  Eigen::MatrixXf points;   // m x T.
-  double speed_h_s = -1;    // The sample's horizontal travel speed, person heights per s; < 0 unknown.
+  int label_index = 0;     // Index into the model's labels.
+  std::string group;       // Performer or recording group.
+  std::string source;      // Where the sample came from (file, clip name).
+  Eigen::MatrixXf points;  // m x T.
+  double speed_h_s = -1;   // The sample's horizontal travel speed, person heights per s; < 0 unknown.
 };
 
 // One class and its distance to the test manifold; lower is nearer.
@@ -41,9 +41,8 @@ struct RankedLabel {
 
 // Centroid manifold of every label index in [0, num_labels) (MDA, §4.2.3.2).
 // A label without references gets an empty (m x 0) centroid.
-std::vector<Eigen::MatrixXf> ComputeCentroidManifolds(
-    const std::vector<ReferenceManifold>& references, int num_labels,
-    CentroidMethod method = CentroidMethod::kTemporal);
+std::vector<Eigen::MatrixXf> ComputeCentroidManifolds(const std::vector<ReferenceManifold>& references, int num_labels,
+                                                      CentroidMethod method = CentroidMethod::kTemporal);
 
 // The mean of the k smallest of `distances` (all when k <= 0 or k exceeds
 // their number), reordering them; MAD's distance to a label (§4.2.3.2).
@@ -58,8 +57,7 @@ class ManifoldClassifier {
   // manifold; <= 0 keeps all. `directional[label]` marks labels whose
   // references are unmirrored (see DirectionOptions); empty = none. MAD
   // averages a label's `mad_nearest` nearest references (<= 0: all).
-  ManifoldClassifier(const std::vector<std::string>& labels,
-                     const std::vector<ReferenceManifold>& references,
+  ManifoldClassifier(const std::vector<std::string>& labels, const std::vector<ReferenceManifold>& references,
                      const std::vector<Eigen::MatrixXf>& centroids, int dimensions = 0,
                      const std::vector<bool>& directional = {}, int mad_nearest = 0);
 
@@ -79,8 +77,7 @@ class ManifoldClassifier {
 
  private:
   std::vector<std::string> labels_;
-  std::vector<std::vector<RankedLabel>> RankKinds(const Eigen::MatrixXf& test,
-                                                  const Eigen::MatrixXf* unmirrored,
+  std::vector<std::vector<RankedLabel>> RankKinds(const Eigen::MatrixXf& test, const Eigen::MatrixXf* unmirrored,
                                                   bool references, bool centroids) const;
 
   std::vector<int> reference_labels_;

@@ -44,11 +44,8 @@ TEST(ClassifierTest, CentroidAveragesTemporallyNearestPoints) {
 TEST(ClassifierTest, MdMadMdaRanking) {
   const std::vector<std::string> labels = {"a", "b"};
   std::vector<ReferenceManifold> references = {
-      {0, "g1", "a1", Arc({0, 5, 10})},
-      {0, "g2", "a2", Arc({-5, 0, 5})},
-      {1, "g1", "b1", Arc({85, 90, 95})},
-      {1, "g2", "b2", Arc({88, 92})},
-      {1, "g3", "b-outlier", Arc({19, 21})},
+      {0, "g1", "a1", Arc({0, 5, 10})}, {0, "g2", "a2", Arc({-5, 0, 5})},      {1, "g1", "b1", Arc({85, 90, 95})},
+      {1, "g2", "b2", Arc({88, 92})},   {1, "g3", "b-outlier", Arc({19, 21})},
   };
   const auto centroids = ComputeCentroidManifolds(references, 2);
   const ManifoldClassifier classifier(labels, references, centroids);
@@ -73,9 +70,8 @@ TEST(ClassifierTest, MdMadMdaRanking) {
 TEST(ClassifierTest, MadOfTheNearestReferences) {
   const std::vector<std::string> labels = {"a", "b"};
   const std::vector<ReferenceManifold> references = {
-      {0, "g1", "a1", Arc({0, 5, 10})},      {0, "g2", "a2", Arc({-5, 0, 5})},
-      {1, "g1", "b1", Arc({85, 90, 95})},    {1, "g2", "b2", Arc({88, 92})},
-      {1, "g3", "b-outlier", Arc({19, 21})},
+      {0, "g1", "a1", Arc({0, 5, 10})}, {0, "g2", "a2", Arc({-5, 0, 5})},      {1, "g1", "b1", Arc({85, 90, 95})},
+      {1, "g2", "b2", Arc({88, 92})},   {1, "g3", "b-outlier", Arc({19, 21})},
   };
   const auto centroids = ComputeCentroidManifolds(references, 2);
   const Eigen::MatrixXf test = Arc({18, 20, 22});

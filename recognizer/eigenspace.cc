@@ -10,8 +10,7 @@
 namespace vidx {
 
 double Eigenspace::VarianceShare(int k) const {
-  const Eigen::Index count =
-      std::min<Eigen::Index>(k <= 0 ? size() : k, eigenvalues.size());
+  const Eigen::Index count = std::min<Eigen::Index>(k <= 0 ? size() : k, eigenvalues.size());
   const double total = eigenvalues.sum();
   if (total <= 0) return 0;
   return eigenvalues.head(count).sum() / total;
@@ -25,14 +24,12 @@ std::vector<int> EvenlySpacedIndices(int frame_count, int samples) {
     return indices;
   }
   for (int k = 0; k < samples; ++k) {
-    indices[k] = static_cast<int>(
-        std::lround(static_cast<double>(k) * (frame_count - 1) / (samples - 1)));
+    indices[k] = static_cast<int>(std::lround(static_cast<double>(k) * (frame_count - 1) / (samples - 1)));
   }
   return indices;
 }
 
-Eigenspace ComputeEigenspace(const std::vector<Eigen::MatrixXf>& samples,
-                             const EigenspaceOptions& options) {
+Eigenspace ComputeEigenspace(const std::vector<Eigen::MatrixXf>& samples, const EigenspaceOptions& options) {
   VIDX_CHECK(!samples.empty()) << "no training samples";
   const Eigen::Index n = samples.front().rows();
   const int L = options.frames_per_sample;
@@ -60,8 +57,7 @@ Eigenspace ComputeEigenspace(const std::vector<Eigen::MatrixXf>& samples,
   Eigen::MatrixXd vectors;
   const bool gram = N < n;
   {
-    const Eigen::MatrixXd S = gram ? Eigen::MatrixXd(X.transpose() * X)
-                                   : Eigen::MatrixXd(X * X.transpose());
+    const Eigen::MatrixXd S = gram ? Eigen::MatrixXd(X.transpose() * X) : Eigen::MatrixXd(X * X.transpose());
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(S);
     VIDX_CHECK(solver.info() == Eigen::Success) << "eigen-decomposition failed";
     // Eigen returns increasing eigenvalues; reverse to decreasing.

@@ -18,12 +18,12 @@
 namespace vidx {
 
 struct Eigenspace {
-  Eigen::VectorXf mean;          // mu, n values.
-  Eigen::MatrixXf basis;         // Phi, n x m, orthonormal columns, by decreasing eigenvalue.
-  Eigen::VectorXd eigenvalues;   // Every nonzero eigenvalue of X X^T, decreasing (>= m of them).
+  Eigen::VectorXf mean;         // mu, n values.
+  Eigen::MatrixXf basis;        // Phi, n x m, orthonormal columns, by decreasing eigenvalue.
+  Eigen::VectorXd eigenvalues;  // Every nonzero eigenvalue of X X^T, decreasing (>= m of them).
 
-  int dimension() const { return static_cast<int>(mean.size()); }   // n
-  int size() const { return static_cast<int>(basis.cols()); }       // m
+  int dimension() const { return static_cast<int>(mean.size()); }  // n
+  int size() const { return static_cast<int>(basis.cols()); }      // m
   // Share of the variance the first k eigenvectors capture,
   // sum_{i<=k} lambda_i / sum lambda (Figure 4.7(b)); k <= 0 means m.
   double VarianceShare(int k = 0) const;
@@ -38,8 +38,7 @@ std::vector<int> EvenlySpacedIndices(int frame_count, int samples);
 // (at least 1). Solved with Eigen's SelfAdjointEigenSolver on the smaller of
 // X X^T (n x n) and the Gram matrix X^T X (N x N, eigenvectors mapped back by
 // phi = X v / sqrt(lambda)). Preconditions are checked (vidx::CheckError).
-Eigenspace ComputeEigenspace(const std::vector<Eigen::MatrixXf>& samples,
-                             const EigenspaceOptions& options);
+Eigenspace ComputeEigenspace(const std::vector<Eigen::MatrixXf>& samples, const EigenspaceOptions& options);
 
 // (4.8): Y = Phi^T (S - mu), an m x T manifold. S must have n rows.
 Eigen::MatrixXf Project(const Eigenspace& eigenspace, const Eigen::MatrixXf& samples);

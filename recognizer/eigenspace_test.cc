@@ -22,8 +22,7 @@ LowRankSource MakeSource(int n, int num_samples, int frames, unsigned seed) {
   Eigen::MatrixXf random(n, 3);
   for (int i = 0; i < random.size(); ++i) random.data()[i] = normal(rng);
   LowRankSource source;
-  source.basis = Eigen::HouseholderQR<Eigen::MatrixXf>(random).householderQ() *
-                 Eigen::MatrixXf::Identity(n, 3);
+  source.basis = Eigen::HouseholderQR<Eigen::MatrixXf>(random).householderQ() * Eigen::MatrixXf::Identity(n, 3);
   source.mean = Eigen::VectorXf::Constant(n, 0.3f);
   const float sigma[3] = {5, 2, 0.5};
   for (int s = 0; s < num_samples; ++s) {
@@ -44,8 +43,7 @@ void ExpectRecovers(const LowRankSource& source, const Eigenspace& space) {
   const Eigen::VectorXf cosines = Eigen::JacobiSVD<Eigen::MatrixXf>(cross).singularValues();
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(cosines[i], 1.0f, 1e-4);
   // Orthonormal basis.
-  EXPECT_LT((space.basis.transpose() * space.basis - Eigen::MatrixXf::Identity(3, 3)).norm(),
-            1e-4);
+  EXPECT_LT((space.basis.transpose() * space.basis - Eigen::MatrixXf::Identity(3, 3)).norm(), 1e-4);
   // All the variance in 3 eigenvectors, most of it in the first.
   EXPECT_NEAR(space.VarianceShare(3), 1.0, 1e-6);
   EXPECT_GT(space.VarianceShare(1), 0.75);

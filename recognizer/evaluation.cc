@@ -42,8 +42,7 @@ void Finish(EvaluationReport* report) {
 // Runs every fold once and classifies its test clips with the first
 // dimensions[k] eigenvectors, giving one report per entry of `dimensions`.
 StatusOr<std::vector<EvaluationReport>> RunFolds(const std::vector<LabelledFeatures>& samples,
-                                                 const RecognizerOptions& options,
-                                                 const EvaluationProtocol& protocol,
+                                                 const RecognizerOptions& options, const EvaluationProtocol& protocol,
                                                  const std::vector<int>& dimensions) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   VIDX_RETURN_IF_ERROR(CheckProtocol(protocol));
@@ -73,8 +72,10 @@ StatusOr<std::vector<EvaluationReport>> RunFolds(const std::vector<LabelledFeatu
     std::vector<LabelledFeatures> train;
     std::vector<const LabelledFeatures*> test;
     for (const LabelledFeatures& sample : samples) {
-      if (sample.group == group) test.push_back(&sample);
-      else train.push_back(sample);
+      if (sample.group == group)
+        test.push_back(&sample);
+      else
+        train.push_back(sample);
     }
     VIDX_ASSIGN_OR_RETURN(ActionModel model, TrainFromFeatures(train, options));
     for (size_t d = 0; d < dimensions.size(); ++d) {
@@ -108,11 +109,11 @@ StatusOr<std::vector<EvaluationReport>> RunFolds(const std::vector<LabelledFeatu
   return reports;
 }
 
-void AppendRows(const std::string& parameter, const std::string& value,
-                const EvaluationReport& report, std::vector<SweepRow>* rows) {
+void AppendRows(const std::string& parameter, const std::string& value, const EvaluationReport& report,
+                std::vector<SweepRow>* rows) {
   for (const ClassifierReport& c : report.classifiers) {
-    rows->push_back({parameter, value, NameOf(c.kind), c.accuracy, c.top2_accuracy,
-                     report.eigenvectors, report.variance_share});
+    rows->push_back(
+        {parameter, value, NameOf(c.kind), c.accuracy, c.top2_accuracy, report.eigenvectors, report.variance_share});
   }
 }
 
@@ -124,8 +125,7 @@ bool ParseInt(const std::string& text, int* value) {
 
 bool ParseResolution(const std::string& text, int* width, int* height) {
   const size_t x = text.find('x');
-  return x != std::string::npos && ParseInt(text.substr(0, x), width) &&
-         ParseInt(text.substr(x + 1), height);
+  return x != std::string::npos && ParseInt(text.substr(0, x), width) && ParseInt(text.substr(x + 1), height);
 }
 
 }  // namespace
@@ -139,15 +139,13 @@ const ClassifierReport& EvaluationReport::For(ClassifierKind kind) const {
 }
 
 StatusOr<EvaluationReport> EvaluateFeatures(const std::vector<LabelledFeatures>& samples,
-                                            const RecognizerOptions& options,
-                                            const EvaluationProtocol& protocol) {
+                                            const RecognizerOptions& options, const EvaluationProtocol& protocol) {
   VIDX_ASSIGN_OR_RETURN(std::vector<EvaluationReport> reports,
                         RunFolds(samples, options, protocol, {options.eigenspace.eigenvectors}));
   return std::move(reports.front());
 }
 
-StatusOr<EvaluationReport> Evaluate(const std::vector<LabelledClip>& clips,
-                                    const RecognizerOptions& options,
+StatusOr<EvaluationReport> Evaluate(const std::vector<LabelledClip>& clips, const RecognizerOptions& options,
                                     const EvaluationProtocol& protocol) {
   VIDX_RETURN_IF_ERROR(CheckProtocol(protocol));
   VIDX_ASSIGN_OR_RETURN(std::vector<LabelledFeatures> samples, ComputeFeatures(clips, options));
@@ -157,14 +155,12 @@ StatusOr<EvaluationReport> Evaluate(const std::vector<LabelledClip>& clips,
 std::string FormatEvaluationReport(const EvaluationReport& report) {
   std::ostringstream out;
   char line[256];
-  out << "protocol " << report.protocol << ": " << report.groups.size() << " groups, "
-      << report.labels.size() << " labels, "
-      << (report.classifiers.empty() ? 0 : report.classifiers.front().clips) << " clips, m = "
-      << report.eigenvectors << " (variance share " << report.variance_share << ")\n";
+  out << "protocol " << report.protocol << ": " << report.groups.size() << " groups, " << report.labels.size()
+      << " labels, " << (report.classifiers.empty() ? 0 : report.classifiers.front().clips)
+      << " clips, m = " << report.eigenvectors << " (variance share " << report.variance_share << ")\n";
   for (const ClassifierReport& c : report.classifiers) {
-    std::snprintf(line, sizeof(line), "%-4s accuracy %6.2f%% (%d/%d)  top-2 %6.2f%%\n",
-                  NameOf(c.kind), 100 * c.accuracy, c.correct, c.clips,
-                  100 * c.top2_accuracy);
+    std::snprintf(line, sizeof(line), "%-4s accuracy %6.2f%% (%d/%d)  top-2 %6.2f%%\n", NameOf(c.kind),
+                  100 * c.accuracy, c.correct, c.clips, 100 * c.top2_accuracy);
     out << line;
   }
   size_t width = 6;
@@ -193,15 +189,17 @@ StatusOr<SweepParameter> ParseSweepParameter(const std::string& name) {
   if (name == "m") return SweepParameter::kEigenvectors;
   if (name == "L") return SweepParameter::kFramesPerSample;
   if (name == "resolution") return SweepParameter::kResolution;
-  return Status::InvalidArgument("unknown sweep parameter '" + name +
-                                 "' (expected m, L or resolution)");
+  return Status::InvalidArgument("unknown sweep parameter '" + name + "' (expected m, L or resolution)");
 }
 
 const char* SweepParameterName(SweepParameter parameter) {
   switch (parameter) {
-    case SweepParameter::kEigenvectors: return "m";
-    case SweepParameter::kFramesPerSample: return "L";
-    case SweepParameter::kResolution: return "resolution";
+    case SweepParameter::kEigenvectors:
+      return "m";
+    case SweepParameter::kFramesPerSample:
+      return "L";
+    case SweepParameter::kResolution:
+      return "resolution";
   }
   return "unknown";
 }
@@ -223,10 +221,8 @@ std::vector<std::string> DefaultSweepValues(SweepParameter parameter) {
 }
 
 StatusOr<std::vector<SweepRow>> SweepFeatures(const std::vector<LabelledFeatures>& samples,
-                                              const RecognizerOptions& options,
-                                              const EvaluationProtocol& protocol,
-                                              SweepParameter parameter,
-                                              const std::vector<std::string>& values) {
+                                              const RecognizerOptions& options, const EvaluationProtocol& protocol,
+                                              SweepParameter parameter, const std::vector<std::string>& values) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   VIDX_RETURN_IF_ERROR(CheckProtocol(protocol));
   if (values.empty()) return Status::InvalidArgument("sweep without values");
@@ -245,16 +241,14 @@ StatusOr<std::vector<SweepRow>> SweepFeatures(const std::vector<LabelledFeatures
     // eigenvectors (the projections' leading coordinates).
     RecognizerOptions widest = options;
     widest.eigenspace.eigenvectors = *std::max_element(dimensions.begin(), dimensions.end());
-    VIDX_ASSIGN_OR_RETURN(std::vector<EvaluationReport> reports,
-                          RunFolds(samples, widest, protocol, dimensions));
+    VIDX_ASSIGN_OR_RETURN(std::vector<EvaluationReport> reports, RunFolds(samples, widest, protocol, dimensions));
     for (size_t k = 0; k < values.size(); ++k) AppendRows(name, values[k], reports[k], &rows);
     return rows;
   }
   if (parameter == SweepParameter::kFramesPerSample) {
     for (const std::string& value : values) {
       RecognizerOptions changed = options;
-      if (!ParseInt(value, &changed.eigenspace.frames_per_sample) ||
-          changed.eigenspace.frames_per_sample < 1) {
+      if (!ParseInt(value, &changed.eigenspace.frames_per_sample) || changed.eigenspace.frames_per_sample < 1) {
         return Status::InvalidArgument("sweep L: bad value '" + value + "'");
       }
       VIDX_ASSIGN_OR_RETURN(EvaluationReport report, EvaluateFeatures(samples, changed, protocol));
@@ -265,10 +259,8 @@ StatusOr<std::vector<SweepRow>> SweepFeatures(const std::vector<LabelledFeatures
   return Status::InvalidArgument("a resolution sweep recomputes features: pass the clips to Sweep");
 }
 
-StatusOr<std::vector<SweepRow>> Sweep(const std::vector<LabelledClip>& clips,
-                                      const RecognizerOptions& options,
-                                      const EvaluationProtocol& protocol,
-                                      SweepParameter parameter,
+StatusOr<std::vector<SweepRow>> Sweep(const std::vector<LabelledClip>& clips, const RecognizerOptions& options,
+                                      const EvaluationProtocol& protocol, SweepParameter parameter,
                                       const std::vector<std::string>& values) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   VIDX_RETURN_IF_ERROR(CheckProtocol(protocol));
@@ -281,10 +273,8 @@ StatusOr<std::vector<SweepRow>> Sweep(const std::vector<LabelledClip>& clips,
   std::vector<SweepRow> rows;
   for (const std::string& value : values) {
     RecognizerOptions changed = options;
-    if (!ParseResolution(value, &changed.normalization.width_px,
-                         &changed.normalization.height_px)) {
-      return Status::InvalidArgument("sweep resolution: bad value '" + value +
-                                     "' (expected WxH, e.g. 25x31)");
+    if (!ParseResolution(value, &changed.normalization.width_px, &changed.normalization.height_px)) {
+      return Status::InvalidArgument("sweep resolution: bad value '" + value + "' (expected WxH, e.g. 25x31)");
     }
     VIDX_RETURN_IF_ERROR(changed.Validate());
     VIDX_ASSIGN_OR_RETURN(EvaluationReport report, Evaluate(clips, changed, protocol));
@@ -297,9 +287,8 @@ std::string SweepRowsToCsv(const std::vector<SweepRow>& rows) {
   std::ostringstream out;
   out << "parameter,value,classifier,accuracy,top2_accuracy,eigenvectors,variance_share\n";
   for (const SweepRow& row : rows) {
-    out << row.parameter << "," << row.value << "," << row.classifier << "," << row.accuracy
-        << "," << row.top2_accuracy << "," << row.eigenvectors << "," << row.variance_share
-        << "\n";
+    out << row.parameter << "," << row.value << "," << row.classifier << "," << row.accuracy << "," << row.top2_accuracy
+        << "," << row.eigenvectors << "," << row.variance_share << "\n";
   }
   return out.str();
 }

@@ -24,10 +24,10 @@ struct EvaluationProtocol {
 struct ClassifierReport {
   ClassifierKind kind = ClassifierKind::kMinimumDistanceToAverage;
   int clips = 0;
-  int correct = 0;            // Best label right.
-  int correct_top2 = 0;       // Right label among the first two.
-  double accuracy = 0;        // correct / clips.
-  double top2_accuracy = 0;   // correct_top2 / clips.
+  int correct = 0;                          // Best label right.
+  int correct_top2 = 0;                     // Right label among the first two.
+  double accuracy = 0;                      // correct / clips.
+  double top2_accuracy = 0;                 // correct_top2 / clips.
   std::vector<double> per_class_recall;     // By label index; NaN-free: 0 for absent classes.
   std::vector<std::vector<int>> confusion;  // [true label][predicted label] counts.
 };
@@ -36,32 +36,30 @@ struct ClassifierReport {
 struct ClipOutcome {
   std::string source;
   std::string group;
-  std::string label;                 // True label.
+  std::string label;                   // True label.
   std::vector<std::string> predicted;  // Best label by md, mad, mda.
   std::vector<double> distance;        // Distance of that best label, same order.
 };
 
 struct EvaluationReport {
   std::string protocol;
-  std::vector<std::string> labels;  // All labels of the clips, sorted.
-  std::vector<std::string> groups;  // Folds, sorted.
+  std::vector<std::string> labels;            // All labels of the clips, sorted.
+  std::vector<std::string> groups;            // Folds, sorted.
   std::vector<ClassifierReport> classifiers;  // md, mad, mda.
   std::vector<ClipOutcome> clips;
-  int eigenvectors = 0;         // m used (the smallest over folds, after clamping to the rank).
-  double variance_share = 0;    // Mean over folds of the variance the m eigenvectors capture.
+  int eigenvectors = 0;       // m used (the smallest over folds, after clamping to the rank).
+  double variance_share = 0;  // Mean over folds of the variance the m eigenvectors capture.
 
   const ClassifierReport& For(ClassifierKind kind) const;
 };
 
 // Evaluates `options` on `clips` by the protocol. Fails on invalid options, an
 // unknown protocol, fewer than two groups, or a clip whose features fail.
-StatusOr<EvaluationReport> Evaluate(const std::vector<LabelledClip>& clips,
-                                    const RecognizerOptions& options,
+StatusOr<EvaluationReport> Evaluate(const std::vector<LabelledClip>& clips, const RecognizerOptions& options,
                                     const EvaluationProtocol& protocol = {});
 // The same on precomputed features (computed with `options`).
 StatusOr<EvaluationReport> EvaluateFeatures(const std::vector<LabelledFeatures>& samples,
-                                            const RecognizerOptions& options,
-                                            const EvaluationProtocol& protocol = {});
+                                            const RecognizerOptions& options, const EvaluationProtocol& protocol = {});
 
 // A plain-text summary: accuracy and top-2 per classifier, per-class recall
 // and the confusion matrix of each.
@@ -87,25 +85,21 @@ struct SweepRow {
   std::string classifier;  // "md", "mad", "mda".
   double accuracy = 0;
   double top2_accuracy = 0;
-  int eigenvectors = 0;    // m actually used.
+  int eigenvectors = 0;  // m actually used.
   double variance_share = 0;
 };
 
 // Runs the evaluation once per value (m values reuse one training per fold).
 // Fails on a value that does not parse or is out of range.
-StatusOr<std::vector<SweepRow>> Sweep(const std::vector<LabelledClip>& clips,
-                                      const RecognizerOptions& options,
-                                      const EvaluationProtocol& protocol,
-                                      SweepParameter parameter,
+StatusOr<std::vector<SweepRow>> Sweep(const std::vector<LabelledClip>& clips, const RecognizerOptions& options,
+                                      const EvaluationProtocol& protocol, SweepParameter parameter,
                                       const std::vector<std::string>& values);
 
 // The m and L sweeps on precomputed features (computed with `options`); a
 // resolution sweep needs the clips and fails here.
 StatusOr<std::vector<SweepRow>> SweepFeatures(const std::vector<LabelledFeatures>& samples,
-                                              const RecognizerOptions& options,
-                                              const EvaluationProtocol& protocol,
-                                              SweepParameter parameter,
-                                              const std::vector<std::string>& values);
+                                              const RecognizerOptions& options, const EvaluationProtocol& protocol,
+                                              SweepParameter parameter, const std::vector<std::string>& values);
 
 // "parameter,value,classifier,accuracy,top2_accuracy,eigenvectors,variance_share" + rows.
 std::string SweepRowsToCsv(const std::vector<SweepRow>& rows);

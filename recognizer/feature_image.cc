@@ -22,13 +22,11 @@ BoxPx FeatureBox(const BoxPx& person, const FeatureImageOptions& options, double
   return box;
 }
 
-FeatureImageExtractor::FeatureImageExtractor(const FeatureImageOptions& options,
-                                             cv::Size output_size)
+FeatureImageExtractor::FeatureImageExtractor(const FeatureImageOptions& options, cv::Size output_size)
     : options_(options), output_size_(output_size) {
   const Status status = options.Validate();
   VIDX_CHECK(status.ok()) << status.ToString();
-  VIDX_CHECK(output_size.width >= 0 && output_size.height >= 0 &&
-             (output_size.width > 0) == (output_size.height > 0))
+  VIDX_CHECK(output_size.width >= 0 && output_size.height >= 0 && (output_size.width > 0) == (output_size.height > 0))
       << "bad output size " << output_size.width << "x" << output_size.height;
 }
 
@@ -59,8 +57,7 @@ void FeatureImageExtractor::Update(const cv::Mat& frame) {
     gray.convertTo(average_, CV_32F);
   } else {
     VIDX_CHECK(gray.size() == gray_.size())
-        << "frame size changed from " << gray_.cols << "x" << gray_.rows << " to " << gray.cols
-        << "x" << gray.rows;
+        << "frame size changed from " << gray_.cols << "x" << gray_.rows << " to " << gray.cols << "x" << gray.rows;
     // (4.1): M_i = alpha * I_{i-1} + (1 - alpha) * M_{i-1}.
     cv::accumulateWeighted(gray_, average_, options_.alpha);
   }
@@ -107,8 +104,7 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
   }
   cv::Mat feature;
   // getRectSubPix takes the centre with pixel centres at integer coordinates.
-  const cv::Point2f patch_center(static_cast<float>(center_x - 0.5 - x0),
-                                 static_cast<float>(center_y - 0.5 - y0));
+  const cv::Point2f patch_center(static_cast<float>(center_x - 0.5 - x0), static_cast<float>(center_y - 0.5 - y0));
   cv::getRectSubPix(difference, cv::Size(width, height), patch_center, feature, CV_32F);
   cv::min(feature, 1.0, feature);
   // Threshold: changes below 0.05 are noise (§4.1).
@@ -133,8 +129,7 @@ cv::Mat FeatureImageExtractor::Extract(const BoxPx& person, double height_px) co
   return merged;
 }
 
-cv::Mat FeatureImageExtractor::FlowChannels(const cv::Rect& padded,
-                                            const cv::Point2f& patch_center, double h,
+cv::Mat FeatureImageExtractor::FlowChannels(const cv::Rect& padded, const cv::Point2f& patch_center, double h,
                                             const cv::Mat& motion, const cv::Size& size) const {
   // Optical flow from I_{i-1} to I_i over the padded patch (0 outside the
   // frame), computed with the person scaled to flow_height_px so that its
@@ -170,8 +165,7 @@ cv::Mat FeatureImageExtractor::FlowChannels(const cv::Rect& padded,
   const double cx = (patch_center.x + 0.5) * sx, cy = (patch_center.y + 0.5) * sy;
   const cv::Matx23d shift(1, 0, cx - 0.5 * cut.width, 0, 1, cy - 0.5 * cut.height);
   cv::Mat flow_cut;
-  cv::warpAffine(flow, flow_cut, shift, cut, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                 cv::BORDER_REPLICATE);
+  cv::warpAffine(flow, flow_cut, shift, cut, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_REPLICATE);
   // The share of each cut pixel where |M - I| has motion.
   cv::Mat moving = motion > 0;
   moving.convertTo(moving, CV_32F, 1.0 / 255);
@@ -187,19 +181,16 @@ cv::Mat FeatureImageExtractor::FlowChannels(const cv::Rect& padded,
     cv::Vec4f* out = rectified.ptr<cv::Vec4f>(r);
     for (int c = 0; c < cut.width; ++c) {
       const float fx = f[c][0] * gain * m[c], fy = f[c][1] * gain * m[c];
-      out[c] = cv::Vec4f(std::max(fx, 0.0f), std::max(-fx, 0.0f), std::max(fy, 0.0f),
-                         std::max(-fy, 0.0f));
+      out[c] = cv::Vec4f(std::max(fx, 0.0f), std::max(-fx, 0.0f), std::max(fy, 0.0f), std::max(-fy, 0.0f));
     }
   }
   return ResizeFeatureImage(rectified, size.width, size.height);
 }
 
-std::vector<cv::Mat> ComputeFeatureImages(const std::vector<cv::Mat>& frames,
-                                          const std::vector<BoxPx>& boxes,
+std::vector<cv::Mat> ComputeFeatureImages(const std::vector<cv::Mat>& frames, const std::vector<BoxPx>& boxes,
                                           const FeatureImageOptions& options, double height_px,
                                           std::vector<int>* frame_indices, cv::Size output_size) {
-  VIDX_CHECK(frames.size() == boxes.size())
-      << frames.size() << " frames but " << boxes.size() << " boxes";
+  VIDX_CHECK(frames.size() == boxes.size()) << frames.size() << " frames but " << boxes.size() << " boxes";
   FeatureImageExtractor extractor(options, output_size);
   std::vector<cv::Mat> images;
   images.reserve(frames.size());

@@ -41,8 +41,7 @@ class FeatureImageExtractor {
   // exactly ResizeFeatureImage's values), and flow channels are resampled
   // straight from the flow's own scale (flow_height_px) to it, never through
   // the person's full size: the model's features, at a fraction of the cost.
-  explicit FeatureImageExtractor(const FeatureImageOptions& options,
-                                 cv::Size output_size = cv::Size());
+  explicit FeatureImageExtractor(const FeatureImageOptions& options, cv::Size output_size = cv::Size());
 
   // Feeds frame I_i with the person's box. Returns F_i inside the feature box
   // (CV_32FC1, values in [0, 1], size = the feature box rounded to pixels, or
@@ -61,9 +60,7 @@ class FeatureImageExtractor {
   // returns an empty Mat while ready() is false (filter warm-up).
   void Update(const cv::Mat& frame);
   // (Flow channels need two frames, whatever warmup_frames says.)
-  bool ready() const {
-    return frames_seen_ > std::max(options_.warmup_frames, options_.ChannelCount() > 1 ? 1 : 0);
-  }
+  bool ready() const { return frames_seen_ > std::max(options_.warmup_frames, options_.ChannelCount() > 1 ? 1 : 0); }
   cv::Mat Extract(const BoxPx& person, double height_px = 0) const;
 
   // Forgets the filter state; the next frame starts a new sequence.
@@ -78,8 +75,8 @@ class FeatureImageExtractor {
   // is the feature box with a margin, in frame pixels; `patch_center` the
   // box's centre in it (getRectSubPix's convention); `motion` the motion
   // channel at the feature box's size.
-  cv::Mat FlowChannels(const cv::Rect& padded, const cv::Point2f& patch_center, double h,
-                       const cv::Mat& motion, const cv::Size& size) const;
+  cv::Mat FlowChannels(const cv::Rect& padded, const cv::Point2f& patch_center, double h, const cv::Mat& motion,
+                       const cv::Size& size) const;
 
   FeatureImageOptions options_;
   cv::Size output_size_;
@@ -96,11 +93,8 @@ class FeatureImageExtractor {
 // `output_size` when it is not empty (see FeatureImageExtractor).
 // Returns the index of the frame each image belongs to in `frame_indices`
 // when it is not null.
-std::vector<cv::Mat> ComputeFeatureImages(const std::vector<cv::Mat>& frames,
-                                          const std::vector<BoxPx>& boxes,
-                                          const FeatureImageOptions& options,
-                                          double height_px = 0,
-                                          std::vector<int>* frame_indices = nullptr,
-                                          cv::Size output_size = cv::Size());
+std::vector<cv::Mat> ComputeFeatureImages(const std::vector<cv::Mat>& frames, const std::vector<BoxPx>& boxes,
+                                          const FeatureImageOptions& options, double height_px = 0,
+                                          std::vector<int>* frame_indices = nullptr, cv::Size output_size = cv::Size());
 
 }  // namespace vidx

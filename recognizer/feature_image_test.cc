@@ -84,13 +84,13 @@ TEST(FeatureImageTest, MovingEdgeLeavesTrailAndOutsideIsZero) {
   ASSERT_FALSE(f.empty());
   ASSERT_EQ(f.cols, 27);
   ASSERT_EQ(f.rows, 33);
-  const int offset = 8;   // Feature column = frame column + 8.
-  const int row = 18 - 2;  // Frame row 18.
-  EXPECT_EQ(f.at<float>(row, 0), 0.0f);                    // Outside the frame.
-  EXPECT_FLOAT_EQ(f.at<float>(row, offset + 12), 1.0f);    // Newly covered: M = 0, I = 1.
-  EXPECT_GT(f.at<float>(row, offset + 6), 0.3f);           // Just uncovered: the trail.
+  const int offset = 8;                                                   // Feature column = frame column + 8.
+  const int row = 18 - 2;                                                 // Frame row 18.
+  EXPECT_EQ(f.at<float>(row, 0), 0.0f);                                   // Outside the frame.
+  EXPECT_FLOAT_EQ(f.at<float>(row, offset + 12), 1.0f);                   // Newly covered: M = 0, I = 1.
+  EXPECT_GT(f.at<float>(row, offset + 6), 0.3f);                          // Just uncovered: the trail.
   EXPECT_GT(f.at<float>(row, offset + 6), f.at<float>(row, offset + 4));  // Older trail is dimmer.
-  EXPECT_EQ(f.at<float>(row, offset + 1), 0.0f);           // Never reached by the motion.
+  EXPECT_EQ(f.at<float>(row, offset + 1), 0.0f);                          // Never reached by the motion.
 }
 
 // A textured block moving 2 px a frame: with flow channels the feature image
@@ -120,30 +120,30 @@ TEST(FeatureImageTest, FlowChannelsShowTheDirectionAndSpeedOfMotion) {
   // Three Farneback iterations measure the speed; one (the default) at least
   // the direction.
   for (int iterations : {3, 1}) {
-  options.flow_iterations = iterations;
-  for (int dx : {2, -2}) {
-    const cv::Mat f = MovingBlockFeature(dx, options);
-    ASSERT_EQ(f.channels(), kFlowFeatureChannels);
-    std::vector<cv::Mat> planes;
-    cv::split(f, planes);
-    const cv::Mat& along = planes[dx > 0 ? 1 : 2];
-    const cv::Mat& against = planes[dx > 0 ? 2 : 1];
-    const cv::Mat moving = planes[0] > 0;
-    ASSERT_GT(cv::countNonZero(moving), 50);
-    const double expected = 2.0 / 40 * options.flow_gain;  // 0.5.
-    double peak = 0;
-    cv::minMaxLoc(along, nullptr, &peak);
-    if (iterations == 3) {
-      EXPECT_NEAR(peak, expected, 0.25) << "dx " << dx;
+    options.flow_iterations = iterations;
+    for (int dx : {2, -2}) {
+      const cv::Mat f = MovingBlockFeature(dx, options);
+      ASSERT_EQ(f.channels(), kFlowFeatureChannels);
+      std::vector<cv::Mat> planes;
+      cv::split(f, planes);
+      const cv::Mat& along = planes[dx > 0 ? 1 : 2];
+      const cv::Mat& against = planes[dx > 0 ? 2 : 1];
+      const cv::Mat moving = planes[0] > 0;
+      ASSERT_GT(cv::countNonZero(moving), 50);
+      const double expected = 2.0 / 40 * options.flow_gain;  // 0.5.
+      double peak = 0;
+      cv::minMaxLoc(along, nullptr, &peak);
+      if (iterations == 3) {
+        EXPECT_NEAR(peak, expected, 0.25) << "dx " << dx;
+      }
+      EXPECT_GT(peak, 0.5 * expected) << "dx " << dx << ", " << iterations << " iterations";
+      EXPECT_GT(cv::sum(along)[0], 5 * cv::sum(against)[0]) << "dx " << dx;
+      EXPECT_GT(cv::sum(along)[0], 3 * (cv::sum(planes[3])[0] + cv::sum(planes[4])[0])) << "dx " << dx;
+      // Flow only where the motion channel sees motion.
+      cv::Mat outside;
+      along.copyTo(outside, ~moving);
+      EXPECT_EQ(cv::countNonZero(outside), 0);
     }
-    EXPECT_GT(peak, 0.5 * expected) << "dx " << dx << ", " << iterations << " iterations";
-    EXPECT_GT(cv::sum(along)[0], 5 * cv::sum(against)[0]) << "dx " << dx;
-    EXPECT_GT(cv::sum(along)[0], 3 * (cv::sum(planes[3])[0] + cv::sum(planes[4])[0])) << "dx " << dx;
-    // Flow only where the motion channel sees motion.
-    cv::Mat outside;
-    along.copyTo(outside, ~moving);
-    EXPECT_EQ(cv::countNonZero(outside), 0);
-  }
   }
   // Flow needs two frames even without a warm-up.
   FeatureImageOptions no_warmup = options;
@@ -193,8 +193,7 @@ TEST(FeatureImageTest, NormalisedOutputMatchesResizedFeature) {
   const double peak = cv::norm(expected[1], cv::NORM_INF);
   ASSERT_GT(peak, 0.1);
   for (int k = 1; k < kFlowFeatureChannels; ++k) {
-    EXPECT_LT(cv::norm(expected[k], got[k], cv::NORM_L1), 0.1 * cv::norm(expected[1], cv::NORM_L1))
-        << "channel " << k;
+    EXPECT_LT(cv::norm(expected[k], got[k], cv::NORM_L1), 0.1 * cv::norm(expected[1], cv::NORM_L1)) << "channel " << k;
   }
   EXPECT_THROW(FeatureImageExtractor(options, cv::Size(0, 5)), CheckError);
 }

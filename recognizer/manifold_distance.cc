@@ -17,8 +17,7 @@ Eigen::MatrixXf NormalizeColumns(const Eigen::MatrixXf& manifold) {
 }
 
 double DirectedDistanceNormalized(const Eigen::MatrixXf& a_unit, const Eigen::MatrixXf& b_unit) {
-  VIDX_CHECK(a_unit.rows() == b_unit.rows())
-      << "manifolds of dimension " << a_unit.rows() << " and " << b_unit.rows();
+  VIDX_CHECK(a_unit.rows() == b_unit.rows()) << "manifolds of dimension " << a_unit.rows() << " and " << b_unit.rows();
   VIDX_CHECK(a_unit.cols() > 0 && b_unit.cols() > 0) << "empty manifold";
   // |a - b|^2 = |a|^2 + |b|^2 - 2 a.b for all pairs at once: one matrix product.
   const Eigen::VectorXf a2 = a_unit.colwise().squaredNorm().transpose();
@@ -37,8 +36,7 @@ double DirectedManifoldDistance(const Eigen::MatrixXf& a, const Eigen::MatrixXf&
 }
 
 double ManifoldDistanceNormalized(const Eigen::MatrixXf& a_unit, const Eigen::MatrixXf& b_unit) {
-  VIDX_CHECK(a_unit.rows() == b_unit.rows())
-      << "manifolds of dimension " << a_unit.rows() << " and " << b_unit.rows();
+  VIDX_CHECK(a_unit.rows() == b_unit.rows()) << "manifolds of dimension " << a_unit.rows() << " and " << b_unit.rows();
   VIDX_CHECK(a_unit.cols() > 0 && b_unit.cols() > 0) << "empty manifold";
   // One l x h table of squared distances serves both directions of (4.10):
   // row minima give d(A, B), column minima d(B, A).

@@ -99,8 +99,7 @@ int TravelDirectionOf(double travel_h, const DirectionOptions& options) {
   return travel_h > 0 ? 1 : -1;
 }
 
-int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
-                    const DirectionOptions& options) {
+int TravelDirection(const std::vector<BoxPx>& boxes, double height_px, const DirectionOptions& options) {
   return TravelDirectionOf(NetTravelH(boxes, height_px), options);
 }
 
@@ -126,8 +125,7 @@ Eigen::MatrixXf MirrorStacked(const Eigen::MatrixXf& images, int width_px, int h
     const Eigen::Index from = k * plane, to = MirroredChannel(k, channels) * plane;
     for (int c = 0; c < width_px; ++c) {
       mirrored.middleRows(to + static_cast<Eigen::Index>(c) * height_px, height_px) =
-          images.middleRows(from + static_cast<Eigen::Index>(width_px - 1 - c) * height_px,
-                            height_px);
+          images.middleRows(from + static_cast<Eigen::Index>(width_px - 1 - c) * height_px, height_px);
     }
   }
   return mirrored;

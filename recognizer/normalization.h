@@ -37,8 +37,7 @@ void NormalizeMagnitude(Eigen::MatrixXf* images);
 // (net travel of the box centre, from a least-squares line through the
 // centres, below min_travel_h person heights). `height_px` is the person's
 // height (> 0).
-int TravelDirection(const std::vector<BoxPx>& boxes, double height_px,
-                    const DirectionOptions& options);
+int TravelDirection(const std::vector<BoxPx>& boxes, double height_px, const DirectionOptions& options);
 
 // Signed net horizontal travel of the box centre over the boxes, person
 // heights (+ = right): the least-squares slope times (n - 1). 0 for < 2 boxes.
@@ -64,7 +63,6 @@ Eigen::MatrixXf MirrorStacked(const Eigen::MatrixXf& images, int width_px, int h
 // Size-normalises every feature image, mirrors them horizontally when
 // `mirror` is set, stacks them as the columns of an n x T matrix
 // (n = width_px * height_px) and applies magnitude normalisation if enabled.
-Eigen::MatrixXf NormalizeAction(const std::vector<cv::Mat>& features, bool mirror,
-                                const NormalizationOptions& options);
+Eigen::MatrixXf NormalizeAction(const std::vector<cv::Mat>& features, bool mirror, const NormalizationOptions& options);
 
 }  // namespace vidx

@@ -86,7 +86,7 @@ TEST(NormalizationTest, TravelDirection) {
     left.push_back(BoxPx{100.0 - 2 * i, 0, 10, 40});
     still.push_back(BoxPx{50.0 + (i % 2), 0, 10, 40});  // Jitter only.
   }
-  EXPECT_EQ(TravelDirection(right, 40, options), 1);   // 38 px = 0.95 h.
+  EXPECT_EQ(TravelDirection(right, 40, options), 1);  // 38 px = 0.95 h.
   EXPECT_EQ(TravelDirection(left, 40, options), -1);
   EXPECT_EQ(TravelDirection(still, 40, options), 0);
   options.min_travel_h = 1.0;

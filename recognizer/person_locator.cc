@@ -25,8 +25,7 @@ cv::Mat ToGray(const cv::Mat& frame) {
 cv::Mat MedianBackground(const std::vector<cv::Mat>& frames, int max_frames) {
   VIDX_CHECK(!frames.empty()) << "no frames";
   const std::vector<int> picks =
-      EvenlySpacedIndices(static_cast<int>(frames.size()),
-                          std::min<int>(max_frames, static_cast<int>(frames.size())));
+      EvenlySpacedIndices(static_cast<int>(frames.size()), std::min<int>(max_frames, static_cast<int>(frames.size())));
   std::vector<cv::Mat> grays;
   for (int i : picks) grays.push_back(ToGray(frames[i]));
   const cv::Mat& first = grays.front();
@@ -73,12 +72,16 @@ void FillMissingBlobs(const std::vector<bool>& found, std::vector<cv::Rect>* blo
   std::vector<cv::Rect>& b = *blobs;
   int last = -1;
   for (size_t i = 0; i < b.size(); ++i) {
-    if (found[i]) last = static_cast<int>(i);
-    else if (last >= 0) b[i] = b[last];
+    if (found[i])
+      last = static_cast<int>(i);
+    else if (last >= 0)
+      b[i] = b[last];
   }
   for (int i = static_cast<int>(b.size()) - 1, next = -1; i >= 0; --i) {
-    if (found[i]) next = i;
-    else if (next >= 0 && !(b[i].area() > 0)) b[i] = b[next];
+    if (found[i])
+      next = i;
+    else if (next >= 0 && !(b[i].area() > 0))
+      b[i] = b[next];
   }
 }
 
@@ -101,9 +104,8 @@ std::vector<double> CorrelatedCentres(const std::vector<cv::Mat>& grays, const s
     const double blob_center = blobs[i].x + 0.5 * blobs[i].width;
     center_x[i] = blob_center;
     if (tmpl_rect.width < 3 || tmpl_rect.height < 3) continue;
-    const cv::Rect search =
-        cv::Rect(tmpl_rect.x - radius, blobs[i].y, tmpl_rect.width + 2 * radius, tmpl_rect.height) &
-        cv::Rect(0, 0, size.width, size.height);
+    const cv::Rect search = cv::Rect(tmpl_rect.x - radius, blobs[i].y, tmpl_rect.width + 2 * radius, tmpl_rect.height) &
+                            cv::Rect(0, 0, size.width, size.height);
     if (search.width < tmpl_rect.width || search.height < tmpl_rect.height) continue;
     cv::Mat response;
     cv::matchTemplate(grays[i](search), grays[i - 1](tmpl_rect), response, cv::TM_CCOEFF_NORMED);
@@ -126,11 +128,10 @@ LocatedPerson LocatePerson(const std::vector<cv::Mat>& frames, const PersonLocat
   const cv::Mat scene = background.empty() ? MedianBackground(frames) : ToGray(background);
   VIDX_CHECK(scene.size() == frames.front().size()) << "background size differs from the frames";
   const double min_area = options.min_blob_area_fraction * scene.total();
-  const cv::Mat kernel =
-      options.morphology_kernel_px > 0
-          ? cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(options.morphology_kernel_px,
-                                                                  options.morphology_kernel_px))
-          : cv::Mat();
+  const cv::Mat kernel = options.morphology_kernel_px > 0
+                             ? cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(options.morphology_kernel_px,
+                                                                                     options.morphology_kernel_px))
+                             : cv::Mat();
 
   // Background subtraction: the largest foreground blob of every frame.
   std::vector<cv::Rect> blobs(frames.size());
@@ -161,8 +162,7 @@ LocatedPerson LocatePerson(const std::vector<cv::Mat>& frames, const PersonLocat
   return result;
 }
 
-std::vector<BoxPx> RefineMidLines(const std::vector<cv::Mat>& frames,
-                                  const std::vector<BoxPx>& boxes, double height_px,
+std::vector<BoxPx> RefineMidLines(const std::vector<cv::Mat>& frames, const std::vector<BoxPx>& boxes, double height_px,
                                   const PersonLocatorOptions& options) {
   VIDX_CHECK(frames.size() == boxes.size()) << frames.size() << " frames, " << boxes.size() << " boxes";
   VIDX_CHECK(height_px > 0) << "person height must be > 0";

@@ -38,8 +38,7 @@ LocatedPerson LocatePerson(const std::vector<cv::Mat>& frames, const PersonLocat
 // displacements are anchored to the boxes by their median offset. Frames
 // whose correlation is below min_correlation keep the box's displacement.
 // Returns the boxes with moved x (w, h, y unchanged).
-std::vector<BoxPx> RefineMidLines(const std::vector<cv::Mat>& frames,
-                                  const std::vector<BoxPx>& boxes, double height_px,
+std::vector<BoxPx> RefineMidLines(const std::vector<cv::Mat>& frames, const std::vector<BoxPx>& boxes, double height_px,
                                   const PersonLocatorOptions& options);
 
 // Per-pixel temporal median of up to `max_frames` evenly spaced frames (gray).

@@ -13,17 +13,14 @@
 namespace vidx {
 namespace {
 
-std::string Name(const LabelledClip& clip) {
-  return clip.source.empty() ? std::string("clip") : clip.source;
-}
+std::string Name(const LabelledClip& clip) { return clip.source.empty() ? std::string("clip") : clip.source; }
 
 // The clip's person height: the height_quantile of its box heights
 // (1 = the maximum, as §4.3.2 takes the maximum blob height).
 double ClipHeight(const std::vector<BoxPx>& boxes, double quantile) {
   std::vector<double> heights;
   for (const BoxPx& box : boxes) heights.push_back(box.h);
-  const size_t k = static_cast<size_t>(
-      std::lround(quantile * static_cast<double>(heights.size() - 1)));
+  const size_t k = static_cast<size_t>(std::lround(quantile * static_cast<double>(heights.size() - 1)));
   std::nth_element(heights.begin(), heights.begin() + k, heights.end());
   return heights[k];
 }
@@ -52,8 +49,7 @@ std::vector<BoxPx> SmoothBoxes(const std::vector<BoxPx>& boxes, int half) {
 
 }  // namespace
 
-StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip,
-                                               const RecognizerOptions& options) {
+StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip, const RecognizerOptions& options) {
   if (clip.frames.empty()) return Status::InvalidArgument(Name(clip) + ": clip has no frames");
   const cv::Size size = clip.frames.front().size();
   for (size_t i = 0; i < clip.frames.size(); ++i) {
@@ -67,14 +63,15 @@ StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip,
   if (boxes.empty()) {
     LocatedPerson person = LocatePerson(clip.frames, options.locator);
     if (person.boxes.empty()) {
-      return Status::NotFound(Name(clip) + ": no moving person found (§4.3.2 background "
+      return Status::NotFound(Name(clip) +
+                              ": no moving person found (§4.3.2 background "
                               "subtraction); give the person's boxes");
     }
     boxes = std::move(person.boxes);
   }
   if (boxes.size() != clip.frames.size()) {
-    return Status::InvalidArgument(Name(clip) + ": " + std::to_string(boxes.size()) +
-                                   " boxes for " + std::to_string(clip.frames.size()) + " frames");
+    return Status::InvalidArgument(Name(clip) + ": " + std::to_string(boxes.size()) + " boxes for " +
+                                   std::to_string(clip.frames.size()) + " frames");
   }
   ActionFeatures features;
   features.height_px = ClipHeight(boxes, options.height_quantile);
@@ -86,12 +83,11 @@ StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip,
   }
   boxes = SmoothBoxes(boxes, options.box_smoothing_frames);
   // Size-normalised as they are cut (§4.2.1; FeatureImageExtractor).
-  const std::vector<cv::Mat> images = ComputeFeatureImages(
-      clip.frames, boxes, options.feature, features.height_px, &features.frame_indices,
-      NormalizedSize(options.normalization));
+  const std::vector<cv::Mat> images =
+      ComputeFeatureImages(clip.frames, boxes, options.feature, features.height_px, &features.frame_indices,
+                           NormalizedSize(options.normalization));
   if (images.empty()) {
-    return Status::InvalidArgument(Name(clip) + ": too short (" +
-                                   std::to_string(clip.frames.size()) +
+    return Status::InvalidArgument(Name(clip) + ": too short (" + std::to_string(clip.frames.size()) +
                                    " frames) for a feature image after the filter warm-up");
   }
   features.travel_direction = TravelDirection(boxes, features.height_px, options.direction);
@@ -115,8 +111,7 @@ std::vector<bool> DirectionalLabelFlags(const ActionModel& model) {
 }
 
 OnlineActionFeatures::OnlineActionFeatures(const RecognizerOptions& options)
-    : options_(options),
-      extractor_(options.feature, NormalizedSize(options.normalization)) {
+    : options_(options), extractor_(options.feature, NormalizedSize(options.normalization)) {
   const Status status = options.Validate();
   VIDX_CHECK(status.ok()) << status.ToString();
 }
@@ -142,8 +137,8 @@ StatusOr<ActionFeatures> OnlineActionFeatures::Features(int first_frame, int end
     features.frame_indices.push_back(image_frames_[i]);
   }
   if (window.empty()) {
-    return Status::InvalidArgument("no feature image in frames [" + std::to_string(first) + ", " +
-                                   std::to_string(end) + ")");
+    return Status::InvalidArgument("no feature image in frames [" + std::to_string(first) + ", " + std::to_string(end) +
+                                   ")");
   }
   const std::vector<BoxPx> boxes(boxes_.begin() + first, boxes_.begin() + end);
   features.height_px = ClipHeight(boxes, options_.height_quantile);
@@ -193,8 +188,7 @@ StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& sam
     if (sample.features.images.rows() != options.FeatureDimension()) {
       return Status::InvalidArgument(sample.source + ": features of another resolution");
     }
-    matrices.push_back(directional[label] ? sample.features.Unmirrored(options.normalization)
-                                          : sample.features.images);
+    matrices.push_back(directional[label] ? sample.features.Unmirrored(options.normalization) : sample.features.images);
   }
   model.eigenspace = ComputeEigenspace(matrices, options.eigenspace);
   for (size_t i = 0; i < samples.size(); ++i) {
@@ -202,13 +196,12 @@ StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& sam
     reference.label_index = label_index[samples[i].label];
     reference.group = samples[i].group;
     reference.source = samples[i].source;
-    reference.points = Project(model.eigenspace,
-                               EveryNthColumn(matrices[i], options.eigenspace.reference_step_frames));
+    reference.points = Project(model.eigenspace, EveryNthColumn(matrices[i], options.eigenspace.reference_step_frames));
     reference.speed_h_s = samples[i].features.speed_h_s;
     model.references.push_back(std::move(reference));
   }
-  model.centroids = ComputeCentroidManifolds(
-      model.references, static_cast<int>(model.labels.size()), model.options.classifier.mda_centroid);
+  model.centroids = ComputeCentroidManifolds(model.references, static_cast<int>(model.labels.size()),
+                                             model.options.classifier.mda_centroid);
   return model;
 }
 
@@ -224,17 +217,19 @@ StatusOr<std::vector<LabelledFeatures>> ComputeFeatures(const std::vector<Labell
   return samples;
 }
 
-StatusOr<ActionModel> Train(const std::vector<LabelledClip>& clips,
-                            const RecognizerOptions& options) {
+StatusOr<ActionModel> Train(const std::vector<LabelledClip>& clips, const RecognizerOptions& options) {
   VIDX_ASSIGN_OR_RETURN(const std::vector<LabelledFeatures> samples, ComputeFeatures(clips, options));
   return TrainFromFeatures(samples, options);
 }
 
 const std::vector<RankedLabel>& Classification::Ranked(ClassifierKind kind) const {
   switch (kind) {
-    case ClassifierKind::kMinimumDistance: return md;
-    case ClassifierKind::kMinimumAverageDistance: return mad;
-    case ClassifierKind::kMinimumDistanceToAverage: return mda;
+    case ClassifierKind::kMinimumDistance:
+      return md;
+    case ClassifierKind::kMinimumAverageDistance:
+      return mad;
+    case ClassifierKind::kMinimumDistanceToAverage:
+      return mda;
   }
   return mda;
 }
@@ -245,8 +240,8 @@ ClassifierKind PrimaryOf(const ActionModel& model) { return model.options.classi
 
 ActionRecognizer::ActionRecognizer(ActionModel model, int dimensions)
     : model_(std::move(model)),
-      classifier_(model_.labels, model_.references, model_.centroids, dimensions,
-                  DirectionalLabelFlags(model_), model_.options.classifier.mad_nearest),
+      classifier_(model_.labels, model_.references, model_.centroids, dimensions, DirectionalLabelFlags(model_),
+                  model_.options.classifier.mad_nearest),
       primary_(PrimaryOf(model_)) {}
 
 Classification ActionRecognizer::ClassifyManifold(const Eigen::MatrixXf& manifold,
@@ -265,8 +260,7 @@ Classification ActionRecognizer::ClassifyFeatures(const ActionFeatures& features
   const Eigen::MatrixXf manifold = Project(model_.eigenspace, features.images);
   Classification result;
   if (features.mirrored) {
-    const Eigen::MatrixXf unmirrored =
-        Project(model_.eigenspace, features.Unmirrored(model_.options.normalization));
+    const Eigen::MatrixXf unmirrored = Project(model_.eigenspace, features.Unmirrored(model_.options.normalization));
     result = ClassifyManifold(manifold, &unmirrored);
   } else {
     result = ClassifyManifold(manifold);

@@ -46,8 +46,7 @@ std::vector<bool> DirectionalLabelFlags(const ActionModel& model);
 
 // Feature images of a clip with the model's (or training) options. Uses the
 // clip's boxes, or locates the person (§4.3.2) when it has none.
-StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip,
-                                               const RecognizerOptions& options);
+StatusOr<ActionFeatures> ExtractActionFeatures(const LabelledClip& clip, const RecognizerOptions& options);
 
 // Online feature extraction for one tracked person, for the indexer: frames
 // are fed as they are decoded (with the tracker's box), feature images are
@@ -92,11 +91,9 @@ StatusOr<std::vector<LabelledFeatures>> ComputeFeatures(const std::vector<Labell
 // feature images per clip (§4.2.2.2), reference manifolds and MDA centroids.
 // Fails on invalid options, no clips, a clip without a label, or a clip
 // whose features cannot be computed (the message names its source).
-StatusOr<ActionModel> Train(const std::vector<LabelledClip>& clips,
-                            const RecognizerOptions& options);
+StatusOr<ActionModel> Train(const std::vector<LabelledClip>& clips, const RecognizerOptions& options);
 // The same from precomputed features (which must come from `options`).
-StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& samples,
-                                        const RecognizerOptions& options);
+StatusOr<ActionModel> TrainFromFeatures(const std::vector<LabelledFeatures>& samples, const RecognizerOptions& options);
 
 // Ranked labels, nearest first, by each classifier.
 struct Classification {
@@ -104,8 +101,8 @@ struct Classification {
   std::vector<RankedLabel> mad;
   std::vector<RankedLabel> mda;
   ClassifierKind primary = ClassifierKind::kMinimumDistanceToAverage;  // model's classifier.method
-  int feature_images = 0;    // Points on the test manifold.
-  int travel_direction = 0;  // As in ActionFeatures.
+  int feature_images = 0;                                              // Points on the test manifold.
+  int travel_direction = 0;                                            // As in ActionFeatures.
 
   const std::vector<RankedLabel>& Ranked(ClassifierKind kind) const;
   // The primary classifier's ranking.
@@ -128,8 +125,7 @@ class ActionRecognizer {
   Classification ClassifyFeatures(const ActionFeatures& features) const;
   // Classifies a manifold already projected into the model's eigenspace;
   // `unmirrored` is its projection before direction mirroring, if mirrored.
-  Classification ClassifyManifold(const Eigen::MatrixXf& manifold,
-                                  const Eigen::MatrixXf* unmirrored = nullptr) const;
+  Classification ClassifyManifold(const Eigen::MatrixXf& manifold, const Eigen::MatrixXf* unmirrored = nullptr) const;
 
   const ActionModel& model() const { return model_; }
 

@@ -25,27 +25,17 @@ Status FeatureImageOptions::Validate() const {
   return Status::Ok();
 }
 
-Status NormalizationOptions::Validate() const {
-  return ValidateRanges(*this, "normalization.");
-}
+Status NormalizationOptions::Validate() const { return ValidateRanges(*this, "normalization."); }
 
 std::vector<std::string> DirectionOptions::DirectionalLabels() const { return SplitList(directional_labels); }
 
-Status DirectionOptions::Validate() const {
-  return ValidateRanges(*this, "direction.");
-}
+Status DirectionOptions::Validate() const { return ValidateRanges(*this, "direction."); }
 
-Status EigenspaceOptions::Validate() const {
-  return ValidateRanges(*this, "eigenspace.");
-}
+Status EigenspaceOptions::Validate() const { return ValidateRanges(*this, "eigenspace."); }
 
-Status ClassifierOptions::Validate() const {
-  return ValidateRanges(*this, "classifier.");
-}
+Status ClassifierOptions::Validate() const { return ValidateRanges(*this, "classifier."); }
 
-Status PersonLocatorOptions::Validate() const {
-  return ValidateRanges(*this, "locator.");
-}
+Status PersonLocatorOptions::Validate() const { return ValidateRanges(*this, "locator."); }
 
 Status RecognizerOptions::Validate() const {
   const std::string prefix = "recognizer.";

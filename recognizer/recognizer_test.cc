@@ -94,8 +94,7 @@ TEST(RecognizerTest, TrainClassifyAndRoundTrip) {
   const ActionRecognizer recognizer(*parsed);
   for (auto [label, motion, direction] :
        {std::tuple{"march", Motion::kMarch, +1}, std::tuple{"wave", Motion::kWave, 0},
-        std::tuple{"walk-left", Motion::kSideStep, +1},
-        std::tuple{"walk-right", Motion::kSideStep, -1}}) {
+        std::tuple{"walk-left", Motion::kSideStep, +1}, std::tuple{"walk-right", Motion::kSideStep, -1}}) {
     for (unsigned seed = 100; seed < 103; ++seed) {
       StatusOr<Classification> result = recognizer.Classify(Synthetic("", motion, direction, seed));
       ASSERT_TRUE(result.ok()) << result.status().ToString();
@@ -163,13 +162,11 @@ TEST(RecognizerTest, DirectionalLabelsKeepMirrorTwinsApart) {
   StatusOr<ActionModel> model = Train(TrainingSet(), options);
   ASSERT_TRUE(model.ok());
   const ActionRecognizer recognizer(*model);
-  StatusOr<Classification> result =
-      recognizer.Classify(Synthetic("", Motion::kSideStep, -1, 300));
+  StatusOr<Classification> result = recognizer.Classify(Synthetic("", Motion::kSideStep, -1, 300));
   ASSERT_TRUE(result.ok());
   ASSERT_GE(result->mda.size(), 2u);
   // The two side-step classes come first, at almost the same distance.
-  EXPECT_TRUE(result->mda[0].label.rfind("walk-", 0) == 0 &&
-              result->mda[1].label.rfind("walk-", 0) == 0);
+  EXPECT_TRUE(result->mda[0].label.rfind("walk-", 0) == 0 && result->mda[1].label.rfind("walk-", 0) == 0);
   const double twin_gap = result->mda[1].distance - result->mda[0].distance;
 
   StatusOr<Classification> directional =
@@ -266,9 +263,7 @@ TEST(RecognizerTest, EvaluateAndSweep) {
   EXPECT_EQ(plot.size(), cv::Size(720, 440));
   EXPECT_EQ(plot.type(), CV_8UC3);
   EXPECT_LT(cv::mean(plot)[0], 255);  // Something was drawn.
-  EXPECT_FALSE(Sweep(clips, SmallOptions(), EvaluationProtocol(), SweepParameter::kResolution,
-                     {"25by31"})
-                   .ok());
+  EXPECT_FALSE(Sweep(clips, SmallOptions(), EvaluationProtocol(), SweepParameter::kResolution, {"25by31"}).ok());
   EvaluationProtocol unknown;
   unknown.name = "k-fold";
   EXPECT_FALSE(Evaluate(clips, SmallOptions(), unknown).ok());

@@ -6,8 +6,6 @@
 
 namespace vidx {
 
-Status SegmenterOptions::Validate() const {
-  return ValidateRanges(*this, "");
-}
+Status SegmenterOptions::Validate() const { return ValidateRanges(*this, ""); }
 
 }  // namespace vidx

@@ -57,8 +57,7 @@ SweepAxes MakeAxes(const std::vector<SweepRow>& rows, const cv::Rect& area) {
 }
 
 // Axes, grid and labels: accuracy every 20% on y, at most about 12 values on x.
-void DrawAxes(const SweepAxes& axes, const std::string& parameter, const SweepPlotOptions& options,
-              cv::Mat& image) {
+void DrawAxes(const SweepAxes& axes, const std::string& parameter, const SweepPlotOptions& options, cv::Mat& image) {
   const cv::Scalar black(0, 0, 0), grid(220, 220, 220);
   const cv::Rect& area = axes.area;
   char text[64];
@@ -66,20 +65,18 @@ void DrawAxes(const SweepAxes& axes, const std::string& parameter, const SweepPl
     const int y = axes.Py(percent / 100.0);
     cv::line(image, cv::Point(area.x, y), cv::Point(area.x + area.width, y), grid, 1);
     std::snprintf(text, sizeof(text), "%d%%", percent);
-    cv::putText(image, text, cv::Point(8, y + 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1,
-                cv::LINE_AA);
+    cv::putText(image, text, cv::Point(8, y + 5), cv::FONT_HERSHEY_SIMPLEX, 0.45, black, 1, cv::LINE_AA);
   }
   cv::rectangle(image, area, black, 1);
   const size_t label_step = std::max<size_t>(1, axes.values.size() / 12);
   for (size_t i = 0; i < axes.values.size(); i += label_step) {
     const int x = axes.Px(axes.xs[i]);
-    cv::line(image, cv::Point(x, area.y + area.height), cv::Point(x, area.y + area.height + 4),
-             black, 1);
-    cv::putText(image, axes.values[i], cv::Point(x - 10, area.y + area.height + 20),
-                cv::FONT_HERSHEY_SIMPLEX, 0.4, black, 1, cv::LINE_AA);
+    cv::line(image, cv::Point(x, area.y + area.height), cv::Point(x, area.y + area.height + 4), black, 1);
+    cv::putText(image, axes.values[i], cv::Point(x - 10, area.y + area.height + 20), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                black, 1, cv::LINE_AA);
   }
-  cv::putText(image, parameter, cv::Point(area.x + area.width / 2, options.height_px - 10),
-              cv::FONT_HERSHEY_SIMPLEX, 0.5, black, 1, cv::LINE_AA);
+  cv::putText(image, parameter, cv::Point(area.x + area.width / 2, options.height_px - 10), cv::FONT_HERSHEY_SIMPLEX,
+              0.5, black, 1, cv::LINE_AA);
 }
 
 // One line per classifier, with its legend entry.
@@ -101,8 +98,8 @@ void DrawClassifierLines(const SweepAxes& axes, const std::vector<SweepRow>& row
     for (const cv::Point& p : points) cv::circle(image, p, 3, colour, cv::FILLED, cv::LINE_AA);
     cv::line(image, cv::Point(area.x + area.width - 70, legend_y - 4),
              cv::Point(area.x + area.width - 50, legend_y - 4), colour, 2);
-    cv::putText(image, classifier, cv::Point(area.x + area.width - 45, legend_y),
-                cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
+    cv::putText(image, classifier, cv::Point(area.x + area.width - 45, legend_y), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                colour, 1, cv::LINE_AA);
     legend_y += 18;
   }
 }
@@ -114,10 +111,8 @@ cv::Mat PlotSweep(const std::vector<SweepRow>& rows, const SweepPlotOptions& opt
   const std::string parameter = rows.empty() ? "" : rows.front().parameter;
   const std::string title = options.title.empty() ? parameter + " sweep" : options.title;
   const int left = 60, right = 20, top = 40, bottom = 50;
-  const cv::Rect area(left, top, options.width_px - left - right,
-                      options.height_px - top - bottom);
-  cv::putText(image, title, cv::Point(left, 25), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
+  const cv::Rect area(left, top, options.width_px - left - right, options.height_px - top - bottom);
+  cv::putText(image, title, cv::Point(left, 25), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   const SweepAxes axes = MakeAxes(rows, area);
   DrawAxes(axes, parameter, options, image);
   DrawClassifierLines(axes, rows, image);

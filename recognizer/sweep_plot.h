@@ -13,9 +13,9 @@
 namespace vidx {
 
 struct SweepPlotOptions {
-  int width_px = 720;    // Image width.
-  int height_px = 440;   // Image height.
-  std::string title;     // Drawn at the top; empty = "<parameter> sweep".
+  int width_px = 720;   // Image width.
+  int height_px = 440;  // Image height.
+  std::string title;    // Drawn at the top; empty = "<parameter> sweep".
 };
 
 // CV_8UC3 BGR image. Values are placed by their number (m, L) or evenly in

@@ -26,8 +26,8 @@ std::vector<std::pair<int, int>> PointsWithin(const std::vector<TrackPoint>& p, 
 
 }  // namespace
 
-std::vector<int> KinematicChangePoints(const Track& track, const std::vector<double>& heights,
-                                       double window_s, double min_change_h_s) {
+std::vector<int> KinematicChangePoints(const Track& track, const std::vector<double>& heights, double window_s,
+                                       double min_change_h_s) {
   const std::vector<TrackPoint>& p = track.points;
   const int n = static_cast<int>(p.size());
   VIDX_CHECK(static_cast<int>(heights.size()) == n) << heights.size() << " heights for " << n << " points";
@@ -63,8 +63,8 @@ std::vector<int> KinematicChangePoints(const Track& track, const std::vector<dou
   return points;
 }
 
-std::vector<StillSpan> FindStillSpans(const Track& track, const std::vector<double>& heights,
-                                      double speed_window_s, double max_speed_h_s, double min_s, double max_s) {
+std::vector<StillSpan> FindStillSpans(const Track& track, const std::vector<double>& heights, double speed_window_s,
+                                      double max_speed_h_s, double min_s, double max_s) {
   const std::vector<TrackPoint>& p = track.points;
   const int n = static_cast<int>(p.size());
   VIDX_CHECK(static_cast<int>(heights.size()) == n) << heights.size() << " heights for " << n << " points";
@@ -79,8 +79,8 @@ std::vector<StillSpan> FindStillSpans(const Track& track, const std::vector<doub
     const auto [before, after] = near[i];
     const double dt_s = (p[after].timestamp_ms - p[before].timestamp_ms) / 1000.0;
     if (!(dt_s > 0) || !(heights[i] > 0)) continue;
-    const double travel_px = std::hypot(p[after].box.CenterX() - p[before].box.CenterX(),
-                                        p[after].box.Bottom() - p[before].box.Bottom());
+    const double travel_px =
+        std::hypot(p[after].box.CenterX() - p[before].box.CenterX(), p[after].box.Bottom() - p[before].box.Bottom());
     still[i] = travel_px / heights[i] / dt_s < max_speed_h_s;
   }
   for (int a = 0; a < n;) {

@@ -16,8 +16,8 @@ namespace vidx {
 // `min_change_h_s` person heights per s (`heights`: per point, px), local
 // maxima at least `window_s` apart. Points within 80% of window_s of either
 // end of the track are never change points.
-std::vector<int> KinematicChangePoints(const Track& track, const std::vector<double>& heights,
-                                       double window_s, double min_change_h_s);
+std::vector<int> KinematicChangePoints(const Track& track, const std::vector<double>& heights, double window_s,
+                                       double min_change_h_s);
 
 // A still span of a track: its points first_point..last_point, inclusive.
 struct StillSpan {
@@ -30,7 +30,7 @@ struct StillSpan {
 // per s (`heights`: per point, px) over a centred window of speed_window_s,
 // lasting at least min_s; runs longer than max_s are cut into the fewest
 // equal parts of at most max_s. None when max_speed_h_s is 0.
-std::vector<StillSpan> FindStillSpans(const Track& track, const std::vector<double>& heights,
-                                      double speed_window_s, double max_speed_h_s, double min_s, double max_s);
+std::vector<StillSpan> FindStillSpans(const Track& track, const std::vector<double>& heights, double speed_window_s,
+                                      double max_speed_h_s, double min_s, double max_s);
 
 }  // namespace vidx

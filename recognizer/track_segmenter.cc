@@ -55,8 +55,7 @@ using FeatureRing = std::deque<FeatureFrame>;
 // Narrows the window [first, last] of `ring` to [*from, *to], the part
 // between the kinematic change points (ascending point indices) nearest the
 // window's centre, so that the window sees one side of each change only.
-void KeepCentreSide(const FeatureRing& ring, const std::vector<int>& changes, int first, int last, int* from,
-                    int* to) {
+void KeepCentreSide(const FeatureRing& ring, const std::vector<int>& changes, int first, int last, int* from, int* to) {
   *from = first;
   *to = last;
   if (changes.empty()) return;
@@ -94,8 +93,7 @@ double GroundSpeedHS(const std::vector<TrackPoint>& points, const FeatureRing& r
 
 // The travel gate: the window travels slower than travel_gate times the
 // label's fast (90th percentile) training speed.
-bool TravelGated(const WindowClassifier& classifier, double travel_gate, const WindowResult& w,
-                 const RankedLabel& r) {
+bool TravelGated(const WindowClassifier& classifier, double travel_gate, const WindowResult& w, const RankedLabel& r) {
   const double fast = classifier.FastSpeed(r.label);
   return travel_gate > 0 && fast > 0 && w.travel_h_s < travel_gate * fast;
 }
@@ -123,12 +121,12 @@ void ApplySpeedGates(const WindowClassifier& classifier, const SegmenterOptions&
 
 struct TrackSegmenter::TrackState {
   const Track* track = nullptr;
-  std::vector<double> heights;  // Feature box height per point, px.
-  std::vector<int> changes;     // Kinematic change points (point indices), ascending.
+  std::vector<double> heights;   // Feature box height per point, px.
+  std::vector<int> changes;      // Kinematic change points (point indices), ascending.
   std::vector<StillSpan> spans;  // Still spans, ascending.
-  size_t cursor = 0;            // Next point to look at.
-  FeatureRing ring;             // The last window_frames_ feature frames.
-  int since_window = 0;         // Feature frames since the last window was classified.
+  size_t cursor = 0;             // Next point to look at.
+  FeatureRing ring;              // The last window_frames_ feature frames.
+  int since_window = 0;          // Feature frames since the last window was classified.
   int feature_frames = 0;
   std::vector<WindowResult> windows;
 };
@@ -137,8 +135,7 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
                                const std::vector<Track>& tracks, double video_fps)
     : classifier_(classifier),
       options_(options),
-      extractor_(classifier.model().options.feature,
-                 NormalizedSize(classifier.model().options.normalization)) {
+      extractor_(classifier.model().options.feature, NormalizedSize(classifier.model().options.normalization)) {
   const Status status = options.Validate();
   VIDX_CHECK(status.ok()) << status.ToString();
   VIDX_CHECK(video_fps > 0) << "video fps must be > 0";
@@ -161,7 +158,8 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
     state->track = &track;
     state->heights = MedianHeights(track, height_half);
     if (options_.change_speed_h_s > 0) {
-      state->changes = KinematicChangePoints(track, state->heights, options_.change_window_s, options_.change_speed_h_s);
+      state->changes =
+          KinematicChangePoints(track, state->heights, options_.change_window_s, options_.change_speed_h_s);
     }
     state->spans = FindStillSpans(track, state->heights, options_.standing_window_s, options_.still_speed_h_s,
                                   options_.still_min_s, options_.still_max_s);
@@ -298,11 +296,13 @@ void TrackSegmenter::LabelWindow(std::vector<RankedLabel> ranked, double centre_
   // Too slow for every label the model knows (a walk/run model, a person
   // who stands and shifts or talks): standing, whatever the motion energy.
   double slowest_gate_h_s = 0;  // The least travel speed that would pass the travel gate of some label.
-  const bool too_slow_for_all = travel_gate_ > 0 && std::all_of(ranked.begin(), ranked.end(), [&](const RankedLabel& r) {
-    slowest_gate_h_s = slowest_gate_h_s > 0 ? std::min(slowest_gate_h_s, travel_gate_ * classifier_.FastSpeed(r.label))
-                                            : travel_gate_ * classifier_.FastSpeed(r.label);
-    return TravelGated(classifier_, travel_gate_, *w, r);
-  });
+  const bool too_slow_for_all =
+      travel_gate_ > 0 && std::all_of(ranked.begin(), ranked.end(), [&](const RankedLabel& r) {
+        slowest_gate_h_s = slowest_gate_h_s > 0
+                               ? std::min(slowest_gate_h_s, travel_gate_ * classifier_.FastSpeed(r.label))
+                               : travel_gate_ * classifier_.FastSpeed(r.label);
+        return TravelGated(classifier_, travel_gate_, *w, r);
+      });
   ApplySpeedGates(classifier_, options_, travel_gate_, *w, &ranked);
   if (!ranked.empty()) {
     const double d1 = ranked.front().distance;
@@ -312,11 +312,11 @@ void TrackSegmenter::LabelWindow(std::vector<RankedLabel> ranked, double centre_
     w->score = d2 > 0 ? std::clamp((d2 - d1) / d2, 0.0, 1.0) : 0.0;
   }
   w->candidates = ranked;
-  if (too_slow_for_all || (w->centre_speed_h_s < options_.standing_speed_h_s &&
-                           centre_energy < options_.standing_energy &&
-                           w->peak_energy < options_.standing_peak_energy)) {
+  if (too_slow_for_all ||
+      (w->centre_speed_h_s < options_.standing_speed_h_s && centre_energy < options_.standing_energy &&
+       w->peak_energy < options_.standing_peak_energy)) {
     w->label = kStandingLabel;
-    w->score = too_slow_for_all ? 1.0 - w->travel_h_s / slowest_gate_h_s
+    w->score = too_slow_for_all                    ? 1.0 - w->travel_h_s / slowest_gate_h_s
                : options_.standing_peak_energy > 0 ? 1.0 - w->peak_energy / options_.standing_peak_energy
                                                    : 1.0;
   } else if (ranked.empty() || w->distance > reject_distance_ || w->score < options_.min_margin) {

@@ -49,8 +49,8 @@ class TrackSegmenter {
  public:
   // `classifier` must outlive the segmenter. `tracks` are the video's tracks
   // with all their points (as the tracker returns them). `video_fps` > 0.
-  TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options,
-                 const std::vector<Track>& tracks, double video_fps);
+  TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options, const std::vector<Track>& tracks,
+                 double video_fps);
   ~TrackSegmenter();
 
   // Every decoded frame in order (CV_8UC1 or CV_8UC3, one size).
@@ -82,15 +82,14 @@ class TrackSegmenter {
   // The window's label, distance, margin and score from its ranked labels.
   void LabelWindow(std::vector<RankedLabel> ranked, double centre_energy, WindowResult* w) const;
   void CloseTrack(TrackState* track);
-  std::vector<ActionSegment> MakeSegments(const TrackState& track,
-                                          const std::vector<WindowResult>& windows) const;
+  std::vector<ActionSegment> MakeSegments(const TrackState& track, const std::vector<WindowResult>& windows) const;
 
   const WindowClassifier& classifier_;
   SegmenterOptions options_;
   FeatureImageExtractor extractor_;
   int step_ = 1;
   double reject_distance_ = 0;  // options_.reject_distance, or the model's, or kDefaultRejectDistance.
-  double travel_gate_ = 0;  // options_.travel_gate, or the model's when that is < 0.
+  double travel_gate_ = 0;      // options_.travel_gate, or the model's when that is < 0.
   double sampled_fps_ = 0;
   int window_frames_ = 0;
   int stride_frames_ = 0;

@@ -99,50 +99,51 @@ ActionModel TrainModel(const std::string& method, const std::string& directional
 // both orientations or only in those its window needs.
 TEST(WindowClassifierTest, MatchesActionRecognizer) {
   for (const std::string channels : {"motion", "motion+flow"}) {
-  for (const std::string method : {"md", "mad", "mda", "mad2"}) {
-    for (const std::string directional : {"", "march"}) {
-      const ActionModel model = method == "mad2" ? TrainModel("mad", directional, channels, 2)
-                                                 : TrainModel(method, directional, channels);
-      ASSERT_EQ(model.eigenspace.mean.size(), model.options.FeatureDimension());
-      const ActionRecognizer recognizer(model);
-      const WindowClassifier windows(model);
-      for (int direction : {1, -1, 0}) {
-        const LabelledClip clip =
-            Clip("x", direction == 0 ? Motion::kWave : Motion::kMarch, direction, 77 + direction);
-        auto features = ExtractActionFeatures(clip, model.options);
-        ASSERT_TRUE(features.ok());
-        const Classification expected = recognizer.ClassifyFeatures(*features);
-        const Eigen::MatrixXf raw = features->Unmirrored(model.options.normalization);
-        std::vector<WindowClassifier::FrameProjection> projections;
-        // Any common scale of the raw images is removed by the magnitude
-        // normalisation. Odd frames are projected lazily, in the orientations
-        // the window needs only (as TrackSegmenter does).
-        const int needed = windows.OrientationsFor(features->mirrored);
-        EXPECT_EQ(needed, !features->mirrored ? 1 : directional.empty() ? 2 : 3);
-        for (Eigen::Index t = 0; t < raw.cols(); ++t) {
-          const Eigen::VectorXf x = 3.0f * raw.col(t);
-          if (t % 2 == 0) {
-            projections.push_back(windows.ProjectFrame(x));
-            continue;
+    for (const std::string method : {"md", "mad", "mda", "mad2"}) {
+      for (const std::string directional : {"", "march"}) {
+        const ActionModel model =
+            method == "mad2" ? TrainModel("mad", directional, channels, 2) : TrainModel(method, directional, channels);
+        ASSERT_EQ(model.eigenspace.mean.size(), model.options.FeatureDimension());
+        const ActionRecognizer recognizer(model);
+        const WindowClassifier windows(model);
+        for (int direction : {1, -1, 0}) {
+          const LabelledClip clip =
+              Clip("x", direction == 0 ? Motion::kWave : Motion::kMarch, direction, 77 + direction);
+          auto features = ExtractActionFeatures(clip, model.options);
+          ASSERT_TRUE(features.ok());
+          const Classification expected = recognizer.ClassifyFeatures(*features);
+          const Eigen::MatrixXf raw = features->Unmirrored(model.options.normalization);
+          std::vector<WindowClassifier::FrameProjection> projections;
+          // Any common scale of the raw images is removed by the magnitude
+          // normalisation. Odd frames are projected lazily, in the orientations
+          // the window needs only (as TrackSegmenter does).
+          const int needed = windows.OrientationsFor(features->mirrored);
+          EXPECT_EQ(needed, !features->mirrored ? 1 : directional.empty() ? 2 : 3);
+          for (Eigen::Index t = 0; t < raw.cols(); ++t) {
+            const Eigen::VectorXf x = 3.0f * raw.col(t);
+            if (t % 2 == 0) {
+              projections.push_back(windows.ProjectFrame(x));
+              continue;
+            }
+            projections.push_back(windows.Measure(x));
+            for (int o = 0; o < 2; ++o) {
+              if (needed & (1 << o)) windows.Project(x, o, &projections.back());
+            }
+            EXPECT_EQ(projections.back().projected[1], (needed & 2) != 0);
           }
-          projections.push_back(windows.Measure(x));
-          for (int o = 0; o < 2; ++o) {
-            if (needed & (1 << o)) windows.Project(x, o, &projections.back());
+          std::vector<const WindowClassifier::FrameProjection*> frames;
+          for (const auto& p : projections) frames.push_back(&p);
+          const std::vector<RankedLabel> ranked = windows.Rank(frames, features->mirrored);
+          const std::vector<RankedLabel>& want = expected.Ranked();
+          ASSERT_EQ(ranked.size(), want.size());
+          for (size_t i = 0; i < want.size(); ++i) {
+            EXPECT_EQ(ranked[i].label, want[i].label)
+                << channels << " " << method << " " << directional << " " << direction;
+            EXPECT_NEAR(ranked[i].distance, want[i].distance, 2e-4) << channels << " " << method << " " << i;
           }
-          EXPECT_EQ(projections.back().projected[1], (needed & 2) != 0);
-        }
-        std::vector<const WindowClassifier::FrameProjection*> frames;
-        for (const auto& p : projections) frames.push_back(&p);
-        const std::vector<RankedLabel> ranked = windows.Rank(frames, features->mirrored);
-        const std::vector<RankedLabel>& want = expected.Ranked();
-        ASSERT_EQ(ranked.size(), want.size());
-        for (size_t i = 0; i < want.size(); ++i) {
-          EXPECT_EQ(ranked[i].label, want[i].label) << channels << " " << method << " " << directional << " " << direction;
-          EXPECT_NEAR(ranked[i].distance, want[i].distance, 2e-4) << channels << " " << method << " " << i;
         }
       }
     }
-  }
   }
 }
 
@@ -352,7 +353,8 @@ TEST(TrackSegmenterTest, TravelGateRulesOutLabelsTooFastForTheWindow) {
   options.reject_distance = 4;
   options.speed_gate = 0;  // The slow (10th percentile) gate would rule march out too.
   auto has_march = [](const WindowResult& w) {
-    return std::any_of(w.candidates.begin(), w.candidates.end(), [](const RankedLabel& r) { return r.label == "march"; });
+    return std::any_of(w.candidates.begin(), w.candidates.end(),
+                       [](const RankedLabel& r) { return r.label == "march"; });
   };
   {
     const WindowClassifier classifier(model);
@@ -387,9 +389,9 @@ TEST(TrackSegmenterTest, SamplesFastFootageDown) {
   const WindowClassifier classifier(model);
   SegmenterOptions options;
   const std::vector<Track> none;
-  EXPECT_EQ(TrackSegmenter(classifier, options, none, 25).frame_step(), 3);   // 25 -> 8.3 fps
+  EXPECT_EQ(TrackSegmenter(classifier, options, none, 25).frame_step(), 3);  // 25 -> 8.3 fps
   EXPECT_EQ(TrackSegmenter(classifier, options, none, 30).frame_step(), 3);
-  EXPECT_EQ(TrackSegmenter(classifier, options, none, 12).frame_step(), 1);   // within 1.5x
+  EXPECT_EQ(TrackSegmenter(classifier, options, none, 12).frame_step(), 1);  // within 1.5x
   EXPECT_EQ(TrackSegmenter(classifier, options, none, 50).frame_step(), 5);
 }
 

@@ -80,8 +80,7 @@ double WindowClassifier::FastSpeed(const std::string& label) const {
 }
 
 WindowClassifier::FrameProjection WindowClassifier::Measure(const Eigen::VectorXf& x) const {
-  VIDX_CHECK(x.size() == basis_[0].rows()) << "feature image has " << x.size() << " values, model "
-                                           << basis_[0].rows();
+  VIDX_CHECK(x.size() == basis_[0].rows()) << "feature image has " << x.size() << " values, model " << basis_[0].rows();
   FrameProjection p;
   p.xx = x.squaredNorm();
   // Energy of the motion channel (the first plane; the only one without flow).

@@ -47,12 +47,12 @@ class WindowClassifier {
   // Per frame: the projections of one size-normalised, stacked feature image
   // x (not magnitude-normalised), unmirrored and mirrored.
   struct FrameProjection {
-    Eigen::VectorXf dots[2];   // u_j . a for every reference point j; [0] unmirrored, [1] mirrored.
-    double aa[2] = {0, 0};     // |a|^2.
-    double ac[2] = {0, 0};     // a . c.
+    Eigen::VectorXf dots[2];             // u_j . a for every reference point j; [0] unmirrored, [1] mirrored.
+    double aa[2] = {0, 0};               // |a|^2.
+    double ac[2] = {0, 0};               // a . c.
     bool projected[2] = {false, false};  // Whether orientation [o] has been computed.
-    double xx = 0;             // |x|^2.
-    double energy = 0;         // Mean value of x.
+    double xx = 0;                       // |x|^2.
+    double energy = 0;                   // Mean value of x.
   };
   // Both orientations (the mirrored one when the model mirrors leftward travel).
   FrameProjection ProjectFrame(const Eigen::VectorXf& x) const;
@@ -72,15 +72,15 @@ class WindowClassifier {
  private:
   ActionModel model_;
   ClassifierKind kind_;
-  Eigen::MatrixXf basis_[2];        // Phi, and Phi with rows permuted so that Phi_m^T x = Phi^T mirror(x).
-  Eigen::VectorXf c_;               // Phi^T mu.
-  double cc_ = 0;                   // |c|^2.
-  Eigen::MatrixXf units_;           // m x N unit points of every manifold, manifold after manifold.
-  Eigen::VectorXf uc_;              // u_j . c.
-  std::vector<int> manifold_start_; // First column of each manifold; one extra entry = N.
-  std::vector<int> manifold_label_; // Label index of each manifold.
-  std::vector<bool> directional_;   // Per label.
-  int mirrored_orientations_ = 0;   // OrientationsFor(true): 2, plus 1 if a label is directional.
+  Eigen::MatrixXf basis_[2];                  // Phi, and Phi with rows permuted so that Phi_m^T x = Phi^T mirror(x).
+  Eigen::VectorXf c_;                         // Phi^T mu.
+  double cc_ = 0;                             // |c|^2.
+  Eigen::MatrixXf units_;                     // m x N unit points of every manifold, manifold after manifold.
+  Eigen::VectorXf uc_;                        // u_j . c.
+  std::vector<int> manifold_start_;           // First column of each manifold; one extra entry = N.
+  std::vector<int> manifold_label_;           // Label index of each manifold.
+  std::vector<bool> directional_;             // Per label.
+  int mirrored_orientations_ = 0;             // OrientationsFor(true): 2, plus 1 if a label is directional.
   std::map<std::string, double> slow_speed_;  // Per label.
   std::map<std::string, double> fast_speed_;  // Per label.
 };

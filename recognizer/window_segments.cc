@@ -15,7 +15,8 @@ void LabelStillWindows(const Track& track, const SegmenterOptions& options, size
   std::vector<WindowResult>& w = *windows;
   if (begin >= end) return;
   auto centre_ms = [&](size_t k) {
-    const int point = std::clamp((w[k].first_point + w[k].last_point) / 2, 0, static_cast<int>(track.points.size()) - 1);
+    const int point =
+        std::clamp((w[k].first_point + w[k].last_point) / 2, 0, static_cast<int>(track.points.size()) - 1);
     return track.points[point].timestamp_ms;
   };
   // The time windows [a, b) own, as in SegmentsFromWindows: up to the
@@ -205,7 +206,7 @@ void AbsorbShortPieces(const Track& track, const std::vector<WindowResult>& wind
       into = shortest - 1;
     } else {
       into = MeanScore(windows, pieces[shortest - 1]) >= MeanScore(windows, pieces[shortest + 1]) ? shortest - 1
-                                                                                                   : shortest + 1;
+                                                                                                  : shortest + 1;
     }
     Piece& target = pieces[into];
     const Piece& gone = pieces[shortest];

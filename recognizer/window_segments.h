@@ -16,22 +16,23 @@ namespace vidx {
 
 // One classified window of a track.
 struct WindowResult {
-  int64_t first_frame = 0;   // Video frame indices, inclusive.
+  int64_t first_frame = 0;  // Video frame indices, inclusive.
   int64_t last_frame = 0;
-  int first_point = 0;       // Indices into the track's points.
+  int first_point = 0;  // Indices into the track's points.
   int last_point = 0;
-  std::string label;         // Model label, kUnknownLabel or kStandingLabel.
-  std::string nearest;       // The model's nearest label (also for unknown/standing windows).
-  double distance = 0;       // Best distance (4.10); 0 for standing windows.
-  double margin = 0;         // d2 - d1.
-  double score = 0;          // Confidence in [0, 1]: (d2 - d1) / d2, or 1 - peak_energy / standing_peak_energy.
-  double energy = 0;         // Mean feature-image value.
-  double peak_energy = 0;    // Over the central standing_window_s: mean of each feature image's largest standing_peak_share values.
+  std::string label;    // Model label, kUnknownLabel or kStandingLabel.
+  std::string nearest;  // The model's nearest label (also for unknown/standing windows).
+  double distance = 0;  // Best distance (4.10); 0 for standing windows.
+  double margin = 0;    // d2 - d1.
+  double score = 0;     // Confidence in [0, 1]: (d2 - d1) / d2, or 1 - peak_energy / standing_peak_energy.
+  double energy = 0;    // Mean feature-image value.
+  double peak_energy =
+      0;  // Over the central standing_window_s: mean of each feature image's largest standing_peak_share values.
   double centre_speed_h_s = 0;  // Box speed over the central standing_window_s, person heights per s.
-  double speed_h_s = 0;      // Box speed, person heights per s.
-  double travel_h_s = 0;     // The larger of speed_h_s and the ground speed (calibrated tracks), person heights per s.
-  double travel_h = 0;       // Net horizontal travel over the window, person heights (+ = right).
-  bool mirrored = false;     // The window was mirrored (travel to the left).
+  double speed_h_s = 0;         // Box speed, person heights per s.
+  double travel_h_s = 0;  // The larger of speed_h_s and the ground speed (calibrated tracks), person heights per s.
+  double travel_h = 0;    // Net horizontal travel over the window, person heights (+ = right).
+  bool mirrored = false;  // The window was mirrored (travel to the left).
   std::vector<RankedLabel> candidates;  // Model labels that pass the kinematic gates, nearest first.
 };
 

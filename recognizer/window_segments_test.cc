@@ -40,8 +40,8 @@ TEST(SegmentsFromWindowsTest, OwnershipHysteresisAndMinimumDuration) {
   options.min_segment_s = 1.0;
   std::vector<WindowResult> windows;
   // Windows of 15 points every 5 points: ends 14, 19, ..., 99 (18 windows).
-  std::vector<std::string> labels = {"walk", "walk", "walk", "run",  "walk", "walk", "walk", "walk", "run",
-                                     "run",  "run",  "run",  "run",  "run",  "run",  "run",  "run",  "run"};
+  std::vector<std::string> labels = {"walk", "walk", "walk", "run", "walk", "walk", "walk", "walk", "run",
+                                     "run",  "run",  "run",  "run", "run",  "run",  "run",  "run",  "run"};
   for (int i = 0; i < 18; ++i) windows.push_back(Window(5 * i, 5 * i + 14, labels[i], i < 8 ? 0.4 : 0.8));
   const std::vector<ActionSegment> segments = SegmentsFromWindows(track, windows, options);
   // The lone "run" at window 3 is flicker (hysteresis); walk ends at the
@@ -63,7 +63,7 @@ TEST(SegmentsFromWindowsTest, OwnershipHysteresisAndMinimumDuration) {
   // the neighbour with the higher score.
   options.min_segment_s = 3.0;
   labels = {"walk", "walk", "walk", "walk", "walk", "walk", "bow", "bow", "run",
-            "run",  "run",  "run",  "run",  "run",  "run",  "run",  "run",  "run"};
+            "run",  "run",  "run",  "run",  "run",  "run",  "run", "run", "run"};
   windows.clear();
   for (int i = 0; i < 18; ++i) windows.push_back(Window(5 * i, 5 * i + 14, labels[i], i < 6 ? 0.3 : 0.9));
   const std::vector<ActionSegment> merged = SegmentsFromWindows(track, windows, options);
@@ -83,9 +83,9 @@ TEST(LabelStillSpansTest, CommonestLabelOrStanding) {
   options.still_standing_share = 0.4;
   options.still_min_s = 1.5;  // No run of standing windows below is long enough to split a span.
   // Windows of 15 points every 5 points; centres 7, 12, ..., 92.
-  const std::vector<std::string> labels = {"walk", "walk", "bow",      "raise",    "standing", "standing",
-                                           "bow",  "bow",  "wave",     "walk",     "walk",     "standing",
-                                           "standing", "standing", "wave", "walk", "walk", "walk"};
+  const std::vector<std::string> labels = {"walk",     "walk",     "bow",  "raise", "standing", "standing",
+                                           "bow",      "bow",      "wave", "walk",  "walk",     "standing",
+                                           "standing", "standing", "wave", "walk",  "walk",     "walk"};
   std::vector<WindowResult> windows;
   for (int i = 0; i < 18; ++i) windows.push_back(Window(5 * i, 5 * i + 14, labels[i], 0.1 * (i % 3)));
   // Span 1 holds the windows centred 17-42 (bow, raise, standing x2, bow, bow):
@@ -93,9 +93,9 @@ TEST(LabelStillSpansTest, CommonestLabelOrStanding) {
   // centred 57-77 (walk, standing x3, wave): 3 of 5 standing.
   const std::vector<StillSpan> spans = {{15, 44}, {55, 79}};
   LabelStillSpans(track, spans, options, &windows);
-  const std::vector<std::string> expected = {"walk",     "walk",     "bow",      "bow",      "bow",  "bow",
-                                             "bow",      "bow",      "wave",     "walk",     "standing", "standing",
-                                             "standing", "standing", "standing", "walk",     "walk",     "walk"};
+  const std::vector<std::string> expected = {"walk",     "walk",     "bow",      "bow",  "bow",      "bow",
+                                             "bow",      "bow",      "wave",     "walk", "standing", "standing",
+                                             "standing", "standing", "standing", "walk", "walk",     "walk"};
   for (int i = 0; i < 18; ++i) EXPECT_EQ(windows[i].label, expected[i]) << i;
   // Their score is the share of the span that agreed: bow 3 of 6, standing 3 of 5.
   EXPECT_NEAR(windows[4].score, 0.5, 1e-12);

@@ -145,8 +145,8 @@ Status ParseJointBody(Tokenizer& tok, int index, BvhMotion* motion, int depth) {
     if (t == "}") return Status::Ok();
     const bool is_end = (t == "End");
     if (t != "JOINT" && !is_end) {
-      return tok.Error("expected JOINT, End Site or '}' in joint '" + motion->joints[index].name +
-                       "', found '" + (t.empty() ? std::string("end of text") : std::string(t)) + "'");
+      return tok.Error("expected JOINT, End Site or '}' in joint '" + motion->joints[index].name + "', found '" +
+                       (t.empty() ? std::string("end of text") : std::string(t)) + "'");
     }
     BvhJoint child;
     child.parent = index;
@@ -169,10 +169,14 @@ Status ParseJointBody(Tokenizer& tok, int index, BvhMotion* motion, int depth) {
 Eigen::Matrix3d AxisRotation(BvhChannel channel, double degrees) {
   const double radians = degrees * kPi / 180.0;
   switch (channel) {
-    case BvhChannel::kXrotation: return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix();
-    case BvhChannel::kYrotation: return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix();
-    case BvhChannel::kZrotation: return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    default: return Eigen::Matrix3d::Identity();
+    case BvhChannel::kXrotation:
+      return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    case BvhChannel::kYrotation:
+      return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    case BvhChannel::kZrotation:
+      return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    default:
+      return Eigen::Matrix3d::Identity();
   }
 }
 
@@ -180,12 +184,18 @@ Eigen::Matrix3d AxisRotation(BvhChannel channel, double degrees) {
 
 const char* BvhChannelName(BvhChannel channel) {
   switch (channel) {
-    case BvhChannel::kXposition: return "Xposition";
-    case BvhChannel::kYposition: return "Yposition";
-    case BvhChannel::kZposition: return "Zposition";
-    case BvhChannel::kXrotation: return "Xrotation";
-    case BvhChannel::kYrotation: return "Yrotation";
-    case BvhChannel::kZrotation: return "Zrotation";
+    case BvhChannel::kXposition:
+      return "Xposition";
+    case BvhChannel::kYposition:
+      return "Yposition";
+    case BvhChannel::kZposition:
+      return "Zposition";
+    case BvhChannel::kXrotation:
+      return "Xrotation";
+    case BvhChannel::kYrotation:
+      return "Yrotation";
+    case BvhChannel::kZrotation:
+      return "Zrotation";
   }
   return "unknown";
 }
@@ -222,8 +232,7 @@ StatusOr<BvhMotion> ParseBvh(const std::string& text, const std::string& source)
   VIDX_RETURN_IF_ERROR(ExpectToken(tok, "Frames:"));
   const std::string_view frames_token = tok.Next();
   double frames_value = 0;
-  if (!ParseDouble(frames_token, &frames_value) || frames_value < 0 ||
-      frames_value != std::floor(frames_value)) {
+  if (!ParseDouble(frames_token, &frames_value) || frames_value < 0 || frames_value != std::floor(frames_value)) {
     return tok.Error("expected a frame count, found '" + std::string(frames_token) + "'");
   }
   // Checked before the cast; a day of motion capture at 120 Hz is about 1e7 frames.
@@ -243,8 +252,8 @@ StatusOr<BvhMotion> ParseBvh(const std::string& text, const std::string& source)
   motion.frames.reserve(static_cast<size_t>(std::min(frame_count, 100000L)));
   for (long f = 0; f < frame_count; ++f) {
     if (!tok.NextNonEmptyLine()) {
-      return tok.Error("'Frames: " + std::to_string(frame_count) + "' but the text ends after " +
-                       std::to_string(f) + " frame rows");
+      return tok.Error("'Frames: " + std::to_string(frame_count) + "' but the text ends after " + std::to_string(f) +
+                       " frame rows");
     }
     const std::string_view row = tok.RestOfLine();
     std::vector<double> values;
@@ -265,8 +274,7 @@ StatusOr<BvhMotion> ParseBvh(const std::string& text, const std::string& source)
     }
     if (static_cast<int>(values.size()) != motion.channel_count) {
       return tok.Error("frame " + std::to_string(f) + " has " + std::to_string(values.size()) +
-                       " values but the hierarchy declares " + std::to_string(motion.channel_count) +
-                       " channels");
+                       " values but the hierarchy declares " + std::to_string(motion.channel_count) + " channels");
     }
     motion.frames.push_back(std::move(values));
   }
@@ -318,10 +326,20 @@ BvhPose ForwardKinematics(const BvhMotion& motion, int frame, BvhPositionMode mo
     for (size_t c = 0; c < j.channels.size(); ++c) {
       const double v = row[j.first_channel + c];
       switch (j.channels[c]) {
-        case BvhChannel::kXposition: p.x() = v; has_position = true; break;
-        case BvhChannel::kYposition: p.y() = v; has_position = true; break;
-        case BvhChannel::kZposition: p.z() = v; has_position = true; break;
-        default: break;
+        case BvhChannel::kXposition:
+          p.x() = v;
+          has_position = true;
+          break;
+        case BvhChannel::kYposition:
+          p.y() = v;
+          has_position = true;
+          break;
+        case BvhChannel::kZposition:
+          p.z() = v;
+          has_position = true;
+          break;
+        default:
+          break;
       }
     }
     if (has_position) t = (mode == BvhPositionMode::kReplaceOffset) ? p : Eigen::Vector3d(j.offset + p);

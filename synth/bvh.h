@@ -33,20 +33,20 @@ enum class BvhChannel { kXposition, kYposition, kZposition, kXrotation, kYrotati
 const char* BvhChannelName(BvhChannel channel);
 
 struct BvhJoint {
-  std::string name;             // End sites are named "<parent>_End".
-  int parent = -1;              // Index into BvhMotion::joints; -1 for the root.
+  std::string name;  // End sites are named "<parent>_End".
+  int parent = -1;   // Index into BvhMotion::joints; -1 for the root.
   std::vector<int> children;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // From the parent, file units.
-  std::vector<BvhChannel> channels;  // In file order; empty for end sites.
-  int first_channel = 0;        // Column of channels[0] in a frame row.
+  std::vector<BvhChannel> channels;                  // In file order; empty for end sites.
+  int first_channel = 0;                             // Column of channels[0] in a frame row.
   bool end_site = false;
 };
 
 struct BvhMotion {
-  std::string source;             // Where the text came from (file path), for messages.
-  std::vector<BvhJoint> joints;   // Depth-first file order; a parent precedes its children.
-  int channel_count = 0;          // Values per frame row.
-  double frame_time_s = 0;        // Seconds between frames (> 0).
+  std::string source;            // Where the text came from (file path), for messages.
+  std::vector<BvhJoint> joints;  // Depth-first file order; a parent precedes its children.
+  int channel_count = 0;         // Values per frame row.
+  double frame_time_s = 0;       // Seconds between frames (> 0).
   // frames[f] holds channel_count values; rotations in degrees.
   std::vector<std::vector<double>> frames;
 
@@ -84,8 +84,7 @@ struct BvhPose {
 };
 
 // Forward kinematics at `frame` (VIDX_CHECK: 0 <= frame < frame_count()).
-BvhPose ForwardKinematics(const BvhMotion& motion, int frame,
-                          BvhPositionMode mode = BvhPositionMode::kReplaceOffset);
+BvhPose ForwardKinematics(const BvhMotion& motion, int frame, BvhPositionMode mode = BvhPositionMode::kReplaceOffset);
 
 // Local rotation of joint `joint` at `frame` (the rotation channels composed
 // in file order; identity for a joint without rotation channels).

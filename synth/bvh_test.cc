@@ -167,8 +167,7 @@ TEST(BvhTest, TooFewFrameRowsIsCorrupt) {
   text.replace(text.find("Frames: 3"), 9, "Frames: 4");
   StatusOr<BvhMotion> parsed = ParseBvh(text, "few.bvh");
   ASSERT_FALSE(parsed.ok());
-  EXPECT_NE(parsed.status().message().find("ends after 3 frame rows"), std::string::npos)
-      << parsed.status().message();
+  EXPECT_NE(parsed.status().message().find("ends after 3 frame rows"), std::string::npos) << parsed.status().message();
 }
 
 TEST(BvhTest, UnreadableFileIsIoError) {

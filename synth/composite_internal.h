@@ -20,7 +20,6 @@ std::string FormatNumber(double v);
 
 // Renders the scene; frames go to `sink` when given (and are not kept), else into scene.frames.
 StatusOr<CompositeScene> RenderScene(const CompositeSceneOptions& o, const cv::Mat& plate_in,
-                                     const std::string& mocap_root,
-                                     const std::function<Status(const cv::Mat&)>* sink);
+                                     const std::string& mocap_root, const std::function<Status(const cv::Mat&)>* sink);
 
 }  // namespace vidx::composite

@@ -75,16 +75,16 @@ Status WriteCompositeGroundTruth(const CompositeScene& scene, const std::string&
   std::ostringstream tracks;
   tracks.precision(10);
   for (const CompositeGtBox& b : scene.boxes) {
-    tracks << b.frame_index + 1 << ',' << b.id << ',' << b.box.x << ',' << b.box.y << ',' << b.box.w << ','
-           << b.box.h << ",1,-1,-1,-1\n";
+    tracks << b.frame_index + 1 << ',' << b.id << ',' << b.box.x << ',' << b.box.y << ',' << b.box.w << ',' << b.box.h
+           << ",1,-1,-1,-1\n";
   }
   VIDX_RETURN_IF_ERROR(write_text("gt_tracks.txt", tracks.str()));
   std::ostringstream segments;
   segments.precision(10);
   segments << "track,label,start_frame,end_frame,start_ms,end_ms\n";
   for (const ActionSegment& s : scene.segments) {
-    segments << s.track_local_id << ',' << s.label << ',' << s.start_frame << ',' << s.end_frame << ','
-             << s.start_ms << ',' << s.end_ms << '\n';
+    segments << s.track_local_id << ',' << s.label << ',' << s.start_frame << ',' << s.end_frame << ',' << s.start_ms
+             << ',' << s.end_ms << '\n';
   }
   VIDX_RETURN_IF_ERROR(write_text("gt_segments.csv", segments.str()));
 
@@ -158,8 +158,9 @@ cv::Mat Sheet(const CompositeScene& scene, const std::vector<int64_t>& picks, co
       }
       cv::rectangle(big, cv::Rect(cvRound(b.box.x), cvRound(b.box.y), cvRound(b.box.w), cvRound(b.box.h)),
                     cv::Scalar(0, 255, 255), 2);
-      cv::putText(big, std::to_string(b.id) + " " + label, cv::Point(cvRound(b.box.x), std::max(12, cvRound(b.box.y) - 4)),
-                  cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 255, 255), 2);
+      cv::putText(big, std::to_string(b.id) + " " + label,
+                  cv::Point(cvRound(b.box.x), std::max(12, cvRound(b.box.y) - 4)), cv::FONT_HERSHEY_SIMPLEX, 0.7,
+                  cv::Scalar(0, 255, 255), 2);
     }
     cv::putText(big, "frame " + std::to_string(f), cv::Point(8, 28), cv::FONT_HERSHEY_SIMPLEX, 0.9,
                 cv::Scalar(255, 255, 255), 2);

@@ -56,12 +56,14 @@ StatusOr<std::vector<CompositePerson>> ParseCompositePeople(const std::string& t
     if (persons[i].empty()) continue;
     const std::string where = "person " + std::to_string(people.size() + 1) + " ('" + persons[i] + "')";
     const size_t colon = persons[i].find(':');
-    if (colon == std::string::npos) return Status::InvalidArgument(where + ": expected '<left|right> <start_s> <foot_row_px>: ...'");
+    if (colon == std::string::npos)
+      return Status::InvalidArgument(where + ": expected '<left|right> <start_s> <foot_row_px>: ...'");
     std::istringstream head(persons[i].substr(0, colon));
     std::string side, start, row, extra;
     head >> side >> start >> row;
     CompositePerson p;
-    if (side != "left" && side != "right") return Status::InvalidArgument(where + ": side must be left or right, not '" + side + "'");
+    if (side != "left" && side != "right")
+      return Status::InvalidArgument(where + ": side must be left or right, not '" + side + "'");
     p.enter_from_left = side == "left";
     if (!ParseDouble(start, &p.start_s)) return Status::InvalidArgument(where + ": bad start_s '" + start + "'");
     if (!ParseDouble(row, &p.foot_row_px)) return Status::InvalidArgument(where + ": bad foot_row_px '" + row + "'");
@@ -96,8 +98,10 @@ std::string FormatCompositePeople(const std::vector<CompositePerson>& people) {
 }
 
 Status CompositeSceneOptions::Validate() const {
-  if (image_width_px < 64 || image_width_px > 4096) return Status::InvalidArgument("image_width_px must be in [64, 4096]");
-  if (image_height_px < 64 || image_height_px > 4096) return Status::InvalidArgument("image_height_px must be in [64, 4096]");
+  if (image_width_px < 64 || image_width_px > 4096)
+    return Status::InvalidArgument("image_width_px must be in [64, 4096]");
+  if (image_height_px < 64 || image_height_px > 4096)
+    return Status::InvalidArgument("image_height_px must be in [64, 4096]");
   if (!(fps >= 1 && fps <= 120)) return Status::InvalidArgument("fps must be in [1, 120]");
   if (!(far_row_px < near_row_px)) return Status::InvalidArgument("far_row_px must be < near_row_px");
   if (!(far_height_px >= 8 && near_height_px >= 8 && far_height_px <= 4.0 * image_height_px &&
@@ -114,11 +118,14 @@ Status CompositeSceneOptions::Validate() const {
     return Status::InvalidArgument("gesture_min_loop_s must be in [0, 10]");
   }
   if (!(gesture_min_motion_cm_s >= 0)) return Status::InvalidArgument("gesture_min_motion_cm_s must be >= 0");
-  if (!(min_visible_fraction > 0 && min_visible_fraction <= 1)) return Status::InvalidArgument("min_visible_fraction must be in (0, 1]");
+  if (!(min_visible_fraction > 0 && min_visible_fraction <= 1))
+    return Status::InvalidArgument("min_visible_fraction must be in (0, 1]");
   if (!(max_exit_s > 0 && max_exit_s <= 600)) return Status::InvalidArgument("max_exit_s must be in (0, 600]");
   if (!(tail_s >= 0 && tail_s <= 60)) return Status::InvalidArgument("tail_s must be in [0, 60]");
-  if (!(min_contrast_gray >= 0 && min_contrast_gray <= 200)) return Status::InvalidArgument("min_contrast_gray must be in [0, 200]");
-  if (!(noise_sigma_gray >= 0 && noise_sigma_gray <= 50)) return Status::InvalidArgument("noise_sigma_gray must be in [0, 50]");
+  if (!(min_contrast_gray >= 0 && min_contrast_gray <= 200))
+    return Status::InvalidArgument("min_contrast_gray must be in [0, 200]");
+  if (!(noise_sigma_gray >= 0 && noise_sigma_gray <= 50))
+    return Status::InvalidArgument("noise_sigma_gray must be in [0, 50]");
   if (!(blur_sigma_px >= 0 && blur_sigma_px <= 10)) return Status::InvalidArgument("blur_sigma_px must be in [0, 10]");
   if (!(far_limb_shade >= 0 && far_limb_shade < 1)) return Status::InvalidArgument("far_limb_shade must be in [0, 1)");
   VIDX_RETURN_IF_ERROR(appearance.Validate());

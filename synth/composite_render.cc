@@ -40,11 +40,11 @@ constexpr const char* kProvenance =
 // A window of a take played in a fixed orientation.
 struct Piece {
   const TakeData* take = nullptr;
-  int k0 = 0;        // First take frame.
-  int n = 0;         // Scene frames.
-  bool hold = false; // Holds frame k0 (stand).
+  int k0 = 0;         // First take frame.
+  int n = 0;          // Scene frames.
+  bool hold = false;  // Holds frame k0 (stand).
   Eigen::Matrix3d yaw = Eigen::Matrix3d::Identity();
-  int action = 0;    // Index into the person's actions (the exit walk: actions.size()).
+  int action = 0;  // Index into the person's actions (the exit walk: actions.size()).
   std::string label;
 };
 
@@ -108,7 +108,7 @@ struct PersonLook {
   FigureAppearance shape;
   cv::Scalar shirt, trousers, skin, shoes;
   double px_per_cm = 1;
-  double u0 = 0;          // Image column of scene X = 0.
+  double u0 = 0;  // Image column of scene X = 0.
   double foot_row = 0;
 };
 
@@ -316,8 +316,9 @@ StatusOr<PersonLook> ChooseLook(const CompositeSceneOptions& o, const CompositeP
   const double h_px = (o.far_height_px + (person.foot_row_px - o.far_row_px) * (o.near_height_px - o.far_height_px) /
                                              (o.near_row_px - o.far_row_px)) *
                       look.shape.height_scale;
-  if (!(h_px >= 8)) return Status::InvalidArgument(where + ": foot_row_px " + FormatNumber(person.foot_row_px) +
-                                                   " gives a figure under 8 px tall");
+  if (!(h_px >= 8))
+    return Status::InvalidArgument(where + ": foot_row_px " + FormatNumber(person.foot_row_px) +
+                                   " gives a figure under 8 px tall");
   look.px_per_cm = h_px / stature_cm;
   look.u0 = person.enter_from_left ? -kEntryOffsetHeights * h_px : width + kEntryOffsetHeights * h_px;
   std::mt19937_64 rng(person_seed);
@@ -402,7 +403,8 @@ Status Presence(const CompositeSceneOptions& o, const CompositePerson& person, c
     if (present) {
       if (*first < 0) *first = f;
       if (*last >= 0 && *last != f - 1) {
-        return Status::InvalidArgument(where + " leaves the view at " + FormatNumber((p->first_frame + *last + 1) / o.fps) +
+        return Status::InvalidArgument(where + " leaves the view at " +
+                                       FormatNumber((p->first_frame + *last + 1) / o.fps) +
                                        " s and comes back; shorten the travelling actions");
       }
       *last = f;
@@ -533,8 +535,7 @@ Status RenderFrames(const CompositeSceneOptions& o, const std::vector<Placed>& p
 }  // namespace
 
 StatusOr<CompositeScene> RenderScene(const CompositeSceneOptions& o, const cv::Mat& plate_in,
-                                     const std::string& mocap_root,
-                                     const std::function<Status(const cv::Mat&)>* sink) {
+                                     const std::string& mocap_root, const std::function<Status(const cv::Mat&)>* sink) {
   VIDX_RETURN_IF_ERROR(o.Validate());
   VIDX_ASSIGN_OR_RETURN(const cv::Mat plate, ScenePlate(o, plate_in));
   VIDX_ASSIGN_OR_RETURN(std::unique_ptr<TakeLibrary> library, OpenTakeLibrary(o, mocap_root));

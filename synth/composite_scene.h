@@ -64,15 +64,15 @@ namespace vidx {
 
 // One action of a person's sequence.
 struct CompositeAction {
-  std::string label;        // mocap-bandai `content` (walk, run, bow, ...) or "standing".
-  double duration_s = 0;    // Length of the action, s (> 0).
+  std::string label;      // mocap-bandai `content` (walk, run, bow, ...) or "standing".
+  double duration_s = 0;  // Length of the action, s (> 0).
 };
 
 // One person of a scene.
 struct CompositePerson {
-  bool enter_from_left = true;  // Enters at the left edge heading right (false: right edge, heading left).
-  double start_s = 0;           // When the person starts walking in, just outside the frame, s.
-  double foot_row_px = 450;     // Image row of the feet (sets depth order and size).
+  bool enter_from_left = true;           // Enters at the left edge heading right (false: right edge, heading left).
+  double start_s = 0;                    // When the person starts walking in, just outside the frame, s.
+  double foot_row_px = 450;              // Image row of the feet (sets depth order and size).
   std::vector<CompositeAction> actions;  // In order; the first must be a travelling action.
 };
 
@@ -85,18 +85,18 @@ StatusOr<std::vector<CompositePerson>> ParseCompositePeople(const std::string& t
 std::string FormatCompositePeople(const std::vector<CompositePerson>& people);
 
 struct CompositeSceneOptions {
-  int image_width_px = 768;     // Frame width (vtest's); the plate is resized to it if it differs.
-  int image_height_px = 576;    // Frame height (vtest's).
-  double fps = 25;              // Frame rate, Hz (vtest's container says 10; 25 matches the recognizer's training clips).
+  int image_width_px = 768;   // Frame width (vtest's); the plate is resized to it if it differs.
+  int image_height_px = 576;  // Frame height (vtest's).
+  double fps = 25;            // Frame rate, Hz (vtest's container says 10; 25 matches the recognizer's training clips).
   // The people, in ParseCompositePeople's syntax; person i gets track id i + 1.
   std::string people = "left 1 470: walk 4, wave-right-hand 4, walk 3; right 2 430: walk 4, bow 3, run 2";
   // Ground-plane size model, fitted to PETS09 S2.L1 gt.txt (mean box height per foot row).
-  double far_row_px = 175;      // A foot row far from the camera, px.
-  double far_height_px = 61;    // Standing height of a person there, px.
-  double near_row_px = 575;     // A foot row near the camera, px.
-  double near_height_px = 147;  // Standing height there, px.
-  double blend_s = 0.4;         // Pose cross-fade between pieces (action changes and take loops), s.
-  double take_trim_s = 0.5;     // Skipped at both ends of every take (starting / stopping), s.
+  double far_row_px = 175;                    // A foot row far from the camera, px.
+  double far_height_px = 61;                  // Standing height of a person there, px.
+  double near_row_px = 575;                   // A foot row near the camera, px.
+  double near_height_px = 147;                // Standing height there, px.
+  double blend_s = 0.4;                       // Pose cross-fade between pieces (action changes and take loops), s.
+  double take_trim_s = 0.5;                   // Skipped at both ends of every take (starting / stopping), s.
   double in_place_max_displacement_cm = 100;  // A take whose hips move less is an in-place gesture, cm.
   bool gestures_face_camera = true;  // In-place gestures turned to the camera (false: keep the heading, side view).
   // An in-place gesture loops the shortest part of its take that holds this
@@ -115,13 +115,13 @@ struct CompositeSceneOptions {
   // is in.
   double gesture_min_motion_cm_s = 50;
   double min_visible_fraction = 0.5;  // Ground truth only where this share of the box is in the image.
-  double max_exit_s = 30;       // Longest walk-out after the last action before it is an error, s.
-  double tail_s = 1;            // Frames after the last person has left, s.
+  double max_exit_s = 30;             // Longest walk-out after the last action before it is an error, s.
+  double tail_s = 1;                  // Frames after the last person has left, s.
   double min_contrast_gray = 50;  // Least largest-channel difference of clothing from the plate's mean, gray levels.
-  double noise_sigma_gray = 2;  // Camera noise per channel, standard deviation, gray levels.
-  double blur_sigma_px = 0.5;   // Gaussian blur of the people (optics), px; 0 = none.
-  double far_limb_shade = 0.2;  // Limbs behind the torso are darkened by this share (depth cue), [0, 1).
-  uint64_t seed = 1;            // Seeds take choice, appearance and noise.
+  double noise_sigma_gray = 2;    // Camera noise per channel, standard deviation, gray levels.
+  double blur_sigma_px = 0.5;     // Gaussian blur of the people (optics), px; 0 = none.
+  double far_limb_shade = 0.2;    // Limbs behind the torso are darkened by this share (depth cue), [0, 1).
+  uint64_t seed = 1;              // Seeds take choice, appearance and noise.
   // Comma-separated BVH files (index.csv `file`, e.g.
   // "bvh/dataset-1_walk_normal_001.bvh") the scene may not play, e.g. the
   // takes of an evaluation set when rendering scenes to train on. A name not
@@ -148,11 +148,14 @@ struct CompositeSceneOptions {
             "hips travel below which a take is an in-place gesture, cm");
     v.Field("gestures_face_camera", gestures_face_camera, "turn in-place gestures to face the camera");
     v.Field("gesture_active_share", gesture_active_share,
-            "in-place gestures loop the shortest part of the take holding this share of its body motion; 0 = whole take less take_trim_s");
+            "in-place gestures loop the shortest part of the take holding this share of its body motion; 0 = whole "
+            "take less take_trim_s");
     v.Field("gesture_min_loop_s", gesture_min_loop_s, "least length of the looped part of a gesture, s");
-    v.Field("exclude_files", exclude_files, "comma-separated BVH files (relative to the mocap folder, as in index.csv) the scene may not play");
+    v.Field("exclude_files", exclude_files,
+            "comma-separated BVH files (relative to the mocap folder, as in index.csv) the scene may not play");
     v.Field("gesture_min_motion_cm_s", gesture_min_motion_cm_s,
-            "least median visible body motion (summed joint speed relative to the hips, in the rendering's image plane) of a gesture's looped part, cm/s");
+            "least median visible body motion (summed joint speed relative to the hips, in the rendering's image "
+            "plane) of a gesture's looped part, cm/s");
     v.Field("min_visible_fraction", min_visible_fraction, "ground truth where this share of the box is in view");
     v.Field("max_exit_s", max_exit_s, "longest walk-out after the last action, s");
     v.Field("tail_s", tail_s, "frames after the last person left, s");
@@ -176,31 +179,31 @@ struct CompositeGtBox {
 
 // Which take played where (for scene.json).
 struct CompositePiece {
-  int id = 0;                   // Person id.
-  std::string label;            // The action's label.
-  std::string file;             // BVH file relative to the mocap folder (stand: the take whose first frame is held).
-  double take_start_s = 0;      // Window in the take, s.
+  int id = 0;               // Person id.
+  std::string label;        // The action's label.
+  std::string file;         // BVH file relative to the mocap folder (stand: the take whose first frame is held).
+  double take_start_s = 0;  // Window in the take, s.
   double take_duration_s = 0;
-  int64_t first_frame = 0;      // 0-based scene frames the piece plays in (before clipping to the view).
+  int64_t first_frame = 0;  // 0-based scene frames the piece plays in (before clipping to the view).
   int64_t last_frame = 0;
 };
 
 struct CompositeScene {
   CompositeSceneOptions options;
   double fps = 0;
-  int64_t frame_count = 0;                  // Frames of the video.
+  int64_t frame_count = 0;  // Frames of the video.
   // BGR CV_8UC3, image_height_px x image_width_px (1.3 MB each at 768x576);
   // empty after RenderCompositeSceneToFolder.
   std::vector<cv::Mat> frames;
-  std::vector<CompositeGtBox> boxes;        // Sorted by frame, then id.
+  std::vector<CompositeGtBox> boxes;  // Sorted by frame, then id.
   // Per person, in time order, tiling the frames the person is in view:
   // track_local_id = person id, 0-based inclusive frames, start_ms/end_ms =
   // frame / fps of the first/last frame, score 1.
   std::vector<ActionSegment> segments;
   std::vector<CompositePiece> pieces;
-  std::vector<FigureAppearance> appearances;  // Per person (body shape).
+  std::vector<FigureAppearance> appearances;        // Per person (body shape).
   std::vector<cv::Scalar> shirt_bgr, trousers_bgr;  // Per person.
-  std::string provenance;                   // "rendered from Bandai-Namco mocap (CC BY-NC 4.0) ..."
+  std::string provenance;                           // "rendered from Bandai-Namco mocap (CC BY-NC 4.0) ..."
 };
 
 // Renders the scene. `plate`: the background, 8-bit BGR or gray (then
@@ -245,7 +248,8 @@ StatusOr<cv::Mat> CompositeContactSheetFromVideo(const CompositeScene& scene, co
 // run, walk-back, stand, wave-right-hand, wave-both-hands, bow and
 // raise-up-both-hands, with transitions and crossings. Scene i has seed
 // seed * 1000 + i. Names "composite-1" ... in `names` if given.
-std::vector<CompositeSceneOptions> MakeDefaultCompositeSet(uint64_t seed = 1, std::vector<std::string>* names = nullptr);
+std::vector<CompositeSceneOptions> MakeDefaultCompositeSet(uint64_t seed = 1,
+                                                           std::vector<std::string>* names = nullptr);
 
 // Colour version of MedianBackgroundPlate (synth/mocap_dataset.h): per-pixel,
 // per-channel median of `frame_count` frames spread over the video, BGR.

@@ -338,8 +338,8 @@ TEST(CompositeSceneTest, DefaultSetIsValidAndCoversTheActions) {
     EXPECT_TRUE(left && right) << "people cross only if they come from both sides";
   }
   EXPECT_EQ(set[0].seed, 3001u);
-  for (const char* label : {"walk", "run", "walk-back", "standing", "wave-right-hand", "wave-both-hands", "bow",
-                            "raise-up-both-hands"}) {
+  for (const char* label :
+       {"walk", "run", "walk-back", "standing", "wave-right-hand", "wave-both-hands", "bow", "raise-up-both-hands"}) {
     EXPECT_GT(labels[label], 0) << label;
   }
   EXPECT_GE(people, 13);

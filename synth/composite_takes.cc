@@ -91,7 +91,8 @@ StatusOr<std::unique_ptr<TakeData>> LoadTake(const MocapTake& take, double fps, 
   data->in_place = data->travel.norm() < in_place_cm;
   std::vector<double> tops;
   for (const Pose& p : data->poses) {
-    tops.push_back(HeadCentre(p, HeadAboveJointCm(neutral), nullptr).y() + 0.5 * neutral.head_height_cm - data->ground_y);
+    tops.push_back(HeadCentre(p, HeadAboveJointCm(neutral), nullptr).y() + 0.5 * neutral.head_height_cm -
+                   data->ground_y);
   }
   std::sort(tops.begin(), tops.end());
   const Eigen::Vector3d depth = gestures_face_camera ? data->facing : left;
@@ -129,7 +130,6 @@ StatusOr<const TakeData*> TakeLibrary::Pick(const std::string& label, uint64_t s
   return candidates[Mix(seed, 77) % candidates.size()];
 }
 
-
 StatusOr<const TakeData*> TakeLibrary::Load(const MocapTake& take) {
   auto it = cache_.find(take.file);
   if (it == cache_.end()) {
@@ -146,6 +146,5 @@ StatusOr<const TakeData*> TakeLibrary::Load(const MocapTake& take) {
   }
   return it->second.get();
 }
-
 
 }  // namespace vidx::composite

@@ -31,13 +31,13 @@ double HeadAboveJointCm(const FigureAppearance& a);
 
 // One take resampled at the scene's frame rate, with what placement needs.
 struct TakeData {
-  std::string file;              // Relative to the mocap folder.
-  std::vector<Pose> poses;       // Take coordinates, cm, Y up.
-  double ground_y = 0;           // Lowest foot point over the take.
-  Eigen::Vector3d travel;        // Horizontal hips displacement, first to last frame.
-  Eigen::Vector3d facing;        // Horizontal unit facing direction (mean over the take).
+  std::string file;         // Relative to the mocap folder.
+  std::vector<Pose> poses;  // Take coordinates, cm, Y up.
+  double ground_y = 0;      // Lowest foot point over the take.
+  Eigen::Vector3d travel;   // Horizontal hips displacement, first to last frame.
+  Eigen::Vector3d facing;   // Horizontal unit facing direction (mean over the take).
   bool in_place = false;
-  double stature_cm = 170;       // 95th percentile of head top above the ground.
+  double stature_cm = 170;  // 95th percentile of head top above the ground.
   // Visible body motion between frames k and k + 1 (poses.size() - 1 values):
   //   m_k = sum_j |P (p_j(k+1) - hips(k+1)) - P (p_j(k) - hips(k))|, cm,
   // where P drops the component along the viewing direction of the take's

@@ -10,9 +10,9 @@ using namespace figure_geometry;  // The body's proportions (synth/figure_geomet
 
 StatusOr<std::vector<int>> JointIndices(const BvhMotion& motion, const FigureSkeleton& k, const std::string& where) {
   const std::vector<const std::string*> names = {
-      &k.hips, &k.spine, &k.chest, &k.neck, &k.head, &k.shoulder_l, &k.upper_arm_l, &k.lower_arm_l, &k.hand_l,
-      &k.shoulder_r, &k.upper_arm_r, &k.lower_arm_r, &k.hand_r, &k.upper_leg_l, &k.lower_leg_l, &k.foot_l,
-      &k.toes_l, &k.upper_leg_r, &k.lower_leg_r, &k.foot_r, &k.toes_r};
+      &k.hips,        &k.spine,  &k.chest,      &k.neck,        &k.head,        &k.shoulder_l, &k.upper_arm_l,
+      &k.lower_arm_l, &k.hand_l, &k.shoulder_r, &k.upper_arm_r, &k.lower_arm_r, &k.hand_r,     &k.upper_leg_l,
+      &k.lower_leg_l, &k.foot_l, &k.toes_l,     &k.upper_leg_r, &k.lower_leg_r, &k.foot_r,     &k.toes_r};
   std::vector<int> idx;
   for (const std::string* name : names) {
     const int j = motion.FindJoint(*name);
@@ -49,13 +49,17 @@ std::vector<Part> BuildParts(const Pose& p, const FigureAppearance& a, double he
   };
   std::vector<Part> parts;
   Part pelvis;
-  pelvis.spheres = {{p[kUpperLegL], a.hip_radius_cm * ts}, {p[kUpperLegR], a.hip_radius_cm * ts},
-                    {p[kHips], a.waist_radius_cm * kPelvisCentreScale * ts}, {p[kSpine], a.waist_radius_cm * ts}};
+  pelvis.spheres = {{p[kUpperLegL], a.hip_radius_cm * ts},
+                    {p[kUpperLegR], a.hip_radius_cm * ts},
+                    {p[kHips], a.waist_radius_cm * kPelvisCentreScale * ts},
+                    {p[kSpine], a.waist_radius_cm * ts}};
   pelvis.paint = Paint::kLower;
   parts.push_back(pelvis);
   Part chest;
-  chest.spheres = {{p[kSpine], a.waist_radius_cm * ts}, {p[kChest], a.chest_radius_cm * ts},
-                   {p[kUpperArmL], a.shoulder_radius_cm * ts}, {p[kUpperArmR], a.shoulder_radius_cm * ts},
+  chest.spheres = {{p[kSpine], a.waist_radius_cm * ts},
+                   {p[kChest], a.chest_radius_cm * ts},
+                   {p[kUpperArmL], a.shoulder_radius_cm * ts},
+                   {p[kUpperArmR], a.shoulder_radius_cm * ts},
                    {p[kNeck], a.neck_radius_cm * kNeckBaseScale * ts}};
   chest.paint = Paint::kUpper;
   parts.push_back(chest);
@@ -75,7 +79,8 @@ std::vector<Part> BuildParts(const Pose& p, const FigureAppearance& a, double he
                             Paint::kSkin, true));
     // The hand extends past the wrist along the forearm.
     Eigen::Vector3d forearm = p[arm[2]] - p[arm[1]];
-    forearm = forearm.norm() > 1e-9 ? Eigen::Vector3d(forearm.normalized()) : Eigen::Vector3d(-Eigen::Vector3d::UnitY());
+    forearm =
+        forearm.norm() > 1e-9 ? Eigen::Vector3d(forearm.normalized()) : Eigen::Vector3d(-Eigen::Vector3d::UnitY());
     Part hand;
     hand.spheres = {{p[arm[2]], a.hand_radius_cm * kHandRootScale * ws},
                     {p[arm[2]] + forearm * kHandLengthCm, a.hand_radius_cm * kHandTipScale * ws}};
@@ -85,10 +90,10 @@ std::vector<Part> BuildParts(const Pose& p, const FigureAppearance& a, double he
   }
   const int legs[2][4] = {{kUpperLegL, kLowerLegL, kFootL, kToesL}, {kUpperLegR, kLowerLegR, kFootR, kToesR}};
   for (const auto& leg : legs) {
-    parts.push_back(capsule(leg[0], a.thigh_radius_cm * ws, leg[1], a.thigh_radius_cm * kThighTaper * ws, Paint::kLower,
-                            true));
-    parts.push_back(capsule(leg[1], a.shin_radius_cm * ws, leg[2], a.shin_radius_cm * kShinTaper * ws, Paint::kLower,
-                            true));
+    parts.push_back(
+        capsule(leg[0], a.thigh_radius_cm * ws, leg[1], a.thigh_radius_cm * kThighTaper * ws, Paint::kLower, true));
+    parts.push_back(
+        capsule(leg[1], a.shin_radius_cm * ws, leg[2], a.shin_radius_cm * kShinTaper * ws, Paint::kLower, true));
     Part foot;
     foot.spheres = FootSpheres(p, leg[2], leg[3], a);
     foot.paint = Paint::kShoe;

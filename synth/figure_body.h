@@ -21,8 +21,28 @@ namespace vidx::figure_body {
 
 // The joints of FigureSkeleton, in the order of its fields.
 enum Joint {
-  kHips, kSpine, kChest, kNeck, kHead, kShoulderL, kUpperArmL, kLowerArmL, kHandL, kShoulderR, kUpperArmR,
-  kLowerArmR, kHandR, kUpperLegL, kLowerLegL, kFootL, kToesL, kUpperLegR, kLowerLegR, kFootR, kToesR, kJointCount
+  kHips,
+  kSpine,
+  kChest,
+  kNeck,
+  kHead,
+  kShoulderL,
+  kUpperArmL,
+  kLowerArmL,
+  kHandL,
+  kShoulderR,
+  kUpperArmR,
+  kLowerArmR,
+  kHandR,
+  kUpperLegL,
+  kLowerLegL,
+  kFootL,
+  kToesL,
+  kUpperLegR,
+  kLowerLegR,
+  kFootR,
+  kToesR,
+  kJointCount
 };
 
 using Pose = std::vector<Eigen::Vector3d>;  // kJointCount positions, world cm.
@@ -60,7 +80,7 @@ struct Part {
   bool ellipse = false;  // Head: spheres[0] is the centre, up_axis the long axis.
   Eigen::Vector3d up_axis = Eigen::Vector3d::UnitY();
   double half_height_cm = 0, half_width_cm = 0;
-  double depth = 0;      // Set by the renderer, for painter's order.
+  double depth = 0;  // Set by the renderer, for painter's order.
 };
 
 // The parts of the body in `pose`, widths from `a`: pelvis, chest (the two

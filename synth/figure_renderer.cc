@@ -30,8 +30,7 @@ struct Projector {
   bool perspective = false;
 
   // Returns false when the point is behind the camera.
-  bool Project(const Eigen::Vector3d& p, double radius_cm, cv::Point2d* uv, double* radius_px,
-               double* depth) const {
+  bool Project(const Eigen::Vector3d& p, double radius_cm, cv::Point2d* uv, double* radius_px, double* depth) const {
     if (!perspective) {
       const Eigen::Vector3d q = p - look_at;
       *uv = cv::Point2d(u0 + pixels_per_cm * q.dot(x_axis), v0 + pixels_per_cm * q.dot(down_axis));
@@ -80,7 +79,8 @@ StatusOr<cv::Mat> MakeBackdrop(const FigureAppearance& a, const cv::Mat& plate, 
       break;
     }
     case BackgroundKind::kPlate: {
-      if (plate.empty()) return Status::InvalidArgument("the appearance asks for a background plate but none was given");
+      if (plate.empty())
+        return Status::InvalidArgument("the appearance asks for a background plate but none was given");
       if (plate.depth() != CV_8U || (plate.channels() != 1 && plate.channels() != 3 && plate.channels() != 4)) {
         return Status::InvalidArgument("background plate must be 8-bit gray, BGR or BGRA");
       }
@@ -166,9 +166,12 @@ Status AppearanceRanges::Validate() const {
 
 const char* BackgroundKindName(BackgroundKind kind) {
   switch (kind) {
-    case BackgroundKind::kPlain: return "plain";
-    case BackgroundKind::kNoise: return "noise";
-    case BackgroundKind::kPlate: return "plate";
+    case BackgroundKind::kPlain:
+      return "plain";
+    case BackgroundKind::kNoise:
+      return "noise";
+    case BackgroundKind::kPlate:
+      return "plate";
   }
   return "unknown";
 }
@@ -189,7 +192,8 @@ FigureAppearance SampleAppearance(uint64_t seed, const AppearanceRanges& r, bool
     a.background = BackgroundKind::kPlate;
   }
   a.background_gray = uniform(40, 215);
-  a.texture_contrast_gray = a.background == BackgroundKind::kNoise ? uniform(5, std::max(5.0, r.texture_contrast_max_gray)) : 0;
+  a.texture_contrast_gray =
+      a.background == BackgroundKind::kNoise ? uniform(5, std::max(5.0, r.texture_contrast_max_gray)) : 0;
   a.texture_scale_px = uniform(2, 12);
   // A gray level at least min_contrast away from the background (plates: from mid-gray-ish mean).
   auto contrasting = [&](double background) {
@@ -266,8 +270,10 @@ FigureScale MeasureFigure(const std::vector<Pose>& poses, const FigureAppearance
   FigureScale scale;
   scale.ground_y = std::numeric_limits<double>::infinity();
   for (const Pose& p : poses) {
-    for (const auto& sp : FootSpheres(p, kFootL, kToesL, a)) scale.ground_y = std::min(scale.ground_y, sp.center.y() - sp.radius_cm);
-    for (const auto& sp : FootSpheres(p, kFootR, kToesR, a)) scale.ground_y = std::min(scale.ground_y, sp.center.y() - sp.radius_cm);
+    for (const auto& sp : FootSpheres(p, kFootL, kToesL, a))
+      scale.ground_y = std::min(scale.ground_y, sp.center.y() - sp.radius_cm);
+    for (const auto& sp : FootSpheres(p, kFootR, kToesR, a))
+      scale.ground_y = std::min(scale.ground_y, sp.center.y() - sp.radius_cm);
   }
   std::vector<double> heights(n);
   for (int t = 0; t < n; ++t) {
@@ -359,9 +365,8 @@ double FitImageToPath(const FigureRendererOptions& o, const std::vector<Pose>& p
 
 // The look-at point per frame (fixed at the path's midpoint, or following the
 // hips) and the camera pan in px relative to frame 0, for the backdrop.
-void LookAtAndPan(const FigureRendererOptions& o, const std::vector<Pose>& poses, double ground_y, double fps,
-                  double s, const Eigen::Vector3d& x_axis, std::vector<Eigen::Vector3d>* look_at,
-                  std::vector<double>* pan) {
+void LookAtAndPan(const FigureRendererOptions& o, const std::vector<Pose>& poses, double ground_y, double fps, double s,
+                  const Eigen::Vector3d& x_axis, std::vector<Eigen::Vector3d>* look_at, std::vector<double>* pan) {
   const int n = static_cast<int>(poses.size());
   look_at->resize(n);
   const Eigen::Vector3d mid = 0.5 * (poses[0][kHips] + poses[n - 1][kHips]);
@@ -377,8 +382,8 @@ void LookAtAndPan(const FigureRendererOptions& o, const std::vector<Pose>& poses
 
 // Draws the body of `pose` into `frame`, far to near (limbs behind the torso
 // shaded), and returns where it lies in the image.
-ImageBounds DrawBody(const Pose& pose, const FigureAppearance& a, const FigureRendererOptions& o,
-                     const Projector& proj, double head_above_joint_cm, cv::Mat* frame) {
+ImageBounds DrawBody(const Pose& pose, const FigureAppearance& a, const FigureRendererOptions& o, const Projector& proj,
+                     double head_above_joint_cm, cv::Mat* frame) {
   std::vector<Part> parts = BuildParts(pose, a, head_above_joint_cm);
   // Painter's order by camera depth.
   double torso_depth = 0;
@@ -438,8 +443,7 @@ BoxPx ClippedBox(const ImageBounds& b, int width_px, int height_px) {
 }
 
 // Optics and sensor: blur, then Gaussian camera noise.
-void AddCameraEffects(const FigureRendererOptions& o, const FigureAppearance& a, cv::RNG* noise_rng,
-                      cv::Mat* frame) {
+void AddCameraEffects(const FigureRendererOptions& o, const FigureAppearance& a, cv::RNG* noise_rng, cv::Mat* frame) {
   if (o.blur_sigma_px > 0) cv::GaussianBlur(*frame, *frame, cv::Size(0, 0), o.blur_sigma_px);
   if (a.noise_sigma_gray > 0) {
     cv::Mat noise(frame->size(), CV_32F);
@@ -476,9 +480,8 @@ StatusOr<RenderedFigureClip> FigureRenderer::Render(const BvhMotion& motion, con
 
   // Travel is taken over the whole take (not just the window), so a short
   // window of a walk is still seen from the side.
-  const Eigen::Vector3d travel =
-      Horizontal(ForwardKinematics(motion, motion.frame_count() - 1).positions[idx[kHips]] -
-                 ForwardKinematics(motion, 0).positions[idx[kHips]]);
+  const Eigen::Vector3d travel = Horizontal(ForwardKinematics(motion, motion.frame_count() - 1).positions[idx[kHips]] -
+                                            ForwardKinematics(motion, 0).positions[idx[kHips]]);
   CameraView view;
   const Eigen::Vector3d to_camera = DirectionToCamera(o, poses, travel, &view);
   const double elevation = o.view_elevation_deg * kPi / 180.0;
@@ -486,8 +489,8 @@ StatusOr<RenderedFigureClip> FigureRenderer::Render(const BvhMotion& motion, con
 
   Projector proj;
   proj.z_axis = -c_el;
-  proj.x_axis = proj.z_axis.cross(up).normalized();         // image right = forward x up
-  proj.down_axis = proj.z_axis.cross(proj.x_axis);          // image down = forward x right
+  proj.x_axis = proj.z_axis.cross(up).normalized();  // image right = forward x up
+  proj.down_axis = proj.z_axis.cross(proj.x_axis);   // image down = forward x right
   proj.pixels_per_cm = s;
   proj.perspective = o.perspective;
   const double distance_cm = o.camera_distance_m * 100.0;

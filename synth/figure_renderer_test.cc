@@ -102,7 +102,9 @@ TEST(FigureRendererTest, FigurePixelsLieInsideTheBoxAndBoxHeightIsFigureHeight) 
         const int diff = std::abs(f.at<uchar>(y, x) - 200);
         if (diff == 0) continue;
         // Pixel (x, y) covers [x, x+1) x [y, y+1).
-        auto out_by = [&](double m) { return x + 1 < b.x - m || x > b.Right() + m || y + 1 < b.y - m || y > b.Bottom() + m; };
+        auto out_by = [&](double m) {
+          return x + 1 < b.x - m || x > b.Right() + m || y + 1 < b.y - m || y > b.Bottom() + m;
+        };
         if (diff > 16) {
           ++figure_pixels;
           outside += out_by(1.0);
@@ -317,8 +319,8 @@ TEST(FigureRendererTest, OptionsValidateNamesTheField) {
 }
 
 TEST(FigureRendererTest, RendersARealWalkFromTheSide) {
-  const std::filesystem::path path = std::filesystem::path(VIDX_SHARED_DATA_DIR) / "mocap-bandai" / "bvh" /
-                                     "dataset-1_walk_normal_001.bvh";
+  const std::filesystem::path path =
+      std::filesystem::path(VIDX_SHARED_DATA_DIR) / "mocap-bandai" / "bvh" / "dataset-1_walk_normal_001.bvh";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "mocap-bandai not found at " << path;
   const BvhMotion motion = ReadBvhFile(path.string()).value();
   FigureRendererOptions o = CleanOptions();

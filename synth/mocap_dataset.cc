@@ -121,8 +121,8 @@ StatusOr<std::vector<MocapTake>> ReadMocapIndex(const std::string& root_dir) {
   const std::vector<std::string> header = SplitCsv(line);
   std::map<std::string, size_t> column;
   for (size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-  const char* required[] = {"file", "dataset", "content", "style", "take", "recording_group", "frames", "fps",
-                            "seconds", "root_dx_cm", "root_dy_cm", "root_dz_cm"};
+  const char* required[] = {"file",   "dataset", "content", "style",      "take",       "recording_group",
+                            "frames", "fps",     "seconds", "root_dx_cm", "root_dy_cm", "root_dz_cm"};
   for (const char* name : required) {
     if (!column.count(name)) return Status::Corrupt(index_path + ":1: missing column '" + name + "'");
   }
@@ -171,15 +171,16 @@ StatusOr<MocapClip> RenderMocapTake(const MocapTake& take, const MocapDatasetOpt
   render.view_azimuth_offset_deg = camera.first;
   render.view_elevation_deg = camera.second;
   const std::vector<std::string> left_view = SplitList(options.left_view_labels);
-  if (std::find(left_view.begin(), left_view.end(), take.content) != left_view.end()) render.side_view_from_right = false;
+  if (std::find(left_view.begin(), left_view.end(), take.content) != left_view.end())
+    render.side_view_from_right = false;
   const std::vector<std::string> world_view = SplitList(options.world_view_labels);
   if (std::find(world_view.begin(), world_view.end(), take.content) != world_view.end()) render.world_view = true;
   const double length_s = (motion.frame_count() - 1) * motion.frame_time_s;
   if (options.max_seconds > 0 && length_s > options.max_seconds) {
     render.duration_s = options.max_seconds;
     const std::vector<std::string> from_start = SplitList(options.start_window_labels);
-    const bool centre = options.centre_window &&
-                        std::find(from_start.begin(), from_start.end(), take.content) == from_start.end();
+    const bool centre =
+        options.centre_window && std::find(from_start.begin(), from_start.end(), take.content) == from_start.end();
     render.start_s = centre ? 0.5 * (length_s - options.max_seconds) : 0.0;
   } else {
     render.start_s = 0;
@@ -271,8 +272,8 @@ StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take,
                                          const std::vector<cv::Mat>& plates) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   if (performer < 0 || take < 0) return Status::InvalidArgument("performer and take must be >= 0");
-  const std::string name = std::string(GaitKindName(kind)) + "/performer-" + std::to_string(performer) + "/take-" +
-                           std::to_string(take);
+  const std::string name =
+      std::string(GaitKindName(kind)) + "/performer-" + std::to_string(performer) + "/take-" + std::to_string(take);
   const uint64_t seed = Fnv1a(name, Fnv1a(std::to_string(options.seed)));
   const double seconds = options.max_seconds > 0 ? options.max_seconds : 4.0;
   constexpr double kLeadIn = 0.5;  // Skipped start, s.

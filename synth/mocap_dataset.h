@@ -51,20 +51,20 @@ Status RemoveExcludedTakes(const std::string& exclude_files, const std::string& 
                            std::vector<MocapTake>* takes);
 
 struct MocapDatasetOptions {
-  std::string labels;           // Comma-separated `content` values to render; empty = all.
+  std::string labels;  // Comma-separated `content` values to render; empty = all.
   // Comma-separated BVH files (index.csv `file`, relative to the data set
   // folder, e.g. "bvh/dataset-1_walk_normal_001.bvh") left out, e.g. the takes
   // an evaluation scene plays (its scene.json), so that a model is not trained
   // on the motion it is evaluated on. A name not in index.csv is kNotFound.
   std::string exclude_files;
-  double fps = 25;              // Output frame rate (the mocap is 30 fps), Hz.
-  double max_seconds = 3;       // Longest clip, s; 0 = the whole take.
-  bool centre_window = true;    // A shorter window is taken from the middle of the take (false: the start).
+  double fps = 25;            // Output frame rate (the mocap is 30 fps), Hz.
+  double max_seconds = 3;     // Longest clip, s; 0 = the whole take.
+  bool centre_window = true;  // A shorter window is taken from the middle of the take (false: the start).
   // Comma-separated labels whose shorter window is always the take's start:
   // actions that begin from a neutral pose, whose opening (raising both arms
   // to wave) the middle of a long take leaves out.
   std::string start_window_labels;
-  int variants_per_take = 1;    // Renderings of each take with different appearances.
+  int variants_per_take = 1;  // Renderings of each take with different appearances.
   // Cameras (thesis §5.3.3: actions "at different viewing angles"), folded
   // into each label: every (azimuth, elevation) pair of these comma-separated
   // lists is one camera; azimuth rotates about the vertical from the
@@ -103,7 +103,7 @@ struct MocapDatasetOptions {
   // this many synthetic performers (groups "performer-<n>") x takes each.
   int procedural_performers = 8;
   int procedural_takes = 3;
-  uint64_t seed = 1;            // Seeds every appearance.
+  uint64_t seed = 1;  // Seeds every appearance.
   FigureRendererOptions render = DefaultRenderOptions();
   AppearanceRanges appearance;
 
@@ -123,20 +123,28 @@ struct MocapDatasetOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("labels", labels, "comma-separated action labels to render; empty = all");
-    v.Field("exclude_files", exclude_files, "comma-separated BVH files (relative to the mocap folder, as in index.csv) to leave out");
+    v.Field("exclude_files", exclude_files,
+            "comma-separated BVH files (relative to the mocap folder, as in index.csv) to leave out");
     v.Field("fps", fps, "output frame rate, Hz (mocap is 30 fps)");
     v.Field("max_seconds", max_seconds, "longest clip, s; 0 = whole take");
     v.Field("centre_window", centre_window, "take a shorter window from the middle of the take");
-    v.Field("start_window_labels", start_window_labels, "comma-separated labels whose shorter window is the take's start (actions that begin from a neutral pose)");
-    v.Field("variants_per_take", variants_per_take, "renderings of each take with different appearances", Range(1, 1000));
+    v.Field("start_window_labels", start_window_labels,
+            "comma-separated labels whose shorter window is the take's start (actions that begin from a neutral pose)");
+    v.Field("variants_per_take", variants_per_take, "renderings of each take with different appearances",
+            Range(1, 1000));
     v.Field("view_azimuths_deg", view_azimuths_deg,
-            "comma-separated camera azimuths from the automatic view, degrees; with view_elevations_deg, cameras cycled over each take's renderings (empty = render.view_azimuth_offset_deg)");
+            "comma-separated camera azimuths from the automatic view, degrees; with view_elevations_deg, cameras "
+            "cycled over each take's renderings (empty = render.view_azimuth_offset_deg)");
     v.Field("view_elevations_deg", view_elevations_deg,
             "comma-separated camera elevations, degrees (empty = render.view_elevation_deg)");
     v.Field("left_view_labels", left_view_labels, "comma-separated labels seen from the person's left side");
-    v.Field("world_view_labels", world_view_labels, "comma-separated labels rendered by the world-fixed camera (render.world_view_azimuth_deg)");
-    v.Field("label_map", label_map, "comma-separated FROM=TO pairs: takes of content FROM are labelled TO (e.g. walk-left=walk,dash=run); empty = the takes' labels");
-    v.Field("procedural_performers", procedural_performers, "synthetic performers of each procedural action", Range(0, 1000));
+    v.Field("world_view_labels", world_view_labels,
+            "comma-separated labels rendered by the world-fixed camera (render.world_view_azimuth_deg)");
+    v.Field("label_map", label_map,
+            "comma-separated FROM=TO pairs: takes of content FROM are labelled TO (e.g. walk-left=walk,dash=run); "
+            "empty = the takes' labels");
+    v.Field("procedural_performers", procedural_performers, "synthetic performers of each procedural action",
+            Range(0, 1000));
     v.Field("procedural_takes", procedural_takes, "takes of each procedural action per performer", Range(0, 1000));
     v.Field("seed", seed, "seed of every appearance");
     v.Group("render", render);
@@ -155,10 +163,10 @@ struct MocapDatasetOptions {
 
 // A rendered, labelled clip.
 struct MocapClip {
-  std::string label;            // The take's `content`.
-  std::string group;            // The take's `recording_group`.
+  std::string label;  // The take's `content`.
+  std::string group;  // The take's `recording_group`.
   std::string style;
-  std::string source;           // "<file>#<variant>".
+  std::string source;  // "<file>#<variant>".
   double fps = 0;
   std::vector<cv::Mat> frames;  // CV_8UC1.
   std::vector<BoxPx> boxes;     // Full-body box per frame (includes raised arms).

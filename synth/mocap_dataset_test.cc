@@ -107,7 +107,8 @@ TEST(MocapDatasetTest, SameTakeSameSeedSameClipAndVariantsDiffer) {
 TEST(MocapDatasetTest, StartWindowLabelsTakeTheStartOfTheTake) {
   if (!std::filesystem::exists(MocapRoot() / "index.csv")) GTEST_SKIP() << "mocap-bandai not found at " << MocapRoot();
   const std::vector<MocapTake> takes = ReadMocapIndex(MocapRoot().string()).value();
-  auto wave = std::find_if(takes.begin(), takes.end(), [](const MocapTake& t) { return t.content == "wave-both-hands"; });
+  auto wave =
+      std::find_if(takes.begin(), takes.end(), [](const MocapTake& t) { return t.content == "wave-both-hands"; });
   ASSERT_NE(wave, takes.end());
   MocapDatasetOptions centre;
   centre.max_seconds = 0.5;

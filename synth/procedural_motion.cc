@@ -37,7 +37,7 @@ constexpr double kRunHeelOffStart = 0.5;  // Stance fraction where the heel star
 constexpr double kRunSwingPeak = 0.35;
 constexpr double kRunLandingClearanceCm = 4;  // Extra ankle lift sin(pi s) so the toes clear the ground.
 constexpr double kRunElbowDeg = 95, kRunElbowSwingDeg = 20;
-constexpr double kRunArmBackDeg = 8;      // The arm swings this much further back than forward.
+constexpr double kRunArmBackDeg = 8;  // The arm swings this much further back than forward.
 // Jog-to-run range of SampleGaitParameters: relative change of stride and of
 // heel lift / flight height per unit of vigour (-1 at the slowest cadence of
 // the range, +1 at the fastest).
@@ -58,11 +58,11 @@ struct Interval {
 // travel axis, foot placement and defaults.
 struct GaitSpec {
   const char* name;
-  double cycle_lo_s, cycle_hi_s;  // Thesis Table 4.1.
+  double cycle_lo_s, cycle_hi_s;      // Thesis Table 4.1.
   std::vector<Interval> left, right;  // Contacts; empty = the foot never lands (free leg).
-  bool sideways;                  // Travel along +X (the person's left).
-  bool flight;                    // Hips height from contacts and flights (else a walking bounce).
-  double foot_lateral_cm;         // |x| of a planted ankle from the hips' line (0: on one line).
+  bool sideways;                      // Travel along +X (the person's left).
+  bool flight;                        // Hips height from contacts and flights (else a walking bounce).
+  double foot_lateral_cm;             // |x| of a planted ankle from the hips' line (0: on one line).
   GaitParameters defaults;
 };
 
@@ -73,7 +73,14 @@ const GaitSpec& Spec(GaitKind kind) {
       {"march", 1.13, 1.93, {{0, 0.6}}, {{0.5, 1.1}}, false, false, 9, {0, 80, 38, 0, 45, 6, 0}},
       {"line-walk", 1.47, 2.20, {{0, 0.65}}, {{0.5, 1.15}}, false, false, 0, {0, 55, 10, 0, 6, 50, 4}},
       {"hop", 0.70, 1.67, {}, {{0, 0.45}}, false, true, 6, {0, 55, 6, 10, 15, 12, 8}},
-      {"skip", 1.10, 1.73, {{0, 0.2}, {0.3, 0.42}}, {{0.5, 0.7}, {0.8, 0.92}}, false, true, 9,
+      {"skip",
+       1.10,
+       1.73,
+       {{0, 0.2}, {0.3, 0.42}},
+       {{0.5, 0.7}, {0.8, 0.92}},
+       false,
+       true,
+       9,
        {0, 170, 26, 8, 35, 6, 5}},
       {"side-walk", 1.06, 1.80, {{0, 0.65}}, {{0.5, 1.15}}, true, false, 13, {0, 60, 7, 0, 4, 8, 0}},
       {"side-skip", 0.57, 0.93, {{0, 0.3}}, {{0.2, 0.5}}, true, true, 13, {0, 80, 6, 12, 8, 25, 0}},
@@ -131,9 +138,11 @@ LegAngles SolveLeg(const Eigen::Vector3d& v, double toe_down_deg) {
   const Eigen::Vector3d vp = Eigen::AngleAxisd(-roll, Eigen::Vector3d::UnitZ()) * v;
   const double d = std::clamp(std::hypot(vp.y(), vp.z()), 20.0, kMaxReachCm);
   const double phi = std::atan2(vp.z(), -vp.y());
-  const double beta = std::acos(std::clamp((kThighCm * kThighCm + d * d - kShinCm * kShinCm) / (2 * kThighCm * d), -1.0, 1.0));
+  const double beta =
+      std::acos(std::clamp((kThighCm * kThighCm + d * d - kShinCm * kShinCm) / (2 * kThighCm * d), -1.0, 1.0));
   const double kappa =
-      kPi - std::acos(std::clamp((kThighCm * kThighCm + kShinCm * kShinCm - d * d) / (2 * kThighCm * kShinCm), -1.0, 1.0));
+      kPi -
+      std::acos(std::clamp((kThighCm * kThighCm + kShinCm * kShinCm - d * d) / (2 * kThighCm * kShinCm), -1.0, 1.0));
   const double theta = phi + beta;
   return {roll * kDeg, -theta * kDeg, kappa * kDeg, toe_down_deg - (kappa - theta) * kDeg};
 }
@@ -199,7 +208,8 @@ void WriteJoint(const BvhMotion& m, int index, int depth, std::string* out) {
     *out += pad + (j.parent < 0 ? "ROOT " : "JOINT ") + j.name + "\n";
   }
   *out += pad + "{\n";
-  std::snprintf(buffer, sizeof(buffer), "%s  OFFSET %.6g %.6g %.6g\n", pad.c_str(), j.offset.x(), j.offset.y(), j.offset.z());
+  std::snprintf(buffer, sizeof(buffer), "%s  OFFSET %.6g %.6g %.6g\n", pad.c_str(), j.offset.x(), j.offset.y(),
+                j.offset.z());
   *out += buffer;
   if (!j.end_site) {
     *out += pad + "  CHANNELS " + std::to_string(j.channels.size());
@@ -225,8 +235,8 @@ bool ParseGaitKind(const std::string& name, GaitKind* kind) {
 }
 
 std::vector<GaitKind> AllGaitKinds() {
-  return {GaitKind::kWalk,  GaitKind::kMarch,    GaitKind::kLineWalk, GaitKind::kHop,
-          GaitKind::kSkip,  GaitKind::kSideWalk, GaitKind::kSideSkip, GaitKind::kRun};
+  return {GaitKind::kWalk, GaitKind::kMarch,    GaitKind::kLineWalk, GaitKind::kHop,
+          GaitKind::kSkip, GaitKind::kSideWalk, GaitKind::kSideSkip, GaitKind::kRun};
 }
 
 GaitParameters DefaultGaitParameters(GaitKind kind) {
@@ -301,19 +311,20 @@ class Gait {
     // Walking hips height: legs nearly straight at double support (ankles a
     // quarter stride from the hips), bounce of 2 cm, highest at mid-stance.
     const double quarter = 0.25 * p_.stride_cm * (spec_.sideways ? 0.5 : 1.0);
-    walk_base_ = kAnkleHeightCm + kHipDropCm + std::sqrt(std::max(0.0, 0.98 * kMaxReachCm * kMaxReachCm - quarter * quarter));
+    walk_base_ =
+        kAnkleHeightCm + kHipDropCm + std::sqrt(std::max(0.0, 0.98 * kMaxReachCm * kMaxReachCm - quarter * quarter));
     // Run: each foot's stance covers stance_travel cm of hips travel; it lands
     // touchdown_lead cm ahead of the hips. The hips height at touchdown and
     // take-off is the one at which that landing leg reaches kRunReachCm:
     //   y_edge = ankle + hip drop + sqrt(R^2 - lead^2 - (hip half width - foot lateral)^2).
-    const double stance_travel = speed_ * (spec_.left.empty() ? 0 : spec_.left[0].end - spec_.left[0].start) * p_.cycle_s;
+    const double stance_travel =
+        speed_ * (spec_.left.empty() ? 0 : spec_.left[0].end - spec_.left[0].start) * p_.cycle_s;
     touchdown_lead_ = kRunTouchdownLead * stance_travel;
     const double lateral_gap = kHipHalfWidthCm - spec_.foot_lateral_cm;
-    flight_base_ =
-        run_ ? kAnkleHeightCm + kHipDropCm +
-                   std::sqrt(std::max(0.0, kRunReachCm * kRunReachCm - touchdown_lead_ * touchdown_lead_ -
-                                               lateral_gap * lateral_gap))
-             : kAnkleHeightCm + kHipDropCm + 0.95 * kMaxReachCm - 3;
+    flight_base_ = run_ ? kAnkleHeightCm + kHipDropCm +
+                              std::sqrt(std::max(0.0, kRunReachCm * kRunReachCm - touchdown_lead_ * touchdown_lead_ -
+                                                          lateral_gap * lateral_gap))
+                        : kAnkleHeightCm + kHipDropCm + 0.95 * kMaxReachCm - 3;
     dip_cm_ = run_ ? kRunStanceDipCm : 4.0;
   }
 
@@ -390,7 +401,8 @@ class Gait {
   // (forward gaits), beside the foot's line.
   Eigen::Vector3d WalkPlant(const Interval& c, double sx) const {
     const Eigen::Vector3d lateral(spec_.foot_lateral_cm * sx, 0, 0);
-    const Eigen::Vector3d plant_offset = lateral + (spec_.sideways ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0, 0, -4));
+    const Eigen::Vector3d plant_offset =
+        lateral + (spec_.sideways ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0, 0, -4));
     Eigen::Vector3d a = HipsGround(0.5 * (c.start + c.end)) + plant_offset;
     a.y() = kAnkleHeightCm;
     return a;
@@ -409,7 +421,9 @@ class Gait {
         ankle.y() += lift * std::sin(kPi * s) + rise;
         // High-knee gaits (march, skip) carry the foot forward under a raised
         // knee: the ankle leads by up to 0.9 lift at mid-swing.
-        if (p_.lift_cm > 20) ankle += (spec_.sideways ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ()) * (0.9 * lift * std::sin(kPi * s));
+        if (p_.lift_cm > 20)
+          ankle +=
+              (spec_.sideways ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ()) * (0.9 * lift * std::sin(kPi * s));
         // Toes down at push-off, up before landing (high-knee gaits keep them down).
         *toe_down = p_.lift_cm > 20 ? 25 * std::sin(kPi * s) : 25 * (1 - s) - 15 * s;
         return ankle;

@@ -47,15 +47,15 @@ std::vector<GaitKind> AllGaitKinds();
 // Parameters of one performance. Zero fields take the action's default
 // (drawn from `seed` within the thesis's ranges by SampleGaitParameters).
 struct GaitParameters {
-  double cycle_s = 0;          // One full cycle (two steps; one hop for hop), s (Table 4.1).
-  double stride_cm = 0;        // Travel per cycle, cm.
-  double lift_cm = 0;          // Peak ankle lift of a swinging foot, cm.
-  double flight_cm = 0;        // Peak hips rise in flight (hop, skip, side-skip, run), cm.
-  double arm_swing_deg = 0;    // Shoulder swing amplitude, degrees.
-  double arm_raise_deg = 0;    // Shoulder abduction (arms out), degrees.
-  double lean_deg = 0;         // Forward lean of the spine, degrees.
-  double swing_delay = 0;      // Run only: exponent d of the swing foot's travel clock s^d (1 = plain
-                               // ease; larger keeps the heel behind the body longer). Unused by the others.
+  double cycle_s = 0;        // One full cycle (two steps; one hop for hop), s (Table 4.1).
+  double stride_cm = 0;      // Travel per cycle, cm.
+  double lift_cm = 0;        // Peak ankle lift of a swinging foot, cm.
+  double flight_cm = 0;      // Peak hips rise in flight (hop, skip, side-skip, run), cm.
+  double arm_swing_deg = 0;  // Shoulder swing amplitude, degrees.
+  double arm_raise_deg = 0;  // Shoulder abduction (arms out), degrees.
+  double lean_deg = 0;       // Forward lean of the spine, degrees.
+  double swing_delay = 0;    // Run only: exponent d of the swing foot's travel clock s^d (1 = plain
+                             // ease; larger keeps the heel behind the body longer). Unused by the others.
 };
 
 // Draws the parameters of one performance of `kind` from `seed`; `performer`

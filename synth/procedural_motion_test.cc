@@ -49,9 +49,9 @@ TEST(ProceduralMotionTest, PlantedFeetStayPutAndTouchTheGround) {
         max_slide = std::max(max_slide, (p1 - p0).norm());
       }
     }
-    EXPECT_NEAR(min_y, 7.0, 0.3) << GaitKindName(kind);   // Ankle height of a flat foot.
-    EXPECT_GT(planted, 40) << GaitKindName(kind);          // Some 0.7 s or more of stance.
-    EXPECT_LT(max_slide, 0.4) << GaitKindName(kind);       // cm per 1/60 s (the hips move ~2 cm).
+    EXPECT_NEAR(min_y, 7.0, 0.3) << GaitKindName(kind);  // Ankle height of a flat foot.
+    EXPECT_GT(planted, 40) << GaitKindName(kind);        // Some 0.7 s or more of stance.
+    EXPECT_LT(max_slide, 0.4) << GaitKindName(kind);     // cm per 1/60 s (the hips move ~2 cm).
   }
 }
 
@@ -61,13 +61,13 @@ TEST(ProceduralMotionTest, TravelSpeedAndDirectionFollowTheParameters) {
   p.stride_cm = 120;
   const BvhMotion walk = MakeGaitMotion(GaitKind::kWalk, p, 2.4);
   const int hips = walk.FindJoint("Hips");
-  const Eigen::Vector3d d = ForwardKinematics(walk, walk.frame_count() - 1).positions[hips] -
-                            ForwardKinematics(walk, 0).positions[hips];
+  const Eigen::Vector3d d =
+      ForwardKinematics(walk, walk.frame_count() - 1).positions[hips] - ForwardKinematics(walk, 0).positions[hips];
   EXPECT_NEAR(d.z(), 240.0, 1e-6);  // Two cycles of 120 cm along +Z.
   EXPECT_NEAR(d.x(), 0.0, 1e-6);
   const BvhMotion side = MakeGaitMotion(GaitKind::kSideSkip, p, 2.4);
-  const Eigen::Vector3d s = ForwardKinematics(side, side.frame_count() - 1).positions[hips] -
-                            ForwardKinematics(side, 0).positions[hips];
+  const Eigen::Vector3d s =
+      ForwardKinematics(side, side.frame_count() - 1).positions[hips] - ForwardKinematics(side, 0).positions[hips];
   EXPECT_NEAR(s.x(), 240.0, 1e-6);  // To the person's left.
 }
 
@@ -90,7 +90,8 @@ TEST(ProceduralMotionTest, FlightGaitsLeaveTheGround) {
     int airborne = 0;
     for (int f = 0; f < m.frame_count(); ++f) {
       const BvhPose pose = ForwardKinematics(m, f);
-      const double lowest = std::min(pose.positions[m.FindJoint("Foot_L")].y(), pose.positions[m.FindJoint("Foot_R")].y());
+      const double lowest =
+          std::min(pose.positions[m.FindJoint("Foot_L")].y(), pose.positions[m.FindJoint("Foot_R")].y());
       airborne += lowest > 9.0;
     }
     EXPECT_GT(airborne, 10) << GaitKindName(kind);
@@ -147,8 +148,8 @@ TEST(ProceduralMotionTest, RunHasFlightPlantedToesAndRunningShape) {
       previous = pose;
     }
     const double frames = m.frame_count() - 1;
-    const double travel = ForwardKinematics(m, m.frame_count() - 1).positions[hips].z() -
-                          ForwardKinematics(m, 0).positions[hips].z();
+    const double travel =
+        ForwardKinematics(m, m.frame_count() - 1).positions[hips].z() - ForwardKinematics(m, 0).positions[hips].z();
     const std::string who = "performer " + std::to_string(performer);
     EXPECT_GT(flight / frames, 0.25) << who;  // Two flights of 18% of the cycle each.
     EXPECT_LT(flight / frames, 0.45) << who;
@@ -156,11 +157,11 @@ TEST(ProceduralMotionTest, RunHasFlightPlantedToesAndRunningShape) {
       EXPECT_GT(stance[side] / frames, 0.28) << who;
       EXPECT_LT(stance[side] / frames, 0.40) << who;
     }
-    EXPECT_LT(max_slide, 0.2) << who;             // cm per 1/120 s; the hips move ~3 cm.
-    EXPECT_GT(travel / kSeconds, 250.0) << who;    // Ground speed, cm/s.
+    EXPECT_LT(max_slide, 0.2) << who;            // cm per 1/120 s; the hips move ~3 cm.
+    EXPECT_GT(travel / kSeconds, 250.0) << who;  // Ground speed, cm/s.
     EXPECT_LT(travel / kSeconds, 450.0) << who;
-    EXPECT_GT(heel_behind_cm, 30.0) << who;        // Ankle this high while behind the hips (a jog's ~35 cm).
-    EXPECT_GT(min_elbow, 80.0) << who;             // Elbow flexion, degrees.
+    EXPECT_GT(heel_behind_cm, 30.0) << who;  // Ankle this high while behind the hips (a jog's ~35 cm).
+    EXPECT_GT(min_elbow, 80.0) << who;       // Elbow flexion, degrees.
     EXPECT_LT(max_elbow, 125.0) << who;
   }
 }

@@ -37,15 +37,21 @@ std::map<std::string, std::string> VideoContent(const std::string& db_path) {
   if (!db.ok()) return content;
   Database* d = (*db)->database();
   Rows(d, "SELECT path, 'V', status, frame_count, fps, width, height FROM videos ORDER BY path", &content);
-  Rows(d, "SELECT v.path, 'T', t.local_id, t.kind, t.first_frame, t.last_frame, t.num_points, "
-          "printf('%.6g', t.path_length_px) FROM tracks t JOIN videos v ON v.id = t.video_id "
-          "ORDER BY v.path, t.local_id", &content);
-  Rows(d, "SELECT v.path, 'P', t.local_id, p.frame_index, printf('%.6g %.6g %.6g %.6g', p.x_px, p.y_px, p.w_px, "
-          "p.h_px) FROM track_points p JOIN tracks t ON t.id = p.track_id JOIN videos v ON v.id = t.video_id "
-          "ORDER BY v.path, t.local_id, p.frame_index", &content);
-  Rows(d, "SELECT v.path, 'S', t.local_id, s.label, s.start_frame, s.end_frame, printf('%.6g %.6g', s.score, "
-          "s.margin) FROM segments s JOIN tracks t ON t.id = s.track_id JOIN videos v ON v.id = s.video_id "
-          "ORDER BY v.path, t.local_id, s.start_frame, s.label", &content);
+  Rows(d,
+       "SELECT v.path, 'T', t.local_id, t.kind, t.first_frame, t.last_frame, t.num_points, "
+       "printf('%.6g', t.path_length_px) FROM tracks t JOIN videos v ON v.id = t.video_id "
+       "ORDER BY v.path, t.local_id",
+       &content);
+  Rows(d,
+       "SELECT v.path, 'P', t.local_id, p.frame_index, printf('%.6g %.6g %.6g %.6g', p.x_px, p.y_px, p.w_px, "
+       "p.h_px) FROM track_points p JOIN tracks t ON t.id = p.track_id JOIN videos v ON v.id = t.video_id "
+       "ORDER BY v.path, t.local_id, p.frame_index",
+       &content);
+  Rows(d,
+       "SELECT v.path, 'S', t.local_id, s.label, s.start_frame, s.end_frame, printf('%.6g %.6g', s.score, "
+       "s.margin) FROM segments s JOIN tracks t ON t.id = s.track_id JOIN videos v ON v.id = s.video_id "
+       "ORDER BY v.path, t.local_id, s.start_frame, s.label",
+       &content);
   return content;
 }
 
@@ -59,8 +65,8 @@ Status WriteSyntheticShard(const std::string& path, const std::string& shard, in
   model.data = "synthetic model bytes";
   VIDX_ASSIGN_OR_RETURN(const int64_t model_id, db->FindOrAddModel(&model));
   const size_t slash = shard.find('/');
-  const std::string options = "{\"shard\": {\"index\": " + shard.substr(0, slash) +
-                              ", \"count\": " + shard.substr(slash + 1) + "}}";
+  const std::string options =
+      "{\"shard\": {\"index\": " + shard.substr(0, slash) + ", \"count\": " + shard.substr(slash + 1) + "}}";
   VIDX_ASSIGN_OR_RETURN(const int64_t run, db->BeginRun("index", options, model_id));
   for (int i = 0; i < videos; ++i) {
     const int v = first_video + i;
@@ -111,8 +117,8 @@ std::string DumpIndex(const std::string& db_path) {
   if (!db.ok()) return "error: " + db.status().message();
   Database* d = (*db)->database();
   std::string out;
-  for (const char* table : {"runs", "cameras", "videos", "tracks", "track_points", "blob_events", "models",
-                            "segments", "samples", "label_stats"}) {
+  for (const char* table : {"runs", "cameras", "videos", "tracks", "track_points", "blob_events", "models", "segments",
+                            "samples", "label_stats"}) {
     out += std::string("== ") + table + "\n" + Rows(d, std::string("SELECT * FROM ") + table + " ORDER BY 1, 2");
   }
   return out;

@@ -12,9 +12,9 @@ namespace fs = std::filesystem;
 
 TempDir::TempDir(const std::string& tag) {
   static std::atomic<int> counter{0};
-  path_ = (fs::temp_directory_path() /
-           ("vidx_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++)))
-              .string();
+  path_ =
+      (fs::temp_directory_path() / ("vidx_" + tag + "_" + std::to_string(getpid()) + "_" + std::to_string(counter++)))
+          .string();
   fs::remove_all(path_);
   fs::create_directories(path_);
 }

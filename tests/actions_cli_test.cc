@@ -2,11 +2,11 @@
 // clips (skipped when ../shared/data/weizmann-subset is absent).
 #include <filesystem>
 #include <fstream>
-#include <string>
-#include <vector>
-#include <sstream>
 #include <map>
+#include <sstream>
+#include <string>
 #include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -54,7 +54,7 @@ TEST(ActionsCliTest, TrainStoresModelAndClassifyReadsIt) {
     EXPECT_EQ(*(*index)->CountRows("models"), 1);
   }
   EXPECT_EQ(RunVidx({"train", dir, "-o", model, "--db", db}).exit_code, 2);  // the file exists
-  RunVidx({"train", dir, "-o", model, "--db", db, "--force"});  // a second version, the first is kept
+  RunVidx({"train", dir, "-o", model, "--db", db, "--force"});               // a second version, the first is kept
   {
     auto index = IndexDb::Open(db, IndexDb::Mode::kReadOnly);
     EXPECT_EQ(*(*index)->CountRows("models"), 2);
@@ -80,8 +80,8 @@ TEST(ActionsCliTest, TrainStoresModelAndClassifyReadsIt) {
 
   // Boxes that are huge, not numbers, or outside the frame are usage errors,
   // not an abort (a 40 GB patch) or a segfault (int overflow of 1e308).
-  for (const std::string box : {"0,0,100000,100000", "1e308,1e308,1e308,1e308", "nan,nan,nan,nan",
-                                "-1e308,0,10,10", "500,500,10,10", "0,0,0,10", "inf,0,10,10"}) {
+  for (const std::string box : {"0,0,100000,100000", "1e308,1e308,1e308,1e308", "nan,nan,nan,nan", "-1e308,0,10,10",
+                                "500,500,10,10", "0,0,0,10", "inf,0,10,10"}) {
     CliResult hostile = RunVidx({"classify", clip, "-m", model, "--box", box});
     EXPECT_EQ(hostile.exit_code, 2) << box << ": " << hostile.err;
     EXPECT_NE(hostile.err.find("--box"), std::string::npos) << box << ": " << hostile.err;
@@ -117,8 +117,8 @@ TEST(ActionsCliTest, TrainFromSamplesMakesAModelThatRecognisesANewPerformer) {
   const std::string db = tmp.File("vidx.db");
   const std::string box = "17.4545,5.8182,29.0909,58.1818";  // as the Weizmann reader's training boxes
   const std::vector<std::pair<std::string, std::string>> clips = {
-      {"bend_actor0_06", "bend"},  {"bend_actor1_14", "bend"},  {"jack_actor0_04", "jack"},
-      {"jack_actor1_12", "jack"},  {"wave1_actor0_02", "wave1"}, {"wave1_actor1_10", "wave1"},
+      {"bend_actor0_06", "bend"},   {"bend_actor1_14", "bend"},   {"jack_actor0_04", "jack"},
+      {"jack_actor1_12", "jack"},   {"wave1_actor0_02", "wave1"}, {"wave1_actor1_10", "wave1"},
       {"wave2_actor0_00", "wave2"}, {"wave2_actor1_08", "wave2"}};
   for (const auto& [file, label] : clips) {
     const std::string video = StripToVideo(dir + "/" + file + ".jpg", tmp.File(file + ".avi"));
@@ -151,15 +151,16 @@ TEST(ActionsCliTest, TrainFromSamplesMakesAModelThatRecognisesANewPerformer) {
   CliResult train = RunVidx({"train", "--from-samples", "-o", model, "--db", db});
   ASSERT_EQ(train.exit_code, 0) << train.err;
   size_t skipped = 0;
-  for (size_t at = train.err.find("skipping sample"); at != std::string::npos; at = train.err.find("skipping sample", at + 1)) {
+  for (size_t at = train.err.find("skipping sample"); at != std::string::npos;
+       at = train.err.find("skipping sample", at + 1)) {
     ++skipped;
   }
   EXPECT_EQ(skipped, 6u) << train.err;
   EXPECT_NE(train.out.find("Wrote"), std::string::npos);
   EXPECT_NE(train.out.find("labels bend jack wave1 wave2"), std::string::npos) << train.out;
   // Performer 2 was never seen.
-  for (const auto& [file, label] : std::vector<std::pair<std::string, std::string>>{
-           {"jack_actor2_20", "jack"}, {"wave2_actor2_16", "wave2"}}) {
+  for (const auto& [file, label] :
+       std::vector<std::pair<std::string, std::string>>{{"jack_actor2_20", "jack"}, {"wave2_actor2_16", "wave2"}}) {
     const std::string video = StripToVideo(dir + "/" + file + ".jpg", tmp.File(file + ".avi"));
     CliResult c = RunVidx({"classify", video, "-m", model, "--json", "--box", box});
     ASSERT_EQ(c.exit_code, 0) << c.err;
@@ -215,19 +216,20 @@ TEST(ActionsCliTest, AnnotatedFootageTrainsAndEvaluatesLikeItsClips) {
       segments << "1," << action << "," << first << "," << frame - 1 << "\n";
     }
   }
-  CliResult r = RunVidx({"eval", "actions", root, "--annotated.max_seconds", "0", "--annotated.min_seconds", "0", "--json"});
+  CliResult r =
+      RunVidx({"eval", "actions", root, "--annotated.max_seconds", "0", "--annotated.min_seconds", "0", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["clips"], 36);
   EXPECT_EQ(j["groups"].size(), 9u);
   EXPECT_GE(j["mda"]["accuracy"].get<double>(), 0.97);
 
-  CliResult t = RunVidx({"train", dir, "--also", root, "--annotated.max_seconds", "0", "-o",
-                         tmp.File("both.vidxmodel"), "--no-db"});
+  CliResult t = RunVidx(
+      {"train", dir, "--also", root, "--annotated.max_seconds", "0", "-o", tmp.File("both.vidxmodel"), "--no-db"});
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.err.find("Training on 72 clips"), std::string::npos) << t.err;
-  CliResult bad = RunVidx({"train", "--from-samples", "--also", root, "-o", tmp.File("x.vidxmodel"), "--db",
-                           tmp.File("v.db")});
+  CliResult bad =
+      RunVidx({"train", "--from-samples", "--also", root, "-o", tmp.File("x.vidxmodel"), "--db", tmp.File("v.db")});
   EXPECT_EQ(bad.exit_code, 2);  // A usage error.
   EXPECT_NE(bad.err.find("--also"), std::string::npos) << bad.err;
 }
@@ -238,8 +240,8 @@ TEST(ActionsCliTest, BadArgumentsAreUsageErrors) {
   if (dir.empty()) return;
   EXPECT_EQ(RunVidx({"eval", "actions", dir, "--sweep", "colour"}).exit_code, 2);
   EXPECT_EQ(RunVidx({"eval", "actions", dir, "--protocol", "random-split"}).exit_code, 2);
-  EXPECT_EQ(RunVidx({"train", dir, "-o", "/tmp/x.vidxmodel", "--recognizer.eigenspace.num_eigenvectors", "0"}).exit_code,
-            2);
+  EXPECT_EQ(
+      RunVidx({"train", dir, "-o", "/tmp/x.vidxmodel", "--recognizer.eigenspace.num_eigenvectors", "0"}).exit_code, 2);
 }
 
 }  // namespace

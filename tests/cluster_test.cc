@@ -12,9 +12,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "testing/index_content.h"
 #include "tests/cli_runner.h"
 #include "tests/support/synthetic_scene.h"
-#include "testing/index_content.h"
 
 namespace vidx {
 namespace {
@@ -25,9 +25,12 @@ using testing::VideoContent;
 
 // The walkers' size for the 2-D shape model (no camera): 44-50 px of 240;
 // tracked in the videos' own size (small and quick).
-const std::vector<std::string> kSizeArgs = {"--tracker.pedestrian.person_height_frame_h", "0.19583",
-                                            "--tracker.pedestrian.person_width_ratio", "0.404",
-                                            "--tracker.working_height", "0"};
+const std::vector<std::string> kSizeArgs = {"--tracker.pedestrian.person_height_frame_h",
+                                            "0.19583",
+                                            "--tracker.pedestrian.person_width_ratio",
+                                            "0.404",
+                                            "--tracker.working_height",
+                                            "0"};
 
 // `count` short videos of two walkers each, of different lengths and paths.
 std::vector<std::string> MakeVideos(const TempDir& dir, int count) {
@@ -141,10 +144,10 @@ TEST(ClusterTest, SlurmArrayJobAndDependentMergeEqualOneRun) {
   const auto single = SingleRun(dir, videos);
   std::string args;
   for (const std::string& a : kSizeArgs) args += a + " ";
-  std::string command = "export SLURM_CONF=" + Quote(slurm_dir + "/slurm.conf") + " VIDX=" +
-                        Quote(testing::VidxBinary()) + " VIDX_INDEX_ARGS=" + Quote(args) + "; cd " + Quote(dir.path()) +
-                        " && timeout 120 " + Script("samples/cluster/slurm-submit.sh") + " -n 3 --wait " +
-                        Quote(dir.File("merged.db")) + " " + Quote(dir.File("results"));
+  std::string command = "export SLURM_CONF=" + Quote(slurm_dir + "/slurm.conf") +
+                        " VIDX=" + Quote(testing::VidxBinary()) + " VIDX_INDEX_ARGS=" + Quote(args) + "; cd " +
+                        Quote(dir.path()) + " && timeout 120 " + Script("samples/cluster/slurm-submit.sh") +
+                        " -n 3 --wait " + Quote(dir.File("merged.db")) + " " + Quote(dir.File("results"));
   for (const std::string& v : videos) command += " " + Quote(v);
   const std::string submit_log = dir.File("submit.log");
   const int rc = Shell(command, submit_log);

@@ -59,9 +59,8 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   // manifolds every second frame), wave-both-hands clips from the start of
   // their takes.
   CliResult r = RunVidx({"train", mocap, "--mocap.labels", kLabels, "--mocap.fps", "25", "--mocap.exclude_files",
-                         exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10",
-                         "--preset", "gestures",
-                         "--mocap.start_window_labels", "wave-both-hands", "-o", model, "--no-db"});
+                         exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10", "--preset",
+                         "gestures", "--mocap.start_window_labels", "wave-both-hands", "-o", model, "--no-db"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string db = dir.File("index.db");
   index_args.insert(index_args.end(), {"--db", db, "--camera", camera, "--model", model, "-q", "--no-progress"});

@@ -319,8 +319,8 @@ TEST_F(HostileInputTest, AReadOnlyIndexOpensForEveryQueryCommand) {
   chmod(db_.c_str(), 0444);
   chmod(dir_.path().c_str(), 0555);
   const std::vector<std::vector<std::string>> queries = {
-      {"videos"}, {"tracks"}, {"count"}, {"search", "walk"}, {"labels"}, {"review"}, {"models"},
-      {"samples", "list"}, {"export", "tracks"}, {"export", "segments"}};
+      {"videos"}, {"tracks"}, {"count"},           {"search", "walk"},   {"labels"},
+      {"review"}, {"models"}, {"samples", "list"}, {"export", "tracks"}, {"export", "segments"}};
   for (std::vector<std::string> args : queries) {
     args.push_back("--db");
     args.push_back(db_);
@@ -369,13 +369,12 @@ TEST_F(HostileInputTest, AHeaderClaimingHugeFramesIsRefusedBeforeDecoding) {
     std::ofstream out(big, std::ios::binary);
     out << "YUV4MPEG2 W16000 H16000 F25:1 Ip A1:1 C420jpeg\nFRAME\n" << std::string(100000, '\x80');
   }
-  ChildResult r = RunChild({"index", big, "--db", dir_.File("big.db"), "--model", "none"}, dir_.File("big.err"),
-                           [] {
-#ifndef __SANITIZE_ADDRESS__  // AddressSanitizer reserves terabytes of address space.
-                             rlimit limit{size_t{2} << 30, size_t{2} << 30};  // 2 GB of address space
-                             setrlimit(RLIMIT_AS, &limit);
+  ChildResult r = RunChild({"index", big, "--db", dir_.File("big.db"), "--model", "none"}, dir_.File("big.err"), [] {
+#ifndef __SANITIZE_ADDRESS__                         // AddressSanitizer reserves terabytes of address space.
+    rlimit limit{size_t{2} << 30, size_t{2} << 30};  // 2 GB of address space
+    setrlimit(RLIMIT_AS, &limit);
 #endif
-                           });
+  });
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(r.signal, 0);
   EXPECT_NE(r.err.find("16000x16000 is beyond"), std::string::npos) << r.err;
@@ -407,12 +406,11 @@ TEST_F(HostileInputTest, SigtermEndsALongCommandOutsideTheFrameLoop) {
   for (int sig : {SIGTERM, SIGINT}) {
     double signalled_at = 0;
     const auto start = std::chrono::steady_clock::now();
-    ChildResult r = RunChild(SweepArgs(weizmann, dir_.File("sweep")),
-                             dir_.File("sweep.err"), {}, [&](pid_t pid) {
-                               WaitUntilStarted(dir_.File("sweep.err"));
-                               signalled_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                               kill(pid, sig);
-                             });
+    ChildResult r = RunChild(SweepArgs(weizmann, dir_.File("sweep")), dir_.File("sweep.err"), {}, [&](pid_t pid) {
+      WaitUntilStarted(dir_.File("sweep.err"));
+      signalled_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      kill(pid, sig);
+    });
     EXPECT_EQ(r.exit_code, 130) << r.err;
     EXPECT_EQ(r.signal, 0);
     EXPECT_LT(r.seconds - signalled_at, 3.0);
@@ -420,14 +418,13 @@ TEST_F(HostileInputTest, SigtermEndsALongCommandOutsideTheFrameLoop) {
   // A second signal exits at once.
   double second_at = 0;
   const auto start = std::chrono::steady_clock::now();
-  ChildResult r = RunChild(SweepArgs(weizmann, dir_.File("sweep")),
-                           dir_.File("sweep2.err"), {}, [&](pid_t pid) {
-                             WaitUntilStarted(dir_.File("sweep2.err"));
-                             kill(pid, SIGINT);
-                             std::this_thread::sleep_for(std::chrono::milliseconds(100));
-                             second_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-                             kill(pid, SIGINT);
-                           });
+  ChildResult r = RunChild(SweepArgs(weizmann, dir_.File("sweep")), dir_.File("sweep2.err"), {}, [&](pid_t pid) {
+    WaitUntilStarted(dir_.File("sweep2.err"));
+    kill(pid, SIGINT);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    second_at = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    kill(pid, SIGINT);
+  });
   EXPECT_EQ(r.exit_code, 130);
   EXPECT_LT(r.seconds - second_at, 0.5);
 }

@@ -182,7 +182,8 @@ TEST(IndexIntegrationTest, VideosOfOneCameraGroupShareOneEstimate) {
   WriteClip(vtest, 0, 400, dir.File("cam1/a.avi"));
   WriteClip(vtest, 400, 795, dir.File("cam1/b.avi"));
   const std::string db = dir.File("vidx.db");
-  CliResult r = RunVidx({"index", dir.File("cam1"), "--db", db, "--model", "none", "--calibration.group_by_folder", "1"});
+  CliResult r =
+      RunVidx({"index", dir.File("cam1"), "--db", db, "--model", "none", "--calibration.group_by_folder", "1"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("camera of group"), std::string::npos) << r.out << r.err;
   auto camera_ids = [&]() {
@@ -194,7 +195,8 @@ TEST(IndexIntegrationTest, VideosOfOneCameraGroupShareOneEstimate) {
   EXPECT_EQ(camera_ids().size(), 1u) << "one camera for the two videos of the folder";
   // A later video of the group reuses the stored estimate, and its metres are marked approximate.
   WriteClip(vtest, 200, 600, dir.File("cam1/c.avi"));
-  CliResult later = RunVidx({"index", dir.File("cam1/c.avi"), "--db", db, "--model", "none", "--calibration.group_by_folder", "1"});
+  CliResult later =
+      RunVidx({"index", dir.File("cam1/c.avi"), "--db", db, "--model", "none", "--calibration.group_by_folder", "1"});
   ASSERT_EQ(later.exit_code, 0) << later.out << later.err;
   EXPECT_NE(later.out.find("(stored)"), std::string::npos) << later.out << later.err;
   EXPECT_EQ(camera_ids().size(), 1u);
@@ -357,9 +359,9 @@ TEST(IndexIntegrationTest, ParallelJobsIndexAFolderWithOneWriter) {
   }
   std::ofstream(dir.File("cam/readme.txt")) << "not a video, and not picked up from a folder";
   const std::string db = dir.File("vidx.db");
-  CliResult r = RunVidx({"index", dir.File("cam"), "--db", db, "--jobs", "2",
-                         "--tracker.pedestrian.person_height_frame_h", "0.19583",
-                         "--tracker.pedestrian.person_width_ratio", "0.404"});
+  CliResult r =
+      RunVidx({"index", dir.File("cam"), "--db", db, "--jobs", "2", "--tracker.pedestrian.person_height_frame_h",
+               "0.19583", "--tracker.pedestrian.person_width_ratio", "0.404"});
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("3 indexed"), std::string::npos) << r.out;
   auto videos = nlohmann::json::parse(RunVidx({"videos", "--db", db, "--json"}).out);

@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "db/index_db.h"
-#include "tests/cli_runner.h"
 #include "testing/index_content.h"
+#include "tests/cli_runner.h"
 
 namespace vidx {
 namespace {
@@ -44,7 +44,8 @@ TEST_P(MergeKillTest, AnInterruptedMergeRerunLosesAndDoublesNothing) {
   for (int k = 0; k < kShards; ++k) {
     const std::string shard = dir.File("shard-" + std::to_string(k) + ".db");
     ASSERT_TRUE(testing::WriteSyntheticShard(shard, std::to_string(k) + "/" + std::to_string(kShards),
-                                             k * kVideosPerShard, kVideosPerShard, 3000, 20).ok());
+                                             k * kVideosPerShard, kVideosPerShard, 3000, 20)
+                    .ok());
     expected.merge(testing::VideoContent(shard));
     args.push_back(shard);
   }

@@ -144,7 +144,7 @@ TEST_F(PlacesCliTest, HeatmapAndRenderWriteSafely) {
   ASSERT_EQ(RunVidx({"heatmap", "--db", db_, "--zones", zones_, "-o", png}).exit_code, 0);
   const cv::Mat picture = cv::imread(png);
   ASSERT_EQ(picture.rows, 240);
-  ASSERT_GT(picture.cols, 320);  // The colour scale is a panel to the right.
+  ASSERT_GT(picture.cols, 320);                                          // The colour scale is a panel to the right.
   EXPECT_NE(RunVidx({"heatmap", "--db", db_, "-o", png}).exit_code, 0);  // Exists: needs --force.
   EXPECT_EQ(RunVidx({"heatmap", "--db", db_, "--measure", "speed", "-o", png, "--force"}).exit_code, 0);
 
@@ -190,15 +190,17 @@ TEST_F(PlacesCliTest, ReportIsSelfContainedAndOpensInHeadlessChromium) {
   const std::string html = ss.str();
   EXPECT_EQ(html.find("http://"), std::string::npos);
   EXPECT_EQ(html.find("https://"), std::string::npos);
-  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);  // The heatmap.
+  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);   // The heatmap.
   EXPECT_NE(html.find("data:image/jpeg;base64,"), std::string::npos);  // Thumbnails.
   EXPECT_NE(html.find("vidx heatmap"), std::string::npos);
   EXPECT_NE(html.find("walk"), std::string::npos);
 
   const std::string chromium = Chromium();
   if (chromium.empty()) GTEST_SKIP() << "chromium is not installed (scripts/install-deps.sh installs it)";
-  const std::string flags = " --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
-                            "--user-data-dir=" + dir_.File("profile") + " --enable-logging=stderr --v=0 ";
+  const std::string flags =
+      " --headless --no-sandbox --disable-gpu --no-first-run --disable-extensions "
+      "--user-data-dir=" +
+      dir_.File("profile") + " --enable-logging=stderr --v=0 ";
   std::string dom;
   ASSERT_EQ(Shell("timeout 60 " + chromium + flags + "--dump-dom file://" + html_path, &dom), 0) << dom;
   EXPECT_NE(dom.find("data-ready=\"1\""), std::string::npos) << "the page's script did not run to its end";
@@ -209,8 +211,11 @@ TEST_F(PlacesCliTest, ReportIsSelfContainedAndOpensInHeadlessChromium) {
 
   const std::string shot = dir_.File("shot.png");
   std::string log;
-  ASSERT_EQ(Shell("timeout 60 " + chromium + flags + "--window-size=1000,1400 --screenshot=" + shot + " file://" +
-                      html_path, &log), 0) << log;
+  ASSERT_EQ(
+      Shell("timeout 60 " + chromium + flags + "--window-size=1000,1400 --screenshot=" + shot + " file://" + html_path,
+            &log),
+      0)
+      << log;
   const cv::Mat image = cv::imread(shot);
   ASSERT_FALSE(image.empty()) << log;
   cv::Scalar mean, stddev;

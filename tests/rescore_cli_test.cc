@@ -33,8 +33,9 @@ struct Fixture {
     EXPECT_TRUE(WriteSyntheticAvi(video, avi).ok());
     // Indexed once (tracks only) for the video's row and fingerprint, so
     // that rescore sees the file unchanged; the track is then replaced by the truth.
-    CliResult r = RunVidx({"index", avi, "--db", db, "--model", "none", "-q",
-                           "--tracker.pedestrian.person_height_frame_h", "0.2083", "--tracker.pedestrian.person_width_ratio", "0.4"});
+    CliResult r =
+        RunVidx({"index", avi, "--db", db, "--model", "none", "-q", "--tracker.pedestrian.person_height_frame_h",
+                 "0.2083", "--tracker.pedestrian.person_width_ratio", "0.4"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     auto index = IndexDb::Open(db);
     auto stored = (*index)->FindVideo(std::filesystem::absolute(avi).string());
@@ -171,7 +172,7 @@ TEST(ReviewCliTest, UnknownFirstThenLowScore) {
       s.score = score;
       return s;
     };
-    data.segments = {seg("walk", 0, 19, 0.9), seg("unknown", 20, 29, 0.5), seg("run", 30, 49, 0.05),
+    data.segments = {seg("walk", 0, 19, 0.9),     seg("unknown", 20, 29, 0.5),   seg("run", 30, 49, 0.05),
                      seg("unknown", 50, 79, 0.6), seg("standing", 80, 89, 0.01), seg("walk", 90, 99, 0.1)};
     ASSERT_TRUE((*index)->StoreVideo(data).ok());
   }
@@ -182,7 +183,7 @@ TEST(ReviewCliTest, UnknownFirstThenLowScore) {
   EXPECT_EQ(queue[0]["label"], "unknown");
   EXPECT_EQ(queue[0]["start"], "00:00:05.000");  // the longer unknown first
   EXPECT_EQ(queue[1]["label"], "unknown");
-  EXPECT_EQ(queue[2]["label"], "run");           // then the lowest score
+  EXPECT_EQ(queue[2]["label"], "run");  // then the lowest score
   EXPECT_EQ(queue[3]["label"], "walk");
   r = RunVidx({"review", "--db", db, "--max-score", "0.01", "--limit", "10"});
   ASSERT_EQ(r.exit_code, 0);

@@ -160,8 +160,8 @@ TEST_F(SearchCliTest, EvaluatesSegmentsAgainstGroundTruth) {
   gt << "track,label,start_frame,end_frame,start_ms,end_ms\n7,walk,0,125,0,12500\n7,run,125,150,12500,15000\n"
      << "8,walk,30,400,3000,40000\n8,bend,410,432,41000,43250\n";
   gt.close();
-  CliResult r = RunVidx({"eval", "segments", "--db", db_path_, "--video", "cam1.avi", "--gt", dir_.File("gt_segments.csv"),
-                         "--gt-tracks", dir_.File("gt_tracks.txt"), "--json"});
+  CliResult r = RunVidx({"eval", "segments", "--db", db_path_, "--video", "cam1.avi", "--gt",
+                         dir_.File("gt_segments.csv"), "--gt-tracks", dir_.File("gt_tracks.txt"), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["tracks_paired"], 2);
@@ -183,8 +183,11 @@ TEST_F(SearchCliTest, EvaluatesSegmentsAgainstGroundTruth) {
     v.segments.push_back(unknown);
     ASSERT_TRUE((*db)->StoreVideo(v).ok());
   }
-  const std::vector<std::string> cam2 = {"eval", "segments", "--db", db_path_, "--video", "cam2.avi", "--gt",
-                                         dir_.File("gt_segments.csv"), "--gt-tracks", dir_.File("gt_tracks.txt")};
+  const std::vector<std::string> cam2 = {"eval",        "segments",
+                                         "--db",        db_path_,
+                                         "--video",     "cam2.avi",
+                                         "--gt",        dir_.File("gt_segments.csv"),
+                                         "--gt-tracks", dir_.File("gt_tracks.txt")};
   std::vector<std::string> cam2_json = cam2;
   cam2_json.push_back("--json");
   auto not_scored = nlohmann::json::parse(RunVidx(cam2_json).out);
@@ -246,8 +249,12 @@ TEST_F(SearchCliTest, SegmentsArePairedWithThePersonUnderTheirBoxes) {
   }
   tracks.close();
   std::ofstream(dir_.File("switch.csv")) << "track,label,start_frame,end_frame\n7,walk,0,200\n9,run,210,590\n";
-  std::vector<std::string> args = {"eval", "segments", "--db", db_path_, "--video", "switch.avi", "--gt",
-                                   dir_.File("switch.csv"), "--gt-tracks", dir_.File("switch_tracks.txt"), "--json"};
+  std::vector<std::string> args = {"eval",        "segments",
+                                   "--db",        db_path_,
+                                   "--video",     "switch.avi",
+                                   "--gt",        dir_.File("switch.csv"),
+                                   "--gt-tracks", dir_.File("switch_tracks.txt"),
+                                   "--json"};
   auto by_segment = nlohmann::json::parse(RunVidx(args).out);
   EXPECT_EQ(by_segment["pairing"], "segment");
   EXPECT_EQ(by_segment["tp"], 2);

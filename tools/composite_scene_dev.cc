@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
     // run takes a person out of view and back) is drawn again with another
     // scene seed, at most kRedraws times, so that every set seed gives a set.
     constexpr int kRedraws = 5;
-    for (int redraw = 1; set && redraw <= kRedraws && !scene.ok() &&
-                         scene.status().code() == vidx::Status::Code::kInvalidArgument;
+    for (int redraw = 1;
+         set && redraw <= kRedraws && !scene.ok() && scene.status().code() == vidx::Status::Code::kInvalidArgument;
          ++redraw) {
       std::printf("%s: %s; drawing the takes again (scene seed %llu)\n", folder.c_str(),
                   scene.status().message().c_str(), static_cast<unsigned long long>(scenes[i].seed + 100000));
@@ -79,9 +79,9 @@ int main(int argc, char** argv) {
       return 1;
     }
     cv::imwrite((std::filesystem::path(folder) / "sheet.png").string(), *sheet);
-    std::printf("%s: %lld frames (%.1f s of video), %zu boxes, %zu segments; render + write %.2f s\n",
-                folder.c_str(), static_cast<long long>(scene->frame_count), scene->frame_count / scene->fps,
-                scene->boxes.size(), scene->segments.size(), render_s);
+    std::printf("%s: %lld frames (%.1f s of video), %zu boxes, %zu segments; render + write %.2f s\n", folder.c_str(),
+                static_cast<long long>(scene->frame_count), scene->frame_count / scene->fps, scene->boxes.size(),
+                scene->segments.size(), render_s);
     for (const vidx::ActionSegment& s : scene->segments) {
       std::printf("  track %lld %-20s frames %5lld-%5lld  %7.0f-%7.0f ms\n", static_cast<long long>(s.track_local_id),
                   s.label.c_str(), static_cast<long long>(s.start_frame), static_cast<long long>(s.end_frame),

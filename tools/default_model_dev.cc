@@ -53,8 +53,9 @@ std::string Expected(const std::string& truth) {
 void Add(const vidx::Classification& c, const std::string& truth, Tally* t) {
   ++t->total;
   const std::string expected = Expected(truth);
-  for (vidx::ClassifierKind kind : {vidx::ClassifierKind::kMinimumDistance, vidx::ClassifierKind::kMinimumAverageDistance,
-                                    vidx::ClassifierKind::kMinimumDistanceToAverage}) {
+  for (vidx::ClassifierKind kind :
+       {vidx::ClassifierKind::kMinimumDistance, vidx::ClassifierKind::kMinimumAverageDistance,
+        vidx::ClassifierKind::kMinimumDistanceToAverage}) {
     if (!c.Ranked(kind).empty() && c.Ranked(kind).front().label == expected) ++t->correct[vidx::NameOf(kind)];
   }
   const auto& r = c.Ranked();
@@ -71,9 +72,9 @@ void Print(const std::string& name, const Tally& t, bool accuracy) {
       std::printf("  %s %5.1f%%", k, 100.0 * (it == t.correct.end() ? 0 : it->second) / std::max(1, t.total));
     }
   }
-  std::printf("  | best min %.3f med %.3f p10 %.3f p90 %.3f | margin min %.3f med %.3f p10 %.3f p90 %.3f |", Quantile(t.best, 0),
-              Quantile(t.best, 0.5), Quantile(t.best, 0.1), Quantile(t.best, 0.9), Quantile(t.margin, 0), Quantile(t.margin, 0.5),
-              Quantile(t.margin, 0.1), Quantile(t.margin, 0.9));
+  std::printf("  | best min %.3f med %.3f p10 %.3f p90 %.3f | margin min %.3f med %.3f p10 %.3f p90 %.3f |",
+              Quantile(t.best, 0), Quantile(t.best, 0.5), Quantile(t.best, 0.1), Quantile(t.best, 0.9),
+              Quantile(t.margin, 0), Quantile(t.margin, 0.5), Quantile(t.margin, 0.1), Quantile(t.margin, 0.9));
   for (const auto& [label, n] : t.predicted) std::printf(" %s:%d", label.c_str(), n);
   std::printf("\n");
 }
@@ -132,7 +133,7 @@ void PrintRejection(const std::map<std::string, Tally>& whole, const std::map<st
       std::printf("threshold %.3f: keeps %5.1f%% of real walk/run, %5.1f%% of other actions\n", t,
                   100 * kept_real / real.size(), 100 * kept / other.size());
     }
-}
+  }
 }
 
 // The model: trained in-process from `options`, or read from `path`.
@@ -168,7 +169,9 @@ void ClassifyMocap(const vidx::ActionRecognizer& recognizer, const std::string& 
                    std::map<std::string, Tally>* windows) {
   const vidx::Status status = vidx::ForEachMocapClip(mocap_dir, render, {}, [&](vidx::MocapClip&& rendered) {
     const bool extra = ("," + extra_labels + ",").find("," + rendered.label + ",") != std::string::npos;
-    const std::string group = extra ? "mocap extra" : Expected(rendered.label).empty() ? "mocap other" : "mocap " + rendered.label;
+    const std::string group = extra                              ? "mocap extra"
+                              : Expected(rendered.label).empty() ? "mocap other"
+                                                                 : "mocap " + rendered.label;
     const std::string label = rendered.label;
     vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(rendered));
     clip.fps = fps;
@@ -218,23 +221,27 @@ void AddFlags(CLI::App& app, Flags& f) {
   vidx::ForEachOption(f.options, [&](const std::string& name, auto& field, const char* doc) {
     app.add_option("--" + name, field, doc);
   });
-  vidx::ForEachOption(f.render.render, [&](const std::string& name, auto& field, const char* doc) {
-    app.add_option("--" + name, field, doc);
-  }, "mocap.render.");
-  vidx::ForEachOption(f.render.appearance, [&](const std::string& name, auto& field, const char* doc) {
-    app.add_option("--" + name, field, doc);
-  }, "mocap.appearance.");
+  vidx::ForEachOption(
+      f.render.render,
+      [&](const std::string& name, auto& field, const char* doc) { app.add_option("--" + name, field, doc); },
+      "mocap.render.");
+  vidx::ForEachOption(
+      f.render.appearance,
+      [&](const std::string& name, auto& field, const char* doc) { app.add_option("--" + name, field, doc); },
+      "mocap.appearance.");
   app.add_option("--mocap.seed", f.render.seed, "appearance seed of the mocap renderings");
 }
 
 // Accuracy of whole clips and of windows per group, then the rejection statistics.
-void PrintReport(const Flags& f, const vidx::ActionModel& model, double fps,
-                 const std::map<std::string, Tally>& whole, const std::map<std::string, Tally>& windows) {
+void PrintReport(const Flags& f, const vidx::ActionModel& model, double fps, const std::map<std::string, Tally>& whole,
+                 const std::map<std::string, Tally>& windows) {
   std::printf("primary classifier: %s\n", vidx::NameOf(model.options.classifier.method));
   std::printf("-- whole clips (%.0f s at %.0f fps)\n", f.options.clips.max_seconds, fps);
-  for (const auto& [name, t] : whole) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
+  for (const auto& [name, t] : whole)
+    Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
   std::printf("-- windows of %d frames every %d\n", f.window_frames, f.window_step);
-  for (const auto& [name, t] : windows) Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
+  for (const auto& [name, t] : windows)
+    Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
   PrintRejection(whole, windows, f.thresholds);
 }
 
@@ -256,8 +263,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", model.status().ToString().c_str());
     return 1;
   }
-  std::printf("model: %zu references, %d eigenvectors, fps %.1f (%.1f s)\n", model->references.size(), model->num_eigenvectors(),
-              model->options.fps, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  std::printf("model: %zu references, %d eigenvectors, fps %.1f (%.1f s)\n", model->references.size(),
+              model->num_eigenvectors(), model->options.fps,
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   const vidx::ActionRecognizer recognizer(*model);
   const double fps = model->options.fps > 0 ? model->options.fps : f.options.clips.fps;
 

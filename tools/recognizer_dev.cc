@@ -22,9 +22,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Seconds(Clock::time_point since) {
-  return std::chrono::duration<double>(Clock::now() - since).count();
-}
+double Seconds(Clock::time_point since) { return std::chrono::duration<double>(Clock::now() - since).count(); }
 
 int Fail(const vidx::Status& status) {
   std::cerr << status.ToString() << "\n";
@@ -71,16 +69,15 @@ int RunBench(const std::string& weizmann, const std::string& video, const vidx::
       for (size_t i = 0; i < frames.size(); ++i) {
         cv::Mat f = extractor.Feed(frames[i], boxes[i]);
         if (f.empty()) continue;
-        cv::Mat small = vidx::ResizeFeatureImage(f, options.normalization.width_px,
-                                                 options.normalization.height_px);
+        cv::Mat small = vidx::ResizeFeatureImage(f, options.normalization.width_px, options.normalization.height_px);
         count += small.rows > 0;
       }
     }
     const double s = Seconds(start);
-    std::printf("feature images (768x576 frame, 200-px person, resized to %dx%d): %d in %.3f s = "
-                "%.0f per second\n",
-                options.normalization.width_px, options.normalization.height_px, count, s,
-                count / s);
+    std::printf(
+        "feature images (768x576 frame, 200-px person, resized to %dx%d): %d in %.3f s = "
+        "%.0f per second\n",
+        options.normalization.width_px, options.normalization.height_px, count, s, count / s);
   }
   if (!weizmann.empty()) {
     auto clips = vidx::ReadWeizmannSubset(weizmann);
@@ -100,9 +97,10 @@ int RunBench(const std::string& weizmann, const std::string& video, const vidx::
       auto result = recognizer.Classify(clip);
       if (!result.ok()) return Fail(result.status());
     }
-    std::printf("classify one 2-s clip (50 frames 768x576, MD+MAD+MDA against %zu references): "
-                "%.2f ms\n",
-                model->references.size(), 1000 * Seconds(start) / repeats);
+    std::printf(
+        "classify one 2-s clip (50 frames 768x576, MD+MAD+MDA against %zu references): "
+        "%.2f ms\n",
+        model->references.size(), 1000 * Seconds(start) / repeats);
   }
   return 0;
 }

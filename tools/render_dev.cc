@@ -38,8 +38,9 @@ void WriteSheet(const std::vector<cv::Mat>& frames, const std::vector<vidx::BoxP
     const vidx::BoxPx& b = boxes[f];
     const int x0 = std::max(0, std::min(frames[f].cols - tile_w, static_cast<int>(b.CenterX()) - tile_w / 2));
     cv::Mat tile = frames[f](cv::Rect(x0, 0, tile_w, rows_px)).clone();
-    cv::rectangle(tile, cv::Rect(static_cast<int>(b.x) - x0, static_cast<int>(b.y), static_cast<int>(b.w), static_cast<int>(b.h)),
-                  cv::Scalar(255), 1);
+    cv::rectangle(
+        tile, cv::Rect(static_cast<int>(b.x) - x0, static_cast<int>(b.y), static_cast<int>(b.w), static_cast<int>(b.h)),
+        cv::Scalar(255), 1);
     cv::putText(tile, std::to_string(f), cv::Point(3, 12), cv::FONT_HERSHEY_PLAIN, 0.8, cv::Scalar(255), 1);
     tile.copyTo(sheet(cv::Rect((i % columns) * size.width, (i / columns) * size.height, size.width, size.height)));
   }
@@ -65,7 +66,8 @@ int RenderDataSet(const std::string& dataset_dir, const vidx::MocapDatasetOption
   double bytes = 0;
   const vidx::Status status = vidx::ForEachMocapClip(dataset_dir, dataset_options, plates, [&](vidx::MocapClip&& clip) {
     Stats& s = stats[clip.label];
-    if (s.clips == 0) WriteSheet(clip.frames, clip.boxes, sheet_frames, sheet_columns, out_prefix + "_" + clip.label + ".png");
+    if (s.clips == 0)
+      WriteSheet(clip.frames, clip.boxes, sheet_frames, sheet_columns, out_prefix + "_" + clip.label + ".png");
     ++s.clips;
     s.frames += clip.frames.size();
     s.width += clip.frames[0].cols;
@@ -109,7 +111,8 @@ int RenderOneTake(std::string bvh_path, const std::string& gait, int performer, 
       std::fprintf(stderr, "unknown gait '%s'\n", gait.c_str());
       return 2;
     }
-    motion = vidx::MakeGaitMotion(kind, vidx::SampleGaitParameters(kind, seed, performer), options.start_s + options.duration_s + 1);
+    motion = vidx::MakeGaitMotion(kind, vidx::SampleGaitParameters(kind, seed, performer),
+                                  options.start_s + options.duration_s + 1);
     bvh_path = "gait:" + gait;
     std::string text = vidx::WriteBvh(*motion);
     FILE* out = std::fopen((out_prefix + ".bvh").c_str(), "w");
@@ -141,10 +144,11 @@ int RenderOneTake(std::string bvh_path, const std::string& gait, int performer, 
   cv::VideoWriter writer(out_prefix + ".avi", cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), clip->fps, size, false);
   for (const cv::Mat& f : clip->frames) writer.write(f);
   WriteSheet(clip->frames, clip->boxes, sheet_frames, sheet_columns, out_prefix + ".png");
-  std::printf("%s: %zu frames %dx%d at %.1f fps, view %s, travel %.0f cm, %.3f px/cm, background %s -> %s.avi, %s.png\n",
-              bvh_path.c_str(), clip->frames.size(), size.width, size.height, clip->fps, clip->view.kind.c_str(),
-              clip->view.travel_cm, clip->view.pixels_per_cm, vidx::BackgroundKindName(appearance.background),
-              out_prefix.c_str(), out_prefix.c_str());
+  std::printf(
+      "%s: %zu frames %dx%d at %.1f fps, view %s, travel %.0f cm, %.3f px/cm, background %s -> %s.avi, %s.png\n",
+      bvh_path.c_str(), clip->frames.size(), size.width, size.height, clip->fps, clip->view.kind.c_str(),
+      clip->view.travel_cm, clip->view.pixels_per_cm, vidx::BackgroundKindName(appearance.background),
+      out_prefix.c_str(), out_prefix.c_str());
   return 0;
 }
 
@@ -162,7 +166,8 @@ int main(int argc, char** argv) {
   std::string gait;
   int performer = 0;
   app.add_option("--bvh", bvh_path, "one BVH file to render");
-  app.add_option("--gait", gait, "render a procedural action instead: walk|run|march|line-walk|hop|skip|side-walk|side-skip");
+  app.add_option("--gait", gait,
+                 "render a procedural action instead: walk|run|march|line-walk|hop|skip|side-walk|side-skip");
   app.add_option("--performer", performer, "procedural performer (pace, arm use)");
   app.add_option("--dataset", dataset_dir, "mocap-bandai folder: render the data set (--set.* options)");
   app.add_option("--out", out_prefix, "output prefix");
@@ -171,12 +176,11 @@ int main(int argc, char** argv) {
   app.add_option("--background", background, "one take: sample|plain|noise|plate");
   app.add_option("--sheet-frames", sheet_frames, "frames on a contact sheet");
   app.add_option("--sheet-columns", sheet_columns, "contact sheet columns");
-  vidx::ForEachOption(options, [&](const std::string& name, auto& field, const char* doc) {
-    app.add_option("--" + name, field, doc);
-  });
-  vidx::ForEachOption(dataset_options, [&](const std::string& name, auto& field, const char* doc) {
-    app.add_option("--" + name, field, doc);
-  }, "set.");
+  vidx::ForEachOption(
+      options, [&](const std::string& name, auto& field, const char* doc) { app.add_option("--" + name, field, doc); });
+  vidx::ForEachOption(
+      dataset_options,
+      [&](const std::string& name, auto& field, const char* doc) { app.add_option("--" + name, field, doc); }, "set.");
   CLI11_PARSE(app, argc, argv);
   if ((bvh_path.empty() ? 0 : 1) + (dataset_dir.empty() ? 0 : 1) + (gait.empty() ? 0 : 1) != 1) {
     std::fprintf(stderr, "give exactly one of --bvh, --gait or --dataset\n");

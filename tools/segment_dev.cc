@@ -8,14 +8,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include "core/options.h"
 #include "db/index_db.h"
 #include "indexer/video_source.h"
 #include "recognizer/action_model.h"
-#include "recognizer/track_segmenter.h"
 #include "recognizer/feature_image.h"
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
+#include "recognizer/track_segmenter.h"
 
 namespace {
 
@@ -60,7 +60,9 @@ void WriteMosaic(const std::vector<cv::Mat>& tiles, const std::string& path) {
 }
 
 void PrintWindows(const TrackSegmenter& segmenter, bool csv) {
-  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s,peak_energy,travel_h,mirrored,candidates\n" : "");
+  std::cout << (csv ? "track,first_frame,last_frame,label,nearest,distance,margin,score,energy,speed_h_s,peak_energy,"
+                      "travel_h,mirrored,candidates\n"
+                    : "");
   for (const auto& [track, windows] : segmenter.windows()) {
     for (const WindowResult& w : windows) {
       std::cout << track << (csv ? "," : " ") << w.first_frame << (csv ? "," : "-") << w.last_frame << (csv ? "," : " ")
@@ -95,17 +97,26 @@ int main(int argc, char** argv) {
   app.add_flag("--change-points", change_points, "print each track's kinematic change points (track,frame) and stop");
   app.add_option("--dump", dump, "write a PNG mosaic of the feature images of --track to this file");
   app.add_option("--track", dump_track);
-  ForEachOption(options, [&](const std::string& name, auto& value, const char* doc) {
-    app.add_option("--" + name, value, doc)->capture_default_str();
-  }, "actions.");
+  ForEachOption(
+      options,
+      [&](const std::string& name, auto& value, const char* doc) {
+        app.add_option("--" + name, value, doc)->capture_default_str();
+      },
+      "actions.");
   CLI11_PARSE(app, argc, argv);
   auto db = IndexDb::Open(db_path, IndexDb::Mode::kReadOnly);
-  if (!db.ok()) { std::cerr << db.status().ToString() << "\n"; return 1; }
+  if (!db.ok()) {
+    std::cerr << db.status().ToString() << "\n";
+    return 1;
+  }
   std::ifstream in(model_path, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   auto model = ParseActionModel(ss.str());
-  if (!model.ok()) { std::cerr << model.status().ToString() << "\n"; return 1; }
+  if (!model.ok()) {
+    std::cerr << model.status().ToString() << "\n";
+    return 1;
+  }
   WindowClassifier classifier(*model);
   for (const std::string& label : model->labels) {
     std::cerr << "label " << label << " training speed p10 " << classifier.SlowSpeed(label) << " p90 "
@@ -114,16 +125,26 @@ int main(int argc, char** argv) {
   auto videos = (*db)->ListVideos();
   std::string path;
   double fps = 25;
-  for (const auto& v : *videos) if (v.id == video_id) { path = v.info.path; fps = v.info.fps; }
+  for (const auto& v : *videos)
+    if (v.id == video_id) {
+      path = v.info.path;
+      fps = v.info.fps;
+    }
   TrackFilter f;
   f.video_ids = {video_id};
   f.kind = kTrackKindPedestrian;
   std::vector<Track> tracks;
   auto loaded = (*db)->LoadTracks(f);
-  if (!loaded.ok()) { std::cerr << loaded.status().ToString() << "\n"; return 1; }
+  if (!loaded.ok()) {
+    std::cerr << loaded.status().ToString() << "\n";
+    return 1;
+  }
   tracks = std::move(loaded).value();
   auto source = VideoSource::Open(path);
-  if (!source.ok()) { std::cerr << source.status().ToString() << "\n"; return 1; }
+  if (!source.ok()) {
+    std::cerr << source.status().ToString() << "\n";
+    return 1;
+  }
   TrackSegmenter segmenter(classifier, options, tracks, fps);
   if (change_points) {  // Known from the tracks alone: no decoding.
     std::cout << "track,frame\n";
@@ -135,7 +156,8 @@ int main(int argc, char** argv) {
   DecodedFrame frame;
   FeatureImageExtractor extractor(model->options.feature);
   const Track* dumped = nullptr;
-  for (const Track& t : tracks) if (t.local_id == dump_track) dumped = &t;
+  for (const Track& t : tracks)
+    if (t.local_id == dump_track) dumped = &t;
   std::vector<cv::Mat> tiles;
   while ((*source)->Read(&frame) && frame.index <= segmenter.last_needed_frame()) {
     segmenter.AddFrame(frame.bgr, frame.index);

@@ -77,8 +77,8 @@ double ScaleForChannels(double colour_scale, double q, int channels) {
   if (channels == 3 || q <= 0 || q >= 1) return colour_scale;
   const double colour_z = colour_scale * MaxDeviationQuantile(q, 3);
   const double false_alarm = 1 - MaxDeviationCdf(colour_z, 3);
-  const double z = SolveIncreasing([channels](double t) { return MaxDeviationCdf(t, channels); }, 1 - false_alarm, 0.0,
-                                   40.0);
+  const double z =
+      SolveIncreasing([channels](double t) { return MaxDeviationCdf(t, channels); }, 1 - false_alarm, 0.0, 40.0);
   return z / MaxDeviationQuantile(q, channels);
 }
 
@@ -87,7 +87,8 @@ double ScaleForChannels(double colour_scale, double q, int channels) {
 bool IsGreyFrame(const cv::Mat& bgr) {
   cv::Mat channels[3];
   cv::split(bgr, channels);
-  const double differences = cv::norm(channels[0], channels[1], cv::NORM_L1) + cv::norm(channels[1], channels[2], cv::NORM_L1);
+  const double differences =
+      cv::norm(channels[0], channels[1], cv::NORM_L1) + cv::norm(channels[1], channels[2], cv::NORM_L1);
   return differences < static_cast<double>(bgr.total());
 }
 
@@ -95,15 +96,15 @@ bool IsGreyFrame(const cv::Mat& bgr) {
 
 BackgroundModel::BackgroundModel(const BackgroundParams& options) : options_(options) {
   if (options_.morphology_kernel_px > 1) {
-    kernel_ = cv::getStructuringElement(
-        cv::MORPH_RECT, cv::Size(options_.morphology_kernel_px, options_.morphology_kernel_px));
+    kernel_ = cv::getStructuringElement(cv::MORPH_RECT,
+                                        cv::Size(options_.morphology_kernel_px, options_.morphology_kernel_px));
   }
   if (options_.method == BackgroundMethod::kMog2) {
-    subtractor_ = cv::createBackgroundSubtractorMOG2(options_.mog2_history_frames,
-                                                     options_.mog2_var_threshold, options_.detect_shadows);
+    subtractor_ = cv::createBackgroundSubtractorMOG2(options_.mog2_history_frames, options_.mog2_var_threshold,
+                                                     options_.detect_shadows);
   } else if (options_.method == BackgroundMethod::kKnn) {
-    subtractor_ = cv::createBackgroundSubtractorKNN(options_.mog2_history_frames,
-                                                    options_.knn_dist2_threshold, options_.detect_shadows);
+    subtractor_ = cv::createBackgroundSubtractorKNN(options_.mog2_history_frames, options_.knn_dist2_threshold,
+                                                    options_.detect_shadows);
   }
 }
 
@@ -126,8 +127,7 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   VIDX_CHECK(!training_bgr.empty()) << "background training needs at least one frame";
   std::vector<cv::Mat> filtered(training_bgr.size());
   for (size_t t = 0; t < training_bgr.size(); ++t) {
-    VIDX_CHECK(training_bgr[t].size() == training_bgr.front().size())
-        << "training frames differ in size";
+    VIDX_CHECK(training_bgr[t].size() == training_bgr.front().size()) << "training frames differ in size";
     Filter(training_bgr[t], filtered[t]);
   }
   if (subtractor_) {
@@ -273,8 +273,8 @@ double BackgroundModel::GlobalGain() const {
 double BackgroundModel::BoundaryEdgeRatio(const cv::Mat& labels, int label, const BoxPx& box) const {
   VIDX_CHECK(learned_ && !filtered_.empty()) << "BoundaryEdgeRatio before Apply";
   if (subtractor_) return 1.0;
-  const cv::Rect roi = cv::Rect(static_cast<int>(box.x) - 1, static_cast<int>(box.y) - 1,
-                                static_cast<int>(box.w) + 2, static_cast<int>(box.h) + 2) &
+  const cv::Rect roi = cv::Rect(static_cast<int>(box.x) - 1, static_cast<int>(box.y) - 1, static_cast<int>(box.w) + 2,
+                                static_cast<int>(box.h) + 2) &
                        cv::Rect(0, 0, labels.cols, labels.rows);
   cv::Mat blob = labels(roi) == label;
   cv::Mat inner;

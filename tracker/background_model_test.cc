@@ -113,7 +113,8 @@ TEST(BackgroundModelTest, LearnedMedianAndThresholdMatchSortedSamples) {
     BackgroundModel model(o);
     model.Learn(frames);
     auto kth = [](std::vector<int> v, double q) {
-      const size_t k = q <= 0 ? 0 : std::min(v.size() - 1, static_cast<size_t>(std::max(0.0, std::ceil(q * v.size()) - 1)));
+      const size_t k =
+          q <= 0 ? 0 : std::min(v.size() - 1, static_cast<size_t>(std::max(0.0, std::ceil(q * v.size()) - 1)));
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
       return v[k];
     };
@@ -153,9 +154,9 @@ TEST(BackgroundModelTest, ForegroundAboveThresholdOnlyAndSurvivesOpening) {
   BackgroundModel model(ThesisOptions());
   model.Learn(EmptyTraining());
   cv::Mat frame(40, 60, CV_8UC3, cv::Scalar::all(100));
-  frame(cv::Rect(5, 5, 10, 12)).setTo(cv::Scalar::all(130));  // +30: foreground.
+  frame(cv::Rect(5, 5, 10, 12)).setTo(cv::Scalar::all(130));   // +30: foreground.
   frame(cv::Rect(30, 5, 10, 12)).setTo(cv::Scalar::all(108));  // +8 < 9: background.
-  frame.at<cv::Vec3b>(30, 50) = cv::Vec3b(200, 200, 200);       // Lone pixel: removed by erosion.
+  frame.at<cv::Vec3b>(30, 50) = cv::Vec3b(200, 200, 200);      // Lone pixel: removed by erosion.
   const cv::Mat mask = model.Apply(frame);
   ASSERT_EQ(mask.type(), CV_8UC1);
   EXPECT_EQ(cv::countNonZero(mask), 10 * 12);
@@ -184,7 +185,7 @@ TEST(BackgroundModelTest, SlowUpdateOnlyAtBackgroundPixels) {
   o.update_rate = 0.1;
   BackgroundModel model(o);
   model.Learn(EmptyTraining());
-  cv::Mat frame(40, 60, CV_8UC3, cv::Scalar::all(105));      // +5 < 9: background, drifts.
+  cv::Mat frame(40, 60, CV_8UC3, cv::Scalar::all(105));       // +5 < 9: background, drifts.
   frame(cv::Rect(5, 5, 10, 12)).setTo(cv::Scalar::all(150));  // Foreground: not learned.
   model.Apply(frame);
   // B <- 0.9 * 100 + 0.1 * 105 = 100.5 at background pixels.

@@ -59,8 +59,8 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
     Blob blob;
     blob.label = label;
     blob.area_px = static_cast<double>(s.area);
-    blob.box = BoxPx{static_cast<double>(s.x0), static_cast<double>(s.y0),
-                     static_cast<double>(s.x1 - s.x0 + 1), static_cast<double>(s.y1 - s.y0 + 1)};
+    blob.box = BoxPx{static_cast<double>(s.x0), static_cast<double>(s.y0), static_cast<double>(s.x1 - s.x0 + 1),
+                     static_cast<double>(s.y1 - s.y0 + 1)};
     blob.density = blob.area_px / blob.box.Area();  // D(b) = A(b) / bounding box area.
     blob.centroid_x = s.sum_x / blob.area_px;
     blob.centroid_y = s.sum_y / blob.area_px;

@@ -13,17 +13,17 @@
 namespace vidx {
 
 struct Blob {
-  int index = 0;           // Position in the frame's blob vector.
-  int label = 0;           // Its component id in the label image (ExtractBlobs' `labels`).
-  double area_px = 0;      // A(b): number of foreground pixels.
-  BoxPx box;               // Smallest rectangle around the blob, px (x, y = top-left pixel).
-  double density = 0;      // D(b) = A(b) / box area, in (0, 1].
-  double centroid_x = 0;   // Mean pixel position, px.
+  int index = 0;          // Position in the frame's blob vector.
+  int label = 0;          // Its component id in the label image (ExtractBlobs' `labels`).
+  double area_px = 0;     // A(b): number of foreground pixels.
+  BoxPx box;              // Smallest rectangle around the blob, px (x, y = top-left pixel).
+  double density = 0;     // D(b) = A(b) / box area, in (0, 1].
+  double centroid_x = 0;  // Mean pixel position, px.
   double centroid_y = 0;
-  double velocity_x = 0;   // V(b), px/s (set by the blob graph).
+  double velocity_x = 0;  // V(b), px/s (set by the blob graph).
   double velocity_y = 0;
-  double age_ms = 0;       // Time the blob has been tracked, ms (set by the blob graph).
-  int age_frames = 0;      // Frames the blob has been tracked before this one.
+  double age_ms = 0;   // Time the blob has been tracked, ms (set by the blob graph).
+  int age_frames = 0;  // Frames the blob has been tracked before this one.
   // Integral image (CV_64FC1, (box.h + 1) x (box.w + 1)) of the blob's own
   // pixels over its box, smoothed by BlobParams::pixel_blur_fraction: entry (r, c)
   // sums them over the box's first r rows and c columns. Set by ExtractBlobs;
@@ -43,7 +43,6 @@ struct Blob {
 // When `labels` is non-null it receives the CV_32SC1 component image: 0 for
 // background, a component id elsewhere (Blob::label; removed small clusters
 // keep ids that no Blob has).
-std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options,
-                               cv::Mat* labels = nullptr);
+std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, cv::Mat* labels = nullptr);
 
 }  // namespace vidx

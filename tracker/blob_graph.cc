@@ -12,10 +12,10 @@ namespace {
 
 // Vertices of the bipartite graph: previous blobs are 0..np-1, current blobs np..np+nc-1.
 struct Component {
-  std::vector<int> previous;                 // Previous-blob indices in the component.
-  std::vector<int> current;                  // Current-blob indices in the component.
-  std::vector<std::pair<int, int>> edges;    // Locality edges (previous, current).
-  std::vector<double> overlap;               // Overlap fraction of each edge (for the greedy order).
+  std::vector<int> previous;               // Previous-blob indices in the component.
+  std::vector<int> current;                // Current-blob indices in the component.
+  std::vector<std::pair<int, int>> edges;  // Locality edges (previous, current).
+  std::vector<double> overlap;             // Overlap fraction of each edge (for the greedy order).
 };
 
 // Depth-first enumeration of the dense valid subgraphs of one component's
@@ -24,8 +24,8 @@ struct Component {
 // scored only if it is dense, i.e. every eliminated edge would break (3.1).
 class DenseGraphSearch {
  public:
-  DenseGraphSearch(const std::vector<Blob>& previous, const std::vector<Blob>& current,
-                   const Component& component, int max_nodes)
+  DenseGraphSearch(const std::vector<Blob>& previous, const std::vector<Blob>& current, const Component& component,
+                   int max_nodes)
       : previous_(previous), current_(current), component_(component), max_nodes_(max_nodes) {
     for (int u : component.previous) previous_degree_[u] = 0;
     for (int v : component.current) current_degree_[v] = 0;
@@ -209,8 +209,7 @@ void LocalityEdges(const std::vector<Blob>& previous, const std::vector<Blob>& c
       const BoxPx& box = current[static_cast<size_t>(v)].box;
       if (SatisfiesLocality(predicted, box, options.min_overlap_fraction)) {
         edges->emplace_back(u, v);
-        overlap->push_back(IntersectionArea(predicted, box) /
-                           std::max(1e-9, std::min(predicted.Area(), box.Area())));
+        overlap->push_back(IntersectionArea(predicted, box) / std::max(1e-9, std::min(predicted.Area(), box.Area())));
       }
     }
   }
@@ -273,8 +272,8 @@ std::vector<std::pair<int, int>> ChooseComponentEdges(const std::vector<Blob>& p
 
 }  // namespace
 
-BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<Blob>& current,
-                           double dt_s, const BlobGraphOptions& options) {
+BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<Blob>& current, double dt_s,
+                           const BlobGraphOptions& options) {
   const int np = static_cast<int>(previous.size());
   const int nc = static_cast<int>(current.size());
   BlobGraph graph;
@@ -316,8 +315,8 @@ BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<
   return graph;
 }
 
-void UpdateBlobMotion(const std::vector<Blob>& previous, const BlobGraph& graph, double dt_s,
-                      double beta, std::vector<Blob>& current) {
+void UpdateBlobMotion(const std::vector<Blob>& previous, const BlobGraph& graph, double dt_s, double beta,
+                      std::vector<Blob>& current) {
   VIDX_CHECK(graph.current_neighbors.size() == current.size());
   for (size_t v = 0; v < current.size(); ++v) {
     Blob& blob = current[v];
@@ -339,10 +338,8 @@ void UpdateBlobMotion(const std::vector<Blob>& previous, const BlobGraph& graph,
       } else {
         // (3.3): V(v) = beta (b_v - b_u) / dt + (1 - beta) V(u).
         const double inv_dt = dt_s > 0 ? 1.0 / dt_s : 0.0;
-        blob.velocity_x = beta * (blob.box.CenterX() - u.box.CenterX()) * inv_dt +
-                          (1 - beta) * u.velocity_x;
-        blob.velocity_y = beta * (blob.box.CenterY() - u.box.CenterY()) * inv_dt +
-                          (1 - beta) * u.velocity_y;
+        blob.velocity_x = beta * (blob.box.CenterX() - u.box.CenterX()) * inv_dt + (1 - beta) * u.velocity_x;
+        blob.velocity_y = beta * (blob.box.CenterY() - u.box.CenterY()) * inv_dt + (1 - beta) * u.velocity_y;
       }
       continue;
     }

@@ -25,10 +25,10 @@ struct BlobGraph {
   std::vector<std::pair<int, int>> edges;
   std::vector<std::vector<int>> previous_neighbors;  // N(u) for u in B_{i-1}: current indices.
   std::vector<std::vector<int>> current_neighbors;   // N(v) for v in B_i: previous indices.
-  double cost = 0;                 // C(G_i) of (3.2), summed over all components.
-  int components = 0;              // Connected components of the locality graph with edges.
-  int enumerated_graphs = 0;       // Dense valid graphs scored.
-  int bound_hits = 0;              // Components that fell back to the greedy graph.
+  double cost = 0;                                   // C(G_i) of (3.2), summed over all components.
+  int components = 0;                                // Connected components of the locality graph with edges.
+  int enumerated_graphs = 0;                         // Dense valid graphs scored.
+  int bound_hits = 0;                                // Components that fell back to the greedy graph.
 };
 
 // Box of `blob` moved by its velocity over `dt_s` seconds (the locality prediction).
@@ -47,16 +47,16 @@ double BlobGraphCost(const std::vector<Blob>& previous, const std::vector<Blob>&
                      const std::vector<std::pair<int, int>>& edges);
 
 // Computes the minimum-cost dense valid blob graph between frames.
-BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<Blob>& current,
-                           double dt_s, const BlobGraphOptions& options);
+BlobGraph ComputeBlobGraph(const std::vector<Blob>& previous, const std::vector<Blob>& current, double dt_s,
+                           const BlobGraphOptions& options);
 
 // Sets velocity and age of the current blobs from the graph (§3.2.2, (3.3)):
 // one-to-one: V(v) = beta (b_v - b_u) / dt + (1 - beta) V(u) with b the box
 // centres; split child: the parent's velocity; merge result: the velocity of
 // the largest merging blob; new blob: zero. Age grows by dt along edges (the
 // oldest neighbour's age on a merge); a new blob has age 0.
-void UpdateBlobMotion(const std::vector<Blob>& previous, const BlobGraph& graph, double dt_s,
-                      double beta, std::vector<Blob>& current);
+void UpdateBlobMotion(const std::vector<Blob>& previous, const BlobGraph& graph, double dt_s, double beta,
+                      std::vector<Blob>& current);
 
 enum class BlobChange { kAppear, kVanish, kSplit, kMerge };
 

@@ -1,7 +1,7 @@
 #include "tracker/camera.h"
 
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -27,8 +27,7 @@ bool IsNameChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || 
 // Attributes of the first <element ...> in `xml`, or nullopt if it is absent
 // or its tag is malformed. A linear scan (a regex would recurse per byte on
 // hostile input).
-std::optional<std::map<std::string, std::string>> Attributes(const std::string& xml,
-                                                             const std::string& element) {
+std::optional<std::map<std::string, std::string>> Attributes(const std::string& xml, const std::string& element) {
   size_t at = 0;
   while ((at = xml.find('<', at)) != std::string::npos) {
     size_t i = at + 1;
@@ -92,7 +91,8 @@ Status CheckTsaiRanges(const TsaiValues& v, const std::string& source) {
   if (!(v.dpy > 0 && v.dpy <= 1e3)) return bad("Geometry", "dpy", "0 < dpy <= 1000");
   if (!(v.sx >= 0.01 && v.sx <= 100)) return bad("Intrinsic", "sx", "0.01 to 100");
   const double focal_px = v.focal / v.dpy;
-  if (!(v.focal > 0 && focal_px >= 1 && focal_px <= 1e6)) return bad("Intrinsic", "focal", "1 to 10^6 px, i.e. focal/dpy");
+  if (!(v.focal > 0 && focal_px >= 1 && focal_px <= 1e6))
+    return bad("Intrinsic", "focal", "1 to 10^6 px, i.e. focal/dpy");
   const double half_w = 0.5 * v.width * v.dpx / v.sx, half_h = 0.5 * v.height * v.dpy;
   if (!(std::abs(v.kappa1) * (half_w * half_w + half_h * half_h) <= 1)) {
     return bad("Intrinsic", "kappa1", "|kappa1| r^2 <= 1 at the image corner");
@@ -120,8 +120,8 @@ Camera Camera::FromHeightTilt(const HeightTiltCamera& spec) {
   c.height_px_ = spec.height_px;
   const double t = spec.tilt_deg * kPi / 180.0;
   // Rows: camera x (right), y (down), z (forward) in world coordinates.
-  c.rotation_ << 1, 0, 0,               //
-      0, -std::sin(t), -std::cos(t),    //
+  c.rotation_ << 1, 0, 0,             //
+      0, -std::sin(t), -std::cos(t),  //
       0, std::cos(t), -std::sin(t);
   const Eigen::Vector3d centre(0, 0, spec.height_m);
   if (spec.roll_deg != 0) {
@@ -232,16 +232,17 @@ StatusOr<Camera> Camera::FromTsaiXml(const std::string& xml_text, const std::str
   Status size = CheckFrameSize(static_cast<int64_t>(std::min(width, 1e9)), static_cast<int64_t>(std::min(height, 1e9)),
                                source + ": <Geometry> 'width' x 'height'");
   if (!size.ok()) return Status::Corrupt(size.message());
-  VIDX_RETURN_IF_ERROR(CheckTsaiRanges({width, height, dpx, dpy, focal, kappa1, cx, cy, sx, tx, ty, tz, rx, ry, rz}, source));
+  VIDX_RETURN_IF_ERROR(
+      CheckTsaiRanges({width, height, dpx, dpy, focal, kappa1, cx, cy, sx, tx, ty, tz, rx, ry, rz}, source));
 
   Camera c;
   c.width_px_ = static_cast<int>(width);
   c.height_px_ = static_cast<int>(height);
   // Tsai: R = Rz(rz) Ry(ry) Rx(rx); x_c = R x_w + T with T in mm (here m).
-  const double sa = std::sin(rx), ca = std::cos(rx), sb = std::sin(ry), cb = std::cos(ry),
-               sg = std::sin(rz), cg = std::cos(rz);
+  const double sa = std::sin(rx), ca = std::cos(rx), sb = std::sin(ry), cb = std::cos(ry), sg = std::sin(rz),
+               cg = std::cos(rz);
   c.rotation_ << cb * cg, cg * sa * sb - ca * sg, sa * sg + ca * cg * sb,  //
-      cb * sg, sa * sb * sg + ca * cg, ca * sb * sg - cg * sa,               //
+      cb * sg, sa * sb * sg + ca * cg, ca * sb * sg - cg * sa,             //
       -sb, cb * sa, ca * cb;
   c.translation_m_ = Eigen::Vector3d(tx, ty, tz) / 1000.0;
   c.focal_ = focal;
@@ -344,8 +345,7 @@ std::optional<BoxPx> Camera::ExpectedBoxAtGround(const Eigen::Vector2d& ground_m
   return BoxPx{foot.x() - 0.5 * w, foot.y() - h, w, h};
 }
 
-std::optional<BoxPx> Camera::ExpectedBoxAtFoot(const Eigen::Vector2d& foot_px, double height_m,
-                                               double width_m) const {
+std::optional<BoxPx> Camera::ExpectedBoxAtFoot(const Eigen::Vector2d& foot_px, double height_m, double width_m) const {
   Eigen::Vector2d ground;
   if (!ImageToGround(foot_px, &ground)) return std::nullopt;
   return ExpectedBoxAtGround(ground, height_m, width_m);

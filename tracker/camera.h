@@ -78,11 +78,9 @@ class Camera {
   // Image box of an upright person of height_m x width_m standing at the ground
   // point (m): top = projection of the head point, bottom = of the foot point,
   // width = height * width_m / height_m, centred on the foot point.
-  std::optional<BoxPx> ExpectedBoxAtGround(const Eigen::Vector2d& ground_m, double height_m,
-                                           double width_m) const;
+  std::optional<BoxPx> ExpectedBoxAtGround(const Eigen::Vector2d& ground_m, double height_m, double width_m) const;
   // The same for the person whose foot point is at `foot_px`.
-  std::optional<BoxPx> ExpectedBoxAtFoot(const Eigen::Vector2d& foot_px, double height_m,
-                                         double width_m) const;
+  std::optional<BoxPx> ExpectedBoxAtFoot(const Eigen::Vector2d& foot_px, double height_m, double width_m) const;
 
  private:
   Camera() = default;
@@ -93,15 +91,15 @@ class Camera {
 
   int width_px_ = 0;
   int height_px_ = 0;
-  Eigen::Matrix3d rotation_ = Eigen::Matrix3d::Identity();  // World -> camera.
+  Eigen::Matrix3d rotation_ = Eigen::Matrix3d::Identity();   // World -> camera.
   Eigen::Vector3d translation_m_ = Eigen::Vector3d::Zero();  // x_c = R x_w + t.
   // Tsai's sensor model (for the height/tilt camera: f = focal_px, d = sx = 1, kappa = 0).
-  double focal_ = 1;      // Focal length in sensor units (mm for Tsai).
-  double kappa1_ = 0;     // Radial distortion, 1 / sensor unit^2.
-  double dpx_ = 1;        // Effective pixel size in x, sensor units.
-  double dpy_ = 1;        // Pixel size in y, sensor units.
-  double sx_ = 1;         // Horizontal scale factor.
-  double cx_px_ = 0;      // Principal point, px.
+  double focal_ = 1;   // Focal length in sensor units (mm for Tsai).
+  double kappa1_ = 0;  // Radial distortion, 1 / sensor unit^2.
+  double dpx_ = 1;     // Effective pixel size in x, sensor units.
+  double dpy_ = 1;     // Pixel size in y, sensor units.
+  double sx_ = 1;      // Horizontal scale factor.
+  double cx_px_ = 0;   // Principal point, px.
   double cy_px_ = 0;
 };
 

@@ -86,9 +86,16 @@ std::string WithAttribute(const std::string& name, const std::string& value) {
 }
 
 TEST(CameraTest, TsaiRefusesValuesOutOfPhysicalRange) {
-  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{
-           {"kappa1", "1e30"}, {"focal", "1e-300"}, {"tz", "1e308"}, {"dpx", "-1"}, {"sx", "0"},
-           {"cx", "1e12"}, {"rx", "1e300"}, {"width", "100000"}, {"kappa1", "nan"}, {"ty", "inf"}}) {
+  for (const auto& [name, value] : std::vector<std::pair<std::string, std::string>>{{"kappa1", "1e30"},
+                                                                                    {"focal", "1e-300"},
+                                                                                    {"tz", "1e308"},
+                                                                                    {"dpx", "-1"},
+                                                                                    {"sx", "0"},
+                                                                                    {"cx", "1e12"},
+                                                                                    {"rx", "1e300"},
+                                                                                    {"width", "100000"},
+                                                                                    {"kappa1", "nan"},
+                                                                                    {"ty", "inf"}}) {
     auto camera = Camera::FromTsaiXml(WithAttribute(name, value), "hostile.xml");
     ASSERT_FALSE(camera.ok()) << name << "=" << value;
     EXPECT_NE(camera.status().message().find("'" + name + "'"), std::string::npos)

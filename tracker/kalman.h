@@ -44,8 +44,8 @@ class KalmanFilter {
   // with step `jacobian_step` in state units. Returns false (no update) if h
   // fails at the prediction or the measurement is gated out.
   bool UpdateExtended(const Eigen::Vector2d& z, double sigma,
-                      const std::function<bool(const KalmanState&, Eigen::Vector2d*)>& h,
-                      double jacobian_step, double gate_sq = 0);
+                      const std::function<bool(const KalmanState&, Eigen::Vector2d*)>& h, double jacobian_step,
+                      double gate_sq = 0);
   // Squared Mahalanobis distance of the last measurement offered (0 before
   // any, and after an extended update whose h failed).
   double last_innovation_sq() const { return last_innovation_sq_; }

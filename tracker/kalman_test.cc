@@ -30,7 +30,7 @@ TEST(KalmanTest, LinearFilterConvergesToConstantVelocity) {
     const double t = 0.1 * i;
     filter.UpdateLinear({10 + 30 * t, 50 - 12 * t}, 1.0);
   }
-  EXPECT_NEAR(filter.state()(1), 30, 0.3);   // 1%.
+  EXPECT_NEAR(filter.state()(1), 30, 0.3);  // 1%.
   EXPECT_NEAR(filter.state()(3), -12, 0.12);
   EXPECT_NEAR(filter.state()(0), 10 + 30 * 6.0, 0.5);
 }
@@ -59,9 +59,7 @@ TEST(KalmanTest, ValidationGateRejectsFarMeasurements) {
 TEST(KalmanTest, ExtendedFilterRecoversGroundVelocityThroughProjection) {
   HeightTiltCamera spec;
   const Camera camera = Camera::FromHeightTilt(spec);
-  auto h = [&](const KalmanState& x, Eigen::Vector2d* z) {
-    return camera.WorldToImage({x(0), x(2), 0}, z);
-  };
+  auto h = [&](const KalmanState& x, Eigen::Vector2d* z) { return camera.WorldToImage({x(0), x(2), 0}, z); };
   KalmanState x0;
   x0 << 0, 0, 10, 0;
   KalmanCovariance p = KalmanCovariance::Zero();

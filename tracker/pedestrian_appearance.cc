@@ -69,8 +69,8 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
       if (j == i) continue;
       const double shared = IntersectionArea(p.box, pedestrians_[j].box);
       covered_by_others += shared;
-      if (shared > 0 && std::find(p.grouped_with.begin(), p.grouped_with.end(), pedestrians_[j].id) ==
-                            p.grouped_with.end()) {
+      if (shared > 0 &&
+          std::find(p.grouped_with.begin(), p.grouped_with.end(), pedestrians_[j].id) == p.grouped_with.end()) {
         p.grouped_with.push_back(pedestrians_[j].id);
       }
     }
@@ -108,7 +108,8 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
   for (size_t i = 0; i < n; ++i) {
     Pedestrian& p = pedestrians_[i];
     if (!alone[i] || histogram[i].empty()) continue;
-    if (in_view[i] && learnt(p) && HistogramDistance(p.appearance, histogram[i]) > options_.appearance_change_distance) {
+    if (in_view[i] && learnt(p) &&
+        HistogramDistance(p.appearance, histogram[i]) > options_.appearance_change_distance) {
       if (++p.appearance_mismatch_frames < options_.appearance_change_frames) continue;  // Not learnt meanwhile.
       p.id = next_id_++;
       p.age_frames = 0;

@@ -119,13 +119,11 @@ double PedestrianTracker::Score(size_t i, const Eigen::Vector2d& foot, const std
 }
 
 void PedestrianTracker::Relax(const std::vector<Blob>& blobs, const std::vector<size_t>& active,
-                              const std::vector<Eigen::Vector2d>& predicted,
-                              std::vector<Eigen::Vector2d>& feet) const {
+                              const std::vector<Eigen::Vector2d>& predicted, std::vector<Eigen::Vector2d>& feet) const {
   // §3.3.2.3: move each pedestrian by the step in the 8 directions, keep the
   // position with the largest overlap (ties: nearest to the prediction), update
   // all at once, halve the step.
-  for (int step = options_.relaxation_start_step_px; step >= options_.relaxation_end_step_px;
-       step /= 2) {
+  for (int step = options_.relaxation_start_step_px; step >= options_.relaxation_end_step_px; step /= 2) {
     std::vector<Eigen::Vector2d> next = feet;
     const std::vector<BoxPx> boxes = BoxesAtFeet(feet);  // The others stay put during a step.
     for (size_t i : active) {
@@ -138,8 +136,7 @@ void PedestrianTracker::Relax(const std::vector<Blob>& blobs, const std::vector<
           const Eigen::Vector2d candidate = feet[i] + Eigen::Vector2d(dx, dy) * step;
           const double score = Score(i, candidate, boxes, blobs);
           const double distance = (candidate - predicted[i]).norm();
-          if (score > best_score + kEps ||
-              (score > best_score - kEps && distance < best_distance - kEps)) {
+          if (score > best_score + kEps || (score > best_score - kEps && distance < best_distance - kEps)) {
             best = candidate;
             best_score = score;
             best_distance = distance;

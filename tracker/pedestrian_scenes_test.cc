@@ -23,12 +23,10 @@ TrackerOptions SceneOptions() {
   return options;
 }
 
-TrackingResult RunTracker(const SyntheticVideo& video, const TrackerOptions& options,
-                          const TrackerSetup& setup = {}) {
+TrackingResult RunTracker(const SyntheticVideo& video, const TrackerOptions& options, const TrackerSetup& setup = {}) {
   Tracker tracker(options, setup);
   for (size_t i = 0; i < video.frames.size(); ++i) {
-    tracker.ProcessFrame(video.frames[i], static_cast<int64_t>(i),
-                         video.TimestampMs(static_cast<int64_t>(i)));
+    tracker.ProcessFrame(video.frames[i], static_cast<int64_t>(i), video.TimestampMs(static_cast<int64_t>(i)));
   }
   return tracker.Finish();
 }

@@ -12,8 +12,8 @@ namespace vidx {
 using pedestrian_internal::Contains;
 using pedestrian_internal::InsideFraction;
 
-PedestrianTracker::PedestrianTracker(const PedestrianParams& options, const Camera* camera,
-                                     const SceneKnowledge* scene, cv::Size image_size)
+PedestrianTracker::PedestrianTracker(const PedestrianParams& options, const Camera* camera, const SceneKnowledge* scene,
+                                     cv::Size image_size)
     : options_(options), camera_(camera), scene_(scene), image_size_(image_size) {
   model_ = PedestrianModel::k2D2D;
   if (camera_ != nullptr) {
@@ -24,9 +24,8 @@ PedestrianTracker::PedestrianTracker(const PedestrianParams& options, const Came
   // 2-D shape with a camera: the projection of an average pedestrian standing
   // near the middle of the scene (§3.3.1, model 1).
   if (camera_ != nullptr) {
-    const auto box = camera_->ExpectedBoxAtFoot(
-        Eigen::Vector2d(0.5 * image_size.width, 0.5 * image_size.height), options_.object_height_m,
-        options_.object_width_m);
+    const auto box = camera_->ExpectedBoxAtFoot(Eigen::Vector2d(0.5 * image_size.width, 0.5 * image_size.height),
+                                                options_.object_height_m, options_.object_width_m);
     if (box && box->h > 1) {
       fixed_width_px_ = box->w;
       fixed_height_px_ = box->h;
@@ -89,8 +88,7 @@ void PedestrianTracker::SetOutputs(Pedestrian& p) {
   }
 }
 
-Pedestrian PedestrianTracker::NewPedestrian(const Eigen::Vector2d& foot,
-                                            const Eigen::Vector2d& velocity_px) const {
+Pedestrian PedestrianTracker::NewPedestrian(const Eigen::Vector2d& foot, const Eigen::Vector2d& velocity_px) const {
   Pedestrian p;
   p.id = 0;
   KalmanState x;
@@ -129,8 +127,8 @@ void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& 
   }
 
   // 2. Prediction (3.6).
-  const double q = model_ == PedestrianModel::k3D3D ? options_.acceleration_variance_m
-                                                    : options_.acceleration_variance_px;
+  const double q =
+      model_ == PedestrianModel::k3D3D ? options_.acceleration_variance_m : options_.acceleration_variance_px;
   std::vector<Eigen::Vector2d> predicted(pedestrians_.size());
   for (size_t i = 0; i < pedestrians_.size(); ++i) {
     pedestrians_[i].filter.Predict(dt_s, q);
@@ -191,8 +189,8 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
     for (int b : p.blobs) {
       const Blob& blob = blobs[static_cast<size_t>(b)];
       const double overlap = Overlap(p.box, blob);
-      const bool release = overlap < options_.release_fraction * p.box.Area() &&
-                           overlap < options_.release_fraction * blob.area_px;
+      const bool release =
+          overlap < options_.release_fraction * p.box.Area() && overlap < options_.release_fraction * blob.area_px;
       if (!release) kept.push_back(b);
     }
     p.blobs = std::move(kept);
@@ -306,8 +304,7 @@ bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
     }
     pedestrians_.pop_back();
     const bool allowed = scene_ == nullptr || scene_->AllowsEntryAt(feet[i].x(), feet[i].y());
-    if (members.empty() || !allowed || box.Area() <= 0 ||
-        overlap < options_.create_cover_fraction * box.Area() ||
+    if (members.empty() || !allowed || box.Area() <= 0 || overlap < options_.create_cover_fraction * box.Area() ||
         InsideFraction(box, image_size_) < options_.min_inside_fraction) {
       continue;
     }

@@ -60,27 +60,27 @@ namespace vidx {
 struct Pedestrian {
   int64_t id = 0;
   KalmanFilter filter{KalmanState::Zero(), KalmanCovariance::Identity()};
-  Eigen::Vector2d foot_px = Eigen::Vector2d::Zero();  // Bottom centre of the box, px.
-  BoxPx box;                          // Current patch, px.
-  std::vector<int> blobs;             // Current blobs (indices), the pedestrian graph's edges.
-  double covered_fraction = 0;        // Shared overlap / box area, [0, 1].
-  double absent_ms = 0;               // Time since blobs last covered it.
-  int age_frames = 0;                 // Cycles since creation.
-  int duplicate_frames = 0;           // Consecutive cycles spent on top of an older pedestrian.
-  double size_scale = 1.0;            // This person's size relative to the model's average.
-  std::optional<Eigen::Vector2d> ground_m;     // Ground position (with a camera).
+  Eigen::Vector2d foot_px = Eigen::Vector2d::Zero();   // Bottom centre of the box, px.
+  BoxPx box;                                           // Current patch, px.
+  std::vector<int> blobs;                              // Current blobs (indices), the pedestrian graph's edges.
+  double covered_fraction = 0;                         // Shared overlap / box area, [0, 1].
+  double absent_ms = 0;                                // Time since blobs last covered it.
+  int age_frames = 0;                                  // Cycles since creation.
+  int duplicate_frames = 0;                            // Consecutive cycles spent on top of an older pedestrian.
+  double size_scale = 1.0;                             // This person's size relative to the model's average.
+  std::optional<Eigen::Vector2d> ground_m;             // Ground position (with a camera).
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // px/s, or m/s with a camera.
-  cv::Mat appearance;                 // Normalised HSV histogram (CV_32F), learnt while alone; may be empty.
-  int appearance_frames = 0;          // Cycles it was learnt in.
-  int appearance_mismatch_frames = 0; // Cycles in a row alone with a histogram unlike its appearance.
-  std::vector<int64_t> grouped_with;  // Ids of the pedestrians whose boxes overlapped it since it was last alone.
+  cv::Mat appearance;                  // Normalised HSV histogram (CV_32F), learnt while alone; may be empty.
+  int appearance_frames = 0;           // Cycles it was learnt in.
+  int appearance_mismatch_frames = 0;  // Cycles in a row alone with a histogram unlike its appearance.
+  std::vector<int64_t> grouped_with;   // Ids of the pedestrians whose boxes overlapped it since it was last alone.
 };
 
 class PedestrianTracker {
  public:
   // `camera` may be null (then the 2d2d model runs); `scene` may be null.
-  PedestrianTracker(const PedestrianParams& options, const Camera* camera,
-                    const SceneKnowledge* scene, cv::Size image_size);
+  PedestrianTracker(const PedestrianParams& options, const Camera* camera, const SceneKnowledge* scene,
+                    cv::Size image_size);
 
   // `bgr` (CV_8UC3) and `foreground` (CV_8UC1, non-zero = foreground) are
   // the frame the blobs come from, for the appearance model; either may be
@@ -110,8 +110,7 @@ class PedestrianTracker {
   BoxPx BoxAtFoot(const Eigen::Vector2d& foot_px, double scale = 1.0) const;
   // Isolated pedestrians (§ extension): measure the foot point on the blobs'
   // box when it has a person's size; true if it did.
-  bool MeasureIsolated(Pedestrian& p, size_t i, const std::vector<Blob>& blobs,
-                       Eigen::Vector2d* foot);
+  bool MeasureIsolated(Pedestrian& p, size_t i, const std::vector<Blob>& blobs, Eigen::Vector2d* foot);
   Eigen::Vector2d FootFromState(const KalmanState& x) const;
   // Velocity of the foot point in the image, px/s.
   Eigen::Vector2d ImageVelocity(const Pedestrian& p) const;

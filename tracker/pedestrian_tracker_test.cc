@@ -38,9 +38,9 @@ TEST(PedestrianTrackerTest, SharedOverlapDividesCommonAreaAsInFigure34) {
 // pixels do not.
 TEST(PedestrianTrackerTest, PixelOverlapKeepsAFartherPersonOffANearerOneInOneBlob) {
   cv::Mat mask(260, 200, CV_8UC1, cv::Scalar(0));
-  mask(cv::Rect(90, 20, 20, 100)).setTo(255);  // Farther person.
-  mask(cv::Rect(60, 40, 80, 10)).setTo(255);   // Its raised arms.
-  mask(cv::Rect(95, 120, 20, 120)).setTo(255); // Nearer person, touching: one blob.
+  mask(cv::Rect(90, 20, 20, 100)).setTo(255);   // Farther person.
+  mask(cv::Rect(60, 40, 80, 10)).setTo(255);    // Its raised arms.
+  mask(cv::Rect(95, 120, 20, 120)).setTo(255);  // Nearer person, touching: one blob.
   BlobParams options;
   options.min_area_px = 1;
   options.pixel_blur_fraction = 0;

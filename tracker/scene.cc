@@ -52,8 +52,7 @@ bool SceneKnowledge::AllowsEntryAt(double x_px, double y_px) const {
   if (entry_zones.empty()) return true;
   for (const auto& zone : entry_zones) {
     std::vector<cv::Point2f> contour(zone.begin(), zone.end());
-    if (cv::pointPolygonTest(contour, cv::Point2f(static_cast<float>(x_px), static_cast<float>(y_px)),
-                             false) >= 0) {
+    if (cv::pointPolygonTest(contour, cv::Point2f(static_cast<float>(x_px), static_cast<float>(y_px)), false) >= 0) {
       return true;
     }
   }

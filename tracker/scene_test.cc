@@ -7,8 +7,7 @@ namespace {
 
 TEST(SceneTest, ParsesZonesAndMasks) {
   auto scene = ParseSceneJson(
-      R"({"entry_zones": [[[0,0],[10,0],[10,10],[0,10]]], "ignore": [[[20,20],[29,20],[29,29],[20,29]]]})",
-      "s.json");
+      R"({"entry_zones": [[[0,0],[10,0],[10,10],[0,10]]], "ignore": [[[20,20],[29,20],[29,29],[20,29]]]})", "s.json");
   ASSERT_TRUE(scene.ok()) << scene.status().ToString();
   EXPECT_TRUE(scene->AllowsEntryAt(5, 5));
   EXPECT_FALSE(scene->AllowsEntryAt(15, 5));
@@ -27,8 +26,7 @@ TEST(SceneTest, NoZonesMeansAnywhere) {
 TEST(SceneTest, ErrorsNameFileAndField) {
   auto bad = ParseSceneJson(R"({"entry_zones": [[[0,0],[1,"x"],[2,2]]]})", "scene.json");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("scene.json: entry_zones[0][1]"), std::string::npos)
-      << bad.status().message();
+  EXPECT_NE(bad.status().message().find("scene.json: entry_zones[0][1]"), std::string::npos) << bad.status().message();
   bad = ParseSceneJson(R"({"ignore": [[[0,0],[1,1]]]})", "scene.json");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("ignore[0]"), std::string::npos);

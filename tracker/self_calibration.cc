@@ -15,7 +15,7 @@ namespace vidx {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kHuberDelta = 0.05;   // Relative head-row error where the cost turns linear.
+constexpr double kHuberDelta = 0.05;  // Relative head-row error where the cost turns linear.
 constexpr size_t kMaxFitObservations = 600;
 // Horizons further above the image than this many image heights: people hardly
 // shrink with distance (a camera looking down steeply), no usable horizon.
@@ -47,7 +47,7 @@ struct Fit {
   double tilt = 0;   // Radians.
   double ratio = 0;  // Person height / camera height.
   double cost = 0;
-  double roll = 0;   // Radians, as HeightTiltCamera::roll_deg.
+  double roll = 0;  // Radians, as HeightTiltCamera::roll_deg.
 };
 
 double Huber(double e) {
@@ -379,8 +379,8 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
   const std::map<int64_t, std::vector<Sample>> by_track = GroupByTrack(observations);
   if (static_cast<int>(by_track.size()) < options.min_tracks) {
     return Status::Unsupported("too few people walking alone to estimate the camera (" +
-                                      std::to_string(by_track.size()) + " seen, " +
-                                      std::to_string(options.min_tracks) + " needed)");
+                               std::to_string(by_track.size()) + " seen, " + std::to_string(options.min_tracks) +
+                               " needed)");
   }
   std::vector<Sample> samples;
   std::vector<int64_t> tracks;
@@ -391,13 +391,12 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
   std::mt19937_64 rng(options.seed);
   const double cy = 0.5 * image_size.height;
   Line line;
-  const std::vector<Sample> inliers = RansacInliers(samples, tracks, 0.05 * image_size.height,
-                                                    options.inlier_relative_error, rng, &line);
+  const std::vector<Sample> inliers =
+      RansacInliers(samples, tracks, 0.05 * image_size.height, options.inlier_relative_error, rng, &line);
   if (static_cast<int>(inliers.size()) < options.min_observations || 2 * inliers.size() < samples.size()) {
-    return Status::Unsupported(
-        "people's image sizes do not shrink towards a horizon (" + std::to_string(inliers.size()) + " of " +
-        std::to_string(samples.size()) +
-        " observations fit one; a camera looking straight down, or too few people alone)");
+    return Status::Unsupported("people's image sizes do not shrink towards a horizon (" +
+                               std::to_string(inliers.size()) + " of " + std::to_string(samples.size()) +
+                               " observations fit one; a camera looking straight down, or too few people alone)");
   }
   if (line.Horizon() < -kMaxHorizonHeightsAbove * image_size.height) {
     return Status::Unsupported(
@@ -474,11 +473,19 @@ std::string CameraEstimateToJson(const CameraEstimate& e, const std::string& sou
       {"roll_deg", e.roll_deg},
       {"focal_px", e.focal_px},
       {"principal_point_px", {0.5 * e.width_px, 0.5 * e.height_px}},
-      {"provenance", {{"kind", "estimated"}, {"source", source}, {"people", e.tracks},
-                      {"observations", e.observations}, {"rejected", e.rejected}}},
+      {"provenance",
+       {{"kind", "estimated"},
+        {"source", source},
+        {"people", e.tracks},
+        {"observations", e.observations},
+        {"rejected", e.rejected}}},
       {"horizon_row_px", e.horizon_row_px},
-      {"uncertainty", {{"height_m", e.height_sigma_m}, {"tilt_deg", e.tilt_sigma_deg}, {"roll_deg", e.roll_sigma_deg},
-                       {"focal_px", e.focal_sigma_px}, {"horizon_row_px", e.horizon_sigma_px}}},
+      {"uncertainty",
+       {{"height_m", e.height_sigma_m},
+        {"tilt_deg", e.tilt_sigma_deg},
+        {"roll_deg", e.roll_sigma_deg},
+        {"focal_px", e.focal_sigma_px},
+        {"horizon_row_px", e.horizon_sigma_px}}},
   };
   return j.dump(2) + "\n";
 }
@@ -508,7 +515,8 @@ void DrawGroundGrid(cv::Mat& canvas, const Camera& camera, double step) {
       std::vector<cv::Point> line;
       for (int k = -4 * n; k <= 4 * n; ++k) {
         const double along = i * step, across = 0.25 * k * step;
-        const Eigen::Vector2d g = centre + (axis == 0 ? Eigen::Vector2d(along, across) : Eigen::Vector2d(across, along));
+        const Eigen::Vector2d g =
+            centre + (axis == 0 ? Eigen::Vector2d(along, across) : Eigen::Vector2d(across, along));
         Eigen::Vector2d px;
         if (camera.WorldToImage({g.x(), g.y(), 0}, &px) && px.x() > -w && px.x() < 2 * w && px.y() > -h &&
             px.y() < 2 * h) {
@@ -537,7 +545,8 @@ cv::Mat DrawCameraCheck(const cv::Mat& background, const Camera& camera_any, dou
   }
   for (double fy = 0.3; fy < 1.0; fy += 0.15) {
     for (double fx = 0.1; fx < 1.0; fx += 0.2) {
-      const auto box = camera.ExpectedBoxAtFoot({fx * canvas.cols, fy * canvas.rows}, person_height_m, 0.4 * person_height_m);
+      const auto box =
+          camera.ExpectedBoxAtFoot({fx * canvas.cols, fy * canvas.rows}, person_height_m, 0.4 * person_height_m);
       if (!box || box->h < 2) continue;
       cv::rectangle(canvas, cv::Rect(cvRound(box->x), cvRound(box->y), cvRound(box->w), cvRound(box->h)),
                     cv::Scalar(0, 255, 0), 1, cv::LINE_AA);

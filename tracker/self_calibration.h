@@ -51,9 +51,9 @@ struct PersonObservation {
 };
 
 struct SelfCalibrationOptions {
-  double person_height_m = 1.7;   // Average height of the people seen, m.
-  int min_tracks = 4;             // Fewer distinct people: no estimate.
-  int min_observations = 60;      // Fewer inlier observations: no estimate.
+  double person_height_m = 1.7;         // Average height of the people seen, m.
+  int min_tracks = 4;                   // Fewer distinct people: no estimate.
+  int min_observations = 60;            // Fewer inlier observations: no estimate.
   double inlier_relative_error = 0.15;  // RANSAC: |h - line| / h below this is an inlier.
   double min_focal_frame_h = 0.4;       // Focal lengths searched, in frame heights
   double max_focal_frame_h = 6.0;       // (horizontal fields of view of about 150 to 13 degrees at 4:3).
@@ -69,7 +69,7 @@ struct CameraEstimate {
   double tilt_deg = 0;
   double roll_deg = 0;  // As HeightTiltCamera::roll_deg.
   double focal_px = 0;
-  double horizon_row_px = 0;   // Row of the horizon (may be above the image: negative).
+  double horizon_row_px = 0;  // Row of the horizon (may be above the image: negative).
   // Bootstrap standard deviations.
   double height_sigma_m = 0;
   double tilt_sigma_deg = 0;

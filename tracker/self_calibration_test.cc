@@ -11,8 +11,8 @@ namespace {
 struct Scene {
   HeightTiltCamera camera;
   int people = 30;
-  double box_noise_px = 1.5;     // Box edge noise, px.
-  double outlier_share = 0.0;    // Observations whose box is a group or a part of a person.
+  double box_noise_px = 1.5;   // Box edge noise, px.
+  double outlier_share = 0.0;  // Observations whose box is a group or a part of a person.
   uint64_t seed = 7;
 };
 
@@ -73,7 +73,8 @@ void ExpectRecovers(const Scene& scene, double horizon_tolerance = 0.05) {
   // Ground distances through the estimate against the truth.
   const Camera est = e.ToCamera(), real = Camera::FromHeightTilt(truth);
   Eigen::Vector2d a0, b0, a1, b1;
-  const Eigen::Vector2d pa(0.3 * truth.width_px, 0.7 * truth.height_px), pb(0.8 * truth.width_px, 0.9 * truth.height_px);
+  const Eigen::Vector2d pa(0.3 * truth.width_px, 0.7 * truth.height_px),
+      pb(0.8 * truth.width_px, 0.9 * truth.height_px);
   ASSERT_TRUE(real.ImageToGround(pa, &a0) && real.ImageToGround(pb, &b0));
   ASSERT_TRUE(est.ImageToGround(pa, &a1) && est.ImageToGround(pb, &b1));
   EXPECT_NEAR((b1 - a1).norm(), (b0 - a0).norm(), 0.12 * (b0 - a0).norm());

@@ -38,8 +38,7 @@ cv::Size WorkingSize(const TrackerOptions& options, int width_px, int height_px,
   return {width, height};
 }
 
-Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px,
-                            int height_px) {
+Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px, int height_px) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   if (width_px < 1 || height_px < 1) return Status::InvalidArgument("the video has no frame size");
   if (!(setup.pixel_aspect > 0.05 && setup.pixel_aspect < 20)) {
@@ -51,11 +50,10 @@ Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& s
     const double camera_aspect = static_cast<double>(setup.camera->width_px()) / setup.camera->height_px();
     if (std::abs(video_aspect / camera_aspect - 1) > kAspectTolerance) {
       return Status::InvalidArgument(
-          "the video is " + std::to_string(width_px) + "x" + std::to_string(height_px) +
-          " (display aspect " + std::to_string(video_aspect) + ") but the camera calibration is for " +
-          std::to_string(setup.camera->width_px()) + "x" + std::to_string(setup.camera->height_px()) +
-          " (aspect " + std::to_string(camera_aspect) +
-          "); a calibration carries over to other sizes of the same aspect only");
+          "the video is " + std::to_string(width_px) + "x" + std::to_string(height_px) + " (display aspect " +
+          std::to_string(video_aspect) + ") but the camera calibration is for " +
+          std::to_string(setup.camera->width_px()) + "x" + std::to_string(setup.camera->height_px()) + " (aspect " +
+          std::to_string(camera_aspect) + "); a calibration carries over to other sizes of the same aspect only");
     }
   }
   return Status::Ok();
@@ -102,8 +100,7 @@ class Tracker::Impl {
 
     TrackingResult result;
     std::sort(closed_.begin(), closed_.end(), [](const Track& a, const Track& b) {
-      return a.FirstFrame() != b.FirstFrame() ? a.FirstFrame() < b.FirstFrame()
-                                              : a.local_id < b.local_id;
+      return a.FirstFrame() != b.FirstFrame() ? a.FirstFrame() < b.FirstFrame() : a.local_id < b.local_id;
     });
     std::map<int64_t, int64_t> renumber;
     for (Track& track : closed_) {
@@ -125,10 +122,8 @@ class Tracker::Impl {
     }
     if (pedestrians_) {
       for (const auto& [key, value] : pedestrians_->counters()) summary_[key] = value;
-      summary_["pedestrian_model_3d_dynamics"] =
-          pedestrians_->model() == PedestrianModel::k3D3D ? 1.0 : 0.0;
-      summary_["pedestrian_model_3d_shape"] =
-          pedestrians_->model() != PedestrianModel::k2D2D ? 1.0 : 0.0;
+      summary_["pedestrian_model_3d_dynamics"] = pedestrians_->model() == PedestrianModel::k3D3D ? 1.0 : 0.0;
+      summary_["pedestrian_model_3d_shape"] = pedestrians_->model() != PedestrianModel::k2D2D ? 1.0 : 0.0;
     }
     result.summary = summary_;
     result.people = std::move(people_);
@@ -210,9 +205,8 @@ class Tracker::Impl {
       spec.height_px = working_size_.height;
       setup_.camera = Camera::FromHeightTilt(spec);
     }
-    pedestrians_ = std::make_unique<PedestrianTracker>(
-        params_.pedestrian, setup_.camera ? &*setup_.camera : nullptr,
-        setup_.scene ? &*setup_.scene : nullptr, working_size_);
+    pedestrians_ = std::make_unique<PedestrianTracker>(params_.pedestrian, setup_.camera ? &*setup_.camera : nullptr,
+                                                       setup_.scene ? &*setup_.scene : nullptr, working_size_);
     if (options_.background.replay_training_frames) {
       for (const BufferedFrame& f : training_) {
         if (setup_.cancel != nullptr && setup_.cancel->load()) break;
@@ -369,8 +363,8 @@ class Tracker::Impl {
             it != track_of_pedestrian_.end() ? it->second : NewTrack(NameOf(options_.pedestrian.kind));
         track_of_pedestrian_[p.id] = track_id;
         alive[p.id] = track_id;
-        TrackPoint point = NativePoint(frame_index, timestamp_ms, p.box, p.velocity.x(), p.velocity.y(),
-                                       p.ground_m.has_value());
+        TrackPoint point =
+            NativePoint(frame_index, timestamp_ms, p.box, p.velocity.x(), p.velocity.y(), p.ground_m.has_value());
         if (p.ground_m) {
           point.world_x_m = p.ground_m->x();
           point.world_y_m = p.ground_m->y();
@@ -388,8 +382,8 @@ class Tracker::Impl {
       track_of_pedestrian_ = std::move(alive);
     } else {
       for (size_t v = 0; v < blobs.size(); ++v) {
-        TrackPoint point = NativePoint(frame_index, timestamp_ms, blobs[v].box, blobs[v].velocity_x,
-                                       blobs[v].velocity_y, false);
+        TrackPoint point =
+            NativePoint(frame_index, timestamp_ms, blobs[v].box, blobs[v].velocity_x, blobs[v].velocity_y, false);
         point.covered_fraction = blobs[v].density;
         open_[blob_ids[v]].points.push_back(point);
       }
@@ -437,7 +431,7 @@ class Tracker::Impl {
 
   TrackerOptions options_;
   TrackerSetup setup_;
-  TrackerParams params_;  // Resolved at the end of the training period.
+  TrackerParams params_;                       // Resolved at the end of the training period.
   std::optional<BackgroundModel> background_;  // Learned at the end of the training period.
   bool output_pedestrians_ = true;
   std::unique_ptr<PedestrianTracker> pedestrians_;

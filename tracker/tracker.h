@@ -39,14 +39,14 @@
 namespace vidx {
 
 struct TrackingResult {
-  std::vector<Track> tracks;         // Finished tracks, local ids 1..n, ordered by first frame.
-                                     // Kind per TrackerOptions::output / pedestrian.kind.
-  std::vector<BlobEvent> events;     // Split/merge/appear/vanish events, ordered by frame.
-  Summary summary;                   // Counters: frames, blobs, events, graph bound hits, ...
+  std::vector<Track> tracks;      // Finished tracks, local ids 1..n, ordered by first frame.
+                                  // Kind per TrackerOptions::output / pedestrian.kind.
+  std::vector<BlobEvent> events;  // Split/merge/appear/vanish events, ordered by frame.
+  Summary summary;                // Counters: frames, blobs, events, graph bound hits, ...
   // With TrackerSetup::collect_people: the boxes of blobs that held exactly
   // one person wholly in view, in working-frame pixels (for self-calibration).
   std::vector<PersonObservation> people;
-  cv::Size working_size;             // The frame the tracker worked on.
+  cv::Size working_size;  // The frame the tracker worked on.
 };
 
 // Data about the scene that is not a tunable option: a calibrated camera
@@ -58,7 +58,7 @@ struct TrackingResult {
 struct TrackerSetup {
   std::optional<Camera> camera;
   std::optional<SceneKnowledge> scene;
-  double pixel_aspect = 1.0;  // Sample aspect ratio of the video's pixels (width / height).
+  double pixel_aspect = 1.0;    // Sample aspect ratio of the video's pixels (width / height).
   bool collect_people = false;  // Fill TrackingResult::people.
   // When it becomes true the tracker stops learning or replaying its training
   // period and ignores further frames (the caller is abandoning the video).
@@ -71,8 +71,7 @@ cv::Size WorkingSize(const TrackerOptions& options, int width_px, int height_px,
 
 // Checks that a video of width x height can be tracked with this setup: the
 // options are valid and a calibrated camera has the video's display aspect.
-Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px,
-                            int height_px);
+Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px, int height_px);
 
 class Tracker {
  public:

@@ -8,26 +8,19 @@
 
 namespace vidx {
 
-Status BackgroundOptions::Validate() const {
-  return ValidateRanges(*this, "background.");
-}
+Status BackgroundOptions::Validate() const { return ValidateRanges(*this, "background."); }
 
 Status BlobOptions::Validate() const {
   VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "blob."));
   if (connectivity != 4 && connectivity != 8) {
-    return Status::InvalidArgument("blob.connectivity must be 4 or 8, got " +
-                                   std::to_string(connectivity));
+    return Status::InvalidArgument("blob.connectivity must be 4 or 8, got " + std::to_string(connectivity));
   }
   return Status::Ok();
 }
 
-Status BlobGraphOptions::Validate() const {
-  return ValidateRanges(*this, "blob_graph.");
-}
+Status BlobGraphOptions::Validate() const { return ValidateRanges(*this, "blob_graph."); }
 
-Status CameraOptions::Validate() const {
-  return ValidateRanges(*this, "camera.");
-}
+Status CameraOptions::Validate() const { return ValidateRanges(*this, "camera."); }
 
 namespace {
 
@@ -135,8 +128,8 @@ Status PedestrianOptions::Validate() const {
 }
 
 Status TrackerOptions::Validate() const {
-  for (const Status& status : {background.Validate(), blob.Validate(), blob_graph.Validate(),
-                               camera.Validate(), pedestrian.Validate()}) {
+  for (const Status& status :
+       {background.Validate(), blob.Validate(), blob_graph.Validate(), camera.Validate(), pedestrian.Validate()}) {
     if (!status.ok()) return Status::InvalidArgument("tracker." + status.message());
   }
   VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "tracker."));
@@ -158,9 +151,9 @@ TrackerParams ResolveTrackerParams(const TrackerOptions& options, const WorkingS
   const double interval_s = scale.frame_interval_s;
   TrackerParams params;
   params.background = ResolveBackground(options.background, person_px, interval_s);
-  params.blob.min_area_px = std::max(
-      1, static_cast<int>(std::lround(options.blob.min_area_person_area * person_px * person_px *
-                                      options.pedestrian.person_width_ratio)));
+  params.blob.min_area_px =
+      std::max(1, static_cast<int>(std::lround(options.blob.min_area_person_area * person_px * person_px *
+                                               options.pedestrian.person_width_ratio)));
   params.blob.connectivity = options.blob.connectivity;
   params.blob.pixel_blur_fraction = options.blob.pixel_blur_fraction;
   params.pedestrian = ResolvePedestrian(options.pedestrian, person_px, interval_s);
@@ -193,8 +186,8 @@ TrackerOptions VehicleTrackerOptions() {
   TrackerOptions options;
   PedestrianOptions& p = options.pedestrian;
   p.kind = ObjectKind::kVehicle;
-  p.object_height_m = 1.5;   // A car seen from behind or ahead: 1.5 m high,
-  p.object_width_m = 1.8;    // 1.8 m wide.
+  p.object_height_m = 1.5;               // A car seen from behind or ahead: 1.5 m high,
+  p.object_width_m = 1.8;                // 1.8 m wide.
   p.person_height_frame_h = 50.0 / 576;  // The 2-D patch: 60 x 50 px in 576 lines.
   p.person_width_ratio = 1.2;
   p.dynamics.acceleration_variance_m = 4.0;  // Cars brake and accelerate harder than walkers.
@@ -202,7 +195,7 @@ TrackerOptions VehicleTrackerOptions() {
   p.refinement.group_split = false;  // One blob, one vehicle unless it splits.
   p.relaxation.snap_max_height_ratio = 1.6;
   p.relaxation.snap_max_width_ratio = 2.5;
-  options.blob.min_area_person_area = 0.05;    // 150 px at 576 lines.
+  options.blob.min_area_person_area = 0.05;  // 150 px at 576 lines.
   return options;
 }
 

@@ -123,7 +123,8 @@ struct BackgroundOptions {
     v.Field("mog2_var_threshold", mog2_var_threshold, "MOG2 variance threshold", Range(0.0, 1e6));
     v.Field("knn_dist2_threshold", knn_dist2_threshold, "KNN squared distance threshold", Range(0.0, 1e9));
     v.Field("detect_shadows", detect_shadows, "MOG2/KNN: detect shadows and drop them");
-    v.Field("training_period_s", training_period_s, "length of the background training period, s (§3.1)", Range(0.01, 3600.0));
+    v.Field("training_period_s", training_period_s, "length of the background training period, s (§3.1)",
+            Range(0.01, 3600.0));
     v.Field("replay_training_frames", replay_training_frames,
             "buffer the training frames, learn, then replay them so they get output too (§3.1)");
     v.Field("blur_sigma_person_h", blur_sigma_person_h,
@@ -134,11 +135,14 @@ struct BackgroundOptions {
     v.Field("fluctuation_spatial_quantile", fluctuation_spatial_quantile,
             "quantile over pixels giving the fixed threshold; 1 = maximum (§3.1)", Range(0.0, 1.0));
     v.Field("threshold_scale", threshold_scale,
-            "threshold = scale * fluctuation + margin, for colour; grey footage gets the same false-alarm rate (§3.1 'slightly above': 1)", Range(0.0, 100.0));
+            "threshold = scale * fluctuation + margin, for colour; grey footage gets the same false-alarm rate (§3.1 "
+            "'slightly above': 1)",
+            Range(0.0, 100.0));
     v.Field("threshold_margin_gray", threshold_margin_gray,
             "threshold = scale * fluctuation + this margin, grey levels (§3.1)", Range(0.0, 255.0));
     v.Field("min_threshold_gray", min_threshold_gray, "lower bound of the threshold, grey levels", Range(0.0, 255.0));
-    v.Field("max_threshold_gray", max_threshold_gray, "upper bound of the threshold, grey levels", Range(min_threshold_gray, 255.0));
+    v.Field("max_threshold_gray", max_threshold_gray, "upper bound of the threshold, grey levels",
+            Range(min_threshold_gray, 255.0));
     v.Field("morphology_kernel_person_h", morphology_kernel_person_h,
             "square kernel side of the one erosion and one dilation, person heights (§3.1)", Range(0.0, 0.5));
     v.Field("update_time_s", update_time_s,
@@ -147,11 +151,13 @@ struct BackgroundOptions {
             "the same at foreground pixels (dissolves training ghosts), s; 0 = none (thesis)", Range(0.0, 1e6));
     v.Field("ghost_min_age_s", ghost_min_age_s,
             "age before a still blob is tested for being a training ghost, s; 0 = off", Range(0.0, 1e6));
-    v.Field("ghost_max_speed_person_h_s", ghost_max_speed_person_h_s,
-            "only blobs slower than this, person heights/s", Range(0.0, 1e3));
-    v.Field("ghost_edge_ratio", ghost_edge_ratio, "ghost if frame/background boundary edge ratio is below this", Range(0.0, 100.0));
+    v.Field("ghost_max_speed_person_h_s", ghost_max_speed_person_h_s, "only blobs slower than this, person heights/s",
+            Range(0.0, 1e3));
+    v.Field("ghost_edge_ratio", ghost_edge_ratio, "ghost if frame/background boundary edge ratio is below this",
+            Range(0.0, 100.0));
     v.Field("gain_tolerance", gain_tolerance,
-            "compensate global light changes whose gain differs from 1 by more than this; 1 = off (not in thesis)", Range(0.0, 1.0));
+            "compensate global light changes whose gain differs from 1 by more than this; 1 = off (not in thesis)",
+            Range(0.0, 1.0));
   }
   Status Validate() const;
 };
@@ -176,7 +182,8 @@ struct BlobOptions {
     v.Field("connectivity", connectivity, "pixel connectivity of blobs, 4 or 8 (§3.2.1)");
     v.Field("pixel_blur_fraction", pixel_blur_fraction,
             "side of the box filter smoothing a blob's pixels for pixel overlaps, as a fraction of the blob box's "
-            "smaller side; 0 = none (not in thesis)", Range(0.0, 4.0));
+            "smaller side; 0 = none (not in thesis)",
+            Range(0.0, 4.0));
   }
   Status Validate() const;
 };
@@ -200,7 +207,8 @@ struct BlobGraphOptions {
     v.Field("min_overlap_fraction", min_overlap_fraction,
             "locality: box overlap >= this fraction of the smaller box (§3.2.2, thesis 0.5)", Range(0.0, 1.0));
     v.Field("velocity_half_life_s", velocity_half_life_s,
-            "half-life of the old velocity in the blob velocity update (3.3), s; beta = 0.5 at 10 frames/s", Range(1e-4, 100.0));
+            "half-life of the old velocity in the blob velocity update (3.3), s; beta = 0.5 at 10 frames/s",
+            Range(1e-4, 100.0));
     v.Field("max_search_nodes", max_search_nodes,
             "enumeration bound per graph component; greedy fallback when hit (§3.2.2)", Range(1, 100000000));
   }
@@ -251,20 +259,24 @@ struct PedestrianDynamicsOptions {
   void VisitFields(V& v) {
     v.Field("acceleration_variance_person_h", acceleration_variance_person_h,
             "q of Q for 2-D dynamics, (person heights/s^2)^2 (§3.3.1)", Range(0.0, 1e6));
-    v.Field("acceleration_variance_m", acceleration_variance_m, "q of Q for 3-D dynamics, (m/s^2)^2 (§3.3.1)", Range(0.0, 1e6));
+    v.Field("acceleration_variance_m", acceleration_variance_m, "q of Q for 3-D dynamics, (m/s^2)^2 (§3.3.1)",
+            Range(0.0, 1e6));
     v.Field("measurement_sigma_person_h", measurement_sigma_person_h,
-            "measurement sigma at full cover, person heights; divided by the covered fraction (§3.3.2.3)", Range(1e-5, 100.0));
+            "measurement sigma at full cover, person heights; divided by the covered fraction (§3.3.2.3)",
+            Range(1e-5, 100.0));
     v.Field("min_cover_for_sigma", min_cover_for_sigma, "floor of the covered fraction in sigma", Range(1e-4, 1.0));
     v.Field("measurement_gate_sq_3d", measurement_gate_sq_3d,
             "3-D dynamics: squared Mahalanobis distance above which a measurement is not used; 0 = no gate (not "
-            "in thesis)", Range(0.0, 1e9));
+            "in thesis)",
+            Range(0.0, 1e9));
     v.Field("measurement_gate_sq_2d", measurement_gate_sq_2d, "the same for the 2-D dynamics models", Range(0.0, 1e9));
     v.Field("initial_position_sigma_person_h", initial_position_sigma_person_h,
             "initial position sigma (2-D), person heights", Range(1e-6, 1e4));
     v.Field("initial_velocity_sigma_person_h_s", initial_velocity_sigma_person_h_s,
             "initial velocity sigma (2-D), person heights/s", Range(1e-6, 1e4));
     v.Field("initial_position_sigma_m", initial_position_sigma_m, "initial position sigma (3-D), m", Range(1e-6, 1e6));
-    v.Field("initial_velocity_sigma_m", initial_velocity_sigma_m, "initial velocity sigma (3-D), m/s", Range(1e-6, 1e6));
+    v.Field("initial_velocity_sigma_m", initial_velocity_sigma_m, "initial velocity sigma (3-D), m/s",
+            Range(1e-6, 1e6));
   }
 };
 
@@ -298,17 +310,21 @@ struct PedestrianRelaxationOptions {
   void VisitFields(V& v) {
     v.Field("pixel_overlap", pixel_overlap,
             "overlaps count the blob's own pixels in a box, not box intersection x blob density (not in thesis)");
-    v.Field("start_step_person_h", start_step_person_h, "first relaxation step, person heights (§3.3.2.3, thesis 64 px)",
-            Range(1e-4, 10.0));
+    v.Field("start_step_person_h", start_step_person_h,
+            "first relaxation step, person heights (§3.3.2.3, thesis 64 px)", Range(1e-4, 10.0));
     v.Field("end_step_person_h", end_step_person_h,
             "last relaxation step, person heights, at least 1 px (§3.3.2.3, thesis 1 px)",
             Range(1e-4, start_step_person_h));
-    v.Field("snap_isolated", snap_isolated, "measure a pedestrian alone on person-sized blobs at their box (not in thesis)");
+    v.Field("snap_isolated", snap_isolated,
+            "measure a pedestrian alone on person-sized blobs at their box (not in thesis)");
     v.Field("snap_min_height_ratio", snap_min_height_ratio, "blob/model height ratio, lower bound", Range(0.0, 10.0));
-    v.Field("snap_max_height_ratio", snap_max_height_ratio, "blob/model height ratio, upper bound", Range(snap_min_height_ratio, 10.0));
+    v.Field("snap_max_height_ratio", snap_max_height_ratio, "blob/model height ratio, upper bound",
+            Range(snap_min_height_ratio, 10.0));
     v.Field("snap_min_width_ratio", snap_min_width_ratio, "blob/model width ratio, lower bound", Range(0.0, 10.0));
-    v.Field("snap_max_width_ratio", snap_max_width_ratio, "blob/model width ratio, upper bound", Range(snap_min_width_ratio, 10.0));
-    v.Field("size_adaptation_time_s", size_adaptation_time_s, "time constant of the size adaptation, s", Range(0.0, 1e6));
+    v.Field("snap_max_width_ratio", snap_max_width_ratio, "blob/model width ratio, upper bound",
+            Range(snap_min_width_ratio, 10.0));
+    v.Field("size_adaptation_time_s", size_adaptation_time_s, "time constant of the size adaptation, s",
+            Range(0.0, 1e6));
   }
 };
 
@@ -337,10 +353,12 @@ struct PedestrianRefinementOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v.Field("release_fraction", release_fraction, "(a) release a blob below this overlap share (§3.3.2.5)", Range(0.0, 1.0));
+    v.Field("release_fraction", release_fraction, "(a) release a blob below this overlap share (§3.3.2.5)",
+            Range(0.0, 1.0));
     v.Field("acquire_fraction", acquire_fraction, "(b) acquire a free blob above this overlap share", Range(0.0, 1.0));
     v.Field("reacquire_growth_person_h_s", reacquire_growth_person_h_s,
-            "(b) box growth per second without blobs when re-acquiring, person heights/s (not in thesis)", Range(0.0, 100.0));
+            "(b) box growth per second without blobs when re-acquiring, person heights/s (not in thesis)",
+            Range(0.0, 100.0));
     v.Field("min_blob_age_s", min_blob_age_s, "(c) blob age needed to create a pedestrian, s", Range(0.0, 1e4));
     v.Field("create_cover_fraction", create_cover_fraction,
             "(c, d) cover a new pedestrian needs (§3.3.2.5, thesis 0.3)", Range(0.0, 1.0));
@@ -388,18 +406,21 @@ struct PedestrianAppearanceOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("max_overlap", max_overlap,
-            "appearance is learnt while other boxes cover at most this share of the box (not in thesis)", Range(0.0, 1.0));
+            "appearance is learnt while other boxes cover at most this share of the box (not in thesis)",
+            Range(0.0, 1.0));
     v.Field("time_s", time_s, "time constant of the colour histogram's average, s", Range(1e-3, 1e4));
     v.Field("min_s", min_s, "learning time before the appearance is used, s", Range(0.0, 1e6));
     v.Field("duplicate_min_distance", duplicate_min_distance,
-            "pedestrians whose appearances differ by more (Bhattacharyya) are never duplicates; 1 = off", Range(0.0, 1.0));
+            "pedestrians whose appearances differ by more (Bhattacharyya) are never duplicates; 1 = off",
+            Range(0.0, 1.0));
     v.Field("swap_margin", swap_margin,
             "two pedestrians apart again after their boxes overlapped swap identities when the swapped "
             "appearance distances are smaller by more than this (sum of two Bhattacharyya distances); 2 = off",
             Range(0.0, 2.0));
     v.Field("change_distance", change_distance,
             "a pedestrian alone whose histogram is further than this from its learnt appearance for "
-            "change_s gets a new identity (track); 1 = off", Range(0.0, 1.0));
+            "change_s gets a new identity (track); 1 = off",
+            Range(0.0, 1.0));
     v.Field("change_s", change_s, "time in a row of a changed appearance before a pedestrian gets a new identity, s",
             Range(0.0, 1e6));
   }
@@ -432,7 +453,8 @@ struct PedestrianOptions {
     v.Field("object_height_m", object_height_m, "average object height, m (§3.3.1)", Range(0.01, 100.0));
     v.Field("object_width_m", object_width_m, "average object width, m (§3.3.1)", Range(0.01, 100.0));
     v.Field("person_height_frame_h", person_height_frame_h,
-            "expected image height of a person, frame heights: the 2-D patch and the unit of _person_h options", Range(0.005, 2.0));
+            "expected image height of a person, frame heights: the 2-D patch and the unit of _person_h options",
+            Range(0.005, 2.0));
     v.Field("person_width_ratio", person_width_ratio, "2-D patch width / height", Range(0.05, 20.0));
     v.Group("dynamics", dynamics);
     v.Group("relaxation", relaxation);
@@ -464,7 +486,8 @@ struct TrackerOptions {
     v.Group("camera", camera);
     v.Group("pedestrian", pedestrian);
     v.Field("working_height", working_height,
-            "lines of the frames the tracker works on (scaled once after decoding); 0 = the video's own", Range(0, 8640));
+            "lines of the frames the tracker works on (scaled once after decoding); 0 = the video's own",
+            Range(0, 8640));
     v.Field("output", output, "tracks to output: pedestrian (§3.3) or blob (§3.2)");
     v.Field("min_track_s", min_track_s, "tracks seen for less time are dropped, s", Range(0.0, 1e6));
     v.Field("fallback_frame_interval_ms", fallback_frame_interval_ms,

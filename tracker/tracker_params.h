@@ -27,10 +27,10 @@ struct BackgroundParams {
   double threshold_margin_gray = 2.0;
   double min_threshold_gray = 10.0;
   double max_threshold_gray = 80.0;
-  int morphology_kernel_px = 3;          // Odd side, or <= 1 for none.
-  double update_rate = 0.005;            // Per frame, at background pixels.
-  double foreground_update_rate = 0.0;   // Per frame, at foreground pixels.
-  int ghost_min_age_frames = 10;         // 0 = no ghost test.
+  int morphology_kernel_px = 3;         // Odd side, or <= 1 for none.
+  double update_rate = 0.005;           // Per frame, at background pixels.
+  double foreground_update_rate = 0.0;  // Per frame, at foreground pixels.
+  int ghost_min_age_frames = 10;        // 0 = no ghost test.
   double ghost_max_speed_px_s = 10.0;
   double ghost_edge_ratio = 0.8;
   double gain_tolerance = 0.03;  // >= 1: no gain compensation.
@@ -93,8 +93,8 @@ struct PedestrianParams {
 
 // What the options are resolved against.
 struct WorkingScale {
-  int height_px = 576;             // Working frame height.
-  double frame_interval_s = 0.1;   // Nominal time between frames (> 0).
+  int height_px = 576;            // Working frame height.
+  double frame_interval_s = 0.1;  // Nominal time between frames (> 0).
   // Image height of a person, px: the unit of person-relative sizes.
   double PersonHeightPx(const PedestrianOptions& o) const { return o.person_height_frame_h * height_px; }
 };

@@ -10,8 +10,7 @@ namespace {
 TrackingResult RunTracker(const SyntheticVideo& video, const TrackerOptions& options) {
   Tracker tracker(options);
   for (size_t i = 0; i < video.frames.size(); ++i) {
-    tracker.ProcessFrame(video.frames[i], static_cast<int64_t>(i),
-                         video.TimestampMs(static_cast<int64_t>(i)));
+    tracker.ProcessFrame(video.frames[i], static_cast<int64_t>(i), video.TimestampMs(static_cast<int64_t>(i)));
   }
   return tracker.Finish();
 }

@@ -56,20 +56,19 @@ void DrawFigureMask(const SyntheticFigure& figure, const BoxPx& box, cv::Mat& ma
   mask.setTo(0);
   const cv::Point2d centre(box.CenterX(), box.CenterY());
   if (figure.shape == FigureShape::kRectangle) {
-    cv::rectangle(mask, cv::Point(static_cast<int>(std::lround(box.x)), static_cast<int>(std::lround(box.y))),
-                  cv::Point(static_cast<int>(std::lround(box.Right())) - 1,
-                            static_cast<int>(std::lround(box.Bottom())) - 1),
-                  cv::Scalar(255), cv::FILLED);
+    cv::rectangle(
+        mask, cv::Point(static_cast<int>(std::lround(box.x)), static_cast<int>(std::lround(box.y))),
+        cv::Point(static_cast<int>(std::lround(box.Right())) - 1, static_cast<int>(std::lround(box.Bottom())) - 1),
+        cv::Scalar(255), cv::FILLED);
   } else {
     cv::ellipse(mask, cv::Point(static_cast<int>(std::lround(centre.x)), static_cast<int>(std::lround(centre.y))),
-                cv::Size(static_cast<int>(std::lround(box.w / 2)), static_cast<int>(std::lround(box.h / 2))), 0,
-                0, 360, cv::Scalar(255), cv::FILLED);
+                cv::Size(static_cast<int>(std::lround(box.w / 2)), static_cast<int>(std::lround(box.h / 2))), 0, 0, 360,
+                cv::Scalar(255), cv::FILLED);
   }
   if (figure.gap_fraction > 0) {
     const double half = 0.5 * figure.gap_fraction * box.h;
     cv::rectangle(mask, cv::Point(0, static_cast<int>(std::lround(centre.y - half))),
-                  cv::Point(mask.cols - 1, static_cast<int>(std::lround(centre.y + half))), cv::Scalar(0),
-                  cv::FILLED);
+                  cv::Point(mask.cols - 1, static_cast<int>(std::lround(centre.y + half))), cv::Scalar(0), cv::FILLED);
   }
 }
 
@@ -91,7 +90,7 @@ bool SyntheticCamera::ImageToGround(double u_px, double v_px, double* x_m, doubl
   const double ku = (u_px - 0.5 * width_px) / focal_px;
   const double kv = (v_px - 0.5 * height_px) / focal_px;
   const double rx = ku, ry = a.fy + kv * a.dy, rz = a.fz + kv * a.dz;
-  if (rz >= -1e-12) return false;  // Parallel to or away from the ground.
+  if (rz >= -1e-12) return false;   // Parallel to or away from the ground.
   const double s = -height_m / rz;  // height + s rz = 0.
   *x_m = s * rx;
   *y_m = s * ry;
@@ -119,8 +118,9 @@ SyntheticVideo RenderSyntheticScene(const SyntheticScene& scene) {
 
   cv::Mat occluder_mask(scene.height_px, scene.width_px, CV_8UC1, cv::Scalar(0));
   for (const SyntheticOccluder& o : scene.occluders) {
-    cv::rectangle(occluder_mask, cv::Rect(static_cast<int>(o.box.x), static_cast<int>(o.box.y),
-                                          static_cast<int>(o.box.w), static_cast<int>(o.box.h)),
+    cv::rectangle(occluder_mask,
+                  cv::Rect(static_cast<int>(o.box.x), static_cast<int>(o.box.y), static_cast<int>(o.box.w),
+                           static_cast<int>(o.box.h)),
                   cv::Scalar(255), cv::FILLED);
   }
   cv::Mat figure_mask(scene.height_px, scene.width_px, CV_8UC1);
@@ -129,11 +129,11 @@ SyntheticVideo RenderSyntheticScene(const SyntheticScene& scene) {
   for (int64_t frame = 0; frame < scene.frame_count; ++frame) {
     cv::Mat image = background.clone();
     for (const SyntheticDistractor& d : scene.distractors) {
-      const double cx = d.center_x_px + d.amplitude_px * std::sin(2 * kPi * static_cast<double>(frame) /
-                                                                    d.period_frames);
+      const double cx =
+          d.center_x_px + d.amplitude_px * std::sin(2 * kPi * static_cast<double>(frame) / d.period_frames);
       cv::ellipse(image, cv::Point(static_cast<int>(std::lround(cx)), static_cast<int>(std::lround(d.center_y_px))),
-                  cv::Size(static_cast<int>(d.radius_x_px), static_cast<int>(d.radius_y_px)), 0, 0, 360,
-                  d.color_bgr, cv::FILLED);
+                  cv::Size(static_cast<int>(d.radius_x_px), static_cast<int>(d.radius_y_px)), 0, 0, 360, d.color_bgr,
+                  cv::FILLED);
     }
     for (const SyntheticFigure& f : scene.figures) {
       double px = 0, py = 0;
@@ -176,8 +176,9 @@ SyntheticVideo RenderSyntheticScene(const SyntheticScene& scene) {
       video.truth.push_back(truth);
     }
     for (const SyntheticOccluder& o : scene.occluders) {
-      cv::rectangle(image, cv::Rect(static_cast<int>(o.box.x), static_cast<int>(o.box.y),
-                                    static_cast<int>(o.box.w), static_cast<int>(o.box.h)),
+      cv::rectangle(image,
+                    cv::Rect(static_cast<int>(o.box.x), static_cast<int>(o.box.y), static_cast<int>(o.box.w),
+                             static_cast<int>(o.box.h)),
                     o.color_bgr, cv::FILLED);
     }
     if (scene.noise_sigma_gray > 0) {
@@ -193,8 +194,8 @@ SyntheticVideo RenderSyntheticScene(const SyntheticScene& scene) {
 
 Status WriteSyntheticAvi(const SyntheticVideo& video, const std::string& path) {
   if (video.frames.empty()) return Status::InvalidArgument("no frames to write to " + path);
-  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), video.fps,
-                         video.frames.front().size(), true);
+  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), video.fps, video.frames.front().size(),
+                         true);
   if (!writer.isOpened()) {
     return Status::IoError("cannot open " + path + " for writing (MJPG .avi)");
   }
@@ -206,8 +207,8 @@ Status WriteSyntheticAvi(const SyntheticVideo& video, const std::string& path) {
 std::string SyntheticTruthToMot(const std::vector<SyntheticTruth>& truth) {
   std::ostringstream out;
   for (const SyntheticTruth& t : truth) {
-    out << t.frame_index + 1 << "," << t.id << "," << t.box.x << "," << t.box.y << "," << t.box.w << ","
-        << t.box.h << ",1,-1,-1,-1\n";
+    out << t.frame_index + 1 << "," << t.id << "," << t.box.x << "," << t.box.y << "," << t.box.w << "," << t.box.h
+        << ",1,-1,-1,-1\n";
   }
   return out.str();
 }

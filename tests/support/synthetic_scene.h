@@ -54,21 +54,21 @@ struct PathPoint {
 enum class FigureShape { kRectangle, kEllipse };
 
 struct SyntheticFigure {
-  int64_t id = 1;                         // Ground-truth identity.
+  int64_t id = 1;  // Ground-truth identity.
   FigureShape shape = FigureShape::kRectangle;
   cv::Scalar color_bgr{40, 40, 200};
-  double width_px = 16;                   // Size without a camera, px.
+  double width_px = 16;  // Size without a camera, px.
   double height_px = 40;
-  double width_m = 0.6;                   // Size with a camera, m.
+  double width_m = 0.6;  // Size with a camera, m.
   double height_m = 1.75;
-  double texture_amplitude_gray = 0;      // Horizontal stripes of +- this many grey levels.
-  double gap_fraction = 0;                // Undrawn band across the middle, share of the height.
+  double texture_amplitude_gray = 0;  // Horizontal stripes of +- this many grey levels.
+  double gap_fraction = 0;            // Undrawn band across the middle, share of the height.
   // Present from the first to the last point's frame; linear in between.
   std::vector<PathPoint> path;
 };
 
 struct SyntheticOccluder {
-  BoxPx box;                              // Image box, px; static, drawn over figures.
+  BoxPx box;  // Image box, px; static, drawn over figures.
   cv::Scalar color_bgr{90, 140, 90};
 };
 
@@ -89,13 +89,13 @@ struct SyntheticScene {
   int frame_count = 60;
   double fps = 10;
   uint64_t seed = 1;
-  double background_gray = 120;            // Mean background level.
-  double background_texture_gray = 25;     // Amplitude of the smooth static texture.
-  double noise_sigma_gray = 2;             // Per-frame, per-pixel Gaussian noise.
-  std::vector<SyntheticFigure> figures;    // Drawn in this order (later ones in front).
+  double background_gray = 120;          // Mean background level.
+  double background_texture_gray = 25;   // Amplitude of the smooth static texture.
+  double noise_sigma_gray = 2;           // Per-frame, per-pixel Gaussian noise.
+  std::vector<SyntheticFigure> figures;  // Drawn in this order (later ones in front).
   std::vector<SyntheticOccluder> occluders;
   std::vector<SyntheticDistractor> distractors;
-  std::optional<SyntheticCamera> camera;   // Its width/height must match the scene's.
+  std::optional<SyntheticCamera> camera;  // Its width/height must match the scene's.
 };
 
 struct SyntheticTruth {
@@ -109,12 +109,10 @@ struct SyntheticTruth {
 
 struct SyntheticVideo {
   double fps = 10;
-  std::vector<cv::Mat> frames;       // CV_8UC3 BGR.
+  std::vector<cv::Mat> frames;        // CV_8UC3 BGR.
   std::vector<SyntheticTruth> truth;  // Ordered by frame, then figure order.
 
-  double TimestampMs(int64_t frame_index) const {
-    return 1000.0 * static_cast<double>(frame_index) / fps;
-  }
+  double TimestampMs(int64_t frame_index) const { return 1000.0 * static_cast<double>(frame_index) / fps; }
 };
 
 // Renders the scene. A violated precondition (camera size mismatch, empty
