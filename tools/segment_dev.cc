@@ -78,6 +78,37 @@ void PrintWindows(const TrackSegmenter& segmenter, bool csv) {
   }
 }
 
+// The action model in the file at `path`.
+StatusOr<ActionModel> ReadModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return ParseActionModel(bytes.str());
+}
+
+// One indexed video: its path, frame rate and pedestrian tracks.
+struct VideoTracks {
+  std::string path;
+  double fps = 25;
+  std::vector<Track> tracks;
+};
+
+StatusOr<VideoTracks> ReadVideoTracks(const std::string& db_path, int64_t video_id) {
+  VIDX_ASSIGN_OR_RETURN(auto db, IndexDb::Open(db_path, IndexDb::Mode::kReadOnly));
+  VIDX_ASSIGN_OR_RETURN(const auto videos, db->ListVideos());
+  VideoTracks out;
+  for (const auto& v : videos) {
+    if (v.id != video_id) continue;
+    out.path = v.info.path;
+    out.fps = v.info.fps;
+  }
+  TrackFilter filter;
+  filter.video_ids = {video_id};
+  filter.kind = kTrackKindPedestrian;
+  VIDX_ASSIGN_OR_RETURN(out.tracks, db->LoadTracks(filter));
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,15 +135,7 @@ int main(int argc, char** argv) {
       },
       "actions.");
   CLI11_PARSE(app, argc, argv);
-  auto db = IndexDb::Open(db_path, IndexDb::Mode::kReadOnly);
-  if (!db.ok()) {
-    std::cerr << db.status().ToString() << "\n";
-    return 1;
-  }
-  std::ifstream in(model_path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  auto model = ParseActionModel(ss.str());
+  auto model = ReadModel(model_path);
   if (!model.ok()) {
     std::cerr << model.status().ToString() << "\n";
     return 1;
@@ -122,25 +145,14 @@ int main(int argc, char** argv) {
     std::cerr << "label " << label << " training speed p10 " << classifier.SlowSpeed(label) << " p90 "
               << classifier.FastSpeed(label) << " h/s\n";
   }
-  auto videos = (*db)->ListVideos();
-  std::string path;
-  double fps = 25;
-  for (const auto& v : *videos)
-    if (v.id == video_id) {
-      path = v.info.path;
-      fps = v.info.fps;
-    }
-  TrackFilter f;
-  f.video_ids = {video_id};
-  f.kind = kTrackKindPedestrian;
-  std::vector<Track> tracks;
-  auto loaded = (*db)->LoadTracks(f);
-  if (!loaded.ok()) {
-    std::cerr << loaded.status().ToString() << "\n";
+  auto input = ReadVideoTracks(db_path, video_id);
+  if (!input.ok()) {
+    std::cerr << input.status().ToString() << "\n";
     return 1;
   }
-  tracks = std::move(loaded).value();
-  auto source = VideoSource::Open(path);
+  std::vector<Track>& tracks = input->tracks;
+  const double fps = input->fps;
+  auto source = VideoSource::Open(input->path);
   if (!source.ok()) {
     std::cerr << source.status().ToString() << "\n";
     return 1;
