@@ -277,11 +277,8 @@ bool LoadCameraAndModel(const std::string& model_path) {
     }
     g_setup.camera = *camera;
   }
-  std::ifstream in(model_path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  auto model = vidx::ParseActionModel(bytes.str());
-  if (!in || !model.ok()) {
+  auto model = vidx::ReadActionModelFile(model_path);
+  if (!model.ok()) {
     std::cerr << "bench_index: cannot load the action model " << model_path << " (give one with --model)\n";
     return false;
   }

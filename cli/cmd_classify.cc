@@ -79,10 +79,8 @@ int RunClassify(const ClassifyOptions& o, CliContext& ctx) {
   double start_s = 0, end_s = 0;
   Status range = ParseRange(o, &start_s, &end_s);
   if (!range.ok()) return ReportError(ctx, range);
-  auto bytes = ReadTextFile(o.model_path, "model file", int64_t{1} << 30);
-  if (!bytes.ok()) return ReportError(ctx, bytes.status());
-  auto model = ParseActionModel(*bytes);
-  if (!model.ok()) return ReportError(ctx, model.status().WithContext(o.model_path));
+  auto model = ReadActionModelFile(o.model_path);
+  if (!model.ok()) return ReportError(ctx, model.status());
   const ActionRecognizer recognizer(std::move(model).value());
 
   nlohmann::json all = nlohmann::json::array();

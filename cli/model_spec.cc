@@ -11,6 +11,7 @@
 
 #include "core/files.h"
 #include "core/json.h"
+#include "core/limits.h"
 #include "core/version.h"
 #include "indexer/options_json.h"
 #include "recognizer/action_model.h"
@@ -25,9 +26,6 @@ std::string SelfDirectory() {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? std::string() : exe.parent_path().string();
 }
-
-// Model files hold eigenvectors and reference manifolds: tens of MB.
-constexpr int64_t kMaxModelFileBytes = int64_t{1} << 30;
 
 StatusOr<std::string> ReadModelFile(const std::string& path) {
   return ReadTextFile(path, "model file", kMaxModelFileBytes);

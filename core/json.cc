@@ -1,5 +1,6 @@
 #include "core/json.h"
 
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -44,12 +45,8 @@ StatusOr<nlohmann::json> ParseJsonText(const std::string& text, const std::strin
   // Throwing from the callback stops the parser at once, before the rest of
   // the document is read or built.
   ItemCounter counter(limits);
-  const nlohmann::json::parser_callback_t bound = [&counter](int depth, nlohmann::json::parse_event_t event,
-                                                             nlohmann::json& value) {
-    return counter(depth, event, value);
-  };
   try {
-    return nlohmann::json::parse(text, bound);
+    return nlohmann::json::parse(text, std::ref(counter));
   } catch (const TooDeep&) {
     return Status::Corrupt(source + ": JSON nested deeper than " + std::to_string(limits.max_depth) + " levels");
   } catch (const TooMany&) {

@@ -29,6 +29,8 @@ inline constexpr size_t kMaxJsonItems = 10000000;
 inline constexpr size_t kMaxLabelBytes = 64;
 // Text files read whole (calibration, scene, options, manifests): 64 MB.
 inline constexpr int64_t kMaxTextFileBytes = int64_t{64} << 20;
+// Action model files (eigenvectors and reference manifolds, tens of MB): 1 GB.
+inline constexpr int64_t kMaxModelFileBytes = int64_t{1} << 30;
 // Rows of `vidx count`: at most 10^6 buckets over all videos.
 inline constexpr int64_t kMaxCountBuckets = 1000000;
 

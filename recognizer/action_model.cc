@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/crc32.h"
+#include "core/files.h"
 #include "core/limits.h"
 #include "core/options.h"
 
@@ -403,6 +404,13 @@ StatusOr<ActionModel> ParseActionModel(const std::string& bytes) {
     return Status::Corrupt("action model: " + std::to_string(in.remaining()) + " unexpected bytes after the " +
                            (version >= 3 ? "MDA centroids" : "reference manifolds"));
   }
+  return model;
+}
+
+StatusOr<ActionModel> ReadActionModelFile(const std::string& path) {
+  VIDX_ASSIGN_OR_RETURN(const std::string bytes, ReadTextFile(path, "model file", kMaxModelFileBytes));
+  auto model = ParseActionModel(bytes);
+  if (!model.ok()) return model.status().WithContext(path);
   return model;
 }
 

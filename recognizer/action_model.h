@@ -56,6 +56,10 @@ std::string SerializeActionModel(const ActionModel& model);
 // the message says what is wrong and what to do.
 StatusOr<ActionModel> ParseActionModel(const std::string& bytes);
 
+// The model in the file at `path` (at most kMaxModelFileBytes): ParseActionModel
+// of its bytes, the errors naming the file.
+StatusOr<ActionModel> ReadActionModelFile(const std::string& path);
+
 // The options as "dotted.name=value" lines (the form stored in the model),
 // e.g. for provenance.
 std::string OptionsToText(const RecognizerOptions& options);

@@ -140,9 +140,7 @@ void PrintRejection(const std::map<std::string, Tally>& whole, const std::map<st
 vidx::StatusOr<vidx::ActionModel> LoadModel(bool train, const vidx::DefaultModelOptions& options,
                                             const std::string& path) {
   if (train) return vidx::MakeDefaultModel(options);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return vidx::Status::IoError("cannot open " + path);
-  return vidx::ParseActionModel(std::string(std::istreambuf_iterator<char>(in), {}));
+  return vidx::ReadActionModelFile(path);
 }
 
 // Classifies the held-out procedural clips; false (with a message) when they cannot be rendered.

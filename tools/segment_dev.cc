@@ -2,9 +2,7 @@
 // track of an indexed video (nearest label, distance, margin, energy, speed)
 // for tuning the segmenter options. Not installed.
 //   vidx_segment_dev INDEX.db VIDEO_ID MODEL.vidxmodel [--actions.* ...] [--csv]
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 
@@ -78,14 +76,6 @@ void PrintWindows(const TrackSegmenter& segmenter, bool csv) {
   }
 }
 
-// The action model in the file at `path`.
-StatusOr<ActionModel> ReadModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  return ParseActionModel(bytes.str());
-}
-
 // One indexed video: its path, frame rate and pedestrian tracks.
 struct VideoTracks {
   std::string path;
@@ -135,7 +125,7 @@ int main(int argc, char** argv) {
       },
       "actions.");
   CLI11_PARSE(app, argc, argv);
-  auto model = ReadModel(model_path);
+  auto model = ReadActionModelFile(model_path);
   if (!model.ok()) {
     std::cerr << model.status().ToString() << "\n";
     return 1;

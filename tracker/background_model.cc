@@ -130,6 +130,9 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
     VIDX_CHECK(training_bgr[t].size() == training_bgr.front().size()) << "training frames differ in size";
     Filter(training_bgr[t], filtered[t]);
   }
+  // Channels that carry information: one for grey footage, whatever its format.
+  effective_channels_ =
+      filtered.front().channels() == 3 && IsGreyFrame(training_bgr.front()) ? 1 : filtered.front().channels();
   if (subtractor_) {
     cv::Mat ignored;
     for (const cv::Mat& f : filtered) subtractor_->apply(f, ignored);
@@ -138,8 +141,6 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
     return;
   }
   const int channels = filtered.front().channels();
-  // Channels that carry information: one for grey footage, whatever its format.
-  effective_channels_ = channels == 3 && IsGreyFrame(training_bgr.front()) ? 1 : channels;
   const int rows = filtered.front().rows;
   const int cols = filtered.front().cols;
   const size_t n = filtered.size();
