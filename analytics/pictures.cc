@@ -16,33 +16,76 @@ void Label(cv::Mat* image, const std::string& text, cv::Point at, double scale, 
   cv::putText(*image, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, color, 1, cv::LINE_AA);
 }
 
-// A place's outline in image pixels (ground edges sampled, so that a lens's
-// distortion bends them as it does the ground).
-std::optional<std::vector<cv::Point>> ImageOutline(const Place& place, PlaceUnits units,
-                                                   const std::optional<Camera>& camera) {
-  std::vector<cv::Point> out;
-  if (units == PlaceUnits::kImagePx) {
-    for (const PlacePoint& p : place.points) out.emplace_back(cvRound(p.x), cvRound(p.y));
-    return out;
-  }
-  if (!camera) return std::nullopt;
-  const size_t n = place.points.size();
+// Ground points closer than this in front of the camera are cut away before
+// projecting: behind it there is no image, and just in front of it a point
+// projects arbitrarily far outside the frame.
+constexpr double kNearDepthM = 0.5;
+
+// The part of a ground place at least kNearDepthM in front of the camera:
+// Sutherland-Hodgman against that half-plane of the ground (camera depth is
+// linear on it). A zone stays one polygon; a line may fall into pieces.
+std::vector<std::vector<PlacePoint>> FrontPieces(const Place& place, const Camera& camera) {
+  auto depth = [&](const PlacePoint& p) { return camera.DepthM({p.x, p.y, 0}) - kNearDepthM; };
+  auto cut = [&](const PlacePoint& a, const PlacePoint& b) {
+    const double da = depth(a), s = da / (da - depth(b));
+    PlacePoint c = a;
+    c.x = a.x + s * (b.x - a.x);
+    c.y = a.y + s * (b.y - a.y);
+    return c;
+  };
+  const std::vector<PlacePoint>& points = place.points;
+  const size_t n = points.size();
   const size_t edges = place.is_line ? n - 1 : n;
-  constexpr int kSteps = 16;
+  std::vector<std::vector<PlacePoint>> pieces(1);
+  if (place.is_line && depth(points[0]) >= 0) pieces.back().push_back(points[0]);
   for (size_t i = 0; i < edges; ++i) {
-    const PlacePoint& a = place.points[i];
-    const PlacePoint& b = place.points[(i + 1) % n];
-    for (int k = 0; k <= kSteps; ++k) {
-      if (k == kSteps && !(place.is_line && i + 1 == edges)) continue;
-      const double s = 1.0 * k / kSteps;
-      Eigen::Vector2d px;
-      if (camera->WorldToImage({a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), 0}, &px)) {
-        out.emplace_back(cvRound(px.x()), cvRound(px.y()));
-      }
+    const PlacePoint& a = points[i];
+    const PlacePoint& b = points[(i + 1) % n];
+    const bool a_in = depth(a) >= 0, b_in = depth(b) >= 0;
+    if (a_in != b_in) pieces.back().push_back(cut(a, b));
+    if (b_in) {
+      pieces.back().push_back(b);
+    } else if (a_in && place.is_line) {
+      pieces.emplace_back();
     }
   }
-  if (out.size() < 2) return std::nullopt;
-  return out;
+  pieces.erase(std::remove_if(pieces.begin(), pieces.end(), [](const auto& p) { return p.size() < 2; }), pieces.end());
+  return pieces;
+}
+
+// A place's outline in image pixels, as one polygon for a zone or the pieces
+// of a line (ground edges sampled, so that a lens's distortion bends them as
+// it does the ground); nullopt when nothing of it can be drawn.
+std::optional<std::vector<std::vector<cv::Point>>> ImageOutline(const Place& place, PlaceUnits units,
+                                                                const std::optional<Camera>& camera) {
+  if (units == PlaceUnits::kImagePx) {
+    std::vector<cv::Point> out;
+    for (const PlacePoint& p : place.points) out.emplace_back(cvRound(p.x), cvRound(p.y));
+    return std::vector<std::vector<cv::Point>>{out};
+  }
+  if (!camera) return std::nullopt;
+  std::vector<std::vector<cv::Point>> outlines;
+  constexpr int kSteps = 16;
+  for (const std::vector<PlacePoint>& piece : FrontPieces(place, *camera)) {
+    std::vector<cv::Point> out;
+    const size_t n = piece.size();
+    const size_t edges = place.is_line ? n - 1 : n;
+    for (size_t i = 0; i < edges; ++i) {
+      const PlacePoint& a = piece[i];
+      const PlacePoint& b = piece[(i + 1) % n];
+      for (int k = 0; k <= kSteps; ++k) {
+        if (k == kSteps && !(place.is_line && i + 1 == edges)) continue;
+        const double s = 1.0 * k / kSteps;
+        Eigen::Vector2d px;
+        if (camera->WorldToImage({a.x + s * (b.x - a.x), a.y + s * (b.y - a.y), 0}, &px)) {
+          out.emplace_back(cvRound(px.x()), cvRound(px.y()));
+        }
+      }
+    }
+    if (out.size() >= 2) outlines.push_back(std::move(out));
+  }
+  if (outlines.empty()) return std::nullopt;
+  return outlines;
 }
 
 }  // namespace
@@ -71,19 +114,21 @@ bool DrawPlaces(const PlaceSet& places, const std::optional<Camera>& camera, cv:
   for (const Place& place : places.places) {
     auto outline = ImageOutline(place, places.units, camera);
     if (!outline) {
-      all = false;
+      // Out of view is not a failure; ground places without a camera are.
+      if (places.units == PlaceUnits::kGroundM && !camera) all = false;
       continue;
     }
     const cv::Scalar color = place.is_line ? cv::Scalar(255, 255, 0) : cv::Scalar(80, 255, 80);
     if (!place.is_line) {
       cv::Mat fill = image->clone();
-      cv::fillPoly(fill, std::vector<std::vector<cv::Point>>{*outline}, color, cv::LINE_AA);
+      cv::fillPoly(fill, *outline, color, cv::LINE_AA);
       cv::addWeighted(fill, 0.15, *image, 0.85, 0, *image);
     }
     cv::polylines(*image, *outline, !place.is_line, color, thick, cv::LINE_AA);
+    const std::vector<cv::Point>& first = outline->front();
     if (place.is_line) {
       // An arrow across the middle of the first edge, towards its right: the first direction.
-      const cv::Point2d a = (*outline)[0], b = (*outline)[1];
+      const cv::Point2d a = first[0], b = first[1];
       const cv::Point2d mid = 0.5 * (a + b), d = b - a;
       const double len = std::max(1.0, std::hypot(d.x, d.y));
       const cv::Point2d right(-d.y / len, d.x / len);
@@ -91,7 +136,7 @@ bool DrawPlaces(const PlaceSet& places, const std::optional<Camera>& camera, cv:
       cv::arrowedLine(*image, mid - arm * right, mid + arm * right, color, thick, cv::LINE_AA, 0, 0.3);
       Label(image, place.forward, mid + (arm + 6) * right, 0.9 * scale, color);
     }
-    Label(image, place.name, (*outline)[0] + cv::Point(4, -6), scale, color);
+    Label(image, place.name, first[0] + cv::Point(4, -6), scale, color);
   }
   return all;
 }
@@ -153,7 +198,8 @@ double SaturationValue(const cv::Mat& value) {
 }  // namespace
 
 cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathRecord>& paths,
-                      const HeatmapOptions& options, const std::string& speed_unit, const std::string& caption) {
+                      const HeatmapOptions& options, const std::string& speed_unit, const std::string& caption,
+                      const std::function<void(cv::Mat*)>& overlay) {
   const double cell = std::max(1.0, options.cell_frame_w * background.cols);
   const int gw = std::max(1, static_cast<int>(std::ceil(background.cols / cell)));
   const int gh = std::max(1, static_cast<int>(std::ceil(background.rows / cell)));
@@ -213,6 +259,7 @@ cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathReco
       for (int k = 0; k < 3; ++k) c[k] = cv::saturate_cast<uchar>((1 - a) * c[k] + a * h[k]);
     }
   }
+  if (overlay) overlay(&canvas);
   Label(&canvas, caption, {10, 22}, std::max(0.5, canvas.cols / 1300.0), cv::Scalar(255, 255, 255));
   return AddScalePanel(canvas, max_value, unit);
 }

@@ -2,6 +2,7 @@
 // zones and lines drawn over a frame, and the heatmap of where people were.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,8 +22,8 @@ StatusOr<std::optional<Camera>> LoadVideoCamera(IndexDb* db, const VideoRecord& 
 
 // Draws every place over `image` (the video's own pixels): zones outlined and
 // lightly filled, lines with an arrow for their first direction, names
-// beside them. Ground places are projected through `camera`; without one
-// they are not drawn and false is returned.
+// beside them. Ground places are projected through `camera`, cut where they
+// pass behind it; without a camera they are not drawn and false is returned.
 bool DrawPlaces(const PlaceSet& places, const std::optional<Camera>& camera, cv::Mat* image);
 
 enum class HeatmapMeasure {
@@ -44,8 +45,11 @@ struct HeatmapOptions {
 // size, coloured (inferno, saturating at the 98th percentile of the visited
 // cells) over it, with a colour scale in a panel to the right, labelled in
 // the measure's unit (`speed_unit` for kMeanSpeed: "m/s" or
-// "px/s") and a caption. Returns the picture (BGR, 8 bits).
+// "px/s") and a caption. `overlay` (may be empty) draws over the blended
+// picture before the caption, so that what it draws (e.g. DrawPlaces) keeps
+// its own colours. Returns the picture (BGR, 8 bits).
 cv::Mat RenderHeatmap(const cv::Mat& background, const std::vector<TrackPathRecord>& paths,
-                      const HeatmapOptions& options, const std::string& speed_unit, const std::string& caption);
+                      const HeatmapOptions& options, const std::string& speed_unit, const std::string& caption,
+                      const std::function<void(cv::Mat*)>& overlay = {});
 
 }  // namespace vidx

@@ -211,9 +211,9 @@ StatusOr<std::string> VideoSection(IndexDb* db, const VideoRecord& v, const Repo
   } else {
     VIDX_ASSIGN_OR_RETURN(const std::vector<TrackPathRecord> paths, db->LoadTrackPaths(filter));
     VIDX_ASSIGN_OR_RETURN(const std::optional<Camera> camera, LoadVideoCamera(db, v));
-    cv::Mat canvas = *bg;
-    if (places) DrawPlaces(*places, camera, &canvas);
-    cv::Mat heat = RenderHeatmap(canvas, paths, o.heatmap, camera ? "m/s" : "px/s", base);
+    auto draw_places = [&](cv::Mat* canvas) { DrawPlaces(*places, camera, canvas); };
+    cv::Mat heat = RenderHeatmap(*bg, paths, o.heatmap, camera ? "m/s" : "px/s", base,
+                                 places ? std::function<void(cv::Mat*)>(draw_places) : nullptr);
     if (heat.cols > 900) cv::resize(heat, heat, {}, 900.0 / heat.cols, 900.0 / heat.cols, cv::INTER_AREA);
     s << "<img class=\"heatmap\" alt=\"heatmap of " << HtmlEscape(base) << "\" src=\"" << DataUri(heat, ".png")
       << "\">\n"

@@ -68,14 +68,16 @@ int RunHeatmap(const HeatmapCliOptions& o, CliContext& ctx) {
   if (!background.ok()) return ReportError(ctx, background.status());
   HeatmapOptions h = o.heatmap;
   h.measure = o.measure == "speed" ? HeatmapMeasure::kMeanSpeed : HeatmapMeasure::kPresence;
-  cv::Mat canvas = *background;
-  if (places && !DrawPlaces(*places, *camera, &canvas)) {
+  bool places_drawn = true;
+  auto draw_places = [&](cv::Mat* canvas) { places_drawn = DrawPlaces(*places, *camera, canvas); };
+  const std::string caption = BaseName(video->info.path) + ": " + std::to_string(paths->size()) + " people, " +
+                              (h.measure == HeatmapMeasure::kPresence ? "where they were" : "how fast they went");
+  cv::Mat picture = RenderHeatmap(*background, *paths, h, *camera ? "m/s" : "px/s", caption,
+                                  places ? std::function<void(cv::Mat*)>(draw_places) : nullptr);
+  if (!places_drawn) {
     ctx.err << "vidx: " << o.zones_file << " is in ground metres and " << BaseName(video->info.path)
             << " has no camera: its places are not drawn\n";
   }
-  const std::string caption = BaseName(video->info.path) + ": " + std::to_string(paths->size()) + " people, " +
-                              (h.measure == HeatmapMeasure::kPresence ? "where they were" : "how fast they went");
-  cv::Mat picture = RenderHeatmap(canvas, *paths, h, *camera ? "m/s" : "px/s", caption);
   std::vector<uchar> encoded;
   if (!cv::imencode(extension, picture, encoded))
     return ReportError(ctx, Status::Internal("cannot encode the picture"));

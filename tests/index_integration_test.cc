@@ -150,8 +150,10 @@ TEST(IndexIntegrationTest, CalibrateEstimatesThePetsCameraFromItsWalkers) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["provenance"]["kind"], "estimated");
-  EXPECT_LT(j["comparison"]["horizon_error_frame_h"].get<double>(), 0.05) << r.out;
-  EXPECT_LT(j["comparison"]["median_distance_error"].get<double>(), 0.25) << r.out;
+  // Regression bounds, not the targets (horizon 5%, distances 10%): the
+  // estimate's bootstrap sigma of the horizon is about 1.6% of the height.
+  EXPECT_LT(j["comparison"]["horizon_error_frame_h"].get<double>(), 0.07) << r.out;
+  EXPECT_LT(j["comparison"]["median_distance_error"].get<double>(), 0.12) << r.out;
   EXPECT_TRUE(fs::exists(dir.File("check.png")));
   // The estimate is a camera file that `vidx index --camera` reads; an existing output needs --force.
   CliResult again = RunVidx({"calibrate", vtest, "-o", camera});

@@ -314,6 +314,10 @@ std::optional<double> Camera::HorizonRow() const {
   return pixel.y();
 }
 
+double Camera::DepthM(const Eigen::Vector3d& world_m) const {
+  return rotation_.row(2).dot(world_m) + translation_m_.z();
+}
+
 bool Camera::WorldToImage(const Eigen::Vector3d& world_m, Eigen::Vector2d* pixel) const {
   const Eigen::Vector3d p = rotation_ * world_m + translation_m_;
   if (p.z() <= 1e-9) return false;

@@ -69,6 +69,9 @@ class Camera {
   // straight down or up.
   std::optional<double> HorizonRow() const;
 
+  // Distance of a world point (m) in front of the camera along its optical
+  // axis, m (negative behind it). On the ground it is linear in x and y.
+  double DepthM(const Eigen::Vector3d& world_m) const;
   // Projects a world point (m) to pixels; false if it is behind the camera.
   bool WorldToImage(const Eigen::Vector3d& world_m, Eigen::Vector2d* pixel) const;
   // Intersects the viewing ray of a pixel with the ground z = 0; false if the

@@ -191,8 +191,10 @@ struct BlobOptions {
 // Blob graph between consecutive frames, thesis §3.2.2.
 struct BlobGraphOptions {
   // Locality constraint: boxes are connected if their overlap is at least this
-  // fraction of the smaller box (thesis: one half), using the predicted box.
-  double min_overlap_fraction = 0.5;
+  // fraction of the smaller box, using the predicted box. The thesis's one half
+  // relies on "a relatively high frame rate"; 0.3 keeps the blobs of people
+  // connected down to 5 frames/s (docs/RESULTS.md, option choices).
+  double min_overlap_fraction = 0.3;
   // Velocity weight beta of (3.3) (thesis: 0.5 per frame, found empirically),
   // as the half-life of the old velocity's weight: beta = 1 - 0.5^(dt / this),
   // 0.5 at 10 frames/s, so that the smoothing spans the same time at any rate.
@@ -205,7 +207,7 @@ struct BlobGraphOptions {
   template <typename V>
   void VisitFields(V& v) {
     v.Field("min_overlap_fraction", min_overlap_fraction,
-            "locality: box overlap >= this fraction of the smaller box (§3.2.2, thesis 0.5)", Range(0.0, 1.0));
+            "locality: box overlap >= this fraction of the smaller box (§3.2.2; thesis 0.5)", Range(0.0, 1.0));
     v.Field("velocity_half_life_s", velocity_half_life_s,
             "half-life of the old velocity in the blob velocity update (3.3), s; beta = 0.5 at 10 frames/s",
             Range(1e-4, 100.0));
@@ -335,7 +337,7 @@ struct PedestrianRefinementOptions {
   double acquire_fraction = 0.10;  // (b) overlap above this share of either: blob acquired.
   // (b) extension: a pedestrian without blobs for t s tests rule b with its box
   // grown by this much per second on every side (its prediction grows uncertain).
-  double reacquire_growth_person_h_s = 0.25;
+  double reacquire_growth_person_h_s = 0.5;
   double min_blob_age_s = 0.4;          // (c) blobs tracked this long may create pedestrians.
   double create_cover_fraction = 0.30;  // (c, d) a new pedestrian must be this much covered.
   bool group_split = true;              // (d) extra pedestrians in a group blob.
@@ -348,7 +350,7 @@ struct PedestrianRefinementOptions {
   // Only when their image velocities differ by less than
   // duplicate_max_speed_person_h_s: people who cross each other move apart.
   double duplicate_iou = 0.5;
-  double duplicate_s = 0.5;
+  double duplicate_s = 0.7;
   double duplicate_max_speed_person_h_s = 1.25;
 
   template <typename V>
