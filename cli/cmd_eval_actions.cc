@@ -9,7 +9,9 @@
 
 #include "cli/cli.h"
 #include "cli/dataset_flags.h"
+#include "cli/model_spec.h"
 #include "cli/output.h"
+#include "recognizer/action_model.h"
 #include "recognizer/evaluation.h"
 #include "recognizer/sweep_plot.h"
 
@@ -26,7 +28,46 @@ struct EvalActionsOptions {
   std::vector<std::string> values;
   std::string out_dir = ".";
   bool json = false;
+  // Score this model (a file, or "default" for the shipped one) instead of
+  // leave-one-performer-out training.
+  std::string model;
+  ModelScoreOptions score;
 };
+
+// Scores a trained model on the clips (no training): per label, clips and
+// 1.5-s windows given the expected label.
+int RunScoreModel(const EvalActionsOptions& o, const std::vector<LabelledClip>& clips, const std::string& kind,
+                  CliContext& ctx) {
+  const std::string path = o.model == "default" ? FindDefaultModelFile() : o.model;
+  if (path.empty())
+    return ReportError(ctx, Status::NotFound("no default model found (build the vidx_default_model target)"));
+  auto model = ReadActionModelFile(path);
+  if (!model.ok()) return ReportError(ctx, model.status());
+  auto report = ScoreModel(*model, clips, o.score);
+  if (!report.ok()) return ReportError(ctx, report.status());
+  if (!o.json) {
+    ctx.out << o.dataset.path << " (" << kind << "): " << clips.size() << " clips, model " << path << "\n\n";
+    ctx.out << FormatModelScoreReport(*report);
+    return kExitOk;
+  }
+  nlohmann::json j = {{"dataset", o.dataset.path},
+                      {"kind", kind},
+                      {"model", path},
+                      {"clips", report->clips},
+                      {"clips_correct", report->clips_correct},
+                      {"windows", report->windows},
+                      {"windows_correct", report->windows_correct}};
+  for (const LabelScore& s : report->labels) {
+    j["labels"][s.label] = {{"expected", s.expected},
+                            {"clips", s.clips},
+                            {"clips_correct", s.clips_correct},
+                            {"windows", s.windows},
+                            {"windows_correct", s.windows_correct},
+                            {"window_predictions", s.window_predictions}};
+  }
+  ctx.out << j.dump(2) << std::endl;
+  return kExitOk;
+}
 
 void PrintReport(const EvalActionsOptions& o, const std::string& kind, const EvaluationReport& report,
                  CliContext& ctx) {
@@ -92,6 +133,7 @@ int RunEvalActions(const EvalActionsOptions& o, CliContext& ctx) {
   std::string kind;
   auto clips = ReadDatasetForCommand(o.dataset, ctx, &kind);
   if (!clips.ok()) return ReportError(ctx, clips.status());
+  if (!o.model.empty()) return RunScoreModel(o, *clips, kind, ctx);
   const EvaluationProtocol protocol{o.protocol};
   if (sweep) return RunSweep(o, *clips, protocol, *sweep, ctx);
   auto report = Evaluate(*clips, o.recognizer, protocol);
@@ -115,7 +157,8 @@ CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run)
   sub->footer(
       "Examples:\n  vidx eval actions ../shared/data/weizmann-subset\n"
       "  vidx eval actions ../shared/data/weizmann-subset --sweep m --out sweeps/\n"
-      "  vidx eval actions ../shared/data/mocap-bandai --mocap.labels walk,run,dash,bow");
+      "  vidx eval actions ../shared/data/mocap-bandai --mocap.labels walk,run,dash,bow\n"
+      "  vidx eval actions ../shared/data/weizmann-subset --model default   # the shipped model, no training");
   AddDatasetOptions(sub, &o->dataset);
   sub->add_option("--protocol", o->protocol, "leave-one-performer-out (alias leave-one-group-out)")
       ->capture_default_str();
@@ -123,6 +166,20 @@ CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run)
   sub->add_option("--values", o->values, "sweep values (default: the thesis's)")->delimiter(',');
   sub->add_option("--out", o->out_dir, "folder for the sweep's CSV and PNG")->capture_default_str();
   sub->add_flag("--json", o->json, "print JSON");
+  sub->add_option("--model", o->model,
+                  "score this trained model on the clips instead of leave-one-performer-out training (a model file, "
+                  "or 'default' for the one that ships with vidx)");
+  o->score.expect =
+      "wave1=wave-one-hand,wave2=wave-both-hands,bend=bow,jack=jump,wave-right-hand=wave-one-hand,dash=run,"
+      "walk-left=walk,walk-right=walk";
+  sub->add_option("--expect", o->score.expect,
+                  "with --model: comma-separated FROM=TO pairs, clips labelled FROM should get the model's label TO")
+      ->capture_default_str();
+  sub->add_option("--classifier", o->score.classifier,
+                  "with --model: md, mad or mda (thesis §4.2.3.2; default the model's primary classifier)");
+  sub->add_option("--window-s", o->score.window_s, "with --model: sliding window length, s")->capture_default_str();
+  sub->add_option("--stride-s", o->score.stride_s, "with --model: time between window starts, s")
+      ->capture_default_str();
   AddOptionFlags(sub, o->recognizer, "recognizer.", "Recognizer options");
   auto preset = AddPresetFlag<RecognizerPreset>(sub, &o->recognizer, "recognizer.", RecognizerPresetOptions,
                                                 "recognizer options to start from (--recognizer.* flags still apply)");

@@ -24,15 +24,32 @@
 #include "recognizer/labelled_clip.h"
 #include "recognizer/recognizer_options.h"
 #include "synth/mocap_dataset.h"
+#include "synth/procedural_gestures.h"
 
 namespace vidx {
 
 // How the default model is made. Defaults are the shipped model's.
 struct DefaultModelOptions {
-  std::string labels = "walk,run";  // Comma-separated procedural actions (GaitKindName), at least one.
-  int first_performer = 0;          // Synthetic performers first_performer .. first_performer + performers - 1.
-  int performers = 60;              // Performers per label (shared pace and arm use across labels).
-  int takes = 2;                    // Takes per performer and label (different pace jitter and appearance).
+  // Comma-separated procedural actions, at least one: gaits (GaitKindName,
+  // synth/procedural_motion.h) and stationary gestures (GestureKindName,
+  // synth/procedural_gestures.h).
+  std::string labels = "walk,run";
+  int first_performer = 0;  // Synthetic performers first_performer .. first_performer + performers - 1.
+  int performers = 60;      // Performers per gait label (shared pace and arm use across labels).
+  // Performers per gesture label (first_performer ..), and renderings of each
+  // of their takes: gestures are seen from the front and vary less with the
+  // camera than travel does, and every reference manifold costs model size and
+  // indexing time (the window distances are computed against each).
+  int gesture_performers = 24;
+  int gesture_renderings_per_take = 3;
+  // Share of each gesture label's clips whose person box is the thesis's
+  // stable box (§4.3.2: the standing height h, the base line, the body's mid
+  // line; as person-centred footage such as Weizmann's gives it) instead of
+  // the renderer's box around every limb (as a tracker's blob gives it, taller
+  // and off-centre when the arms go up or out). Clip k of a label has it when
+  // floor((k + 1) share) > floor(k share). [0, 1].
+  double gesture_stable_box_share = 0.5;
+  int takes = 2;  // Takes per performer and label (different pace jitter and appearance).
   // Views (thesis §5.3.3: "considering actions performed at different viewing
   // angles"), folded into each label (walk from any of these cameras is
   // `walk`): every (azimuth, elevation) pair of these lists is a camera.
@@ -92,10 +109,13 @@ struct DefaultModelOptions {
 
   template <typename V>
   void VisitFields(V& v) {
-    v.Field("labels", labels, "comma-separated procedural actions to learn (synth/procedural_motion.h names)");
+    v.Field("labels", labels,
+            "comma-separated procedural actions to learn (gaits of synth/procedural_motion.h, gestures of "
+            "synth/procedural_gestures.h)");
     v.Field("first_performer", first_performer, "first synthetic performer id (held-out sets use other ids)",
             Range(0, 1000000));
     v.Field("performers", performers, "synthetic performers per label", Range(1, 1000));
+    v.Field("gesture_performers", gesture_performers, "synthetic performers per gesture label", Range(1, 1000));
     v.Field("takes", takes, "takes per performer and label", Range(1, 1000));
     v.Field("view_azimuths_deg", view_azimuths_deg,
             "comma-separated camera azimuths from the side view, degrees (thesis §5.3.3 views)");
@@ -104,6 +124,11 @@ struct DefaultModelOptions {
             "comma-separated rates the motion is sampled at, Hz, each played at clips.fps (slow-capture footage)");
     v.Field("renderings_per_take", renderings_per_take, "renderings (cameras / rates) of each performer's take",
             Range(1, 100));
+    v.Field("gesture_renderings_per_take", gesture_renderings_per_take,
+            "renderings (cameras / rates) of each take of a gesture", Range(1, 100));
+    v.Field("gesture_stable_box_share", gesture_stable_box_share,
+            "share of gesture clips boxed by the stable standing-height box (§4.3.2) instead of the limbs' box",
+            Range(0.0, 1.0));
     v.Field("reject_distance", reject_distance,
             "window rejection distance (4.10) recorded in the model as its recommendation, (0, 4]", Range(0.01, 4.0));
     v.Group("clips", clips);
@@ -112,20 +137,24 @@ struct DefaultModelOptions {
   Status Validate() const;
 };
 
-// The labels of options.labels as GaitKinds; InvalidArgument naming an
-// unknown label.
-StatusOr<std::vector<GaitKind>> ParseGaitLabels(const std::string& labels);
+// The labels of options.labels, each a gait or a gesture; InvalidArgument
+// naming an unknown label.
+StatusOr<std::vector<std::string>> ParseProceduralLabels(const std::string& labels);
+
+// True if `action` is a stationary gesture (synth/procedural_gestures.h).
+bool IsProceduralGesture(const std::string& action);
 
 // One training clip of the default model: whose motion, which camera and
 // capture rate (DefaultModelOptions' views).
 struct ProceduralClipSpec {
-  GaitKind kind = GaitKind::kWalk;
+  std::string action = "walk";  // A gait or gesture name.
   int performer = 0;
   int take = 0;
   int rendering = 0;         // 0 .. renderings_per_take - 1.
   double azimuth_deg = 0;    // FigureRendererOptions::view_azimuth_offset_deg.
   double elevation_deg = 0;  // FigureRendererOptions::view_elevation_deg.
   double capture_fps = 10;   // Motion sampling rate, Hz (the clip is played at clips.fps).
+  bool stable_box = false;   // The thesis's stable box instead of the renderer's (gesture_stable_box_share).
 };
 
 // Every clip the options make, label-major, then performer, take, rendering.

@@ -90,11 +90,10 @@ TEST(DefaultModelTest, ListsEveryCameraAndRateForEachLabel) {
   const StatusOr<std::vector<ProceduralClipSpec>> specs = ListProceduralClips(options);
   ASSERT_TRUE(specs.ok()) << specs.status().ToString();
   ASSERT_EQ(specs->size(), 84u);
-  std::map<std::tuple<int, double, double, double>, int> seen;
-  for (const ProceduralClipSpec& s : *specs)
-    ++seen[{static_cast<int>(s.kind), s.azimuth_deg, s.elevation_deg, s.capture_fps}];
+  std::map<std::tuple<std::string, double, double, double>, int> seen;
+  for (const ProceduralClipSpec& s : *specs) ++seen[{s.action, s.azimuth_deg, s.elevation_deg, s.capture_fps}];
   EXPECT_EQ(seen.size(), 84u);
-  EXPECT_EQ(seen.count({static_cast<int>(GaitKind::kRun), -90.0, 30.0, 7.0}), 1u);
+  EXPECT_EQ(seen.count({"run", -90.0, 30.0, 7.0}), 1u);
 
   options.view_azimuths_deg = "0,abc";
   EXPECT_NE(options.Validate().message().find("view_azimuths_deg"), std::string::npos);
@@ -108,7 +107,7 @@ TEST(DefaultModelTest, ListsEveryCameraAndRateForEachLabel) {
 TEST(DefaultModelTest, ElevatedViewOfTravelInDepthStaysInTheFrame) {
   DefaultModelOptions options;
   ProceduralClipSpec spec;
-  spec.kind = GaitKind::kWalk;
+  spec.action = "walk";
   spec.azimuth_deg = 90;
   spec.elevation_deg = 30;
   spec.capture_fps = 10;

@@ -1,12 +1,14 @@
 #include "recognizer/evaluation.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
 
 #include "recognizer/eigenspace.h"
+#include "recognizer/person_locator.h"
 
 namespace vidx {
 namespace {
@@ -182,6 +184,137 @@ std::string FormatEvaluationReport(const EvaluationReport& report) {
       out << line;
     }
   }
+  return out.str();
+}
+
+namespace {
+
+// FROM=TO pairs of ModelScoreOptions::expect.
+StatusOr<std::map<std::string, std::string>> ParseExpectations(const std::string& expect) {
+  std::map<std::string, std::string> out;
+  std::stringstream in(expect);
+  std::string pair;
+  while (std::getline(in, pair, ',')) {
+    const auto trim = [](std::string v) {
+      const size_t a = v.find_first_not_of(" \t"), b = v.find_last_not_of(" \t");
+      return a == std::string::npos ? std::string() : v.substr(a, b - a + 1);
+    };
+    pair = trim(pair);
+    if (pair.empty()) continue;
+    const size_t eq = pair.find('=');
+    if (eq == std::string::npos || trim(pair.substr(0, eq)).empty() || trim(pair.substr(eq + 1)).empty()) {
+      return Status::InvalidArgument("expect: '" + pair + "' is not FROM=TO");
+    }
+    out[trim(pair.substr(0, eq))] = trim(pair.substr(eq + 1));
+  }
+  return out;
+}
+
+// The clip sampled down to about the model's rate (the indexer's rule), with
+// the person's boxes (given, or located once on the whole clip, §4.3.2).
+StatusOr<LabelledClip> SampledClip(const LabelledClip& clip, const ActionModel& model, double max_fps_ratio) {
+  int step = 1;
+  const double model_fps = model.options.fps;
+  if (model_fps > 0 && clip.fps > max_fps_ratio * model_fps) {
+    step = std::max(1, static_cast<int>(std::lround(clip.fps / model_fps)));
+  }
+  std::vector<BoxPx> boxes = clip.boxes;
+  if (boxes.empty()) {
+    LocatedPerson person = LocatePerson(clip.frames, model.options.locator);
+    if (person.boxes.empty()) return Status::NotFound(clip.source + ": no moving person found");
+    boxes = std::move(person.boxes);
+  }
+  LabelledClip out;
+  out.label = clip.label;
+  out.group = clip.group;
+  out.source = clip.source;
+  out.fps = clip.fps / step;
+  for (size_t i = 0; i < clip.frames.size(); i += static_cast<size_t>(step)) {
+    out.frames.push_back(clip.frames[i]);
+    out.boxes.push_back(boxes[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+StatusOr<ModelScoreReport> ScoreModel(const ActionModel& model, const std::vector<LabelledClip>& clips,
+                                      const ModelScoreOptions& options) {
+  VIDX_ASSIGN_OR_RETURN(const auto expect, ParseExpectations(options.expect));
+  if (!(options.window_s > 0) || !(options.stride_s > 0)) {
+    return Status::InvalidArgument("window_s and stride_s must be > 0");
+  }
+  ClassifierKind kind = model.options.classifier.method;
+  if (!options.classifier.empty()) {
+    bool known = false;
+    for (ClassifierKind k : {ClassifierKind::kMinimumDistance, ClassifierKind::kMinimumAverageDistance,
+                             ClassifierKind::kMinimumDistanceToAverage}) {
+      if (options.classifier == NameOf(k)) kind = k, known = true;
+    }
+    if (!known) return Status::InvalidArgument("classifier must be md, mad or mda, not '" + options.classifier + "'");
+  }
+  const auto best = [kind](const Classification& c) {
+    const std::vector<RankedLabel>& ranked = c.Ranked(kind);
+    return ranked.empty() ? std::string() : ranked.front().label;
+  };
+  const ActionRecognizer recognizer(model);
+  std::map<std::string, LabelScore> by_label;
+  ModelScoreReport report;
+  for (const LabelledClip& original : clips) {
+    VIDX_ASSIGN_OR_RETURN(const LabelledClip clip, SampledClip(original, model, options.max_fps_ratio));
+    LabelScore& score = by_label[clip.label];
+    score.label = clip.label;
+    const auto it = expect.find(clip.label);
+    score.expected = it != expect.end() ? it->second : clip.label;
+    if (std::find(model.labels.begin(), model.labels.end(), score.expected) == model.labels.end()) score.expected = "";
+    VIDX_ASSIGN_OR_RETURN(const Classification whole, recognizer.Classify(clip));
+    ++score.clips;
+    score.clips_correct += best(whole) == score.expected;
+    ++score.clip_predictions[best(whole)];
+    const int window = std::max(2, static_cast<int>(std::lround(options.window_s * clip.fps)));
+    const int stride = std::max(1, static_cast<int>(std::lround(options.stride_s * clip.fps)));
+    for (size_t first = 0; first + window <= clip.frames.size(); first += static_cast<size_t>(stride)) {
+      LabelledClip w;
+      w.label = clip.label;
+      w.fps = clip.fps;
+      w.source = clip.source;
+      w.frames.assign(clip.frames.begin() + first, clip.frames.begin() + first + window);
+      w.boxes.assign(clip.boxes.begin() + first, clip.boxes.begin() + first + window);
+      StatusOr<Classification> c = recognizer.Classify(w);
+      if (!c.ok()) return c.status().WithContext(clip.source + " window at frame " + std::to_string(first));
+      ++score.windows;
+      score.windows_correct += best(*c) == score.expected;
+      ++score.window_predictions[best(*c)];
+    }
+  }
+  for (auto& [label, score] : by_label) {
+    report.clips += score.clips;
+    report.clips_correct += score.clips_correct;
+    report.windows += score.windows;
+    report.windows_correct += score.windows_correct;
+    report.labels.push_back(std::move(score));
+  }
+  return report;
+}
+
+std::string FormatModelScoreReport(const ModelScoreReport& report) {
+  std::ostringstream out;
+  char line[256];
+  const auto share = [](int k, int n) { return n > 0 ? 100.0 * k / n : 0.0; };
+  out << "label -> expected: clips right, windows right; best labels of the windows\n";
+  for (const LabelScore& s : report.labels) {
+    std::snprintf(line, sizeof(line), "%-22s -> %-20s clips %3d/%-3d %6.1f%%  windows %4d/%-4d %6.1f%% ",
+                  s.label.c_str(), s.expected.empty() ? "(unknown to model)" : s.expected.c_str(), s.clips_correct,
+                  s.clips, share(s.clips_correct, s.clips), s.windows_correct, s.windows,
+                  share(s.windows_correct, s.windows));
+    out << line;
+    for (const auto& [label, n] : s.window_predictions) out << " " << label << ":" << n;
+    out << "\n";
+  }
+  std::snprintf(line, sizeof(line), "all: clips %d/%d %.1f%%, windows %d/%d %.1f%%\n", report.clips_correct,
+                report.clips, share(report.clips_correct, report.clips), report.windows_correct, report.windows,
+                share(report.windows_correct, report.windows));
+  out << line;
   return out.str();
 }
 

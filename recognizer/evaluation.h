@@ -4,6 +4,7 @@
 // Figures 4.9 (m), 4.13 (resolution) and 4.14 (L), as rows for a CSV.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,45 @@ StatusOr<EvaluationReport> EvaluateFeatures(const std::vector<LabelledFeatures>&
 // A plain-text summary: accuracy and top-2 per classifier, per-class recall
 // and the confusion matrix of each.
 std::string FormatEvaluationReport(const EvaluationReport& report);
+
+// Scoring a trained model on a labelled data set without training (e.g. the
+// default model on real Weizmann clips): every clip, and its sliding windows,
+// classified by the model as the indexer's windows are (footage faster than
+// max_fps_ratio times the model's rate sampled down towards it, §4.4.3
+// windows), against the model label each data-set label is expected to get.
+struct ModelScoreOptions {
+  // Comma-separated FROM=TO pairs: clips labelled FROM should get the model's
+  // label TO (e.g. wave1=wave-one-hand); other labels are expected as they are.
+  std::string expect;
+  double window_s = 1.5;       // Sliding window length, s (SegmenterOptions::window_s).
+  double stride_s = 0.5;       // Time between window starts, s.
+  double max_fps_ratio = 1.5;  // Clips faster than this times the model's fps are sampled down (the segmenter's rule).
+  std::string classifier;      // "md", "mad" or "mda" (§4.2.3.2); empty = the model's primary classifier.
+};
+
+// Per data-set label: clips and windows whose primary-classifier best label
+// is the expected one, and what they were labelled.
+struct LabelScore {
+  std::string label;     // The data set's.
+  std::string expected;  // The model label it should get ("" = the model does not know it).
+  int clips = 0, clips_correct = 0;
+  int windows = 0, windows_correct = 0;
+  std::map<std::string, int> clip_predictions;    // Best label -> clips.
+  std::map<std::string, int> window_predictions;  // Best label -> windows.
+};
+
+struct ModelScoreReport {
+  std::vector<LabelScore> labels;  // Sorted by data-set label.
+  int clips = 0, clips_correct = 0, windows = 0, windows_correct = 0;
+};
+
+// Scores `model` on `clips`. Fails on a malformed `expect` or a clip the model
+// cannot classify (no person found, too short).
+StatusOr<ModelScoreReport> ScoreModel(const ActionModel& model, const std::vector<LabelledClip>& clips,
+                                      const ModelScoreOptions& options = {});
+
+// A plain-text table: per label, clips and windows right, and the labels given.
+std::string FormatModelScoreReport(const ModelScoreReport& report);
 
 // Parameter sweeps (§4.4.1, §4.4.2).
 enum class SweepParameter {

@@ -7,19 +7,19 @@
 
 #include <Eigen/Geometry>
 
+#include "synth/procedural_skeleton.h"
+
 namespace vidx {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = 180.0 / kPi;
 
-// Skeleton (cm): thigh and shin lengths, hip joints relative to Hips, ankle
-// height of a flat foot.
-constexpr double kThighCm = 42, kShinCm = 42;
-constexpr double kHipHalfWidthCm = 8, kHipDropCm = 4;
-constexpr double kAnkleHeightCm = 7;
-// Legs never stretch fully (the knee keeps a little bend).
-constexpr double kMaxReachCm = 0.995 * (kThighCm + kShinCm);
+// Skeleton (cm, synth/procedural_skeleton.h).
+constexpr double kThighCm = kProceduralThighCm, kShinCm = kProceduralShinCm;
+constexpr double kHipHalfWidthCm = kProceduralHipHalfWidthCm, kHipDropCm = kProceduralHipDropCm;
+constexpr double kAnkleHeightCm = kProceduralAnkleHeightCm;
+constexpr double kMaxReachCm = kProceduralMaxReachCm;
 // Toe joint relative to the ankle of a flat foot (the skeleton's Toes offset).
 constexpr double kToeForwardCm = 13;
 
@@ -86,6 +86,11 @@ const GaitSpec& Spec(GaitKind kind) {
       {"side-skip", 0.57, 0.93, {{0, 0.3}}, {{0.2, 0.5}}, true, true, 13, {0, 80, 6, 12, 8, 25, 0}},
       // Stance 32% per foot: flights at 0.32-0.5 and 0.82-1.0 of the cycle.
       {"run", 0.64, 0.86, {{0, 0.32}}, {{0.5, 0.82}}, false, true, 5, {0, 245, 45, 5, 38, 6, 9, 1.2}},
+      // Walking backwards, built as a forward walk played backwards in time
+      // (backward gait is close to time-reversed forward gait: Thorstensson
+      // 1986, "How is the normal locomotor program modified to produce
+      // backward walking?"), with shorter, slower steps and less arm swing.
+      {"walk-back", 1.00, 1.90, {{0, 0.62}}, {{0.5, 1.12}}, false, false, 10, {0, 85, 10, 0, 10, 6, 2}},
   };
   return kSpecs[static_cast<int>(kind)];
 }
@@ -122,6 +127,30 @@ std::vector<Interval> Union(std::vector<Interval> a, const std::vector<Interval>
   return out;
 }
 
+void WriteJoint(const BvhMotion& m, int index, int depth, std::string* out) {
+  const BvhJoint& j = m.joints[index];
+  const std::string pad(static_cast<size_t>(depth) * 2, ' ');
+  char buffer[128];
+  if (j.end_site) {
+    *out += pad + "End Site\n";
+  } else {
+    *out += pad + (j.parent < 0 ? "ROOT " : "JOINT ") + j.name + "\n";
+  }
+  *out += pad + "{\n";
+  std::snprintf(buffer, sizeof(buffer), "%s  OFFSET %.6g %.6g %.6g\n", pad.c_str(), j.offset.x(), j.offset.y(),
+                j.offset.z());
+  *out += buffer;
+  if (!j.end_site) {
+    *out += pad + "  CHANNELS " + std::to_string(j.channels.size());
+    for (BvhChannel c : j.channels) *out += std::string(" ") + BvhChannelName(c);
+    *out += "\n";
+    for (int child : j.children) WriteJoint(m, child, depth + 1, out);
+  }
+  *out += pad + "}\n";
+}
+
+}  // namespace
+
 // Hip (z = roll, x = pitch), knee (x) and ankle (x) channel angles, degrees,
 // for an ankle target relative to the hip joint, knee forward, foot world
 // pitch `toe_down_deg`. Equations:
@@ -130,10 +159,7 @@ std::vector<Interval> Union(std::vector<Interval> a, const std::vector<Interval>
 //   beta = acos((L1^2 + d^2 - L2^2) / (2 L1 d)),  kappa = pi - acos((L1^2 + L2^2 - d^2) / (2 L1 L2))
 //   thigh pitch forward theta = phi + beta;  hip = Rz(g) Rx(-theta), knee = Rx(kappa),
 //   ankle = Rx(p - kappa + theta) so that the foot's world pitch is p.
-struct LegAngles {
-  double hip_z, hip_x, knee_x, ankle_x;
-};
-LegAngles SolveLeg(const Eigen::Vector3d& v, double toe_down_deg) {
+ProceduralLegAngles SolveProceduralLeg(const Eigen::Vector3d& v, double toe_down_deg) {
   const double roll = std::atan2(v.x(), -v.y());
   const Eigen::Vector3d vp = Eigen::AngleAxisd(-roll, Eigen::Vector3d::UnitZ()) * v;
   const double d = std::clamp(std::hypot(vp.y(), vp.z()), 20.0, kMaxReachCm);
@@ -147,8 +173,7 @@ LegAngles SolveLeg(const Eigen::Vector3d& v, double toe_down_deg) {
   return {roll * kDeg, -theta * kDeg, kappa * kDeg, toe_down_deg - (kappa - theta) * kDeg};
 }
 
-// Builds the skeleton: joints in depth-first order, channels assigned.
-BvhMotion MakeSkeleton(double fps) {
+BvhMotion MakeProceduralSkeleton(double fps) {
   BvhMotion m;
   m.source = "procedural";
   m.frame_time_s = 1.0 / fps;
@@ -198,30 +223,6 @@ BvhMotion MakeSkeleton(double fps) {
   return m;
 }
 
-void WriteJoint(const BvhMotion& m, int index, int depth, std::string* out) {
-  const BvhJoint& j = m.joints[index];
-  const std::string pad(static_cast<size_t>(depth) * 2, ' ');
-  char buffer[128];
-  if (j.end_site) {
-    *out += pad + "End Site\n";
-  } else {
-    *out += pad + (j.parent < 0 ? "ROOT " : "JOINT ") + j.name + "\n";
-  }
-  *out += pad + "{\n";
-  std::snprintf(buffer, sizeof(buffer), "%s  OFFSET %.6g %.6g %.6g\n", pad.c_str(), j.offset.x(), j.offset.y(),
-                j.offset.z());
-  *out += buffer;
-  if (!j.end_site) {
-    *out += pad + "  CHANNELS " + std::to_string(j.channels.size());
-    for (BvhChannel c : j.channels) *out += std::string(" ") + BvhChannelName(c);
-    *out += "\n";
-    for (int child : j.children) WriteJoint(m, child, depth + 1, out);
-  }
-  *out += pad + "}\n";
-}
-
-}  // namespace
-
 const char* GaitKindName(GaitKind kind) { return Spec(kind).name; }
 
 bool ParseGaitKind(const std::string& name, GaitKind* kind) {
@@ -235,8 +236,8 @@ bool ParseGaitKind(const std::string& name, GaitKind* kind) {
 }
 
 std::vector<GaitKind> AllGaitKinds() {
-  return {GaitKind::kWalk, GaitKind::kMarch,    GaitKind::kLineWalk, GaitKind::kHop,
-          GaitKind::kSkip, GaitKind::kSideWalk, GaitKind::kSideSkip, GaitKind::kRun};
+  return {GaitKind::kWalk,     GaitKind::kMarch,    GaitKind::kLineWalk, GaitKind::kHop,     GaitKind::kSkip,
+          GaitKind::kSideWalk, GaitKind::kSideSkip, GaitKind::kRun,      GaitKind::kWalkBack};
 }
 
 GaitParameters DefaultGaitParameters(GaitKind kind) {
@@ -509,7 +510,7 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
   VIDX_CHECK(duration_s > 0 && fps > 0) << "duration_s " << duration_s << ", fps " << fps;
   const GaitParameters p = ResolveParameters(kind, given);
   const Gait gait(kind, p, duration_s);
-  BvhMotion m = MakeSkeleton(fps);
+  BvhMotion m = MakeProceduralSkeleton(fps);
   const int frames = static_cast<int>(std::floor(duration_s * fps)) + 1;
   const int spine = m.FindJoint("Spine");
   const int leg[2][3] = {{m.FindJoint("UpperLeg_L"), m.FindJoint("LowerLeg_L"), m.FindJoint("Foot_L")},
@@ -540,7 +541,7 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
       const Eigen::Vector3d hip_joint = hips_pos + Eigen::Vector3d(kHipHalfWidthCm * sx, -kHipDropCm, 0);
       double toe_down = 0;
       const Eigen::Vector3d ankle = gait.Ankle(side, u, hip_joint, rise, &toe_down);
-      const LegAngles a = SolveLeg(ankle - hip_joint, toe_down);
+      const ProceduralLegAngles a = SolveProceduralLeg(ankle - hip_joint, toe_down);
       rot(row, leg[side][0], a.hip_z, a.hip_x);
       rot(row, leg[side][1], 0, a.knee_x);
       rot(row, leg[side][2], 0, a.ankle_x);
@@ -552,6 +553,9 @@ BvhMotion MakeGaitMotion(GaitKind kind, const GaitParameters& given, double dura
       rot(row, arm[side][1], 0, elbow_x);
     }
   }
+  // Walking backwards: the forward walk's frames in reverse order (the hips
+  // travel along -Z while the person faces +Z).
+  if (kind == GaitKind::kWalkBack) std::reverse(m.frames.begin(), m.frames.end());
   return m;
 }
 

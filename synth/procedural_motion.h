@@ -35,9 +35,10 @@
 
 namespace vidx {
 
-enum class GaitKind { kWalk, kMarch, kLineWalk, kHop, kSkip, kSideWalk, kSideSkip, kRun };
+enum class GaitKind { kWalk, kMarch, kLineWalk, kHop, kSkip, kSideWalk, kSideSkip, kRun, kWalkBack };
 
-// "walk", "march", "line-walk", "hop", "skip", "side-walk", "side-skip", "run".
+// "walk", "march", "line-walk", "hop", "skip", "side-walk", "side-skip", "run",
+// "walk-back" (walking backwards: a forward walk reversed in time, shorter steps).
 const char* GaitKindName(GaitKind kind);
 // Parses a name of GaitKindName; false if unknown.
 bool ParseGaitKind(const std::string& name, GaitKind* kind);

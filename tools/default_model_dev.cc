@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ namespace {
 
 struct Tally {
   int total = 0;
+  bool scored = false;                 // Its clips have a label the model knows.
   std::map<std::string, int> correct;  // By classifier name.
   std::vector<double> best, margin;    // Primary classifier.
   std::map<std::string, int> predicted;
@@ -43,16 +45,22 @@ double Quantile(std::vector<double> v, double q) {
   return v[lo] + (pos - lo) * (v[hi] - v[lo]);
 }
 
-// The label a clip of `truth` should get from a walk/run model ("" = none: a rejection case).
-std::string Expected(const std::string& truth) {
-  if (truth == "dash") return "run";
-  if (truth == "walk" || truth == "run") return truth;
-  return "";
-}
+// What a clip of each mocap label should get from the model: FROM=TO pairs
+// (--expect), the label itself otherwise, "" when the model does not know it
+// (a rejection case).
+struct Expectations {
+  std::map<std::string, std::string> map;
+  std::vector<std::string> model_labels;
+  std::string operator()(const std::string& truth) const {
+    const auto it = map.find(truth);
+    const std::string label = it != map.end() ? it->second : truth;
+    return std::find(model_labels.begin(), model_labels.end(), label) != model_labels.end() ? label : "";
+  }
+};
 
-void Add(const vidx::Classification& c, const std::string& truth, Tally* t) {
+void Add(const vidx::Classification& c, const std::string& expected, Tally* t) {
   ++t->total;
-  const std::string expected = Expected(truth);
+  t->scored = !expected.empty();
   for (vidx::ClassifierKind kind :
        {vidx::ClassifierKind::kMinimumDistance, vidx::ClassifierKind::kMinimumAverageDistance,
         vidx::ClassifierKind::kMinimumDistanceToAverage}) {
@@ -80,8 +88,8 @@ void Print(const std::string& name, const Tally& t, bool accuracy) {
 }
 
 // Classifies the whole clip and its windows of `window` frames every `step` frames.
-void ClassifyClip(const vidx::ActionRecognizer& recognizer, const vidx::LabelledClip& clip, int window, int step,
-                  Tally* whole, Tally* windows, bool verbose = false) {
+void ClassifyClip(const vidx::ActionRecognizer& recognizer, const vidx::LabelledClip& clip, const std::string& expected,
+                  int window, int step, Tally* whole, Tally* windows, bool verbose = false) {
   vidx::StatusOr<vidx::Classification> c = recognizer.Classify(clip);
   if (!c.ok()) {
     std::fprintf(stderr, "%s: %s\n", clip.source.c_str(), c.status().ToString().c_str());
@@ -92,7 +100,7 @@ void ClassifyClip(const vidx::ActionRecognizer& recognizer, const vidx::Labelled
     for (const vidx::RankedLabel& r : c->Ranked()) std::printf(" %s %.3f", r.label.c_str(), r.distance);
     std::printf("\n");
   }
-  Add(*c, clip.label, whole);
+  Add(*c, expected, whole);
   const int n = static_cast<int>(clip.frames.size());
   for (int first = 0; first + window <= n; first += step) {
     vidx::LabelledClip w;
@@ -102,7 +110,7 @@ void ClassifyClip(const vidx::ActionRecognizer& recognizer, const vidx::Labelled
     w.frames.assign(clip.frames.begin() + first, clip.frames.begin() + first + window);
     w.boxes.assign(clip.boxes.begin() + first, clip.boxes.begin() + first + window);
     vidx::StatusOr<vidx::Classification> cw = recognizer.Classify(w);
-    if (cw.ok()) Add(*cw, clip.label, windows);
+    if (cw.ok()) Add(*cw, expected, windows);
   }
 }
 
@@ -153,7 +161,7 @@ bool ClassifyProcedural(const vidx::ActionRecognizer& recognizer, const vidx::De
     return false;
   }
   for (const vidx::LabelledClip& clip : *clips) {
-    ClassifyClip(recognizer, clip, window_frames, window_step, &(*whole)["procedural " + clip.label],
+    ClassifyClip(recognizer, clip, clip.label, window_frames, window_step, &(*whole)["procedural " + clip.label],
                  &(*windows)["procedural " + clip.label]);
   }
   return true;
@@ -162,19 +170,20 @@ bool ClassifyProcedural(const vidx::ActionRecognizer& recognizer, const vidx::De
 // Classifies rendered mocap clips, grouped as walk / run / dash, other
 // actions, the extra labels, and each label on its own.
 void ClassifyMocap(const vidx::ActionRecognizer& recognizer, const std::string& mocap_dir,
-                   const vidx::MocapDatasetOptions& render, const std::string& extra_labels, double fps,
-                   int window_frames, int window_step, bool verbose, std::map<std::string, Tally>* whole,
-                   std::map<std::string, Tally>* windows) {
+                   const vidx::MocapDatasetOptions& render, const std::string& extra_labels,
+                   const Expectations& expected, double fps, int window_frames, int window_step, bool verbose,
+                   std::map<std::string, Tally>* whole, std::map<std::string, Tally>* windows) {
   const vidx::Status status = vidx::ForEachMocapClip(mocap_dir, render, {}, [&](vidx::MocapClip&& rendered) {
     const bool extra = ("," + extra_labels + ",").find("," + rendered.label + ",") != std::string::npos;
-    const std::string group = extra                              ? "mocap extra"
-                              : Expected(rendered.label).empty() ? "mocap other"
-                                                                 : "mocap " + rendered.label;
+    const std::string expect = expected(rendered.label);
+    const bool moving = expect == "walk" || expect == "run";
+    const std::string group = extra ? "mocap extra" : !moving ? "mocap other" : "mocap " + rendered.label;
     const std::string label = rendered.label;
     vidx::LabelledClip clip = vidx::ToLabelledClip(std::move(rendered));
     clip.fps = fps;
-    ClassifyClip(recognizer, clip, window_frames, window_step, &(*whole)[group], &(*windows)[group], verbose);
-    ClassifyClip(recognizer, clip, window_frames, window_step, &(*whole)["mocap " + label + " (each)"],
+    ClassifyClip(recognizer, clip, moving || extra ? expect : "", window_frames, window_step, &(*whole)[group],
+                 &(*windows)[group], verbose);
+    ClassifyClip(recognizer, clip, expect, window_frames, window_step, &(*whole)["mocap " + label + " (each)"],
                  &(*windows)["mocap " + label + " (each)"]);
     return true;
   });
@@ -192,6 +201,9 @@ struct Flags {
   // (synth/README.md), so they are walks here: --extra-labels reports them apart.
   std::string other_labels = "bow,wave-right-hand,wave-both-hands,raise-up-both-hands,walk-back,bye,byebye";
   std::string extra_labels = "walk-left,walk-right";
+  // The model label each mocap label should get (labels the model does not
+  // know are rejection cases: "mocap other").
+  std::string expect = "dash=run,walk-left=walk,walk-right=walk,wave-right-hand=wave-one-hand";
   vidx::DefaultModelOptions options;
   std::vector<double> thresholds = {2.2, 2.25, 2.3, 2.35, 2.4};
   // How the mocap is rendered (side view by default; e.g. --mocap.render.view_azimuth_offset_deg 45
@@ -214,6 +226,7 @@ void AddFlags(CLI::App& app, Flags& f) {
   app.add_option("--real-labels", f.real_labels, "mocap labels that should be walk / run (dash counts as run)");
   app.add_option("--other-labels", f.other_labels, "mocap labels of other actions (rejection statistics)");
   app.add_option("--extra-labels", f.extra_labels, "mocap labels reported on their own only");
+  app.add_option("--expect", f.expect, "FROM=TO pairs: mocap label FROM should get the model's label TO");
   app.add_option("--window-frames", f.window_frames, "frames of a short window (1.5 s at 10 fps)");
   app.add_option("--window-step", f.window_step, "frames between window starts");
   vidx::ForEachOption(f.options, [&](const std::string& name, auto& field, const char* doc) {
@@ -235,11 +248,9 @@ void PrintReport(const Flags& f, const vidx::ActionModel& model, double fps, con
                  const std::map<std::string, Tally>& windows) {
   std::printf("primary classifier: %s\n", vidx::NameOf(model.options.classifier.method));
   std::printf("-- whole clips (%.0f s at %.0f fps)\n", f.options.clips.max_seconds, fps);
-  for (const auto& [name, t] : whole)
-    Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
+  for (const auto& [name, t] : whole) Print(name, t, t.scored);
   std::printf("-- windows of %d frames every %d\n", f.window_frames, f.window_step);
-  for (const auto& [name, t] : windows)
-    Print(name, t, name.find("other") == std::string::npos && name.find("(each)") == std::string::npos);
+  for (const auto& [name, t] : windows) Print(name, t, t.scored);
   PrintRejection(whole, windows, f.thresholds);
 }
 
@@ -272,6 +283,7 @@ int main(int argc, char** argv) {
   vidx::DefaultModelOptions heldout = f.options;
   heldout.first_performer = f.heldout_first;
   heldout.performers = f.heldout_performers;
+  heldout.gesture_performers = f.heldout_performers;
   heldout.takes = 1;
   heldout.clips.seed = f.heldout_seed;
   heldout.clips.fps = fps;
@@ -281,8 +293,15 @@ int main(int argc, char** argv) {
     f.render.fps = f.mocap_capture_fps > 0 ? f.mocap_capture_fps : fps;
     f.render.labels = f.real_labels + "," + f.other_labels + (f.extra_labels.empty() ? "" : "," + f.extra_labels);
     f.render.procedural_performers = 0;
-    ClassifyMocap(recognizer, f.mocap_dir, f.render, f.extra_labels, fps, f.window_frames, f.window_step, f.verbose,
-                  &whole, &windows);
+    Expectations expected;
+    expected.model_labels = model->labels;
+    std::stringstream pairs(f.expect);
+    for (std::string pair; std::getline(pairs, pair, ',');) {
+      const size_t eq = pair.find('=');
+      if (eq != std::string::npos) expected.map[pair.substr(0, eq)] = pair.substr(eq + 1);
+    }
+    ClassifyMocap(recognizer, f.mocap_dir, f.render, f.extra_labels, expected, fps, f.window_frames, f.window_step,
+                  f.verbose, &whole, &windows);
   }
   PrintReport(f, *model, fps, whole, windows);
   std::printf("total %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
