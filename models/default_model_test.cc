@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "models/default_model.h"
+#include "recognizer/evaluation.h"
 #include "recognizer/recognizer.h"
 
 namespace vidx {
@@ -143,6 +144,91 @@ TEST(DefaultModelTest, IsDeterministicFromItsSeed) {
   const StatusOr<ActionModel> c = MakeDefaultModel(options);
   ASSERT_TRUE(c.ok()) << c.status().ToString();
   EXPECT_NE(SerializeActionModel(*a), SerializeActionModel(*c));
+}
+
+// Gesture labels: their own performer and rendering counts, every second
+// clip with the stable, person-centred box (fixed, standing height), and a
+// deterministic model that knows them.
+TEST(DefaultModelTest, GestureLabelsHaveTheirOwnCountsAndStableBoxes) {
+  DefaultModelOptions options;
+  options.labels = "walk,wave-one-hand,bow";
+  options.performers = 3;
+  options.gesture_performers = 2;
+  options.takes = 1;
+  options.renderings_per_take = 2;
+  options.gesture_renderings_per_take = 2;
+  options.gesture_stable_box_share = 0.5;
+  const StatusOr<std::vector<ProceduralClipSpec>> specs = ListProceduralClips(options);
+  ASSERT_TRUE(specs.ok()) << specs.status().ToString();
+  ASSERT_EQ(specs->size(), 3u * 2 + 2 * 2 + 2 * 2);
+  int stable = 0;
+  for (const ProceduralClipSpec& s : *specs) {
+    if (s.action == "walk") EXPECT_FALSE(s.stable_box);
+    stable += s.stable_box ? 1 : 0;
+  }
+  EXPECT_EQ(stable, 4);  // Half of each gesture label's 4 clips.
+  for (const ProceduralClipSpec& s : *specs) {
+    if (s.action != "wave-one-hand") continue;
+    const StatusOr<LabelledClip> clip = RenderProceduralClip(options, s);
+    ASSERT_TRUE(clip.ok()) << clip.status().ToString();
+    EXPECT_EQ(clip->label, "wave-one-hand");
+    double lo = 1e9, hi = 0;
+    for (const BoxPx& b : clip->boxes) lo = std::min(lo, b.h), hi = std::max(hi, b.h);
+    if (s.stable_box) {
+      EXPECT_EQ(lo, hi) << "a stable box does not change";
+      EXPECT_NEAR(lo, options.clips.render.figure_height_px, 0.15 * options.clips.render.figure_height_px);
+    } else {
+      EXPECT_GT(hi, lo + 1) << "the limbs' box follows the waving hand";
+    }
+  }
+  options.labels = "walk,moonwalk";
+  EXPECT_NE(options.Validate().message().find("moonwalk"), std::string::npos);
+  options.labels = "bow,bow";
+  EXPECT_NE(options.Validate().message().find("twice"), std::string::npos);
+
+  options.labels = "walk,wave-both-hands,jump";
+  options.performers = 2;
+  options.gesture_performers = 2;
+  const StatusOr<ActionModel> a = MakeDefaultModel(options), b = MakeDefaultModel(options);
+  ASSERT_TRUE(a.ok() && b.ok()) << a.status().ToString() << " " << b.status().ToString();
+  EXPECT_EQ(a->labels, (std::vector<std::string>{"jump", "walk", "wave-both-hands"}));
+  EXPECT_EQ(SerializeActionModel(*a), SerializeActionModel(*b));
+}
+
+// ScoreModel: clips of a data-set label count as right when the model gives
+// the label the expectation maps it to; labels the model does not know are
+// expected as "" and never right.
+TEST(DefaultModelTest, ScoreModelCountsMappedLabels) {
+  const ActionModel model = LoadDefaultModel();
+  DefaultModelOptions heldout;
+  heldout.first_performer = 2000;
+  heldout.performers = 2;
+  heldout.takes = 1;
+  heldout.renderings_per_take = 1;
+  heldout.view_azimuths_deg = "0";
+  heldout.view_elevations_deg = "0";
+  heldout.capture_fps = "10";
+  heldout.clips.seed = 7;
+  StatusOr<std::vector<LabelledClip>> clips = RenderProceduralClips(heldout);
+  ASSERT_TRUE(clips.ok()) << clips.status().ToString();
+  for (LabelledClip& clip : *clips) clip.label = clip.label == "walk" ? "gait-walk" : "hop";
+  ModelScoreOptions options;
+  options.expect = "gait-walk=walk";
+  const StatusOr<ModelScoreReport> report = ScoreModel(model, *clips, options);
+  ASSERT_TRUE(report.ok()) << report.status().ToString();
+  ASSERT_EQ(report->labels.size(), 2u);
+  EXPECT_EQ(report->labels[0].label, "gait-walk");
+  EXPECT_EQ(report->labels[0].expected, "walk");
+  EXPECT_EQ(report->labels[0].clips, 2);
+  EXPECT_EQ(report->labels[0].clips_correct, 2);  // Side-view walks at 10 fps.
+  EXPECT_GE(report->labels[0].windows, 2 * 4);    // 3 s: windows of 1.5 s every 0.5 s.
+  EXPECT_EQ(report->labels[1].expected, "");      // "hop" is not in the model.
+  EXPECT_EQ(report->labels[1].clips_correct, 0);
+  options.expect = "walk";
+  EXPECT_FALSE(ScoreModel(model, *clips, options).ok());
+  options.expect = "";
+  options.classifier = "knn";
+  EXPECT_FALSE(ScoreModel(model, *clips, options).ok());
 }
 
 TEST(DefaultModelTest, ClassifiesHeldOutProceduralPerformers) {

@@ -32,11 +32,12 @@ struct GestureSpec {
 };
 
 const GestureSpec& Spec(GestureKind kind) {
-  // Tempos: waving 1.5-4 swings a second (a swing each way per cycle), a
-  // raise-and-lower or a bow in 1.6-3.2 s, jumping jacks 0.55-1.0 s a jump
-  // (Weizmann's performers jack at about 0.7 s).
+  // Tempos: waving 1.2-4 swings a second (a swing each way per cycle;
+  // Weizmann's performers sweep the whole arm in about 1.2 s a cycle), a
+  // raise-and-lower in 2.2-3.6 s, a bow in 1.8-3.2 s, jumping jacks 0.55-1.0 s
+  // a jump (Weizmann's performers jack at about 0.7 s).
   static const GestureSpec kSpecs[] = {
-      {"wave-one-hand", 0.5, 1.3}, {"wave-both-hands", 0.6, 1.4}, {"raise-up-both-hands", 1.6, 3.0},
+      {"wave-one-hand", 0.5, 1.6}, {"wave-both-hands", 0.6, 1.6}, {"raise-up-both-hands", 2.2, 3.6},
       {"bow", 1.8, 3.2},           {"jump", 0.55, 1.0},
   };
   return kSpecs[static_cast<int>(kind)];
@@ -225,7 +226,7 @@ GestureParameters SampleGestureParameters(GestureKind kind, uint64_t seed, int p
     case GestureKind::kRaiseBothArms:
       p.amplitude_deg = between(120, 180, size);
       p.plane_deg = between(0, 90, 0);
-      p.hold_fraction = between(0.05, 0.35, 0);
+      p.hold_fraction = between(0.15, 0.45, 0);
       break;
     case GestureKind::kBow:
       p.bend_deg = between(35, 95, size);

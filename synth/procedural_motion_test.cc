@@ -71,6 +71,23 @@ TEST(ProceduralMotionTest, TravelSpeedAndDirectionFollowTheParameters) {
   EXPECT_NEAR(s.x(), 240.0, 1e-6);  // To the person's left.
 }
 
+// Walking backwards is a forward walk reversed in time: the hips travel
+// along -Z while the toes still point to +Z, frame by frame the walk's pose.
+TEST(ProceduralMotionTest, WalkBackTravelsBackwardsFacingForwards) {
+  GaitParameters p;
+  p.cycle_s = 1.2;
+  p.stride_cm = 90;
+  const BvhMotion back = MakeGaitMotion(GaitKind::kWalkBack, p, 2.4);
+  const int hips = back.FindJoint("Hips"), foot = back.FindJoint("Foot_L"), toes = back.FindJoint("Toes_L");
+  const int last = back.frame_count() - 1;
+  const BvhPose first_pose = ForwardKinematics(back, 0), last_pose = ForwardKinematics(back, last);
+  EXPECT_NEAR(last_pose.positions[hips].z() - first_pose.positions[hips].z(), -180.0, 1e-6);
+  for (int f = 0; f <= last; f += 6) {
+    const BvhPose pose = ForwardKinematics(back, f);
+    EXPECT_GT(pose.positions[toes].z(), pose.positions[foot].z()) << "frame " << f;  // Facing +Z.
+  }
+}
+
 TEST(ProceduralMotionTest, SampledCyclesStayInTheThesisRanges) {
   // Table 4.1: hop 0.70-1.67 s, side-skip 0.57-0.93 s.
   for (uint64_t seed = 0; seed < 50; ++seed) {
