@@ -224,8 +224,10 @@ GestureParameters SampleGestureParameters(GestureKind kind, uint64_t seed, int p
       p.plane_deg = between(0, 35, 0);
       break;
     case GestureKind::kRaiseBothArms:
+      // Arms raised forwards and up (hands up), as mocap-bandai's takes; arms
+      // raised sideways are the both-hands wave's and the jumping jack's.
       p.amplitude_deg = between(120, 180, size);
-      p.plane_deg = between(0, 90, 0);
+      p.plane_deg = between(55, 90, 0);
       p.hold_fraction = between(0.15, 0.45, 0);
       break;
     case GestureKind::kBow:
