@@ -163,7 +163,9 @@ TEST(DefaultModelTest, GestureLabelsHaveTheirOwnCountsAndStableBoxes) {
   ASSERT_EQ(specs->size(), 3u * 2 + 2 * 2 + 2 * 2);
   int stable = 0;
   for (const ProceduralClipSpec& s : *specs) {
-    if (s.action == "walk") EXPECT_FALSE(s.stable_box);
+    if (s.action == "walk") {
+      EXPECT_FALSE(s.stable_box);
+    }
     stable += s.stable_box ? 1 : 0;
   }
   EXPECT_EQ(stable, 4);  // Half of each gesture label's 4 clips.
