@@ -1,6 +1,7 @@
 // Action recognition over one indexed video (thesis chapter 4 along the
 // tracks of chapter 3): decodes the video again and feeds every pedestrian
-// track's boxes to a TrackSegmenter (recognizer/track_segmenter.h). Used by
+// track's boxes to a TrackSegmenter (recognizer/track_segmenter.h), on frames
+// scaled to SegmenterOptions::working_height lines. Used by
 // the indexer after tracking, and by `vidx rescore` on stored tracks (no
 // re-tracking).
 #pragma once

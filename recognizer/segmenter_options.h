@@ -89,11 +89,17 @@ struct SegmenterOptions {
   // 0.17 is min_travel_h (0.5) over a 3-s training clip: a slow walker covers
   // too little in one window to pass the distance test but must be mirrored.
   double mirror_min_speed_h_s = 0.17;
+  // Frames are scaled to this many lines (square pixels) before feature
+  // images are cut, as the tracker's working_height; 0 = the video's own.
+  // Feature images are a few dozen pixels high, so larger frames only cost.
+  int working_height = 576;
 
   template <typename V>
   void VisitFields(V& v) {
     v.Field("window_s", window_s, "sliding window length, s (about one action cycle, thesis Table 4.1)",
             Range(0.1, 60.0));
+    v.Field("working_height", working_height,
+            "frames scaled to this many lines before feature images are cut, 0 = native", Range(0, 8640));
     v.Field("stride_s", stride_s, "time between consecutive windows, s", Range(0.01, window_s));
     v.Field("min_window_fraction", min_window_fraction,
             "a track shorter than one window is classified once if it covers this share of a window", Range(0.0, 1.0));

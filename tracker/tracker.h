@@ -69,6 +69,12 @@ struct TrackerSetup {
 // sample aspect ratio: working_height lines (or the video's own) with square pixels.
 cv::Size WorkingSize(const TrackerOptions& options, int width_px, int height_px, double pixel_aspect);
 
+// Scales a frame to `size` (e.g. WorkingSize's). Shrinking averages by the
+// largest whole factor that divides both sides (INTER_AREA's fast path) and
+// interpolates the rest bilinearly; enlarging is bilinear. `scratch` holds the
+// intermediate frame between calls.
+void ResizeToWorking(const cv::Mat& src, cv::Size size, cv::Mat* scratch, cv::Mat* dst);
+
 // Checks that a video of width x height can be tracked with this setup: the
 // options are valid and a calibrated camera has the video's display aspect.
 Status ValidateTrackerSetup(const TrackerOptions& options, const TrackerSetup& setup, int width_px, int height_px);
