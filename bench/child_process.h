@@ -1,5 +1,5 @@
-// Runs a program as a child process and measures it as `/usr/bin/time -v`
-// does: wall time and peak resident memory (maximum RSS). For the benchmark's
+// Runs a program as a child process and measures its wall time and peak
+// resident memory (the high-water mark of its own image, polled every 2 ms). For the benchmark's
 // whole-command figures (memory is a property of the process, not of a call).
 #pragma once
 

@@ -268,23 +268,14 @@ StatusOr<std::vector<MocapClip>> LoadMocapClips(const std::string& root_dir, con
   return clips;
 }
 
-StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take, const MocapDatasetOptions& options,
-                                         const std::vector<cv::Mat>& plates) {
-  VIDX_RETURN_IF_ERROR(options.Validate());
-  if (performer < 0 || take < 0) return Status::InvalidArgument("performer and take must be >= 0");
-  const std::string name =
-      std::string(GaitKindName(kind)) + "/performer-" + std::to_string(performer) + "/take-" + std::to_string(take);
-  const uint64_t seed = Fnv1a(name, Fnv1a(std::to_string(options.seed)));
-  const double seconds = options.max_seconds > 0 ? options.max_seconds : 4.0;
-  constexpr double kLeadIn = 0.5;  // Skipped start, s.
-  const BvhMotion motion = MakeGaitMotion(kind, SampleGaitParameters(kind, seed, performer), seconds + 1.0);
-  FigureRendererOptions render = options.render;
-  render.fps = options.fps;
-  render.start_s = kLeadIn;
-  render.duration_s = seconds;
-  // Procedural actions always travel (slow line-walks cover under 1 m), so
-  // the view follows their travel, never the in-place rule.
-  render.in_place_max_displacement_cm = 0;
+uint64_t ProceduralTakeSeed(const std::string& name, const MocapDatasetOptions& options) {
+  return Fnv1a(name, Fnv1a(std::to_string(options.seed)));
+}
+
+StatusOr<MocapClip> RenderProceduralMotion(const BvhMotion& motion, FigureRendererOptions render,
+                                           const std::string& label, const std::string& name, uint64_t seed,
+                                           int performer, const MocapDatasetOptions& options,
+                                           const std::vector<cv::Mat>& plates) {
   VIDX_ASSIGN_OR_RETURN(const auto cameras, options.Cameras());
   const auto& camera = cameras[Fnv1a(name) % cameras.size()];
   render.view_azimuth_offset_deg = camera.first;
@@ -294,7 +285,7 @@ StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take,
   StatusOr<RenderedFigureClip> rendered = FigureRenderer(render).Render(motion, appearance, plate);
   if (!rendered.ok()) return rendered.status().WithContext(name);
   MocapClip clip;
-  clip.label = GaitKindName(kind);
+  clip.label = label;
   clip.group = "performer-" + std::to_string(performer);
   clip.style = "procedural";
   clip.source = "procedural:" + name;
@@ -306,6 +297,26 @@ StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take,
   clip.view = rendered->view.kind;
   clip.appearance = appearance;
   return clip;
+}
+
+StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take, const MocapDatasetOptions& options,
+                                         const std::vector<cv::Mat>& plates) {
+  VIDX_RETURN_IF_ERROR(options.Validate());
+  if (performer < 0 || take < 0) return Status::InvalidArgument("performer and take must be >= 0");
+  const std::string name =
+      std::string(GaitKindName(kind)) + "/performer-" + std::to_string(performer) + "/take-" + std::to_string(take);
+  const uint64_t seed = ProceduralTakeSeed(name, options);
+  const double seconds = options.max_seconds > 0 ? options.max_seconds : 4.0;
+  constexpr double kLeadIn = 0.5;  // Skipped start, s.
+  const BvhMotion motion = MakeGaitMotion(kind, SampleGaitParameters(kind, seed, performer), seconds + 1.0);
+  FigureRendererOptions render = options.render;
+  render.fps = options.fps;
+  render.start_s = kLeadIn;
+  render.duration_s = seconds;
+  // Procedural actions always travel (slow line-walks cover under 1 m), so
+  // the view follows their travel, never the in-place rule.
+  render.in_place_max_displacement_cm = 0;
+  return RenderProceduralMotion(motion, render, GaitKindName(kind), name, seed, performer, options, plates);
 }
 
 cv::Mat PerPixelMedian(const std::vector<cv::Mat>& frames) {

@@ -204,6 +204,19 @@ StatusOr<std::vector<MocapClip>> LoadMocapClips(const std::string& root_dir, con
 StatusOr<MocapClip> RenderProceduralClip(GaitKind kind, int performer, int take, const MocapDatasetOptions& options,
                                          const std::vector<cv::Mat>& plates = {});
 
+// The stable seed of procedural take `name` ("label/performer-P/take-T")
+// under options.seed (FNV-1a: the same on every platform).
+uint64_t ProceduralTakeSeed(const std::string& name, const MocapDatasetOptions& options);
+
+// One procedural `motion` rendered as a clip of `label` by `performer`, with
+// `render` (fps and time span set): the camera picked by the hash of `name`
+// among options.Cameras(), the appearance and plate drawn from `seed`. The
+// common end of RenderProceduralClip and RenderGestureClip.
+StatusOr<MocapClip> RenderProceduralMotion(const BvhMotion& motion, FigureRendererOptions render,
+                                           const std::string& label, const std::string& name, uint64_t seed,
+                                           int performer, const MocapDatasetOptions& options,
+                                           const std::vector<cv::Mat>& plates);
+
 // A clean background plate from a static-camera video with people in it: the
 // per-pixel median of `frame_count` frames spread over the video (gray).
 StatusOr<cv::Mat> MedianBackgroundPlate(const std::string& video_path, int frame_count = 25);

@@ -338,53 +338,20 @@ BvhMotion MakeGestureMotion(GestureKind kind, const GestureParameters& p, double
   return m;
 }
 
-namespace {
-
-// FNV-1a, stable across platforms, for per-take seeds (as mocap_dataset.cc).
-uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ULL) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
-}  // namespace
-
 StatusOr<MocapClip> RenderGestureClip(GestureKind kind, int performer, int take, const MocapDatasetOptions& options,
                                       const std::vector<cv::Mat>& plates) {
   VIDX_RETURN_IF_ERROR(options.Validate());
   if (performer < 0 || take < 0) return Status::InvalidArgument("performer and take must be >= 0");
   const std::string name =
       std::string(GestureKindName(kind)) + "/performer-" + std::to_string(performer) + "/take-" + std::to_string(take);
-  const uint64_t seed = Fnv1a(name, Fnv1a(std::to_string(options.seed)));
+  const uint64_t seed = ProceduralTakeSeed(name, options);
   const double seconds = options.max_seconds > 0 ? options.max_seconds : 4.0;
   const BvhMotion motion = MakeGestureMotion(kind, SampleGestureParameters(kind, seed, performer), seconds);
   FigureRendererOptions render = options.render;
   render.fps = options.fps;
   render.start_s = 0;
   render.duration_s = seconds;
-  VIDX_ASSIGN_OR_RETURN(const auto cameras, options.Cameras());
-  const auto& camera = cameras[Fnv1a(name) % cameras.size()];
-  render.view_azimuth_offset_deg = camera.first;
-  render.view_elevation_deg = camera.second;
-  const FigureAppearance appearance = SampleAppearance(seed, options.appearance, !plates.empty());
-  const cv::Mat plate = plates.empty() ? cv::Mat() : plates[seed % plates.size()];
-  StatusOr<RenderedFigureClip> rendered = FigureRenderer(render).Render(motion, appearance, plate);
-  if (!rendered.ok()) return rendered.status().WithContext(name);
-  MocapClip clip;
-  clip.label = GestureKindName(kind);
-  clip.group = "performer-" + std::to_string(performer);
-  clip.style = "procedural";
-  clip.source = "procedural:" + name;
-  clip.fps = rendered->fps;
-  clip.frames = std::move(rendered->frames);
-  clip.boxes = std::move(rendered->boxes);
-  clip.figure_height_px = rendered->figure_height_px;
-  clip.baseline_y_px = rendered->baseline_y_px;
-  clip.view = rendered->view.kind;
-  clip.appearance = appearance;
-  return clip;
+  return RenderProceduralMotion(motion, render, GestureKindName(kind), name, seed, performer, options, plates);
 }
 
 }  // namespace vidx
