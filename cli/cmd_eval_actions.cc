@@ -169,9 +169,6 @@ CLI::App* AddEvalActionsCommand(CLI::App* eval, CliContext& ctx, CommandFn* run)
   sub->add_option("--model", o->model,
                   "score this trained model on the clips instead of leave-one-performer-out training (a model file, "
                   "or 'default' for the one that ships with vidx)");
-  o->score.expect =
-      "wave1=wave-one-hand,wave2=wave-both-hands,bend=bow,jack=jump,wave-right-hand=wave-one-hand,dash=run,"
-      "walk-left=walk,walk-right=walk";
   sub->add_option("--expect", o->score.expect,
                   "with --model: comma-separated FROM=TO pairs, clips labelled FROM should get the model's label TO")
       ->capture_default_str();

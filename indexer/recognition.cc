@@ -31,9 +31,7 @@ std::vector<Track> ScaledPedestrians(const std::vector<Track>& tracks, double sx
 // pixels; the video's own size when that is 0 or the same.
 cv::Size RecognitionSize(const SegmenterOptions& options, const VideoInfo& info) {
   if (options.working_height <= 0 || info.height <= 0) return {info.width, info.height};
-  TrackerOptions sizing;
-  sizing.working_height = options.working_height;
-  return WorkingSize(sizing, info.width, info.height, info.pixel_aspect);
+  return WorkingSize(options.working_height, info.width, info.height, info.pixel_aspect);
 }
 
 }  // namespace

@@ -73,8 +73,11 @@ std::string FormatEvaluationReport(const EvaluationReport& report);
 // windows), against the model label each data-set label is expected to get.
 struct ModelScoreOptions {
   // Comma-separated FROM=TO pairs: clips labelled FROM should get the model's
-  // label TO (e.g. wave1=wave-one-hand); other labels are expected as they are.
-  std::string expect;
+  // label TO; other labels are expected as they are. The default maps the
+  // Weizmann and mocap-bandai labels to the procedural vocabulary's.
+  std::string expect =
+      "wave1=wave-one-hand,wave2=wave-both-hands,bend=bow,jack=jump,wave-right-hand=wave-one-hand,dash=run,"
+      "walk-left=walk,walk-right=walk";
   double window_s = 1.5;       // Sliding window length, s (SegmenterOptions::window_s).
   double stride_s = 0.5;       // Time between window starts, s.
   double max_fps_ratio = 1.5;  // Clips faster than this times the model's fps are sampled down (the segmenter's rule).

@@ -37,20 +37,25 @@ constexpr double kAspectTolerance = 0.01;
 void ResizeToWorking(const cv::Mat& src, cv::Size size, cv::Mat* scratch, cv::Mat* dst) {
   int k = std::min(src.cols / size.width, src.rows / size.height);
   while (k >= 2 && (src.cols % k != 0 || src.rows % k != 0)) --k;
-  const cv::Mat* from = &src;
-  if (k >= 2) {
-    cv::resize(src, *scratch, cv::Size(src.cols / k, src.rows / k), 0, 0, cv::INTER_AREA);
-    from = scratch;
+  if (k < 2) {
+    cv::resize(src, *dst, size, 0, 0, cv::INTER_LINEAR);
+    return;
   }
-  if (from->size() == size) {
-    from->copyTo(*dst);
-  } else {
-    cv::resize(*from, *dst, size, 0, 0, cv::INTER_LINEAR);
+  const cv::Size averaged(src.cols / k, src.rows / k);
+  if (averaged == size) {
+    cv::resize(src, *dst, size, 0, 0, cv::INTER_AREA);
+    return;
   }
+  cv::resize(src, *scratch, averaged, 0, 0, cv::INTER_AREA);
+  cv::resize(*scratch, *dst, size, 0, 0, cv::INTER_LINEAR);
 }
 
 cv::Size WorkingSize(const TrackerOptions& options, int width_px, int height_px, double pixel_aspect) {
-  const int height = options.working_height > 0 ? options.working_height : height_px;
+  return WorkingSize(options.working_height, width_px, height_px, pixel_aspect);
+}
+
+cv::Size WorkingSize(int working_height, int width_px, int height_px, double pixel_aspect) {
+  const int height = working_height > 0 ? working_height : height_px;
   const double display_width = width_px * (pixel_aspect > 0 ? pixel_aspect : 1.0);
   const int width = std::max(1, static_cast<int>(std::lround(display_width * height / height_px)));
   return {width, height};

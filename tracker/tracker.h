@@ -68,6 +68,8 @@ struct TrackerSetup {
 // The working frame size for a video of width x height pixels of the given
 // sample aspect ratio: working_height lines (or the video's own) with square pixels.
 cv::Size WorkingSize(const TrackerOptions& options, int width_px, int height_px, double pixel_aspect);
+// The same for `working_height` lines (0 = the video's own), e.g. recognition's.
+cv::Size WorkingSize(int working_height, int width_px, int height_px, double pixel_aspect);
 
 // Scales a frame to `size` (e.g. WorkingSize's). Shrinking averages by the
 // largest whole factor that divides both sides (INTER_AREA's fast path) and
