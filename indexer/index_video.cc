@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/limits.h"
+#include "indexer/recognition.h"
 #include "indexer/video_source.h"
 
 namespace vidx {
@@ -129,35 +130,57 @@ Status ChooseCamera(const Job& job, const IndexOptions& options, const VideoInfo
   return Status::Ok();
 }
 
-// The tracking pass over every frame of `source` into r: tracks, events,
-// summary, frame count and duration, status and outcome. Decoding that stops
-// early (a frame of another size, fewer frames than announced) makes the
-// video partial. False when cancelled.
-bool TrackFrames(const Job& job, const IndexOptions& options, const TrackerSetup& tracker_setup,
-                 const VideoInfo& announced, VideoSource* source, IndexListener* listener,
-                 const std::atomic<bool>* cancel, JobResult* r) {
-  Tracker tracker(options.tracker, tracker_setup);
-  DecodedFrame frame;
-  int64_t frames = 0;
-  double last_ms = 0;
-  std::string stop_reason;
-  while (source->Read(&frame)) {
-    if (cancel && cancel->load()) return false;
-    if (frame.bgr.cols != announced.width || frame.bgr.rows != announced.height) {
-      stop_reason = "frame " + std::to_string(frame.index) + " changes size to " + std::to_string(frame.bgr.cols) +
-                    "x" + std::to_string(frame.bgr.rows) + "; indexed the frames before it";
-      break;
-    }
-    tracker.ProcessFrame(frame.bgr, frame.index, frame.timestamp_ms);
-    ++frames;
-    last_ms = frame.timestamp_ms;
-    if (listener && frames % 8 == 0) listener->OnFrames(job.path, frames, 1);
+// Recognition in the tracking pass (ActionsWhileTracking). A failure in it
+// keeps the tracks: the video goes on without segments, and `warning` says why.
+class PassRecognition {
+ public:
+  PassRecognition(const IndexOptions& options, const ActionModelSetup& model, const VideoInfo& info) : model_(model) {
+    if (!model.classifier) return;
+    // The frames wait through the tracker's training period and the feature
+    // box height's window, with a second to spare.
+    const double max_lag_s = options.tracker.background.training_period_s + options.actions.height_window_s + 1.0;
+    Guard([&] {
+      actions_ = std::make_unique<ActionsWhileTracking>(*model.classifier, options.actions, info, max_lag_s);
+    });
   }
-  if (listener) listener->OnFrames(job.path, frames, 1);
-  TrackingResult result = tracker.Finish();
-  r->data.tracks = std::move(result.tracks);
-  r->data.events = std::move(result.events);
-  r->summary = std::move(result.summary);
+  void AddFrame(const DecodedFrame& frame, Tracker* tracker) {
+    if (actions_) Guard([&] { actions_->AddFrame(frame.bgr, frame.index, tracker); });
+  }
+  // The segments into r, after the tracker finished with `tracking`; the
+  // warning, if any.
+  std::string Finish(const TrackingResult& tracking, JobResult* r) {
+    if (!model_.classifier) return "";
+    if (actions_) {
+      Guard([&] {
+        RecognitionResult recognized = actions_->Finish(tracking);
+        r->data.segments = std::move(recognized.segments);
+        r->data.model_id = model_.model_id;
+        warning_ = recognized.warning;
+      });
+    }
+    r->outcome.segments = static_cast<int64_t>(r->data.segments.size());
+    return warning_;
+  }
+
+ private:
+  template <typename F>
+  void Guard(F&& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      actions_.reset();
+      warning_ = std::string("action recognition failed: ") + e.what() + " (tracks kept)";
+    }
+  }
+
+  const ActionModelSetup& model_;
+  std::unique_ptr<ActionsWhileTracking> actions_;
+  std::string warning_;
+};
+
+// The outcome of a tracking pass that read `frames` frames: status, partial
+// reason and counts into r.
+void RecordPass(const VideoInfo& announced, int64_t frames, double last_ms, std::string stop_reason, JobResult* r) {
   r->data.info.frame_count = frames;
   r->data.info.duration_ms = frames > 0 ? last_ms + 1000.0 / announced.fps : 0;
   if (stop_reason.empty() && announced.frame_count > 0 && frames + kAnnouncedFrameSlack < announced.frame_count) {
@@ -172,29 +195,45 @@ bool TrackFrames(const Job& job, const IndexOptions& options, const TrackerSetup
   r->outcome.frames = frames;
   r->outcome.tracks = static_cast<int64_t>(r->data.tracks.size());
   r->outcome.video_ms = r->data.info.duration_ms;
-  return true;
 }
 
-// Second pass: sliding-window recognition along the finished tracks (the
-// same code as `vidx rescore`) into r's segments. A failure keeps the tracks
-// and says so in the outcome. False when cancelled.
-bool RecognizeActions(const Job& job, const IndexOptions& options, const ActionModelSetup& model,
-                      IndexListener* listener, const std::atomic<bool>* cancel, JobResult* r) {
-  auto recognized =
-      RecognizeVideoActions(job.path, r->data.tracks, *model.classifier, options.actions, cancel, [&](int64_t decoded) {
-        if (listener) listener->OnFrames(job.path, decoded, 2);
-      });
-  if (!recognized.ok() && recognized.status().code() == Status::Code::kAborted) return false;
-  std::string warning;
-  if (!recognized.ok()) {
-    warning = "action recognition failed: " + recognized.status().message() + " (tracks kept)";
-  } else {
-    r->data.segments = std::move(recognized->segments);
-    r->data.model_id = model.model_id;
-    warning = recognized->warning;
+// The tracking pass over every frame of `source` into r: tracks, events,
+// summary, frame count and duration, status and outcome, and with a model the
+// segments, recognised from the same frames. Decoding that stops early (a
+// frame of another size, fewer frames than announced) makes the video
+// partial; `recognition_note` says what went wrong in recognition, if
+// anything. False when cancelled.
+bool TrackFrames(const Job& job, const IndexOptions& options, const TrackerSetup& tracker_setup,
+                 const ActionModelSetup& model, const VideoInfo& announced, VideoSource* source,
+                 IndexListener* listener, const std::atomic<bool>* cancel, JobResult* r,
+                 std::string* recognition_note) {
+  Tracker tracker(options.tracker, tracker_setup);
+  PassRecognition recognition(options, model, announced);
+  DecodedFrame frame;
+  int64_t frames = 0;
+  double last_ms = 0;
+  std::string stop_reason;
+  while (source->Read(&frame)) {
+    if (cancel && cancel->load()) return false;
+    if (frame.bgr.cols != announced.width || frame.bgr.rows != announced.height) {
+      stop_reason = "frame " + std::to_string(frame.index) + " changes size to " + std::to_string(frame.bgr.cols) +
+                    "x" + std::to_string(frame.bgr.rows) + "; indexed the frames before it";
+      break;
+    }
+    tracker.ProcessFrame(frame.bgr, frame.index, frame.timestamp_ms);
+    recognition.AddFrame(frame, &tracker);
+    ++frames;
+    last_ms = frame.timestamp_ms;
+    if (listener && frames % 8 == 0) listener->OnFrames(job.path, frames, 1);
   }
-  AppendNote(warning, &r->outcome.message);
-  r->outcome.segments = static_cast<int64_t>(r->data.segments.size());
+  if (listener) listener->OnFrames(job.path, frames, 1);
+  TrackingResult result = tracker.Finish();
+  if (cancel && cancel->load()) return false;
+  *recognition_note = recognition.Finish(result, r);
+  r->data.tracks = std::move(result.tracks);
+  r->data.events = std::move(result.events);
+  r->summary = std::move(result.summary);
+  RecordPass(announced, frames, last_ms, stop_reason, r);
   return true;
 }
 
@@ -216,7 +255,7 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
   tracker_setup.cancel = cancel;
   Status fits = ValidateTrackerSetup(options.tracker, tracker_setup, announced.width, announced.height);
   if (!fits.ok()) return Failed(std::move(r), fits.message(), start);
-  if (listener) listener->OnVideoStart(job.path, announced.frame_count, setup.model.classifier ? 2 : 1);
+  if (listener) listener->OnVideoStart(job.path, announced.frame_count, 1);
   std::string calibration_note;
   const Status camera = ChooseCamera(job, options, announced, cancel, &source, &tracker_setup, &r, &calibration_note);
   if (camera.code() == Status::Code::kAborted) {
@@ -225,15 +264,14 @@ JobResult ProcessVideo(const Job& job, const IndexOptions& options, const Loaded
   }
   if (!camera.ok()) return Failed(std::move(r), camera.message(), start);
   try {
-    if (!TrackFrames(job, options, tracker_setup, announced, source.get(), listener, cancel, &r)) {
+    std::string recognition_note;
+    if (!TrackFrames(job, options, tracker_setup, setup.model, announced, source.get(), listener, cancel, &r,
+                     &recognition_note)) {
       r.cancelled = true;
       return r;
     }
     AppendNote(calibration_note, &r.outcome.message);
-    if (setup.model.classifier && !RecognizeActions(job, options, setup.model, listener, cancel, &r)) {
-      r.cancelled = true;
-      return r;
-    }
+    AppendNote(recognition_note, &r.outcome.message);
   } catch (const std::exception& e) {
     return Failed(std::move(r), std::string("internal error while tracking (please report): ") + e.what(), start);
   }

@@ -1,6 +1,11 @@
 #include "indexer/recognition.h"
 
 #include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
 
 #include "indexer/video_source.h"
 #include "tracker/tracker.h"
@@ -8,21 +13,26 @@
 namespace vidx {
 namespace {
 
-// The pedestrians of `tracks` with their boxes in the pixels of frames scaled
-// by (sx, sy) (image velocities too; ground ones stay in m/s).
+// `points` with their boxes in the pixels of frames scaled by (sx, sy) (image
+// velocities too; ground ones stay in m/s).
+void ScalePoints(double sx, double sy, std::vector<TrackPoint>* points) {
+  if (sx == 1 && sy == 1) return;
+  for (TrackPoint& p : *points) {
+    p.box = {p.box.x * sx, p.box.y * sy, p.box.w * sx, p.box.h * sy};
+    if (!p.world_x_m) {
+      p.velocity_x *= sx;
+      p.velocity_y *= sy;
+    }
+  }
+}
+
+// The pedestrians of `tracks`, scaled as ScalePoints.
 std::vector<Track> ScaledPedestrians(const std::vector<Track>& tracks, double sx, double sy) {
   std::vector<Track> out;
   for (const Track& t : tracks) {
     if (t.kind != kTrackKindPedestrian || t.points.empty()) continue;
     out.push_back(t);
-    if (sx == 1 && sy == 1) continue;
-    for (TrackPoint& p : out.back().points) {
-      p.box = {p.box.x * sx, p.box.y * sy, p.box.w * sx, p.box.h * sy};
-      if (!p.world_x_m) {
-        p.velocity_x *= sx;
-        p.velocity_y *= sy;
-      }
-    }
+    ScalePoints(sx, sy, &out.back().points);
   }
   return out;
 }
@@ -34,7 +44,113 @@ cv::Size RecognitionSize(const SegmenterOptions& options, const VideoInfo& info)
   return WorkingSize(options.working_height, info.width, info.height, info.pixel_aspect);
 }
 
+double VideoFps(const VideoInfo& info) { return info.fps > 0 ? info.fps : 25.0; }
+
 }  // namespace
+
+struct ActionsWhileTracking::Impl {
+  struct Waiting {
+    cv::Mat gray;
+    int64_t index;
+  };
+  Impl(const WindowClassifier& classifier, const SegmenterOptions& options, const VideoInfo& info, double max_lag_s)
+      : segmenter(classifier, options, VideoFps(info)), size(RecognitionSize(options, info)) {
+    scaled = size != cv::Size(info.width, info.height);
+    sx = scaled ? 1.0 * size.width / info.width : 1.0;
+    sy = scaled ? 1.0 * size.height / info.height : 1.0;
+    capacity = std::max<size_t>(2, static_cast<size_t>(std::ceil(max_lag_s * VideoFps(info) / segmenter.frame_step())));
+  }
+
+  void Add(int64_t running_id, std::vector<TrackPoint> points, bool closed) {
+    given[running_id] += points.size();
+    ScalePoints(sx, sy, &points);
+    segmenter.AddTrackPoints(running_id, points, closed);
+  }
+
+  // Feeds the waiting frames that are ready (all of them with `all`), and the
+  // oldest beyond the capacity whether ready or not.
+  void Feed(int64_t output_frame, bool all) {
+    while (!waiting.empty()) {
+      const Waiting& w = waiting.front();
+      const bool ready = all || (w.index <= output_frame && segmenter.ReadyFor(w.index));
+      if (!ready && waiting.size() <= capacity) break;
+      if (!ready) ++forced;
+      segmenter.AddFrame(w.gray, w.index);
+      waiting.pop_front();
+    }
+  }
+
+  TrackSegmenter segmenter;
+  cv::Size size;
+  bool scaled = false;
+  double sx = 1, sy = 1;
+  size_t capacity = 2;
+  std::deque<Waiting> waiting;
+  std::map<int64_t, size_t> given;  // Running track id -> points given to the segmenter.
+  cv::Mat scratch, working;
+  int64_t decoded = 0;
+  int64_t forced = 0;
+};
+
+ActionsWhileTracking::ActionsWhileTracking(const WindowClassifier& classifier, const SegmenterOptions& options,
+                                           const VideoInfo& info, double max_lag_s)
+    : impl_(std::make_unique<Impl>(classifier, options, info, max_lag_s)) {}
+
+ActionsWhileTracking::~ActionsWhileTracking() = default;
+
+void ActionsWhileTracking::AddFrame(const cv::Mat& bgr, int64_t frame_index, Tracker* tracker) {
+  Impl& m = *impl_;
+  for (TrackGrowth& g : tracker->TakeGrowth()) {
+    if (g.kind == kTrackKindPedestrian) m.Add(g.running_id, std::move(g.points), g.closed);
+  }
+  ++m.decoded;
+  if (m.segmenter.Uses(frame_index)) {
+    const cv::Mat* frame = &bgr;
+    if (m.scaled) {
+      ResizeToWorking(bgr, m.size, &m.scratch, &m.working);
+      frame = &m.working;
+    }
+    Impl::Waiting w{cv::Mat(), frame_index};
+    if (frame->channels() == 3) {
+      cv::cvtColor(*frame, w.gray, cv::COLOR_BGR2GRAY);
+    } else {
+      w.gray = frame->clone();
+    }
+    m.waiting.push_back(std::move(w));
+  }
+  m.Feed(tracker->last_output_frame(), false);
+}
+
+RecognitionResult ActionsWhileTracking::Finish(const TrackingResult& tracking) {
+  Impl& m = *impl_;
+  std::map<int64_t, int64_t> final_id;  // Running id -> the result's local id.
+  for (size_t i = 0; i < tracking.tracks.size(); ++i) {
+    const Track& t = tracking.tracks[i];
+    if (t.kind != kTrackKindPedestrian || i >= tracking.running_ids.size()) continue;
+    const int64_t running = tracking.running_ids[i];
+    final_id[running] = t.local_id;
+    const size_t given = m.given[running];
+    if (given < t.points.size()) {
+      m.Add(running, std::vector<TrackPoint>(t.points.begin() + static_cast<std::ptrdiff_t>(given), t.points.end()),
+            true);
+    }
+  }
+  m.Feed(0, true);
+  RecognitionResult result;
+  result.frames_decoded = m.decoded;
+  for (ActionSegment& s : m.segmenter.Finish()) {
+    auto it = final_id.find(s.track_local_id);
+    if (it == final_id.end()) continue;  // A track the tracker dropped (too short).
+    s.track_local_id = it->second;
+    result.segments.push_back(std::move(s));
+  }
+  std::stable_sort(result.segments.begin(), result.segments.end(),
+                   [](const ActionSegment& a, const ActionSegment& b) { return a.track_local_id < b.track_local_id; });
+  if (m.forced > 0) {
+    result.warning = std::to_string(m.forced) + " frames were recognised before their tracks were final";
+  }
+  return result;
+}
 
 StatusOr<RecognitionResult> RecognizeVideoActions(const std::string& path, const std::vector<Track>& tracks,
                                                   const WindowClassifier& classifier, const SegmenterOptions& options,
@@ -47,7 +163,7 @@ StatusOr<RecognitionResult> RecognizeVideoActions(const std::string& path, const
   if (!any) return result;
   VIDX_ASSIGN_OR_RETURN(std::unique_ptr<VideoSource> source, VideoSource::Open(path, {kPipelineDecodeAheadFrames}));
   const VideoInfo& info = source->info();
-  const double fps = info.fps > 0 ? info.fps : 25.0;
+  const double fps = VideoFps(info);
   const cv::Size size = RecognitionSize(options, info);
   const bool scaled = size != cv::Size(info.width, info.height);
   const std::vector<Track> pedestrians = ScaledPedestrians(tracks, scaled ? 1.0 * size.width / info.width : 1.0,

@@ -1,9 +1,10 @@
 // Action recognition over one indexed video (thesis chapter 4 along the
-// tracks of chapter 3): decodes the video again and feeds every pedestrian
-// track's boxes to a TrackSegmenter (recognizer/track_segmenter.h), on frames
-// scaled to SegmenterOptions::working_height lines. Used by
-// the indexer after tracking, and by `vidx rescore` on stored tracks (no
-// re-tracking).
+// tracks of chapter 3): every pedestrian track's boxes feed a TrackSegmenter
+// (recognizer/track_segmenter.h), on frames scaled to
+// SegmenterOptions::working_height lines. The indexer recognises in the
+// tracking pass's own decode (ActionsWhileTracking); `vidx rescore` decodes
+// the video again along stored tracks (RecognizeVideoActions, no re-tracking).
+// Both give the same segments for the same tracks.
 #pragma once
 
 #include <atomic>
@@ -17,6 +18,7 @@
 #include "core/status.h"
 #include "core/types.h"
 #include "recognizer/track_segmenter.h"
+#include "tracker/tracker.h"
 
 namespace vidx {
 
@@ -31,6 +33,32 @@ struct RecognitionResult {
   std::vector<ActionSegment> segments;
   int64_t frames_decoded = 0;
   std::string warning;  // Set when decoding stopped before the tracks' last frame.
+};
+
+// Recognition during tracking, from the same decoded frames. Each frame waits,
+// at the recognition size in gray, until the tracker's tracks around it are
+// final (TrackSegmenter::ReadyFor: the tracker has output it and every track
+// there has the later points its height looks at), so the segments are those
+// of RecognizeVideoActions on the finished tracks. At most `max_lag_s` seconds
+// of frames wait (the tracker's training period and the height window); a
+// frame pushed out earlier is recognised with the points known, and the
+// result says how many were.
+class ActionsWhileTracking {
+ public:
+  // `options` must be valid; `info` is the video's (size, pixel aspect, fps).
+  ActionsWhileTracking(const WindowClassifier& classifier, const SegmenterOptions& options, const VideoInfo& info,
+                       double max_lag_s);
+  ~ActionsWhileTracking();
+  // After tracker->ProcessFrame(frame.bgr, ...): takes what the tracker's
+  // tracks gained and feeds the frames that are ready.
+  void AddFrame(const cv::Mat& bgr, int64_t frame_index, Tracker* tracker);
+  // After tracker->Finish() gave `tracking`: the segments of its pedestrian
+  // tracks, under their final ids.
+  RecognitionResult Finish(const TrackingResult& tracking);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 // Segments of the pedestrian tracks of `tracks` in the video at `path`.

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <iterator>
+#include <vector>
 
 #include "core/check.h"
 #include "recognizer/normalization.h"
@@ -25,32 +25,35 @@ double PeakEnergy(const Eigen::VectorXf& x, double share) {
   return sum / k;
 }
 
-// The feature box height of every point of `track`: the median box height
-// over the points at most `half` away, steadier than one frame's box (arms,
-// shadows, partial blobs).
+// The feature box height of point i of `points`: the median box height over
+// the points at most `half` away, steadier than one frame's box (arms,
+// shadows, partial blobs). `window` is scratch.
+double MedianHeightAt(const std::vector<TrackPoint>& points, int i, int half, std::vector<double>* window) {
+  const int n = static_cast<int>(points.size());
+  window->clear();
+  for (int j = std::max(0, i - half); j <= std::min(n - 1, i + half); ++j) window->push_back(points[j].box.h);
+  std::nth_element(window->begin(), window->begin() + window->size() / 2, window->end());
+  return (*window)[window->size() / 2];
+}
+
+// MedianHeightAt of every point of `track`.
 std::vector<double> MedianHeights(const Track& track, int half) {
   const int n = static_cast<int>(track.points.size());
   std::vector<double> heights(n);
   std::vector<double> window;
-  for (int i = 0; i < n; ++i) {
-    window.clear();
-    for (int j = std::max(0, i - half); j <= std::min(n - 1, i + half); ++j) {
-      window.push_back(track.points[j].box.h);
-    }
-    std::nth_element(window.begin(), window.begin() + window.size() / 2, window.end());
-    heights[i] = window[window.size() / 2];
-  }
+  for (int i = 0; i < n; ++i) heights[i] = MedianHeightAt(track.points, i, half, &window);
   return heights;
 }
 
 // One sampled frame of a track: its feature image and what the window tests need.
 struct FeatureFrame {
   int point = 0;
+  double height = 0;  // The feature box height, px.
   Eigen::VectorXf x;  // The size-normalised, stacked feature image.
   WindowClassifier::FrameProjection projection;
   double peak = 0;  // Mean of the largest standing_peak_share of the feature image's values.
 };
-using FeatureRing = std::deque<FeatureFrame>;
+using FeatureRing = std::vector<FeatureFrame>;
 
 // Narrows the window [first, last] of `ring` to [*from, *to], the part
 // between the kinematic change points (ascending point indices) nearest the
@@ -120,19 +123,17 @@ void ApplySpeedGates(const WindowClassifier& classifier, const SegmenterOptions&
 }  // namespace
 
 struct TrackSegmenter::TrackState {
-  const Track* track = nullptr;
-  std::vector<double> heights;   // Feature box height per point, px.
-  std::vector<int> changes;      // Kinematic change points (point indices), ascending.
-  std::vector<StillSpan> spans;  // Still spans, ascending.
+  Track track;                   // The points so far; local_id is the segmenter's track id.
+  bool closed = false;           // No point will follow.
+  std::vector<double> heights;   // Feature box height per point, px (once closed).
+  std::vector<int> changes;      // Kinematic change points (point indices), ascending (once closed).
+  std::vector<StillSpan> spans;  // Still spans, ascending (once closed).
   size_t cursor = 0;             // Next point to look at.
-  FeatureRing ring;              // The last window_frames_ feature frames.
-  int since_window = 0;          // Feature frames since the last window was classified.
-  int feature_frames = 0;
+  FeatureRing features;          // One per sampled frame with a point, until the track is finished.
   std::vector<WindowResult> windows;
 };
 
-TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options,
-                               const std::vector<Track>& tracks, double video_fps)
+TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options, double video_fps)
     : classifier_(classifier),
       options_(options),
       extractor_(classifier.model().options.feature, NormalizedSize(classifier.model().options.normalization)) {
@@ -151,88 +152,141 @@ TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const Segment
   travel_gate_ = options_.travel_gate >= 0 ? options_.travel_gate : classifier_.model().options.travel_gate;
   window_frames_ = std::max(2, static_cast<int>(std::lround(options_.window_s * sampled_fps_)));
   stride_frames_ = std::max(1, static_cast<int>(std::lround(options_.stride_s * sampled_fps_)));
-  const int height_half = static_cast<int>(std::lround(0.5 * options_.height_window_s * video_fps));
-  for (const Track& track : tracks) {
-    if (track.points.empty()) continue;
-    auto state = std::make_unique<TrackState>();
-    state->track = &track;
-    state->heights = MedianHeights(track, height_half);
-    if (options_.change_speed_h_s > 0) {
-      state->changes =
-          KinematicChangePoints(track, state->heights, options_.change_window_s, options_.change_speed_h_s);
-    }
-    state->spans = FindStillSpans(track, state->heights, options_.standing_window_s, options_.still_speed_h_s,
-                                  options_.still_min_s, options_.still_max_s);
-    last_needed_frame_ = std::max(last_needed_frame_, track.LastFrame());
-    starts_[track.FirstFrame()].push_back(state.get());
-    tracks_.push_back(std::move(state));
-  }
+  height_half_ = static_cast<int>(std::lround(0.5 * options_.height_window_s * video_fps));
+}
+
+TrackSegmenter::TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options,
+                               const std::vector<Track>& tracks, double video_fps)
+    : TrackSegmenter(classifier, options, video_fps) {
+  for (const Track& track : tracks) AddTrackPoints(track.local_id, track.points, true);
 }
 
 TrackSegmenter::~TrackSegmenter() = default;
 
+void TrackSegmenter::AddTrackPoints(int64_t id, const std::vector<TrackPoint>& points, bool closed) {
+  VIDX_CHECK(!finished_) << "AddTrackPoints after Finish";
+  auto it = tracks_.find(id);
+  if (it == tracks_.end()) {
+    if (points.empty()) return;
+    auto state = std::make_unique<TrackState>();
+    state->track.local_id = id;
+    state->track.kind = kTrackKindPedestrian;
+    TrackState* t = state.get();
+    it = tracks_.emplace(id, std::move(state)).first;
+    const auto later = [](const TrackState* a, const TrackState* b) {
+      return a->track.FirstFrame() < b->track.FirstFrame();
+    };
+    t->track.points = points;
+    active_.insert(std::upper_bound(active_.begin(), active_.end(), t, later), t);
+  } else {
+    VIDX_CHECK(!it->second->closed) << "points added to closed track " << id;
+    it->second->track.points.insert(it->second->track.points.end(), points.begin(), points.end());
+  }
+  TrackState* t = it->second.get();
+  if (!t->track.points.empty()) last_needed_frame_ = std::max(last_needed_frame_, t->track.LastFrame());
+  if (closed) {
+    t->closed = true;
+    Settle(t);
+  }
+}
+
+void TrackSegmenter::Settle(TrackState* t) const {
+  t->heights = MedianHeights(t->track, height_half_);
+  if (options_.change_speed_h_s > 0) {
+    t->changes = KinematicChangePoints(t->track, t->heights, options_.change_window_s, options_.change_speed_h_s);
+  }
+  t->spans = FindStillSpans(t->track, t->heights, options_.standing_window_s, options_.still_speed_h_s,
+                            options_.still_min_s, options_.still_max_s);
+}
+
+bool TrackSegmenter::ReadyFor(int64_t frame_index) const {
+  for (const TrackState* t : active_) {
+    if (t->track.FirstFrame() > frame_index) break;
+    if (t->closed) continue;
+    const std::vector<TrackPoint>& points = t->track.points;
+    auto at = std::lower_bound(points.begin(), points.end(), frame_index,
+                               [](const TrackPoint& p, int64_t f) { return p.frame_index < f; });
+    if (at == points.end()) return false;  // Its point at frame_index is yet to come.
+    if (points.end() - at <= height_half_) return false;
+  }
+  return true;
+}
+
 std::map<int64_t, std::vector<int64_t>> TrackSegmenter::change_frames() const {
   std::map<int64_t, std::vector<int64_t>> frames;
-  for (const auto& t : tracks_) {
-    std::vector<int64_t>& out = frames[t->track->local_id];
-    for (int point : t->changes) out.push_back(t->track->points[point].frame_index);
+  for (const auto& [id, t] : tracks_) {
+    if (!t->closed) continue;
+    std::vector<int64_t>& out = frames[id];
+    for (int point : t->changes) out.push_back(t->track.points[point].frame_index);
   }
   return frames;
 }
 
 void TrackSegmenter::AddFrame(const cv::Mat& frame, int64_t frame_index) {
   VIDX_CHECK(!finished_) << "AddFrame after Finish";
-  if (frame_index > last_needed_frame_ || frame_index % step_ != 0) return;
+  if (!Uses(frame_index)) return;
   extractor_.Update(frame);
-  while (!starts_.empty() && starts_.begin()->first <= frame_index) {
-    for (TrackState* t : starts_.begin()->second) active_.push_back(t);
-    starts_.erase(starts_.begin());
-  }
-  const NormalizationOptions& norm = classifier_.model().options.normalization;
   for (TrackState* t : active_) {
-    const std::vector<TrackPoint>& points = t->track->points;
-    while (t->cursor < points.size() && points[t->cursor].frame_index < frame_index) ++t->cursor;
-    if (t->cursor >= points.size() || points[t->cursor].frame_index != frame_index) continue;
-    const int point = static_cast<int>(t->cursor);
-    const double height = t->heights[point];
-    if (!extractor_.ready() || !(height >= 2)) continue;
-    // Size-normalised as it is cut (§4.2.1; the extractor was made with the size).
-    const Eigen::VectorXf x = StackColumns(extractor_.Extract(points[point].box, height));
-    // The standing test looks at the motion channel (the first plane).
-    // Projected lazily, in the orientations its windows need (ClassifyWindow).
-    t->ring.push_back(FeatureFrame{point, x, classifier_.Measure(x),
-                                   PeakEnergy(x.head(norm.PixelCount()), options_.standing_peak_share)});
-    if (static_cast<int>(t->ring.size()) > window_frames_) t->ring.pop_front();
-    ++t->feature_frames;
-    ++t->since_window;
-    if (static_cast<int>(t->ring.size()) == window_frames_ &&
-        (t->windows.empty() || t->since_window >= stride_frames_)) {
-      ClassifyWindow(t, static_cast<int>(t->ring.size()));
-    }
+    if (t->track.FirstFrame() > frame_index) break;
+    ExtractFeature(t, frame_index);
   }
   // Tracks that have ended.
   auto ended = [&](TrackState* t) {
-    if (t->track->LastFrame() > frame_index) return false;
-    CloseTrack(t);
+    if (!t->closed || t->track.LastFrame() > frame_index) return false;
+    FinishTrack(t);
     return true;
   };
   active_.erase(std::remove_if(active_.begin(), active_.end(), ended), active_.end());
 }
 
-void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
-  t->since_window = 0;
-  if (size <= 0) return;
-  const int first = static_cast<int>(t->ring.size()) - size;
-  const int last = static_cast<int>(t->ring.size()) - 1;
+void TrackSegmenter::ExtractFeature(TrackState* t, int64_t frame_index) {
+  const std::vector<TrackPoint>& points = t->track.points;
+  while (t->cursor < points.size() && points[t->cursor].frame_index < frame_index) ++t->cursor;
+  if (t->cursor >= points.size() || points[t->cursor].frame_index != frame_index) return;
+  const int point = static_cast<int>(t->cursor);
+  std::vector<double> window;
+  const double height = t->closed ? t->heights[point] : MedianHeightAt(points, point, height_half_, &window);
+  if (!extractor_.ready() || !(height >= 2)) return;
+  // Size-normalised as it is cut (§4.2.1; the extractor was made with the size).
+  const Eigen::VectorXf x = StackColumns(extractor_.Extract(points[point].box, height));
+  // The standing test looks at the motion channel (the first plane).
+  // Projected lazily, in the orientations its windows need (ClassifyWindow).
+  const NormalizationOptions& norm = classifier_.model().options.normalization;
+  t->features.push_back(FeatureFrame{point, height, x, classifier_.Measure(x),
+                                     PeakEnergy(x.head(norm.PixelCount()), options_.standing_peak_share)});
+}
+
+void TrackSegmenter::ClassifyTrack(TrackState* t) {
+  const int n = static_cast<int>(t->features.size());
+  int since_window = 0;
+  for (int k = 0; k < n; ++k) {
+    ++since_window;
+    const int first = k - window_frames_ + 1;
+    if (first >= 0 && (t->windows.empty() || since_window >= stride_frames_)) {
+      ClassifyWindow(t, first, k);
+      since_window = 0;
+    }
+    // Frames that no later window reaches.
+    if (first >= 0 && k < n - 1) t->features[first] = FeatureFrame{};
+  }
+  // The track's tail (or its only window, if the track is shorter than one).
+  const int needed = static_cast<int>(std::ceil(options_.min_window_fraction * window_frames_));
+  const int have = std::min(n, window_frames_);
+  if (have > 0 && (t->windows.empty() ? have >= std::max(1, needed) : 2 * since_window >= stride_frames_)) {
+    ClassifyWindow(t, n - have, n - 1);
+  }
+}
+
+void TrackSegmenter::ClassifyWindow(TrackState* t, int first, int last) {
   int from = first, to = last;
-  KeepCentreSide(t->ring, t->changes, first, last, &from, &to);
+  KeepCentreSide(t->features, t->changes, first, last, &from, &to);
   double centre_energy = 0;
-  WindowResult w = MeasureWindow(*t, first, size, from, to, &centre_energy);
+  WindowResult w = MeasureWindow(*t, first, last, from, to, &centre_energy);
   // Projected lazily: only the orientations this window needs.
   std::vector<const WindowClassifier::FrameProjection*> frames;
   const int orientations = classifier_.OrientationsFor(w.mirrored);
   for (int i = from; i <= to; ++i) {
-    FeatureFrame& e = t->ring[i];
+    FeatureFrame& e = t->features[i];
     for (int o = 0; o < 2; ++o) {
       if (orientations & (1 << o)) classifier_.Project(e.x, o, &e.projection);
     }
@@ -242,30 +296,32 @@ void TrackSegmenter::ClassifyWindow(TrackState* t, int size) {
   t->windows.push_back(std::move(w));
 }
 
-WindowResult TrackSegmenter::MeasureWindow(const TrackState& t, int first, int size, int from, int to,
+WindowResult TrackSegmenter::MeasureWindow(const TrackState& t, int first, int last, int from, int to,
                                            double* centre_energy) const {
-  const std::vector<TrackPoint>& points = t.track->points;
+  const std::vector<TrackPoint>& points = t.track.points;
+  const FeatureRing& ring = t.features;
+  const int size = last - first + 1;
   std::vector<BoxPx> boxes;
   std::vector<double> heights;
   double energy = 0;
   for (int i = from; i <= to; ++i) {
-    const FeatureFrame& e = t.ring[i];
+    const FeatureFrame& e = ring[i];
     boxes.push_back(points[e.point].box);
     energy += e.projection.energy;
-    heights.push_back(t.heights[e.point]);
+    heights.push_back(e.height);
   }
   energy /= static_cast<double>(to - from + 1);
   std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
   const double height = heights[heights.size() / 2];
 
   WindowResult w;
-  w.first_point = t.ring[first].point;
-  w.last_point = t.ring.back().point;
+  w.first_point = ring[first].point;
+  w.last_point = ring[last].point;
   w.first_frame = points[w.first_point].frame_index;
   w.last_frame = points[w.last_point].frame_index;
   w.energy = energy;
-  w.speed_h_s = BoxSpeedHS(points, t.ring, from, to, height);
-  w.travel_h_s = std::max(w.speed_h_s, GroundSpeedHS(points, t.ring, from, to, options_.person_height_m));
+  w.speed_h_s = BoxSpeedHS(points, ring, from, to, height);
+  w.travel_h_s = std::max(w.speed_h_s, GroundSpeedHS(points, ring, from, to, options_.person_height_m));
   // Standing is judged on the window's centre (the frames the window owns
   // in SegmentsFromWindows), not on its whole length: a 2-s halt between
   // walks has few windows that are still from end to end.
@@ -274,17 +330,17 @@ WindowResult TrackSegmenter::MeasureWindow(const TrackState& t, int first, int s
   const int c0 = first + (size - centre_frames) / 2, c1 = c0 + centre_frames - 1;
   *centre_energy = 0;
   for (int i = c0; i <= c1; ++i) {
-    *centre_energy += t.ring[i].projection.energy;
-    w.peak_energy += t.ring[i].peak;
+    *centre_energy += ring[i].projection.energy;
+    w.peak_energy += ring[i].peak;
   }
   *centre_energy /= centre_frames;
   w.peak_energy /= centre_frames;
-  w.centre_speed_h_s = BoxSpeedHS(points, t.ring, c0, c1, height);
+  w.centre_speed_h_s = BoxSpeedHS(points, ring, c0, c1, height);
 
   // A window travelling left is mirrored (far enough, or fast enough).
   const DirectionOptions& direction = classifier_.model().options.direction;
   w.travel_h = NetTravelH(boxes, height);
-  const double duration_s = (points[t.ring[to].point].timestamp_ms - points[t.ring[from].point].timestamp_ms) / 1000.0;
+  const double duration_s = (points[ring[to].point].timestamp_ms - points[ring[from].point].timestamp_ms) / 1000.0;
   const bool leftward_fast = options_.mirror_min_speed_h_s > 0 && duration_s > 0 && w.travel_h < 0 &&
                              -w.travel_h / duration_s >= options_.mirror_min_speed_h_s;
   w.mirrored = direction.mirror_leftward && (TravelDirectionOf(w.travel_h, direction) < 0 || leftward_fast);
@@ -326,32 +382,28 @@ void TrackSegmenter::LabelWindow(std::vector<RankedLabel> ranked, double centre_
   }
 }
 
-void TrackSegmenter::CloseTrack(TrackState* t) {
-  // The track's tail (or its only window, if the track is shorter than one).
-  const int needed = static_cast<int>(std::ceil(options_.min_window_fraction * window_frames_));
-  const int have = static_cast<int>(t->ring.size());
-  if (t->windows.empty() ? have >= std::max(1, needed) : 2 * t->since_window >= stride_frames_) {
-    ClassifyWindow(t, have);
+void TrackSegmenter::FinishTrack(TrackState* t) {
+  if (!t->closed) {
+    t->closed = true;
+    Settle(t);
   }
+  ClassifyTrack(t);
+  t->features = FeatureRing();
+  LabelStillSpans(t->track, t->spans, options_, &t->windows);
+  std::vector<ActionSegment> s = SegmentsFromWindows(t->track, t->windows, options_);
+  segments_.insert(segments_.end(), s.begin(), s.end());
+  windows_[t->track.local_id] = std::move(t->windows);
 }
 
 std::vector<ActionSegment> TrackSegmenter::Finish() {
   VIDX_CHECK(!finished_) << "Finish called twice";
   finished_ = true;
-  for (TrackState* t : active_) CloseTrack(t);
+  for (TrackState* t : active_) FinishTrack(t);
   active_.clear();
-  std::vector<ActionSegment> segments;
-  std::vector<TrackState*> ordered;
-  for (auto& t : tracks_) ordered.push_back(t.get());
-  std::sort(ordered.begin(), ordered.end(),
-            [](const TrackState* a, const TrackState* b) { return a->track->local_id < b->track->local_id; });
-  for (TrackState* t : ordered) {
-    LabelStillSpans(*t->track, t->spans, options_, &t->windows);
-    std::vector<ActionSegment> s = SegmentsFromWindows(*t->track, t->windows, options_);
-    segments.insert(segments.end(), s.begin(), s.end());
-    windows_[t->track->local_id] = std::move(t->windows);
-  }
-  return segments;
+  // By track, then time (each track's segments are in time order).
+  std::stable_sort(segments_.begin(), segments_.end(),
+                   [](const ActionSegment& a, const ActionSegment& b) { return a.track_local_id < b.track_local_id; });
+  return std::move(segments_);
 }
 
 }  // namespace vidx

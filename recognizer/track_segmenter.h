@@ -25,6 +25,10 @@
 // recognizer/window_segments.h (windows to segments); the options are in
 // recognizer/segmenter_options.h.
 //
+// The tracks may be known in advance (stored tracks) or arrive while they grow
+// (the tracker's, during the same decode); the segments are the same when each
+// frame is fed once ReadyFor() says so.
+//
 // No I/O. Not thread-safe; one TrackSegmenter per video. The WindowClassifier
 // is immutable and may be shared by several threads.
 #pragma once
@@ -48,14 +52,28 @@ namespace vidx {
 class TrackSegmenter {
  public:
   // `classifier` must outlive the segmenter. `tracks` are the video's tracks
-  // with all their points (as the tracker returns them). `video_fps` > 0.
+  // with all their points (as the tracker returns them), all closed.
+  // `video_fps` > 0.
   TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options, const std::vector<Track>& tracks,
                  double video_fps);
+  // For tracks that arrive while they grow (AddTrackPoints), e.g. from the
+  // tracker during the same decode.
+  TrackSegmenter(const WindowClassifier& classifier, const SegmenterOptions& options, double video_fps);
   ~TrackSegmenter();
 
+  // Appends `points` (in the frames' pixels, increasing frame order) to track
+  // `id`; a new id starts a track. `closed`: no point will follow. The points
+  // of a frame come before that frame is fed.
+  void AddTrackPoints(int64_t id, const std::vector<TrackPoint>& points, bool closed);
+  // Whether every point at `frame_index` has the later points its feature box
+  // height looks at (height_window_s): the frame's features are then those
+  // the finished tracks give. A frame fed earlier uses the points known.
+  bool ReadyFor(int64_t frame_index) const;
   // Every decoded frame in order (CV_8UC1 or CV_8UC3, one size).
   void AddFrame(const cv::Mat& frame, int64_t frame_index);
-  // The last frame index any track needs; later frames may be skipped.
+  // The frames AddFrame uses (frame_index % frame_step() == 0).
+  bool Uses(int64_t frame_index) const { return frame_index % step_ == 0; }
+  // The last frame index any track added so far needs (frames after it change nothing).
   int64_t last_needed_frame() const { return last_needed_frame_; }
   // Every k-th frame is used (1 = all).
   int frame_step() const { return step_; }
@@ -67,22 +85,29 @@ class TrackSegmenter {
   std::vector<ActionSegment> Finish();
   // The windows of every track, after Finish (for inspection and tests).
   const std::map<int64_t, std::vector<WindowResult>>& windows() const { return windows_; }
-  // The frame indices of every track's kinematic change points (known from
-  // construction; empty when change_speed_h_s is 0), for inspection.
+  // The frame indices of the kinematic change points of every closed track
+  // (empty when change_speed_h_s is 0), for inspection.
   std::map<int64_t, std::vector<int64_t>> change_frames() const;
 
  private:
   struct TrackState;
-  // Classifies the last `size` feature frames of the track's ring.
-  void ClassifyWindow(TrackState* track, int size);
+  // The feature frames of a finished track into windows, as a ring of
+  // window_frames_ sliding over them every stride_frames_ would classify them.
+  void ClassifyTrack(TrackState* track);
+  // Classifies the feature frames [first, last] of the track.
+  void ClassifyWindow(TrackState* track, int first, int last);
   // The window's span, speeds, energies and orientation; `centre_energy`
   // is the mean energy over its central standing_window_s.
-  WindowResult MeasureWindow(const TrackState& track, int first, int size, int from, int to,
+  WindowResult MeasureWindow(const TrackState& track, int first, int last, int from, int to,
                              double* centre_energy) const;
   // The window's label, distance, margin and score from its ranked labels.
   void LabelWindow(std::vector<RankedLabel> ranked, double centre_energy, WindowResult* w) const;
-  void CloseTrack(TrackState* track);
-  std::vector<ActionSegment> MakeSegments(const TrackState& track, const std::vector<WindowResult>& windows) const;
+  // A closed track's heights, change points and still spans.
+  void Settle(TrackState* track) const;
+  // The feature frame of `track` at `frame_index`, if it has a point there.
+  void ExtractFeature(TrackState* track, int64_t frame_index);
+  // Windows and segments of a track whose points are all fed; frees its features.
+  void FinishTrack(TrackState* track);
 
   const WindowClassifier& classifier_;
   SegmenterOptions options_;
@@ -93,11 +118,12 @@ class TrackSegmenter {
   double sampled_fps_ = 0;
   int window_frames_ = 0;
   int stride_frames_ = 0;
+  int height_half_ = 0;  // Points on each side of the feature box height's median.
   int64_t last_needed_frame_ = -1;
-  std::vector<std::unique_ptr<TrackState>> tracks_;
-  std::map<int64_t, std::vector<TrackState*>> starts_;  // First frame -> tracks starting there.
-  std::vector<TrackState*> active_;
+  std::map<int64_t, std::unique_ptr<TrackState>> tracks_;
+  std::vector<TrackState*> active_;  // Tracks with points still to feed, by first frame.
   std::map<int64_t, std::vector<WindowResult>> windows_;
+  std::vector<ActionSegment> segments_;
   bool finished_ = false;
 };
 

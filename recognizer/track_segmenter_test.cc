@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -216,6 +219,86 @@ TEST(TrackSegmenterTest, MarchThenStand) {
   const std::vector<ActionSegment> gated = slow.Finish();
   ASSERT_FALSE(gated.empty());
   for (const ActionSegment& s : gated) EXPECT_NE(s.label, "march");
+}
+
+// Windows and segments of `tracks` over `scene` when the tracks arrive while
+// they grow, one frame's points at a time, as a tracker gives them; each frame
+// waits until ReadyFor() says so (or is fed at once with `wait` false).
+std::pair<std::map<int64_t, std::vector<WindowResult>>, std::vector<ActionSegment>> Online(
+    const WindowClassifier& classifier, const SegmenterOptions& options, const std::vector<Track>& tracks,
+    const Scene& scene, double fps, bool wait) {
+  TrackSegmenter segmenter(classifier, options, fps);
+  std::vector<int64_t> waiting;
+  for (size_t i = 0; i < scene.frames.size(); ++i) {
+    const int64_t frame = static_cast<int64_t>(i);
+    for (const Track& t : tracks) {
+      if (frame < t.FirstFrame() || frame > t.LastFrame()) continue;
+      segmenter.AddTrackPoints(t.local_id, {t.points[static_cast<size_t>(frame - t.FirstFrame())]},
+                               frame == t.LastFrame());
+    }
+    waiting.push_back(frame);
+    while (!waiting.empty() && (!wait || segmenter.ReadyFor(waiting.front()))) {
+      segmenter.AddFrame(scene.frames[static_cast<size_t>(waiting.front())], waiting.front());
+      waiting.erase(waiting.begin());
+    }
+  }
+  for (int64_t frame : waiting) segmenter.AddFrame(scene.frames[static_cast<size_t>(frame)], frame);
+  std::vector<ActionSegment> segments = segmenter.Finish();
+  return {segmenter.windows(), segments};
+}
+
+// Tracks that arrive while they grow give the windows and segments of the
+// same tracks known in advance, when each frame waits for the points its
+// feature box heights look at; fed at once, the heights (and so the features)
+// differ.
+TEST(TrackSegmenterTest, GrowingTracksGiveTheSegmentsOfFinishedOnes) {
+  const ActionModel model = TrainModel("mda");
+  const WindowClassifier classifier(model);
+  const Scene scene = MarchThenStill();
+  const double fps = 25;
+  Track a = TrackOf(scene, fps, 1);
+  // Box heights that vary from frame to frame, so the median over the height window matters.
+  for (size_t i = 0; i < a.points.size(); ++i) a.points[i].box.h *= 1.0 + 0.15 * std::sin(0.7 * i);
+  Track b = a;  // A second track over frames 30-119.
+  b.local_id = 2;
+  b.points = std::vector<TrackPoint>(a.points.begin() + 30, a.points.begin() + 120);
+  const std::vector<Track> tracks = {a, b};
+  SegmenterOptions options;
+  options.reject_distance = 4;
+  TrackSegmenter offline(classifier, options, tracks, fps);
+  for (size_t i = 0; i < scene.frames.size(); ++i) offline.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+  const std::vector<ActionSegment> segments = offline.Finish();
+  ASSERT_GE(segments.size(), 2u);
+
+  const auto [windows, online_segments] = Online(classifier, options, tracks, scene, fps, true);
+  ASSERT_EQ(windows.size(), 2u);
+  for (const auto& [id, want] : offline.windows()) {
+    const std::vector<WindowResult>& got = windows.at(id);
+    ASSERT_EQ(got.size(), want.size()) << id;
+    for (size_t w = 0; w < want.size(); ++w) {
+      EXPECT_EQ(got[w].first_frame, want[w].first_frame);
+      EXPECT_EQ(got[w].label, want[w].label);
+      EXPECT_EQ(got[w].energy, want[w].energy) << id << " " << w;
+      EXPECT_EQ(got[w].distance, want[w].distance) << id << " " << w;
+    }
+  }
+  ASSERT_EQ(online_segments.size(), segments.size());
+  for (size_t i = 0; i < segments.size(); ++i) {
+    EXPECT_EQ(online_segments[i].track_local_id, segments[i].track_local_id);
+    EXPECT_EQ(online_segments[i].label, segments[i].label);
+    EXPECT_EQ(online_segments[i].start_frame, segments[i].start_frame);
+    EXPECT_EQ(online_segments[i].end_frame, segments[i].end_frame);
+    EXPECT_EQ(online_segments[i].score, segments[i].score);
+  }
+
+  const auto [eager, eager_segments] = Online(classifier, options, tracks, scene, fps, false);
+  bool differs = false;
+  for (const auto& [id, want] : offline.windows()) {
+    for (size_t w = 0; w < want.size() && w < eager.at(id).size(); ++w) {
+      differs |= eager.at(id)[w].energy != want[w].energy;
+    }
+  }
+  EXPECT_TRUE(differs) << "the height window should matter in this test";
 }
 
 // Windows are cut at kinematic change points: a window that straddles the

@@ -2,6 +2,9 @@
 // stored tracks, the review queue, and their bad-input messages.
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -102,6 +105,43 @@ TEST(RescoreCliTest, ReplacesSegmentsWithTheModelsAndRecordsIt) {
   r = RunVidx({"models", "--db", fx.db});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("default"), std::string::npos);
+}
+
+// Indexing recognises in the tracking pass's own decode; rescore decodes the
+// video again along the stored tracks. The same tracks give the same segments.
+TEST(RescoreCliTest, SegmentsFoundWhileTrackingAreThoseOfRescoring) {
+  TempDir dir("rescore_same");
+  SyntheticScene scene;
+  scene.frame_count = 150;  // Past the training period, so frames wait for the tracker.
+  SyntheticFigure a, b;
+  a.width_px = b.width_px = 20;
+  a.height_px = b.height_px = 50;
+  a.path = {{0, 30, 120}, {149, 290, 120}};
+  b.path = {{60, 290, 160}, {149, 120, 160}};
+  scene.figures = {a, b};
+  const std::string avi = dir.File("two.avi");
+  ASSERT_TRUE(WriteSyntheticAvi(RenderSyntheticScene(scene), avi).ok());
+  const std::string db = dir.File("vidx.db");
+  CliResult r = RunVidx({"index", avi, "--db", db, "-q", "--tracker.pedestrian.person_height_frame_h", "0.2083",
+                         "--tracker.pedestrian.person_width_ratio", "0.4"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto segments = [&] {
+    auto index = IndexDb::Open(db, IndexDb::Mode::kReadOnly);
+    EXPECT_TRUE(index.ok());
+    SegmentFilter all;
+    all.best_first = false;
+    auto found = (*index)->SearchSegments(all);
+    EXPECT_TRUE(found.ok());
+    std::vector<std::tuple<int64_t, std::string, int64_t, int64_t, double, double>> rows;
+    for (const SegmentRecord& s : *found) {
+      rows.emplace_back(s.track_local_id, s.label, s.start_frame, s.end_frame, s.score, s.margin);
+    }
+    return rows;
+  };
+  const auto indexed = segments();
+  ASSERT_GE(indexed.size(), 2u);
+  ASSERT_EQ(RunVidx({"rescore", "--db", db, "-q"}).exit_code, 0);
+  EXPECT_EQ(segments(), indexed);
 }
 
 TEST(RescoreCliTest, BadInputGetsClearMessages) {

@@ -130,6 +130,7 @@ class Tracker::Impl {
       if (static_cast<int>(track.points.size()) < params_.min_track_frames) continue;
       const int64_t id = static_cast<int64_t>(result.tracks.size()) + 1;
       renumber[track.local_id] = id;
+      result.running_ids.push_back(track.local_id);
       track.local_id = id;
       result.tracks.push_back(std::move(track));
     }
@@ -153,6 +154,29 @@ class Tracker::Impl {
     result.working_size = working_size_;
     return result;
   }
+
+  std::vector<TrackGrowth> TakeGrowth() {
+    std::vector<TrackGrowth> growth;
+    auto report = [&](const Track& track, bool closed) {
+      size_t& reported = reported_points_[track.local_id];
+      if (reported == track.points.size() && !closed) return;
+      TrackGrowth g;
+      g.running_id = track.local_id;
+      g.kind = track.kind;
+      g.points.assign(track.points.begin() + static_cast<std::ptrdiff_t>(reported), track.points.end());
+      g.closed = closed;
+      reported = track.points.size();
+      growth.push_back(std::move(g));
+    };
+    for (; closed_reported_ < closed_.size(); ++closed_reported_) {
+      report(closed_[closed_reported_], true);
+      reported_points_.erase(closed_[closed_reported_].local_id);
+    }
+    for (const auto& [id, track] : open_) report(track, false);
+    return growth;
+  }
+
+  int64_t last_output_frame() const { return has_previous_ ? last_frame_index_ : -1; }
 
  private:
   struct BufferedFrame {
@@ -480,6 +504,8 @@ class Tracker::Impl {
   std::map<int64_t, int64_t> track_of_pedestrian_;  // Pedestrian id -> open track id.
   std::map<int64_t, Track> open_;
   std::vector<Track> closed_;
+  size_t closed_reported_ = 0;                 // closed_[0, this) have been reported closed by TakeGrowth.
+  std::map<int64_t, size_t> reported_points_;  // Open track id -> points TakeGrowth has reported.
   std::vector<BlobEvent> events_;
   std::vector<PersonObservation> people_;
   Summary summary_;
@@ -494,6 +520,8 @@ void Tracker::ProcessFrame(const cv::Mat& bgr, int64_t frame_index, double times
   impl_->ProcessFrame(bgr, frame_index, timestamp_ms);
 }
 
+std::vector<TrackGrowth> Tracker::TakeGrowth() { return impl_->TakeGrowth(); }
+int64_t Tracker::last_output_frame() const { return impl_->last_output_frame(); }
 TrackingResult Tracker::Finish() { return impl_->Finish(); }
 
 }  // namespace vidx

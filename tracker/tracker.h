@@ -25,6 +25,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -47,6 +48,17 @@ struct TrackingResult {
   // one person wholly in view, in working-frame pixels (for self-calibration).
   std::vector<PersonObservation> people;
   cv::Size working_size;  // The frame the tracker worked on.
+  // Per track: the running id Tracker::TakeGrowth() reported it under.
+  std::vector<int64_t> running_ids;
+};
+
+// What a track gained since the last Tracker::TakeGrowth(), for consumers that
+// follow the tracks while they grow (recognition in the same decode).
+struct TrackGrowth {
+  int64_t running_id = 0;          // Stable while tracking; TrackingResult::running_ids maps it.
+  std::string kind;                // As Track::kind.
+  std::vector<TrackPoint> points;  // The new points, in the video's pixels.
+  bool closed = false;             // No point will follow.
 };
 
 // Data about the scene that is not a tunable option: a calibrated camera
@@ -92,6 +104,14 @@ class Tracker {
 
   // Feeds one decoded frame. `timestamp_ms` is the stream's presentation time.
   void ProcessFrame(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms);
+
+  // The points added and the tracks closed since the last call. A track's
+  // points are final once reported (tracks shorter than the minimum are still
+  // dropped at Finish()).
+  std::vector<TrackGrowth> TakeGrowth();
+  // The last frame whose output is out (-1 during the training period): every
+  // point of frames up to it has been added.
+  int64_t last_output_frame() const;
 
   // Ends the video: closes open tracks, drops those shorter than the minimum
   // and returns everything. The tracker cannot be fed after this.
