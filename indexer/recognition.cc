@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <deque>
+#include <exception>
 #include <map>
+#include <mutex>
+#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -51,8 +55,17 @@ double VideoFps(const VideoInfo& info) { return info.fps > 0 ? info.fps : 25.0; 
 struct ActionsWhileTracking::Impl {
   struct Waiting {
     cv::Mat gray;
-    int64_t index;
+    int64_t index = -1;  // -1: no frame.
   };
+  // What one tracker frame brings: the tracks' growth, the frame (if used), and the last frame out.
+  struct Step {
+    std::vector<TrackGrowth> growth;
+    Waiting frame;
+    int64_t output_frame = -1;
+  };
+  // Steps handed to the worker thread wait in a queue of at most this many.
+  static constexpr size_t kMaxQueuedSteps = 8;
+
   Impl(const WindowClassifier& classifier, const SegmenterOptions& options, const VideoInfo& info, double max_lag_s)
       : segmenter(classifier, options, VideoFps(info)), size(RecognitionSize(options, info)) {
     scaled = size != cv::Size(info.width, info.height);
@@ -60,6 +73,8 @@ struct ActionsWhileTracking::Impl {
     sy = scaled ? 1.0 * size.height / info.height : 1.0;
     capacity = std::max<size_t>(2, static_cast<size_t>(std::ceil(max_lag_s * VideoFps(info) / segmenter.frame_step())));
   }
+
+  ~Impl() { Stop(); }
 
   void Add(int64_t running_id, std::vector<TrackPoint> points, bool closed) {
     given[running_id] += points.size();
@@ -80,6 +95,55 @@ struct ActionsWhileTracking::Impl {
     }
   }
 
+  void Process(Step step) {
+    for (TrackGrowth& g : step.growth) Add(g.running_id, std::move(g.points), g.closed);
+    if (step.frame.index >= 0) waiting.push_back(std::move(step.frame));
+    Feed(step.output_frame, false);
+  }
+
+  // In the worker thread: the queued steps in order, until stopped.
+  void Work() {
+    for (;;) {
+      Step step;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        changed.wait(lock, [&] { return stop || !queue.empty(); });
+        if (queue.empty() || abandon) return;
+        step = std::move(queue.front());
+        queue.pop_front();
+      }
+      changed.notify_all();
+      if (error) continue;
+      try {
+        Process(std::move(step));
+      } catch (...) {
+        error = std::current_exception();
+      }
+    }
+  }
+
+  void Enqueue(Step step) {
+    if (!worker.joinable()) worker = std::thread(&Impl::Work, this);
+    std::unique_lock<std::mutex> lock(mutex);
+    changed.wait(lock, [&] { return queue.size() < kMaxQueuedSteps; });
+    queue.push_back(std::move(step));
+    changed.notify_all();
+  }
+
+  // Waits for the worker to finish the queue (or, with `drop`, to stop at
+  // once); rethrows what it threw.
+  void Stop(bool drop = true) {
+    if (worker.joinable()) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        stop = true;
+        abandon = drop;
+      }
+      changed.notify_all();
+      worker.join();
+    }
+  }
+
   TrackSegmenter segmenter;
   cv::Size size;
   bool scaled = false;
@@ -90,39 +154,62 @@ struct ActionsWhileTracking::Impl {
   cv::Mat scratch, working;
   int64_t decoded = 0;
   int64_t forced = 0;
+  bool threaded = false;
+
+  std::thread worker;
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::deque<Step> queue;
+  bool stop = false;
+  bool abandon = false;
+  std::exception_ptr error;  // Set by the worker; read after it has stopped.
 };
 
 ActionsWhileTracking::ActionsWhileTracking(const WindowClassifier& classifier, const SegmenterOptions& options,
-                                           const VideoInfo& info, double max_lag_s)
-    : impl_(std::make_unique<Impl>(classifier, options, info, max_lag_s)) {}
+                                           const VideoInfo& info, double max_lag_s, bool threaded)
+    : impl_(std::make_unique<Impl>(classifier, options, info, max_lag_s)) {
+  impl_->threaded = threaded;
+}
 
 ActionsWhileTracking::~ActionsWhileTracking() = default;
 
 void ActionsWhileTracking::AddFrame(const cv::Mat& bgr, int64_t frame_index, Tracker* tracker) {
   Impl& m = *impl_;
+  Impl::Step step;
   for (TrackGrowth& g : tracker->TakeGrowth()) {
-    if (g.kind == kTrackKindPedestrian) m.Add(g.running_id, std::move(g.points), g.closed);
+    if (g.kind == kTrackKindPedestrian) step.growth.push_back(std::move(g));
   }
+  step.output_frame = tracker->last_output_frame();
   ++m.decoded;
   if (m.segmenter.Uses(frame_index)) {
     const cv::Mat* frame = &bgr;
     if (m.scaled) {
-      ResizeToWorking(bgr, m.size, &m.scratch, &m.working);
-      frame = &m.working;
+      // The tracker's own scaled frame when it is at the recognition size.
+      const cv::Mat* scaled = tracker->scaled_frame();
+      if (scaled == nullptr || scaled->size() != m.size) {
+        ResizeToWorking(bgr, m.size, &m.scratch, &m.working);
+        scaled = &m.working;
+      }
+      frame = scaled;
     }
-    Impl::Waiting w{cv::Mat(), frame_index};
+    step.frame.index = frame_index;
     if (frame->channels() == 3) {
-      cv::cvtColor(*frame, w.gray, cv::COLOR_BGR2GRAY);
+      cv::cvtColor(*frame, step.frame.gray, cv::COLOR_BGR2GRAY);
     } else {
-      w.gray = frame->clone();
+      step.frame.gray = frame->clone();
     }
-    m.waiting.push_back(std::move(w));
   }
-  m.Feed(tracker->last_output_frame(), false);
+  if (!m.threaded) {
+    m.Process(std::move(step));
+    return;
+  }
+  m.Enqueue(std::move(step));
 }
 
 RecognitionResult ActionsWhileTracking::Finish(const TrackingResult& tracking) {
   Impl& m = *impl_;
+  m.Stop(false);
+  if (m.error) std::rethrow_exception(m.error);
   std::map<int64_t, int64_t> final_id;  // Running id -> the result's local id.
   for (size_t i = 0; i < tracking.tracks.size(); ++i) {
     const Track& t = tracking.tracks[i];

@@ -42,18 +42,19 @@ struct RecognitionResult {
 // of RecognizeVideoActions on the finished tracks. At most `max_lag_s` seconds
 // of frames wait (the tracker's training period and the height window); a
 // frame pushed out earlier is recognised with the points known, and the
-// result says how many were.
+// result says how many were. `threaded`: the segmenter runs in a thread of
+// its own, a few frames behind the tracker (the same segments).
 class ActionsWhileTracking {
  public:
   // `options` must be valid; `info` is the video's (size, pixel aspect, fps).
   ActionsWhileTracking(const WindowClassifier& classifier, const SegmenterOptions& options, const VideoInfo& info,
-                       double max_lag_s);
+                       double max_lag_s, bool threaded = false);
   ~ActionsWhileTracking();
   // After tracker->ProcessFrame(frame.bgr, ...): takes what the tracker's
   // tracks gained and feeds the frames that are ready.
   void AddFrame(const cv::Mat& bgr, int64_t frame_index, Tracker* tracker);
   // After tracker->Finish() gave `tracking`: the segments of its pedestrian
-  // tracks, under their final ids.
+  // tracks, under their final ids. Rethrows what the worker thread threw.
   RecognitionResult Finish(const TrackingResult& tracking);
 
  private:

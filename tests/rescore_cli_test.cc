@@ -142,6 +142,13 @@ TEST(RescoreCliTest, SegmentsFoundWhileTrackingAreThoseOfRescoring) {
   ASSERT_GE(indexed.size(), 2u);
   ASSERT_EQ(RunVidx({"rescore", "--db", db, "-q"}).exit_code, 0);
   EXPECT_EQ(segments(), indexed);
+  // With --jobs 2 the segmenter runs in the worker's thread instead of its own: the same again.
+  ASSERT_EQ(
+      RunVidx({"index", avi, "--db", db, "-q", "--reindex", "--jobs", "2", "--tracker.pedestrian.person_height_frame_h",
+               "0.2083", "--tracker.pedestrian.person_width_ratio", "0.4"})
+          .exit_code,
+      0);
+  EXPECT_EQ(segments(), indexed);
 }
 
 TEST(RescoreCliTest, BadInputGetsClearMessages) {

@@ -102,10 +102,12 @@ class Tracker::Impl {
     VIDX_CHECK(frame_index > last_input_frame_) << "frames must arrive in increasing order";
     VIDX_CHECK(native_size_.empty() || bgr.size() == native_size_) << "frame size changed";
     if (native_size_.empty()) Start(bgr.size());
+    resized_last_ = false;
     if (cancelled_) return;
     last_input_frame_ = frame_index;
     summary_["frames"] += 1;
     const cv::Mat& frame = ToWorking(bgr);
+    resized_last_ = &frame == &working_frame_;
     if (!background_) {
       training_.push_back({frame.clone(), frame_index, timestamp_ms});
       if (TrainingComplete()) LearnAndReplay();
@@ -177,6 +179,7 @@ class Tracker::Impl {
   }
 
   int64_t last_output_frame() const { return has_previous_ ? last_frame_index_ : -1; }
+  const cv::Mat* scaled_frame() const { return resized_last_ ? &working_frame_ : nullptr; }
 
  private:
   struct BufferedFrame {
@@ -487,8 +490,9 @@ class Tracker::Impl {
   cv::Size working_size_;
   double to_native_x_ = 1;  // Video px per working px.
   double to_native_y_ = 1;
-  cv::Mat working_frame_;  // Reused resize buffer.
-  cv::Mat shrunk_frame_;   // ResizeToWorking's whole-factor step.
+  cv::Mat working_frame_;      // Reused resize buffer.
+  cv::Mat shrunk_frame_;       // ResizeToWorking's whole-factor step.
+  bool resized_last_ = false;  // working_frame_ holds the last frame fed.
   int64_t last_input_frame_ = -1;
   bool finished_ = false;
   bool cancelled_ = false;  // setup_.cancel was seen during the training period.
@@ -522,6 +526,7 @@ void Tracker::ProcessFrame(const cv::Mat& bgr, int64_t frame_index, double times
 
 std::vector<TrackGrowth> Tracker::TakeGrowth() { return impl_->TakeGrowth(); }
 int64_t Tracker::last_output_frame() const { return impl_->last_output_frame(); }
+const cv::Mat* Tracker::scaled_frame() const { return impl_->scaled_frame(); }
 TrackingResult Tracker::Finish() { return impl_->Finish(); }
 
 }  // namespace vidx

@@ -112,6 +112,9 @@ class Tracker {
   // The last frame whose output is out (-1 during the training period): every
   // point of frames up to it has been added.
   int64_t last_output_frame() const;
+  // The last frame fed, scaled to the working size, or null when it did not
+  // need scaling (it was that size already). Valid until the next ProcessFrame.
+  const cv::Mat* scaled_frame() const;
 
   // Ends the video: closes open tracks, drops those shorter than the minimum
   // and returns everything. The tracker cannot be fed after this.
