@@ -131,7 +131,7 @@ Status ChooseCamera(const Job& job, const IndexOptions& options, const VideoInfo
 }
 
 // Recognition in the tracking pass (ActionsWhileTracking). A failure in it
-// keeps the tracks: the video goes on without segments, and `warning` says why.
+// keeps the tracks: the video goes on without segments, and Finish() says why.
 class PassRecognition {
  public:
   PassRecognition(const IndexOptions& options, const ActionModelSetup& model, const VideoInfo& info) : model_(model) {

@@ -66,8 +66,9 @@ struct ActionsWhileTracking::Impl {
   // Steps handed to the worker thread wait in a queue of at most this many.
   static constexpr size_t kMaxQueuedSteps = 8;
 
-  Impl(const WindowClassifier& classifier, const SegmenterOptions& options, const VideoInfo& info, double max_lag_s)
-      : segmenter(classifier, options, VideoFps(info)), size(RecognitionSize(options, info)) {
+  Impl(const WindowClassifier& classifier, const SegmenterOptions& options, const VideoInfo& info, double max_lag_s,
+       bool threaded)
+      : segmenter(classifier, options, VideoFps(info)), size(RecognitionSize(options, info)), threaded(threaded) {
     scaled = size != cv::Size(info.width, info.height);
     sx = scaled ? 1.0 * size.width / info.width : 1.0;
     sy = scaled ? 1.0 * size.height / info.height : 1.0;
@@ -146,6 +147,7 @@ struct ActionsWhileTracking::Impl {
 
   TrackSegmenter segmenter;
   cv::Size size;
+  const bool threaded;  // Steps go to the worker thread.
   bool scaled = false;
   double sx = 1, sy = 1;
   size_t capacity = 2;
@@ -154,7 +156,6 @@ struct ActionsWhileTracking::Impl {
   cv::Mat scratch, working;
   int64_t decoded = 0;
   int64_t forced = 0;
-  bool threaded = false;
 
   std::thread worker;
   std::mutex mutex;
@@ -167,9 +168,7 @@ struct ActionsWhileTracking::Impl {
 
 ActionsWhileTracking::ActionsWhileTracking(const WindowClassifier& classifier, const SegmenterOptions& options,
                                            const VideoInfo& info, double max_lag_s, bool threaded)
-    : impl_(std::make_unique<Impl>(classifier, options, info, max_lag_s)) {
-  impl_->threaded = threaded;
-}
+    : impl_(std::make_unique<Impl>(classifier, options, info, max_lag_s, threaded)) {}
 
 ActionsWhileTracking::~ActionsWhileTracking() = default;
 
