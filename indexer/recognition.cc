@@ -131,8 +131,8 @@ struct ActionsWhileTracking::Impl {
     changed.notify_all();
   }
 
-  // Waits for the worker to finish the queue (or, with `drop`, to stop at
-  // once); rethrows what it threw.
+  // Waits for the worker to finish the queue (with `drop`, to stop at once);
+  // what it threw is then in `error`.
   void Stop(bool drop = true) {
     if (worker.joinable()) {
       {

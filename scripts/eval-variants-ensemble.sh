@@ -14,7 +14,7 @@ variants="${3:-build/variants}"
 shift $(( $# < 3 ? $# : 3 ))
 names=(); while [ $# -gt 0 ] && [ "$1" != "--" ]; do names+=("$1"); shift; done
 [ "${1:-}" = "--" ] && shift
-[ ${#names[@]} -gt 0 ] || names=(original 320x240 cif 384x288 640x480 1024x768 1440x1080 1920x1440 5fps crf20 crf32 gray)
+[ ${#names[@]} -gt 0 ] || names=(original 320x240 cif 384x288 640x480 1024x768 1440x1080 1920x1440 5fps 20fps crf20 crf32 gray)
 "$(cd "$(dirname "$0")" && pwd)/make-variants.sh" "$variants" "$data" "${names[@]}" >/dev/null
 camera_args=(--camera "$data/calibration/View_001.xml")
 case "${MODE:-camera}" in

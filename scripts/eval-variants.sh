@@ -10,7 +10,7 @@ data="${2:-../shared/data/pets09-s2l1}"
 variants="${3:-build/variants}"
 shift $(( $# < 3 ? $# : 3 ))
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(original 320x240 cif 384x288 640x480 1024x768 1440x1080 1920x1440 5fps crf20 crf32 gray)
+[ ${#names[@]} -gt 0 ] || names=(original 320x240 cif 384x288 640x480 1024x768 1440x1080 1920x1440 5fps 20fps crf20 crf32 gray)
 [ -x /usr/bin/time ] || { echo "eval-variants: /usr/bin/time is missing (apt-get install time)" >&2; exit 1; }
 here="$(cd "$(dirname "$0")" && pwd)"
 "$here/make-variants.sh" "$variants" "$data" original "${names[@]}"

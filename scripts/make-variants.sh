@@ -3,17 +3,18 @@
 # ffmpeg, each with its ground truth transformed the same way:
 #   sizes 320x240, 352x288 (CIF: non-square pixels, SAR 12:11), 384x288, 640x480,
 #   1024x768, 1440x1080, 1920x1440 (H.264, crf 18);
-#   5 frames/s (every second frame), H.264 at crf 20 and crf 32, grayscale.
+#   5 frames/s (every second frame), 20 frames/s (motion-compensated
+#   interpolation, minterpolate), H.264 at crf 20 and crf 32, grayscale.
 # Usage: scripts/make-variants.sh OUT_DIR [SHARED_DATA] [NAME...]
 #   -> OUT_DIR/NAME.mp4 (original: NAME.avi, a copy) and OUT_DIR/NAME.gt.txt
 #      (MOTChallenge); existing ones are kept.
-#   NAMEs: original 320x240 cif 384x288 640x480 1024x768 1440x1080 1920x1440 5fps crf20 crf32 gray
+#   NAMEs: original 320x240 cif 384x288 640x480 1024x768 1440x1080 1920x1440 5fps 20fps crf20 crf32 gray
 set -euo pipefail
 out="${1:?usage: make-variants.sh OUT_DIR [SHARED_DATA] [NAME...]}"
 data="${2:-../shared/data/pets09-s2l1}"
 shift $(( $# < 2 ? $# : 2 ))
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(original 320x240 cif 384x288 640x480 1024x768 1440x1080 1920x1440 5fps crf20 crf32 gray)
+[ ${#names[@]} -gt 0 ] || names=(original 320x240 cif 384x288 640x480 1024x768 1440x1080 1920x1440 5fps 20fps crf20 crf32 gray)
 command -v ffmpeg >/dev/null || { echo "make-variants: ffmpeg is missing (apt-get install ffmpeg)" >&2; exit 1; }
 src="$data/vtest.avi"
 gt="$data/gt/gt.txt"
@@ -43,6 +44,32 @@ os.replace(dst + ".tmp", dst)
 EOF
 }
 
+# doubled_gt NAME: frame f becomes 2f - 1; the frame between two frames holds
+# the boxes of the people in both, halfway (the interpolated frames).
+doubled_gt() {
+  python3 - "$gt" "$out/$1.gt.txt" <<'EOF'
+import collections, os, sys
+src, dst = sys.argv[1], sys.argv[2]
+frames = collections.defaultdict(dict)
+with open(src) as f:
+    for line in f:
+        c = line.strip().split(",")
+        if len(c) >= 6:
+            frames[int(c[0])][c[1]] = c
+with open(dst + ".tmp", "w") as o:
+    for frame in sorted(frames):
+        for who, c in frames[frame].items():
+            o.write(",".join([str(2 * frame - 1)] + c[1:]) + "\n")
+        for who, c in frames[frame].items():
+            d = frames.get(frame + 1, {}).get(who)
+            if d is None:
+                continue
+            box = ["%.2f" % ((float(c[k]) + float(d[k])) / 2) for k in range(2, 6)]
+            o.write(",".join([str(2 * frame), who] + box + c[6:]) + "\n")
+os.replace(dst + ".tmp", dst)
+EOF
+}
+
 # encode NAME FFMPEG_ARGS...: writes OUT/NAME.mp4 atomically.
 encode() {
   local name="$1"; shift
@@ -63,6 +90,8 @@ for name in "${names[@]}"; do
       transform_gt "$name" "$(python3 -c "print($w/768)")" "$(python3 -c "print($h/576)")" 1 ;;
     5fps) encode "$name" -vf "select='not(mod(n\,2))',setpts=N/(5*TB)" -r 5 "${x264[@]}" -crf 18
           transform_gt "$name" 1 1 2 ;;
+    20fps) encode "$name" -vf "minterpolate=fps=20:mi_mode=mci" "${x264[@]}" -crf 18
+           doubled_gt "$name" ;;
     crf20) encode "$name" "${x264[@]}" -crf 20; transform_gt "$name" 1 1 1 ;;
     crf32) encode "$name" "${x264[@]}" -crf 32; transform_gt "$name" 1 1 1 ;;
     gray) encode "$name" -vf "format=gray" -c:v libx264 -preset veryfast -pix_fmt gray -crf 18
