@@ -135,10 +135,12 @@ StatusOr<std::unique_ptr<IndexDb>> OpenQueryIndex(const std::string& db_path, Cl
   return db;
 }
 
-StatusOr<std::vector<int64_t>> ResolveVideoQuery(IndexDb* db, const std::string& query) {
-  VIDX_ASSIGN_OR_RETURN(std::vector<int64_t> ids, db->ResolveVideos(query));
-  if (ids.empty()) return Status::NotFound("no indexed video matches '" + query + "'");
-  return ids;
+Status ResolveVideoQuery(IndexDb* db, const std::string& query, std::vector<int64_t>* ids) {
+  if (query.empty()) return Status::Ok();
+  VIDX_ASSIGN_OR_RETURN(std::vector<int64_t> found, db->ResolveVideos(query));
+  if (found.empty()) return Status::NotFound("no indexed video matches '" + query + "'");
+  *ids = std::move(found);
+  return Status::Ok();
 }
 
 const CLI::Validator& ReadableFile() {

@@ -49,6 +49,12 @@ int RunCliMain(int argc, char** argv);
 // The per-pixel median of frames sampled evenly over the video at `path`:
 // the scene without the people passing through it.
 StatusOr<cv::Mat> MedianBackground(const std::string& path, int samples);
+// InvalidArgument "cannot write PATH: use a .png or .jpg name" unless `path`
+// ends in .png, .jpg or .jpeg.
+Status CheckPictureName(const std::string& path);
+// Encodes `picture` in the format `path`'s extension names and writes it to
+// `target` (WriteFileAtomically); Internal when it cannot be encoded.
+Status WritePicture(const OutputTarget& target, const std::string& path, const cv::Mat& picture);
 
 // Adds --db PATH (default "vidx.db") to a subcommand.
 void AddDbOption(CLI::App* sub, std::string* db_path);
@@ -56,9 +62,10 @@ void AddDbOption(CLI::App* sub, std::string* db_path);
 // when it is read-only (opened immutable).
 StatusOr<std::unique_ptr<IndexDb>> OpenQueryIndex(const std::string& db_path, CliContext& ctx);
 
-// The ids of the indexed videos matching `query` (an id, a path or a file
-// name: IndexDb::ResolveVideos); kNotFound naming the query when none does.
-StatusOr<std::vector<int64_t>> ResolveVideoQuery(IndexDb* db, const std::string& query);
+// Sets *ids to the ids of the indexed videos matching `query` (an id, a path
+// or a file name: IndexDb::ResolveVideos); kNotFound naming the query when
+// none does. An empty query (no --video) leaves *ids as it is.
+Status ResolveVideoQuery(IndexDb* db, const std::string& query, std::vector<int64_t>* ids);
 
 // Adds --force (replace an existing output file, write through a symbolic
 // link or to a device) to a subcommand with an -o option.

@@ -2,12 +2,10 @@
 // through it (tracker/self_calibration.h), written as a vidx camera JSON file
 // that `vidx index --camera` reads, with a check picture; optionally compared
 // with a reference calibration on ground-truth foot points.
-#include <filesystem>
 #include <memory>
 #include <optional>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "cli/cli.h"
 #include "cli/output.h"
@@ -89,10 +87,8 @@ int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
   if (!json_target.ok()) return ReportError(ctx, json_target.status());
   std::optional<OutputTarget> picture_target;
   if (!o.picture.empty()) {
-    const std::string extension = std::filesystem::path(o.picture).extension().string();
-    if (extension != ".png" && extension != ".jpg" && extension != ".jpeg") {
-      return ReportError(ctx, Status::InvalidArgument("cannot write " + o.picture + ": use a .png or .jpg name"));
-    }
+    const Status name = CheckPictureName(o.picture);
+    if (!name.ok()) return ReportError(ctx, name);
     auto target = CheckOutputPath(o.picture, policy);
     if (!target.ok()) return ReportError(ctx, target.status());
     picture_target = *target;
@@ -112,11 +108,7 @@ int RunCalibrate(const CalibrateOptions& o, CliContext& ctx) {
     auto background = MedianBackground(o.video, 25);
     if (!background.ok()) return ReportError(ctx, background.status());
     const cv::Mat check = DrawCameraCheck(*background, camera, o.index.calibration.person_height_m);
-    std::vector<uchar> encoded;
-    const std::string extension = std::filesystem::path(o.picture).extension().string();
-    if (!cv::imencode(extension, check, encoded))
-      return ReportError(ctx, Status::Internal("cannot encode the picture"));
-    written = WriteFileAtomically(*picture_target, std::string(encoded.begin(), encoded.end()));
+    written = WritePicture(*picture_target, o.picture, check);
     if (!written.ok()) return ReportError(ctx, written);
   }
   PrintEstimate(o, *estimate, comparison ? &*comparison : nullptr, ctx);

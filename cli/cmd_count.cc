@@ -127,9 +127,7 @@ int RunCount(const CountOptions& o, CliContext& ctx) {
   if (!valid.ok()) return ReportError(ctx, valid);
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
-  TrackQueryOptions query = o.query;
-  if (query.kind.empty()) query.kind = kTrackKindPedestrian;
-  auto filter = BuildTrackFilter(db->get(), query);
+  auto filter = BuildPeopleFilter(db->get(), o.query);
   if (!filter.ok()) return ReportError(ctx, filter.status());
   auto tracks = (*db)->ListTracks(*filter);
   if (!tracks.ok()) return ReportError(ctx, tracks.status());
@@ -137,7 +135,7 @@ int RunCount(const CountOptions& o, CliContext& ctx) {
   if (!videos.ok()) return ReportError(ctx, videos.status());
   auto counts = CountTracks(*videos, *tracks, *filter, o.bucket_s);
   if (!counts.ok()) return ReportError(ctx, counts.status());
-  PrintCounts(o, query.kind, *counts, ctx);
+  PrintCounts(o, filter->kind, *counts, ctx);
   return kExitOk;
 }
 

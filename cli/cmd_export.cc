@@ -257,11 +257,8 @@ int RunExportSegments(const ExportSegmentsOptions& o, CliContext& ctx) {
   f.label = o.label;
   f.min_score = o.min_score;
   f.best_first = false;
-  if (!o.video.empty()) {
-    auto ids = ResolveVideoQuery(db->get(), o.video);
-    if (!ids.ok()) return ReportError(ctx, ids.status());
-    f.video_ids = *ids;
-  }
+  const Status videos = ResolveVideoQuery(db->get(), o.video, &f.video_ids);
+  if (!videos.ok()) return ReportError(ctx, videos);
   auto found = (*db)->SearchSegments(f);
   if (!found.ok()) return ReportError(ctx, found.status());
   const Status written = o.format == "csv" || o.format == "json" ? WriteSegmentTable(o, *found, ctx)

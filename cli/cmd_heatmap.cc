@@ -1,9 +1,6 @@
 // vidx heatmap : where people were (or how fast they went), over the video's
 // empty background, with a colour scale and the zones drawn.
-#include <filesystem>
 #include <memory>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "analytics/pictures.h"
 #include "cli/cli.h"
@@ -40,10 +37,8 @@ int RunHeatmap(const HeatmapCliOptions& o, CliContext& ctx) {
   Status valid = ValidateTrackQuery(o.query);
   if (valid.ok()) valid = o.heatmap.Validate();
   if (!valid.ok()) return ReportError(ctx, valid);
-  const std::string extension = std::filesystem::path(o.output).extension().string();
-  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg") {
-    return ReportError(ctx, Status::InvalidArgument("cannot write " + o.output + ": use a .png or .jpg name"));
-  }
+  valid = CheckPictureName(o.output);
+  if (!valid.ok()) return ReportError(ctx, valid);
   std::optional<PlaceSet> places;
   if (!o.zones_file.empty()) {
     auto read = ReadPlacesFile(o.zones_file);
@@ -54,9 +49,7 @@ int RunHeatmap(const HeatmapCliOptions& o, CliContext& ctx) {
   if (!target.ok()) return ReportError(ctx, target.status());
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
-  TrackQueryOptions query = o.query;
-  if (query.kind.empty()) query.kind = kTrackKindPedestrian;
-  auto filter = BuildTrackFilter(db->get(), query);
+  auto filter = BuildPeopleFilter(db->get(), o.query);
   if (!filter.ok()) return ReportError(ctx, filter.status());
   auto video = PictureVideo(db->get(), &*filter);
   if (!video.ok()) return ReportError(ctx, video.status());
@@ -78,13 +71,7 @@ int RunHeatmap(const HeatmapCliOptions& o, CliContext& ctx) {
     ctx.err << "vidx: " << o.zones_file << " is in ground metres and " << BaseName(video->info.path)
             << " has no camera: its places are not drawn\n";
   }
-  std::vector<uchar> encoded;
-  if (!cv::imencode(extension, picture, encoded))
-    return ReportError(ctx, Status::Internal("cannot encode the picture"));
-  Status written = WriteFileAtomically(*target, [&encoded](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(encoded.data()), static_cast<std::streamsize>(encoded.size()));
-    return Status::Ok();
-  });
+  const Status written = WritePicture(*target, o.output, picture);
   if (!written.ok()) return ReportError(ctx, written);
   ctx.err << "wrote " << o.output << " (" << paths->size() << " tracks)\n";
   return kExitOk;

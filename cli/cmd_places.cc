@@ -143,9 +143,7 @@ int RunPlaces(const PlacesOptions& o, CliContext& ctx) {
              list.end());
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
-  TrackQueryOptions query = o.query;
-  if (query.kind.empty()) query.kind = kTrackKindPedestrian;
-  auto filter = BuildTrackFilter(db->get(), query);
+  auto filter = BuildPeopleFilter(db->get(), o.query);
   if (!filter.ok()) return ReportError(ctx, filter.status());
   q.filter = *filter;
   auto report = QueryPlaces(db->get(), *places, q);

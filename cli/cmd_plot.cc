@@ -48,15 +48,28 @@ StatusOr<cv::Mat> MedianBackground(const std::string& path, int samples) {
   return PerPixelMedian(picked);
 }
 
+Status CheckPictureName(const std::string& path) {
+  const std::string extension = std::filesystem::path(path).extension().string();
+  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg") {
+    return Status::InvalidArgument("cannot write " + path + ": use a .png or .jpg name");
+  }
+  return Status::Ok();
+}
+
+Status WritePicture(const OutputTarget& target, const std::string& path, const cv::Mat& picture) {
+  std::vector<uchar> encoded;
+  const std::string extension = std::filesystem::path(path).extension().string();
+  if (!cv::imencode(extension, picture, encoded)) return Status::Internal("cannot encode the picture");
+  return WriteFileAtomically(target, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+}
+
 namespace {
 
 int RunPlot(const PlotOptions& o, CliContext& ctx) {
   Status valid = ValidateTrackQuery(o.query);
   if (!valid.ok()) return ReportError(ctx, valid);
-  const std::string extension = std::filesystem::path(o.output).extension().string();
-  if (extension != ".png" && extension != ".jpg" && extension != ".jpeg") {
-    return ReportError(ctx, Status::InvalidArgument("cannot write " + o.output + ": use a .png or .jpg name"));
-  }
+  const Status name = CheckPictureName(o.output);
+  if (!name.ok()) return ReportError(ctx, name);
   auto target = CheckOutputForIndex(o.output, o.db_path, o.force);
   if (!target.ok()) return ReportError(ctx, target.status());
   auto db = OpenQueryIndex(o.db_path, ctx);
@@ -104,10 +117,7 @@ int RunPlot(const PlotOptions& o, CliContext& ctx) {
       BaseName(video_path) + ": " + std::to_string(tracks->size()) + " tracks (dot = first position, box = last)";
   cv::putText(canvas, caption, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
   cv::putText(canvas, caption, {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-  std::vector<uchar> encoded;
-  if (!cv::imencode(extension, canvas, encoded)) return ReportError(ctx, Status::Internal("cannot encode the picture"));
-  Status written =
-      WriteFileAtomically(*target, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+  const Status written = WritePicture(*target, o.output, canvas);
   if (!written.ok()) return ReportError(ctx, written);
   ctx.err << "wrote " << o.output << " (" << tracks->size() << " tracks)\n";
   return kExitOk;

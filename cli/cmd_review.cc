@@ -29,11 +29,8 @@ int RunReview(const ReviewOptions& o, CliContext& ctx) {
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
   std::vector<int64_t> video_ids;
-  if (!o.video.empty()) {
-    auto ids = ResolveVideoQuery(db->get(), o.video);
-    if (!ids.ok()) return ReportError(ctx, ids.status());
-    video_ids = *ids;
-  }
+  const Status videos = ResolveVideoQuery(db->get(), o.video, &video_ids);
+  if (!videos.ok()) return ReportError(ctx, videos);
   auto queue = (*db)->ReviewQueue(kUnknownLabel, kStandingLabel, o.max_score, video_ids, o.limit);
   if (!queue.ok()) return ReportError(ctx, queue.status());
   auto why = [&](const SegmentRecord& s) {

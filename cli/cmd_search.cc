@@ -145,11 +145,8 @@ int RunSearch(const SearchOptions& o, CliContext& ctx) {
   if (!db.ok()) return ReportError(ctx, db.status());
   const Status label = CheckKnownLabel(db->get(), o.label);
   if (!label.ok()) return ReportError(ctx, label);
-  if (!o.video.empty()) {
-    auto ids = ResolveVideoQuery(db->get(), o.video);
-    if (!ids.ok()) return ReportError(ctx, ids.status());
-    f.video_ids = *ids;
-  }
+  const Status videos = ResolveVideoQuery(db->get(), o.video, &f.video_ids);
+  if (!videos.ok()) return ReportError(ctx, videos);
   auto found = (*db)->SearchSegments(f);
   if (!found.ok()) return ReportError(ctx, found.status());
   if (places) {

@@ -52,4 +52,10 @@ StatusOr<TrackFilter> BuildTrackFilter(IndexDb* db, const TrackQueryOptions& o) 
   return f;
 }
 
+StatusOr<TrackFilter> BuildPeopleFilter(IndexDb* db, const TrackQueryOptions& o) {
+  TrackQueryOptions people = o;
+  if (people.kind.empty()) people.kind = kTrackKindPedestrian;
+  return BuildTrackFilter(db, people);
+}
+
 }  // namespace vidx

@@ -28,5 +28,8 @@ Status ValidateTrackQuery(const TrackQueryOptions& o);
 // Validates the options and turns them into a filter for `db`. An unknown
 // video is an error (kNotFound) naming what the user typed.
 StatusOr<TrackFilter> BuildTrackFilter(IndexDb* db, const TrackQueryOptions& o);
+// The same for the commands about people: tracks of kind pedestrian unless
+// --kind names another.
+StatusOr<TrackFilter> BuildPeopleFilter(IndexDb* db, const TrackQueryOptions& o);
 
 }  // namespace vidx
