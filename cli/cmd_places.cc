@@ -28,6 +28,24 @@ struct PlacesOptions {
 
 std::string Seconds(double s) { return FormatFixed(s, 1); }
 
+// With --csv a row is written at once; else it joins the table.
+void AddPlaceRow(const PlacesOptions& o, CliContext& ctx, const std::vector<std::string>& row, Table* t) {
+  if (o.csv)
+    WriteCsvRow(ctx.out, row);
+  else
+    t->AddRow(row);
+}
+
+// Prints the table, or a line saying it is empty; false when it is.
+bool PrintPlaceTable(const Table& t, CliContext& ctx) {
+  if (t.size() == 0) {
+    ctx.out << "No videos match.\n";
+    return false;
+  }
+  t.Print(ctx.out);
+  return true;
+}
+
 void PrintZones(const PlaceReport& r, const PlacesOptions& o, CliContext& ctx) {
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
@@ -68,17 +86,9 @@ void PrintZones(const PlaceReport& r, const PlacesOptions& o, CliContext& ctx) {
                                     dwell ? Seconds(z.dwell.mean_s) : "-",
                                     dwell ? Seconds(z.dwell.median_s) : "-",
                                     dwell ? Seconds(z.dwell.p90_s) : "-"};
-    if (o.csv)
-      WriteCsvRow(ctx.out, row);
-    else
-      t.AddRow(row);
+    AddPlaceRow(o, ctx, row, &t);
   }
-  if (o.csv) return;
-  if (t.size() == 0) {
-    ctx.out << "No videos match.\n";
-    return;
-  }
-  t.Print(ctx.out);
+  if (o.csv || !PrintPlaceTable(t, ctx)) return;
   ctx.out << "Dwell in seconds, of the visits that began in the bucket; " << r.tracks << " tracks read.\n";
 }
 
@@ -104,18 +114,10 @@ void PrintLines(const PlaceReport& r, const PlacesOptions& o, CliContext& ctx) {
       std::vector<std::string> row = {
           l.line,           o.csv ? l.video : BaseName(l.video), FormatHms(l.start_ms), FormatHms(l.end_ms), name,
           std::to_string(n)};
-      if (o.csv)
-        WriteCsvRow(ctx.out, row);
-      else
-        t.AddRow(row);
+      AddPlaceRow(o, ctx, row, &t);
     }
   }
-  if (o.csv) return;
-  if (t.size() == 0) {
-    ctx.out << "No videos match.\n";
-    return;
-  }
-  t.Print(ctx.out);
+  if (o.csv || !PrintPlaceTable(t, ctx)) return;
   ctx.out << r.tracks << " tracks read.\n";
 }
 
