@@ -39,13 +39,20 @@ struct HasEnumNames<E, std::void_t<decltype(EnumNames<E>::kTable)>> : std::true_
 template <typename E>
 inline constexpr bool kHasEnumNames = HasEnumNames<E>::value;
 
+// The name `table` gives `value`, or `fallback` for a value it does not list.
+// Also for enums that are not options (no EnumNames), with a local table.
+template <typename E, size_t N>
+const char* NameIn(const EnumName<E> (&table)[N], E value, const char* fallback) {
+  for (const EnumName<E>& entry : table) {
+    if (entry.value == value) return entry.name;
+  }
+  return fallback;
+}
+
 // The name of `value` ("?" for a value outside the table).
 template <typename E>
 const char* NameOf(E value) {
-  for (const EnumName<E>& entry : EnumNames<E>::kTable) {
-    if (entry.value == value) return entry.name;
-  }
-  return "?";
+  return NameIn(EnumNames<E>::kTable, value, "?");
 }
 
 // The names in table order, as a message lists them: "a, b or c".

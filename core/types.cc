@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/enum_names.h"
+
 namespace vidx {
 
 double IntersectionArea(const BoxPx& a, const BoxPx& b) {
@@ -17,17 +19,11 @@ double IoU(const BoxPx& a, const BoxPx& b) {
 }
 
 const char* BlobEventKindName(BlobEventKind kind) {
-  switch (kind) {
-    case BlobEventKind::kAppear:
-      return "appear";
-    case BlobEventKind::kVanish:
-      return "vanish";
-    case BlobEventKind::kSplit:
-      return "split";
-    case BlobEventKind::kMerge:
-      return "merge";
-  }
-  return "unknown";
+  static constexpr EnumName<BlobEventKind> kNames[] = {{BlobEventKind::kAppear, "appear"},
+                                                       {BlobEventKind::kVanish, "vanish"},
+                                                       {BlobEventKind::kSplit, "split"},
+                                                       {BlobEventKind::kMerge, "merge"}};
+  return NameIn(kNames, kind, "unknown");
 }
 
 }  // namespace vidx

@@ -4,20 +4,17 @@
 #include <fstream>
 #include <utility>
 
+#include "core/enum_names.h"
+
 namespace vidx {
 
 namespace fs = std::filesystem;
 
 const char* DatasetKindName(DatasetKind kind) {
-  switch (kind) {
-    case DatasetKind::kClips:
-      return "clips";
-    case DatasetKind::kAnnotated:
-      return "annotated footage";
-    case DatasetKind::kMocap:
-      return "mocap (rendered)";
-  }
-  return "clips";
+  static constexpr EnumName<DatasetKind> kNames[] = {{DatasetKind::kClips, "clips"},
+                                                     {DatasetKind::kAnnotated, "annotated footage"},
+                                                     {DatasetKind::kMocap, "mocap (rendered)"}};
+  return NameIn(kNames, kind, "clips");
 }
 
 bool IsMocapFolder(const std::string& dir) {

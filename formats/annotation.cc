@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 
+#include "core/enum_names.h"
 #include "core/files.h"
 #include "core/limits.h"
 #include "formats/cvat_xml.h"
@@ -97,19 +98,11 @@ AnnotationFormat AnnotationFormatOf(const std::string& path) {
 }
 
 const char* AnnotationFormatName(AnnotationFormat format) {
-  switch (format) {
-    case AnnotationFormat::kCvatXml:
-      return "CVAT XML";
-    case AnnotationFormat::kKw18:
-      return "KW18";
-    case AnnotationFormat::kGeoJson:
-      return "GeoJSON";
-    case AnnotationFormat::kElan:
-      return "ELAN";
-    case AnnotationFormat::kNone:
-      break;
-  }
-  return "unknown";
+  static constexpr EnumName<AnnotationFormat> kNames[] = {{AnnotationFormat::kCvatXml, "CVAT XML"},
+                                                          {AnnotationFormat::kKw18, "KW18"},
+                                                          {AnnotationFormat::kGeoJson, "GeoJSON"},
+                                                          {AnnotationFormat::kElan, "ELAN"}};
+  return NameIn(kNames, format, "unknown");
 }
 
 StatusOr<std::string> FormatAnnotation(const VideoAnnotation& annotation, AnnotationFormat format) {

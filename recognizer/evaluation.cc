@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/enum_names.h"
 #include "recognizer/eigenspace.h"
 #include "recognizer/person_locator.h"
 
@@ -326,15 +327,10 @@ StatusOr<SweepParameter> ParseSweepParameter(const std::string& name) {
 }
 
 const char* SweepParameterName(SweepParameter parameter) {
-  switch (parameter) {
-    case SweepParameter::kEigenvectors:
-      return "m";
-    case SweepParameter::kFramesPerSample:
-      return "L";
-    case SweepParameter::kResolution:
-      return "resolution";
-  }
-  return "unknown";
+  static constexpr EnumName<SweepParameter> kNames[] = {{SweepParameter::kEigenvectors, "m"},
+                                                        {SweepParameter::kFramesPerSample, "L"},
+                                                        {SweepParameter::kResolution, "resolution"}};
+  return NameIn(kNames, parameter, "unknown");
 }
 
 std::vector<std::string> DefaultSweepValues(SweepParameter parameter) {

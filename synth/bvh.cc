@@ -7,6 +7,8 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/enum_names.h"
+
 namespace vidx {
 namespace {
 
@@ -183,21 +185,11 @@ Eigen::Matrix3d AxisRotation(BvhChannel channel, double degrees) {
 }  // namespace
 
 const char* BvhChannelName(BvhChannel channel) {
-  switch (channel) {
-    case BvhChannel::kXposition:
-      return "Xposition";
-    case BvhChannel::kYposition:
-      return "Yposition";
-    case BvhChannel::kZposition:
-      return "Zposition";
-    case BvhChannel::kXrotation:
-      return "Xrotation";
-    case BvhChannel::kYrotation:
-      return "Yrotation";
-    case BvhChannel::kZrotation:
-      return "Zrotation";
-  }
-  return "unknown";
+  static constexpr EnumName<BvhChannel> kNames[] = {
+      {BvhChannel::kXposition, "Xposition"}, {BvhChannel::kYposition, "Yposition"},
+      {BvhChannel::kZposition, "Zposition"}, {BvhChannel::kXrotation, "Xrotation"},
+      {BvhChannel::kYrotation, "Yrotation"}, {BvhChannel::kZrotation, "Zrotation"}};
+  return NameIn(kNames, channel, "unknown");
 }
 
 int BvhMotion::FindJoint(const std::string& name) const {

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
+#include "core/enum_names.h"
 #include "synth/figure_body.h"
 #include "synth/figure_geometry.h"
 
@@ -165,15 +166,9 @@ Status AppearanceRanges::Validate() const {
 }
 
 const char* BackgroundKindName(BackgroundKind kind) {
-  switch (kind) {
-    case BackgroundKind::kPlain:
-      return "plain";
-    case BackgroundKind::kNoise:
-      return "noise";
-    case BackgroundKind::kPlate:
-      return "plate";
-  }
-  return "unknown";
+  static constexpr EnumName<BackgroundKind> kNames[] = {
+      {BackgroundKind::kPlain, "plain"}, {BackgroundKind::kNoise, "noise"}, {BackgroundKind::kPlate, "plate"}};
+  return NameIn(kNames, kind, "unknown");
 }
 
 FigureAppearance SampleAppearance(uint64_t seed, const AppearanceRanges& r, bool have_plates) {
