@@ -43,13 +43,6 @@ const GestureSpec& Spec(GestureKind kind) {
   return kSpecs[static_cast<int>(kind)];
 }
 
-uint64_t Mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 // Smooth 0 -> 1 -> 0 over a cycle phase in [0, 1): rise over `ramp`, hold
 // `hold`, fall over `ramp`, rest for the remainder (raise, bow).
 double RaiseHoldLower(double phase, double ramp, double hold) {
@@ -180,13 +173,7 @@ void RaiseFrame(const PoseWriter& w, const GestureParameters& p, double phase, s
 const char* GestureKindName(GestureKind kind) { return Spec(kind).name; }
 
 bool ParseGestureKind(const std::string& name, GestureKind* kind) {
-  for (GestureKind k : AllGestureKinds()) {
-    if (name == GestureKindName(k)) {
-      *kind = k;
-      return true;
-    }
-  }
-  return false;
+  return ParseProceduralKind(name, AllGestureKinds(), GestureKindName, kind);
 }
 
 std::vector<GestureKind> AllGestureKinds() {
@@ -197,11 +184,11 @@ std::vector<GestureKind> AllGestureKinds() {
 GestureParameters SampleGestureParameters(GestureKind kind, uint64_t seed, int performer) {
   const GestureSpec& spec = Spec(kind);
   // A performer's bias, shared by all gestures: tempo, amplitude, stance.
-  std::mt19937_64 person(Mix(static_cast<uint64_t>(performer) * 104729 + 7));
+  std::mt19937_64 person(ProceduralMix(static_cast<uint64_t>(performer) * 104729 + 7));
   std::uniform_real_distribution<double> unit(-1, 1), fraction(0, 1);
   const double pace = unit(person), size = unit(person), stance = unit(person);
   const bool left_handed = fraction(person) < 0.5;
-  std::mt19937_64 take(Mix(seed ^ Mix(static_cast<uint64_t>(kind) + 977)));
+  std::mt19937_64 take(ProceduralMix(seed ^ ProceduralMix(static_cast<uint64_t>(kind) + 977)));
   auto between = [&](double lo, double hi, double bias) {
     return lo + (hi - lo) * std::clamp(0.5 + 0.3 * bias + 0.35 * unit(take), 0.0, 1.0);
   };

@@ -95,13 +95,6 @@ const GaitSpec& Spec(GaitKind kind) {
   return kSpecs[static_cast<int>(kind)];
 }
 
-uint64_t Mix(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
 // Contacts of one foot repeated over cycles -1 .. cycles+1, in time order.
 std::vector<Interval> Timeline(const std::vector<Interval>& cycle, int cycles) {
   std::vector<Interval> out;
@@ -226,13 +219,7 @@ BvhMotion MakeProceduralSkeleton(double fps) {
 const char* GaitKindName(GaitKind kind) { return Spec(kind).name; }
 
 bool ParseGaitKind(const std::string& name, GaitKind* kind) {
-  for (GaitKind k : AllGaitKinds()) {
-    if (name == GaitKindName(k)) {
-      *kind = k;
-      return true;
-    }
-  }
-  return false;
+  return ParseProceduralKind(name, AllGaitKinds(), GaitKindName, kind);
 }
 
 std::vector<GaitKind> AllGaitKinds() {
@@ -250,10 +237,10 @@ GaitParameters DefaultGaitParameters(GaitKind kind) {
 GaitParameters SampleGaitParameters(GaitKind kind, uint64_t seed, int performer) {
   const GaitSpec& spec = Spec(kind);
   // A performer's bias is shared by all actions: pace, stride, arm use, lift.
-  std::mt19937_64 person(Mix(static_cast<uint64_t>(performer) * 7919 + 11));
+  std::mt19937_64 person(ProceduralMix(static_cast<uint64_t>(performer) * 7919 + 11));
   std::uniform_real_distribution<double> unit(-1, 1);
   const double pace = unit(person), stride_bias = unit(person), arm_bias = unit(person), lift_bias = unit(person);
-  std::mt19937_64 take(Mix(seed ^ Mix(static_cast<uint64_t>(kind) + 101)));
+  std::mt19937_64 take(ProceduralMix(seed ^ ProceduralMix(static_cast<uint64_t>(kind) + 101)));
   GaitParameters p = spec.defaults;
   // Cycle within Table 4.1's range: q = 0.5 + 0.35 * performer pace + 0.2 * take jitter.
   const double q = std::clamp(0.5 + 0.35 * pace + 0.2 * unit(take), 0.0, 1.0);
