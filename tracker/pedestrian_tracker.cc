@@ -283,13 +283,8 @@ bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
     // the cluster of free blobs, then tested for the 30% cover of rule c.
     Pedestrian candidate = NewPedestrian({blob.box.CenterX(), blob.box.Bottom()}, {0, 0});
     candidate.blobs = free_blobs;
-    pedestrians_.push_back(candidate);
-    const size_t i = pedestrians_.size() - 1;
-    std::vector<Eigen::Vector2d> feet;
-    for (const Pedestrian& p : pedestrians_) feet.push_back(p.foot_px);
-    const std::vector<Eigen::Vector2d> start = feet;
-    Relax(blobs, {i}, start, feet);
-    const BoxPx box = BoxAtFoot(feet[i]);
+    const Eigen::Vector2d foot = RelaxCandidate(blobs, candidate);
+    const BoxPx box = BoxAtFoot(foot);
     double overlap = 0;
     std::vector<int> members;
     Eigen::Vector2d velocity(0, 0);
@@ -302,25 +297,43 @@ bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
         velocity += Eigen::Vector2d(fb.velocity_x, fb.velocity_y);
       }
     }
-    pedestrians_.pop_back();
-    const bool allowed = scene_ == nullptr || scene_->AllowsEntryAt(feet[i].x(), feet[i].y());
+    const bool allowed = scene_ == nullptr || scene_->AllowsEntryAt(foot.x(), foot.y());
     if (members.empty() || !allowed || box.Area() <= 0 || overlap < options_.create_cover_fraction * box.Area() ||
-        InsideFraction(box, image_size_) < options_.min_inside_fraction) {
+        InsideFraction(box, image_size_) < options_.min_inside_fraction || !CanStandAt(foot)) {
       continue;
     }
-    Eigen::Vector2d ground;
-    if (model_ == PedestrianModel::k3D3D && !camera_->ImageToGround(feet[i], &ground)) continue;
     // Initial velocity: the average of the blobs' velocities (rule c).
     velocity /= static_cast<double>(members.size());
-    Pedestrian p = NewPedestrian(feet[i], velocity);
-    p.id = next_id_++;
-    p.blobs = members;
-    SetOutputs(p);
-    pedestrians_.push_back(std::move(p));
-    counters_["pedestrians_created"] += 1;
+    AddNewPedestrian(foot, velocity, members, "pedestrians_created");
     return true;
   }
   return false;
+}
+
+Eigen::Vector2d PedestrianTracker::RelaxCandidate(const std::vector<Blob>& blobs, const Pedestrian& candidate) {
+  pedestrians_.push_back(candidate);
+  const size_t i = pedestrians_.size() - 1;
+  std::vector<Eigen::Vector2d> feet;
+  for (const Pedestrian& p : pedestrians_) feet.push_back(p.foot_px);
+  const std::vector<Eigen::Vector2d> start = feet;
+  Relax(blobs, {i}, start, feet);
+  pedestrians_.pop_back();
+  return feet[i];
+}
+
+bool PedestrianTracker::CanStandAt(const Eigen::Vector2d& foot) const {
+  Eigen::Vector2d ground;
+  return model_ != PedestrianModel::k3D3D || camera_->ImageToGround(foot, &ground);
+}
+
+void PedestrianTracker::AddNewPedestrian(const Eigen::Vector2d& foot, const Eigen::Vector2d& velocity_px,
+                                         std::vector<int> blobs, const char* counter) {
+  Pedestrian p = NewPedestrian(foot, velocity_px);
+  p.id = next_id_++;
+  p.blobs = std::move(blobs);
+  SetOutputs(p);
+  pedestrians_.push_back(std::move(p));
+  counters_[counter] += 1;
 }
 
 bool PedestrianTracker::CreateInGroupBlob(const std::vector<Blob>& blobs) {
@@ -343,14 +356,8 @@ bool PedestrianTracker::CreateInGroupBlob(const std::vector<Blob>& blobs) {
     for (double fx : {blob.box.x + half_w, blob.box.Right() - half_w}) {
       Pedestrian candidate = NewPedestrian({fx, blob.box.Bottom()}, {0, 0});
       candidate.blobs = {static_cast<int>(b)};
-      pedestrians_.push_back(candidate);
-      const size_t i = pedestrians_.size() - 1;
-      std::vector<Eigen::Vector2d> feet;
-      for (const Pedestrian& p : pedestrians_) feet.push_back(p.foot_px);
-      const std::vector<Eigen::Vector2d> start = feet;
-      Relax(blobs, {i}, start, feet);
-      pedestrians_.pop_back();
-      const BoxPx box = BoxAtFoot(feet[i]);
+      const Eigen::Vector2d foot = RelaxCandidate(blobs, candidate);
+      const BoxPx box = BoxAtFoot(foot);
       // The new patch must be covered by the part of the blob the others leave free.
       double free_overlap = 0;
       {
@@ -378,18 +385,12 @@ bool PedestrianTracker::CreateInGroupBlob(const std::vector<Blob>& blobs) {
       const double cover = box.Area() > 0 ? free_overlap / box.Area() : 0;
       if (cover > best_cover) {
         best_cover = cover;
-        best_foot = feet[i];
+        best_foot = foot;
       }
     }
     if (best_cover < std::max(options_.create_cover_fraction, options_.group_cover_fraction)) continue;
-    Eigen::Vector2d ground;
-    if (model_ == PedestrianModel::k3D3D && !camera_->ImageToGround(best_foot, &ground)) continue;
-    Pedestrian p = NewPedestrian(best_foot, {blob.velocity_x, blob.velocity_y});
-    p.id = next_id_++;
-    p.blobs = {static_cast<int>(b)};
-    SetOutputs(p);
-    pedestrians_.push_back(std::move(p));
-    counters_["pedestrians_created_group"] += 1;
+    if (!CanStandAt(best_foot)) continue;
+    AddNewPedestrian(best_foot, {blob.velocity_x, blob.velocity_y}, {static_cast<int>(b)}, "pedestrians_created_group");
     return true;  // One per cycle (rule d selects one blob).
   }
   return false;

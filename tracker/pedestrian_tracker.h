@@ -136,6 +136,15 @@ class PedestrianTracker {
   // A pedestrian standing at `foot`; with 3-D dynamics the foot point must be on
   // the ground (callers check ImageToGround before keeping it).
   Pedestrian NewPedestrian(const Eigen::Vector2d& foot, const Eigen::Vector2d& velocity_px) const;
+  // The foot point where `candidate` settles when it is relaxed alone among
+  // the pedestrians, who stay where they are; it is not kept.
+  Eigen::Vector2d RelaxCandidate(const std::vector<Blob>& blobs, const Pedestrian& candidate);
+  // false when 3-D dynamics need the foot point on the ground and it is not.
+  bool CanStandAt(const Eigen::Vector2d& foot) const;
+  // Adds a pedestrian standing at `foot` on `blobs` with a new identity,
+  // counted under `counter`.
+  void AddNewPedestrian(const Eigen::Vector2d& foot, const Eigen::Vector2d& velocity_px, std::vector<int> blobs,
+                        const char* counter);
 
   PedestrianParams options_;
   const Camera* camera_;
