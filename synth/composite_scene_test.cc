@@ -25,24 +25,24 @@ cv::Mat PlainPlate(const CompositeSceneOptions& o) {
   return cv::Mat(o.image_height_px, o.image_width_px, CV_8UC3, cv::Scalar(128, 128, 128));
 }
 
-// One walker who waves, clean rendering (no blur, no noise) over a plain plate.
-CompositeSceneOptions SingleWalkerOptions() {
+// `people` rendered clean (no blur, no noise).
+CompositeSceneOptions CleanSceneOptions(const std::string& people, uint64_t seed) {
   CompositeSceneOptions o;
-  o.people = "left 0.2 470: walk 2.5, wave-right-hand 3, run 1";
+  o.people = people;
   o.noise_sigma_gray = 0;
   o.blur_sigma_px = 0;
-  o.seed = 5;
+  o.seed = seed;
   return o;
+}
+
+// One walker who waves, clean rendering over a plain plate.
+CompositeSceneOptions SingleWalkerOptions() {
+  return CleanSceneOptions("left 0.2 470: walk 2.5, wave-right-hand 3, run 1", 5);
 }
 
 // Two people walking towards each other on nearby rows.
 CompositeSceneOptions CrossingOptions() {
-  CompositeSceneOptions o;
-  o.people = "left 0.2 470: walk 3, run 1; right 0.2 440: run 2";
-  o.noise_sigma_gray = 0;
-  o.blur_sigma_px = 0;
-  o.seed = 9;
-  return o;
+  return CleanSceneOptions("left 0.2 470: walk 3, run 1; right 0.2 440: run 2", 9);
 }
 
 const CompositeScene& SingleWalker() {

@@ -1,7 +1,7 @@
 add_subdirectory(support)
 
-add_library(vidx_cli_runner cli_runner.cc)
-target_link_libraries(vidx_cli_runner PUBLIC vidx_cli vidx_testing)
+add_library(vidx_cli_runner cli_runner.cc synthetic_index.cc)
+target_link_libraries(vidx_cli_runner PUBLIC vidx_cli vidx_testing vidx_test_support)
 target_compile_definitions(vidx_cli_runner PRIVATE
   VIDX_SHARED_DATA_DIR="${VIDX_SHARED_DATA_DIR}" VIDX_BINARY_DIR="${CMAKE_BINARY_DIR}")
 

@@ -31,6 +31,11 @@ std::string SharedData(const std::string& relative) {
   return fs::exists(p) ? p : "";
 }
 
+CompositeSceneData FindCompositeSceneData() {
+  return {SharedData("mocap-bandai"), SharedData("pets09-s2l1/vtest.avi"),
+          SharedData("pets09-s2l1/calibration/View_001.xml")};
+}
+
 void CopyPrefix(const std::string& from, const std::string& to, long long bytes) {
   std::ifstream in(from, std::ios::binary);
   std::ofstream out(to, std::ios::binary);

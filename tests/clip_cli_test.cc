@@ -7,6 +7,7 @@
 #include "tests/cli_runner.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/truth_track.h"
+#include "tests/synthetic_index.h"
 
 namespace vidx {
 namespace {
@@ -17,38 +18,16 @@ using testing::TempDir;
 
 TEST(ClipCliTest, WritesTheSegmentsFramesCroppedToThePerson) {
   TempDir dir("clip");
-  SyntheticScene scene;
-  scene.frame_count = 40;
-  SyntheticFigure f;
-  f.width_px = 20;
-  f.height_px = 50;
-  f.path = {{0, 60, 120}, {39, 260, 120}};
-  scene.figures = {f};
-  const SyntheticVideo video = RenderSyntheticScene(scene);
+  const SyntheticVideo video = RenderSyntheticScene(OneWalkerScene(40, {0, 60, 120}, {39, 260, 120}));
   const std::string avi = dir.File("walker.avi");
   ASSERT_TRUE(WriteSyntheticAvi(video, avi).ok());
 
   // Index the truth as the track, with one "walk" segment over frames 10..30.
-  VideoIndexData data;
-  data.info.path = avi;
-  data.info.fingerprint = "x";
-  data.info.fps = video.fps;
+  VideoIndexData data = testing::SyntheticIndexData(video, avi);
   data.tracks = {SyntheticTruthTrack(video, 1, kTrackKindBlob)};
-  ActionSegment seg;
-  seg.track_local_id = 1;
-  seg.label = "walk";
-  seg.start_frame = 10;
-  seg.end_frame = 30;
-  seg.start_ms = 1000;
-  seg.end_ms = 3000;
-  seg.score = 0.9;
-  data.segments = {seg};
+  data.segments = {SyntheticSegment(video, 1, "walk", 10, 30, 0.9)};  // 1 s to 3 s.
   const std::string db = dir.File("vidx.db");
-  {
-    auto index = IndexDb::Open(db);
-    ASSERT_TRUE(index.ok());
-    ASSERT_TRUE((*index)->StoreVideo(data).ok());
-  }
+  ASSERT_TRUE(testing::StoreInIndex(db, data).ok());
   const int64_t id = nlohmann::json::parse(RunVidx({"search", "walk", "--db", db, "--json"}).out)[0]["segment"];
 
   const std::string whole = dir.File("whole.mp4");

@@ -23,20 +23,15 @@ namespace {
 
 using testing::CliResult;
 using testing::RunVidx;
-using testing::SharedData;
 using testing::TempDir;
 
 constexpr const char* kLabels = "walk,run,wave-right-hand,wave-both-hands,bow,raise-up-both-hands,walk-back";
 
 TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
-  const std::string mocap = SharedData("mocap-bandai");
-  const std::string vtest = SharedData("pets09-s2l1/vtest.avi");
-  const std::string camera = SharedData("pets09-s2l1/calibration/View_001.xml");
-  if (mocap.empty() || vtest.empty() || camera.empty()) {
-    GTEST_SKIP() << "needs ../shared/data/mocap-bandai and pets09-s2l1 (vtest.avi, calibration)";
-  }
+  const testing::CompositeSceneData data = testing::FindCompositeSceneData();
+  if (!data.found()) GTEST_SKIP() << testing::kCompositeSceneDataMissing;
   TempDir dir("composite_segments");
-  auto plate = MedianBackgroundPlateBgr(vtest);
+  auto plate = MedianBackgroundPlateBgr(data.vtest);
   ASSERT_TRUE(plate.ok()) << plate.status().ToString();
   std::vector<std::string> names;
   const std::vector<CompositeSceneOptions> set = MakeDefaultCompositeSet(1, &names);
@@ -44,7 +39,7 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   std::set<std::string> takes;
   std::vector<std::string> index_args = {"index"};
   for (int i : picked) {
-    auto scene = RenderCompositeSceneToFolder(set[i], *plate, mocap, dir.File(names[i]));
+    auto scene = RenderCompositeSceneToFolder(set[i], *plate, data.mocap, dir.File(names[i]));
     ASSERT_TRUE(scene.ok()) << scene.status().ToString();
     for (const CompositePiece& piece : scene->pieces) takes.insert(piece.file);
     index_args.push_back(dir.File(names[i] + "/video.avi"));
@@ -58,12 +53,12 @@ TEST(CompositeSegmentsTest, SegmentF1OnTheDefaultSet) {
   // channels, MAD over each label's 8 nearest references, reference
   // manifolds every second frame), wave-both-hands clips from the start of
   // their takes.
-  CliResult r = RunVidx({"train", mocap, "--mocap.labels", kLabels, "--mocap.fps", "25", "--mocap.exclude_files",
+  CliResult r = RunVidx({"train", data.mocap, "--mocap.labels", kLabels, "--mocap.fps", "25", "--mocap.exclude_files",
                          exclude, "--mocap.variants_per_take", "2", "--mocap.view_elevations_deg", "10", "--preset",
                          "gestures", "--mocap.start_window_labels", "wave-both-hands", "-o", model, "--no-db"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string db = dir.File("index.db");
-  index_args.insert(index_args.end(), {"--db", db, "--camera", camera, "--model", model, "-q", "--no-progress"});
+  index_args.insert(index_args.end(), {"--db", db, "--camera", data.camera, "--model", model, "-q", "--no-progress"});
   r = RunVidx(index_args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
 

@@ -10,6 +10,8 @@
 #include "db/index_db.h"
 #include "tests/cli_runner.h"
 #include "tests/support/synthetic_scene.h"
+#include "tests/support/truth_track.h"
+#include "tests/synthetic_index.h"
 
 namespace vidx {
 namespace {
@@ -37,10 +39,7 @@ class FormatsCliTest : public ::testing::Test {
     const SyntheticVideo video = RenderSyntheticScene(scene);
     avi_ = dir_.File("walkers.avi");
     ASSERT_TRUE(WriteSyntheticAvi(video, avi_).ok());
-    VideoIndexData data;
-    data.info.path = avi_;
-    data.info.fingerprint = "x";
-    data.info.fps = video.fps;
+    VideoIndexData data = testing::SyntheticIndexData(video, avi_);
     data.info.frame_count = scene.frame_count;
     data.info.width = video.frames[0].cols;
     data.info.height = video.frames[0].rows;
@@ -58,21 +57,21 @@ class FormatsCliTest : public ::testing::Test {
       }
       data.tracks.push_back(t);
       for (auto [label, start, end] : {std::tuple{"walk", 2, 17}, std::tuple{"run", 22, 36}}) {
-        ActionSegment s;
-        s.track_local_id = id;
-        s.label = label;
-        s.start_frame = start;
-        s.end_frame = end;
-        s.start_ms = video.TimestampMs(start);
-        s.end_ms = video.TimestampMs(end);
-        s.score = 0.9;
-        data.segments.push_back(s);
+        data.segments.push_back(SyntheticSegment(video, id, label, start, end, 0.9));
       }
     }
     db_ = dir_.File("vidx.db");
-    auto index = IndexDb::Open(db_);
-    ASSERT_TRUE(index.ok());
-    ASSERT_TRUE((*index)->StoreVideo(data).ok());
+    ASSERT_TRUE(testing::StoreInIndex(db_, data).ok());
+  }
+
+  // Writes `config` (what --print-config printed) to the file `name` and
+  // checks that `vidx index` reads it back to the same options.
+  void ExpectConfigReadsBack(const std::string& config, const std::string& name) {
+    const std::string printed = dir_.File(name);
+    std::ofstream(printed) << config;
+    CliResult again = RunVidx({"index", "--config", printed, "--print-config"});
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    EXPECT_EQ(again.out, config);
   }
 
   std::string Export(const std::string& what, const std::string& format, const std::string& name) {
@@ -159,11 +158,7 @@ TEST_F(FormatsCliTest, AConfigFileSetsEveryCommandsOptions) {
   EXPECT_NE(r.out.find("tracker.working_height=480"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("actions.window_s=2.5"), std::string::npos) << r.out;
   // What --print-config prints is a config file that gives the same options.
-  const std::string printed = dir_.File("printed.toml");
-  std::ofstream(printed) << r.out;
-  CliResult again = RunVidx({"index", "--config", printed, "--print-config"});
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(again.out, r.out);
+  ExpectConfigReadsBack(r.out, "printed.toml");
 }
 
 TEST_F(FormatsCliTest, PresetsStartFromNamedOptionsAndGivenFlagsStillApply) {
@@ -176,11 +171,7 @@ TEST_F(FormatsCliTest, PresetsStartFromNamedOptionsAndGivenFlagsStillApply) {
   EXPECT_NE(r.out.find("tracker.pedestrian.object_width_m=2.5\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("tracker.background.method=\"knn\""), std::string::npos) << r.out;
   // Printed, it reads back to the same options.
-  const std::string printed = dir_.File("preset.toml");
-  std::ofstream(printed) << r.out;
-  CliResult again = RunVidx({"index", "--config", printed, "--print-config"});
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_EQ(again.out, r.out);
+  ExpectConfigReadsBack(r.out, "preset.toml");
   r = RunVidx({"index", "--preset", "causal", "--print-config"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("tracker.background.replay_training_frames=0\n"), std::string::npos) << r.out;

@@ -23,6 +23,7 @@
 #include "tests/cli_runner.h"
 #include "tests/support/synthetic_scene.h"
 #include "tests/support/truth_track.h"
+#include "tests/synthetic_index.h"
 
 namespace vidx {
 namespace {
@@ -97,33 +98,16 @@ void BecomeNobody() {
 class HostileInputTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    SyntheticScene scene;
+    SyntheticScene scene = OneWalkerScene(40, {0, 60, 120}, {39, 260, 120});
     scene.width_px = 640;  // Large enough that a clip of it outgrows the "full disk" below.
     scene.height_px = 480;
-    scene.frame_count = 40;
-    SyntheticFigure f;
-    f.width_px = 20;
-    f.height_px = 50;
-    f.path = {{0, 60, 120}, {39, 260, 120}};
-    scene.figures = {f};
     const SyntheticVideo video = RenderSyntheticScene(scene);
     avi_ = dir_.File("walker.avi");
     ASSERT_TRUE(WriteSyntheticAvi(video, avi_).ok());
-    VideoIndexData data;
-    data.info.path = avi_;
-    data.info.fingerprint = "x";
-    data.info.fps = video.fps;
+    VideoIndexData data = testing::SyntheticIndexData(video, avi_);
     data.info.duration_ms = video.TimestampMs(39);
     data.tracks = {SyntheticTruthTrack(video, 1, kTrackKindPedestrian)};
-    ActionSegment seg;
-    seg.track_local_id = 1;
-    seg.label = "walk";
-    seg.start_frame = 10;
-    seg.end_frame = 30;
-    seg.start_ms = 1000;
-    seg.end_ms = 3000;
-    seg.score = 0.9;
-    data.segments = {seg};
+    data.segments = {SyntheticSegment(video, 1, "walk", 10, 30, 0.9)};  // 1 s to 3 s.
     db_ = dir_.File("vidx.db");
     auto index = IndexDb::Open(db_);
     ASSERT_TRUE(index.ok());

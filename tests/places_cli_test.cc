@@ -18,6 +18,8 @@
 #include "db/index_db.h"
 #include "tests/cli_runner.h"
 #include "tests/support/synthetic_scene.h"
+#include "tests/support/truth_track.h"
+#include "tests/synthetic_index.h"
 
 namespace vidx {
 namespace {
@@ -47,10 +49,7 @@ class PlacesCliTest : public ::testing::Test {
     const SyntheticVideo video = RenderSyntheticScene(scene);
     avi_ = dir_.File("walkers.avi");
     ASSERT_TRUE(WriteSyntheticAvi(video, avi_).ok());
-    VideoIndexData data;
-    data.info.path = avi_;
-    data.info.fingerprint = "x";
-    data.info.fps = video.fps;
+    VideoIndexData data = testing::SyntheticIndexData(video, avi_);
     data.info.width = 320;
     data.info.height = 240;
     data.info.frame_count = 100;
@@ -69,20 +68,11 @@ class PlacesCliTest : public ::testing::Test {
     }
     for (auto& [id, t] : tracks) data.tracks.push_back(t);
     for (int64_t id : {1, 3}) {
-      ActionSegment seg;
-      seg.track_local_id = id;
-      seg.label = id == 1 ? "walk" : "run";
-      seg.start_frame = id == 1 ? 0 : 20;
-      seg.end_frame = seg.start_frame + 59;
-      seg.start_ms = video.TimestampMs(seg.start_frame);
-      seg.end_ms = video.TimestampMs(seg.end_frame);
-      seg.score = 0.8;
-      data.segments.push_back(seg);
+      const int64_t start = id == 1 ? 0 : 20;
+      data.segments.push_back(SyntheticSegment(video, id, id == 1 ? "walk" : "run", start, start + 59, 0.8));
     }
     db_ = dir_.File("vidx.db");
-    auto index = IndexDb::Open(db_);
-    ASSERT_TRUE(index.ok());
-    ASSERT_TRUE((*index)->StoreVideo(data).ok());
+    ASSERT_TRUE(testing::StoreInIndex(db_, data).ok());
     zones_ = dir_.File("zones.geojson");
     std::ofstream(zones_) << R"({"type": "FeatureCollection", "features": [
       {"type": "Feature", "properties": {"name": "middle", "directions": ["down", "up"]},

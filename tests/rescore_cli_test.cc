@@ -22,14 +22,7 @@ using testing::TempDir;
 // plus one old segment that rescoring must replace.
 struct Fixture {
   explicit Fixture(TempDir& dir) : db(dir.File("vidx.db")), avi(dir.File("walker.avi")) {
-    SyntheticScene scene;
-    scene.frame_count = 60;
-    SyntheticFigure f;
-    f.width_px = 20;
-    f.height_px = 50;
-    f.path = {{0, 40, 130}, {59, 280, 130}};
-    scene.figures = {f};
-    const SyntheticVideo video = RenderSyntheticScene(scene);
+    const SyntheticVideo video = RenderSyntheticScene(OneWalkerScene(60, {0, 40, 130}, {59, 280, 130}));
     EXPECT_TRUE(WriteSyntheticAvi(video, avi).ok());
     // Indexed once (tracks only) for the video's row and fingerprint, so
     // that rescore sees the file unchanged; the track is then replaced by the truth.

@@ -19,7 +19,6 @@ namespace {
 
 using testing::CliResult;
 using testing::RunVidx;
-using testing::SharedData;
 using testing::TempDir;
 
 double Overlap(double a0, double a1, double b0, double b1) {
@@ -29,19 +28,15 @@ double Overlap(double a0, double a1, double b0, double b1) {
 }
 
 TEST(TrainingLoopTest, CorrectRetrainRescoreFindsTheAction) {
-  const std::string mocap = SharedData("mocap-bandai");
-  const std::string vtest = SharedData("pets09-s2l1/vtest.avi");
-  const std::string camera = SharedData("pets09-s2l1/calibration/View_001.xml");
-  if (mocap.empty() || vtest.empty() || camera.empty()) {
-    GTEST_SKIP() << "needs ../shared/data/mocap-bandai and pets09-s2l1 (vtest.avi, calibration)";
-  }
+  const testing::CompositeSceneData data = testing::FindCompositeSceneData();
+  if (!data.found()) GTEST_SKIP() << testing::kCompositeSceneDataMissing;
   TempDir dir("loop");
-  auto plate = MedianBackgroundPlateBgr(vtest);
+  auto plate = MedianBackgroundPlateBgr(data.vtest);
   ASSERT_TRUE(plate.ok()) << plate.status().ToString();
   CompositeSceneOptions options;
   options.people = "left 1 470: walk 3.5, bow 4, walk 4";
   options.seed = 11;
-  auto scene = RenderCompositeSceneToFolder(options, *plate, mocap, dir.path() + "/scene");
+  auto scene = RenderCompositeSceneToFolder(options, *plate, data.mocap, dir.path() + "/scene");
   ASSERT_TRUE(scene.ok()) << scene.status().ToString();
   const std::string video = dir.path() + "/scene/video.avi";
   const std::string db = dir.File("vidx.db");
@@ -55,10 +50,10 @@ TEST(TrainingLoopTest, CorrectRetrainRescoreFindsTheAction) {
   ASSERT_GT(bow_end, bow_start);
 
   // 1. A model of walk and run only, and the index made with it.
-  CliResult r = RunVidx({"train", mocap, "--mocap.labels", "walk,run", "--mocap.fps", "25", "-o",
+  CliResult r = RunVidx({"train", data.mocap, "--mocap.labels", "walk,run", "--mocap.fps", "25", "-o",
                          dir.File("walkrun.vidxmodel"), "--db", db});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = RunVidx({"index", video, "--db", db, "--camera", camera, "--model", dir.File("walkrun.vidxmodel"), "-q"});
+  r = RunVidx({"index", video, "--db", db, "--camera", data.camera, "--model", dir.File("walkrun.vidxmodel"), "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The model cannot say bow: searching for it is an unknown label.
   r = RunVidx({"search", "bow", "--db", db});

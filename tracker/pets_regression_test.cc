@@ -117,6 +117,13 @@ PetsRun RunPets(const TrackerOptions& options, const Variant& variant = {}) {
   return run;
 }
 
+// The issue's targets: MOTA and IDF1 at least 0.65, HOTA at least 0.50.
+void ExpectIssueTargets(const MotMetrics& m) {
+  EXPECT_GE(m.mota, 0.65);
+  EXPECT_GE(m.idf1, 0.65);
+  EXPECT_GE(m.hota, 0.50);
+}
+
 TEST(PetsRegressionTest, DefaultsKeepMotaAndIdf1) {
   const PetsRun run = RunPets(TrackerOptions{});
   if (run.skipped) GTEST_SKIP() << run.skip_reason;
@@ -126,10 +133,7 @@ TEST(PetsRegressionTest, DefaultsKeepMotaAndIdf1) {
   RecordProperty("hota", std::to_string(m.hota));
   EXPECT_GE(m.mota, kReachedMota - kAllowedDrop) << "MOTA " << m.mota;
   EXPECT_GE(m.idf1, kReachedIdf1 - kAllowedDrop) << "IDF1 " << m.idf1;
-  // The issue's targets.
-  EXPECT_GE(m.mota, 0.65);
-  EXPECT_GE(m.idf1, 0.65);
-  EXPECT_GE(m.hota, 0.50);
+  ExpectIssueTargets(m);
 }
 
 // Strictly causal: no replay of the training frames (no output for them), so
@@ -143,9 +147,7 @@ TEST(PetsRegressionTest, StrictlyCausalMeetsTheTargets) {
   const MotMetrics& m = run.metrics;
   EXPECT_GE(m.mota, kReachedCausalMota - kAllowedDrop) << "MOTA " << m.mota;
   EXPECT_GE(m.idf1, kReachedCausalIdf1 - kAllowedDrop) << "IDF1 " << m.idf1;
-  EXPECT_GE(m.mota, 0.65);
-  EXPECT_GE(m.idf1, 0.65);
-  EXPECT_GE(m.hota, 0.50);
+  ExpectIssueTargets(m);
 }
 
 // Three variants of the "any footage" matrix, resized in memory

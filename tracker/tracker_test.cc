@@ -15,16 +15,27 @@ TrackingResult RunTracker(const SyntheticVideo& video, const TrackerOptions& opt
   return tracker.Finish();
 }
 
-TEST(TrackerTest, BlobOutputOneWalkerGivesOneTrackOverAllFrames) {
+// One 16 x 40 px figure walking 240 px to the right in 40 frames.
+SyntheticVideo OneWalker() {
   SyntheticScene scene;
   scene.frame_count = 40;
   SyntheticFigure f;
   f.path = {{0, 40, 120}, {39, 280, 120}};
   scene.figures.push_back(f);
-  const SyntheticVideo video = RenderSyntheticScene(scene);
+  return RenderSyntheticScene(scene);
+}
+
+// Blob output after a 2-s background training period.
+TrackerOptions BlobOptions() {
   TrackerOptions options;
   options.background.training_period_s = 2.0;
   options.output = TrackerOutput::kBlob;
+  return options;
+}
+
+TEST(TrackerTest, BlobOutputOneWalkerGivesOneTrackOverAllFrames) {
+  const SyntheticVideo video = OneWalker();
+  TrackerOptions options = BlobOptions();
   const TrackingResult result = RunTracker(video, options);
   ASSERT_EQ(result.tracks.size(), 1u);
   const Track& track = result.tracks[0];
@@ -42,15 +53,8 @@ TEST(TrackerTest, BlobOutputOneWalkerGivesOneTrackOverAllFrames) {
 }
 
 TEST(TrackerTest, StrictlyCausalModeHasNoOutputDuringTraining) {
-  SyntheticScene scene;
-  scene.frame_count = 40;
-  SyntheticFigure f;
-  f.path = {{0, 40, 120}, {39, 280, 120}};
-  scene.figures.push_back(f);
-  const SyntheticVideo video = RenderSyntheticScene(scene);
-  TrackerOptions options;
-  options.background.training_period_s = 2.0;
-  options.output = TrackerOutput::kBlob;
+  const SyntheticVideo video = OneWalker();
+  TrackerOptions options = BlobOptions();
   options.background.replay_training_frames = false;
   const TrackingResult result = RunTracker(video, options);
   ASSERT_EQ(result.tracks.size(), 1u);

@@ -213,4 +213,15 @@ std::string SyntheticTruthToMot(const std::vector<SyntheticTruth>& truth) {
   return out.str();
 }
 
+SyntheticScene OneWalkerScene(int frame_count, const PathPoint& from, const PathPoint& to) {
+  SyntheticScene scene;
+  scene.frame_count = frame_count;
+  SyntheticFigure f;
+  f.width_px = 20;
+  f.height_px = 50;
+  f.path = {from, to};
+  scene.figures = {f};
+  return scene;
+}
+
 }  // namespace vidx

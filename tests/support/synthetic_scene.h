@@ -115,6 +115,10 @@ struct SyntheticVideo {
   double TimestampMs(int64_t frame_index) const { return 1000.0 * static_cast<double>(frame_index) / fps; }
 };
 
+// A scene of `frame_count` frames (the other fields their defaults) with one
+// 20 x 50 px figure, id 1, walking straight from `from` to `to`.
+SyntheticScene OneWalkerScene(int frame_count, const PathPoint& from, const PathPoint& to);
+
 // Renders the scene. A violated precondition (camera size mismatch, empty
 // path) throws vidx::CheckError.
 SyntheticVideo RenderSyntheticScene(const SyntheticScene& scene);

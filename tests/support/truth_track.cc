@@ -17,4 +17,17 @@ Track SyntheticTruthTrack(const SyntheticVideo& video, int64_t figure_id, const 
   return track;
 }
 
+ActionSegment SyntheticSegment(const SyntheticVideo& video, int64_t track_local_id, const std::string& label,
+                               int64_t start_frame, int64_t end_frame, double score) {
+  ActionSegment s;
+  s.track_local_id = track_local_id;
+  s.label = label;
+  s.start_frame = start_frame;
+  s.end_frame = end_frame;
+  s.start_ms = video.TimestampMs(start_frame);
+  s.end_ms = video.TimestampMs(end_frame);
+  s.score = score;
+  return s;
+}
+
 }  // namespace vidx

@@ -14,4 +14,9 @@ namespace vidx {
 // and timestamps, no world positions.
 Track SyntheticTruthTrack(const SyntheticVideo& video, int64_t figure_id, const std::string& kind);
 
+// A segment of track `track_local_id` labelled `label` over frames
+// [start_frame, end_frame], its times those of `video`'s frames.
+ActionSegment SyntheticSegment(const SyntheticVideo& video, int64_t track_local_id, const std::string& label,
+                               int64_t start_frame, int64_t end_frame, double score);
+
 }  // namespace vidx
