@@ -87,6 +87,15 @@ void AddDbOption(CLI::App* sub, std::string* db_path) {
   sub->add_option("--db", *db_path, "the index file (SQLite)")->capture_default_str();
 }
 
+void AddVideoOption(CLI::App* sub, std::string* video) {
+  sub->add_option("--video", *video, "only this video: its id, path or file name");
+}
+
+void AddJsonCsvFlags(CLI::App* sub, bool* json, bool* csv) {
+  sub->add_flag("--json", *json, "print JSON");
+  sub->add_flag("--csv", *csv, "print CSV");
+}
+
 std::string OptionHelp(const char* doc, const Range* range) {
   if (range == nullptr) return doc;
   std::ostringstream help;

@@ -58,6 +58,11 @@ Status WritePicture(const OutputTarget& target, const std::string& path, const c
 
 // Adds --db PATH (default "vidx.db") to a subcommand.
 void AddDbOption(CLI::App* sub, std::string* db_path);
+// Adds --video (only this indexed video: an id, a path or a file name, as
+// ResolveVideoQuery reads it) to a subcommand.
+void AddVideoOption(CLI::App* sub, std::string* video);
+// Adds --json and --csv (output for scripts) to a subcommand.
+void AddJsonCsvFlags(CLI::App* sub, bool* json, bool* csv);
 // Opens the index for a command that only reads it, with a note on `ctx.err`
 // when it is read-only (opened immutable).
 StatusOr<std::unique_ptr<IndexDb>> OpenQueryIndex(const std::string& db_path, CliContext& ctx);

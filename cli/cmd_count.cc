@@ -150,8 +150,7 @@ CommandFn RegisterCountCommand(CLI::App& app, CliContext& ctx) {
   AddDbOption(sub, &o->db_path);
   AddTrackQueryOptions(sub, &o->query);
   sub->add_option("--bucket", o->bucket_s, "bucket length, seconds")->capture_default_str()->check(FiniteNumber());
-  sub->add_flag("--json", o->json, "print JSON");
-  sub->add_flag("--csv", o->csv, "print CSV");
+  AddJsonCsvFlags(sub, &o->json, &o->csv);
   return [o, &ctx]() { return RunCount(*o, ctx); };
 }
 

@@ -315,7 +315,7 @@ CommandFn RegisterExportCommand(CLI::App& app, CliContext& ctx) {
   segments->add_option("--format", so->format, "csv, json, vtt, srt or eaf")
       ->check(CLI::IsMember({"csv", "json", "vtt", "srt", "eaf"}))
       ->capture_default_str();
-  segments->add_option("--video", so->video, "only this video: its id, path or file name");
+  AddVideoOption(segments, &so->video);
   segments->add_option("--label", so->label, "only this label");
   segments->add_option("--min-score", so->min_score, "only segments scoring at least this")
       ->check(FiniteNumber())

@@ -174,8 +174,7 @@ CommandFn RegisterPlaces(CLI::App& app, CliContext& ctx, bool lines) {
   sub->add_option("--bucket", o->bucket,
                   "bucket length: seconds, or with a unit (30s, 15min, 1h); default: whole video");
   AddPlaceEventFlags(sub, &o->events);
-  sub->add_flag("--json", o->json, "print JSON");
-  sub->add_flag("--csv", o->csv, "print CSV");
+  AddJsonCsvFlags(sub, &o->json, &o->csv);
   return [o, &ctx]() { return RunPlaces(*o, ctx); };
 }
 

@@ -58,7 +58,7 @@ CommandFn RegisterReportCommand(CLI::App& app, CliContext& ctx) {
       "with a thumbnail, the top search hits and the command behind each part; no external files.\n"
       "Example:\n  vidx report --video vtest.avi --zones samples/pets-places.geojson -o report.html");
   AddDbOption(sub, &o->db_path);
-  sub->add_option("--video", o->video, "only this video: its id, path or file name");
+  AddVideoOption(sub, &o->video);
   sub->add_option("--zones", o->zones_file, "zones file (GeoJSON) to draw on the heatmaps")->check(ReadableFile());
   sub->add_option("--bucket", o->report.bucket_s, "chart bucket, seconds (0: about 40 per video)")
       ->capture_default_str()

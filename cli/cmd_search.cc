@@ -168,7 +168,7 @@ CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx) {
       "--csv\n  vidx search run --zones site.geojson --zone car-park");
   sub->add_option("label", o->label, "the action, e.g. walk or run (see `vidx labels`)")->required();
   AddDbOption(sub, &o->db_path);
-  sub->add_option("--video", o->video, "only this video: its id, path or file name");
+  AddVideoOption(sub, &o->video);
   sub->add_option("--min-score", o->min_score, "only segments scoring at least this, 0..1")
       ->check(FiniteNumber())
       ->check(CLI::Range(0.0, 1.0));
@@ -184,8 +184,7 @@ CommandFn RegisterSearchCommand(CLI::App& app, CliContext& ctx) {
   sub->add_option("--zones", o->zones_file, "zones file (GeoJSON, as for `vidx zones`)")->check(ReadableFile());
   sub->add_option("--zone", o->zone, "only segments whose person is inside this zone of --zones meanwhile");
   AddPlaceEventFlags(sub, &o->zone_rules);
-  sub->add_flag("--json", o->json, "print JSON");
-  sub->add_flag("--csv", o->csv, "print CSV");
+  AddJsonCsvFlags(sub, &o->json, &o->csv);
   return [o, &ctx]() { return RunSearch(*o, ctx); };
 }
 

@@ -5,7 +5,7 @@
 namespace vidx {
 
 void AddTrackQueryOptions(CLI::App* sub, TrackQueryOptions* o) {
-  sub->add_option("--video", o->video, "only this video: its id, path or file name");
+  AddVideoOption(sub, &o->video);
   sub->add_option("--min-duration", o->min_duration_s, "only tracks lasting at least this long, seconds")
       ->check(FiniteNumber())
       ->check(CLI::NonNegativeNumber);
