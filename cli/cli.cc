@@ -87,6 +87,15 @@ void AddDbOption(CLI::App* sub, std::string* db_path) {
   sub->add_option("--db", *db_path, "the index file (SQLite)")->capture_default_str();
 }
 
+void AddVideoOption(CLI::App* sub, std::string* video) {
+  sub->add_option("--video", *video, "only this video: its id, path or file name");
+}
+
+void AddJsonCsvFlags(CLI::App* sub, bool* json, bool* csv) {
+  sub->add_flag("--json", *json, "print JSON");
+  sub->add_flag("--csv", *csv, "print CSV");
+}
+
 std::string OptionHelp(const char* doc, const Range* range) {
   if (range == nullptr) return doc;
   std::ostringstream help;
@@ -135,10 +144,12 @@ StatusOr<std::unique_ptr<IndexDb>> OpenQueryIndex(const std::string& db_path, Cl
   return db;
 }
 
-StatusOr<std::vector<int64_t>> ResolveVideoQuery(IndexDb* db, const std::string& query) {
-  VIDX_ASSIGN_OR_RETURN(std::vector<int64_t> ids, db->ResolveVideos(query));
-  if (ids.empty()) return Status::NotFound("no indexed video matches '" + query + "'");
-  return ids;
+Status ResolveVideoQuery(IndexDb* db, const std::string& query, std::vector<int64_t>* ids) {
+  if (query.empty()) return Status::Ok();
+  VIDX_ASSIGN_OR_RETURN(std::vector<int64_t> found, db->ResolveVideos(query));
+  if (found.empty()) return Status::NotFound("no indexed video matches '" + query + "'");
+  *ids = std::move(found);
+  return Status::Ok();
 }
 
 const CLI::Validator& ReadableFile() {

@@ -127,9 +127,7 @@ int RunCount(const CountOptions& o, CliContext& ctx) {
   if (!valid.ok()) return ReportError(ctx, valid);
   auto db = OpenQueryIndex(o.db_path, ctx);
   if (!db.ok()) return ReportError(ctx, db.status());
-  TrackQueryOptions query = o.query;
-  if (query.kind.empty()) query.kind = kTrackKindPedestrian;
-  auto filter = BuildTrackFilter(db->get(), query);
+  auto filter = BuildPeopleFilter(db->get(), o.query);
   if (!filter.ok()) return ReportError(ctx, filter.status());
   auto tracks = (*db)->ListTracks(*filter);
   if (!tracks.ok()) return ReportError(ctx, tracks.status());
@@ -137,7 +135,7 @@ int RunCount(const CountOptions& o, CliContext& ctx) {
   if (!videos.ok()) return ReportError(ctx, videos.status());
   auto counts = CountTracks(*videos, *tracks, *filter, o.bucket_s);
   if (!counts.ok()) return ReportError(ctx, counts.status());
-  PrintCounts(o, query.kind, *counts, ctx);
+  PrintCounts(o, filter->kind, *counts, ctx);
   return kExitOk;
 }
 
@@ -152,8 +150,7 @@ CommandFn RegisterCountCommand(CLI::App& app, CliContext& ctx) {
   AddDbOption(sub, &o->db_path);
   AddTrackQueryOptions(sub, &o->query);
   sub->add_option("--bucket", o->bucket_s, "bucket length, seconds")->capture_default_str()->check(FiniteNumber());
-  sub->add_flag("--json", o->json, "print JSON");
-  sub->add_flag("--csv", o->csv, "print CSV");
+  AddJsonCsvFlags(sub, &o->json, &o->csv);
   return [o, &ctx]() { return RunCount(*o, ctx); };
 }
 

@@ -5,7 +5,7 @@
 namespace vidx {
 
 void AddTrackQueryOptions(CLI::App* sub, TrackQueryOptions* o) {
-  sub->add_option("--video", o->video, "only this video: its id, path or file name");
+  AddVideoOption(sub, &o->video);
   sub->add_option("--min-duration", o->min_duration_s, "only tracks lasting at least this long, seconds")
       ->check(FiniteNumber())
       ->check(CLI::NonNegativeNumber);
@@ -50,6 +50,12 @@ StatusOr<TrackFilter> BuildTrackFilter(IndexDb* db, const TrackQueryOptions& o) 
     }
   }
   return f;
+}
+
+StatusOr<TrackFilter> BuildPeopleFilter(IndexDb* db, const TrackQueryOptions& o) {
+  TrackQueryOptions people = o;
+  if (people.kind.empty()) people.kind = kTrackKindPedestrian;
+  return BuildTrackFilter(db, people);
 }
 
 }  // namespace vidx
