@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <iterator>
 #include <vector>
 
@@ -53,7 +54,7 @@ struct FeatureFrame {
   WindowClassifier::FrameProjection projection;
   double peak = 0;  // Mean of the largest standing_peak_share of the feature image's values.
 };
-using FeatureRing = std::vector<FeatureFrame>;
+using FeatureRing = std::deque<FeatureFrame>;
 
 // Narrows the window [first, last] of `ring` to [*from, *to], the part
 // between the kinematic change points (ascending point indices) nearest the
@@ -120,6 +121,27 @@ void ApplySpeedGates(const WindowClassifier& classifier, const SegmenterOptions&
   ranked->erase(std::remove_if(ranked->begin(), ranked->end(), gated), ranked->end());
 }
 
+// An open track's feature frames wait for its end to be classified, unless
+// more than this many pile up: then the windows whose change points are
+// already final are classified and their frames dropped (bounded memory for
+// people who stay in view for hours).
+constexpr size_t kMaxPendingFeatures = 600;
+
+// The last point of a growing track whose kinematic change status
+// (KinematicChangePoints with `window_ms`, heights over `height_half` points
+// on each side) no later point can alter; -1 if none.
+int LastSettledPoint(const std::vector<TrackPoint>& p, double window_ms, int height_half) {
+  const int m = static_cast<int>(p.size()) - 1;
+  int j = m;  // The last point less than window_ms after i.
+  for (int i = m; i >= 0; --i) {
+    while (j > i && p[j].timestamp_ms - p[i].timestamp_ms >= window_ms) --j;
+    // Every change value the peak test at i reads (points up to j) has its
+    // median height and the end of its own window known.
+    if (j <= m - height_half && p[m].timestamp_ms > p[j].timestamp_ms + window_ms) return i;
+  }
+  return -1;
+}
+
 }  // namespace
 
 struct TrackSegmenter::TrackState {
@@ -129,7 +151,12 @@ struct TrackSegmenter::TrackState {
   std::vector<int> changes;      // Kinematic change points (point indices), ascending (once closed).
   std::vector<StillSpan> spans;  // Still spans, ascending (once closed).
   size_t cursor = 0;             // Next point to look at.
-  FeatureRing features;          // One per sampled frame with a point, until the track is finished.
+  // One per sampled frame with a point: features[i] is feature frame
+  // feature_base + i; those no window to come reaches are dropped.
+  FeatureRing features;
+  int feature_base = 0;
+  int next_feature = 0;  // The next feature frame to slide the window onto.
+  int since_window = 0;  // Feature frames since the last window was classified.
   std::vector<WindowResult> windows;
 };
 
@@ -212,6 +239,12 @@ bool TrackSegmenter::ReadyFor(int64_t frame_index) const {
   return true;
 }
 
+size_t TrackSegmenter::stored_features() const {
+  size_t n = 0;
+  for (const auto& [id, t] : tracks_) n += t->features.size();
+  return n;
+}
+
 std::map<int64_t, std::vector<int64_t>> TrackSegmenter::change_frames() const {
   std::map<int64_t, std::vector<int64_t>> frames;
   for (const auto& [id, t] : tracks_) {
@@ -254,30 +287,59 @@ void TrackSegmenter::ExtractFeature(TrackState* t, int64_t frame_index) {
   const NormalizationOptions& norm = classifier_.model().options.normalization;
   t->features.push_back(FeatureFrame{point, height, x, classifier_.Measure(x),
                                      PeakEnergy(x.head(norm.PixelCount()), options_.standing_peak_share)});
+  // A closed track's change points are final: its windows slide on at once.
+  if (t->closed) {
+    SlideWindows(t, t->feature_base + static_cast<int>(t->features.size()));
+  } else if (t->features.size() > kMaxPendingFeatures) {
+    ClassifySettledWindows(t);
+  }
+}
+
+void TrackSegmenter::ClassifySettledWindows(TrackState* t) {
+  // The change points of the track so far agree with the finished track's up
+  // to the last settled point, and a window only looks at those inside it.
+  const std::vector<double> heights = MedianHeights(t->track, height_half_);
+  int settled = static_cast<int>(t->track.points.size()) - 1;
+  if (options_.change_speed_h_s > 0) {
+    t->changes = KinematicChangePoints(t->track, heights, options_.change_window_s, options_.change_speed_h_s);
+    settled = LastSettledPoint(t->track.points, 1000.0 * options_.change_window_s, height_half_);
+  }
+  const int stored = t->feature_base + static_cast<int>(t->features.size());
+  int end = t->next_feature;
+  while (end < stored && t->features[end - t->feature_base].point <= settled) ++end;
+  SlideWindows(t, end);
+}
+
+void TrackSegmenter::SlideWindows(TrackState* t, int end) {
+  for (; t->next_feature < end; ++t->next_feature) {
+    const int k = t->next_feature;
+    ++t->since_window;
+    const int first = k - window_frames_ + 1;
+    if (first >= 0 && (t->windows.empty() || t->since_window >= stride_frames_)) {
+      ClassifyWindow(t, first, k);
+      t->since_window = 0;
+    }
+    // Frames that no later window (nor the track's tail window) reaches.
+    while (t->feature_base < first) {
+      t->features.pop_front();
+      ++t->feature_base;
+    }
+  }
 }
 
 void TrackSegmenter::ClassifyTrack(TrackState* t) {
-  const int n = static_cast<int>(t->features.size());
-  int since_window = 0;
-  for (int k = 0; k < n; ++k) {
-    ++since_window;
-    const int first = k - window_frames_ + 1;
-    if (first >= 0 && (t->windows.empty() || since_window >= stride_frames_)) {
-      ClassifyWindow(t, first, k);
-      since_window = 0;
-    }
-    // Frames that no later window reaches.
-    if (first >= 0 && k < n - 1) t->features[first] = FeatureFrame{};
-  }
+  const int n = t->feature_base + static_cast<int>(t->features.size());
+  SlideWindows(t, n);
   // The track's tail (or its only window, if the track is shorter than one).
   const int needed = static_cast<int>(std::ceil(options_.min_window_fraction * window_frames_));
   const int have = std::min(n, window_frames_);
-  if (have > 0 && (t->windows.empty() ? have >= std::max(1, needed) : 2 * since_window >= stride_frames_)) {
+  if (have > 0 && (t->windows.empty() ? have >= std::max(1, needed) : 2 * t->since_window >= stride_frames_)) {
     ClassifyWindow(t, n - have, n - 1);
   }
 }
 
-void TrackSegmenter::ClassifyWindow(TrackState* t, int first, int last) {
+void TrackSegmenter::ClassifyWindow(TrackState* t, int first_feature, int last_feature) {
+  const int first = first_feature - t->feature_base, last = last_feature - t->feature_base;
   int from = first, to = last;
   KeepCentreSide(t->features, t->changes, first, last, &from, &to);
   double centre_energy = 0;

@@ -85,6 +85,8 @@ class TrackSegmenter {
   std::vector<ActionSegment> Finish();
   // The windows of every track, after Finish (for inspection and tests).
   const std::map<int64_t, std::vector<WindowResult>>& windows() const { return windows_; }
+  // Feature frames held for all tracks (for tests of the memory bound).
+  size_t stored_features() const;
   // The frame indices of the kinematic change points of every closed track
   // (empty when change_speed_h_s is 0), for inspection.
   std::map<int64_t, std::vector<int64_t>> change_frames() const;
@@ -94,7 +96,13 @@ class TrackSegmenter {
   // The feature frames of a finished track into windows, as a ring of
   // window_frames_ sliding over them every stride_frames_ would classify them.
   void ClassifyTrack(TrackState* track);
-  // Classifies the feature frames [first, last] of the track.
+  // Slides the window on to feature frame `end` (exclusive), classifying
+  // every stride, and drops the frames left behind.
+  void SlideWindows(TrackState* track, int end);
+  // For an open track: slides the window over the frames whose windows'
+  // change points are final.
+  void ClassifySettledWindows(TrackState* track);
+  // Classifies the feature frames [first, last] (numbered from the track's first).
   void ClassifyWindow(TrackState* track, int first, int last);
   // The window's span, speeds, energies and orientation; `centre_energy`
   // is the mean energy over its central standing_window_s.

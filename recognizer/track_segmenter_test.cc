@@ -301,6 +301,70 @@ TEST(TrackSegmenterTest, GrowingTracksGiveTheSegmentsOfFinishedOnes) {
   EXPECT_TRUE(differs) << "the height window should matter in this test";
 }
 
+// A person who marches and stands in turn for about 800 frames (32 s at 25
+// fps): more feature frames than an open track keeps before it classifies the
+// windows already settled. The halts fall at other places relative to that
+// moment as the still start varies in length.
+TEST(TrackSegmenterTest, LongGrowingTracksKeepFewFeaturesAndTheSameSegments) {
+  const ActionModel model = TrainModel("mda");
+  const WindowClassifier classifier(model);
+  const double fps = 25;
+  const int lag = 13;  // Half the height window (1 s at 25 fps), rounded up.
+  SegmenterOptions options;
+  options.reject_distance = 4;
+  for (int start = 0; start < 26; start += 2) {
+    Scene scene;
+    double x = Draw(Motion::kStill, 0, start + 1, 20, 9, &scene);
+    for (int round = 0; round < 4; ++round) {
+      x = Draw(Motion::kMarch, 1, 60, x, 10 + round, &scene);
+      x = Draw(Motion::kStill, 0, 40, x, 20 + round, &scene);
+      x = Draw(Motion::kMarch, -1, 60, x, 10 + round, &scene);  // The same pace back.
+      x = Draw(Motion::kStill, 0, 40, x, 40 + round, &scene);
+    }
+    Track a = TrackOf(scene, fps, 1);
+    for (size_t i = 0; i < a.points.size(); ++i) a.points[i].box.h *= 1.0 + 0.15 * std::sin(0.7 * i);
+    TrackSegmenter offline(classifier, options, {a}, fps);
+    size_t most_offline = 0;
+    for (size_t i = 0; i < scene.frames.size(); ++i) {
+      offline.AddFrame(scene.frames[i], static_cast<int64_t>(i));
+      most_offline = std::max(most_offline, offline.stored_features());
+    }
+    EXPECT_LE(most_offline, 39u);  // A known track keeps one window (1.5 s) of frames.
+    const std::vector<ActionSegment> segments = offline.Finish();
+    ASSERT_GE(segments.size(), 2u);
+
+    TrackSegmenter online(classifier, options, fps);
+    size_t most = 0;
+    const size_t n = scene.frames.size();
+    for (size_t i = 0; i < n + lag; ++i) {
+      if (i < n) online.AddTrackPoints(1, {a.points[i]}, i + 1 == n);
+      if (i < static_cast<size_t>(lag)) continue;
+      const int64_t frame = static_cast<int64_t>(i) - lag;
+      ASSERT_TRUE(online.ReadyFor(frame)) << frame;
+      online.AddFrame(scene.frames[static_cast<size_t>(frame)], frame);
+      most = std::max(most, online.stored_features());
+    }
+    EXPECT_LE(most, 601u);  // Not the whole track.
+    const std::vector<ActionSegment> online_segments = online.Finish();
+    const std::vector<WindowResult>& want = offline.windows().at(1);
+    const std::vector<WindowResult>& got = online.windows().at(1);
+    ASSERT_EQ(got.size(), want.size()) << start;
+    for (size_t w = 0; w < want.size(); ++w) {
+      EXPECT_EQ(got[w].first_frame, want[w].first_frame) << start << " " << w;
+      EXPECT_EQ(got[w].last_frame, want[w].last_frame) << start << " " << w;
+      EXPECT_EQ(got[w].label, want[w].label) << start << " " << w;
+      EXPECT_EQ(got[w].energy, want[w].energy) << start << " " << w;
+      EXPECT_EQ(got[w].speed_h_s, want[w].speed_h_s) << start << " " << w;
+    }
+    ASSERT_EQ(online_segments.size(), segments.size()) << start;
+    for (size_t i = 0; i < segments.size(); ++i) {
+      EXPECT_EQ(online_segments[i].label, segments[i].label) << start;
+      EXPECT_EQ(online_segments[i].start_frame, segments[i].start_frame) << start;
+      EXPECT_EQ(online_segments[i].end_frame, segments[i].end_frame) << start;
+    }
+  }
+}
+
 // Windows are cut at kinematic change points: a window that straddles the
 // halt at frame 80 sees only the side of its centre, so its box speed is the
 // march's (centre before the halt) or about 0 (centre after it), where the
