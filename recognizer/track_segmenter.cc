@@ -155,8 +155,9 @@ struct TrackSegmenter::TrackState {
   // feature_base + i; those no window to come reaches are dropped.
   FeatureRing features;
   int feature_base = 0;
-  int next_feature = 0;  // The next feature frame to slide the window onto.
-  int since_window = 0;  // Feature frames since the last window was classified.
+  int next_feature = 0;                          // The next feature frame to slide the window onto.
+  int since_window = 0;                          // Feature frames since the last window was classified.
+  size_t classify_beyond = kMaxPendingFeatures;  // Pending frames that make an open track classify.
   std::vector<WindowResult> windows;
 };
 
@@ -290,8 +291,10 @@ void TrackSegmenter::ExtractFeature(TrackState* t, int64_t frame_index) {
   // A closed track's change points are final: its windows slide on at once.
   if (t->closed) {
     SlideWindows(t, t->feature_base + static_cast<int>(t->features.size()));
-  } else if (t->features.size() > kMaxPendingFeatures) {
+  } else if (t->features.size() > t->classify_beyond) {
     ClassifySettledWindows(t);
+    // Half as many again before the next try, should few windows have settled.
+    t->classify_beyond = std::max(kMaxPendingFeatures, t->features.size() + kMaxPendingFeatures / 2);
   }
 }
 
