@@ -11,6 +11,9 @@
 namespace vidx {
 namespace {
 
+// Learn filters the training frames this many rows at a time.
+constexpr int kLearnBandRows = 32;
+
 // Index of quantile q in [0, 1] among n sorted values (nearest rank:
 // q = 1 -> the maximum, q = 0 -> the minimum, q = 0.5 -> the lower median).
 size_t QuantileRank(size_t n, double q) {
@@ -125,32 +128,38 @@ void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
 
 void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std::atomic<bool>* cancel) {
   VIDX_CHECK(!training_bgr.empty()) << "background training needs at least one frame";
-  std::vector<cv::Mat> filtered(training_bgr.size());
-  for (size_t t = 0; t < training_bgr.size(); ++t) {
-    VIDX_CHECK(training_bgr[t].size() == training_bgr.front().size()) << "training frames differ in size";
-    Filter(training_bgr[t], filtered[t]);
+  for (const cv::Mat& frame : training_bgr) {
+    VIDX_CHECK(frame.size() == training_bgr.front().size()) << "training frames differ in size";
   }
+  const int channels = options_.use_color ? 3 : 1;
   // Channels that carry information: one for grey footage, whatever its format.
-  effective_channels_ =
-      filtered.front().channels() == 3 && IsGreyFrame(training_bgr.front()) ? 1 : filtered.front().channels();
+  effective_channels_ = channels == 3 && IsGreyFrame(training_bgr.front()) ? 1 : channels;
   if (subtractor_) {
-    cv::Mat ignored;
-    for (const cv::Mat& f : filtered) subtractor_->apply(f, ignored);
+    cv::Mat filtered, ignored;
+    for (const cv::Mat& frame : training_bgr) {
+      Filter(frame, filtered);
+      subtractor_->apply(filtered, ignored);
+    }
     threshold_gray_ = 0;
     learned_ = true;
     return;
   }
-  const int channels = filtered.front().channels();
-  const int rows = filtered.front().rows;
-  const int cols = filtered.front().cols;
-  const size_t n = filtered.size();
+  const int rows = training_bgr.front().rows;
+  const int cols = training_bgr.front().cols;
+  const size_t n = training_bgr.size();
   const int width = cols * channels;
 
   // Background B = per-pixel, per-channel temporal median of the training
   // period (robust to people passing); fluctuation of a pixel = temporal
   // quantile of max_channel |I_t - B| (quantile 1: the maximum of §3.1);
   // the threshold comes from a spatial quantile of the fluctuations.
+  // The frames are filtered a band of rows at a time, each band with a margin
+  // wider than the filter's reach so that its rows are those of the whole
+  // filtered frame: memory for a band of every frame, not a copy of them all.
   background_.create(rows, cols, CV_MAKETYPE(CV_32F, channels));
+  const int margin = static_cast<int>(std::ceil(4 * options_.blur_sigma_px)) + 2;
+  std::vector<cv::Mat> band(n);
+  cv::Mat rows_copy;
   std::vector<const uchar*> row_ptr(n);
   std::vector<const uchar*> deviation_ptr(n);
   std::vector<uchar> median(static_cast<size_t>(width));
@@ -159,27 +168,36 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   std::vector<int64_t> histogram(256, 0);  // Of the per-pixel fluctuations.
   const size_t median_rank = QuantileRank(n, 0.5);
   const size_t temporal_rank = QuantileRank(n, options_.fluctuation_temporal_quantile);
-  for (int r = 0; r < rows; ++r) {
+  for (int r0 = 0; r0 < rows; r0 += kLearnBandRows) {
     if (cancel != nullptr && cancel->load()) return;
-    for (size_t t = 0; t < n; ++t) row_ptr[t] = filtered[t].ptr<uchar>(r);
-    RankPerElement(row_ptr, width, median_rank, median.data());
-    float* out = background_.ptr<float>(r);
-    for (int e = 0; e < width; ++e) out[e] = static_cast<float>(median[static_cast<size_t>(e)]);
+    const int r1 = std::min(rows, r0 + kLearnBandRows);
+    const int e0 = std::max(0, r0 - margin), e1 = std::min(rows, r1 + margin);
     for (size_t t = 0; t < n; ++t) {
-      uchar* d = deviation.data() + t * static_cast<size_t>(cols);
-      const uchar* frame = row_ptr[t];
-      for (int c = 0; c < cols; ++c) {
-        int m = 0;
-        for (int k = 0; k < channels; ++k) {
-          const int e = c * channels + k;
-          m = std::max(m, std::abs(static_cast<int>(frame[e]) - static_cast<int>(median[static_cast<size_t>(e)])));
-        }
-        d[c] = static_cast<uchar>(m);
-      }
-      deviation_ptr[t] = d;
+      // A copy, not a view: OpenCV filters a view of a larger image with other borders.
+      training_bgr[t].rowRange(e0, e1).copyTo(rows_copy);
+      Filter(rows_copy, band[t]);
     }
-    RankPerElement(deviation_ptr, cols, temporal_rank, fluctuation_row.data());
-    for (uchar f : fluctuation_row) ++histogram[f];
+    for (int r = r0; r < r1; ++r) {
+      for (size_t t = 0; t < n; ++t) row_ptr[t] = band[t].ptr<uchar>(r - e0);
+      RankPerElement(row_ptr, width, median_rank, median.data());
+      float* out = background_.ptr<float>(r);
+      for (int e = 0; e < width; ++e) out[e] = static_cast<float>(median[static_cast<size_t>(e)]);
+      for (size_t t = 0; t < n; ++t) {
+        uchar* d = deviation.data() + t * static_cast<size_t>(cols);
+        const uchar* frame = row_ptr[t];
+        for (int c = 0; c < cols; ++c) {
+          int m = 0;
+          for (int k = 0; k < channels; ++k) {
+            const int e = c * channels + k;
+            m = std::max(m, std::abs(static_cast<int>(frame[e]) - static_cast<int>(median[static_cast<size_t>(e)])));
+          }
+          d[c] = static_cast<uchar>(m);
+        }
+        deviation_ptr[t] = d;
+      }
+      RankPerElement(deviation_ptr, cols, temporal_rank, fluctuation_row.data());
+      for (uchar f : fluctuation_row) ++histogram[f];
+    }
   }
   const size_t spatial_rank =
       QuantileRank(static_cast<size_t>(rows) * static_cast<size_t>(cols), options_.fluctuation_spatial_quantile);
