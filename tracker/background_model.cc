@@ -14,6 +14,28 @@ namespace {
 // Learn filters the training frames this many rows at a time.
 constexpr int kLearnBandRows = 32;
 
+// out[c] = max over channels k of |row[c, k] - median[c, k]|, for `cols` pixels.
+void MaxChannelDeviation(const uchar* row, const uchar* median, int cols, int channels, uchar* out) {
+  for (int c = 0; c < cols; ++c) {
+    int m = 0;
+    for (int k = 0; k < channels; ++k) {
+      const int e = c * channels + k;
+      m = std::max(m, std::abs(static_cast<int>(row[e]) - static_cast<int>(median[e])));
+    }
+    out[c] = static_cast<uchar>(m);
+  }
+}
+
+// The value of rank `rank` (0-based) in a 256-bin histogram of 8-bit values.
+int HistogramRank(const std::vector<int64_t>& histogram, size_t rank) {
+  int value = 0;
+  for (int64_t below = 0; value < 255; ++value) {
+    below += histogram[static_cast<size_t>(value)];
+    if (below > static_cast<int64_t>(rank)) break;
+  }
+  return value;
+}
+
 // Index of quantile q in [0, 1] among n sorted values (nearest rank:
 // q = 1 -> the maximum, q = 0 -> the minimum, q = 0.5 -> the lower median).
 size_t QuantileRank(size_t n, double q) {
@@ -184,15 +206,7 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
       for (int e = 0; e < width; ++e) out[e] = static_cast<float>(median[static_cast<size_t>(e)]);
       for (size_t t = 0; t < n; ++t) {
         uchar* d = deviation.data() + t * static_cast<size_t>(cols);
-        const uchar* frame = row_ptr[t];
-        for (int c = 0; c < cols; ++c) {
-          int m = 0;
-          for (int k = 0; k < channels; ++k) {
-            const int e = c * channels + k;
-            m = std::max(m, std::abs(static_cast<int>(frame[e]) - static_cast<int>(median[static_cast<size_t>(e)])));
-          }
-          d[c] = static_cast<uchar>(m);
-        }
+        MaxChannelDeviation(row_ptr[t], median.data(), cols, channels, d);
         deviation_ptr[t] = d;
       }
       RankPerElement(deviation_ptr, cols, temporal_rank, fluctuation_row.data());
@@ -201,11 +215,7 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   }
   const size_t spatial_rank =
       QuantileRank(static_cast<size_t>(rows) * static_cast<size_t>(cols), options_.fluctuation_spatial_quantile);
-  int fluctuation = 0;
-  for (int64_t below = 0; fluctuation < 255; ++fluctuation) {
-    below += histogram[static_cast<size_t>(fluctuation)];
-    if (below > static_cast<int64_t>(spatial_rank)) break;
-  }
+  const int fluctuation = HistogramRank(histogram, spatial_rank);
   // "The threshold is set to be slightly above that value" (§3.1).
   const double scale =
       ScaleForChannels(options_.threshold_scale, options_.fluctuation_temporal_quantile, effective_channels_);
