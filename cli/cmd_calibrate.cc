@@ -2,6 +2,7 @@
 // through it (tracker/self_calibration.h), written as a vidx camera JSON file
 // that `vidx index --camera` reads, with a check picture; optionally compared
 // with a reference calibration on ground-truth foot points.
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -12,6 +13,7 @@
 #include "core/files.h"
 #include "eval/mot_metrics.h"
 #include "indexer/indexer.h"
+#include "indexer/video_source.h"
 
 namespace vidx {
 namespace {
@@ -27,15 +29,26 @@ struct CalibrateOptions {
   bool force = false;  // Replace existing output files.
 };
 
-// Compares the estimate with the reference on the ground-truth foot points.
+// Compares the estimate with the reference on the ground-truth foot points
+// (in the video's pixels; the reference may be for another size of the view).
 StatusOr<CameraComparison> Compare(const CalibrateOptions& o, const Camera& estimate) {
   VIDX_ASSIGN_OR_RETURN(std::string text, ReadTextFile(o.reference, "camera file"));
   VIDX_ASSIGN_OR_RETURN(Camera reference, Camera::FromText(text, o.reference));
   std::vector<Eigen::Vector2d> feet;
   if (!o.gt.empty()) {
     VIDX_ASSIGN_OR_RETURN(std::vector<MotBox> gt, ReadMotFile(o.gt));
+    VIDX_ASSIGN_OR_RETURN(std::unique_ptr<VideoSource> source, VideoSource::Open(o.video));
+    const double sx = static_cast<double>(reference.width_px()) / source->info().width;
+    const double sy = static_cast<double>(reference.height_px()) / source->info().height;
+    if (std::abs(source->info().pixel_aspect * sy / sx - 1) > 0.01) {
+      return Status::InvalidArgument(o.reference + " is for " + std::to_string(reference.width_px()) + "x" +
+                                     std::to_string(reference.height_px()) +
+                                     ", another display aspect ratio than the video's");
+    }
     const size_t stride = std::max<size_t>(1, gt.size() / 1500);
-    for (size_t i = 0; i < gt.size(); i += stride) feet.emplace_back(gt[i].box.CenterX(), gt[i].box.Bottom());
+    for (size_t i = 0; i < gt.size(); i += stride) {
+      feet.emplace_back(sx * gt[i].box.CenterX(), sy * gt[i].box.Bottom());
+    }
   } else {
     for (double fy = 0.5; fy < 1.0; fy += 0.05) {
       for (double fx = 0.05; fx < 1.0; fx += 0.1)
@@ -65,7 +78,8 @@ void PrintEstimate(const CalibrateOptions& o, const CameraEstimate& e, const Cam
   t.AddRow({"camera height, m", FormatFixed(e.height_m, 2), FormatFixed(e.height_sigma_m, 2)});
   t.AddRow({"tilt, degrees", FormatFixed(e.tilt_deg, 1), FormatFixed(e.tilt_sigma_deg, 1)});
   t.AddRow({"roll, degrees", FormatFixed(e.roll_deg, 1), FormatFixed(e.roll_sigma_deg, 1)});
-  t.AddRow({"focal length, px", FormatFixed(e.focal_px, 0), FormatFixed(e.focal_sigma_px, 0)});
+  t.AddRow({e.vanishing_distance_px > 0 ? "focal length, px (from people's lean)" : "focal length, px (from walking speeds)",
+            FormatFixed(e.focal_px, 0), FormatFixed(e.focal_sigma_px, 0)});
   t.AddRow({"horizon row, px", FormatFixed(e.horizon_row_px, 1), FormatFixed(e.horizon_sigma_px, 1)});
   t.AddRow({"people / observations", std::to_string(e.tracks) + " / " + std::to_string(e.observations), ""});
   t.Print(ctx.out);

@@ -22,13 +22,14 @@ constexpr int64_t kAnnouncedFrameSlack = 2;
 StatusOr<CameraEstimate> EstimateCamera(VideoSource* source, const IndexOptions& options, TrackerSetup setup,
                                         const std::atomic<bool>* cancel) {
   setup.collect_people = true;
+  setup.people_trim_fraction = options.calibration.silhouette_trim;
   setup.camera.reset();
-  Tracker tracker(options.tracker, setup);
+  TrackerOptions tracker_options = options.tracker;
+  tracker_options.background.morphology_kernel_person_h = options.calibration.morphology_kernel_person_h;
+  Tracker tracker(tracker_options, setup);
   DecodedFrame frame;
   const double end_ms = 1000.0 * options.calibration.period_s;
   // A little under the interval, so that 10 frames/s footage at 0.2 s keeps every second frame.
-  // Every frame by default: at 5 frames/s PETS gave fewer good observations (horizon error 6.8%
-  // against 4.0%).
   const double interval_ms = 900.0 * options.calibration.frame_interval_s;
   double last_ms = -1e300;
   while (source->Read(&frame) && frame.timestamp_ms <= end_ms) {
@@ -41,6 +42,7 @@ StatusOr<CameraEstimate> EstimateCamera(VideoSource* source, const IndexOptions&
   const TrackingResult result = tracker.Finish();
   SelfCalibrationOptions o;
   o.person_height_m = options.calibration.person_height_m;
+  o.focal_from_lean = options.calibration.focal_from_lean;
   if (cancel && cancel->load()) return Status::Aborted("interrupted");
   return EstimateCameraFromPeople(result.people, result.working_size, o, cancel);
 }

@@ -30,6 +30,12 @@ struct CalibrationOptions {
   double period_s = 120;         // Footage the first pass looks at, s (from the start).
   double frame_interval_s = 0;   // The first pass skips frames closer together than this (0 = none).
   double person_height_m = 1.7;  // Average height of the people seen, m.
+  // The first pass's opening (as tracker.background.morphology_kernel_person_h):
+  // a kernel of one size for the whole frame erodes the thin feet of far,
+  // small people more than those of near ones, which tilts size against row.
+  double morphology_kernel_person_h = 0;
+  double silhouette_trim = 0.02;  // TrackerSetup::people_trim_fraction.
+  bool focal_from_lean = false;   // SelfCalibrationOptions::focal_from_lean.
   std::string group;             // Camera group of every video of the run (indexer/camera_groups.h).
   bool group_by_folder = false;  // Videos in one folder are one camera group.
   int group_attempts = 3;        // Videos of a group tried in turn for its estimate.
@@ -44,6 +50,16 @@ struct CalibrationOptions {
             Range(0.0, 10.0));
     v.Field("person_height_m", person_height_m, "average height of the people seen, m (self-calibration)",
             Range(0.5, 3.0));
+    v.Field("morphology_kernel_person_h", morphology_kernel_person_h,
+            "opening kernel of the self-calibration pass, person heights (0 = none: it erodes far people's feet)",
+            Range(0.0, 0.5));
+    v.Field("silhouette_trim", silhouette_trim,
+            "fraction of a person's silhouette pixels left above the head row and below the foot row "
+            "(self-calibration)",
+            Range(0.0, 0.2));
+    v.Field("focal_from_lean", focal_from_lean,
+            "focal length from the vertical vanishing point of people's lean instead of their walking speeds "
+            "(a closer horizon and focal length, less exact ground distances)");
     v.Field("group", group,
             "camera group of every video given: they share one estimated camera, made once and kept in the index");
     v.Field("group_by_folder", group_by_folder, "the videos of one folder share one estimated camera");

@@ -6,9 +6,11 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "tests/cli_runner.h"
@@ -150,16 +152,68 @@ TEST(IndexIntegrationTest, CalibrateEstimatesThePetsCameraFromItsWalkers) {
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["provenance"]["kind"], "estimated");
-  // Regression bounds, not the targets (horizon 5%, distances 10%): the
-  // estimate's bootstrap sigma of the horizon is about 1.6% of the height.
-  EXPECT_LT(j["comparison"]["horizon_error_frame_h"].get<double>(), 0.07) << r.out;
-  EXPECT_LT(j["comparison"]["median_distance_error"].get<double>(), 0.12) << r.out;
+  // The targets (horizon within 5% of the image height, distances within 10%);
+  // the estimate's bootstrap sigma of the horizon is about 1.6% of the height.
+  EXPECT_LT(j["comparison"]["horizon_error_frame_h"].get<double>(), 0.05) << r.out;
+  EXPECT_LT(j["comparison"]["median_distance_error"].get<double>(), 0.08) << r.out;
   EXPECT_TRUE(fs::exists(dir.File("check.png")));
   // The estimate is a camera file that `vidx index --camera` reads; an existing output needs --force.
   CliResult again = RunVidx({"calibrate", vtest, "-o", camera});
   EXPECT_EQ(again.exit_code, 2) << again.err;
   CliResult index = RunVidx({"index", vtest, "--db", dir.File("vidx.db"), "--camera", camera, "--model", "none"});
   EXPECT_EQ(index.exit_code, 0) << index.err;
+}
+
+// `source` at half its size as an MJPG file, and `gt` (MOTChallenge) scaled the same way.
+void WriteHalfSizeCopy(const std::string& source, const std::string& gt, const std::string& path,
+                       const std::string& gt_path) {
+  cv::VideoCapture in(source);
+  ASSERT_TRUE(in.isOpened());
+  cv::VideoWriter out;
+  cv::Mat frame, half;
+  while (in.read(frame)) {
+    cv::resize(frame, half, frame.size() / 2, 0, 0, cv::INTER_AREA);
+    if (!out.isOpened()) out.open(path, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, half.size());
+    out.write(half);
+  }
+  std::ifstream lines(gt);
+  std::ofstream scaled(gt_path);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) f.push_back(cell);
+    ASSERT_GE(f.size(), 6u) << line;
+    scaled << f[0] << ',' << f[1];
+    for (int k = 2; k < 6; ++k) scaled << ',' << std::stod(f[static_cast<size_t>(k)]) / 2;
+    for (size_t k = 6; k < f.size(); ++k) scaled << ',' << f[k];
+    scaled << '\n';
+  }
+}
+
+// The comparison carries the reference to the video's size and reads the
+// ground truth in the video's pixels.
+TEST(IndexIntegrationTest, CalibrateComparesAtTheVideosOwnSize) {
+  const std::string vtest = SharedData("pets09-s2l1/vtest.avi");
+  const std::string gt = SharedData("pets09-s2l1/gt/gt.txt");
+  const std::string tsai = SharedData("pets09-s2l1/calibration/View_001.xml");
+  if (vtest.empty() || gt.empty() || tsai.empty()) GTEST_SKIP() << "../shared/data/pets09-s2l1 is not here";
+  TempDir dir("calibrate_half");
+  WriteHalfSizeCopy(vtest, gt, dir.File("half.avi"), dir.File("half.gt.txt"));
+  CliResult r = RunVidx({"calibrate", dir.File("half.avi"), "-o", dir.File("camera.json"), "--reference", tsai, "--gt",
+                         dir.File("half.gt.txt"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["comparison"]["horizon_error_frame_h"].get<double>(), 0.08) << r.out;
+  EXPECT_LT(j["comparison"]["median_distance_error"].get<double>(), 0.08) << r.out;
+  // A reference for another display aspect ratio is refused.
+  const std::string square = dir.File("square.json");
+  std::ofstream(square) << R"({"format": "vidx-camera", "version": 1, "image_width": 500, "image_height": 500,
+    "height_m": 6, "tilt_deg": 20, "roll_deg": 0, "focal_px": 600})";
+  CliResult other = RunVidx({"calibrate", dir.File("half.avi"), "-o", dir.File("c2.json"), "--reference", square,
+                             "--gt", dir.File("half.gt.txt")});
+  EXPECT_NE(other.exit_code, 0);
+  EXPECT_NE(other.err.find("display aspect"), std::string::npos) << other.err;
 }
 
 // Frames [first, last) of `source` as an MJPG file.

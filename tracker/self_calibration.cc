@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -21,6 +22,10 @@ constexpr size_t kMaxFitObservations = 600;
 // shrink with distance (a camera looking down steeply), no usable horizon.
 constexpr double kMaxHorizonHeightsAbove = 4.0;
 constexpr int kRansacIterations = 600;
+// Rows searched for the vertical vanishing point, image heights below the centre.
+constexpr double kMinVanishingHeightsBelow = 0.6;
+constexpr double kMaxVanishingHeightsBelow = 60;
+constexpr double kLeanResidualCap = 0.05;  // Lean residuals (dx/dy) count at most this much.
 
 struct Sample {
   double foot = 0;    // Foot row, px.
@@ -28,6 +33,7 @@ struct Sample {
   double height = 0;  // foot - head.
   double x = 0;       // Foot column, px.
   double t_ms = 0;
+  double lean = 0;  // PersonObservation::lean (NaN = not measured).
 };
 
 // One person's feet at two moments about a second apart.
@@ -223,6 +229,102 @@ double StdDev(const std::vector<double>& v) {
   return std::sqrt(ss / static_cast<double>(v.size() - 1));
 }
 
+// Distance from the image centre (the principal point) to the vertical
+// vanishing point below the image, from people's lean: for a candidate row v
+// of the point, a person at (x, foot) leans by (x - u) / (foot - v), u in
+// closed form; v on a log grid, residuals capped (legs, arms and carried
+// things lean too). None when too few leans are measured or the best row is
+// at an end of the grid (the lean does not change across the view).
+std::optional<double> VanishingDistance(const std::vector<Sample>& s, cv::Size size, int min_samples) {
+  std::vector<const Sample*> measured;
+  for (const Sample& p : s) {
+    if (std::isfinite(p.lean)) measured.push_back(&p);
+  }
+  if (static_cast<int>(measured.size()) < min_samples) return std::nullopt;
+  const double cx = 0.5 * size.width, cy = 0.5 * size.height, h = size.height;
+  const int steps = 400;
+  const double lo = std::log(kMinVanishingHeightsBelow * h), hi = std::log(kMaxVanishingHeightsBelow * h);
+  double best_cost = std::numeric_limits<double>::infinity(), best_u = 0, best_v = 0;
+  int best_step = -1;
+  for (int i = 0; i < steps; ++i) {
+    const double v = cy + std::exp(lo + (hi - lo) * i / (steps - 1));
+    double suu = 0, sub = 0;  // b = w x - w u with w = 1 / (foot - v): u = sum w (w x - b) / sum w^2.
+    for (const Sample* p : measured) {
+      const double w = 1 / (p->foot - v);
+      suu += w * w;
+      sub += w * (w * p->x - p->lean);
+    }
+    const double u = sub / suu;
+    double cost = 0;
+    for (const Sample* p : measured) {
+      const double r = p->lean - (p->x - u) / (p->foot - v);
+      cost += std::min(r * r, kLeanResidualCap * kLeanResidualCap);
+    }
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_u = u;
+      best_v = v;
+      best_step = i;
+    }
+  }
+  if (best_step <= 0 || best_step >= steps - 1) return std::nullopt;
+  return std::hypot(best_u - cx, best_v - cy);
+}
+
+// The vanishing distance of the inliers of `line`, kept only when at least
+// half of a bootstrap over people find one, with a relative sigma of at most
+// SelfCalibrationOptions::max_vanishing_relative_sigma.
+std::optional<double> ReliableVanishingDistance(const std::map<int64_t, std::vector<Sample>>& by_track,
+                                                const Line& line, cv::Size size, const SelfCalibrationOptions& o,
+                                                std::mt19937_64& rng) {
+  std::vector<const std::vector<Sample>*> tracks;
+  for (const auto& [id, samples] : by_track) tracks.push_back(&samples);
+  auto inliers_of = [&](const std::vector<const std::vector<Sample>*>& chosen) {
+    std::vector<Sample> out;
+    for (const std::vector<Sample>* t : chosen) {
+      for (const Sample& p : *t) {
+        if (Inlier(line, p, o.inlier_relative_error)) out.push_back(p);
+      }
+    }
+    return out;
+  };
+  const std::optional<double> d = VanishingDistance(inliers_of(tracks), size, o.min_observations);
+  if (!d) return std::nullopt;
+  std::uniform_int_distribution<size_t> pick(0, tracks.size() - 1);
+  std::vector<double> rounds;
+  for (int round = 0; round < o.bootstrap_rounds; ++round) {
+    std::vector<const std::vector<Sample>*> chosen;
+    for (size_t k = 0; k < tracks.size(); ++k) chosen.push_back(tracks[pick(rng)]);
+    const std::optional<double> r = VanishingDistance(inliers_of(chosen), size, o.min_observations);
+    if (r) rounds.push_back(*r);
+  }
+  if (2 * static_cast<int>(rounds.size()) < o.bootstrap_rounds) return std::nullopt;
+  if (StdDev(rounds) > o.max_vanishing_relative_sigma * *d) return std::nullopt;
+  return d;
+}
+
+// The camera whose vertical vanishing point lies `vanishing` px below the
+// principal point (tilt = atan(focal / vanishing)) that fits the sizes best.
+Fit SearchCameraOnVertical(const std::vector<Sample>& s, double cy, double image_h, double vanishing,
+                           const SelfCalibrationOptions& o) {
+  Fit best;
+  best.cost = std::numeric_limits<double>::infinity();
+  const double lo = std::log(o.min_focal_frame_h * image_h), hi = std::log(o.max_focal_frame_h * image_h);
+  auto consider = [&](double focal) {
+    const Fit fit = Evaluate(s, cy, focal, std::atan(focal / vanishing));
+    if (fit.cost < best.cost) best = fit;
+  };
+  const int steps = 160;
+  for (int i = 0; i < steps; ++i) consider(std::exp(lo + (hi - lo) * i / (steps - 1)));
+  for (const double span : {0.03, 0.006}) {
+    const double centre = best.focal;
+    if (!(centre > 0)) break;
+    for (int i = -8; i <= 8; ++i) consider(centre * std::exp(span * i / 8));
+  }
+  return best;
+}
+
+
 // Observations grouped by track, at most kMaxFitObservations in all (evenly
 // thinned: consecutive frames of one person say little more than one).
 std::map<int64_t, std::vector<Sample>> GroupByTrack(const std::vector<PersonObservation>& observations) {
@@ -232,7 +334,7 @@ std::map<int64_t, std::vector<Sample>> GroupByTrack(const std::vector<PersonObse
     const PersonObservation& o = observations[i];
     const double h = o.foot_y_px - o.head_y_px;
     if (!(h > 1) || !std::isfinite(o.foot_y_px)) continue;
-    by_track[o.track].push_back({o.foot_y_px, o.head_y_px, h, o.foot_x_px, o.timestamp_ms});
+    by_track[o.track].push_back({o.foot_y_px, o.head_y_px, h, o.foot_x_px, o.timestamp_ms, o.lean});
   }
   return by_track;
 }
@@ -348,10 +450,17 @@ Status BootstrapSigmas(const std::map<int64_t, std::vector<Sample>>& by_track, c
     if (resampled.size() < 10) continue;
     const double round_roll = EstimateRoll(resampled);
     const std::vector<Sample> round_level = Unrolled(resampled, round_roll, 0.5 * image_size.width, cy);
-    Fit local = RefineCamera(round_level, cy, sizes_fit, true);
-    local.roll = round_roll;
-    const Fit b =
-        ChooseFocalBySpeed(round_level, WalkingSteps(resampled_tracks), cy, image_size, local, options, cancel);
+    Fit b;
+    if (e->vanishing_distance_px > 0) {
+      const std::optional<double> d = VanishingDistance(resampled, image_size, options.min_observations);
+      if (!d) continue;
+      b = SearchCameraOnVertical(round_level, cy, image_size.height, *d, options);
+      b.roll = round_roll;
+    } else {
+      Fit local = RefineCamera(round_level, cy, sizes_fit, true);
+      local.roll = round_roll;
+      b = ChooseFocalBySpeed(round_level, WalkingSteps(resampled_tracks), cy, image_size, local, options, cancel);
+    }
     if (!std::isfinite(b.cost) || !(b.ratio > 0)) continue;
     heights.push_back(options.person_height_m / b.ratio);
     tilts.push_back(b.tilt * 180 / kPi);
@@ -368,6 +477,45 @@ Status BootstrapSigmas(const std::map<int64_t, std::vector<Sample>>& by_track, c
 }
 
 }  // namespace
+
+Silhouette MeasureSilhouette(const cv::Mat& labels, const Blob& blob, double trim) {
+  const cv::Rect r = cv::Rect(static_cast<int>(blob.box.x), static_cast<int>(blob.box.y), static_cast<int>(blob.box.w),
+                              static_cast<int>(blob.box.h)) &
+                     cv::Rect(0, 0, labels.cols, labels.rows);
+  std::vector<int> counts(static_cast<size_t>(r.height), 0);
+  double n = 0, sx = 0, sy = 0, sxy = 0, syy = 0;
+  for (int y = 0; y < r.height; ++y) {
+    const int* row = labels.ptr<int>(r.y + y) + r.x;
+    for (int x = 0; x < r.width; ++x) {
+      if (row[x] != blob.label) continue;
+      ++counts[static_cast<size_t>(y)];
+      sx += x;
+      sxy += static_cast<double>(x) * y;
+    }
+    const double c = counts[static_cast<size_t>(y)];
+    n += c;
+    sy += c * y;
+    syy += c * y * y;
+  }
+  Silhouette out{blob.box.y, blob.box.Bottom(), 0};
+  if (n == 0) return out;
+  const double var_y = syy / n - (sy / n) * (sy / n);
+  if (var_y > 0) out.lean = (sxy / n - (sx / n) * (sy / n)) / var_y;
+  if (trim <= 0) return out;
+  // The row where the running count reaches `target`, with the fraction of that row it needs.
+  auto row_at = [&](double target) {
+    double before = 0;
+    for (int y = 0; y < r.height; ++y) {
+      const double c = counts[static_cast<size_t>(y)];
+      if (c > 0 && before + c >= target) return r.y + y + (target - before) / c;
+      before += c;
+    }
+    return static_cast<double>(r.y + r.height);
+  };
+  out.head = row_at(trim * n);
+  out.foot = row_at((1 - trim) * n);
+  return out;
+}
 
 Camera CameraEstimate::ToCamera() const {
   return HeightTiltOf(height_m, tilt_deg, roll_deg, focal_px, {width_px, height_px});
@@ -406,9 +554,18 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
   const double cx = 0.5 * image_size.width;
   const double roll = EstimateRoll(inliers);
   const std::vector<Sample> level = Unrolled(inliers, roll, cx, cy);
-  Fit sizes_fit = SearchCamera(level, cy, image_size.height, line.Horizon(), options, cancel);
-  sizes_fit.roll = roll;
-  const Fit fit = ChooseFocalBySpeed(level, WalkingSteps(by_track), cy, image_size, sizes_fit, options, cancel);
+  const std::optional<double> vanishing =
+      options.focal_from_lean ? ReliableVanishingDistance(by_track, line, image_size, options, rng) : std::nullopt;
+  Fit sizes_fit, fit;
+  if (vanishing) {
+    sizes_fit = SearchCameraOnVertical(level, cy, image_size.height, *vanishing, options);
+    sizes_fit.roll = roll;
+    fit = sizes_fit;
+  } else {
+    sizes_fit = SearchCamera(level, cy, image_size.height, line.Horizon(), options, cancel);
+    sizes_fit.roll = roll;
+    fit = ChooseFocalBySpeed(level, WalkingSteps(by_track), cy, image_size, sizes_fit, options, cancel);
+  }
   if (cancel != nullptr && cancel->load()) return Status::Aborted("interrupted");
   if (!std::isfinite(fit.cost) || !(fit.ratio > 0)) {
     return Status::Unsupported("no camera fits the people's sizes");
@@ -424,6 +581,7 @@ StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObserv
   e.tracks = static_cast<int>(by_track.size());
   e.observations = static_cast<int>(inliers.size());
   e.rejected = static_cast<int>(samples.size() - inliers.size());
+  e.vanishing_distance_px = vanishing.value_or(0);
 
   VIDX_RETURN_IF_ERROR(BootstrapSigmas(by_track, line, sizes_fit, image_size, options, rng, cancel, &e));
   return e;
@@ -478,7 +636,8 @@ std::string CameraEstimateToJson(const CameraEstimate& e, const std::string& sou
         {"source", source},
         {"people", e.tracks},
         {"observations", e.observations},
-        {"rejected", e.rejected}}},
+        {"rejected", e.rejected},
+        {"focal_length_from", e.vanishing_distance_px > 0 ? "people's lean (vertical vanishing point)" : "walking speeds"}}},
       {"horizon_row_px", e.horizon_row_px},
       {"uncertainty",
        {{"height_m", e.height_sigma_m},

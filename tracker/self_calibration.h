@@ -31,29 +31,53 @@
 
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "core/status.h"
+#include "tracker/blob_extractor.h"
 #include "tracker/camera.h"
 
 namespace vidx {
 
-// One person in one frame: the box of a blob holding one upright person, px.
+// One person in one frame: a blob holding one upright person, px.
 struct PersonObservation {
   int64_t track = 0;  // Who it is (observations of one track are not independent).
   double timestamp_ms = 0;
   double foot_x_px = 0;
-  double foot_y_px = 0;  // Box bottom.
-  double head_y_px = 0;  // Box top.
+  double foot_y_px = 0;  // Lowest row of the silhouette (the box bottom, or near it).
+  double head_y_px = 0;  // Highest row (the box top, or near it).
+  double lean = std::numeric_limits<double>::quiet_NaN();  // Silhouette::lean; NaN = not measured.
 };
+
+// What self-calibration measures of a blob's silhouette (its pixels in
+// `labels`, as from ExtractBlobs): the head and foot rows, with a `trim`
+// fraction of the pixels above the head row and as many below the foot row,
+// interpolated within a row (the box's top and bottom when trim is 0); and
+// the lean of its vertical axis, the slope dx/dy of x regressed on y over its
+// pixels (a person's vertical points at the vertical vanishing point).
+struct Silhouette {
+  double head = 0;
+  double foot = 0;
+  double lean = 0;
+};
+Silhouette MeasureSilhouette(const cv::Mat& labels, const Blob& blob, double trim);
 
 struct SelfCalibrationOptions {
   double person_height_m = 1.7;         // Average height of the people seen, m.
   int min_tracks = 4;                   // Fewer distinct people: no estimate.
   int min_observations = 60;            // Fewer inlier observations: no estimate.
+  // Where the focal length comes from. False: the one under which people walk
+  // equally fast in every direction (the horizon from their sizes). True: the
+  // vertical vanishing point that people's lean points at, when it is found
+  // with a bootstrap relative sigma below max_vanishing_relative_sigma (else
+  // walking speeds); a physically closer camera, whose ground distances are
+  // less exact when the sizes put the horizon too low.
+  bool focal_from_lean = false;
+  double max_vanishing_relative_sigma = 0.4;
   double inlier_relative_error = 0.15;  // RANSAC: |h - line| / h below this is an inlier.
   double min_focal_frame_h = 0.4;       // Focal lengths searched, in frame heights
   double max_focal_frame_h = 6.0;       // (horizontal fields of view of about 150 to 13 degrees at 4:3).
@@ -79,6 +103,10 @@ struct CameraEstimate {
   int tracks = 0;        // Distinct people used.
   int observations = 0;  // Inlier observations used.
   int rejected = 0;      // Observations rejected as outliers.
+  // Distance of the vertical vanishing point from the principal point, px,
+  // when people's lean gave it (0 = not used: the focal length then comes
+  // from walking speeds being the same in every direction).
+  double vanishing_distance_px = 0;
 
   Camera ToCamera() const;
 };

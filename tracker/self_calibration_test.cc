@@ -1,6 +1,7 @@
 #include "tracker/self_calibration.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@ struct Scene {
   int people = 30;
   double box_noise_px = 1.5;   // Box edge noise, px.
   double outlier_share = 0.0;  // Observations whose box is a group or a part of a person.
+  double lean_noise = 0.03;    // Silhouette lean (dx/dy) noise: legs and arms.
   uint64_t seed = 7;
 };
 
@@ -21,7 +23,7 @@ struct Scene {
 std::vector<PersonObservation> Observe(const Scene& scene) {
   const Camera camera = Camera::FromHeightTilt(scene.camera);
   std::mt19937_64 rng(scene.seed);
-  std::normal_distribution<double> height(1.7, 0.07), noise(0, scene.box_noise_px);
+  std::normal_distribution<double> height(1.7, 0.07), noise(0, scene.box_noise_px), lean_noise(0, scene.lean_noise);
   std::uniform_real_distribution<double> unit(0, 1);
   std::vector<PersonObservation> out;
   const double w = scene.camera.width_px, h = scene.camera.height_px;
@@ -42,6 +44,7 @@ std::vector<PersonObservation> Observe(const Scene& scene) {
       }
       if (head.y() < 0 || foot.y() > h || foot.x() < 0 || foot.x() > w) continue;
       PersonObservation o{person, 1000.0 * step_s * k, foot.x(), foot.y() + noise(rng), head.y() + noise(rng)};
+      o.lean = (head.x() - foot.x()) / (head.y() - foot.y()) + lean_noise(rng);
       if (unit(rng) < scene.outlier_share) {
         const double scale = unit(rng) < 0.5 ? 0.55 : 1.6;  // Half a person, or two stacked.
         o.head_y_px = o.foot_y_px - scale * (o.foot_y_px - o.head_y_px);
@@ -145,6 +148,86 @@ TEST(SelfCalibrationTest, CameraLookingStraightDownIsRefused) {
   auto e = EstimateCameraFromPeople(top_down, {640, 480});
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.status().message().find("horizon"), std::string::npos) << e.status().message();
+}
+
+// A 12 x 100 px body (label 3) with a 1 px wide, 8 px long tail below its
+// feet (a shadow tip or a stray pixel run), and another blob beside it.
+struct BodyWithTail {
+  cv::Mat labels = cv::Mat::zeros(200, 100, CV_32SC1);
+  Blob blob;
+  BodyWithTail() {
+    labels(cv::Rect(40, 50, 12, 100)).setTo(3);
+    labels(cv::Rect(45, 150, 1, 8)).setTo(3);
+    labels(cv::Rect(52, 60, 10, 120)).setTo(4);  // Touches the box, other label.
+    blob.label = 3;
+    blob.box = {40, 50, 12, 108};
+  }
+};
+
+TEST(SelfCalibrationTest, FocalLengthFromPeoplesLean) {
+  for (const HeightTiltCamera& c : {HeightTiltCamera{7.0, 17.0, -2.0, 1190.0, 768, 576},
+                                    HeightTiltCamera{5.0, 30.0, 0.0, 500.0, 640, 480}}) {
+    Scene s;
+    s.camera = c;
+    SelfCalibrationOptions o;
+    o.focal_from_lean = true;
+    auto e = EstimateCameraFromPeople(Observe(s), {c.width_px, c.height_px}, o);
+    ASSERT_TRUE(e.ok()) << e.status().ToString();
+    const double vanishing = c.focal_px / std::tan(c.tilt_deg * M_PI / 180);
+    EXPECT_NEAR(e->vanishing_distance_px, vanishing, 0.1 * vanishing);
+    EXPECT_NEAR(e->focal_px, c.focal_px, 0.08 * c.focal_px);
+    EXPECT_NEAR(e->horizon_row_px, HorizonRow(c), 0.03 * c.height_px);
+    EXPECT_NEAR(e->height_m, c.height_m, 0.08 * c.height_m);
+    EXPECT_GT(e->focal_sigma_px, 0);
+  }
+}
+
+TEST(SelfCalibrationTest, LeanThatTellsNothingFallsBackToWalkingSpeeds) {
+  Scene s;
+  s.camera = {7.0, 17.0, 0.0, 1190.0, 768, 576};
+  std::vector<PersonObservation> people = Observe(s);
+  SelfCalibrationOptions o;
+  o.focal_from_lean = true;
+  for (double lean : {std::numeric_limits<double>::quiet_NaN(), 0.0}) {  // Not measured; all upright.
+    for (PersonObservation& p : people) p.lean = lean;
+    auto e = EstimateCameraFromPeople(people, {768, 576}, o);
+    ASSERT_TRUE(e.ok()) << e.status().ToString();
+    EXPECT_EQ(e->vanishing_distance_px, 0);
+    const CameraEstimate& by_speed = *EstimateCameraFromPeople(people, {768, 576});
+    EXPECT_DOUBLE_EQ(e->focal_px, by_speed.focal_px);
+  }
+}
+
+TEST(SilhouetteRowsTest, LeanIsTheSlopeOfTheBodysAxis) {
+  cv::Mat labels = cv::Mat::zeros(200, 100, CV_32SC1);
+  for (int y = 0; y < 100; ++y) labels(cv::Rect(40 + y / 10, 50 + y, 8, 1)).setTo(5);  // 1 px right every 10 rows.
+  Blob blob;
+  blob.label = 5;
+  blob.box = {40, 50, 18, 100};
+  EXPECT_NEAR(MeasureSilhouette(labels, blob, 0).lean, 0.1, 0.01);
+}
+
+TEST(SilhouetteRowsTest, NoTrimGivesTheBoxEdges) {
+  const BodyWithTail b;
+  const Silhouette rows = MeasureSilhouette(b.labels, b.blob, 0);
+  EXPECT_DOUBLE_EQ(rows.head, 50);
+  EXPECT_DOUBLE_EQ(rows.foot, 158);
+}
+
+TEST(SilhouetteRowsTest, TrimLeavesTheTailOutAndCountsOnlyTheBlob) {
+  const BodyWithTail b;
+  // 1208 pixels: 2% is 24.16, two rows of the body (12 px each) and a little more.
+  const Silhouette rows = MeasureSilhouette(b.labels, b.blob, 0.02);
+  EXPECT_NEAR(rows.head, 52 + 0.16 / 12, 1e-9);
+  // From below: the tail's 8 px, then 16.16 px of the body's last rows.
+  EXPECT_NEAR(rows.foot, 150 - 16.16 / 12, 1e-9);
+}
+
+TEST(SilhouetteRowsTest, BoxOutsideTheLabelImageIsClipped) {
+  BodyWithTail b;
+  b.blob.box = {40, 50, 12, 400};
+  const Silhouette rows = MeasureSilhouette(b.labels, b.blob, 0.02);
+  EXPECT_NEAR(rows.foot, 150 - 16.16 / 12, 1e-9);
 }
 
 TEST(SelfCalibrationTest, EstimateRoundTripsThroughTheCameraJson) {

@@ -266,7 +266,8 @@ class Tracker::Impl {
   }
 
   // Blobs that hold exactly one pedestrian, alone, upright and wholly in view.
-  void CollectPeople(const std::vector<Blob>& blobs, const std::map<int64_t, int64_t>& track_of, double timestamp_ms) {
+  void CollectPeople(const std::vector<Blob>& blobs, const cv::Mat& labels, const std::map<int64_t, int64_t>& track_of,
+                     double timestamp_ms) {
     if (people_.size() >= kMaxPeopleObservations) return;
     std::vector<int> holders(blobs.size(), 0);
     for (const Pedestrian& p : pedestrians_->pedestrians()) {
@@ -275,13 +276,15 @@ class Tracker::Impl {
     const double margin = 0.01 * working_size_.height;
     for (const Pedestrian& p : pedestrians_->pedestrians()) {
       if (p.blobs.size() != 1 || holders[static_cast<size_t>(p.blobs.front())] != 1) continue;
-      const BoxPx& box = blobs[static_cast<size_t>(p.blobs.front())].box;
+      const Blob& blob = blobs[static_cast<size_t>(p.blobs.front())];
+      const BoxPx& box = blob.box;
       const double aspect = box.h / std::max(1.0, box.w);
       if (aspect < 1.5 || aspect > 5 || box.x < margin || box.y < margin ||
           box.Right() > working_size_.width - margin || box.Bottom() > working_size_.height - margin) {
         continue;
       }
-      people_.push_back({track_of.at(p.id), timestamp_ms, box.CenterX(), box.Bottom(), box.y});
+      const Silhouette sil = MeasureSilhouette(labels, blob, setup_.people_trim_fraction);
+      people_.push_back({track_of.at(p.id), timestamp_ms, box.CenterX(), sil.foot, sil.head, sil.lean});
     }
   }
 
@@ -427,7 +430,7 @@ class Tracker::Impl {
       for (const auto& [pedestrian_id, track_id] : track_of_pedestrian_) {
         if (!alive.count(pedestrian_id)) CloseTrack(track_id);
       }
-      if (setup_.collect_people) CollectPeople(blobs, alive, timestamp_ms);
+      if (setup_.collect_people) CollectPeople(blobs, labels, alive, timestamp_ms);
       track_of_pedestrian_ = std::move(alive);
     } else {
       for (size_t v = 0; v < blobs.size(); ++v) {

@@ -44,8 +44,9 @@ struct TrackingResult {
                                   // Kind per TrackerOptions::output / pedestrian.kind.
   std::vector<BlobEvent> events;  // Split/merge/appear/vanish events, ordered by frame.
   Summary summary;                // Counters: frames, blobs, events, graph bound hits, ...
-  // With TrackerSetup::collect_people: the boxes of blobs that held exactly
-  // one person wholly in view, in working-frame pixels (for self-calibration).
+  // With TrackerSetup::collect_people: blobs that held exactly one person
+  // wholly in view, their head and foot rows from the silhouette, in
+  // working-frame pixels (for self-calibration).
   std::vector<PersonObservation> people;
   cv::Size working_size;  // The frame the tracker worked on.
   // Per track: the running id Tracker::TakeGrowth() reported it under.
@@ -72,6 +73,10 @@ struct TrackerSetup {
   std::optional<SceneKnowledge> scene;
   double pixel_aspect = 1.0;    // Sample aspect ratio of the video's pixels (width / height).
   bool collect_people = false;  // Fill TrackingResult::people.
+  // Fraction of a collected person's silhouette pixels left above the head
+  // row and below the foot row: stray pixels and the tips of shadows do not
+  // move them as they move the box's edges.
+  double people_trim_fraction = 0.02;
   // When it becomes true the tracker stops learning or replaying its training
   // period and ignores further frames (the caller is abandoning the video).
   const std::atomic<bool>* cancel = nullptr;
