@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
+#include "tracker/background_difference.h"
 
 namespace vidx {
 namespace {
@@ -239,18 +240,10 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
     return mask_;
   }
   VIDX_CHECK(filtered_.size() == background_.size()) << "frame size differs from the background";
-  // Difference image: max over channels of |I - B| > threshold (§3.1), on a
-  // rounded 8-bit copy of the background (vectorised 8-bit operations).
+  // Difference image: max over channels of |I - B| > threshold (§3.1), against
+  // the background rounded to 8 bits after scaling by the frame's gain.
   gain_ = options_.gain_tolerance < 1 ? GlobalGain() : 1.0;
-  background_.convertTo(background_8u_, CV_8U, gain_);
-  cv::absdiff(filtered_, background_8u_, difference_);
-  if (difference_.channels() == 3) {
-    cv::split(difference_, planes_);
-    cv::max(planes_[0], planes_[1], planes_[0]);
-    cv::max(planes_[0], planes_[2], difference_);
-  }
-  // |I - B| > threshold, with the threshold rounded down as the 8-bit values are integers.
-  cv::threshold(difference_, raw_mask_, std::floor(threshold_gray_), 255, cv::THRESH_BINARY);
+  ThresholdedDifference(filtered_, background_, gain_, threshold_gray_, raw_mask_);
   // §3.1: "a single step of erosion followed by a step of dilation".
   if (!kernel_.empty()) {
     cv::erode(raw_mask_, mask_, kernel_);
@@ -293,10 +286,20 @@ double BackgroundModel::GlobalGain() const {
     }
   }
   if (ratios.size() < 64) return 1.0;
-  auto middle = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+  // The median counts only when it is out of tolerance; whether it is follows
+  // from counting the ratios out of tolerance on either side, so the
+  // selection runs only on frames whose light changed.
+  const size_t k = ratios.size() / 2;
+  auto out_of_tolerance = [this](double ratio) { return std::abs(ratio - 1) > options_.gain_tolerance; };
+  size_t below = 0, above = 0;
+  for (float ratio : ratios) {
+    if (out_of_tolerance(ratio)) ++(ratio < 1 ? below : above);
+  }
+  if (below <= k && above < ratios.size() - k) return 1.0;
+  auto middle = ratios.begin() + static_cast<std::ptrdiff_t>(k);
   std::nth_element(ratios.begin(), middle, ratios.end());
   const double gain = *middle;
-  return std::abs(gain - 1) > options_.gain_tolerance ? gain : 1.0;
+  return out_of_tolerance(gain) ? gain : 1.0;
 }
 
 double BackgroundModel::BoundaryEdgeRatio(const cv::Mat& labels, int label, const BoxPx& box) const {

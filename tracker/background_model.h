@@ -90,9 +90,6 @@ class BackgroundModel {
   cv::Mat filtered_;
   cv::Mat raw_mask_;
   cv::Mat mask_;
-  cv::Mat background_8u_;
-  cv::Mat difference_;
-  std::vector<cv::Mat> planes_;
   cv::Ptr<cv::BackgroundSubtractor> subtractor_;  // mog2/knn only.
 };
 

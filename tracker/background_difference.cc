@@ -1,0 +1,99 @@
+#include "tracker/background_difference.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/core/hal/intrin.hpp>
+
+#include "core/check.h"
+
+namespace vidx {
+namespace {
+
+// diff[e] = |row[e] - saturate_u8(round_half_even(background[e] x gain))| for e < n:
+// convertTo's rounding (float product, then the nearest integer, ties to even).
+void AbsDifferenceRow(const uchar* row, const float* background, float gain, int n, uchar* diff) {
+  int e = 0;
+#if CV_SIMD
+  const int lanes = cv::v_uint8::nlanes;
+  const int step = cv::v_float32::nlanes;
+  const cv::v_float32 g = cv::vx_setall_f32(gain);
+  for (; e <= n - lanes; e += lanes) {
+    const cv::v_int32 i0 = cv::v_round(cv::vx_load(background + e) * g);
+    const cv::v_int32 i1 = cv::v_round(cv::vx_load(background + e + step) * g);
+    const cv::v_int32 i2 = cv::v_round(cv::vx_load(background + e + 2 * step) * g);
+    const cv::v_int32 i3 = cv::v_round(cv::vx_load(background + e + 3 * step) * g);
+    const cv::v_uint8 b = cv::v_pack_u(cv::v_pack(i0, i1), cv::v_pack(i2, i3));
+    cv::v_store(diff + e, cv::v_absdiff(cv::vx_load(row + e), b));
+  }
+#endif
+  for (; e < n; ++e) {
+    const int b = cv::saturate_cast<uchar>(background[e] * gain);
+    diff[e] = static_cast<uchar>(std::abs(static_cast<int>(row[e]) - b));
+  }
+}
+
+// mask[c] = 255 if max over 3 channels of diff[3c + k] > threshold, else 0
+// (0 <= threshold < 255).
+void ThresholdMaxOfThree(const uchar* diff, int cols, uchar threshold, uchar* mask) {
+  int c = 0;
+#if CV_SIMD
+  const int lanes = cv::v_uint8::nlanes;
+  const cv::v_uint8 t = cv::vx_setall_u8(threshold);
+  for (; c <= cols - lanes; c += lanes) {
+    cv::v_uint8 a, b, d;
+    cv::v_load_deinterleave(diff + 3 * c, a, b, d);
+    cv::v_store(mask + c, cv::v_max(cv::v_max(a, b), d) > t);
+  }
+#endif
+  for (; c < cols; ++c) {
+    const uchar m = std::max({diff[3 * c], diff[3 * c + 1], diff[3 * c + 2]});
+    mask[c] = m > threshold ? 255 : 0;
+  }
+}
+
+void ThresholdOne(const uchar* diff, int cols, uchar threshold, uchar* mask) {
+  int c = 0;
+#if CV_SIMD
+  const int lanes = cv::v_uint8::nlanes;
+  const cv::v_uint8 t = cv::vx_setall_u8(threshold);
+  for (; c <= cols - lanes; c += lanes) cv::v_store(mask + c, cv::vx_load(diff + c) > t);
+#endif
+  for (; c < cols; ++c) mask[c] = diff[c] > threshold ? 255 : 0;
+}
+
+}  // namespace
+
+void ThresholdedDifference(const cv::Mat& filtered, const cv::Mat& background, double gain, double threshold_gray,
+                           cv::Mat& mask) {
+  const int channels = filtered.channels();
+  VIDX_CHECK(filtered.depth() == CV_8U && (channels == 1 || channels == 3)) << "filtered frame must be 8-bit";
+  VIDX_CHECK(background.type() == CV_MAKETYPE(CV_32F, channels) && background.size() == filtered.size())
+      << "background must be float with the frame's size and channels";
+  mask.create(filtered.size(), CV_8UC1);
+  // cv::threshold on 8-bit data compares with the threshold rounded down:
+  // below 0 every pixel is foreground, from 255 none is.
+  const double t = std::floor(threshold_gray);
+  if (t < 0 || t >= 255) {
+    mask.setTo(t < 0 ? 255 : 0);
+    return;
+  }
+  const uchar threshold = static_cast<uchar>(t);
+  const int cols = filtered.cols;
+  const int n = cols * channels;
+  // convertTo multiplies in float (the scale cast once); a scale of exactly 1
+  // leaves the product unchanged, as its unscaled conversion does.
+  const float g = static_cast<float>(gain);
+  std::vector<uchar> diff(static_cast<size_t>(n));
+  for (int r = 0; r < filtered.rows; ++r) {
+    AbsDifferenceRow(filtered.ptr<uchar>(r), background.ptr<float>(r), g, n, diff.data());
+    if (channels == 3) {
+      ThresholdMaxOfThree(diff.data(), cols, threshold, mask.ptr<uchar>(r));
+    } else {
+      ThresholdOne(diff.data(), cols, threshold, mask.ptr<uchar>(r));
+    }
+  }
+}
+
+}  // namespace vidx
