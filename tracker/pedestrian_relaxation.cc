@@ -101,9 +101,8 @@ std::vector<BoxPx> PedestrianTracker::BoxesAtFeet(const std::vector<Eigen::Vecto
   return boxes;
 }
 
-double PedestrianTracker::Score(size_t i, const Eigen::Vector2d& foot, const std::vector<BoxPx>& boxes,
+double PedestrianTracker::Score(size_t i, const BoxPx& box, const std::vector<BoxPx>& boxes,
                                 const std::vector<Blob>& blobs) const {
-  const BoxPx box = BoxAtFoot(foot, pedestrians_[i].size_scale);
   double total = 0;
   thread_local std::vector<BoxPx> others;
   for (int b : pedestrians_[i].blobs) {
@@ -123,29 +122,37 @@ void PedestrianTracker::Relax(const std::vector<Blob>& blobs, const std::vector<
   // §3.3.2.3: move each pedestrian by the step in the 8 directions, keep the
   // position with the largest overlap (ties: nearest to the prediction), update
   // all at once, halve the step.
+  // The boxes at the feet, kept along with them: a box changes only with its
+  // foot point (the size scales stay during the relaxation).
+  std::vector<BoxPx> boxes = BoxesAtFeet(feet);
   for (int step = options_.relaxation_start_step_px; step >= options_.relaxation_end_step_px; step /= 2) {
     std::vector<Eigen::Vector2d> next = feet;
-    const std::vector<BoxPx> boxes = BoxesAtFeet(feet);  // The others stay put during a step.
+    std::vector<BoxPx> next_boxes = boxes;  // The others stay put during a step.
     for (size_t i : active) {
       Eigen::Vector2d best = feet[i];
-      double best_score = Score(i, best, boxes, blobs);
+      BoxPx best_box = boxes[i];
+      double best_score = Score(i, best_box, boxes, blobs);
       double best_distance = (best - predicted[i]).norm();
       for (int dx = -1; dx <= 1; ++dx) {
         for (int dy = -1; dy <= 1; ++dy) {
           if (dx == 0 && dy == 0) continue;
           const Eigen::Vector2d candidate = feet[i] + Eigen::Vector2d(dx, dy) * step;
-          const double score = Score(i, candidate, boxes, blobs);
+          const BoxPx box = BoxAtFoot(candidate, pedestrians_[i].size_scale);
+          const double score = Score(i, box, boxes, blobs);
           const double distance = (candidate - predicted[i]).norm();
           if (score > best_score + kEps || (score > best_score - kEps && distance < best_distance - kEps)) {
             best = candidate;
+            best_box = box;
             best_score = score;
             best_distance = distance;
           }
         }
       }
       next[i] = best;
+      next_boxes[i] = best_box;
     }
     feet = std::move(next);
+    boxes = std::move(next_boxes);
     if (step == 1) break;
   }
 }

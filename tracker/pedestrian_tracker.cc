@@ -144,15 +144,17 @@ void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& 
   Relax(blobs, active, predicted, feet);
 
   // 4. Estimation (3.9)/(3.10).
+  std::vector<BoxPx> boxes = BoxesAtFeet(feet);
   for (size_t i : active) {
     Pedestrian& p = pedestrians_[i];
     Eigen::Vector2d isolated_foot;
     if (MeasureIsolated(p, i, blobs, &isolated_foot)) {
       Estimate(p, isolated_foot, 1.0);
+      boxes[i] = BoxAtFoot(feet[i], p.size_scale);  // Its size scale changed.
       continue;
     }
-    const double area = BoxAtFoot(feet[i], p.size_scale).Area();
-    const double cover = area > 0 ? Score(i, feet[i], BoxesAtFeet(feet), blobs) / area : 0;
+    const double area = boxes[i].Area();
+    const double cover = area > 0 ? Score(i, boxes[i], boxes, blobs) / area : 0;
     Estimate(p, feet[i], cover);
   }
   for (Pedestrian& p : pedestrians_) {
@@ -173,7 +175,7 @@ void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& 
   for (size_t i = 0; i < pedestrians_.size(); ++i) {
     Pedestrian& p = pedestrians_[i];
     const double area = p.box.Area();
-    p.covered_fraction = area > 0 ? std::min(1.0, Score(i, p.foot_px, final_boxes, blobs) / area) : 0;
+    p.covered_fraction = area > 0 ? std::min(1.0, Score(i, final_boxes[i], final_boxes, blobs) / area) : 0;
     if (p.blobs.empty()) {
       p.absent_ms += dt_s * 1000.0;
     } else {

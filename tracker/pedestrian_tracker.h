@@ -119,10 +119,10 @@ class PedestrianTracker {
   double Overlap(const BoxPx& box, const Blob& blob) const;
   // The box of every pedestrian j at feet[j].
   std::vector<BoxPx> BoxesAtFeet(const std::vector<Eigen::Vector2d>& feet) const;
-  // Overlap of pedestrian i placed at `foot` with its blobs, sharing with the
-  // others in their `boxes` (BoxesAtFeet).
-  double Score(size_t i, const Eigen::Vector2d& foot, const std::vector<BoxPx>& boxes,
-               const std::vector<Blob>& blobs) const;
+  // Overlap of pedestrian i with its blobs when its box is `box` (BoxAtFoot of
+  // a foot point at its size scale), sharing with the others in their `boxes`
+  // (BoxesAtFeet).
+  double Score(size_t i, const BoxPx& box, const std::vector<BoxPx>& boxes, const std::vector<Blob>& blobs) const;
   void Relax(const std::vector<Blob>& blobs, const std::vector<size_t>& active,
              const std::vector<Eigen::Vector2d>& predicted, std::vector<Eigen::Vector2d>& feet) const;
   void Estimate(Pedestrian& p, const Eigen::Vector2d& measured_foot, double cover);
