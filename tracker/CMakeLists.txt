@@ -1,7 +1,7 @@
 add_library(vidx_tracker
   tracker_options.cc
   background_model.cc
-  background_difference.cc
+  background_passes.cc
   blob_extractor.cc
   blob_graph.cc
   camera.cc
@@ -19,7 +19,7 @@ vidx_add_test(tracker_test
   SOURCES
     tracker_options_test.cc
     background_model_test.cc
-    background_difference_test.cc
+    background_passes_test.cc
     blob_extractor_test.cc
     blob_graph_test.cc
     camera_test.cc

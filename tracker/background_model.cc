@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
-#include "tracker/background_difference.h"
+#include "tracker/background_passes.h"
 
 namespace vidx {
 namespace {
@@ -253,8 +253,7 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   // §3.1: very slow recursive update, B <- (1 - a) B + a I, at background pixels
   // (and with the usually zero foreground_update_rate at foreground pixels).
   if (options_.update_rate > 0) {
-    cv::bitwise_not(mask_, raw_mask_);
-    cv::accumulateWeighted(filtered_, background_, options_.update_rate, raw_mask_);
+    AccumulateAtBackground(filtered_, background_, options_.update_rate, mask_, saved_foreground_);
   }
   if (options_.foreground_update_rate > 0) {
     cv::accumulateWeighted(filtered_, background_, options_.foreground_update_rate, mask_);

@@ -90,6 +90,7 @@ class BackgroundModel {
   cv::Mat filtered_;
   cv::Mat raw_mask_;
   cv::Mat mask_;
+  std::vector<float> saved_foreground_;  // AccumulateAtBackground's buffer.
   cv::Ptr<cv::BackgroundSubtractor> subtractor_;  // mog2/knn only.
 };
 

@@ -1,4 +1,4 @@
-#include "tracker/background_difference.h"
+#include "tracker/background_passes.h"
 
 #include <gtest/gtest.h>
 
@@ -41,7 +41,7 @@ cv::Mat MakeBackground(const cv::Mat& frame, cv::RNG& rng) {
   return background;
 }
 
-TEST(BackgroundDifferenceTest, MatchesOpenCvOperationsBitForBit) {
+TEST(BackgroundPassesTest, MatchesOpenCvOperationsBitForBit) {
   cv::RNG rng(21);
   int differing_cases = 0;
   for (int channels : {1, 3}) {
@@ -69,7 +69,7 @@ TEST(BackgroundDifferenceTest, MatchesOpenCvOperationsBitForBit) {
   EXPECT_GT(differing_cases, 40);
 }
 
-TEST(BackgroundDifferenceTest, ReusesTheMaskBuffer) {
+TEST(BackgroundPassesTest, ReusesTheMaskBuffer) {
   cv::Mat frame(24, 40, CV_8UC3, cv::Scalar::all(100));
   cv::Mat background(frame.size(), CV_32FC3, cv::Scalar::all(100));
   background.at<cv::Vec3f>(5, 7)[1] = 140;
@@ -79,6 +79,40 @@ TEST(BackgroundDifferenceTest, ReusesTheMaskBuffer) {
   EXPECT_EQ(mask.data, data);
   EXPECT_EQ(cv::countNonZero(mask), 1);
   EXPECT_EQ(mask.at<uchar>(5, 7), 255);
+}
+
+TEST(BackgroundPassesTest, UpdateAtBackgroundMatchesMaskedAccumulateBitForBit) {
+  cv::RNG rng(5);
+  for (int channels : {1, 3}) {
+    // Frames whose pixel count is and is not a multiple of 64 (the remainder
+    // goes through OpenCV's scalar loop).
+    for (cv::Size size : {cv::Size(768, 576), cv::Size(100, 37), cv::Size(7, 3), cv::Size(64, 1)}) {
+      for (double foreground_fraction : {0.0, 0.05, 0.5, 1.0}) {
+        cv::Mat frame(size, CV_MAKETYPE(CV_8U, channels));
+        rng.fill(frame, cv::RNG::UNIFORM, 0, 256);
+        cv::Mat background(size, CV_MAKETYPE(CV_32F, channels));
+        rng.fill(background, cv::RNG::UNIFORM, 0, 255);
+        cv::Mat draw(size, CV_32FC1);
+        rng.fill(draw, cv::RNG::UNIFORM, 0, 1);
+        const cv::Mat foreground = draw < foreground_fraction;
+        const cv::Mat before = background.clone();
+        cv::Mat expected = background.clone(), at_background;
+        cv::bitwise_not(foreground, at_background);
+        cv::accumulateWeighted(frame, expected, 0.005, at_background);
+        std::vector<float> saved;
+        AccumulateAtBackground(frame, background, 0.005, foreground, saved);
+        // Bitwise: the float images compared as integers.
+        const cv::Mat bits(background.rows, background.cols * channels, CV_32SC1, background.data);
+        const cv::Mat expected_bits(expected.rows, expected.cols * channels, CV_32SC1, expected.data);
+        ASSERT_EQ(cv::countNonZero(bits != expected_bits), 0)
+            << channels << " channels, " << size << ", foreground " << foreground_fraction;
+        // The comparison means something: the update changed the background.
+        if (foreground_fraction < 1) {
+          EXPECT_GT(cv::norm(background, before, cv::NORM_INF), 0);
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

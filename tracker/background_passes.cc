@@ -1,10 +1,13 @@
-#include "tracker/background_difference.h"
+#include "tracker/background_passes.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
 
@@ -63,7 +66,72 @@ void ThresholdOne(const uchar* diff, int cols, uchar threshold, uchar* mask) {
   for (; c < cols; ++c) mask[c] = diff[c] > threshold ? 255 : 0;
 }
 
+// Pixels that OpenCV's vector loops cover in whole vectors, for every vector
+// width it dispatches to (at most 64 8-bit lanes): the update of a multiple
+// of this many pixels never reaches its scalar remainder loop.
+constexpr size_t kWholeVectorPixels = 64;
+
+// Calls f(p) for every pixel p < n where mask[p] != 0, skipping runs of eight
+// zero bytes at once (the foreground is sparse).
+template <typename F>
+void ForEachNonZero(const uchar* mask, size_t n, F f) {
+  size_t p = 0;
+  for (; p + 8 <= n; p += 8) {
+    uint64_t eight;
+    std::memcpy(&eight, mask + p, sizeof(eight));
+    if (eight == 0) continue;
+    for (size_t q = p; q < p + 8; ++q) {
+      if (mask[q] != 0) f(q);
+    }
+  }
+  for (; p < n; ++p) {
+    if (mask[p] != 0) f(p);
+  }
+}
+
 }  // namespace
+
+void AccumulateAtBackground(const cv::Mat& frame, cv::Mat& background, double rate, const cv::Mat& foreground,
+                            std::vector<float>& saved) {
+  const int channels = frame.channels();
+  VIDX_CHECK(frame.depth() == CV_8U && background.type() == CV_MAKETYPE(CV_32F, channels) &&
+             foreground.type() == CV_8UC1 && frame.size() == background.size() && frame.size() == foreground.size())
+      << "background update needs an 8-bit frame, its float background and a CV_8UC1 mask of one size";
+  if (!frame.isContinuous() || !background.isContinuous() || !foreground.isContinuous()) {
+    cv::Mat at_background;
+    cv::bitwise_not(foreground, at_background);
+    cv::accumulateWeighted(frame, background, rate, at_background);
+    return;
+  }
+  const size_t total = frame.total();
+  const size_t whole = total / kWholeVectorPixels * kWholeVectorPixels;
+  const uchar* mask = foreground.ptr<uchar>();
+  float* values = background.ptr<float>();
+  const size_t cn = static_cast<size_t>(channels);
+  saved.clear();
+  ForEachNonZero(mask, whole, [&](size_t p) { saved.insert(saved.end(), values + p * cn, values + (p + 1) * cn); });
+  if (whole > 0) {
+    const int n = static_cast<int>(whole);
+    cv::Mat frame_part(1, n, frame.type(), frame.data);
+    cv::Mat background_part(1, n, background.type(), background.data);
+    cv::accumulateWeighted(frame_part, background_part, rate);
+  }
+  const float* next = saved.data();
+  ForEachNonZero(mask, whole, [&](size_t p) {
+    std::copy(next, next + cn, values + p * cn);
+    next += cn;
+  });
+  if (whole < total) {
+    // The last pixels, as one masked update of their own: it splits them into
+    // whole vectors and a remainder exactly as the update of the whole frame does.
+    const int n = static_cast<int>(total - whole);
+    cv::Mat frame_part(1, n, frame.type(), frame.data + whole * cn);
+    cv::Mat background_part(1, n, background.type(), values + whole * cn);
+    cv::Mat at_background;
+    cv::bitwise_not(cv::Mat(1, n, CV_8UC1, const_cast<uchar*>(mask) + whole), at_background);
+    cv::accumulateWeighted(frame_part, background_part, rate, at_background);
+  }
+}
 
 void ThresholdedDifference(const cv::Mat& filtered, const cv::Mat& background, double gain, double threshold_gray,
                            cv::Mat& mask) {

@@ -1,0 +1,32 @@
+// Whole-frame passes of the background model (thesis §3.1), each giving bit
+// for bit what a sequence of OpenCV operations gives, with less work.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace vidx {
+
+// The difference image in one pass over the rows: for every pixel, max over
+// channels of |I - round(gain x B)| > threshold. The same mask as OpenCV's
+// convertTo (to 8 bits, scaled by the gain), absdiff, split, max and threshold
+// one after another, without their full-frame intermediate images.
+// `filtered`: CV_8UC1 or CV_8UC3; `background`: CV_32F with the same channels
+// and size. `mask` (CV_8UC1, reallocated when needed) gets 255 where the
+// largest channel difference exceeds floor(threshold_gray), 0 elsewhere.
+void ThresholdedDifference(const cv::Mat& filtered, const cv::Mat& background, double gain, double threshold_gray,
+                           cv::Mat& mask);
+
+// B <- (1 - rate) B + rate I where `foreground` (CV_8UC1) is zero: the same
+// values as cv::accumulateWeighted(frame, background, rate, ~foreground).
+// OpenCV's unmasked update is several times faster than its masked one on
+// colour frames, and the foreground is a small part of the frame, so the
+// unmasked update runs and the foreground pixels are put back (`saved` is
+// their buffer, reused from call to call). The arithmetic of the two is the
+// same in their vector loops; the frame's last pixels, where they would
+// differ, get the masked update.
+void AccumulateAtBackground(const cv::Mat& frame, cv::Mat& background, double rate, const cv::Mat& foreground,
+                            std::vector<float>& saved);
+
+}  // namespace vidx
