@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 
 #include <opencv2/imgproc.hpp>
@@ -45,18 +46,26 @@ size_t QuantileRank(size_t n, double q) {
   return std::min(n - 1, static_cast<size_t>(std::max(0.0, rank)));
 }
 
+// Integer loops that the compiler vectorises get a copy for AVX2 too, chosen
+// at run time on processors that have it; integer results do not depend on
+// the vector width.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define VIDX_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define VIDX_VECTOR_CLONES
+#endif
+
 // The rank-th smallest (0-based) of samples[t][e] over t < n, for every
 // element e < width, into out[e]: a binary search on the 8 bits of the value,
-// counting the samples below each candidate. Loops over whole rows of 8-bit
-// values, which the compiler vectorises; the counts fit in Count (n < its range).
+// counting the samples below each candidate in `count` (width entries). Loops
+// over whole rows of 8-bit values, which the compiler vectorises; the counts
+// fit in Count (n < its range).
 template <typename Count>
-void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t rank, std::vector<Count>& counts,
-                    uchar* out) {
-  counts.resize(static_cast<size_t>(width));
+[[gnu::always_inline]] inline void RankPerElementBody(const std::vector<const uchar*>& samples, int width, size_t rank,
+                                                      Count* count, uchar* out) {
   std::fill(out, out + width, uchar{0});
   for (int bit = 128; bit > 0; bit >>= 1) {
-    std::fill(counts.begin(), counts.end(), Count{0});
-    Count* count = counts.data();
+    std::fill(count, count + width, Count{0});
     for (const uchar* row : samples) {
       for (int e = 0; e < width; ++e) count[e] += row[e] < (out[e] | bit) ? 1 : 0;
     }
@@ -67,13 +76,23 @@ void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t 
   }
 }
 
+VIDX_VECTOR_CLONES void RankPerElement8(const std::vector<const uchar*>& samples, int width, size_t rank, uchar* count,
+                                        uchar* out) {
+  RankPerElementBody(samples, width, rank, count, out);
+}
+
+VIDX_VECTOR_CLONES void RankPerElement32(const std::vector<const uchar*>& samples, int width, size_t rank,
+                                         uint32_t* count, uchar* out) {
+  RankPerElementBody(samples, width, rank, count, out);
+}
+
 void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t rank, uchar* out) {
   if (samples.size() < 255) {
-    std::vector<uchar> counts;
-    RankPerElement(samples, width, rank, counts, out);
+    std::vector<uchar> counts(static_cast<size_t>(width));
+    RankPerElement8(samples, width, rank, counts.data(), out);
   } else {
-    std::vector<uint32_t> counts;
-    RankPerElement(samples, width, rank, counts, out);
+    std::vector<uint32_t> counts(static_cast<size_t>(width));
+    RankPerElement32(samples, width, rank, counts.data(), out);
   }
 }
 
