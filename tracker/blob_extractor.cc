@@ -28,6 +28,9 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
   std::vector<Stats> stats(static_cast<size_t>(n));
   // Foreground pixels are few: runs of eight background pixels of the mask
   // are skipped at once (the labels are non-zero exactly where the mask is).
+  // A run of foreground pixels in a row is one component (neighbours in a row
+  // are connected): it is added whole. The sums are of integers, exact in
+  // double, so they do not depend on the order of the additions.
   for (int r = 0; r < component.rows; ++r) {
     const int* row = component.ptr<int>(r);
     const uchar* foreground = mask.ptr<uchar>(r);
@@ -40,16 +43,18 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
           continue;
         }
       }
-      const int label = row[c];
-      if (label == 0) continue;
-      Stats& s = stats[static_cast<size_t>(label)];
-      ++s.area;
-      s.x0 = std::min(s.x0, c);
+      if (foreground[c] == 0) continue;
+      const int first = c;
+      while (c + 1 < component.cols && foreground[c + 1] != 0) ++c;
+      const int64_t length = c - first + 1;
+      Stats& s = stats[static_cast<size_t>(row[first])];
+      s.area += length;
+      s.x0 = std::min(s.x0, first);
       s.x1 = std::max(s.x1, c);
       s.y0 = std::min(s.y0, r);
       s.y1 = std::max(s.y1, r);
-      s.sum_x += c;
-      s.sum_y += r;
+      s.sum_x += static_cast<double>((first + c) * length / 2);
+      s.sum_y += static_cast<double>(r * length);
     }
   }
   std::vector<Blob> blobs;
