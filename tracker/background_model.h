@@ -33,6 +33,7 @@
 #include <opencv2/video/background_segm.hpp>
 
 #include "core/types.h"
+#include "tracker/background_passes.h"
 #include "tracker/tracker_params.h"
 
 namespace vidx {
@@ -90,7 +91,7 @@ class BackgroundModel {
   cv::Mat filtered_;
   cv::Mat raw_mask_;
   cv::Mat mask_;
-  std::vector<float> saved_foreground_;  // AccumulateAtBackground's buffer.
+  SavedPixels saved_foreground_;  // AccumulateAtBackground's buffers.
   cv::Ptr<cv::BackgroundSubtractor> subtractor_;  // mog2/knn only.
 };
 

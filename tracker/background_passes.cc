@@ -71,28 +71,34 @@ void ThresholdOne(const uchar* diff, int cols, uchar threshold, uchar* mask) {
 // of this many pixels never reaches its scalar remainder loop.
 constexpr size_t kWholeVectorPixels = 64;
 
-// Calls f(p) for every pixel p < n where mask[p] != 0, skipping runs of eight
-// zero bytes at once (the foreground is sparse).
-template <typename F>
-void ForEachNonZero(const uchar* mask, size_t n, F f) {
+// The runs [runs[2k], runs[2k + 1]) of non-zero bytes of mask[0, n), skipping
+// whole vectors of zero bytes at once (the foreground is sparse, and comes in
+// runs along the rows).
+void FindRuns(const uchar* mask, size_t n, std::vector<size_t>& runs) {
+  runs.clear();
   size_t p = 0;
-  for (; p + 8 <= n; p += 8) {
-    uint64_t eight;
-    std::memcpy(&eight, mask + p, sizeof(eight));
-    if (eight == 0) continue;
-    for (size_t q = p; q < p + 8; ++q) {
-      if (mask[q] != 0) f(q);
+  while (p < n) {
+#if CV_SIMD
+    const size_t lanes = cv::v_uint8::nlanes;
+    if (p + lanes <= n && !cv::v_check_any(cv::v_reinterpret_as_s8(cv::vx_load(mask + p) != cv::vx_setzero_u8()))) {
+      p += lanes;
+      continue;
     }
-  }
-  for (; p < n; ++p) {
-    if (mask[p] != 0) f(p);
+#endif
+    if (mask[p] == 0) {
+      ++p;
+      continue;
+    }
+    runs.push_back(p);
+    while (p < n && mask[p] != 0) ++p;
+    runs.push_back(p);
   }
 }
 
 }  // namespace
 
 void AccumulateAtBackground(const cv::Mat& frame, cv::Mat& background, double rate, const cv::Mat& foreground,
-                            std::vector<float>& saved) {
+                            SavedPixels& saved) {
   const int channels = frame.channels();
   VIDX_CHECK(frame.depth() == CV_8U && background.type() == CV_MAKETYPE(CV_32F, channels) &&
              foreground.type() == CV_8UC1 && frame.size() == background.size() && frame.size() == foreground.size())
@@ -108,19 +114,23 @@ void AccumulateAtBackground(const cv::Mat& frame, cv::Mat& background, double ra
   const uchar* mask = foreground.ptr<uchar>();
   float* values = background.ptr<float>();
   const size_t cn = static_cast<size_t>(channels);
-  saved.clear();
-  ForEachNonZero(mask, whole, [&](size_t p) { saved.insert(saved.end(), values + p * cn, values + (p + 1) * cn); });
+  FindRuns(mask, whole, saved.runs);
+  saved.values.clear();
+  for (size_t k = 0; k < saved.runs.size(); k += 2) {
+    saved.values.insert(saved.values.end(), values + saved.runs[k] * cn, values + saved.runs[k + 1] * cn);
+  }
   if (whole > 0) {
     const int n = static_cast<int>(whole);
     cv::Mat frame_part(1, n, frame.type(), frame.data);
     cv::Mat background_part(1, n, background.type(), background.data);
     cv::accumulateWeighted(frame_part, background_part, rate);
   }
-  const float* next = saved.data();
-  ForEachNonZero(mask, whole, [&](size_t p) {
-    std::copy(next, next + cn, values + p * cn);
-    next += cn;
-  });
+  const float* next = saved.values.data();
+  for (size_t k = 0; k < saved.runs.size(); k += 2) {
+    const size_t count = (saved.runs[k + 1] - saved.runs[k]) * cn;
+    std::copy(next, next + count, values + saved.runs[k] * cn);
+    next += count;
+  }
   if (whole < total) {
     // The last pixels, as one masked update of their own: it splits them into
     // whole vectors and a remainder exactly as the update of the whole frame does.

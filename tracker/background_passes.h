@@ -18,15 +18,22 @@ namespace vidx {
 void ThresholdedDifference(const cv::Mat& filtered, const cv::Mat& background, double gain, double threshold_gray,
                            cv::Mat& mask);
 
+// The foreground pixels that AccumulateAtBackground puts back: their runs
+// along the frame (begin, end pairs of pixel indices) and their values.
+// Reused from call to call.
+struct SavedPixels {
+  std::vector<size_t> runs;
+  std::vector<float> values;
+};
+
 // B <- (1 - rate) B + rate I where `foreground` (CV_8UC1) is zero: the same
 // values as cv::accumulateWeighted(frame, background, rate, ~foreground).
 // OpenCV's unmasked update is several times faster than its masked one on
 // colour frames, and the foreground is a small part of the frame, so the
-// unmasked update runs and the foreground pixels are put back (`saved` is
-// their buffer, reused from call to call). The arithmetic of the two is the
-// same in their vector loops; the frame's last pixels, where they would
-// differ, get the masked update.
+// unmasked update runs and the foreground pixels are put back. The
+// arithmetic of the two is the same in their vector loops; the frame's last
+// pixels, where they would differ, get the masked update.
 void AccumulateAtBackground(const cv::Mat& frame, cv::Mat& background, double rate, const cv::Mat& foreground,
-                            std::vector<float>& saved);
+                            SavedPixels& saved);
 
 }  // namespace vidx

@@ -99,7 +99,7 @@ TEST(BackgroundPassesTest, UpdateAtBackgroundMatchesMaskedAccumulateBitForBit) {
         cv::Mat expected = background.clone(), at_background;
         cv::bitwise_not(foreground, at_background);
         cv::accumulateWeighted(frame, expected, 0.005, at_background);
-        std::vector<float> saved;
+        SavedPixels saved;
         AccumulateAtBackground(frame, background, 0.005, foreground, saved);
         // Bitwise: the float images compared as integers.
         const cv::Mat bits(background.rows, background.cols * channels, CV_32SC1, background.data);
