@@ -2,6 +2,7 @@ add_library(vidx_tracker
   tracker_options.cc
   background_model.cc
   background_passes.cc
+  gaussian_blur.cc
   blob_extractor.cc
   blob_graph.cc
   camera.cc
@@ -20,6 +21,7 @@ vidx_add_test(tracker_test
     tracker_options_test.cc
     background_model_test.cc
     background_passes_test.cc
+    gaussian_blur_test.cc
     blob_extractor_test.cc
     blob_graph_test.cc
     camera_test.cc

@@ -9,6 +9,7 @@
 
 #include "core/check.h"
 #include "tracker/background_passes.h"
+#include "tracker/vector_clones.h"
 
 namespace vidx {
 namespace {
@@ -45,15 +46,6 @@ size_t QuantileRank(size_t n, double q) {
   const double rank = std::ceil(q * static_cast<double>(n)) - 1;
   return std::min(n - 1, static_cast<size_t>(std::max(0.0, rank)));
 }
-
-// Integer loops that the compiler vectorises get a copy for AVX2 too, chosen
-// at run time on processors that have it; integer results do not depend on
-// the vector width.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define VIDX_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define VIDX_VECTOR_CLONES
-#endif
 
 // The rank-th smallest (0-based) of samples[t][e] over t < n, for every
 // element e < width, into out[e]: a binary search on the 8 bits of the value,
@@ -140,6 +132,7 @@ bool IsGreyFrame(const cv::Mat& bgr) {
 }  // namespace
 
 BackgroundModel::BackgroundModel(const BackgroundParams& options) : options_(options) {
+  if (options_.blur_sigma_px > 0) blur_.emplace(options_.blur_sigma_px);
   if (options_.morphology_kernel_px > 1) {
     kernel_ = cv::getStructuringElement(cv::MORPH_RECT,
                                         cv::Size(options_.morphology_kernel_px, options_.morphology_kernel_px));
@@ -161,8 +154,8 @@ void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
     source = &out;
   }
   // §3.1: "images are first low pass filtered to reduce the effect of noise".
-  if (options_.blur_sigma_px > 0) {
-    cv::GaussianBlur(*source, out, cv::Size(0, 0), options_.blur_sigma_px);
+  if (blur_) {
+    blur_->Apply(*source, out);
   } else if (source != &out) {
     source->copyTo(out);
   }

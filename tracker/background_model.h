@@ -27,6 +27,7 @@
 #pragma once
 
 #include <atomic>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -34,6 +35,7 @@
 
 #include "core/types.h"
 #include "tracker/background_passes.h"
+#include "tracker/gaussian_blur.h"
 #include "tracker/tracker_params.h"
 
 namespace vidx {
@@ -87,6 +89,7 @@ class BackgroundModel {
   double gain_ = 1.0;
   cv::Mat background_;
   cv::Mat kernel_;
+  std::optional<GaussianBlur8u> blur_;  // The low-pass filter; none when blur_sigma_px is 0.
   // Buffers reused frame after frame (no per-frame allocation).
   cv::Mat filtered_;
   cv::Mat raw_mask_;
