@@ -11,6 +11,35 @@
 
 namespace vidx {
 
+namespace {
+
+// The labels of `mask`'s components into `component` (CV_32SC1, mask size),
+// with cv::connectedComponents run only on the foreground's bounding box: its
+// pixels are labelled in the same order as in the whole frame (raster order,
+// in OpenCV's 2 x 2 blocks for 8-connectivity, so the box starts on an even
+// row and column), and everything around it is background. Returns the
+// number of labels (background included) and the box.
+int LabelComponents(const cv::Mat& mask, int connectivity, cv::Mat& component, cv::Rect* box) {
+  component.create(mask.size(), CV_32SC1);
+  cv::Rect b = cv::boundingRect(mask);
+  if (b.empty()) {
+    component.setTo(0);
+    *box = b;
+    return 1;
+  }
+  const int x0 = b.x & ~1, y0 = b.y & ~1;
+  b = cv::Rect(x0, y0, b.br().x - x0, b.br().y - y0);
+  component.rowRange(0, b.y).setTo(0);
+  component.rowRange(b.br().y, mask.rows).setTo(0);
+  component(cv::Rect(0, b.y, b.x, b.height)).setTo(0);
+  component(cv::Rect(b.br().x, b.y, mask.cols - b.br().x, b.height)).setTo(0);
+  cv::Mat inside = component(b);
+  *box = b;
+  return cv::connectedComponents(mask(b), inside, connectivity, CV_32S);
+}
+
+}  // namespace
+
 std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, cv::Mat* labels) {
   VIDX_CHECK(mask.type() == CV_8UC1) << "blob mask must be CV_8UC1";
   // §3.2.1 uses border following; OpenCV's raster-scan labelling gives the same
@@ -19,7 +48,8 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
   // several times slower on 768 x 576 frames.
   cv::Mat local;
   cv::Mat& component = labels != nullptr ? *labels : local;
-  const int n = cv::connectedComponents(mask, component, options.connectivity, CV_32S);
+  cv::Rect box;
+  const int n = LabelComponents(mask, options.connectivity, component, &box);
   struct Stats {
     int64_t area = 0;
     int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
@@ -31,11 +61,11 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
   // A run of foreground pixels in a row is one component (neighbours in a row
   // are connected): it is added whole. The sums are of integers, exact in
   // double, so they do not depend on the order of the additions.
-  for (int r = 0; r < component.rows; ++r) {
+  for (int r = box.y; r < box.br().y; ++r) {
     const int* row = component.ptr<int>(r);
     const uchar* foreground = mask.ptr<uchar>(r);
-    for (int c = 0; c < component.cols; ++c) {
-      if (c + 8 <= component.cols && (c & 7) == 0) {
+    for (int c = box.x; c < box.br().x; ++c) {
+      if (c + 8 <= box.br().x && ((c - box.x) & 7) == 0) {
         uint64_t eight;
         std::memcpy(&eight, foreground + c, sizeof(eight));
         if (eight == 0) {
@@ -45,7 +75,7 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
       }
       if (foreground[c] == 0) continue;
       const int first = c;
-      while (c + 1 < component.cols && foreground[c + 1] != 0) ++c;
+      while (c + 1 < box.br().x && foreground[c + 1] != 0) ++c;
       const int64_t length = c - first + 1;
       Stats& s = stats[static_cast<size_t>(row[first])];
       s.area += length;

@@ -100,5 +100,48 @@ TEST(BlobExtractorTest, SmoothingDropsTheMassSpreadPastTheBox) {
   EXPECT_GT(b.AreaIn(b.box), 0.5 * b.area_px);
 }
 
+// Labels of random masks (noise, blobs, both; foreground anywhere or in one
+// corner, so that the labelled box starts on odd and even rows and columns)
+// equal cv::connectedComponents' on the whole mask, on one thread and on several.
+TEST(BlobExtractorTest, LabelsEqualOpenCvsOnTheWholeMask) {
+  cv::RNG rng(8);
+  const int threads = cv::getNumThreads();
+  int cases = 0;
+  for (int thread_count : {1, threads}) {
+    cv::setNumThreads(thread_count);
+    for (int connectivity : {4, 8}) {
+      for (int trial = 0; trial < 40; ++trial) {
+        // A third at full working size, where OpenCV labels in parallel stripes.
+        const cv::Size size = trial % 3 == 0 ? cv::Size(768, 576) : cv::Size(rng.uniform(1, 300), rng.uniform(1, 200));
+        cv::Mat noise(size, CV_32FC1);
+        rng.fill(noise, cv::RNG::UNIFORM, 0, 1);
+        cv::Mat mask = noise < rng.uniform(0.0, 0.6);
+        const cv::Rect window(rng.uniform(0, size.width), rng.uniform(0, size.height), rng.uniform(1, size.width + 1),
+                              rng.uniform(1, size.height + 1));
+        if (trial % 2 == 1) {  // Foreground only inside a window.
+          cv::Mat kept = cv::Mat::zeros(size, CV_8UC1);
+          mask(window & cv::Rect(cv::Point(0, 0), size)).copyTo(kept(window & cv::Rect(cv::Point(0, 0), size)));
+          mask = kept;
+        }
+        if (trial % 10 == 9) mask.setTo(0);
+        cv::Mat expected, labels;
+        const int n = cv::connectedComponents(mask, expected, connectivity, CV_32S);
+        BlobParams options;
+        options.connectivity = connectivity;
+        options.min_area_px = 1;
+        const std::vector<Blob> blobs = ExtractBlobs(mask, options, &labels);
+        ASSERT_EQ(cv::countNonZero(labels != expected), 0) << size << ", trial " << trial;
+        ASSERT_EQ(static_cast<int>(blobs.size()), n - 1);
+        double area = 0;
+        for (const Blob& b : blobs) area += b.area_px;
+        ASSERT_EQ(area, cv::countNonZero(mask));
+        ++cases;
+      }
+    }
+  }
+  cv::setNumThreads(threads);
+  EXPECT_EQ(cases, 160);
+}
+
 }  // namespace
 }  // namespace vidx
