@@ -36,3 +36,8 @@ vidx_add_test(tracker_test
 # PETS 2009 regression (real data; skips when absent). Links the metrics of eval/.
 vidx_add_test(tracker_pets_test SOURCES pets_regression_test.cc LIBS vidx_tracker vidx_eval
   LABELS real_data)
+# The background passes round floats by adding and subtracting 1.5 x 2^23 and
+# must match OpenCV's products bit for bit: no fused multiply-adds of their own.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(background_passes.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()

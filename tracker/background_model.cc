@@ -255,7 +255,11 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   // Difference image: max over channels of |I - B| > threshold (§3.1), against
   // the background rounded to 8 bits after scaling by the frame's gain.
   gain_ = options_.gain_tolerance < 1 ? GlobalGain() : 1.0;
-  ThresholdedDifference(filtered_, background_, gain_, threshold_gray_, raw_mask_);
+  if (gain_ == 1.0 && rounded_valid_) {
+    ThresholdedDifference8u(filtered_, rounded_background_, threshold_gray_, raw_mask_);
+  } else {
+    ThresholdedDifference(filtered_, background_, gain_, threshold_gray_, raw_mask_);
+  }
   // §3.1: "a single step of erosion followed by a step of dilation".
   if (!kernel_.empty()) {
     cv::erode(raw_mask_, mask_, kernel_);
@@ -264,11 +268,16 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   std::swap(mask_, raw_mask_);
   // §3.1: very slow recursive update, B <- (1 - a) B + a I, at background pixels
   // (and with the usually zero foreground_update_rate at foreground pixels).
+  // The update may leave the background rounded to 8 bits for the next
+  // frame's difference.
+  rounded_valid_ = false;
   if (options_.update_rate > 0) {
-    AccumulateAtBackground(filtered_, background_, options_.update_rate, mask_, saved_foreground_);
+    rounded_valid_ = AccumulateAtBackground(filtered_, background_, options_.update_rate, mask_, update_state_,
+                                            &rounded_background_);
   }
   if (options_.foreground_update_rate > 0) {
     cv::accumulateWeighted(filtered_, background_, options_.foreground_update_rate, mask_);
+    rounded_valid_ = false;
   }
   return mask_;
 }
@@ -351,6 +360,7 @@ void BackgroundModel::Absorb(const cv::Mat& region) {
   cv::Mat frame;
   filtered_.convertTo(frame, background_.type());
   frame.copyTo(background_, region);
+  rounded_valid_ = false;
 }
 
 }  // namespace vidx

@@ -94,7 +94,10 @@ class BackgroundModel {
   cv::Mat filtered_;
   cv::Mat raw_mask_;
   cv::Mat mask_;
-  SavedPixels saved_foreground_;  // AccumulateAtBackground's buffers.
+  BackgroundUpdateState update_state_;  // AccumulateAtBackground's buffers.
+  // The background rounded to 8 bits, when rounded_valid_ (left by the update).
+  cv::Mat rounded_background_;
+  bool rounded_valid_ = false;
   cv::Ptr<cv::BackgroundSubtractor> subtractor_;  // mog2/knn only.
 };
 

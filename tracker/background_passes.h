@@ -18,22 +18,33 @@ namespace vidx {
 void ThresholdedDifference(const cv::Mat& filtered, const cv::Mat& background, double gain, double threshold_gray,
                            cv::Mat& mask);
 
-// The foreground pixels that AccumulateAtBackground puts back: their runs
-// along the frame (begin, end pairs of pixel indices) and their values.
-// Reused from call to call.
-struct SavedPixels {
-  std::vector<size_t> runs;
-  std::vector<float> values;
+// The same difference against a background already rounded to 8 bits
+// (`rounded`, CV_8U with the frame's channels): ThresholdedDifference with
+// gain 1, without reading the float background.
+void ThresholdedDifference8u(const cv::Mat& filtered, const cv::Mat& rounded, double threshold_gray, cv::Mat& mask);
+
+// Buffers and checked arithmetic of AccumulateAtBackground, reused from call
+// to call.
+struct BackgroundUpdateState {
+  std::vector<size_t> runs;   // The foreground's runs: begin, end pairs of pixel indices.
+  std::vector<float> values;  // The background under them before the update.
+  double checked_rate = -1;   // The rate the own update was compared with OpenCV's at,
+  bool own = false;           // and whether it gave OpenCV's values.
 };
 
 // B <- (1 - rate) B + rate I where `foreground` (CV_8UC1) is zero: the same
 // values as cv::accumulateWeighted(frame, background, rate, ~foreground).
 // OpenCV's unmasked update is several times faster than its masked one on
 // colour frames, and the foreground is a small part of the frame, so the
-// unmasked update runs and the foreground pixels are put back. The
+// update runs unmasked and the foreground pixels are put back. The
 // arithmetic of the two is the same in their vector loops; the frame's last
 // pixels, where they would differ, get the masked update.
-void AccumulateAtBackground(const cv::Mat& frame, cv::Mat& background, double rate, const cv::Mat& foreground,
-                            SavedPixels& saved);
+// The unmasked update is OpenCV's, or, where it gives the same values on a
+// test frame (OpenCV's fused multiply-add; the processor runs the wide
+// copies), an own loop that also rounds the result to 8 bits into `rounded`
+// (when given; CV_8U, the frame's channels, as convertTo rounds): returns
+// whether it did.
+bool AccumulateAtBackground(const cv::Mat& frame, cv::Mat& background, double rate, const cv::Mat& foreground,
+                            BackgroundUpdateState& state, cv::Mat* rounded = nullptr);
 
 }  // namespace vidx

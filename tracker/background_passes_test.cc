@@ -99,18 +99,41 @@ TEST(BackgroundPassesTest, UpdateAtBackgroundMatchesMaskedAccumulateBitForBit) {
         cv::Mat expected = background.clone(), at_background;
         cv::bitwise_not(foreground, at_background);
         cv::accumulateWeighted(frame, expected, 0.005, at_background);
-        SavedPixels saved;
-        AccumulateAtBackground(frame, background, 0.005, foreground, saved);
+        BackgroundUpdateState state;
+        cv::Mat rounded;
+        const bool did_round = AccumulateAtBackground(frame, background, 0.005, foreground, state, &rounded);
         // Bitwise: the float images compared as integers.
         const cv::Mat bits(background.rows, background.cols * channels, CV_32SC1, background.data);
         const cv::Mat expected_bits(expected.rows, expected.cols * channels, CV_32SC1, expected.data);
         ASSERT_EQ(cv::countNonZero(bits != expected_bits), 0)
             << channels << " channels, " << size << ", foreground " << foreground_fraction;
+        if (did_round) {
+          cv::Mat expected_rounded;
+          expected.convertTo(expected_rounded, CV_8U);
+          ASSERT_EQ(cv::norm(rounded, expected_rounded, cv::NORM_INF), 0);
+        }
         // The comparison means something: the update changed the background.
         if (foreground_fraction < 1) {
           EXPECT_GT(cv::norm(background, before, cv::NORM_INF), 0);
         }
       }
+    }
+  }
+}
+
+TEST(BackgroundPassesTest, DifferenceWithARoundedBackgroundEqualsGainOne) {
+  cv::RNG rng(9);
+  for (int channels : {1, 3}) {
+    for (int cols : {17, 768}) {
+      cv::Mat frame(11, cols, CV_MAKETYPE(CV_8U, channels));
+      rng.fill(frame, cv::RNG::UNIFORM, 0, 256);
+      const cv::Mat background = MakeBackground(frame, rng);
+      cv::Mat rounded, expected, mask;
+      background.convertTo(rounded, CV_8U);
+      ThresholdedDifference(frame, background, 1.0, 12.5, expected);
+      ThresholdedDifference8u(frame, rounded, 12.5, mask);
+      ASSERT_EQ(cv::norm(mask, expected, cv::NORM_INF), 0) << channels << " channels, " << cols << " columns";
+      EXPECT_GT(cv::countNonZero(mask), 0);
     }
   }
 }
