@@ -46,33 +46,17 @@ VIDX_VECTOR_CLONES void AbsDifferenceRow8u(const uchar* __restrict row, const uc
   }
 }
 
-// mask[c] = 255 if max over 3 channels of diff[3c + k] > threshold, else 0
-// (0 <= threshold < 255).
-void ThresholdMaxOfThree(const uchar* diff, int cols, uchar threshold, uchar* mask) {
-  int c = 0;
-#if CV_SIMD
-  const int lanes = cv::v_uint8::nlanes;
-  const cv::v_uint8 t = cv::vx_setall_u8(threshold);
-  for (; c <= cols - lanes; c += lanes) {
-    cv::v_uint8 a, b, d;
-    cv::v_load_deinterleave(diff + 3 * c, a, b, d);
-    cv::v_store(mask + c, cv::v_max(cv::v_max(a, b), d) > t);
-  }
-#endif
-  for (; c < cols; ++c) {
-    const uchar m = std::max({diff[3 * c], diff[3 * c + 1], diff[3 * c + 2]});
+// mask[c] = 255 if max over 3 channels of diff[3c + k] > threshold, else 0.
+VIDX_VECTOR_CLONES void ThresholdMaxOfThree(const uchar* __restrict diff, int cols, uchar threshold,
+                                            uchar* __restrict mask) {
+  for (int c = 0; c < cols; ++c) {
+    const uchar m = std::max(std::max(diff[3 * c], diff[3 * c + 1]), diff[3 * c + 2]);
     mask[c] = m > threshold ? 255 : 0;
   }
 }
 
-void ThresholdOne(const uchar* diff, int cols, uchar threshold, uchar* mask) {
-  int c = 0;
-#if CV_SIMD
-  const int lanes = cv::v_uint8::nlanes;
-  const cv::v_uint8 t = cv::vx_setall_u8(threshold);
-  for (; c <= cols - lanes; c += lanes) cv::v_store(mask + c, cv::vx_load(diff + c) > t);
-#endif
-  for (; c < cols; ++c) mask[c] = diff[c] > threshold ? 255 : 0;
+VIDX_VECTOR_CLONES void ThresholdOne(const uchar* __restrict diff, int cols, uchar threshold, uchar* __restrict mask) {
+  for (int c = 0; c < cols; ++c) mask[c] = diff[c] > threshold ? 255 : 0;
 }
 
 // Pixels that OpenCV's vector loops cover in whole vectors, for every vector
