@@ -163,6 +163,7 @@ void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
 
 void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std::atomic<bool>* cancel) {
   VIDX_CHECK(!training_bgr.empty()) << "background training needs at least one frame";
+  rounded_valid_ = false;  // A new background.
   for (const cv::Mat& frame : training_bgr) {
     VIDX_CHECK(frame.size() == training_bgr.front().size()) << "training frames differ in size";
   }
