@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 
 #include <opencv2/imgproc.hpp>
 
 #include "core/check.h"
+#include "tracker/background_passes.h"
+#include "tracker/vector_clones.h"
 
 namespace vidx {
 namespace {
@@ -46,16 +49,15 @@ size_t QuantileRank(size_t n, double q) {
 
 // The rank-th smallest (0-based) of samples[t][e] over t < n, for every
 // element e < width, into out[e]: a binary search on the 8 bits of the value,
-// counting the samples below each candidate. Loops over whole rows of 8-bit
-// values, which the compiler vectorises; the counts fit in Count (n < its range).
+// counting the samples below each candidate in `count` (width entries). Loops
+// over whole rows of 8-bit values, which the compiler vectorises; the counts
+// fit in Count (n < its range).
 template <typename Count>
-void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t rank, std::vector<Count>& counts,
-                    uchar* out) {
-  counts.resize(static_cast<size_t>(width));
+[[gnu::always_inline]] inline void RankPerElementBody(const std::vector<const uchar*>& samples, int width, size_t rank,
+                                                      Count* count, uchar* out) {
   std::fill(out, out + width, uchar{0});
   for (int bit = 128; bit > 0; bit >>= 1) {
-    std::fill(counts.begin(), counts.end(), Count{0});
-    Count* count = counts.data();
+    std::fill(count, count + width, Count{0});
     for (const uchar* row : samples) {
       for (int e = 0; e < width; ++e) count[e] += row[e] < (out[e] | bit) ? 1 : 0;
     }
@@ -66,13 +68,23 @@ void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t 
   }
 }
 
+VIDX_VECTOR_CLONES void RankPerElement8(const std::vector<const uchar*>& samples, int width, size_t rank, uchar* count,
+                                        uchar* out) {
+  RankPerElementBody(samples, width, rank, count, out);
+}
+
+VIDX_VECTOR_CLONES void RankPerElement32(const std::vector<const uchar*>& samples, int width, size_t rank,
+                                         uint32_t* count, uchar* out) {
+  RankPerElementBody(samples, width, rank, count, out);
+}
+
 void RankPerElement(const std::vector<const uchar*>& samples, int width, size_t rank, uchar* out) {
   if (samples.size() < 255) {
-    std::vector<uchar> counts;
-    RankPerElement(samples, width, rank, counts, out);
+    std::vector<uchar> counts(static_cast<size_t>(width));
+    RankPerElement8(samples, width, rank, counts.data(), out);
   } else {
-    std::vector<uint32_t> counts;
-    RankPerElement(samples, width, rank, counts, out);
+    std::vector<uint32_t> counts(static_cast<size_t>(width));
+    RankPerElement32(samples, width, rank, counts.data(), out);
   }
 }
 
@@ -120,6 +132,7 @@ bool IsGreyFrame(const cv::Mat& bgr) {
 }  // namespace
 
 BackgroundModel::BackgroundModel(const BackgroundParams& options) : options_(options) {
+  if (options_.blur_sigma_px > 0) blur_.emplace(options_.blur_sigma_px);
   if (options_.morphology_kernel_px > 1) {
     kernel_ = cv::getStructuringElement(cv::MORPH_RECT,
                                         cv::Size(options_.morphology_kernel_px, options_.morphology_kernel_px));
@@ -141,8 +154,8 @@ void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
     source = &out;
   }
   // §3.1: "images are first low pass filtered to reduce the effect of noise".
-  if (options_.blur_sigma_px > 0) {
-    cv::GaussianBlur(*source, out, cv::Size(0, 0), options_.blur_sigma_px);
+  if (blur_) {
+    blur_->Apply(*source, out);
   } else if (source != &out) {
     source->copyTo(out);
   }
@@ -150,6 +163,7 @@ void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
 
 void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std::atomic<bool>* cancel) {
   VIDX_CHECK(!training_bgr.empty()) << "background training needs at least one frame";
+  rounded_valid_ = false;  // A new background.
   for (const cv::Mat& frame : training_bgr) {
     VIDX_CHECK(frame.size() == training_bgr.front().size()) << "training frames differ in size";
   }
@@ -239,18 +253,14 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
     return mask_;
   }
   VIDX_CHECK(filtered_.size() == background_.size()) << "frame size differs from the background";
-  // Difference image: max over channels of |I - B| > threshold (§3.1), on a
-  // rounded 8-bit copy of the background (vectorised 8-bit operations).
+  // Difference image: max over channels of |I - B| > threshold (§3.1), against
+  // the background rounded to 8 bits after scaling by the frame's gain.
   gain_ = options_.gain_tolerance < 1 ? GlobalGain() : 1.0;
-  background_.convertTo(background_8u_, CV_8U, gain_);
-  cv::absdiff(filtered_, background_8u_, difference_);
-  if (difference_.channels() == 3) {
-    cv::split(difference_, planes_);
-    cv::max(planes_[0], planes_[1], planes_[0]);
-    cv::max(planes_[0], planes_[2], difference_);
+  if (gain_ == 1.0 && rounded_valid_) {
+    ThresholdedDifference8u(filtered_, rounded_background_, threshold_gray_, raw_mask_);
+  } else {
+    ThresholdedDifference(filtered_, background_, gain_, threshold_gray_, raw_mask_);
   }
-  // |I - B| > threshold, with the threshold rounded down as the 8-bit values are integers.
-  cv::threshold(difference_, raw_mask_, std::floor(threshold_gray_), 255, cv::THRESH_BINARY);
   // §3.1: "a single step of erosion followed by a step of dilation".
   if (!kernel_.empty()) {
     cv::erode(raw_mask_, mask_, kernel_);
@@ -259,12 +269,16 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   std::swap(mask_, raw_mask_);
   // §3.1: very slow recursive update, B <- (1 - a) B + a I, at background pixels
   // (and with the usually zero foreground_update_rate at foreground pixels).
+  // The update may leave the background rounded to 8 bits for the next
+  // frame's difference.
+  rounded_valid_ = false;
   if (options_.update_rate > 0) {
-    cv::bitwise_not(mask_, raw_mask_);
-    cv::accumulateWeighted(filtered_, background_, options_.update_rate, raw_mask_);
+    rounded_valid_ = AccumulateAtBackground(filtered_, background_, options_.update_rate, mask_, update_state_,
+                                            &rounded_background_);
   }
   if (options_.foreground_update_rate > 0) {
     cv::accumulateWeighted(filtered_, background_, options_.foreground_update_rate, mask_);
+    rounded_valid_ = false;
   }
   return mask_;
 }
@@ -293,10 +307,20 @@ double BackgroundModel::GlobalGain() const {
     }
   }
   if (ratios.size() < 64) return 1.0;
-  auto middle = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+  // The median counts only when it is out of tolerance; whether it is follows
+  // from counting the ratios out of tolerance on either side, so the
+  // selection runs only on frames whose light changed.
+  const size_t k = ratios.size() / 2;
+  auto out_of_tolerance = [this](double ratio) { return std::abs(ratio - 1) > options_.gain_tolerance; };
+  size_t below = 0, above = 0;
+  for (float ratio : ratios) {
+    if (out_of_tolerance(ratio)) ++(ratio < 1 ? below : above);
+  }
+  if (below <= k && above < ratios.size() - k) return 1.0;
+  auto middle = ratios.begin() + static_cast<std::ptrdiff_t>(k);
   std::nth_element(ratios.begin(), middle, ratios.end());
   const double gain = *middle;
-  return std::abs(gain - 1) > options_.gain_tolerance ? gain : 1.0;
+  return out_of_tolerance(gain) ? gain : 1.0;
 }
 
 double BackgroundModel::BoundaryEdgeRatio(const cv::Mat& labels, int label, const BoxPx& box) const {
@@ -337,6 +361,7 @@ void BackgroundModel::Absorb(const cv::Mat& region) {
   cv::Mat frame;
   filtered_.convertTo(frame, background_.type());
   frame.copyTo(background_, region);
+  rounded_valid_ = false;
 }
 
 }  // namespace vidx

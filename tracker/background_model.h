@@ -27,12 +27,15 @@
 #pragma once
 
 #include <atomic>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/video/background_segm.hpp>
 
 #include "core/types.h"
+#include "tracker/background_passes.h"
+#include "tracker/gaussian_blur.h"
 #include "tracker/tracker_params.h"
 
 namespace vidx {
@@ -86,13 +89,15 @@ class BackgroundModel {
   double gain_ = 1.0;
   cv::Mat background_;
   cv::Mat kernel_;
+  std::optional<GaussianBlur8u> blur_;  // The low-pass filter; none when blur_sigma_px is 0.
   // Buffers reused frame after frame (no per-frame allocation).
   cv::Mat filtered_;
   cv::Mat raw_mask_;
   cv::Mat mask_;
-  cv::Mat background_8u_;
-  cv::Mat difference_;
-  std::vector<cv::Mat> planes_;
+  BackgroundUpdateState update_state_;  // AccumulateAtBackground's buffers.
+  // The background rounded to 8 bits, when rounded_valid_ (left by the update).
+  cv::Mat rounded_background_;
+  bool rounded_valid_ = false;
   cv::Ptr<cv::BackgroundSubtractor> subtractor_;  // mog2/knn only.
 };
 
