@@ -2,7 +2,6 @@
 // through it (tracker/self_calibration.h), written as a vidx camera JSON file
 // that `vidx index --camera` reads, with a check picture; optionally compared
 // with a reference calibration on ground-truth foot points.
-#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -14,6 +13,7 @@
 #include "eval/mot_metrics.h"
 #include "indexer/indexer.h"
 #include "indexer/video_source.h"
+#include "tracker/tracker.h"
 
 namespace vidx {
 namespace {
@@ -38,13 +38,14 @@ StatusOr<CameraComparison> Compare(const CalibrateOptions& o, const Camera& esti
   if (!o.gt.empty()) {
     VIDX_ASSIGN_OR_RETURN(std::vector<MotBox> gt, ReadMotFile(o.gt));
     VIDX_ASSIGN_OR_RETURN(std::unique_ptr<VideoSource> source, VideoSource::Open(o.video));
-    const double sx = static_cast<double>(reference.width_px()) / source->info().width;
-    const double sy = static_cast<double>(reference.height_px()) / source->info().height;
-    if (std::abs(source->info().pixel_aspect * sy / sx - 1) > 0.01) {
-      return Status::InvalidArgument(o.reference + " is for " + std::to_string(reference.width_px()) + "x" +
-                                     std::to_string(reference.height_px()) +
-                                     ", another display aspect ratio than the video's");
-    }
+    const VideoInfo& info = source->info();
+    TrackerSetup setup;  // The same aspect check as for `vidx index --camera`.
+    setup.camera = reference;
+    setup.pixel_aspect = info.pixel_aspect;
+    VIDX_RETURN_IF_ERROR(
+        ValidateTrackerSetup(o.index.tracker, setup, info.width, info.height).WithContext(o.reference));
+    const double sx = static_cast<double>(reference.width_px()) / info.width;
+    const double sy = static_cast<double>(reference.height_px()) / info.height;
     const size_t stride = std::max<size_t>(1, gt.size() / 1500);
     for (size_t i = 0; i < gt.size(); i += stride) {
       feet.emplace_back(sx * gt[i].box.CenterX(), sy * gt[i].box.Bottom());
@@ -78,8 +79,9 @@ void PrintEstimate(const CalibrateOptions& o, const CameraEstimate& e, const Cam
   t.AddRow({"camera height, m", FormatFixed(e.height_m, 2), FormatFixed(e.height_sigma_m, 2)});
   t.AddRow({"tilt, degrees", FormatFixed(e.tilt_deg, 1), FormatFixed(e.tilt_sigma_deg, 1)});
   t.AddRow({"roll, degrees", FormatFixed(e.roll_deg, 1), FormatFixed(e.roll_sigma_deg, 1)});
-  t.AddRow({e.vanishing_distance_px > 0 ? "focal length, px (from people's lean)" : "focal length, px (from walking speeds)",
-            FormatFixed(e.focal_px, 0), FormatFixed(e.focal_sigma_px, 0)});
+  t.AddRow(
+      {e.vanishing_distance_px > 0 ? "focal length, px (from people's lean)" : "focal length, px (from walking speeds)",
+       FormatFixed(e.focal_px, 0), FormatFixed(e.focal_sigma_px, 0)});
   t.AddRow({"horizon row, px", FormatFixed(e.horizon_row_px, 1), FormatFixed(e.horizon_sigma_px, 1)});
   t.AddRow({"people / observations", std::to_string(e.tracks) + " / " + std::to_string(e.observations), ""});
   t.Print(ctx.out);

@@ -36,10 +36,10 @@ struct CalibrationOptions {
   double morphology_kernel_person_h = 0;
   double silhouette_trim = 0.02;  // TrackerSetup::people_trim_fraction.
   bool focal_from_lean = false;   // SelfCalibrationOptions::focal_from_lean.
-  std::string group;             // Camera group of every video of the run (indexer/camera_groups.h).
-  bool group_by_folder = false;  // Videos in one folder are one camera group.
-  int group_attempts = 3;        // Videos of a group tried in turn for its estimate.
-  bool refresh_groups = false;   // Estimate stored group cameras again.
+  std::string group;              // Camera group of every video of the run (indexer/camera_groups.h).
+  bool group_by_folder = false;   // Videos in one folder are one camera group.
+  int group_attempts = 3;         // Videos of a group tried in turn for its estimate.
+  bool refresh_groups = false;    // Estimate stored group cameras again.
 
   template <typename V>
   void VisitFields(V& v) {

@@ -33,7 +33,7 @@ struct Sample {
   double height = 0;  // foot - head.
   double x = 0;       // Foot column, px.
   double t_ms = 0;
-  double lean = 0;  // PersonObservation::lean (NaN = not measured).
+  double lean = std::numeric_limits<double>::quiet_NaN();  // PersonObservation::lean (NaN = not measured).
 };
 
 // One person's feet at two moments about a second apart.
@@ -323,7 +323,6 @@ Fit SearchCameraOnVertical(const std::vector<Sample>& s, double cy, double image
   }
   return best;
 }
-
 
 // Observations grouped by track, at most kMaxFitObservations in all (evenly
 // thinned: consecutive frames of one person say little more than one).
@@ -637,7 +636,8 @@ std::string CameraEstimateToJson(const CameraEstimate& e, const std::string& sou
         {"people", e.tracks},
         {"observations", e.observations},
         {"rejected", e.rejected},
-        {"focal_length_from", e.vanishing_distance_px > 0 ? "people's lean (vertical vanishing point)" : "walking speeds"}}},
+        {"focal_length_from",
+         e.vanishing_distance_px > 0 ? "people's lean (vertical vanishing point)" : "walking speeds"}}},
       {"horizon_row_px", e.horizon_row_px},
       {"uncertainty",
        {{"height_m", e.height_sigma_m},

@@ -48,8 +48,8 @@ struct PersonObservation {
   int64_t track = 0;  // Who it is (observations of one track are not independent).
   double timestamp_ms = 0;
   double foot_x_px = 0;
-  double foot_y_px = 0;  // Lowest row of the silhouette (the box bottom, or near it).
-  double head_y_px = 0;  // Highest row (the box top, or near it).
+  double foot_y_px = 0;                                    // Lowest row of the silhouette (the box bottom, or near it).
+  double head_y_px = 0;                                    // Highest row (the box top, or near it).
   double lean = std::numeric_limits<double>::quiet_NaN();  // Silhouette::lean; NaN = not measured.
 };
 
@@ -67,9 +67,9 @@ struct Silhouette {
 Silhouette MeasureSilhouette(const cv::Mat& labels, const Blob& blob, double trim);
 
 struct SelfCalibrationOptions {
-  double person_height_m = 1.7;         // Average height of the people seen, m.
-  int min_tracks = 4;                   // Fewer distinct people: no estimate.
-  int min_observations = 60;            // Fewer inlier observations: no estimate.
+  double person_height_m = 1.7;  // Average height of the people seen, m.
+  int min_tracks = 4;            // Fewer distinct people: no estimate.
+  int min_observations = 60;     // Fewer inlier observations: no estimate.
   // Where the focal length comes from. False: the one under which people walk
   // equally fast in every direction (the horizon from their sizes). True: the
   // vertical vanishing point that people's lean points at, when it is found

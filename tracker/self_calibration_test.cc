@@ -165,8 +165,8 @@ struct BodyWithTail {
 };
 
 TEST(SelfCalibrationTest, FocalLengthFromPeoplesLean) {
-  for (const HeightTiltCamera& c : {HeightTiltCamera{7.0, 17.0, -2.0, 1190.0, 768, 576},
-                                    HeightTiltCamera{5.0, 30.0, 0.0, 500.0, 640, 480}}) {
+  for (const HeightTiltCamera& c :
+       {HeightTiltCamera{7.0, 17.0, -2.0, 1190.0, 768, 576}, HeightTiltCamera{5.0, 30.0, 0.0, 500.0, 640, 480}}) {
     Scene s;
     s.camera = c;
     SelfCalibrationOptions o;
