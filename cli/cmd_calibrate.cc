@@ -13,6 +13,7 @@
 #include "eval/mot_metrics.h"
 #include "indexer/indexer.h"
 #include "indexer/video_source.h"
+#include "tracker/camera_check.h"
 #include "tracker/tracker.h"
 
 namespace vidx {
@@ -79,10 +80,10 @@ void PrintEstimate(const CalibrateOptions& o, const CameraEstimate& e, const Cam
   t.AddRow({"camera height, m", FormatFixed(e.height_m, 2), FormatFixed(e.height_sigma_m, 2)});
   t.AddRow({"tilt, degrees", FormatFixed(e.tilt_deg, 1), FormatFixed(e.tilt_sigma_deg, 1)});
   t.AddRow({"roll, degrees", FormatFixed(e.roll_deg, 1), FormatFixed(e.roll_sigma_deg, 1)});
-  t.AddRow(
-      {e.vanishing_distance_px > 0 ? "focal length, px (from people's lean)" : "focal length, px (from walking speeds)",
-       FormatFixed(e.focal_px, 0), FormatFixed(e.focal_sigma_px, 0)});
-  t.AddRow({"horizon row, px", FormatFixed(e.horizon_row_px, 1), FormatFixed(e.horizon_sigma_px, 1)});
+  t.AddRow({"focal length, px (from walking speeds)", FormatFixed(e.focal_px, 0), FormatFixed(e.focal_sigma_px, 0)});
+  t.AddRow({e.vanishing_distance_px > 0 ? "horizon row, px (from people's lean and sizes)"
+                                        : "horizon row, px (from people's sizes)",
+            FormatFixed(e.horizon_row_px, 1), FormatFixed(e.horizon_sigma_px, 1)});
   t.AddRow({"people / observations", std::to_string(e.tracks) + " / " + std::to_string(e.observations), ""});
   t.Print(ctx.out);
   if (c) {

@@ -42,7 +42,7 @@ StatusOr<CameraEstimate> EstimateCamera(VideoSource* source, const IndexOptions&
   const TrackingResult result = tracker.Finish();
   SelfCalibrationOptions o;
   o.person_height_m = options.calibration.person_height_m;
-  o.focal_from_lean = options.calibration.focal_from_lean;
+  o.horizon_from_lean = options.calibration.horizon_from_lean;
   if (cancel && cancel->load()) return Status::Aborted("interrupted");
   return EstimateCameraFromPeople(result.people, result.working_size, o, cancel);
 }

@@ -35,7 +35,7 @@ struct CalibrationOptions {
   // small people more than those of near ones, which tilts size against row.
   double morphology_kernel_person_h = 0;
   double silhouette_trim = 0.02;  // TrackerSetup::people_trim_fraction.
-  bool focal_from_lean = false;   // SelfCalibrationOptions::focal_from_lean.
+  bool horizon_from_lean = true;  // SelfCalibrationOptions::horizon_from_lean.
   std::string group;              // Camera group of every video of the run (indexer/camera_groups.h).
   bool group_by_folder = false;   // Videos in one folder are one camera group.
   int group_attempts = 3;         // Videos of a group tried in turn for its estimate.
@@ -57,9 +57,9 @@ struct CalibrationOptions {
             "fraction of a person's silhouette pixels left above the head row and below the foot row "
             "(self-calibration)",
             Range(0.0, 0.2));
-    v.Field("focal_from_lean", focal_from_lean,
-            "focal length from the vertical vanishing point of people's lean instead of their walking speeds "
-            "(a closer horizon and focal length, less exact ground distances)");
+    v.Field("horizon_from_lean", horizon_from_lean,
+            "horizon from the vertical vanishing point of people's lean and their sizes, not their sizes alone "
+            "(which put it too low when far people's edges blur)");
     v.Field("group", group,
             "camera group of every video given: they share one estimated camera, made once and kept in the index");
     v.Field("group_by_folder", group_by_folder, "the videos of one folder share one estimated camera");

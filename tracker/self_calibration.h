@@ -70,13 +70,15 @@ struct SelfCalibrationOptions {
   double person_height_m = 1.7;  // Average height of the people seen, m.
   int min_tracks = 4;            // Fewer distinct people: no estimate.
   int min_observations = 60;     // Fewer inlier observations: no estimate.
-  // Where the focal length comes from. False: the one under which people walk
-  // equally fast in every direction (the horizon from their sizes). True: the
-  // vertical vanishing point that people's lean points at, when it is found
+  // Where the horizon comes from. False: people's sizes against their foot
+  // rows. True: the camera whose vertical vanishing point is the one people's
+  // lean points at and that fits their sizes best, when that point is found
   // with a bootstrap relative sigma below max_vanishing_relative_sigma (else
-  // walking speeds); a physically closer camera, whose ground distances are
-  // less exact when the sizes put the horizon too low.
-  bool focal_from_lean = false;
+  // the sizes alone). Sizes alone put the horizon too low when far people's
+  // silhouettes lose their edges (low resolution, blur, compression). Either
+  // way the focal length is the one, at that horizon, under which people walk
+  // equally fast in every direction.
+  bool horizon_from_lean = true;
   double max_vanishing_relative_sigma = 0.4;
   double inlier_relative_error = 0.15;  // RANSAC: |h - line| / h below this is an inlier.
   double min_focal_frame_h = 0.4;       // Focal lengths searched, in frame heights
@@ -119,27 +121,6 @@ struct CameraEstimate {
 StatusOr<CameraEstimate> EstimateCameraFromPeople(const std::vector<PersonObservation>& observations,
                                                   cv::Size image_size, const SelfCalibrationOptions& options = {},
                                                   const std::atomic<bool>* cancel = nullptr);
-
-// How an estimated camera agrees with a reference calibration of the same
-// view, on points of the ground (e.g. ground-truth foot points, in the
-// reference's pixels).
-struct CameraComparison {
-  double horizon_row_estimate = 0;
-  double horizon_row_reference = 0;
-  double horizon_error_frame_h = 0;  // |difference| / image height.
-  double height_estimate_m = 0;
-  double height_reference_m = 0;
-  double median_distance_error = 0;  // Median over point pairs of |d_est - d_ref| / d_ref.
-  int64_t pairs = 0;
-};
-// Fails when a camera has no horizon or too few points reach the ground.
-StatusOr<CameraComparison> CompareCameras(const Camera& estimate, const Camera& reference,
-                                          const std::vector<Eigen::Vector2d>& ground_points_px);
-
-// A check picture of a camera over `background` (its size): the horizon, a
-// ground grid every `grid_m` metres (0 = chosen from the view) and the boxes
-// of people `person_height_m` tall standing on it.
-cv::Mat DrawCameraCheck(const cv::Mat& background, const Camera& camera, double person_height_m, double grid_m = 0);
 
 // The estimate as the camera JSON that Camera::FromJson reads, with its provenance.
 std::string CameraEstimateToJson(const CameraEstimate& estimate, const std::string& source);

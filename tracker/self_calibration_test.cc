@@ -164,13 +164,13 @@ struct BodyWithTail {
   }
 };
 
-TEST(SelfCalibrationTest, FocalLengthFromPeoplesLean) {
+TEST(SelfCalibrationTest, HorizonFromPeoplesLean) {
   for (const HeightTiltCamera& c :
        {HeightTiltCamera{7.0, 17.0, -2.0, 1190.0, 768, 576}, HeightTiltCamera{5.0, 30.0, 0.0, 500.0, 640, 480}}) {
     Scene s;
     s.camera = c;
     SelfCalibrationOptions o;
-    o.focal_from_lean = true;
+    o.horizon_from_lean = true;
     auto e = EstimateCameraFromPeople(Observe(s), {c.width_px, c.height_px}, o);
     ASSERT_TRUE(e.ok()) << e.status().ToString();
     const double vanishing = c.focal_px / std::tan(c.tilt_deg * M_PI / 180);
@@ -182,19 +182,21 @@ TEST(SelfCalibrationTest, FocalLengthFromPeoplesLean) {
   }
 }
 
-TEST(SelfCalibrationTest, LeanThatTellsNothingFallsBackToWalkingSpeeds) {
+TEST(SelfCalibrationTest, LeanThatTellsNothingFallsBackToSizes) {
   Scene s;
   s.camera = {7.0, 17.0, 0.0, 1190.0, 768, 576};
   std::vector<PersonObservation> people = Observe(s);
   SelfCalibrationOptions o;
-  o.focal_from_lean = true;
+  o.horizon_from_lean = true;
   for (double lean : {std::numeric_limits<double>::quiet_NaN(), 0.0}) {  // Not measured; all upright.
     for (PersonObservation& p : people) p.lean = lean;
     auto e = EstimateCameraFromPeople(people, {768, 576}, o);
     ASSERT_TRUE(e.ok()) << e.status().ToString();
     EXPECT_EQ(e->vanishing_distance_px, 0);
-    const CameraEstimate& by_speed = *EstimateCameraFromPeople(people, {768, 576});
-    EXPECT_DOUBLE_EQ(e->focal_px, by_speed.focal_px);
+    const StatusOr<CameraEstimate> by_sizes = EstimateCameraFromPeople(people, {768, 576});
+    ASSERT_TRUE(by_sizes.ok()) << by_sizes.status().ToString();
+    EXPECT_DOUBLE_EQ(e->focal_px, by_sizes->focal_px);
+    EXPECT_DOUBLE_EQ(e->horizon_row_px, by_sizes->horizon_row_px);
   }
 }
 
