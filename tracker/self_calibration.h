@@ -20,10 +20,14 @@
 // wholly in view). A RANSAC line h = a (v - v_horizon) through the
 // (foot row, height) pairs removes groups, carried objects and partial boxes;
 // the inliers then fix (f, theta, H) by a robust (Huber) least-squares search
-// on the relative error of the head row. The sizes alone fix the horizon and
-// the height well but the focal length only weakly (through a slight
-// curvature), so among the focal lengths that fit the sizes almost as well
-// the one is taken under which people walk as fast towards or away from the
+// on the relative error of the head row. Far people's silhouettes lose more
+// of their edges than near ones', which puts a horizon from sizes alone too
+// low; people's lean (the axis of each silhouette points at the vertical
+// vanishing point, f / tan(theta) below the principal point) fixes how tilt
+// and focal length go together, and the sizes then fix the horizon along that
+// constraint. The focal length is known only weakly from either, so among the
+// focal lengths that keep that horizon and fit the sizes almost as well the
+// one is taken under which people walk as fast towards or away from the
 // camera as across it (walking speed does not depend on the direction; a
 // wrong focal length stretches the ground in depth). Uncertainties come from
 // a bootstrap over the tracks (people are the independent samples, not frames).
