@@ -131,25 +131,25 @@ bool IsGreyFrame(const cv::Mat& bgr) {
 
 }  // namespace
 
-BackgroundModel::BackgroundModel(const BackgroundParams& options) : options_(options) {
-  if (options_.blur_sigma_px > 0) blur_.emplace(options_.blur_sigma_px);
-  if (options_.morphology_kernel_px > 1) {
-    kernel_ = cv::getStructuringElement(cv::MORPH_RECT,
-                                        cv::Size(options_.morphology_kernel_px, options_.morphology_kernel_px));
+BackgroundModel::BackgroundModel(const BackgroundParams& params) : params_(params) {
+  if (params_.blur_sigma_px > 0) blur_.emplace(params_.blur_sigma_px);
+  if (params_.morphology_kernel_px > 1) {
+    kernel_ =
+        cv::getStructuringElement(cv::MORPH_RECT, cv::Size(params_.morphology_kernel_px, params_.morphology_kernel_px));
   }
-  if (options_.method == BackgroundMethod::kMog2) {
-    subtractor_ = cv::createBackgroundSubtractorMOG2(options_.mog2_history_frames, options_.mog2_var_threshold,
-                                                     options_.detect_shadows);
-  } else if (options_.method == BackgroundMethod::kKnn) {
-    subtractor_ = cv::createBackgroundSubtractorKNN(options_.mog2_history_frames, options_.knn_dist2_threshold,
-                                                    options_.detect_shadows);
+  if (params_.options.method == BackgroundMethod::kMog2) {
+    subtractor_ = cv::createBackgroundSubtractorMOG2(params_.mog2_history_frames, params_.options.mog2_var_threshold,
+                                                     params_.options.detect_shadows);
+  } else if (params_.options.method == BackgroundMethod::kKnn) {
+    subtractor_ = cv::createBackgroundSubtractorKNN(params_.mog2_history_frames, params_.options.knn_dist2_threshold,
+                                                    params_.options.detect_shadows);
   }
 }
 
 void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
   VIDX_CHECK(bgr.type() == CV_8UC3) << "frames must be CV_8UC3 BGR";
   const cv::Mat* source = &bgr;
-  if (!options_.use_color) {
+  if (!params_.options.use_color) {
     cv::cvtColor(bgr, out, cv::COLOR_BGR2GRAY);
     source = &out;
   }
@@ -167,7 +167,7 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   for (const cv::Mat& frame : training_bgr) {
     VIDX_CHECK(frame.size() == training_bgr.front().size()) << "training frames differ in size";
   }
-  const int channels = options_.use_color ? 3 : 1;
+  const int channels = params_.options.use_color ? 3 : 1;
   // Channels that carry information: one for grey footage, whatever its format.
   effective_channels_ = channels == 3 && IsGreyFrame(training_bgr.front()) ? 1 : channels;
   if (subtractor_) {
@@ -193,7 +193,7 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   // wider than the filter's reach so that its rows are those of the whole
   // filtered frame: memory for a band of every frame, not a copy of them all.
   background_.create(rows, cols, CV_MAKETYPE(CV_32F, channels));
-  const int margin = static_cast<int>(std::ceil(4 * options_.blur_sigma_px)) + 2;
+  const int margin = static_cast<int>(std::ceil(4 * params_.blur_sigma_px)) + 2;
   std::vector<cv::Mat> band(n);
   cv::Mat rows_copy;
   std::vector<const uchar*> row_ptr(n);
@@ -203,7 +203,7 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   std::vector<uchar> fluctuation_row(static_cast<size_t>(cols));
   std::vector<int64_t> histogram(256, 0);  // Of the per-pixel fluctuations.
   const size_t median_rank = QuantileRank(n, 0.5);
-  const size_t temporal_rank = QuantileRank(n, options_.fluctuation_temporal_quantile);
+  const size_t temporal_rank = QuantileRank(n, params_.options.fluctuation_temporal_quantile);
   for (int r0 = 0; r0 < rows; r0 += kLearnBandRows) {
     if (cancel != nullptr && cancel->load()) return;
     const int r1 = std::min(rows, r0 + kLearnBandRows);
@@ -228,13 +228,13 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
     }
   }
   const size_t spatial_rank =
-      QuantileRank(static_cast<size_t>(rows) * static_cast<size_t>(cols), options_.fluctuation_spatial_quantile);
+      QuantileRank(static_cast<size_t>(rows) * static_cast<size_t>(cols), params_.options.fluctuation_spatial_quantile);
   const int fluctuation = HistogramRank(histogram, spatial_rank);
   // "The threshold is set to be slightly above that value" (§3.1).
-  const double scale =
-      ScaleForChannels(options_.threshold_scale, options_.fluctuation_temporal_quantile, effective_channels_);
-  threshold_gray_ = std::clamp(scale * fluctuation + options_.threshold_margin_gray, options_.min_threshold_gray,
-                               options_.max_threshold_gray);
+  const double scale = ScaleForChannels(params_.options.threshold_scale, params_.options.fluctuation_temporal_quantile,
+                                        effective_channels_);
+  threshold_gray_ = std::clamp(scale * fluctuation + params_.options.threshold_margin_gray,
+                               params_.options.min_threshold_gray, params_.options.max_threshold_gray);
   learned_ = true;
 }
 
@@ -255,7 +255,7 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   VIDX_CHECK(filtered_.size() == background_.size()) << "frame size differs from the background";
   // Difference image: max over channels of |I - B| > threshold (§3.1), against
   // the background rounded to 8 bits after scaling by the frame's gain.
-  gain_ = options_.gain_tolerance < 1 ? GlobalGain() : 1.0;
+  gain_ = params_.options.gain_tolerance < 1 ? GlobalGain() : 1.0;
   if (gain_ == 1.0 && rounded_valid_) {
     ThresholdedDifference8u(filtered_, rounded_background_, threshold_gray_, raw_mask_);
   } else {
@@ -272,12 +272,12 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   // The update may leave the background rounded to 8 bits for the next
   // frame's difference.
   rounded_valid_ = false;
-  if (options_.update_rate > 0) {
-    rounded_valid_ = AccumulateAtBackground(filtered_, background_, options_.update_rate, mask_, update_state_,
-                                            &rounded_background_);
+  if (params_.update_rate > 0) {
+    rounded_valid_ =
+        AccumulateAtBackground(filtered_, background_, params_.update_rate, mask_, update_state_, &rounded_background_);
   }
-  if (options_.foreground_update_rate > 0) {
-    cv::accumulateWeighted(filtered_, background_, options_.foreground_update_rate, mask_);
+  if (params_.foreground_update_rate > 0) {
+    cv::accumulateWeighted(filtered_, background_, params_.foreground_update_rate, mask_);
     rounded_valid_ = false;
   }
   return mask_;
@@ -311,7 +311,7 @@ double BackgroundModel::GlobalGain() const {
   // from counting the ratios out of tolerance on either side, so the
   // selection runs only on frames whose light changed.
   const size_t k = ratios.size() / 2;
-  auto out_of_tolerance = [this](double ratio) { return std::abs(ratio - 1) > options_.gain_tolerance; };
+  auto out_of_tolerance = [this](double ratio) { return std::abs(ratio - 1) > params_.options.gain_tolerance; };
   size_t below = 0, above = 0;
   for (float ratio : ratios) {
     if (out_of_tolerance(ratio)) ++(ratio < 1 ? below : above);

@@ -42,7 +42,7 @@ namespace vidx {
 
 class BackgroundModel {
  public:
-  explicit BackgroundModel(const BackgroundParams& options);
+  explicit BackgroundModel(const BackgroundParams& params);
 
   // Learns background and threshold from the training frames (at least one).
   // Stops early, leaving the model unlearned, when `cancel` becomes true.
@@ -82,7 +82,7 @@ class BackgroundModel {
   // Global light change of the filtered frame against the background.
   double GlobalGain() const;
 
-  BackgroundParams options_;
+  BackgroundParams params_;
   bool learned_ = false;
   double threshold_gray_ = 0;
   int effective_channels_ = 3;

@@ -19,13 +19,13 @@ namespace {
 BackgroundParams ThesisOptions() {
   BackgroundParams o;
   o.blur_sigma_px = 0;
-  o.use_color = false;
-  o.fluctuation_temporal_quantile = 1.0;
-  o.fluctuation_spatial_quantile = 1.0;
-  o.threshold_scale = 1.0;
-  o.threshold_margin_gray = 2.0;
-  o.min_threshold_gray = 0;
-  o.max_threshold_gray = 255;
+  o.options.use_color = false;
+  o.options.fluctuation_temporal_quantile = 1.0;
+  o.options.fluctuation_spatial_quantile = 1.0;
+  o.options.threshold_scale = 1.0;
+  o.options.threshold_margin_gray = 2.0;
+  o.options.min_threshold_gray = 0;
+  o.options.max_threshold_gray = 255;
   o.update_rate = 0;
   return o;
 }
@@ -66,14 +66,14 @@ double FalseAlarmsOnNoise(bool grey) {
   };
   BackgroundParams o;
   o.blur_sigma_px = 0;
-  o.fluctuation_spatial_quantile = 0.5;
-  o.threshold_scale = 2.0;
-  o.threshold_margin_gray = 0;
-  o.min_threshold_gray = 0;
-  o.max_threshold_gray = 255;
+  o.options.fluctuation_spatial_quantile = 0.5;
+  o.options.threshold_scale = 2.0;
+  o.options.threshold_margin_gray = 0;
+  o.options.min_threshold_gray = 0;
+  o.options.max_threshold_gray = 255;
   o.morphology_kernel_px = 1;
   o.update_rate = 0;
-  o.gain_tolerance = 1;
+  o.options.gain_tolerance = 1;
   BackgroundModel model(o);
   std::vector<cv::Mat> training(25);
   for (cv::Mat& f : training) f = noise_frame();
@@ -106,10 +106,10 @@ TEST(BackgroundModelTest, LearnedMedianAndThresholdMatchSortedSamples) {
       rng.fill(f, cv::RNG::UNIFORM, 0, 256);
     }
     BackgroundParams o = ThesisOptions();
-    o.use_color = true;
-    o.fluctuation_temporal_quantile = 0.7;
-    o.fluctuation_spatial_quantile = 0.9;
-    o.max_threshold_gray = 1000;  // No clamping.
+    o.options.use_color = true;
+    o.options.fluctuation_temporal_quantile = 0.7;
+    o.options.fluctuation_spatial_quantile = 0.9;
+    o.options.max_threshold_gray = 1000;  // No clamping.
     BackgroundModel model(o);
     model.Learn(frames);
     auto kth = [](std::vector<int> v, double q) {
@@ -141,7 +141,7 @@ TEST(BackgroundModelTest, MedianIgnoresAPersonPassingDuringTraining) {
   // A bright "person" sits on a 5x5 patch in 3 of 9 frames.
   for (int t : {0, 1, 2}) frames[static_cast<size_t>(t)](cv::Rect(40, 5, 5, 5)).setTo(cv::Scalar::all(220));
   BackgroundParams o = ThesisOptions();
-  o.fluctuation_temporal_quantile = 0.6;  // Per pixel, the 6th of 9 deviations.
+  o.options.fluctuation_temporal_quantile = 0.6;  // Per pixel, the 6th of 9 deviations.
   BackgroundModel model(o);
   model.Learn(frames);
   EXPECT_FLOAT_EQ(model.background().at<float>(7, 42), 100.0f);
@@ -174,7 +174,7 @@ TEST(BackgroundModelTest, GlobalLightChangeLeavesOnlyThePersonInTheMask) {
   const cv::Mat mask = compensated.Apply(frame);
   EXPECT_NEAR(compensated.gain(), 1.3, 0.01);
   EXPECT_EQ(cv::countNonZero(mask), 10 * 12);
-  o.gain_tolerance = 1;  // Off: the whole frame is foreground.
+  o.options.gain_tolerance = 1;  // Off: the whole frame is foreground.
   BackgroundModel plain(o);
   plain.Learn(EmptyTraining());
   EXPECT_EQ(cv::countNonZero(plain.Apply(frame)), 40 * 60);
@@ -202,7 +202,7 @@ namespace {
 TEST(BackgroundModelTest, Mog2AndKnnBehindTheSameInterface) {
   for (BackgroundMethod method : {BackgroundMethod::kMog2, BackgroundMethod::kKnn}) {
     BackgroundParams o;
-    o.method = method;
+    o.options.method = method;
     o.blur_sigma_px = 0;
     BackgroundModel model(o);
     std::vector<cv::Mat> training(30, cv::Mat(40, 60, CV_8UC3, cv::Scalar(100, 110, 120)));

@@ -40,7 +40,7 @@ int LabelComponents(const cv::Mat& mask, int connectivity, cv::Mat& component, c
 
 }  // namespace
 
-std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, cv::Mat* labels) {
+std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& params, cv::Mat* labels) {
   VIDX_CHECK(mask.type() == CV_8UC1) << "blob mask must be CV_8UC1";
   // §3.2.1 uses border following; OpenCV's raster-scan labelling gives the same
   // components (and also fills holes into the area, which §3.2.1 deems harmless).
@@ -49,7 +49,7 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
   cv::Mat local;
   cv::Mat& component = labels != nullptr ? *labels : local;
   cv::Rect box;
-  const int n = LabelComponents(mask, options.connectivity, component, &box);
+  const int n = LabelComponents(mask, params.options.connectivity, component, &box);
   struct Stats {
     int64_t area = 0;
     int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
@@ -90,7 +90,7 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
   std::vector<Blob> blobs;
   for (int label = 1; label < n; ++label) {
     const Stats& s = stats[static_cast<size_t>(label)];
-    if (s.area < options.min_area_px) continue;  // §3.1: small clusters are totally removed.
+    if (s.area < params.min_area_px) continue;  // §3.1: small clusters are totally removed.
     Blob blob;
     blob.label = label;
     blob.area_px = static_cast<double>(s.area);
@@ -101,12 +101,12 @@ std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, c
     blob.centroid_y = s.sum_y / blob.area_px;
     blob.index = static_cast<int>(blobs.size());
     // Its own pixels over its box (other components' pixels inside it are not
-    // its), smoothed (BlobParams::pixel_blur_fraction), then integrated.
+    // its), smoothed (BlobOptions::pixel_blur_fraction), then integrated.
     const cv::Rect rect(s.x0, s.y0, s.x1 - s.x0 + 1, s.y1 - s.y0 + 1);
     cv::Mat own;
     cv::compare(component(rect), label, own, cv::CMP_EQ);
     own.convertTo(own, CV_64F, 1.0 / 255.0);
-    const double half = 0.5 * options.pixel_blur_fraction * std::min(rect.width, rect.height);
+    const double half = 0.5 * params.options.pixel_blur_fraction * std::min(rect.width, rect.height);
     const int side = 2 * static_cast<int>(std::lround(half)) + 1;  // Odd, centred.
     if (side > 1) cv::blur(own, own, cv::Size(side, side), cv::Point(-1, -1), cv::BORDER_CONSTANT);
     cv::integral(own, blob.pixel_integral, CV_64F);

@@ -25,7 +25,7 @@ struct Blob {
   double age_ms = 0;   // Time the blob has been tracked, ms (set by the blob graph).
   int age_frames = 0;  // Frames the blob has been tracked before this one.
   // Integral image (CV_64FC1, (box.h + 1) x (box.w + 1)) of the blob's own
-  // pixels over its box, smoothed by BlobParams::pixel_blur_fraction: entry (r, c)
+  // pixels over its box, smoothed by BlobOptions::pixel_blur_fraction: entry (r, c)
   // sums them over the box's first r rows and c columns. Set by ExtractBlobs;
   // empty on blobs made by hand.
   cv::Mat pixel_integral;
@@ -38,11 +38,11 @@ struct Blob {
 };
 
 // Extracts blobs from a CV_8UC1 mask (non-zero = foreground). Components with
-// fewer than options.min_area_px pixels are dropped. Blobs are ordered by their
+// fewer than params.min_area_px pixels are dropped. Blobs are ordered by their
 // first pixel in raster order (top row first, then left), velocity and age 0.
 // When `labels` is non-null it receives the CV_32SC1 component image: 0 for
 // background, a component id elsewhere (Blob::label; removed small clusters
 // keep ids that no Blob has).
-std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& options, cv::Mat* labels = nullptr);
+std::vector<Blob> ExtractBlobs(const cv::Mat& mask, const BlobParams& params, cv::Mat* labels = nullptr);
 
 }  // namespace vidx

@@ -13,10 +13,10 @@ TEST(BlobExtractorTest, AreasBoxesAndDensities) {
   mask(cv::Rect(40, 10, 20, 4)).setTo(255);
   mask(cv::Rect(40, 14, 4, 16)).setTo(255);
   mask(cv::Rect(70, 50, 3, 3)).setTo(255);  // 9 px: below min_area_px, removed.
-  BlobParams options;
-  options.min_area_px = 10;
+  BlobParams params;
+  params.min_area_px = 10;
   cv::Mat labels;
-  const std::vector<Blob> blobs = ExtractBlobs(mask, options, &labels);
+  const std::vector<Blob> blobs = ExtractBlobs(mask, params, &labels);
   ASSERT_EQ(blobs.size(), 2u);
   // Raster order of first pixel: the L starts at row 10, the rectangle at row 7.
   const Blob& rect = blobs[0];
@@ -48,12 +48,12 @@ TEST(BlobExtractorTest, ConnectivityDecidesDiagonalNeighbours) {
   cv::Mat mask(20, 20, CV_8UC1, cv::Scalar(0));
   mask(cv::Rect(2, 2, 4, 4)).setTo(255);
   mask(cv::Rect(6, 6, 4, 4)).setTo(255);  // Touches the first only at a corner.
-  BlobParams options;
-  options.min_area_px = 1;
-  options.connectivity = 8;
-  EXPECT_EQ(ExtractBlobs(mask, options).size(), 1u);
-  options.connectivity = 4;
-  EXPECT_EQ(ExtractBlobs(mask, options).size(), 2u);
+  BlobParams params;
+  params.min_area_px = 1;
+  params.options.connectivity = 8;
+  EXPECT_EQ(ExtractBlobs(mask, params).size(), 1u);
+  params.options.connectivity = 4;
+  EXPECT_EQ(ExtractBlobs(mask, params).size(), 2u);
 }
 
 TEST(BlobExtractorTest, PixelIntegralCountsOwnPixelsInAnyBox) {
@@ -61,10 +61,10 @@ TEST(BlobExtractorTest, PixelIntegralCountsOwnPixelsInAnyBox) {
   mask(cv::Rect(10, 10, 10, 20)).setTo(255);  // A 10 x 20 body ...
   mask(cv::Rect(20, 10, 6, 2)).setTo(255);    // ... with a 6 x 2 arm: box 16 x 20, 212 px.
   mask(cv::Rect(22, 20, 3, 5)).setTo(255);    // Another blob, inside that box, under the arm.
-  BlobParams options;
-  options.min_area_px = 1;
-  options.pixel_blur_fraction = 0;  // Exact pixels.
-  const std::vector<Blob> blobs = ExtractBlobs(mask, options);
+  BlobParams params;
+  params.min_area_px = 1;
+  params.options.pixel_blur_fraction = 0;  // Exact pixels.
+  const std::vector<Blob> blobs = ExtractBlobs(mask, params);
   ASSERT_EQ(blobs.size(), 2u);
   const Blob& b = blobs[0];
   ASSERT_DOUBLE_EQ(b.area_px, 212);
@@ -86,10 +86,10 @@ TEST(BlobExtractorTest, PixelIntegralCountsOwnPixelsInAnyBox) {
 TEST(BlobExtractorTest, SmoothingDropsTheMassSpreadPastTheBox) {
   cv::Mat mask(60, 60, CV_8UC1, cv::Scalar(0));
   mask(cv::Rect(10, 10, 40, 40)).setTo(255);  // Solid 40 x 40.
-  BlobParams options;
-  options.min_area_px = 1;
-  options.pixel_blur_fraction = 0.5;  // A 21-px box filter (half of 40, made odd).
-  const std::vector<Blob> blobs = ExtractBlobs(mask, options);
+  BlobParams params;
+  params.min_area_px = 1;
+  params.options.pixel_blur_fraction = 0.5;  // A 21-px box filter (half of 40, made odd).
+  const std::vector<Blob> blobs = ExtractBlobs(mask, params);
   ASSERT_EQ(blobs.size(), 1u);
   const Blob& b = blobs[0];
   // 10 px or more from every edge, a pixel keeps its whole mass; a corner
@@ -126,10 +126,10 @@ TEST(BlobExtractorTest, LabelsEqualOpenCvsOnTheWholeMask) {
         if (trial % 10 == 9) mask.setTo(0);
         cv::Mat expected, labels;
         const int n = cv::connectedComponents(mask, expected, connectivity, CV_32S);
-        BlobParams options;
-        options.connectivity = connectivity;
-        options.min_area_px = 1;
-        const std::vector<Blob> blobs = ExtractBlobs(mask, options, &labels);
+        BlobParams params;
+        params.options.connectivity = connectivity;
+        params.min_area_px = 1;
+        const std::vector<Blob> blobs = ExtractBlobs(mask, params, &labels);
         ASSERT_EQ(cv::countNonZero(labels != expected), 0) << size << ", trial " << trial;
         ASSERT_EQ(static_cast<int>(blobs.size()), n - 1);
         double area = 0;

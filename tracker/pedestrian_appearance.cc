@@ -55,7 +55,7 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
   VIDX_CHECK(foreground.empty() || (foreground.type() == CV_8UC1 && foreground.size() == bgr.size()))
       << "foreground mask must be CV_8UC1 of the frame's size";
   const size_t n = pedestrians_.size();
-  auto learnt = [&](const Pedestrian& p) { return p.appearance_frames >= options_.appearance_min_frames; };
+  auto learnt = [&](const Pedestrian& p) { return p.appearance_frames >= params_.appearance_min_frames; };
   // 1. Who is alone, and the frame's histogram of each pedestrian alone;
   //    the others note whom they are grouped with.
   std::vector<cv::Mat> histogram(n);
@@ -74,7 +74,7 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
         p.grouped_with.push_back(pedestrians_[j].id);
       }
     }
-    if (covered_by_others > options_.appearance_max_overlap * p.box.Area()) continue;
+    if (covered_by_others > params_.options.appearance.max_overlap * p.box.Area()) continue;
     alone[i] = true;
     histogram[i] = BoxHistogram(p.box, bgr, foreground);
     in_view[i] = !histogram[i].empty() && InsideFraction(p.box, image_size_) >= 0.999;
@@ -92,7 +92,7 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
       if (!learnt(p) || !learnt(q)) continue;
       const double keep = HistogramDistance(p.appearance, histogram[i]) + HistogramDistance(q.appearance, histogram[j]);
       const double swap = HistogramDistance(p.appearance, histogram[j]) + HistogramDistance(q.appearance, histogram[i]);
-      if (keep - swap <= options_.appearance_swap_margin) continue;
+      if (keep - swap <= params_.options.appearance.swap_margin) continue;
       std::swap(p.id, q.id);
       std::swap(p.appearance, q.appearance);
       std::swap(p.appearance_frames, q.appearance_frames);
@@ -109,8 +109,8 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
     Pedestrian& p = pedestrians_[i];
     if (!alone[i] || histogram[i].empty()) continue;
     if (in_view[i] && learnt(p) &&
-        HistogramDistance(p.appearance, histogram[i]) > options_.appearance_change_distance) {
-      if (++p.appearance_mismatch_frames < options_.appearance_change_frames) continue;  // Not learnt meanwhile.
+        HistogramDistance(p.appearance, histogram[i]) > params_.options.appearance.change_distance) {
+      if (++p.appearance_mismatch_frames < params_.appearance_change_frames) continue;  // Not learnt meanwhile.
       p.id = next_id_++;
       p.age_frames = 0;
       p.appearance = cv::Mat();
@@ -122,7 +122,7 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
       p.appearance = histogram[i];
     } else {
       // Running mean over the first cycles, then an exponential average.
-      const double rate = std::max(options_.appearance_rate, 1.0 / (p.appearance_frames + 1));
+      const double rate = std::max(params_.appearance_rate, 1.0 / (p.appearance_frames + 1));
       cv::addWeighted(p.appearance, 1.0 - rate, histogram[i], rate, 0.0, p.appearance);
     }
     ++p.appearance_frames;
@@ -130,7 +130,7 @@ void PedestrianTracker::UpdateAppearance(const cv::Mat& bgr, const cv::Mat& fore
 }
 
 std::optional<double> PedestrianTracker::AppearanceDistance(const Pedestrian& a, const Pedestrian& b) const {
-  if (a.appearance_frames < options_.appearance_min_frames || b.appearance_frames < options_.appearance_min_frames) {
+  if (a.appearance_frames < params_.appearance_min_frames || b.appearance_frames < params_.appearance_min_frames) {
     return std::nullopt;
   }
   return HistogramDistance(a.appearance, b.appearance);

@@ -22,7 +22,7 @@ using pedestrian_internal::Contains;
 
 bool PedestrianTracker::MeasureIsolated(Pedestrian& p, size_t i, const std::vector<Blob>& blobs,
                                         Eigen::Vector2d* foot) {
-  if (!options_.snap_isolated || p.blobs.empty()) return false;
+  if (!params_.options.relaxation.snap_isolated || p.blobs.empty()) return false;
   for (size_t j = 0; j < pedestrians_.size(); ++j) {
     if (j == i) continue;
     for (int b : pedestrians_[j].blobs) {
@@ -41,14 +41,16 @@ bool PedestrianTracker::MeasureIsolated(Pedestrian& p, size_t i, const std::vect
   const BoxPx nominal = BoxAtFoot(candidate, 1.0);
   const double height_ratio = (y1 - y0) / nominal.h;
   const double width_ratio = (x1 - x0) / nominal.w;
-  if (height_ratio < options_.snap_min_height_ratio || height_ratio > options_.snap_max_height_ratio ||
-      width_ratio < options_.snap_min_width_ratio || width_ratio > options_.snap_max_width_ratio) {
+  if (height_ratio < params_.options.relaxation.snap_min_height_ratio ||
+      height_ratio > params_.options.relaxation.snap_max_height_ratio ||
+      width_ratio < params_.options.relaxation.snap_min_width_ratio ||
+      width_ratio > params_.options.relaxation.snap_max_width_ratio) {
     return false;
   }
   // The blobs look like this one whole person: their box is the measurement,
   // and their height refines the person's size.
   *foot = candidate;
-  p.size_scale += options_.size_adaptation_rate * (height_ratio - p.size_scale);
+  p.size_scale += params_.size_adaptation_rate * (height_ratio - p.size_scale);
   return true;
 }
 
@@ -91,7 +93,7 @@ double PedestrianTracker::SharedOverlap(const BoxPx& box, const Blob& blob, cons
 }
 
 double PedestrianTracker::Overlap(const BoxPx& box, const Blob& blob) const {
-  return blob.AreaIn(box, !options_.pixel_overlap);
+  return blob.AreaIn(box, !params_.options.relaxation.pixel_overlap);
 }
 
 std::vector<BoxPx> PedestrianTracker::BoxesAtFeet(const std::vector<Eigen::Vector2d>& feet) const {
@@ -112,7 +114,7 @@ double PedestrianTracker::Score(size_t i, const BoxPx& box, const std::vector<Bo
       const auto& jb = pedestrians_[j].blobs;
       if (std::find(jb.begin(), jb.end(), b) != jb.end()) others.push_back(boxes[j]);
     }
-    total += SharedOverlap(box, blobs[static_cast<size_t>(b)], others, !options_.pixel_overlap);
+    total += SharedOverlap(box, blobs[static_cast<size_t>(b)], others, !params_.options.relaxation.pixel_overlap);
   }
   return total;
 }
@@ -125,7 +127,7 @@ void PedestrianTracker::Relax(const std::vector<Blob>& blobs, const std::vector<
   // The boxes at the feet, kept along with them: a box changes only with its
   // foot point (the size scales stay during the relaxation).
   std::vector<BoxPx> boxes = BoxesAtFeet(feet);
-  for (int step = options_.relaxation_start_step_px; step >= options_.relaxation_end_step_px; step /= 2) {
+  for (int step = params_.relaxation_start_step_px; step >= params_.relaxation_end_step_px; step /= 2) {
     std::vector<Eigen::Vector2d> next = feet;
     std::vector<BoxPx> next_boxes = boxes;  // The others stay put during a step.
     for (size_t i : active) {
@@ -159,10 +161,10 @@ void PedestrianTracker::Relax(const std::vector<Blob>& blobs, const std::vector<
 
 void PedestrianTracker::Estimate(Pedestrian& p, const Eigen::Vector2d& measured_foot, double cover) {
   // §3.3.2.3: sigma inversely proportional to the covered fraction.
-  const double sigma = options_.measurement_sigma_px / std::max(cover, options_.min_cover_for_sigma);
+  const double sigma = params_.measurement_sigma_px / std::max(cover, params_.options.dynamics.min_cover_for_sigma);
   bool applied = false;
-  const double gate_sq =
-      model_ == PedestrianModel::k3D3D ? options_.measurement_gate_sq_3d : options_.measurement_gate_sq_2d;
+  const double gate_sq = model_ == PedestrianModel::k3D3D ? params_.options.dynamics.measurement_gate_sq_3d
+                                                          : params_.options.dynamics.measurement_gate_sq_2d;
   if (model_ == PedestrianModel::k3D3D) {
     // (3.10): h(x) projects the ground point (x, y) into the image.
     const Camera* camera = camera_;

@@ -12,20 +12,20 @@ namespace vidx {
 using pedestrian_internal::Contains;
 using pedestrian_internal::InsideFraction;
 
-PedestrianTracker::PedestrianTracker(const PedestrianParams& options, const Camera* camera, const SceneKnowledge* scene,
+PedestrianTracker::PedestrianTracker(const PedestrianParams& params, const Camera* camera, const SceneKnowledge* scene,
                                      cv::Size image_size)
-    : options_(options), camera_(camera), scene_(scene), image_size_(image_size) {
+    : params_(params), camera_(camera), scene_(scene), image_size_(image_size) {
   model_ = PedestrianModel::k2D2D;
   if (camera_ != nullptr) {
-    model_ = options_.model;
+    model_ = params_.options.model;
   }
-  fixed_width_px_ = options_.fixed_width_px;
-  fixed_height_px_ = options_.fixed_height_px;
+  fixed_width_px_ = params_.fixed_width_px;
+  fixed_height_px_ = params_.fixed_height_px;
   // 2-D shape with a camera: the projection of an average pedestrian standing
   // near the middle of the scene (§3.3.1, model 1).
   if (camera_ != nullptr) {
     const auto box = camera_->ExpectedBoxAtFoot(Eigen::Vector2d(0.5 * image_size.width, 0.5 * image_size.height),
-                                                options_.object_height_m, options_.object_width_m);
+                                                params_.options.object_height_m, params_.options.object_width_m);
     if (box && box->h > 1) {
       fixed_width_px_ = box->w;
       fixed_height_px_ = box->h;
@@ -37,7 +37,7 @@ BoxPx PedestrianTracker::BoxAtFoot(const Eigen::Vector2d& foot, double scale) co
   double w = fixed_width_px_, h = fixed_height_px_;
   if (model_ != PedestrianModel::k2D2D) {
     // 3-D shape: the projection of an average pedestrian standing there.
-    const auto box = camera_->ExpectedBoxAtFoot(foot, options_.object_height_m, options_.object_width_m);
+    const auto box = camera_->ExpectedBoxAtFoot(foot, params_.options.object_height_m, params_.options.object_width_m);
     if (box && box->h >= 1 && box->h < 4.0 * image_size_.height) {
       w = box->w;
       h = box->h;
@@ -99,11 +99,12 @@ Pedestrian PedestrianTracker::NewPedestrian(const Eigen::Vector2d& foot, const E
     camera_->ImageToGround(foot + 0.1 * velocity_px, &ahead);
     const Eigen::Vector2d v = (ahead - ground) / 0.1;
     x << ground.x(), v.x(), ground.y(), v.y();
-    const double sp = options_.initial_position_sigma_m, sv = options_.initial_velocity_sigma_m;
+    const double sp = params_.options.dynamics.initial_position_sigma_m,
+                 sv = params_.options.dynamics.initial_velocity_sigma_m;
     cov.diagonal() << sp * sp, sv * sv, sp * sp, sv * sv;
   } else {
     x << foot.x(), velocity_px.x(), foot.y(), velocity_px.y();
-    const double sp = options_.initial_position_sigma_px, sv = options_.initial_velocity_sigma_px;
+    const double sp = params_.initial_position_sigma_px, sv = params_.initial_velocity_sigma_px;
     cov.diagonal() << sp * sp, sv * sv, sp * sp, sv * sv;
   }
   p.filter = KalmanFilter(x, cov);
@@ -127,8 +128,8 @@ void PedestrianTracker::Update(const std::vector<Blob>& blobs, const BlobGraph& 
   }
 
   // 2. Prediction (3.6).
-  const double q =
-      model_ == PedestrianModel::k3D3D ? options_.acceleration_variance_m : options_.acceleration_variance_px;
+  const double q = model_ == PedestrianModel::k3D3D ? params_.options.dynamics.acceleration_variance_m
+                                                    : params_.acceleration_variance_px;
   std::vector<Eigen::Vector2d> predicted(pedestrians_.size());
   for (size_t i = 0; i < pedestrians_.size(); ++i) {
     pedestrians_[i].filter.Predict(dt_s, q);
@@ -191,8 +192,8 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
     for (int b : p.blobs) {
       const Blob& blob = blobs[static_cast<size_t>(b)];
       const double overlap = Overlap(p.box, blob);
-      const bool release =
-          overlap < options_.release_fraction * p.box.Area() && overlap < options_.release_fraction * blob.area_px;
+      const bool release = overlap < params_.options.refinement.release_fraction * p.box.Area() &&
+                           overlap < params_.options.refinement.release_fraction * blob.area_px;
       if (!release) kept.push_back(b);
     }
     p.blobs = std::move(kept);
@@ -209,12 +210,12 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
       // A pedestrian lost for a while searches a larger box (not in the thesis).
       BoxPx search = p.box;
       if (p.blobs.empty() && p.absent_ms > 0) {
-        const double grow = options_.reacquire_growth_px_per_s * (p.absent_ms + dt_s * 1000.0) / 1000.0;
+        const double grow = params_.reacquire_growth_px_per_s * (p.absent_ms + dt_s * 1000.0) / 1000.0;
         search = {p.box.x - grow, p.box.y - grow, p.box.w + 2 * grow, p.box.h + 2 * grow};
       }
       const double overlap = Overlap(search, blobs[b]);
-      if (overlap > options_.acquire_fraction * p.box.Area() ||
-          overlap > options_.acquire_fraction * blobs[b].area_px) {
+      if (overlap > params_.options.refinement.acquire_fraction * p.box.Area() ||
+          overlap > params_.options.refinement.acquire_fraction * blobs[b].area_px) {
         p.blobs.push_back(static_cast<int>(b));
         std::sort(p.blobs.begin(), p.blobs.end());
       }
@@ -225,7 +226,7 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
   while (CreateFromFreeBlobs(blobs)) {
   }
   // d. One extra pedestrian for a group blob that can hold more.
-  if (options_.group_split) CreateInGroupBlob(blobs);
+  if (params_.options.refinement.group_split) CreateInGroupBlob(blobs);
 
   // Not in the thesis: a pedestrian sitting on an older one for duplicate_frames
   // cycles is the same person twice.
@@ -233,12 +234,11 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
     bool on_older = false;
     for (size_t j = 0; j < pedestrians_.size(); ++j) {
       if (j != i && pedestrians_[j].id < pedestrians_[i].id &&
-          IoU(pedestrians_[i].box, pedestrians_[j].box) > options_.duplicate_iou &&
-          (ImageVelocity(pedestrians_[i]) - ImageVelocity(pedestrians_[j])).norm() <
-              options_.duplicate_max_speed_px_s) {
+          IoU(pedestrians_[i].box, pedestrians_[j].box) > params_.options.refinement.duplicate_iou &&
+          (ImageVelocity(pedestrians_[i]) - ImageVelocity(pedestrians_[j])).norm() < params_.duplicate_max_speed_px_s) {
         // Two people who each looked different while alone are not one.
         const std::optional<double> distance = AppearanceDistance(pedestrians_[i], pedestrians_[j]);
-        if (distance && *distance > options_.duplicate_min_appearance_distance) {
+        if (distance && *distance > params_.options.appearance.duplicate_min_distance) {
           counters_["duplicates_kept_by_appearance"] += 1;
           continue;
         }
@@ -252,11 +252,11 @@ void PedestrianTracker::Refine(const std::vector<Blob>& blobs, double dt_s) {
   std::vector<Pedestrian> kept;
   for (Pedestrian& p : pedestrians_) {
     const double absent_ms = p.blobs.empty() ? p.absent_ms + dt_s * 1000.0 : 0.0;
-    if (p.duplicate_frames >= options_.duplicate_frames) {
+    if (p.duplicate_frames >= params_.duplicate_frames) {
       counters_["pedestrians_deleted_duplicate"] += 1;
-    } else if (InsideFraction(p.box, image_size_) < options_.min_inside_fraction) {
+    } else if (InsideFraction(p.box, image_size_) < params_.options.refinement.min_inside_fraction) {
       counters_["pedestrians_deleted_outside"] += 1;
-    } else if (absent_ms > options_.max_absence_ms) {
+    } else if (absent_ms > params_.max_absence_ms) {
       counters_["pedestrians_deleted_absent"] += 1;
     } else {
       kept.push_back(std::move(p));
@@ -272,7 +272,7 @@ bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
   }
   std::vector<int> free_blobs;
   for (size_t b = 0; b < blobs.size(); ++b) {
-    if (!owned[b] && blobs[b].age_frames >= options_.min_blob_age_frames) {
+    if (!owned[b] && blobs[b].age_frames >= params_.min_blob_age_frames) {
       free_blobs.push_back(static_cast<int>(b));
     }
   }
@@ -294,14 +294,16 @@ bool PedestrianTracker::CreateFromFreeBlobs(const std::vector<Blob>& blobs) {
       const Blob& fb = blobs[static_cast<size_t>(b)];
       const double o = Overlap(box, fb);
       overlap += o;
-      if (o > options_.acquire_fraction * box.Area() || o > options_.acquire_fraction * fb.area_px) {
+      if (o > params_.options.refinement.acquire_fraction * box.Area() ||
+          o > params_.options.refinement.acquire_fraction * fb.area_px) {
         members.push_back(b);
         velocity += Eigen::Vector2d(fb.velocity_x, fb.velocity_y);
       }
     }
     const bool allowed = scene_ == nullptr || scene_->AllowsEntryAt(foot.x(), foot.y());
-    if (members.empty() || !allowed || box.Area() <= 0 || overlap < options_.create_cover_fraction * box.Area() ||
-        InsideFraction(box, image_size_) < options_.min_inside_fraction || !CanStandAt(foot)) {
+    if (members.empty() || !allowed || box.Area() <= 0 ||
+        overlap < params_.options.refinement.create_cover_fraction * box.Area() ||
+        InsideFraction(box, image_size_) < params_.options.refinement.min_inside_fraction || !CanStandAt(foot)) {
       continue;
     }
     // Initial velocity: the average of the blobs' velocities (rule c).
@@ -341,7 +343,7 @@ void PedestrianTracker::AddNewPedestrian(const Eigen::Vector2d& foot, const Eige
 bool PedestrianTracker::CreateInGroupBlob(const std::vector<Blob>& blobs) {
   for (size_t b = 0; b < blobs.size(); ++b) {
     const Blob& blob = blobs[b];
-    if (blob.age_frames < options_.min_blob_age_frames) continue;
+    if (blob.age_frames < params_.min_blob_age_frames) continue;
     std::vector<size_t> sharing;
     for (size_t j = 0; j < pedestrians_.size(); ++j) {
       const auto& jb = pedestrians_[j].blobs;
@@ -390,7 +392,9 @@ bool PedestrianTracker::CreateInGroupBlob(const std::vector<Blob>& blobs) {
         best_foot = foot;
       }
     }
-    if (best_cover < std::max(options_.create_cover_fraction, options_.group_cover_fraction)) continue;
+    if (best_cover <
+        std::max(params_.options.refinement.create_cover_fraction, params_.options.refinement.group_cover_fraction))
+      continue;
     if (!CanStandAt(best_foot)) continue;
     AddNewPedestrian(best_foot, {blob.velocity_x, blob.velocity_y}, {static_cast<int>(b)}, "pedestrians_created_group");
     return true;  // One per cycle (rule d selects one blob).

@@ -79,7 +79,7 @@ struct Pedestrian {
 class PedestrianTracker {
  public:
   // `camera` may be null (then the 2d2d model runs); `scene` may be null.
-  PedestrianTracker(const PedestrianParams& options, const Camera* camera, const SceneKnowledge* scene,
+  PedestrianTracker(const PedestrianParams& params, const Camera* camera, const SceneKnowledge* scene,
                     cv::Size image_size);
 
   // `bgr` (CV_8UC3) and `foreground` (CV_8UC1, non-zero = foreground) are
@@ -146,7 +146,7 @@ class PedestrianTracker {
   void AddNewPedestrian(const Eigen::Vector2d& foot, const Eigen::Vector2d& velocity_px, std::vector<int> blobs,
                         const char* counter);
 
-  PedestrianParams options_;
+  PedestrianParams params_;
   const Camera* camera_;
   const SceneKnowledge* scene_;
   cv::Size image_size_;

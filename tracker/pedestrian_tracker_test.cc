@@ -41,10 +41,10 @@ TEST(PedestrianTrackerTest, PixelOverlapKeepsAFartherPersonOffANearerOneInOneBlo
   mask(cv::Rect(90, 20, 20, 100)).setTo(255);   // Farther person.
   mask(cv::Rect(60, 40, 80, 10)).setTo(255);    // Its raised arms.
   mask(cv::Rect(95, 120, 20, 120)).setTo(255);  // Nearer person, touching: one blob.
-  BlobParams options;
-  options.min_area_px = 1;
-  options.pixel_blur_fraction = 0;
-  const std::vector<Blob> blobs = ExtractBlobs(mask, options);
+  BlobParams params;
+  params.min_area_px = 1;
+  params.options.pixel_blur_fraction = 0;
+  const std::vector<Blob> blobs = ExtractBlobs(mask, params);
   ASSERT_EQ(blobs.size(), 1u);
   const Blob& blob = blobs[0];  // Box 60..140 x 20..240.
   const BoxPx nearer{90, 120, 30, 121};
@@ -55,8 +55,8 @@ TEST(PedestrianTrackerTest, PixelOverlapKeepsAFartherPersonOffANearerOneInOneBlo
             PedestrianTracker::SharedOverlap(on_person, blob, {nearer}, by_density));
   EXPECT_GT(PedestrianTracker::SharedOverlap(on_person, blob, {nearer}),
             1.25 * PedestrianTracker::SharedOverlap(slid_down, blob, {nearer}));
-  options.pixel_blur_fraction = BlobParams().pixel_blur_fraction;  // The default smoothing too.
-  const Blob smoothed = ExtractBlobs(mask, options)[0];
+  params.options.pixel_blur_fraction = BlobParams().options.pixel_blur_fraction;  // The default smoothing too.
+  const Blob smoothed = ExtractBlobs(mask, params)[0];
   EXPECT_GT(PedestrianTracker::SharedOverlap(on_person, smoothed, {nearer}),
             PedestrianTracker::SharedOverlap(slid_down, smoothed, {nearer}));
 }

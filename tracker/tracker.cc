@@ -362,7 +362,7 @@ class Tracker::Impl {
     for (const Blob& b : blobs) {
       if (b.age_frames < o.ghost_min_age_frames || b.age_frames % o.ghost_min_age_frames != 0) continue;
       if (std::hypot(b.velocity_x, b.velocity_y) > o.ghost_max_speed_px_s) continue;
-      if (background_->BoundaryEdgeRatio(labels, b.label, b.box) >= o.ghost_edge_ratio) continue;
+      if (background_->BoundaryEdgeRatio(labels, b.label, b.box) >= o.options.ghost_edge_ratio) continue;
       if (region.empty()) region = cv::Mat::zeros(labels.size(), CV_8UC1);
       region.setTo(255, labels == b.label);
       summary_["ghosts_absorbed"] += 1;

@@ -37,82 +37,38 @@ int StepPx(double person_h, double px_per_person_h) {
 
 BackgroundParams ResolveBackground(const BackgroundOptions& o, double person_px, double interval_s) {
   BackgroundParams p;
-  p.method = o.method;
+  p.options = o;
   p.mog2_history_frames = FramesIn(o.mog2_history_s, interval_s);
-  p.mog2_var_threshold = o.mog2_var_threshold;
-  p.knn_dist2_threshold = o.knn_dist2_threshold;
-  p.detect_shadows = o.detect_shadows;
   p.blur_sigma_px = o.blur_sigma_person_h * person_px;
-  p.use_color = o.use_color;
-  p.fluctuation_temporal_quantile = o.fluctuation_temporal_quantile;
-  p.fluctuation_spatial_quantile = o.fluctuation_spatial_quantile;
-  p.threshold_scale = o.threshold_scale;
-  p.threshold_margin_gray = o.threshold_margin_gray;
-  p.min_threshold_gray = o.min_threshold_gray;
-  p.max_threshold_gray = o.max_threshold_gray;
   p.morphology_kernel_px = OddKernel(o.morphology_kernel_person_h * person_px);
   p.update_rate = RatePerFrame(o.update_time_s, interval_s);
   p.foreground_update_rate = RatePerFrame(o.foreground_update_time_s, interval_s);
   p.ghost_min_age_frames = o.ghost_min_age_s > 0 ? FramesIn(o.ghost_min_age_s, interval_s) : 0;
   p.ghost_max_speed_px_s = o.ghost_max_speed_person_h_s * person_px;
-  p.ghost_edge_ratio = o.ghost_edge_ratio;
-  p.gain_tolerance = o.gain_tolerance;
   return p;
-}
-
-void ResolvePedestrianSizes(const PedestrianOptions& o, double person_px, PedestrianParams* p) {
-  p->fixed_height_px = person_px;
-  p->fixed_width_px = o.person_width_ratio * person_px;
-  p->acceleration_variance_px = o.dynamics.acceleration_variance_person_h * person_px * person_px;
-  p->measurement_sigma_px = o.dynamics.measurement_sigma_person_h * person_px;
-  p->relaxation_start_step_px = StepPx(o.relaxation.start_step_person_h, person_px);
-  p->relaxation_end_step_px = std::min(p->relaxation_start_step_px, StepPx(o.relaxation.end_step_person_h, person_px));
-  p->reacquire_growth_px_per_s = o.refinement.reacquire_growth_person_h_s * person_px;
-  p->duplicate_max_speed_px_s = o.refinement.duplicate_max_speed_person_h_s * person_px;
-  p->initial_position_sigma_px = o.dynamics.initial_position_sigma_person_h * person_px;
-  p->initial_velocity_sigma_px = o.dynamics.initial_velocity_sigma_person_h_s * person_px;
 }
 
 PedestrianParams ResolvePedestrian(const PedestrianOptions& o, double person_px, double interval_s) {
   PedestrianParams p;
-  p.model = o.model;
-  p.kind = o.kind;
-  p.object_height_m = o.object_height_m;
-  p.object_width_m = o.object_width_m;
-  ResolvePedestrianSizes(o, person_px, &p);
-  const PedestrianDynamicsOptions& d = o.dynamics;
-  p.acceleration_variance_m = d.acceleration_variance_m;
-  p.min_cover_for_sigma = d.min_cover_for_sigma;
-  p.measurement_gate_sq_3d = d.measurement_gate_sq_3d;
-  p.measurement_gate_sq_2d = d.measurement_gate_sq_2d;
-  p.initial_position_sigma_m = d.initial_position_sigma_m;
-  p.initial_velocity_sigma_m = d.initial_velocity_sigma_m;
-  const PedestrianRelaxationOptions& x = o.relaxation;
-  p.pixel_overlap = x.pixel_overlap;
-  p.snap_isolated = x.snap_isolated;
-  p.snap_min_height_ratio = x.snap_min_height_ratio;
-  p.snap_max_height_ratio = x.snap_max_height_ratio;
-  p.snap_min_width_ratio = x.snap_min_width_ratio;
-  p.snap_max_width_ratio = x.snap_max_width_ratio;
-  p.size_adaptation_rate = RatePerFrame(x.size_adaptation_time_s, interval_s);
+  p.options = o;
+  p.fixed_height_px = person_px;
+  p.fixed_width_px = o.person_width_ratio * person_px;
+  p.acceleration_variance_px = o.dynamics.acceleration_variance_person_h * person_px * person_px;
+  p.measurement_sigma_px = o.dynamics.measurement_sigma_person_h * person_px;
+  p.initial_position_sigma_px = o.dynamics.initial_position_sigma_person_h * person_px;
+  p.initial_velocity_sigma_px = o.dynamics.initial_velocity_sigma_person_h_s * person_px;
+  p.relaxation_start_step_px = StepPx(o.relaxation.start_step_person_h, person_px);
+  p.relaxation_end_step_px = std::min(p.relaxation_start_step_px, StepPx(o.relaxation.end_step_person_h, person_px));
+  p.size_adaptation_rate = RatePerFrame(o.relaxation.size_adaptation_time_s, interval_s);
   const PedestrianRefinementOptions& r = o.refinement;
-  p.release_fraction = r.release_fraction;
-  p.acquire_fraction = r.acquire_fraction;
+  p.reacquire_growth_px_per_s = r.reacquire_growth_person_h_s * person_px;
   p.min_blob_age_frames = FramesIn(r.min_blob_age_s, interval_s, 0);
-  p.create_cover_fraction = r.create_cover_fraction;
-  p.group_split = r.group_split;
-  p.group_cover_fraction = r.group_cover_fraction;
   p.max_absence_ms = 1000.0 * r.max_absence_s;
-  p.min_inside_fraction = r.min_inside_fraction;
-  p.duplicate_iou = r.duplicate_iou;
   p.duplicate_frames = FramesIn(r.duplicate_s, interval_s);
+  p.duplicate_max_speed_px_s = r.duplicate_max_speed_person_h_s * person_px;
   const PedestrianAppearanceOptions& a = o.appearance;
-  p.appearance_max_overlap = a.max_overlap;
   p.appearance_rate = RatePerFrame(a.time_s, interval_s);
   p.appearance_min_frames = FramesIn(a.min_s, interval_s);
-  p.duplicate_min_appearance_distance = a.duplicate_min_distance;
-  p.appearance_swap_margin = a.swap_margin;
-  p.appearance_change_distance = a.change_distance;
   p.appearance_change_frames = FramesIn(a.change_s, interval_s);
   return p;
 }
@@ -151,11 +107,10 @@ TrackerParams ResolveTrackerParams(const TrackerOptions& options, const WorkingS
   const double interval_s = scale.frame_interval_s;
   TrackerParams params;
   params.background = ResolveBackground(options.background, person_px, interval_s);
+  params.blob.options = options.blob;
   params.blob.min_area_px =
       std::max(1, static_cast<int>(std::lround(options.blob.min_area_person_area * person_px * person_px *
                                                options.pedestrian.person_width_ratio)));
-  params.blob.connectivity = options.blob.connectivity;
-  params.blob.pixel_blur_fraction = options.blob.pixel_blur_fraction;
   params.pedestrian = ResolvePedestrian(options.pedestrian, person_px, interval_s);
   params.min_track_frames = FramesIn(options.min_track_s, interval_s);
   params.camera_focal_px = options.camera.focal_frame_h * scale.height_px;
