@@ -373,77 +373,80 @@ class Tracker::Impl {
     }
   }
 
-  void Step(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms) {
-    cv::Mat mask = background_->Apply(bgr);
-    if (!keep_mask_.empty()) cv::bitwise_and(mask, keep_mask_, mask);  // §3.4 ignore regions.
-    cv::Mat labels;
-    std::vector<Blob> blobs = ExtractBlobs(mask, params_.blob, &labels);
-    double dt_ms = timestamp_ms - last_timestamp_ms_;
-    if (!has_previous_ || dt_ms <= 0) {
-      dt_ms = options_.fallback_frame_interval_ms *
-              static_cast<double>(has_previous_ ? frame_index - last_frame_index_ : 1);
-    }
-    const double dt_s = dt_ms / 1000.0;
-    const BlobGraph graph = ComputeBlobGraph(previous_, blobs, dt_s, options_.blob_graph);
-    const double beta = 1 - std::pow(0.5, dt_s / options_.blob_graph.velocity_half_life_s);
-    UpdateBlobMotion(previous_, graph, dt_s, beta, blobs);
-    RemoveGhosts(blobs, labels);
-    summary_["blobs"] += static_cast<double>(blobs.size());
-    summary_["graph_components"] += graph.components;
-    summary_["graph_enumerated"] += graph.enumerated_graphs;
-    summary_["graph_bound_hits"] += graph.bound_hits;
+  // Time since the previous frame, ms: from the timestamps, or the fallback
+  // interval per frame when they do not increase.
+  double FrameIntervalMs(int64_t frame_index, double timestamp_ms) const {
+    const double dt_ms = timestamp_ms - last_timestamp_ms_;
+    if (has_previous_ && dt_ms > 0) return dt_ms;
+    return options_.fallback_frame_interval_ms *
+           static_cast<double>(has_previous_ ? frame_index - last_frame_index_ : 1);
+  }
 
-    // Pedestrian ids of the previous blobs (for events), before the update.
-    std::vector<int64_t> previous_owner(previous_.size(), 0);
-    if (output_pedestrians_) {
-      for (const Pedestrian& p : pedestrians_->pedestrians()) {
-        for (int b : p.blobs) {
-          if (static_cast<size_t>(b) < previous_owner.size() && previous_owner[static_cast<size_t>(b)] == 0) {
-            previous_owner[static_cast<size_t>(b)] = track_of_pedestrian_[p.id];
-          }
+  // Track id of the pedestrian owning each previous blob (0: none), before
+  // the pedestrians are updated.
+  std::vector<int64_t> PreviousPedestrianOwners() const {
+    std::vector<int64_t> owner(previous_.size(), 0);
+    for (const Pedestrian& p : pedestrians_->pedestrians()) {
+      for (int b : p.blobs) {
+        if (static_cast<size_t>(b) < owner.size() && owner[static_cast<size_t>(b)] == 0) {
+          owner[static_cast<size_t>(b)] = track_of_pedestrian_.at(p.id);
         }
       }
     }
-    const std::vector<int64_t> blob_ids = FollowBlobs(graph, blobs);
+    return owner;
+  }
+
+  // Pedestrian output (§3.3): updates the pedestrians on this frame's blobs,
+  // adds a point to each one's track and closes the tracks of those gone.
+  // Returns the track id owning each blob (0: none).
+  std::vector<int64_t> OutputPedestrians(const cv::Mat& bgr, const cv::Mat& mask, const cv::Mat& labels,
+                                         const std::vector<Blob>& blobs, const BlobGraph& graph, double dt_s,
+                                         int64_t frame_index, double timestamp_ms) {
+    pedestrians_->Update(blobs, graph, dt_s, bgr.type() == CV_8UC3 ? bgr : cv::Mat(), mask);
     std::vector<int64_t> owner(blobs.size(), 0);
-    if (output_pedestrians_) {
-      pedestrians_->Update(blobs, graph, dt_s, bgr.type() == CV_8UC3 ? bgr : cv::Mat(), mask);
-      std::map<int64_t, int64_t> alive;
-      for (const Pedestrian& p : pedestrians_->pedestrians()) {
-        auto it = track_of_pedestrian_.find(p.id);
-        const int64_t track_id =
-            it != track_of_pedestrian_.end() ? it->second : NewTrack(NameOf(options_.pedestrian.kind));
-        track_of_pedestrian_[p.id] = track_id;
-        alive[p.id] = track_id;
-        TrackPoint point =
-            NativePoint(frame_index, timestamp_ms, p.box, p.velocity.x(), p.velocity.y(), p.ground_m.has_value());
-        if (p.ground_m) {
-          point.world_x_m = p.ground_m->x();
-          point.world_y_m = p.ground_m->y();
-        }
-        point.covered_fraction = p.covered_fraction;
-        open_[track_id].points.push_back(point);
-        for (int b : p.blobs) {
-          if (owner[static_cast<size_t>(b)] == 0) owner[static_cast<size_t>(b)] = track_id;
-        }
+    std::map<int64_t, int64_t> alive;
+    for (const Pedestrian& p : pedestrians_->pedestrians()) {
+      auto it = track_of_pedestrian_.find(p.id);
+      const int64_t track_id =
+          it != track_of_pedestrian_.end() ? it->second : NewTrack(NameOf(options_.pedestrian.kind));
+      track_of_pedestrian_[p.id] = track_id;
+      alive[p.id] = track_id;
+      TrackPoint point =
+          NativePoint(frame_index, timestamp_ms, p.box, p.velocity.x(), p.velocity.y(), p.ground_m.has_value());
+      if (p.ground_m) {
+        point.world_x_m = p.ground_m->x();
+        point.world_y_m = p.ground_m->y();
       }
-      for (const auto& [pedestrian_id, track_id] : track_of_pedestrian_) {
-        if (!alive.count(pedestrian_id)) CloseTrack(track_id);
+      point.covered_fraction = p.covered_fraction;
+      open_[track_id].points.push_back(point);
+      for (int b : p.blobs) {
+        if (owner[static_cast<size_t>(b)] == 0) owner[static_cast<size_t>(b)] = track_id;
       }
-      if (setup_.collect_people) CollectPeople(blobs, labels, alive, timestamp_ms);
-      track_of_pedestrian_ = std::move(alive);
-    } else {
-      for (size_t v = 0; v < blobs.size(); ++v) {
-        TrackPoint point =
-            NativePoint(frame_index, timestamp_ms, blobs[v].box, blobs[v].velocity_x, blobs[v].velocity_y, false);
-        point.covered_fraction = blobs[v].density;
-        open_[blob_ids[v]].points.push_back(point);
-      }
-      owner = blob_ids;
-      previous_owner = previous_blob_ids_;
     }
-    summary_["pedestrian_frames"] += output_pedestrians_ ? pedestrians_->pedestrians().size() : 0;
+    for (const auto& [pedestrian_id, track_id] : track_of_pedestrian_) {
+      if (!alive.count(pedestrian_id)) CloseTrack(track_id);
+    }
+    if (setup_.collect_people) CollectPeople(blobs, labels, alive, timestamp_ms);
+    track_of_pedestrian_ = std::move(alive);
+    return owner;
+  }
 
+  // Blob output (§3.2): a point on each blob's track.
+  void OutputBlobs(const std::vector<Blob>& blobs, const std::vector<int64_t>& blob_ids, int64_t frame_index,
+                   double timestamp_ms) {
+    for (size_t v = 0; v < blobs.size(); ++v) {
+      TrackPoint point =
+          NativePoint(frame_index, timestamp_ms, blobs[v].box, blobs[v].velocity_x, blobs[v].velocity_y, false);
+      point.covered_fraction = blobs[v].density;
+      open_[blob_ids[v]].points.push_back(point);
+    }
+  }
+
+  // The blob graph's appear, vanish, split and merge events (§3.2.2), each
+  // with the box and track of the blob it concerns: the previous one where
+  // there is one, else the current one.
+  void RecordEvents(const BlobGraph& graph, const std::vector<Blob>& blobs, const std::vector<int64_t>& previous_owner,
+                    const std::vector<int64_t>& owner, int64_t frame_index, double timestamp_ms) {
     for (const BlobGraphEvent& e : BlobGraphEvents(graph)) {
       BlobEvent event;
       event.frame_index = frame_index;
@@ -473,6 +476,34 @@ class Tracker::Impl {
       summary_[std::string("events_") + BlobEventKindName(event.kind)] += 1;
       events_.push_back(event);
     }
+  }
+
+  void Step(const cv::Mat& bgr, int64_t frame_index, double timestamp_ms) {
+    cv::Mat mask = background_->Apply(bgr);
+    if (!keep_mask_.empty()) cv::bitwise_and(mask, keep_mask_, mask);  // §3.4 ignore regions.
+    cv::Mat labels;
+    std::vector<Blob> blobs = ExtractBlobs(mask, params_.blob, &labels);
+    const double dt_s = FrameIntervalMs(frame_index, timestamp_ms) / 1000.0;
+    const BlobGraph graph = ComputeBlobGraph(previous_, blobs, dt_s, options_.blob_graph);
+    const double beta = 1 - std::pow(0.5, dt_s / options_.blob_graph.velocity_half_life_s);
+    UpdateBlobMotion(previous_, graph, dt_s, beta, blobs);
+    RemoveGhosts(blobs, labels);
+    summary_["blobs"] += static_cast<double>(blobs.size());
+    summary_["graph_components"] += graph.components;
+    summary_["graph_enumerated"] += graph.enumerated_graphs;
+    summary_["graph_bound_hits"] += graph.bound_hits;
+
+    // Track ids of the previous and of the current blobs, for the events.
+    const std::vector<int64_t> previous_owner = output_pedestrians_ ? PreviousPedestrianOwners() : previous_blob_ids_;
+    const std::vector<int64_t> blob_ids = FollowBlobs(graph, blobs);
+    std::vector<int64_t> owner = blob_ids;
+    if (output_pedestrians_) {
+      owner = OutputPedestrians(bgr, mask, labels, blobs, graph, dt_s, frame_index, timestamp_ms);
+    } else {
+      OutputBlobs(blobs, blob_ids, frame_index, timestamp_ms);
+    }
+    summary_["pedestrian_frames"] += output_pedestrians_ ? pedestrians_->pedestrians().size() : 0;
+    RecordEvents(graph, blobs, previous_owner, owner, frame_index, timestamp_ms);
 
     previous_ = std::move(blobs);
     previous_blob_ids_ = blob_ids;
