@@ -111,6 +111,14 @@ void WalkSides(const PlaceShape& shape, PlaceUnits units, const std::vector<Trac
   }
 }
 
+// The options with margins above zero: a zero margin still needs a side, so
+// that a point on the outline is undecided.
+PlaceEventOptions WithPositiveMargins(PlaceEventOptions o) {
+  o.margin_person_h = std::max(o.margin_person_h, 1e-6);
+  o.margin_m = std::max(o.margin_m, 1e-6);
+  return o;
+}
+
 }  // namespace
 
 Status PlaceEventOptions::Validate() const {
@@ -127,10 +135,7 @@ std::vector<ZoneVisit> ZoneVisits(const PlaceShape& shape, PlaceUnits units, con
                                   const PlaceEventOptions& options) {
   std::vector<ZoneVisit> visits;
   if (path.empty()) return visits;
-  PlaceEventOptions o = options;
-  // A zero margin still needs a side: a point on the outline is undecided.
-  o.margin_person_h = std::max(o.margin_person_h, 1e-6);
-  o.margin_m = std::max(o.margin_m, 1e-6);
+  const PlaceEventOptions o = WithPositiveMargins(options);
   SideTracker sides(1000.0 * o.min_time_s);
   std::optional<ZoneVisit> open;
   WalkSides(shape, units, path, o, &sides, [&] {
@@ -154,9 +159,7 @@ std::vector<LineCrossing> LineCrossings(const PlaceShape& shape, PlaceUnits unit
                                         const std::vector<TrackPathPoint>& path, const PlaceEventOptions& options) {
   std::vector<LineCrossing> crossings;
   if (path.empty()) return crossings;
-  PlaceEventOptions o = options;
-  o.margin_person_h = std::max(o.margin_person_h, 1e-6);
-  o.margin_m = std::max(o.margin_m, 1e-6);
+  const PlaceEventOptions o = WithPositiveMargins(options);
   SideTracker sides(1000.0 * o.min_time_s);
   WalkSides(shape, units, path, o, &sides, [&] {
     if (sides.previous_state() == 0) return;
