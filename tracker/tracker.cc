@@ -29,6 +29,21 @@ constexpr size_t kMaxPeopleObservations = 50000;
 // Display aspect ratios closer than this are the same camera at another size.
 constexpr double kAspectTolerance = 0.01;
 
+// The stored event kind of a blob graph change.
+BlobEventKind EventKindOf(BlobChange change) {
+  switch (change) {
+    case BlobChange::kAppear:
+      return BlobEventKind::kAppear;
+    case BlobChange::kVanish:
+      return BlobEventKind::kVanish;
+    case BlobChange::kSplit:
+      return BlobEventKind::kSplit;
+    case BlobChange::kMerge:
+      return BlobEventKind::kMerge;
+  }
+  return BlobEventKind::kAppear;
+}
+
 }  // namespace
 
 // INTER_AREA at a fractional factor costs six times as much as this (8.7
@@ -452,20 +467,7 @@ class Tracker::Impl {
       event.frame_index = frame_index;
       event.timestamp_ms = timestamp_ms;
       event.parts = e.parts;
-      switch (e.change) {
-        case BlobChange::kAppear:
-          event.kind = BlobEventKind::kAppear;
-          break;
-        case BlobChange::kVanish:
-          event.kind = BlobEventKind::kVanish;
-          break;
-        case BlobChange::kSplit:
-          event.kind = BlobEventKind::kSplit;
-          break;
-        case BlobChange::kMerge:
-          event.kind = BlobEventKind::kMerge;
-          break;
-      }
+      event.kind = EventKindOf(e.change);
       if (e.previous_index >= 0) {
         event.box = ToNative(previous_[static_cast<size_t>(e.previous_index)].box);
         event.track_local_id = previous_owner[static_cast<size_t>(e.previous_index)];
