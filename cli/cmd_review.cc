@@ -92,13 +92,12 @@ CommandFn RegisterReviewCommand(CLI::App& app, CliContext& ctx) {
       "over the runner-up class) is below --max-score, lowest first.\n"
       "Examples:\n  vidx review\n  vidx review --video vtest.avi --max-score 0.3 --csv > queue.csv");
   AddDbOption(sub, &o->db_path);
-  sub->add_option("--video", o->video, "only this video (id, path or file name)");
+  AddVideoOption(sub, &o->video);
   sub->add_option("--max-score", o->max_score, "labelled segments below this score are listed")
       ->capture_default_str()
       ->check(FiniteNumber());
   sub->add_option("-n,--limit", o->limit, "at most this many")->capture_default_str()->check(CLI::PositiveNumber);
-  sub->add_flag("--json", o->json, "JSON for scripts");
-  sub->add_flag("--csv", o->csv, "CSV for scripts");
+  AddJsonCsvFlags(sub, &o->json, &o->csv);
   return [o, &ctx]() { return RunReview(*o, ctx); };
 }
 
