@@ -13,6 +13,7 @@
 
 #include "core/check.h"
 #include "core/files.h"
+#include "core/fnv1a.h"
 #include "core/options.h"
 #include "indexer/video_source.h"
 
@@ -112,15 +113,6 @@ StatusOr<std::vector<InputFile>> ExpandInputs(const std::vector<std::string>& ar
 
 namespace {
 
-uint64_t HashPath(const std::string& text) {
-  uint64_t h = 1469598103934665603ULL;  // FNV-1a 64
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
-
 bool ParseInt(const std::string& text, int* value) {
   if (text.empty()) return false;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), *value);
@@ -153,7 +145,7 @@ std::vector<int> AssignShards(const std::vector<InputFile>& files, const std::ve
   std::vector<uint64_t> hash(files.size());
   std::vector<size_t> sized;
   for (size_t i = 0; i < files.size(); ++i) {
-    hash[i] = HashPath(files[i].path.empty() ? files[i].given : files[i].path);
+    hash[i] = Fnv1a(files[i].path.empty() ? files[i].given : files[i].path);
     if (sizes[i]) {
       sized.push_back(i);
     } else {
@@ -206,26 +198,17 @@ StatusOr<FileStat> StatFile(const std::string& path) {
 }
 
 StatusOr<std::string> FingerprintFile(const std::string& path) {
-  constexpr uint64_t kOffset = 1469598103934665603ULL;
-  constexpr uint64_t kPrime = 1099511628211ULL;
   constexpr int64_t kSample = 256 * 1024;
   VIDX_ASSIGN_OR_RETURN(FileStat st, StatFile(path));
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) return Status::IoError("cannot read " + path + ": " + ErrnoText(errno));
-  uint64_t h = kOffset;
-  auto mix = [&h](const unsigned char* data, size_t n) {
-    for (size_t i = 0; i < n; ++i) {
-      h ^= data[i];
-      h *= kPrime;
-    }
-  };
-  mix(reinterpret_cast<const unsigned char*>(&st.size_bytes), sizeof(st.size_bytes));
+  uint64_t h = Fnv1aBytes(&st.size_bytes, sizeof(st.size_bytes));
   std::vector<unsigned char> buffer(kSample);
   for (int64_t offset : {int64_t{0}, std::max<int64_t>(0, st.size_bytes / 2 - kSample / 2),
                          std::max<int64_t>(0, st.size_bytes - kSample)}) {
     if (std::fseek(f, static_cast<long>(offset), SEEK_SET) != 0) break;
     const size_t n = std::fread(buffer.data(), 1, buffer.size(), f);
-    mix(buffer.data(), n);
+    h = Fnv1aBytes(buffer.data(), n, h);
   }
   std::fclose(f);
   char hex[17];

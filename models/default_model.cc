@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/fnv1a.h"
 #include "core/options.h"
 #include "core/strings.h"
 #include "core/version.h"
@@ -69,17 +70,6 @@ void PersonCentre(MocapClip* clip, double follow) {
   box.x = 0.5 * clip->frames[0].cols - 0.5 * box.w;
   box.y = clip->baseline_y_px - box.h;
   clip->boxes.assign(clip->frames.size(), box);
-}
-
-// FNV-1a of a clip's name, for per-clip choices that must not depend on the
-// platform.
-uint64_t Hash(const std::string& s) {
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
 }
 
 }  // namespace
@@ -183,7 +173,7 @@ StatusOr<LabelledClip> RenderProceduralClip(const DefaultModelOptions& options, 
                                 "/" + std::to_string(spec.rendering);
   if (spec.stable_box && !rendered.frames.empty()) {
     PersonCentre(&rendered, kPersonCentreFollowMin + (kPersonCentreFollowMax - kPersonCentreFollowMin) *
-                                                         (static_cast<double>(Hash(clip_name) % 1000) / 999.0));
+                                                         (static_cast<double>(Fnv1a(clip_name) % 1000) / 999.0));
   }
   LabelledClip clip = ToLabelledClip(std::move(rendered));
   clip.fps = options.clips.fps;

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/fnv1a.h"
 #include "core/strings.h"
 #include "synth/bvh.h"
 
@@ -60,15 +61,6 @@ bool ToDouble(const std::string& s, double* v) {
   } catch (const std::exception&) {
     return false;
   }
-}
-
-// FNV-1a, stable across platforms, to derive per-take seeds.
-uint64_t Fnv1a(const std::string& s, uint64_t h = 1469598103934665603ULL) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
 }
 
 }  // namespace
