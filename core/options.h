@@ -33,6 +33,16 @@ Status CheckRange(const std::string& name, T value, T lo, T hi) {
   return Status::InvalidArgument(message.str());
 }
 
+// For Validate(): ok if 0 < value <= 1, else InvalidArgument
+// "<name> must be in (0, 1], got <value>" (a range that excludes its lower
+// bound, which Range cannot say).
+inline Status CheckPositiveFraction(const std::string& name, double value) {
+  if (value > 0 && value <= 1) return Status::Ok();
+  std::ostringstream message;
+  message << name << " must be in (0, 1], got " << value;
+  return Status::InvalidArgument(message.str());
+}
+
 // The closed interval of a field's valid values, in the field's units. The
 // bounds are evaluated when the fields are visited, so one may be another
 // field (e.g. Range(min_threshold, 255)).

@@ -7,7 +7,6 @@
 #include <limits>
 #include <map>
 #include <set>
-#include <sstream>
 #include <unordered_map>
 
 #include "core/check.h"
@@ -422,11 +421,7 @@ void ComputeRatios(MotMetrics& m) {
 }  // namespace
 
 Status MotEvalOptions::Validate() const {
-  if (!(iou_threshold > 0 && iou_threshold <= 1)) {
-    std::ostringstream message;
-    message << "iou_threshold must be in (0, 1], got " << iou_threshold;
-    return Status::InvalidArgument(message.str());
-  }
+  VIDX_RETURN_IF_ERROR(CheckPositiveFraction("iou_threshold", iou_threshold));
   VIDX_RETURN_IF_ERROR(CheckRange<int64_t>("num_frames", num_frames, 0, std::numeric_limits<int64_t>::max()));
   return ValidateRanges(*this, "");
 }

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <map>
-#include <sstream>
 
 #include "core/check.h"
 #include "core/linear_assignment.h"
+#include "core/options.h"
 
 namespace vidx {
 namespace {
@@ -38,14 +38,7 @@ void AppendCounts(const SegmentCounts& c, const std::string& prefix, std::vector
 
 }  // namespace
 
-Status SegmentEvalOptions::Validate() const {
-  if (!(tiou_threshold > 0 && tiou_threshold <= 1)) {
-    std::ostringstream message;
-    message << "tiou_threshold must be in (0, 1], got " << tiou_threshold;
-    return Status::InvalidArgument(message.str());
-  }
-  return Status::Ok();
-}
+Status SegmentEvalOptions::Validate() const { return CheckPositiveFraction("tiou_threshold", tiou_threshold); }
 
 double TemporalIoU(const ActionSegment& a, const ActionSegment& b) {
   VIDX_CHECK(a.end_frame >= a.start_frame && b.end_frame >= b.start_frame)

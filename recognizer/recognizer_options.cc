@@ -1,7 +1,5 @@
 #include "recognizer/recognizer_options.h"
 
-#include <sstream>
-
 #include "core/options.h"
 #include "core/strings.h"
 
@@ -16,11 +14,7 @@ Status Prefixed(const std::string& prefix, const Status& status) {
 }  // namespace
 
 Status FeatureImageOptions::Validate() const {
-  if (!(alpha > 0.0 && alpha <= 1.0)) {
-    std::ostringstream message;
-    message << "feature.alpha must be in (0, 1], got " << alpha;
-    return Status::InvalidArgument(message.str());
-  }
+  VIDX_RETURN_IF_ERROR(CheckPositiveFraction("feature.alpha", alpha));
   VIDX_RETURN_IF_ERROR(ValidateRanges(*this, "feature."));
   return Status::Ok();
 }
