@@ -1,6 +1,6 @@
 # Fuzz target bodies, shared by the libFuzzer mains and the corpus replay test.
 add_library(vidx_fuzz_targets STATIC targets.cc format_targets.cc)
-target_link_libraries(vidx_fuzz_targets PUBLIC vidx_analytics vidx_tracker vidx_recognizer vidx_synth vidx_eval vidx_datasets vidx_formats vidx_cli
+target_link_libraries(vidx_fuzz_targets PUBLIC vidx_analytics vidx_tracker vidx_recognizer vidx_synth vidx_eval vidx_datasets vidx_formats vidx_cli vidx_testing
                       ${OpenCV_LIBS})
 
 # Every file of every fuzz/corpus/<target>/ through its target: a crash kept

@@ -1,12 +1,9 @@
 // Fuzz target bodies for the annotation formats (formats/) and the config
 // file (cli/config_file.h); declared in fuzz/targets.h.
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 
 #include "cli/cli.h"
 #include "formats/cvat_xml.h"
@@ -14,6 +11,7 @@
 #include "formats/geojson.h"
 #include "formats/kw18.h"
 #include "fuzz/targets.h"
+#include "testing/temp_dir.h"
 
 namespace vidx {
 namespace fs = std::filesystem;
@@ -32,17 +30,8 @@ void RoundTrip(const StatusOr<VideoAnnotation>& read, Format format, Parse parse
 
 // A config file rewritten for every input, in a folder made once per process.
 struct TempConfig {
-  fs::path dir, file;
-  TempConfig() {
-    std::string pattern = (fs::temp_directory_path() / "vidx-fuzz-config-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    dir = pattern;
-    file = dir / "vidx.toml";
-  }
-  ~TempConfig() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
+  testing::TempDir dir{"fuzz_config"};
+  fs::path file = dir.File("vidx.toml");
 };
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include "eval/segment_metrics.h"
 #include "recognizer/action_model.h"
 #include "synth/bvh.h"
+#include "testing/temp_dir.h"
 #include "tracker/camera.h"
 #include "tracker/scene.h"
 
@@ -35,12 +36,9 @@ void PutLittleEndian(uint64_t value, int bytes, char* out) {
 // once per process and removed at exit; the scene's text files are rewritten
 // for every input.
 struct TempScene {
-  fs::path root, scene;
+  testing::TempDir root{"fuzz"};
+  fs::path scene = fs::path(root.path()) / "scene";
   TempScene() {
-    std::string pattern = (fs::temp_directory_path() / "vidx-fuzz-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    root = pattern;
-    scene = root / "scene";
     fs::create_directories(scene);
     const cv::Size size(32, 24);
     cv::VideoWriter writer((scene / "video.avi").string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, size);
@@ -50,10 +48,6 @@ struct TempScene {
       frame(cv::Rect(i % 24, 4, 6, 16)).setTo(cv::Scalar(220, 220, 220));
       writer.write(frame);
     }
-  }
-  ~TempScene() {
-    std::error_code ec;
-    fs::remove_all(root, ec);
   }
 };
 
