@@ -5,7 +5,6 @@
 #include <map>
 #include <set>
 
-#include "core/limits.h"
 #include "core/strings.h"
 #include "formats/xml.h"
 
@@ -280,12 +279,8 @@ Status ExpandTrack(Track* t, std::vector<CvatBox> boxes, const TaskFrames& frame
 
 StatusOr<VideoAnnotation> ParseCvatXml(const std::string& text, const std::string& source) {
   pugi::xml_document doc;
-  VIDX_RETURN_IF_ERROR(LoadXml(text, source, &doc));
-  pugi::xml_node root = doc.document_element();
-  if (std::string(root.name()) != "annotations") {
-    return Status::Corrupt(source + ": not a CVAT XML file (its root element is <" + Printable(root.name()) +
-                           ">, CVAT's is <annotations>)");
-  }
+  VIDX_ASSIGN_OR_RETURN(const pugi::xml_node root,
+                        LoadXmlRoot(text, source, "annotations", "a CVAT XML file", "CVAT", &doc));
   VideoAnnotation a;
   VIDX_ASSIGN_OR_RETURN(const TaskFrames frames, ReadMeta(root, text, source, &a));
   if (frames.start > 0 || frames.step > 1) a.frame_count = frames.Video(a.frame_count);

@@ -100,12 +100,8 @@ StatusOr<int64_t> TierTrack(const std::string& tier_id, const std::string& where
 StatusOr<VideoAnnotation> ParseElan(const std::string& text, double fps, const std::string& source) {
   if (!(fps > 0) || !std::isfinite(fps)) return Status::InvalidArgument("ELAN needs the video's frame rate");
   pugi::xml_document doc;
-  VIDX_RETURN_IF_ERROR(LoadXml(text, source, &doc));
-  pugi::xml_node root = doc.document_element();
-  if (std::string(root.name()) != "ANNOTATION_DOCUMENT") {
-    return Status::Corrupt(source + ": not an ELAN file (its root element is <" + Printable(root.name()) +
-                           ">, ELAN's is <ANNOTATION_DOCUMENT>)");
-  }
+  VIDX_ASSIGN_OR_RETURN(const pugi::xml_node root,
+                        LoadXmlRoot(text, source, "ANNOTATION_DOCUMENT", "an ELAN file", "ELAN", &doc));
   std::map<std::string, std::optional<double>> slots;
   for (pugi::xml_node ts : root.child("TIME_ORDER").children("TIME_SLOT")) {
     if (static_cast<int64_t>(slots.size()) >= 2 * kMaxAnnotationBoxes)

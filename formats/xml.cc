@@ -34,6 +34,17 @@ Status LoadXml(const std::string& text, const std::string& source, pugi::xml_doc
   return Status::Ok();
 }
 
+StatusOr<pugi::xml_node> LoadXmlRoot(const std::string& text, const std::string& source, const std::string& root,
+                                     const std::string& file_kind, const std::string& format, pugi::xml_document* doc) {
+  VIDX_RETURN_IF_ERROR(LoadXml(text, source, doc));
+  pugi::xml_node element = doc->document_element();
+  if (element.name() != root) {
+    return Status::Corrupt(source + ": not " + file_kind + " (its root element is <" + Printable(element.name()) +
+                           ">, " + format + "'s is <" + root + ">)");
+  }
+  return element;
+}
+
 StatusOr<double> ParseXmlNumber(const std::string& text, const std::string& where) {
   const std::string t = Trimmed(text);
   char* end = nullptr;

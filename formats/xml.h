@@ -16,6 +16,11 @@ namespace vidx {
 
 // Parses `text` into `doc`; Corrupt "<source>:<line>: <what pugixml found>".
 Status LoadXml(const std::string& text, const std::string& source, pugi::xml_document* doc);
+// LoadXml for a format whose root element is <root>; returns that element.
+// Corrupt "<source>: not <file_kind> (its root element is <x>, <format>'s is
+// <root>)" for another root, e.g. file_kind "an ELAN file", format "ELAN".
+StatusOr<pugi::xml_node> LoadXmlRoot(const std::string& text, const std::string& source, const std::string& root,
+                                     const std::string& file_kind, const std::string& format, pugi::xml_document* doc);
 
 // The number in `text` (the whole of it, spaces around allowed), finite.
 // Corrupt "<where>: '<text>' is not a number" otherwise.
