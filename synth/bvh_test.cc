@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -128,46 +129,47 @@ TEST(BvhTest, RotationChannelsComposeInFileOrder) {
   ExpectNear(p.positions[3], {0, 10, 9}, "head end");
 }
 
-TEST(BvhTest, MissingMotionIsCorrupt) {
-  std::string text = kSmallBvh;
-  text = text.substr(0, text.find("MOTION"));
-  StatusOr<BvhMotion> parsed = ParseBvh(text, "cut.bvh");
-  ASSERT_FALSE(parsed.ok());
-  EXPECT_EQ(parsed.status().code(), Status::Code::kCorrupt);
-  EXPECT_NE(parsed.status().message().find("cut.bvh:"), std::string::npos) << parsed.status().message();
-  EXPECT_NE(parsed.status().message().find("expected MOTION"), std::string::npos) << parsed.status().message();
-}
-
-TEST(BvhTest, WrongValueCountNamesLineAndCounts) {
-  std::string text = kSmallBvh;
-  // Drop the last value of the second frame row (line 43).
-  const std::string row = "0 0 0 0 0 90  90 0 0  0 0 -90  90";
-  text.replace(text.find(row), row.size(), "0 0 0 0 0 90  90 0 0  0 0 -90");
-  StatusOr<BvhMotion> parsed = ParseBvh(text, "short.bvh");
-  ASSERT_FALSE(parsed.ok());
-  EXPECT_EQ(parsed.status().code(), Status::Code::kCorrupt);
-  EXPECT_NE(parsed.status().message().find("short.bvh:43:"), std::string::npos) << parsed.status().message();
-  EXPECT_NE(parsed.status().message().find("has 12 values"), std::string::npos) << parsed.status().message();
-  EXPECT_NE(parsed.status().message().find("13 channels"), std::string::npos) << parsed.status().message();
-}
-
-TEST(BvhTest, ChannelCountWithoutNamesIsCorrupt) {
-  std::string text = kSmallBvh;
-  const std::string decl = "CHANNELS 3 Xrotation Yrotation Zrotation";
-  text.replace(text.find(decl), decl.size(), "CHANNELS 4 Xrotation Yrotation Zrotation");
-  StatusOr<BvhMotion> parsed = ParseBvh(text, "chan.bvh");
-  ASSERT_FALSE(parsed.ok());
-  EXPECT_NE(parsed.status().message().find("chan.bvh:23:"), std::string::npos) << parsed.status().message();
-  EXPECT_NE(parsed.status().message().find("'Arm' declares 4 channels"), std::string::npos)
-      << parsed.status().message();
-}
-
-TEST(BvhTest, TooFewFrameRowsIsCorrupt) {
-  std::string text = kSmallBvh;
-  text.replace(text.find("Frames: 3"), 9, "Frames: 4");
-  StatusOr<BvhMotion> parsed = ParseBvh(text, "few.bvh");
-  ASSERT_FALSE(parsed.ok());
-  EXPECT_NE(parsed.status().message().find("ends after 3 frame rows"), std::string::npos) << parsed.status().message();
+// Damaged copies of kSmallBvh: each is Corrupt, naming the file, the line
+// where it can and what is wrong.
+TEST(BvhTest, DamagedFilesAreCorruptAndSayWhere) {
+  struct Case {
+    std::string source;
+    std::string from;  // kSmallBvh's first `from` ...
+    std::string to;    // ... replaced by `to`; or the text cut off at `from` when `cut`.
+    bool cut;
+    std::vector<std::string> expected;  // Parts of the message.
+  };
+  const std::vector<Case> cases = {
+      {"cut.bvh", "MOTION", "", true, {"cut.bvh:", "expected MOTION"}},
+      // The last value of the second frame row (line 43) dropped.
+      {"short.bvh",
+       "0 0 0 0 0 90  90 0 0  0 0 -90  90",
+       "0 0 0 0 0 90  90 0 0  0 0 -90",
+       false,
+       {"short.bvh:43:", "has 12 values", "13 channels"}},
+      {"chan.bvh",
+       "CHANNELS 3 Xrotation Yrotation Zrotation",
+       "CHANNELS 4 Xrotation Yrotation Zrotation",
+       false,
+       {"chan.bvh:23:", "'Arm' declares 4 channels"}},
+      {"few.bvh", "Frames: 3", "Frames: 4", false, {"ends after 3 frame rows"}},
+  };
+  for (const Case& c : cases) {
+    std::string text = kSmallBvh;
+    const size_t at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    if (c.cut) {
+      text.resize(at);
+    } else {
+      text.replace(at, c.from.size(), c.to);
+    }
+    const StatusOr<BvhMotion> parsed = ParseBvh(text, c.source);
+    ASSERT_FALSE(parsed.ok()) << c.source;
+    EXPECT_EQ(parsed.status().code(), Status::Code::kCorrupt) << c.source;
+    for (const std::string& part : c.expected) {
+      EXPECT_NE(parsed.status().message().find(part), std::string::npos) << parsed.status().message();
+    }
+  }
 }
 
 TEST(BvhTest, UnreadableFileIsIoError) {
