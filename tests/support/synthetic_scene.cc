@@ -72,6 +72,71 @@ void DrawFigureMask(const SyntheticFigure& figure, const BoxPx& box, cv::Mat& ma
   }
 }
 
+// Static background, CV_32FC3: a smooth texture (coarse uniform noise from
+// `rng`, upsampled bicubically) around the mean grey level.
+cv::Mat TexturedBackground(const SyntheticScene& scene, cv::RNG& rng) {
+  cv::Mat coarse(std::max(2, scene.height_px / 12), std::max(2, scene.width_px / 12), CV_32FC3);
+  rng.fill(coarse, cv::RNG::UNIFORM, cv::Scalar::all(-1), cv::Scalar::all(1));
+  cv::Mat texture;
+  cv::resize(coarse, texture, cv::Size(scene.width_px, scene.height_px), 0, 0, cv::INTER_CUBIC);
+  return texture * scene.background_texture_gray + scene.background_gray;
+}
+
+cv::Rect OccluderRect(const SyntheticOccluder& o) {
+  return cv::Rect(static_cast<int>(o.box.x), static_cast<int>(o.box.y), static_cast<int>(o.box.w),
+                  static_cast<int>(o.box.h));
+}
+
+void DrawDistractor(const SyntheticDistractor& d, int64_t frame, cv::Mat& image) {
+  const double cx = d.center_x_px + d.amplitude_px * std::sin(2 * kPi * static_cast<double>(frame) / d.period_frames);
+  cv::ellipse(image, cv::Point(static_cast<int>(std::lround(cx)), static_cast<int>(std::lround(d.center_y_px))),
+              cv::Size(static_cast<int>(d.radius_x_px), static_cast<int>(d.radius_y_px)), 0, 0, 360, d.color_bgr,
+              cv::FILLED);
+}
+
+// The ground truth of figure `f` at `frame` (visible_fraction not yet set) and
+// its unclipped box in *box; nullopt when it is absent, behind the camera or
+// wholly out of the image.
+std::optional<SyntheticTruth> FigureAt(const SyntheticScene& scene, const SyntheticFigure& f, int64_t frame,
+                                       BoxPx* box) {
+  double px = 0, py = 0;
+  if (!PathAt(f.path, frame, &px, &py)) return std::nullopt;
+  SyntheticTruth truth;
+  truth.frame_index = frame;
+  truth.id = f.id;
+  if (scene.camera) {
+    double u_foot, v_foot, u_head, v_head, u_left, v_left, u_right, v_right;
+    const SyntheticCamera& c = *scene.camera;
+    if (!c.Project(px, py, 0, &u_foot, &v_foot) || !c.Project(px, py, f.height_m, &u_head, &v_head) ||
+        !c.Project(px - 0.5 * f.width_m, py, 0, &u_left, &v_left) ||
+        !c.Project(px + 0.5 * f.width_m, py, 0, &u_right, &v_right)) {
+      return std::nullopt;
+    }
+    const double w = u_right - u_left;
+    *box = {u_foot - 0.5 * w, v_head, w, v_foot - v_head};
+    truth.world_x_m = px;
+    truth.world_y_m = py;
+  } else {
+    *box = {px - 0.5 * f.width_px, py - 0.5 * f.height_px, f.width_px, f.height_px};
+  }
+  truth.box = ClipBox(*box, scene.width_px, scene.height_px);
+  if (truth.box.Area() <= 0) return std::nullopt;
+  return truth;
+}
+
+// Paints the figure's colour, with its stripes, where `mask` is set.
+void PaintFigure(const SyntheticFigure& f, const BoxPx& box, const cv::Mat& mask, cv::Mat& image) {
+  for (int r = 0; r < image.rows; ++r) {
+    const uchar* m = mask.ptr<uchar>(r);
+    cv::Vec3f* out = image.ptr<cv::Vec3f>(r);
+    const double stripe = f.texture_amplitude_gray * std::sin(2 * kPi * (r - box.y) / 6.0);
+    for (int c = 0; c < image.cols; ++c) {
+      if (m[c] == 0) continue;
+      for (int k = 0; k < 3; ++k) out[c][k] = static_cast<float>(f.color_bgr[k] + stripe);
+    }
+  }
+}
+
 }  // namespace
 
 bool SyntheticCamera::Project(double x_m, double y_m, double z_m, double* u_px, double* v_px) const {
@@ -108,79 +173,30 @@ SyntheticVideo RenderSyntheticScene(const SyntheticScene& scene) {
   SyntheticVideo video;
   video.fps = scene.fps;
   cv::RNG rng(scene.seed);
-
-  // Static background: smooth texture = coarse uniform noise, upsampled bicubically.
-  cv::Mat coarse(std::max(2, scene.height_px / 12), std::max(2, scene.width_px / 12), CV_32FC3);
-  rng.fill(coarse, cv::RNG::UNIFORM, cv::Scalar::all(-1), cv::Scalar::all(1));
-  cv::Mat texture;
-  cv::resize(coarse, texture, cv::Size(scene.width_px, scene.height_px), 0, 0, cv::INTER_CUBIC);
-  cv::Mat background = texture * scene.background_texture_gray + scene.background_gray;
-
+  const cv::Mat background = TexturedBackground(scene, rng);
   cv::Mat occluder_mask(scene.height_px, scene.width_px, CV_8UC1, cv::Scalar(0));
   for (const SyntheticOccluder& o : scene.occluders) {
-    cv::rectangle(occluder_mask,
-                  cv::Rect(static_cast<int>(o.box.x), static_cast<int>(o.box.y), static_cast<int>(o.box.w),
-                           static_cast<int>(o.box.h)),
-                  cv::Scalar(255), cv::FILLED);
+    cv::rectangle(occluder_mask, OccluderRect(o), cv::Scalar(255), cv::FILLED);
   }
   cv::Mat figure_mask(scene.height_px, scene.width_px, CV_8UC1);
   cv::Mat noise(scene.height_px, scene.width_px, CV_32FC3);
 
   for (int64_t frame = 0; frame < scene.frame_count; ++frame) {
     cv::Mat image = background.clone();
-    for (const SyntheticDistractor& d : scene.distractors) {
-      const double cx =
-          d.center_x_px + d.amplitude_px * std::sin(2 * kPi * static_cast<double>(frame) / d.period_frames);
-      cv::ellipse(image, cv::Point(static_cast<int>(std::lround(cx)), static_cast<int>(std::lround(d.center_y_px))),
-                  cv::Size(static_cast<int>(d.radius_x_px), static_cast<int>(d.radius_y_px)), 0, 0, 360, d.color_bgr,
-                  cv::FILLED);
-    }
+    for (const SyntheticDistractor& d : scene.distractors) DrawDistractor(d, frame, image);
     for (const SyntheticFigure& f : scene.figures) {
-      double px = 0, py = 0;
-      if (!PathAt(f.path, frame, &px, &py)) continue;
       BoxPx box;
-      SyntheticTruth truth;
-      truth.frame_index = frame;
-      truth.id = f.id;
-      if (scene.camera) {
-        double u_foot, v_foot, u_head, v_head, u_left, v_left, u_right, v_right;
-        const SyntheticCamera& c = *scene.camera;
-        if (!c.Project(px, py, 0, &u_foot, &v_foot) || !c.Project(px, py, f.height_m, &u_head, &v_head) ||
-            !c.Project(px - 0.5 * f.width_m, py, 0, &u_left, &v_left) ||
-            !c.Project(px + 0.5 * f.width_m, py, 0, &u_right, &v_right)) {
-          continue;
-        }
-        const double w = u_right - u_left;
-        box = {u_foot - 0.5 * w, v_head, w, v_foot - v_head};
-        truth.world_x_m = px;
-        truth.world_y_m = py;
-      } else {
-        box = {px - 0.5 * f.width_px, py - 0.5 * f.height_px, f.width_px, f.height_px};
-      }
-      truth.box = ClipBox(box, scene.width_px, scene.height_px);
-      if (truth.box.Area() <= 0) continue;
+      std::optional<SyntheticTruth> truth = FigureAt(scene, f, frame, &box);
+      if (!truth) continue;
       DrawFigureMask(f, box, figure_mask);
       const double drawn = cv::countNonZero(figure_mask);
       cv::Mat hidden;
       cv::bitwise_and(figure_mask, occluder_mask, hidden);
-      truth.visible_fraction = drawn > 0 ? 1.0 - cv::countNonZero(hidden) / drawn : 0.0;
-      for (int r = 0; r < scene.height_px; ++r) {
-        const uchar* m = figure_mask.ptr<uchar>(r);
-        cv::Vec3f* out = image.ptr<cv::Vec3f>(r);
-        const double stripe = f.texture_amplitude_gray * std::sin(2 * kPi * (r - box.y) / 6.0);
-        for (int c = 0; c < scene.width_px; ++c) {
-          if (m[c] == 0) continue;
-          for (int k = 0; k < 3; ++k) out[c][k] = static_cast<float>(f.color_bgr[k] + stripe);
-        }
-      }
-      video.truth.push_back(truth);
+      truth->visible_fraction = drawn > 0 ? 1.0 - cv::countNonZero(hidden) / drawn : 0.0;
+      PaintFigure(f, box, figure_mask, image);
+      video.truth.push_back(*truth);
     }
-    for (const SyntheticOccluder& o : scene.occluders) {
-      cv::rectangle(image,
-                    cv::Rect(static_cast<int>(o.box.x), static_cast<int>(o.box.y), static_cast<int>(o.box.w),
-                             static_cast<int>(o.box.h)),
-                    o.color_bgr, cv::FILLED);
-    }
+    for (const SyntheticOccluder& o : scene.occluders) cv::rectangle(image, OccluderRect(o), o.color_bgr, cv::FILLED);
     if (scene.noise_sigma_gray > 0) {
       rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(scene.noise_sigma_gray));
       image += noise;
