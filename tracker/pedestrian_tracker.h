@@ -12,22 +12,23 @@
 //     blob's pixels instead of its density: pixel_overlap);
 //  4. estimation (3.9) / EKF (3.10) with sigma = measurement_sigma_px / cover;
 //  5. refinement rules a-e of §3.3.2.5.
-// Additions to the thesis, each an option of PedestrianParams (documented there):
-//  - pixel_overlap: overlaps count each blob's own pixels, smoothed
+// Additions to the thesis, each a PedestrianOptions field (tracker_options.h,
+// documented there):
+//  - relaxation.pixel_overlap: overlaps count each blob's own pixels, smoothed
 //    (Blob::pixel_integral), instead of box intersection x blob density;
-//  - snap_isolated: a pedestrian alone on blobs of a person's size is measured
+//  - relaxation.snap_isolated: a pedestrian alone on blobs of a person's size is measured
 //    at their joint box (the relaxation leaves it free inside a larger blob box),
 //    and its size adapts to that box's height;
-//  - reacquire_growth_px_per_s: rule b searches a growing box while a
+//  - refinement.reacquire_growth_person_h_s: rule b searches a growing box while a
 //    pedestrian has had no blobs (its prediction grows uncertain);
-//  - duplicate_iou / duplicate_frames: a pedestrian sitting on an older one is
+//  - refinement.duplicate_iou / duplicate_s: a pedestrian sitting on an older one is
 //    deleted (the same person counted twice after rules c/d);
-//  - group_cover_fraction: rule d's cover, stricter than rule c's 30%;
-//  - measurement_gate_sq_3d/_2d: a validation gate; a relaxed position too
+//  - refinement.group_cover_fraction: rule d's cover, stricter than rule c's 30%;
+//  - dynamics.measurement_gate_sq_3d/_2d: a validation gate; a relaxed position too
 //    far from the prediction (Mahalanobis) is not used;
-//  - appearance (appearance_*, duplicate_min_appearance_distance): a colour
-//    histogram learnt while a pedestrian is alone; two pedestrians whose
-//    histograms differ are two people standing together, not a duplicate;
+//  - appearance.*: a colour histogram learnt while a pedestrian is alone; two
+//    pedestrians whose histograms differ are two people standing together,
+//    not a duplicate;
 //    two that come apart on each other's people swap identities, and one
 //    left on another person gets a new identity.
 // Positions: the patch's reference point is its bottom centre ("foot point").
