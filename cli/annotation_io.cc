@@ -4,23 +4,8 @@
 
 namespace vidx {
 
-ActionSegment ToActionSegment(const SegmentRecord& r) {
-  ActionSegment s;
-  s.track_local_id = r.track_local_id;
-  s.label = r.label;
-  s.start_frame = r.start_frame;
-  s.end_frame = r.end_frame;
-  s.start_ms = r.start_ms;
-  s.end_ms = r.end_ms;
-  s.score = r.score;
-  s.margin = r.margin;
-  return s;
-}
-
 std::vector<ActionSegment> ToActionSegments(const std::vector<SegmentRecord>& records) {
-  std::vector<ActionSegment> out;
-  for (const SegmentRecord& r : records) out.push_back(ToActionSegment(r));
-  return out;
+  return std::vector<ActionSegment>(records.begin(), records.end());
 }
 
 StatusOr<VideoAnnotation> AnnotationFromIndex(IndexDb* db, const TrackFilter& filter) {

@@ -20,9 +20,7 @@ namespace vidx {
 // one video id, or the index holds one video.
 StatusOr<VideoAnnotation> AnnotationFromIndex(IndexDb* db, const TrackFilter& filter);
 
-// Segments found in the index as annotation segments.
-// One stored segment as the evaluation and the formats see it.
-ActionSegment ToActionSegment(const SegmentRecord& record);
+// Segments found in the index as annotation segments (their ActionSegment part).
 std::vector<ActionSegment> ToActionSegments(const std::vector<SegmentRecord>& records);
 
 // True when `path` names an annotation file by its extension (formats/annotation.h).

@@ -161,7 +161,7 @@ StatusOr<ScoredSegments> FoundSegments(const EvalSegmentsOptions& o, IndexDb* db
       ++out.unknown;
       continue;
     }
-    ActionSegment s = ToActionSegment(r);
+    ActionSegment s = r;  // The segment without where it is stored.
     s.track_local_id = people.PersonOf(r.track_local_id, r.start_frame, r.end_frame);
     out.pred.push_back(s);
   }

@@ -107,19 +107,13 @@ struct TrackPathRecord {
   std::vector<TrackPathPoint> points;  // Never empty.
 };
 
-struct SegmentRecord {
+// A stored action segment: the segment as the recognizer made it (core/types.h)
+// and where it is stored.
+struct SegmentRecord : ActionSegment {
   int64_t id = 0;
   int64_t video_id = 0;
   std::string video_path;
   int64_t track_id = 0;
-  int64_t track_local_id = 0;
-  std::string label;
-  int64_t start_frame = 0;
-  int64_t end_frame = 0;
-  double start_ms = 0;
-  double end_ms = 0;
-  double score = 0;
-  double margin = 0;
   std::optional<int64_t> model_id;
 
   double DurationMs() const { return end_ms - start_ms; }
