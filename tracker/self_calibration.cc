@@ -17,7 +17,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kHuberDelta = 0.05;  // Relative head-row error where the cost turns linear.
-constexpr size_t kMaxFitObservations = 600;
+// At most this many observations enter the fit (evenly thinned beyond): a
+// bound on its cost, which grows in proportion to them.
+constexpr size_t kMaxFitObservations = 5000;
 // Horizons further above the image than this many image heights: people hardly
 // shrink with distance (a camera looking down steeply), no usable horizon.
 constexpr double kMaxHorizonHeightsAbove = 4.0;
@@ -324,8 +326,9 @@ Fit SearchCameraOnVertical(const std::vector<Sample>& s, double cy, double image
   return best;
 }
 
-// Observations grouped by track, at most kMaxFitObservations in all (evenly
-// thinned: consecutive frames of one person say little more than one).
+// Observations grouped by track, at most kMaxFitObservations in all. Each
+// frame's silhouette adds noise of its own to the rows and the lean, so every
+// observation is kept up to that bound.
 std::map<int64_t, std::vector<Sample>> GroupByTrack(const std::vector<PersonObservation>& observations) {
   const size_t stride = std::max<size_t>(1, (observations.size() + kMaxFitObservations - 1) / kMaxFitObservations);
   std::map<int64_t, std::vector<Sample>> by_track;
