@@ -44,6 +44,7 @@
 #include "core/status.h"
 #include "tracker/blob_extractor.h"
 #include "tracker/camera.h"
+#include "tracker/silhouette.h"
 
 namespace vidx {
 
@@ -56,19 +57,6 @@ struct PersonObservation {
   double head_y_px = 0;                                    // Highest row (the box top, or near it).
   double lean = std::numeric_limits<double>::quiet_NaN();  // Silhouette::lean; NaN = not measured.
 };
-
-// What self-calibration measures of a blob's silhouette (its pixels in
-// `labels`, as from ExtractBlobs): the head and foot rows, with a `trim`
-// fraction of the pixels above the head row and as many below the foot row,
-// interpolated within a row (the box's top and bottom when trim is 0); and
-// the lean of its vertical axis, the slope dx/dy of x regressed on y over its
-// pixels (a person's vertical points at the vertical vanishing point).
-struct Silhouette {
-  double head = 0;
-  double foot = 0;
-  double lean = 0;
-};
-Silhouette MeasureSilhouette(const cv::Mat& labels, const Blob& blob, double trim);
 
 struct SelfCalibrationOptions {
   double person_height_m = 1.7;  // Average height of the people seen, m.
