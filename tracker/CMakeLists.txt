@@ -13,7 +13,6 @@ add_library(vidx_tracker
   pedestrian_appearance.cc
   self_calibration.cc
   camera_check.cc
-  silhouette.cc
   tracker.cc)
 target_link_libraries(vidx_tracker PUBLIC vidx_core ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)

@@ -44,7 +44,6 @@
 #include "core/status.h"
 #include "tracker/blob_extractor.h"
 #include "tracker/camera.h"
-#include "tracker/silhouette.h"
 
 namespace vidx {
 
