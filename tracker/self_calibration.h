@@ -97,8 +97,8 @@ struct CameraEstimate {
   int observations = 0;  // Inlier observations used.
   int rejected = 0;      // Observations rejected as outliers.
   // Distance of the vertical vanishing point from the principal point, px,
-  // when people's lean gave it (0 = not used: the focal length then comes
-  // from walking speeds being the same in every direction).
+  // when people's lean gave it (0 = not used: the horizon then comes from
+  // people's sizes alone).
   double vanishing_distance_px = 0;
 
   Camera ToCamera() const;
