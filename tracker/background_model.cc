@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 
 #include <opencv2/imgproc.hpp>
 
@@ -121,6 +120,12 @@ double ScaleForChannels(double colour_scale, double q, int channels) {
 
 // Whether a BGR frame has no colour: its channels differ by less than one
 // grey level on average (grey footage decoded to BGR, a camera in night mode).
+// Texture channels of grey footage: Sobel's 3x3 response times this is the
+// central difference I(x+1) - I(x-1) (smoothed across), in grey levels,
+// stored about kTextureZero.
+constexpr double kTextureScale = 0.25;
+constexpr double kTextureZero = 128;
+
 bool IsGreyFrame(const cv::Mat& bgr) {
   cv::Mat channels[3];
   cv::split(bgr, channels);
@@ -159,6 +164,31 @@ void BackgroundModel::Filter(const cv::Mat& bgr, cv::Mat& out) const {
   } else if (source != &out) {
     source->copyTo(out);
   }
+  if (texture_channels_) AddTextureChannels(out);
+}
+
+void BackgroundModel::UndoTextureGain(double gain, cv::Mat& image) {
+  const float inverse = static_cast<float>(1.0 / gain), zero = static_cast<float>(kTextureZero);
+  for (int r = 0; r < image.rows; ++r) {
+    uchar* p = image.ptr<uchar>(r);
+    for (int c = 0; c < image.cols; ++c, p += 3) {
+      p[0] = cv::saturate_cast<uchar>(p[0] * inverse);
+      p[1] = cv::saturate_cast<uchar>(zero + (p[1] - zero) * inverse);
+      p[2] = cv::saturate_cast<uchar>(zero + (p[2] - zero) * inverse);
+    }
+  }
+}
+
+void BackgroundModel::AddTextureChannels(cv::Mat& image) const {
+  cv::Mat grey, dx, dy;
+  cv::extractChannel(image, grey, 0);
+  cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
+  cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
+  cv::Mat gx, gy;
+  dx.convertTo(gx, CV_8U, kTextureScale, kTextureZero);
+  dy.convertTo(gy, CV_8U, kTextureScale, kTextureZero);
+  const cv::Mat parts[] = {grey, gx, gy};
+  cv::merge(parts, 3, image);
 }
 
 void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std::atomic<bool>* cancel) {
@@ -170,6 +200,8 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   const int channels = params_.options.use_color ? 3 : 1;
   // Channels that carry information: one for grey footage, whatever its format.
   effective_channels_ = channels == 3 && IsGreyFrame(training_bgr.front()) ? 1 : channels;
+  texture_channels_ = channels == 3 && effective_channels_ == 1 && params_.options.grey_texture;
+  if (texture_channels_) effective_channels_ = 3;
   if (subtractor_) {
     cv::Mat filtered, ignored;
     for (const cv::Mat& frame : training_bgr) {
@@ -256,10 +288,17 @@ cv::Mat BackgroundModel::Apply(const cv::Mat& bgr) {
   // Difference image: max over channels of |I - B| > threshold (§3.1), against
   // the background rounded to 8 bits after scaling by the frame's gain.
   gain_ = params_.options.gain_tolerance < 1 ? GlobalGain() : 1.0;
-  if (gain_ == 1.0 && rounded_valid_) {
+  double background_gain = gain_;
+  if (texture_channels_ && gain_ != 1.0) {
+    // Gradients sit about kTextureZero: the frame is brought to the
+    // background's light instead of the background to the frame's.
+    UndoTextureGain(gain_, filtered_);
+    background_gain = 1.0;
+  }
+  if (background_gain == 1.0 && rounded_valid_) {
     ThresholdedDifference8u(filtered_, rounded_background_, threshold_gray_, raw_mask_);
   } else {
-    ThresholdedDifference(filtered_, background_, gain_, threshold_gray_, raw_mask_);
+    ThresholdedDifference(filtered_, background_, background_gain, threshold_gray_, raw_mask_);
   }
   // §3.1: "a single step of erosion followed by a step of dilation".
   if (!kernel_.empty()) {
@@ -288,6 +327,7 @@ double BackgroundModel::GlobalGain() const {
   // background in the last mask: a global light change (clouds, auto
   // exposure) scales them all alike, people and ghosts do not.
   const int channels = filtered_.channels();
+  const int light_channels = texture_channels_ ? 1 : channels;  // Not the gradients.
   const int step = std::max(1, std::min(filtered_.rows, filtered_.cols) / 96);
   const bool have_mask = mask_.size() == filtered_.size();
   std::vector<float> ratios;
@@ -299,11 +339,11 @@ double BackgroundModel::GlobalGain() const {
     for (int c = 0; c < filtered_.cols; c += step) {
       if (m != nullptr && m[c] != 0) continue;
       float fi = 0, bi = 0;
-      for (int k = 0; k < channels; ++k) {
+      for (int k = 0; k < light_channels; ++k) {
         fi += f[c * channels + k];
         bi += b[c * channels + k];
       }
-      if (bi > 16.0f * channels) ratios.push_back(fi / bi);
+      if (bi > 16.0f * light_channels) ratios.push_back(fi / bi);
     }
   }
   if (ratios.size() < 64) return 1.0;
@@ -335,7 +375,9 @@ double BackgroundModel::BoundaryEdgeRatio(const cv::Mat& labels, int label, cons
   const cv::Mat boundary = blob & ~inner;
   auto mean_gradient = [&](const cv::Mat& image) {
     cv::Mat grey;
-    if (image.channels() == 3) {
+    if (texture_channels_) {
+      cv::extractChannel(image, grey, 0);
+    } else if (image.channels() == 3) {
       cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
     } else {
       grey = image;

@@ -73,11 +73,13 @@ class BackgroundModel {
   // 3 for colour, 1 for grey frames (use_color off, or footage without
   // colour); valid after Learn.
   int effective_channels() const { return effective_channels_; }
-  // The current background, CV_32FC3 (colour) or CV_32FC1 (grey), filtered.
+  // The current background, CV_32FC3 (colour, or grey with its texture
+  // channels) or CV_32FC1 (use_color off), filtered.
   const cv::Mat& background() const { return background_; }
 
  private:
-  // Low-pass filtered frame, CV_8UC3 (colour) or CV_8UC1 (grey) per options.
+  // Low-pass filtered frame, CV_8UC3 (colour, or grey with its texture
+  // channels) or CV_8UC1 (use_color off).
   void Filter(const cv::Mat& bgr, cv::Mat& out) const;
   // Global light change of the filtered frame against the background.
   double GlobalGain() const;
@@ -86,6 +88,12 @@ class BackgroundModel {
   bool learned_ = false;
   double threshold_gray_ = 0;
   int effective_channels_ = 3;
+  // Grey footage with options.grey_texture: the filtered frame's channels are
+  // the intensity and its two gradients.
+  bool texture_channels_ = false;
+  void AddTextureChannels(cv::Mat& image) const;
+  // A frame of texture channels divided by `gain` (the gradients about their zero).
+  static void UndoTextureGain(double gain, cv::Mat& image);
   double gain_ = 1.0;
   cv::Mat background_;
   cv::Mat kernel_;

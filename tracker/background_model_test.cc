@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -74,6 +75,7 @@ double FalseAlarmsOnNoise(bool grey) {
   o.morphology_kernel_px = 1;
   o.update_rate = 0;
   o.options.gain_tolerance = 1;
+  o.options.grey_texture = false;  // The intensity's own threshold.
   BackgroundModel model(o);
   std::vector<cv::Mat> training(25);
   for (cv::Mat& f : training) f = noise_frame();
@@ -178,6 +180,57 @@ TEST(BackgroundModelTest, GlobalLightChangeLeavesOnlyThePersonInTheMask) {
   BackgroundModel plain(o);
   plain.Learn(EmptyTraining());
   EXPECT_EQ(cv::countNonZero(plain.Apply(frame)), 40 * 60);
+}
+
+// Grey footage (BGR frames without colour): a striped person whose mean grey
+// is the background's, 8 grey levels off it, under a threshold of 12.
+struct StripedPerson {
+  BackgroundParams params;
+  std::vector<cv::Mat> training = std::vector<cv::Mat>(9, cv::Mat(60, 80, CV_8UC3, cv::Scalar::all(120)));
+  cv::Mat frame = cv::Mat(60, 80, CV_8UC3, cv::Scalar::all(120));
+  cv::Rect person{20, 10, 16, 40};
+
+  StripedPerson() {
+    params.blur_sigma_px = 0;
+    params.morphology_kernel_px = 1;
+    params.update_rate = 0;
+    params.options.min_threshold_gray = 12;
+    for (int x = person.x; x < person.x + person.width; ++x) {
+      frame(cv::Rect(x, person.y, 1, person.height)).setTo(cv::Scalar::all((x / 2) % 2 == 0 ? 112 : 128));
+    }
+  }
+  // Foreground pixels inside the person and outside a one-pixel ring round it.
+  std::pair<int, int> Found(const cv::Mat& mask) const {
+    const cv::Rect ring(person.x - 1, person.y - 1, person.width + 2, person.height + 2);
+    return {cv::countNonZero(mask(person)), cv::countNonZero(mask) - cv::countNonZero(mask(ring))};
+  }
+};
+
+TEST(BackgroundModelTest, GreyTextureFindsAPersonOfTheBackgroundsGrey) {
+  StripedPerson scene;
+  BackgroundModel textured(scene.params);
+  textured.Learn(scene.training);
+  EXPECT_EQ(textured.effective_channels(), 3);
+  const auto [inside, outside] = scene.Found(textured.Apply(scene.frame));
+  EXPECT_GT(inside, scene.person.area() / 2);
+  EXPECT_EQ(outside, 0);
+  scene.params.options.grey_texture = false;
+  BackgroundModel plain(scene.params);
+  plain.Learn(scene.training);
+  EXPECT_EQ(plain.effective_channels(), 1);
+  EXPECT_EQ(cv::countNonZero(plain.Apply(scene.frame)), 0);
+}
+
+TEST(BackgroundModelTest, GreyTextureFollowsAGlobalLightChange) {
+  StripedPerson scene;
+  cv::Mat brighter;
+  scene.frame.convertTo(brighter, -1, 1.3);  // The gradients brighten too.
+  BackgroundModel model(scene.params);
+  model.Learn(scene.training);
+  const auto [inside, outside] = scene.Found(model.Apply(brighter));
+  EXPECT_NEAR(model.gain(), 1.3, 0.01);
+  EXPECT_GT(inside, scene.person.area() / 2);
+  EXPECT_EQ(outside, 0);
 }
 
 TEST(BackgroundModelTest, SlowUpdateOnlyAtBackgroundPixels) {

@@ -115,6 +115,11 @@ struct BackgroundOptions {
   // frame's brightness relative to it (median ratio over background pixels)
   // when that differs from 1 by more than this; 1 = off.
   double gain_tolerance = 0.03;
+  // Not in the thesis: on grey footage the difference is also taken over the
+  // filtered intensity's two gradients, so that people are told from a
+  // background of the same grey by their texture and outline (colour footage
+  // has three channels of its own).
+  bool grey_texture = true;
 
   template <typename V>
   void VisitFields(V& v) {
@@ -158,6 +163,8 @@ struct BackgroundOptions {
     v.Field("gain_tolerance", gain_tolerance,
             "compensate global light changes whose gain differs from 1 by more than this; 1 = off (not in thesis)",
             Range(0.0, 1.0));
+    v.Field("grey_texture", grey_texture,
+            "grey footage: difference also over the intensity's two gradients (not in thesis)");
   }
   Status Validate() const;
 };
