@@ -118,14 +118,14 @@ double ScaleForChannels(double colour_scale, double q, int channels) {
   return z / MaxDeviationQuantile(q, channels);
 }
 
-// Whether a BGR frame has no colour: its channels differ by less than one
-// grey level on average (grey footage decoded to BGR, a camera in night mode).
 // Texture channels of grey footage: Sobel's 3x3 response times this is the
 // central difference I(x+1) - I(x-1) (smoothed across), in grey levels,
 // stored about kTextureZero.
 constexpr double kTextureScale = 0.25;
 constexpr double kTextureZero = 128;
 
+// Whether a BGR frame has no colour: its channels differ by less than one
+// grey level on average (grey footage decoded to BGR, a camera in night mode).
 bool IsGreyFrame(const cv::Mat& bgr) {
   cv::Mat channels[3];
   cv::split(bgr, channels);
@@ -200,6 +200,7 @@ void BackgroundModel::Learn(const std::vector<cv::Mat>& training_bgr, const std:
   const int channels = params_.options.use_color ? 3 : 1;
   // Channels that carry information: one for grey footage, whatever its format.
   effective_channels_ = channels == 3 && IsGreyFrame(training_bgr.front()) ? 1 : channels;
+  // Grey footage in BGR frames carries its gradients in the two spare channels.
   texture_channels_ = channels == 3 && effective_channels_ == 1 && params_.options.grey_texture;
   if (texture_channels_) effective_channels_ = 3;
   if (subtractor_) {

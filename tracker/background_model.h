@@ -70,8 +70,8 @@ class BackgroundModel {
   double gain() const { return gain_; }
   // The fixed threshold in grey levels (valid after Learn).
   double threshold_gray() const { return threshold_gray_; }
-  // 3 for colour, 1 for grey frames (use_color off, or footage without
-  // colour); valid after Learn.
+  // 3 for colour and for grey footage with its texture channels, 1 for grey
+  // frames otherwise (use_color off, or grey_texture off); valid after Learn.
   int effective_channels() const { return effective_channels_; }
   // The current background, CV_32FC3 (colour, or grey with its texture
   // channels) or CV_32FC1 (use_color off), filtered.
@@ -83,6 +83,10 @@ class BackgroundModel {
   void Filter(const cv::Mat& bgr, cv::Mat& out) const;
   // Global light change of the filtered frame against the background.
   double GlobalGain() const;
+  // Grey footage: the intensity of `image` (channel 0) and its two gradients.
+  void AddTextureChannels(cv::Mat& image) const;
+  // A frame of texture channels divided by `gain` (the gradients about their zero).
+  static void UndoTextureGain(double gain, cv::Mat& image);
 
   BackgroundParams params_;
   bool learned_ = false;
@@ -91,9 +95,6 @@ class BackgroundModel {
   // Grey footage with options.grey_texture: the filtered frame's channels are
   // the intensity and its two gradients.
   bool texture_channels_ = false;
-  void AddTextureChannels(cv::Mat& image) const;
-  // A frame of texture channels divided by `gain` (the gradients about their zero).
-  static void UndoTextureGain(double gain, cv::Mat& image);
   double gain_ = 1.0;
   cv::Mat background_;
   cv::Mat kernel_;
