@@ -180,14 +180,12 @@ void BackgroundModel::UndoTextureGain(double gain, cv::Mat& image) {
 }
 
 void BackgroundModel::AddTextureChannels(cv::Mat& image) const {
-  cv::Mat grey, dx, dy;
-  cv::extractChannel(image, grey, 0);
-  cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
-  cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
-  cv::Mat gx, gy;
-  dx.convertTo(gx, CV_8U, kTextureScale, kTextureZero);
-  dy.convertTo(gy, CV_8U, kTextureScale, kTextureZero);
-  const cv::Mat parts[] = {grey, gx, gy};
+  cv::extractChannel(image, texture_grey_, 0);
+  cv::Sobel(texture_grey_, texture_dx_, CV_16S, 1, 0, 3);
+  cv::Sobel(texture_grey_, texture_dy_, CV_16S, 0, 1, 3);
+  texture_dx_.convertTo(texture_gx_, CV_8U, kTextureScale, kTextureZero);
+  texture_dy_.convertTo(texture_gy_, CV_8U, kTextureScale, kTextureZero);
+  const cv::Mat parts[] = {texture_grey_, texture_gx_, texture_gy_};
   cv::merge(parts, 3, image);
 }
 

@@ -95,6 +95,8 @@ class BackgroundModel {
   // Grey footage with options.grey_texture: the filtered frame's channels are
   // the intensity and its two gradients.
   bool texture_channels_ = false;
+  // AddTextureChannels' buffers, reused from frame to frame.
+  mutable cv::Mat texture_grey_, texture_dx_, texture_dy_, texture_gx_, texture_gy_;
   double gain_ = 1.0;
   cv::Mat background_;
   cv::Mat kernel_;
